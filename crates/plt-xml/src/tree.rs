@@ -1,0 +1,111 @@
+use crate::{Location, Properties};
+use glam::DMat4;
+use std::sync::Arc;
+
+/// The object kinds of Mitsuba 0.6's scene format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ObjectKind {
+    Scene,
+    Integrator,
+    Sensor,
+    Film,
+    Sampler,
+    RFilter,
+    Shape,
+    Bsdf,
+    Texture,
+    Emitter,
+    Medium,
+    Phase,
+    Subsurface,
+}
+
+impl ObjectKind {
+    /// The XML tag of this kind (`"bsdf"`, `"rfilter"`, ...).
+    pub fn tag(self) -> &'static str {
+        match self {
+            ObjectKind::Scene => "scene",
+            ObjectKind::Integrator => "integrator",
+            ObjectKind::Sensor => "sensor",
+            ObjectKind::Film => "film",
+            ObjectKind::Sampler => "sampler",
+            ObjectKind::RFilter => "rfilter",
+            ObjectKind::Shape => "shape",
+            ObjectKind::Bsdf => "bsdf",
+            ObjectKind::Texture => "texture",
+            ObjectKind::Emitter => "emitter",
+            ObjectKind::Medium => "medium",
+            ObjectKind::Phase => "phase",
+            ObjectKind::Subsurface => "subsurface",
+        }
+    }
+
+    pub fn from_tag(tag: &str) -> Option<Self> {
+        use ObjectKind::*;
+        [
+            Scene, Integrator, Sensor, Film, Sampler, RFilter, Shape, Bsdf, Texture, Emitter,
+            Medium, Phase, Subsurface,
+        ]
+        .into_iter()
+        .find(|k| k.tag() == tag)
+    }
+}
+
+/// One plugin instance of the scene: `<bsdf type="diffuse" id="white"> ... </bsdf>`.
+///
+/// Nested objects (a nested `<bsdf>`, a `<texture name="reflectance">`, an `<emitter>` inside a
+/// `<shape>`, a `<ref>`) are entries of `props` with [`Value::Object`](crate::Value::Object); unnamed
+/// ones have an empty name. A `<ref>` resolves to the same `Arc<Object>` as its target.
+#[derive(Debug)]
+pub struct Object {
+    pub kind: ObjectKind,
+    /// The `type` attribute (`"diffuse"`); empty for the scene.
+    pub plugin_type: String,
+    pub id: Option<String>,
+    pub props: Properties,
+    pub location: Location,
+}
+
+/// How an RGB or single-valued spectrum is to be upsampled (pbrt's spectrum intents).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Intent {
+    /// Reflectance-like, bounded to [0, 1] when it comes from RGB.
+    Reflectance,
+    /// An emission spectrum: RGB and single values are multiplied by D65 (Mitsuba 0.6's rule for
+    /// values inside an `<emitter>`).
+    Illuminant,
+    /// Unbounded (an index of refraction, a scale).
+    Unbounded,
+}
+
+/// A spectrum as written in the scene, not yet turned into a sampled spectrum (that is
+/// `plt-spectrum`'s job). The intent is decided by the loader (the `intent` attribute, else
+/// Illuminant inside an `<emitter>`, else Reflectance).
+#[derive(Clone, Debug, PartialEq)]
+pub enum SpectrumValue {
+    /// A single value: constant (or D65 × value when the intent is Illuminant).
+    Constant { value: f64, intent: Intent },
+    /// `<rgb>` (linear) or `<srgb>` (decoded to linear by the loader: `srgb` is false afterwards
+    /// in all but name; kept for messages).
+    Rgb { rgb: [f64; 3], intent: Intent },
+    /// `λ:v` pairs in nm, sorted by wavelength; zero outside their range. Also what a `.spd` file becomes.
+    Sampled {
+        wavelengths_nm: Vec<f64>,
+        values: Vec<f64>,
+    },
+    /// `scale` × Planck's law at `temperature_k`, in W·m⁻²·sr⁻¹·nm⁻¹.
+    Blackbody { temperature_k: f64, scale: f64 },
+}
+
+/// A loaded scene: the root `<scene>` object with every include, default, alias and reference resolved,
+/// plus loader warnings (unused properties are reported later, by [`Properties::warn_unused`]).
+#[derive(Debug)]
+pub struct SceneTree {
+    pub root: Arc<Object>,
+    /// The `version` attribute of `<scene>`.
+    pub version: String,
+    pub warnings: Vec<String>,
+}
+
+/// Re-exported so plugin code can name the transform type without depending on glam directly.
+pub type Transform = DMat4;
