@@ -85,9 +85,9 @@ pub enum Intent {
 pub enum SpectrumValue {
     /// A single value: constant (or D65 × value when the intent is Illuminant).
     Constant { value: f64, intent: Intent },
-    /// `<rgb>` (linear) or `<srgb>` (decoded to linear by the loader: `srgb` is false afterwards
-    /// in all but name; kept for messages).
-    Rgb { rgb: [f64; 3], intent: Intent },
+    /// `<rgb>` or `<srgb>` as written: `srgb` is true when the three values are sRGB-encoded (the
+    /// `<srgb>` tag, or a `#rrggbb` value) and must be decoded to linear by the consumer.
+    Rgb { rgb: [f64; 3], srgb: bool, intent: Intent },
     /// `λ:v` pairs in nm, sorted by wavelength; zero outside their range. Also what a `.spd` file becomes.
     Sampled {
         wavelengths_nm: Vec<f64>,
