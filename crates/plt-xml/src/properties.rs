@@ -112,6 +112,11 @@ impl Properties {
         Some(self.entries.remove(i))
     }
 
+    /// Keeps only the properties for which `keep` is true.
+    pub fn retain(&mut self, keep: impl FnMut(&Property) -> bool) {
+        self.entries.retain(keep);
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &Property> {
         self.entries.iter()
     }

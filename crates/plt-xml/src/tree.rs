@@ -1,5 +1,6 @@
-use crate::{Location, Properties};
+use crate::{Location, Properties, Value};
 use glam::DMat4;
+use std::collections::HashSet;
 use std::sync::Arc;
 
 /// The object kinds of Mitsuba 0.6's scene format.
@@ -86,8 +87,13 @@ pub enum SpectrumValue {
     /// A single value: constant (or D65 × value when the intent is Illuminant).
     Constant { value: f64, intent: Intent },
     /// `<rgb>` or `<srgb>` as written: `srgb` is true when the three values are sRGB-encoded (the
-    /// `<srgb>` tag, or a `#rrggbb` value) and must be decoded to linear by the consumer.
-    Rgb { rgb: [f64; 3], srgb: bool, intent: Intent },
+    /// `<srgb>` tag) and must be decoded to linear by the consumer. As in Mitsuba 0.6 the tag
+    /// decides: `<rgb value="#rrggbb">` is linear (hex / 255), `<srgb value="#rrggbb">` is encoded.
+    Rgb {
+        rgb: [f64; 3],
+        srgb: bool,
+        intent: Intent,
+    },
     /// `λ:v` pairs in nm, sorted by wavelength; zero outside their range. Also what a `.spd` file becomes.
     Sampled {
         wavelengths_nm: Vec<f64>,
@@ -98,7 +104,8 @@ pub enum SpectrumValue {
 }
 
 /// A loaded scene: the root `<scene>` object with every include, default, alias and reference resolved,
-/// plus loader warnings (unused properties are reported later, by [`Properties::warn_unused`]).
+/// plus loader warnings (unused properties are reported later, by [`SceneTree::unused_warnings`],
+/// which the builder calls once every plugin has read its parameters).
 #[derive(Debug)]
 pub struct SceneTree {
     pub root: Arc<Object>,
@@ -109,3 +116,61 @@ pub struct SceneTree {
 
 /// Re-exported so plugin code can name the transform type without depending on glam directly.
 pub type Transform = DMat4;
+
+impl SceneTree {
+    /// Every object of `kind` reachable from the root (the root itself for `Scene`), depth first in
+    /// file order, each once (an object referenced from several places is listed once). Does not
+    /// mark anything as used.
+    pub fn find(&self, kind: ObjectKind) -> Vec<&Arc<Object>> {
+        let mut seen = HashSet::new();
+        let mut out = Vec::new();
+        if self.root.kind == kind {
+            out.push(&self.root);
+        }
+        seen.insert(Arc::as_ptr(&self.root));
+        find_in(&self.root, kind, &mut seen, &mut out);
+        out
+    }
+
+    /// "file:line:col: unused property ..." for every property (and nested object) that no plugin
+    /// read, over the whole tree. Call it after the scene has been built. Objects that nobody read
+    /// are reported once, not their contents.
+    pub fn unused_warnings(&self) -> Vec<String> {
+        let mut seen = HashSet::new();
+        let mut out = Vec::new();
+        unused_in(&self.root, &mut seen, &mut out);
+        out
+    }
+}
+
+fn find_in<'a>(
+    obj: &'a Object,
+    kind: ObjectKind,
+    seen: &mut HashSet<*const Object>,
+    out: &mut Vec<&'a Arc<Object>>,
+) {
+    for p in obj.props.iter() {
+        if let Value::Object(o) = &p.value {
+            if seen.insert(Arc::as_ptr(o)) {
+                if o.kind == kind {
+                    out.push(o);
+                }
+                find_in(o, kind, seen, out);
+            }
+        }
+    }
+}
+
+fn unused_in(obj: &Object, seen: &mut HashSet<*const Object>, out: &mut Vec<String>) {
+    if !seen.insert(obj as *const Object) {
+        return;
+    }
+    out.extend(obj.props.unused());
+    for p in obj.props.iter() {
+        if let Value::Object(o) = &p.value {
+            if p.was_used() {
+                unused_in(o, seen, out);
+            }
+        }
+    }
+}
