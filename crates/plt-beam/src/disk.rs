@@ -1,0 +1,207 @@
+//! Gaussian masses over the propagating disk |r̂⊥| ≤ 1 (plt-spec §4: lobes and envelopes are
+//! renormalised over propagating directions), and the Gauss–Legendre rule used by tests and callers.
+//!
+//! [`DiskGaussian::disk_mass`]: in whitened coordinates about the mean, the mass is
+//! (1/2π)∫ (e^(−ρ1²/2) − e^(−ρ2²/2)) dψ over the rays that cross the disk image (an ellipse), ρ1,2 the
+//! crossing radii; a smooth periodic integrand, so the trapezoid rule converges exponentially (except for
+//! a lobe centred exactly on the rim, where it is O(1/N)).
+
+use glam::{DMat2, DVec2};
+use std::f64::consts::TAU;
+
+/// 16-point Gauss–Legendre nodes and weights on [−1, 1] (positive half; symmetric).
+const GL16: [(f64, f64); 8] = [
+    (0.09501250983763744, 0.18945061045506847),
+    (0.2816035507792589, 0.1826034150449236),
+    (0.45801677765722737, 0.16915651939500256),
+    (0.6178762444026438, 0.14959598881657682),
+    (0.755404408355003, 0.12462897125553395),
+    (0.8656312023878318, 0.0951585116824929),
+    (0.9445750230732326, 0.062253523938647776),
+    (0.9894009349916499, 0.027152459411754058),
+];
+
+/// ∫_a^b f by composite 16-point Gauss–Legendre with `n`/16 panels (n rounded up to a multiple of 16).
+pub fn gauss_legendre(a: f64, b: f64, n: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let panels = n.div_ceil(16).max(1);
+    let h = (b - a) / panels as f64;
+    let mut sum = 0.0;
+    for p in 0..panels {
+        let mid = a + (p as f64 + 0.5) * h;
+        let half = 0.5 * h;
+        for &(x, w) in &GL16 {
+            sum += w * half * (f(mid - half * x) + f(mid + half * x));
+        }
+    }
+    sum
+}
+
+/// Largest number of trapezoid nodes [`DiskGaussian::disk_mass`] uses (doubling from 16).
+pub const DISK_MASS_MAX_NODES: usize = 2048;
+
+/// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiskGaussian {
+    pub mean: DVec2,
+    pub cov: DMat2,
+}
+
+impl DiskGaussian {
+    /// `cov` is clamped to a finite SPD matrix (variances in [1e−200, 1e200]).
+    pub fn new(mean: DVec2, cov: DMat2) -> Self {
+        let c = crate::shape_matrix::symmetrise(cov);
+        let (l1, l2, v) = crate::shape_matrix::eigen_sym(c);
+        let clamp = |l: f64| {
+            if l.is_finite() {
+                l.clamp(1e-200, 1e200)
+            } else {
+                1e200
+            }
+        };
+        let (l1, l2) = (clamp(l1), clamp(l2));
+        let u = DVec2::new(-v.y, v.x);
+        let cov = DMat2::from_cols(
+            v * (l1 * v.x) + u * (l2 * u.x),
+            v * (l1 * v.y) + u * (l2 * u.y),
+        );
+        let mean = if mean.is_finite() { mean } else { DVec2::ZERO };
+        Self { mean, cov }
+    }
+
+    /// Density over the plane (unit integral over ℝ²).
+    pub fn density_plane(&self, r: DVec2) -> f64 {
+        crate::diffraction::unit_gaussian(self.cov, r - self.mean)
+    }
+
+    /// ∫_{|r|≤1} density d²r by the ψ-rule of the module doc: trapezoid nodes doubled from 16 until
+    /// two successive estimates agree to 1e−10 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is reached.
+    /// Smooth cases stop at 32–128 nodes; a lobe centred on the rim or outside the disk runs to the cap.
+    pub fn disk_mass(&self) -> f64 {
+        self.disk_mass_with_nodes().0
+    }
+
+    /// [`Self::disk_mass`] and the number of nodes it used.
+    pub fn disk_mass_with_nodes(&self) -> (f64, usize) {
+        let mut n = 16;
+        let mut sum = self.psi_sum(n, 0.0);
+        let mut est = sum / n as f64;
+        while n < DISK_MASS_MAX_NODES {
+            // The new nodes lie halfway between the old ones.
+            sum += self.psi_sum(n, 0.5);
+            n *= 2;
+            let new = sum / n as f64;
+            let done = (new - est).abs() <= 1e-10 * new;
+            est = new;
+            if done {
+                break;
+            }
+        }
+        (est.clamp(0.0, 1.0), n)
+    }
+
+    /// Σ_j f(2π(j + offset)/n), f the mass of the ray at angle ψ (module doc).
+    fn psi_sum(&self, n: usize, offset: f64) -> f64 {
+        // Cholesky cov = L Lᵀ; r = μ + ρ L e(ψ).
+        let c = self.cov;
+        let l11 = c.x_axis.x.sqrt();
+        let l21 = c.x_axis.y / l11;
+        let l22 = (c.y_axis.y - l21 * l21).max(0.0).sqrt();
+        let mu = self.mean;
+        let cc = mu.length_squared() - 1.0;
+        let mut sum = 0.0;
+        for j in 0..n {
+            let (s, co) = (TAU * (j as f64 + offset) / n as f64).sin_cos();
+            let le = DVec2::new(l11 * co, l21 * co + l22 * s);
+            let a = le.length_squared();
+            let b = mu.dot(le);
+            let disc = b * b - a * cc;
+            if !(disc >= 0.0) || a == 0.0 {
+                continue;
+            }
+            let sq = disc.sqrt();
+            let contrib = if cc < 0.0 {
+                let rmax = if b >= 0.0 {
+                    -cc / (b + sq)
+                } else {
+                    (-b + sq) / a
+                };
+                -(-0.5 * rmax * rmax).exp_m1()
+            } else if b < 0.0 {
+                let r2 = (-b + sq) / a;
+                let r1 = cc / (a * r2);
+                (-0.5 * r1 * r1).exp() * -(-0.5 * (r2 * r2 - r1 * r1)).exp_m1()
+            } else {
+                0.0
+            };
+            sum += contrib;
+        }
+        sum
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::special::erf_diff;
+    use std::f64::consts::SQRT_2;
+
+    #[test]
+    fn gauss_legendre_is_exact_for_degree_31() {
+        let got = gauss_legendre(-1.0, 2.0, 16, |x| x.powi(31) + 3.0 * x.powi(30));
+        let want = (2f64.powi(32) - 1.0) / 32.0 + 3.0 * (2f64.powi(31) + 1.0) / 31.0;
+        assert!((got / want - 1.0).abs() < 1e-14);
+    }
+
+    /// Independent disk mass: GL over x, exact erf over the chord in y (isotropic or axis-aligned cov).
+    fn disk_mass_chords(mean: DVec2, sx: f64, sy: f64) -> f64 {
+        // x = cos φ over the ±12σ range of the Gaussian (removes the √ endpoint behaviour of the chords).
+        let (lo, hi) = (
+            (mean.x + 12.0 * sx).min(1.0).acos(),
+            (mean.x - 12.0 * sx).max(-1.0).acos(),
+        );
+        gauss_legendre(lo, hi, 1024, |phi| {
+            let (sn, x) = phi.sin_cos();
+            let px = (-(x - mean.x).powi(2) / (2.0 * sx * sx)).exp() / (sx * TAU.sqrt());
+            let py = 0.5
+                * erf_diff(
+                    (-sn - mean.y) / (sy * SQRT_2),
+                    (sn - mean.y) / (sy * SQRT_2),
+                );
+            px * py * sn
+        })
+    }
+
+    #[test]
+    fn disk_mass_matches_chord_quadrature() {
+        for (mean, sx, sy) in [
+            (DVec2::ZERO, 0.3, 0.3),
+            (DVec2::new(0.6, 0.2), 0.5, 0.1),
+            (DVec2::new(0.9, 0.0), 0.05, 0.02),
+            (DVec2::new(0.3, 0.3), 8.0, 8.0),
+            (DVec2::new(1.3, 0.0), 0.4, 0.4),
+            (DVec2::new(0.2, -0.1), 1e3, 1e3),
+        ] {
+            let g = DiskGaussian::new(mean, DMat2::from_diagonal(DVec2::new(sx * sx, sy * sy)));
+            let ((a, nodes), b) = (g.disk_mass_with_nodes(), disk_mass_chords(mean, sx, sy));
+            assert!(nodes <= DISK_MASS_MAX_NODES);
+            // Centre inside the disk: the ψ-rule converges exponentially (1e−9 is far above its error);
+            // centre outside (TIR lobes): kinks at the tangent rays make it algebraic, ≈ 8e−7 at 2048 nodes.
+            let tol = if mean.length() < 1.0 { 1e-9 } else { 1e-5 };
+            assert!((a - b).abs() <= tol * b, "{mean} {sx} {sy}: {a} vs {b}");
+        }
+        // Wide limit: mass → π/(2π s²) = 1/(2 s²); narrow inside: → 1; narrow on the rim: → ½.
+        let g = DiskGaussian::new(DVec2::ZERO, DMat2::IDENTITY * 1e8);
+        assert!((g.disk_mass() * 2e8 - 1.0).abs() < 1e-7);
+        assert!(
+            (DiskGaussian::new(DVec2::new(0.5, 0.0), DMat2::IDENTITY * 1e-8).disk_mass() - 1.0)
+                .abs()
+                < 1e-12
+        );
+        assert_eq!(
+            DiskGaussian::new(DVec2::new(0.1, 0.0), DMat2::IDENTITY * 1e-6).disk_mass(),
+            1.0
+        );
+        let rim = DiskGaussian::new(DVec2::new(1.0, 0.0), DMat2::IDENTITY * 1e-8).disk_mass();
+        assert!((rim - 0.5).abs() < 5e-3, "{rim}");
+    }
+}

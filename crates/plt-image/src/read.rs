@@ -1,0 +1,146 @@
+//! Reading EXR, PNG and JPEG files into a linear [`Image`].
+
+use crate::{srgb_to_linear, Image};
+use anyhow::{bail, Context, Result};
+use std::io::Read;
+use std::path::Path;
+
+const EXR_MAGIC: [u8; 4] = [0x76, 0x2f, 0x31, 0x01];
+
+/// Reads an image file, recognised by its content (EXR magic number, else whatever the `image`
+/// crate recognises: PNG, JPEG).
+///
+/// * EXR: the first valid layer at full resolution; channels `R, G, B` (missing ones are 0
+///   when at least one is present), optional `A`, or luminance `Y` (replicated to RGB). Layer
+///   prefixes (`diffuse.R`) are accepted when the bare names are absent. Half, float and uint
+///   samples are converted to `f32` without any transfer function.
+/// * PNG/JPEG: 8 or 16 bit; colour decoded from sRGB to linear, alpha kept linear; grey images
+///   become RGB.
+///
+/// Errors name the file and what was wrong.
+pub fn read_image(path: impl AsRef<Path>) -> Result<Image> {
+    let path = path.as_ref();
+    let mut magic = [0u8; 4];
+    let n = std::fs::File::open(path)
+        .with_context(|| format!("{}: cannot open image", path.display()))?
+        .read(&mut magic)
+        .with_context(|| format!("{}: cannot read image", path.display()))?;
+    if n == 4 && magic == EXR_MAGIC {
+        read_exr(path)
+    } else {
+        read_ldr(path)
+    }
+}
+
+fn read_exr(path: &Path) -> Result<Image> {
+    use exr::prelude::*;
+    let img = read_first_flat_layer_from_file(path)
+        .with_context(|| format!("{}: cannot read OpenEXR file", path.display()))?;
+    let layer = &img.layer_data;
+    let (width, height) = (layer.size.width(), layer.size.height());
+    let chans = &layer.channel_data.list;
+    for c in chans.iter() {
+        if c.sampling != Vec2(1, 1) {
+            bail!(
+                "{}: channel {} is subsampled ({}x{}); only full-resolution channels are supported",
+                path.display(),
+                c.name,
+                c.sampling.x(),
+                c.sampling.y()
+            );
+        }
+    }
+    let names: Vec<String> = chans.iter().map(|c| c.name.to_string()).collect();
+    // exact name first, then a layer-prefixed name ("*.R"), case-sensitive as in OpenEXR
+    let find = |want: &str| -> Option<usize> {
+        names.iter().position(|n| n == want).or_else(|| {
+            names
+                .iter()
+                .position(|n| n.rsplit('.').next() == Some(want))
+        })
+    };
+    let (r, g, b, a, y) = (find("R"), find("G"), find("B"), find("A"), find("Y"));
+    let values = |i: usize| -> Vec<f32> { chans[i].sample_data.values_as_f32().collect() };
+    let npix = width * height;
+    let rgb: [Option<Vec<f32>>; 3] = if r.is_some() || g.is_some() || b.is_some() {
+        [r.map(values), g.map(values), b.map(values)]
+    } else if let Some(y) = y {
+        let v = values(y);
+        [Some(v.clone()), Some(v.clone()), Some(v)]
+    } else {
+        bail!(
+            "{}: no colour channels: expected R, G, B (or Y), found {}",
+            path.display(),
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        );
+    };
+    let alpha = a.map(values);
+    let channels = if alpha.is_some() { 4 } else { 3 };
+    let mut data = vec![0.0f32; npix * channels];
+    for (c, plane) in rgb.iter().enumerate() {
+        if let Some(plane) = plane {
+            check_len(path, plane.len(), npix)?;
+            for (p, v) in plane.iter().enumerate() {
+                data[p * channels + c] = *v;
+            }
+        }
+    }
+    if let Some(plane) = &alpha {
+        check_len(path, plane.len(), npix)?;
+        for (p, v) in plane.iter().enumerate() {
+            data[p * channels + 3] = *v;
+        }
+    }
+    Ok(crate::Image {
+        width,
+        height,
+        channels,
+        data,
+    })
+}
+
+fn check_len(path: &Path, got: usize, want: usize) -> Result<()> {
+    if got != want {
+        bail!(
+            "{}: channel has {got} samples, expected {want}",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+fn read_ldr(path: &Path) -> Result<Image> {
+    let dynimg = image::ImageReader::open(path)
+        .with_context(|| format!("{}: cannot open image", path.display()))?
+        .with_guessed_format()
+        .with_context(|| format!("{}: cannot read image", path.display()))?
+        .decode()
+        .with_context(|| {
+            format!(
+                "{}: cannot decode image (expected OpenEXR, PNG or JPEG)",
+                path.display()
+            )
+        })?;
+    let (width, height) = (dynimg.width() as usize, dynimg.height() as usize);
+    let has_alpha = dynimg.color().has_alpha();
+    let (channels, mut data) = if has_alpha {
+        (4, dynimg.into_rgba32f().into_raw())
+    } else {
+        (3, dynimg.into_rgb32f().into_raw())
+    };
+    for px in data.chunks_exact_mut(channels) {
+        for v in &mut px[..3] {
+            *v = srgb_to_linear(*v);
+        }
+    }
+    Ok(Image {
+        width,
+        height,
+        channels,
+        data,
+    })
+}
