@@ -1,0 +1,130 @@
+//! Building obvhs's CWBVH over primitive boxes, guarded against pathological inputs.
+//!
+//! The normal path is obvhs's own (`build_cwbvh`: PLOC, reinsertion, BVH2 → CWBVH collapse). PLOC
+//! merges mutual nearest neighbours with a one-sided tie break, so many coincident boxes (duplicated
+//! geometry) merge one pair per pass into a chain as deep as their number; that overflows obvhs's
+//! 32-entry CWBVH traversal stack (a panic at render time). We therefore measure the BVH2's depth and,
+//! when it exceeds what the traversal stack can hold, build a balanced object-median BVH2 instead
+//! (depth ⌈log₂ n⌉), which obvhs then collapses as usual.
+
+use glam::Vec3;
+use obvhs::aabb::Aabb;
+use obvhs::bvh2::node::Bvh2Node;
+use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
+use obvhs::bvh2::Bvh2;
+use obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ploc::PlocBuilder;
+use obvhs::BvhBuildParams;
+
+/// BVH2 depth above which the CWBVH could exceed the traversal stack: collapsing into 8-wide nodes
+/// divides the depth by at least 3 (balanced subtrees), and the stack holds 32 levels.
+const MAX_BVH2_DEPTH: usize = 90;
+
+/// Builds the CWBVH; `primitive_indices` of the result map leaf slots to indices into `boxes`.
+/// Runs on a thread with a large stack (obvhs's passes recurse over the tree).
+pub fn build(boxes: Vec<Aabb>) -> CwBvh {
+    std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(move || build_here(&boxes))
+        .expect("cannot spawn the BVH build thread")
+        .join()
+        .unwrap_or_else(|e| std::panic::resume_unwind(e))
+}
+
+fn build_here(boxes: &[Aabb]) -> CwBvh {
+    let params = BvhBuildParams::medium_build();
+    let n = boxes.len();
+    let mut bvh2 = PlocBuilder::with_capacity(n).build(
+        params.ploc_search_distance,
+        boxes,
+        (0..n as u32).collect(),
+        params.sort_precision,
+        params.search_depth_threshold,
+    );
+    ReinsertionOptimizer::default().run(&mut bvh2, params.reinsertion_batch_ratio, None);
+    if depth(&bvh2) > MAX_BVH2_DEPTH {
+        bvh2 = median_bvh2(boxes);
+    }
+    bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
+}
+
+/// Depth of a BVH2 (leaves count 1), without recursion.
+pub fn depth(bvh: &Bvh2) -> usize {
+    if bvh.nodes.is_empty() {
+        return 0;
+    }
+    let mut max = 0;
+    let mut stack = vec![(0usize, 1usize)];
+    while let Some((i, d)) = stack.pop() {
+        max = max.max(d);
+        let node = &bvh.nodes[i];
+        if !node.is_leaf() {
+            stack.push((node.first_index as usize, d + 1));
+            stack.push((node.first_index as usize + 1, d + 1));
+        }
+    }
+    max
+}
+
+/// A balanced BVH2: split at the median centroid along the widest centroid axis; one primitive per
+/// leaf (what `bvh2_to_cwbvh` expects).
+pub fn median_bvh2(boxes: &[Aabb]) -> Bvh2 {
+    let n = boxes.len();
+    let centroid = |i: u32| -> Vec3 { boxes[i as usize].center().into() };
+    let mut idx: Vec<u32> = (0..n as u32).collect();
+    let mut nodes = vec![Bvh2Node::default()];
+    let mut stack = vec![(0usize, 0usize, n)];
+    while let Some((node, s, e)) = stack.pop() {
+        let mut aabb = Aabb::empty();
+        let (mut clo, mut chi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for &i in &idx[s..e] {
+            aabb = aabb.union(&boxes[i as usize]);
+            clo = clo.min(centroid(i));
+            chi = chi.max(centroid(i));
+        }
+        if e - s == 1 {
+            nodes[node] = Bvh2Node::new(aabb, 1, s as u32);
+            continue;
+        }
+        let ext = chi - clo;
+        let axis = if ext.x >= ext.y && ext.x >= ext.z {
+            0
+        } else if ext.y >= ext.z {
+            1
+        } else {
+            2
+        };
+        let mid = (s + e) / 2;
+        idx[s..e].select_nth_unstable_by(mid - s, |&a, &b| {
+            centroid(a)[axis].total_cmp(&centroid(b)[axis])
+        });
+        let first = nodes.len();
+        nodes.push(Bvh2Node::default());
+        nodes.push(Bvh2Node::default());
+        nodes[node] = Bvh2Node::new(aabb, 0, first as u32);
+        stack.push((first, s, mid));
+        stack.push((first + 1, mid, e));
+    }
+    Bvh2 {
+        nodes,
+        primitive_indices: idx,
+        ..Default::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coincident_boxes_get_a_shallow_tree() {
+        let b = Aabb::new(Vec3::ZERO.into(), Vec3::ONE.into());
+        let boxes = vec![b; 5000];
+        let m = median_bvh2(&boxes);
+        assert_eq!(depth(&m), 14, "⌈log₂ 5000⌉ + 1 levels");
+        let mut seen = m.primitive_indices.clone();
+        seen.sort();
+        assert_eq!(seen, (0..5000).collect::<Vec<u32>>());
+    }
+}

@@ -1,0 +1,399 @@
+//! All shapes of a scene and one BVH over all their primitives (triangles and analytic shapes):
+//! closest-hit and shadow queries, and uniform area sampling of a shape.
+//!
+//! The BVH is obvhs's compressed wide BVH (CWBVH, Ylitie et al. 2017) built with PLOC; obvhs only
+//! sees boxes. Triangles are tested with our watertight intersector ([`crate::triangle`]) inside the
+//! traversal closure, which also records the barycentrics of the closest hit, so nothing is
+//! recomputed afterwards (obvhs 0.4's own `Triangle::intersect` is not watertight and its
+//! `compute_barycentric` is wrong).
+
+use crate::ray::{gamma, Hit, Ray, SurfaceSample};
+use crate::shape::ShapeGeometry;
+use crate::triangle::WatertightRay;
+use glam::{Vec2, Vec3, Vec3A};
+use obvhs::aabb::Aabb;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::RayHit;
+
+/// One BVH primitive, stored in BVH leaf order.
+#[derive(Clone, Copy, Debug)]
+enum Prim {
+    Triangle { v: [Vec3; 3], shape: u32, tri: u32 },
+    Analytic { shape: u32 },
+}
+
+/// What the traversal closure records about the closest hit so far.
+#[derive(Clone, Copy)]
+enum Candidate {
+    None,
+    Triangle { prim: u32, b: [f32; 3] },
+    Analytic { shape: u32 },
+}
+
+/// All shapes + one BVH. Immutable after [`Geometry::build`]; `Send + Sync`.
+pub struct Geometry {
+    shapes: Vec<ShapeGeometry>,
+    bvh: Option<CwBvh>,
+    prims: Vec<Prim>,
+    bounds: (Vec3, Vec3),
+    areas: Vec<f32>,
+    /// Per mesh shape: cumulative triangle areas, normalised to end at 1.
+    cdfs: Vec<Vec<f32>>,
+    warnings: Vec<String>,
+}
+
+impl Geometry {
+    /// Builds the BVH. Shape `i` of `shapes` is `Hit::shape == i`. Load-time warnings of the shapes
+    /// (dropped degenerate triangles, ...) are collected in [`Geometry::warnings`].
+    pub fn build(shapes: Vec<ShapeGeometry>) -> Geometry {
+        let mut prims = Vec::new();
+        let mut boxes = Vec::new();
+        let mut warnings = Vec::new();
+        let mut areas = Vec::with_capacity(shapes.len());
+        let mut cdfs = Vec::with_capacity(shapes.len());
+        for (si, s) in shapes.iter().enumerate() {
+            warnings.extend(s.warnings().iter().cloned());
+            let si = si as u32;
+            let mut cdf = Vec::new();
+            match s {
+                ShapeGeometry::Mesh(m) => {
+                    let mut acc = 0.0f64;
+                    for t in 0..m.num_triangles() {
+                        let v = m.vertices(t);
+                        prims.push(Prim::Triangle {
+                            v,
+                            shape: si,
+                            tri: t as u32,
+                        });
+                        boxes.push(aabb(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
+                        acc += m.triangle_area(t) as f64;
+                        cdf.push(acc);
+                    }
+                    areas.push(acc as f32);
+                    let cdf = if acc > 0.0 {
+                        cdf.iter().map(|c| (c / acc) as f32).collect()
+                    } else {
+                        Vec::new()
+                    };
+                    cdfs.push(cdf);
+                    continue;
+                }
+                ShapeGeometry::Sphere(sp) => {
+                    let (lo, hi) = sp.bounds();
+                    boxes.push(padded(lo, hi));
+                }
+                ShapeGeometry::Disk(d) => {
+                    let (lo, hi) = d.bounds();
+                    boxes.push(padded(lo, hi));
+                }
+                ShapeGeometry::Cylinder(c) => {
+                    let (lo, hi) = c.bounds();
+                    boxes.push(padded(lo, hi));
+                }
+            }
+            prims.push(Prim::Analytic { shape: si });
+            areas.push(s.area());
+            cdfs.push(Vec::new());
+        }
+        let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for b in &boxes {
+            bounds.0 = bounds.0.min(b.min.into());
+            bounds.1 = bounds.1.max(b.max.into());
+        }
+        let (bvh, prims) = if prims.is_empty() {
+            (None, prims)
+        } else {
+            let bvh = crate::bvh::build(boxes);
+            // Reorder so that the traversal's primitive id indexes `prims` directly.
+            let ordered = bvh
+                .primitive_indices
+                .iter()
+                .map(|&i| prims[i as usize])
+                .collect();
+            (Some(bvh), ordered)
+        };
+        Geometry {
+            shapes,
+            bvh,
+            prims,
+            bounds,
+            areas,
+            cdfs,
+            warnings,
+        }
+    }
+
+    pub fn num_shapes(&self) -> usize {
+        self.shapes.len()
+    }
+
+    pub fn shape(&self, i: usize) -> &ShapeGeometry {
+        &self.shapes[i]
+    }
+
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// World bounds of all shapes (min, max); inverted (+∞, −∞) for an empty scene.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.bounds
+    }
+
+    /// Surface area of shape `i`, world units².
+    pub fn shape_area(&self, i: usize) -> f32 {
+        self.areas[i]
+    }
+
+    fn obvhs_ray(ray: &Ray) -> Option<obvhs::ray::Ray> {
+        if !(ray.o.is_finite() && ray.d.is_finite())
+            || ray.d == Vec3::ZERO
+            || ray.t_max.is_nan()
+            || ray.t_max <= 0.0
+        {
+            return None;
+        }
+        // obvhs's `safe_inverse` clamps |1/d| to 1/ε, which culls boxes a nearly axis-parallel ray
+        // does reach; a tiny non-zero floor keeps the slab test exact and free of 0·∞ NaNs.
+        // The sign must be obvhs's octant rule (`d < 0`), so −0 counts as positive.
+        let inv = |x: f32| {
+            if x.abs() < 1e-30 {
+                if x < 0.0 {
+                    -1e30
+                } else {
+                    1e30
+                }
+            } else {
+                1.0 / x
+            }
+        };
+        Some(obvhs::ray::Ray {
+            origin: Vec3A::from(ray.o),
+            direction: Vec3A::from(ray.d),
+            inv_direction: Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)),
+            tmin: 0.0,
+            tmax: ray.t_max,
+        })
+    }
+
+    #[inline]
+    fn analytic_intersect(&self, shape: u32, ray: &Ray, t_max: f32) -> Option<f32> {
+        match &self.shapes[shape as usize] {
+            ShapeGeometry::Sphere(s) => s.intersect(ray.o, ray.d, t_max),
+            ShapeGeometry::Disk(d) => d.intersect(ray.o, ray.d, t_max),
+            ShapeGeometry::Cylinder(c) => c.intersect(ray.o, ray.d, t_max),
+            ShapeGeometry::Mesh(_) => None,
+        }
+    }
+
+    /// The closest hit in (0, `ray.t_max`).
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let bvh = self.bvh.as_ref()?;
+        let oray = Self::obvhs_ray(ray)?;
+        let wray = WatertightRay::new(ray.o, ray.d);
+        let mut best = Candidate::None;
+        let mut rh = RayHit::none();
+        bvh.ray_traverse(oray, &mut rh, |r, id| match self.prims[id] {
+            Prim::Triangle { v, .. } => match wray.intersect(v[0], v[1], v[2], r.tmax) {
+                Some(h) => {
+                    best = Candidate::Triangle {
+                        prim: id as u32,
+                        b: h.b,
+                    };
+                    h.t
+                }
+                None => f32::INFINITY,
+            },
+            Prim::Analytic { shape } => match self.analytic_intersect(shape, ray, r.tmax) {
+                Some(t) => {
+                    best = Candidate::Analytic { shape };
+                    t
+                }
+                None => f32::INFINITY,
+            },
+        });
+        let t = rh.t;
+        match best {
+            Candidate::None => None,
+            Candidate::Triangle { prim, b } => {
+                let Prim::Triangle { shape, tri, .. } = self.prims[prim as usize] else {
+                    return None;
+                };
+                Some(self.triangle_hit(shape, tri, b, t))
+            }
+            Candidate::Analytic { shape } => {
+                let mut h = match &self.shapes[shape as usize] {
+                    ShapeGeometry::Sphere(s) => s.hit(ray, t),
+                    ShapeGeometry::Disk(d) => d.hit(ray, t),
+                    ShapeGeometry::Cylinder(c) => c.hit(ray, t),
+                    ShapeGeometry::Mesh(_) => return None,
+                };
+                h.shape = shape;
+                Some(h)
+            }
+        }
+    }
+
+    /// Whether anything lies in (0, `ray.t_max`) (any hit, early exit).
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        let (Some(bvh), Some(oray)) = (self.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+            return false;
+        };
+        let wray = WatertightRay::new(ray.o, ray.d);
+        !bvh.ray_traverse_miss(oray, |r, id| match self.prims[id] {
+            Prim::Triangle { v, .. } => wray
+                .intersect(v[0], v[1], v[2], r.tmax)
+                .map_or(f32::INFINITY, |h| h.t),
+            Prim::Analytic { shape } => self
+                .analytic_intersect(shape, ray, r.tmax)
+                .unwrap_or(f32::INFINITY),
+        })
+    }
+
+    /// The surface record of a mesh triangle at barycentrics `b` (weights of vertices 0, 1, 2).
+    pub fn triangle_hit(&self, shape: u32, tri: u32, b: [f32; 3], t: f32) -> Hit {
+        let ShapeGeometry::Mesh(m) = &self.shapes[shape as usize] else {
+            unreachable!("triangle primitive of a non-mesh shape")
+        };
+        let idx = m.indices[tri as usize];
+        let [p0, p1, p2] = m.vertices(tri as usize);
+        let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
+        // pbrt-v4 (6.30): interpolation from barycentrics is exact to γ(7) Σ|bᵢ pᵢ|.
+        let p_error = gamma(7) * ((p0 * b[0]).abs() + (p1 * b[1]).abs() + (p2 * b[2]).abs());
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let mut ng = e1.cross(e2).normalize();
+        let (uv, dpdu) = match &m.uvs {
+            Some(uvs) => {
+                let [t0, t1, t2] = idx.map(|i| uvs[i as usize]);
+                let uv = t0 * b[0] + t1 * b[1] + t2 * b[2];
+                let (d1, d2) = (t1 - t0, t2 - t0);
+                let det = d1.x * d2.y - d1.y * d2.x;
+                let dpdu = if det != 0.0 {
+                    (e1 * d2.y - e2 * d1.y) / det
+                } else {
+                    Vec3::ZERO
+                };
+                (uv, dpdu)
+            }
+            None => (Vec2::ZERO, Vec3::ZERO),
+        };
+        let dpdu = if dpdu.is_finite() && dpdu.length_squared() > 0.0 {
+            dpdu
+        } else {
+            ng.any_orthonormal_vector()
+        };
+        let ns = match &m.normals {
+            Some(ns) => {
+                let [n0, n1, n2] = idx.map(|i| ns[i as usize]);
+                let n = (n0 * b[0] + n1 * b[1] + n2 * b[2]).normalize_or_zero();
+                if n == Vec3::ZERO {
+                    ng
+                } else {
+                    // pbrt-v4: the geometric normal follows the shading normal's side.
+                    if n.dot(ng) < 0.0 {
+                        ng = -ng;
+                    }
+                    n
+                }
+            }
+            None => ng,
+        };
+        Hit {
+            t,
+            p,
+            p_error,
+            ng,
+            ns,
+            uv,
+            dpdu,
+            shape,
+            prim: tri,
+        }
+    }
+
+    /// A point uniformly distributed by area on shape `i`: `u_prim` picks the triangle (by area) of a
+    /// mesh, `u` the point in it; `pdf_area = 1 / area`.
+    pub fn sample_shape(&self, i: usize, u: Vec2, u_prim: f32) -> SurfaceSample {
+        match &self.shapes[i] {
+            ShapeGeometry::Sphere(s) => s.sample(u),
+            ShapeGeometry::Disk(d) => d.sample(u),
+            ShapeGeometry::Cylinder(c) => c.sample(u),
+            ShapeGeometry::Mesh(_) => {
+                let cdf = &self.cdfs[i];
+                if cdf.is_empty() {
+                    return SurfaceSample {
+                        p: Vec3::ZERO,
+                        p_error: Vec3::ZERO,
+                        n: Vec3::Z,
+                        ns: Vec3::Z,
+                        uv: Vec2::ZERO,
+                        pdf_area: 0.0,
+                    };
+                }
+                let tri = cdf.partition_point(|&c| c <= u_prim).min(cdf.len() - 1);
+                // Uniform in the triangle (pbrt-v4's SampleUniformTriangle, Heitz 2019 variant).
+                let (b0, b1) = if u.x < u.y {
+                    let b0 = u.x / 2.0;
+                    (b0, u.y - b0)
+                } else {
+                    let b1 = u.y / 2.0;
+                    (u.x - b1, b1)
+                };
+                let b = [b0, b1, 1.0 - b0 - b1];
+                let h = self.triangle_hit(i as u32, tri as u32, b, 0.0);
+                SurfaceSample {
+                    p: h.p,
+                    p_error: h.p_error,
+                    n: h.ng,
+                    ns: h.ns,
+                    uv: h.uv,
+                    pdf_area: 1.0 / self.areas[i],
+                }
+            }
+        }
+    }
+}
+
+fn aabb(lo: Vec3, hi: Vec3) -> Aabb {
+    Aabb::new(lo.into(), hi.into())
+}
+
+/// Analytic bounds are computed with a few roundings: pad by a relative γ(8).
+fn padded(lo: Vec3, hi: Vec3) -> Aabb {
+    let pad = gamma(8) * lo.abs().max(hi.abs()) + Vec3::splat(f32::MIN_POSITIVE);
+    aabb(lo - pad, hi + pad)
+}
+
+#[cfg(test)]
+impl Geometry {
+    /// Every primitive, no BVH: the reference for the BVH tests.
+    pub(crate) fn intersect_brute_force(&self, ray: &Ray) -> Option<Hit> {
+        let wray = WatertightRay::new(ray.o, ray.d);
+        let mut best: Option<Hit> = None;
+        let mut t_max = ray.t_max;
+        for p in &self.prims {
+            match *p {
+                Prim::Triangle { v, shape, tri } => {
+                    if let Some(h) = wray.intersect(v[0], v[1], v[2], t_max) {
+                        t_max = h.t;
+                        best = Some(self.triangle_hit(shape, tri, h.b, h.t));
+                    }
+                }
+                Prim::Analytic { shape } => {
+                    if let Some(t) = self.analytic_intersect(shape, ray, t_max) {
+                        t_max = t;
+                        let mut h = match &self.shapes[shape as usize] {
+                            ShapeGeometry::Sphere(s) => s.hit(ray, t),
+                            ShapeGeometry::Disk(d) => d.hit(ray, t),
+                            ShapeGeometry::Cylinder(c) => c.hit(ray, t),
+                            ShapeGeometry::Mesh(_) => unreachable!(),
+                        };
+                        h.shape = shape;
+                        best = Some(h);
+                    }
+                }
+            }
+        }
+        best
+    }
+}

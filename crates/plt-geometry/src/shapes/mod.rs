@@ -1,0 +1,11 @@
+//! One file per shape plugin, named after its XML `type`.
+
+pub mod cube;
+pub mod cylinder;
+pub mod disk;
+pub mod gltf;
+pub mod obj;
+pub mod ply;
+pub mod rectangle;
+pub mod serialized;
+pub mod sphere;

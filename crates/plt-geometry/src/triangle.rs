@@ -1,0 +1,162 @@
+//! Watertight ray/triangle intersection (Woop, Benthin, Wald, "Watertight Ray/Triangle
+//! Intersection", JCGT 2(1), 2013), with pbrt-v4's conservative lower bound on `t`.
+//!
+//! The ray is sheared so that it points along +z; the edge functions are then evaluated in 2D on
+//! the same rounded vertex coordinates by every triangle sharing an edge, so a ray through a shared
+//! edge or vertex hits at least one of the neighbours (never falls through a crack). Edge functions
+//! that round to exactly zero are recomputed in double precision (§3 of the paper).
+
+use glam::Vec3;
+
+/// The per-ray shear constants of Woop et al. (their Figure 1), computed once per ray.
+#[derive(Clone, Copy, Debug)]
+pub struct WatertightRay {
+    pub o: Vec3,
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    sx: f32,
+    sy: f32,
+    sz: f32,
+}
+
+/// A triangle hit: `t` and the barycentric weights of `p0`, `p1`, `p2` (summing to 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriHit {
+    pub t: f32,
+    pub b: [f32; 3],
+}
+
+impl WatertightRay {
+    pub fn new(o: Vec3, d: Vec3) -> Self {
+        let a = d.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z {
+                0
+            } else {
+                2
+            }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        WatertightRay {
+            o,
+            kx,
+            ky,
+            kz,
+            sx: d[kx] / d[kz],
+            sy: d[ky] / d[kz],
+            sz: 1.0 / d[kz],
+        }
+    }
+
+    /// Intersects the triangle (p0, p1, p2) for `t ∈ (0, t_max)`; both sides count.
+    #[inline]
+    pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriHit> {
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let a = p0 - self.o;
+        let b = p1 - self.o;
+        let c = p2 - self.o;
+        let ax = a[kx] - self.sx * a[kz];
+        let ay = a[ky] - self.sy * a[kz];
+        let bx = b[kx] - self.sx * b[kz];
+        let by = b[ky] - self.sy * b[kz];
+        let cx = c[kx] - self.sx * c[kz];
+        let cy = c[ky] - self.sy * c[kz];
+        let mut u = cx * by - cy * bx;
+        let mut v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            let (ax, ay, bx, by, cx, cy) = (
+                ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64,
+            );
+            u = (cx * by - cy * bx) as f32;
+            v = (ax * cy - ay * cx) as f32;
+            w = (bx * ay - by * ax) as f32;
+        }
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return None;
+        }
+        let az = self.sz * a[kz];
+        let bz = self.sz * b[kz];
+        let cz = self.sz * c[kz];
+        let t_scaled = u * az + v * bz + w * cz;
+        if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+            return None;
+        }
+        if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+            return None;
+        }
+        let inv_det = 1.0 / det;
+        let t = t_scaled * inv_det;
+        // pbrt-v4 (§6.8.4, "Conservative Ray–Triangle t Tests"): reject t that is not provably > 0.
+        let max_zt = az.abs().max(bz.abs()).max(cz.abs());
+        let delta_z = crate::ray::gamma(3) * max_zt;
+        let max_xt = ax.abs().max(bx.abs()).max(cx.abs());
+        let max_yt = ay.abs().max(by.abs()).max(cy.abs());
+        let delta_x = crate::ray::gamma(5) * (max_xt + max_zt);
+        let delta_y = crate::ray::gamma(5) * (max_yt + max_zt);
+        let delta_e =
+            2.0 * (crate::ray::gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = u.abs().max(v.abs()).max(w.abs());
+        let delta_t = 3.0
+            * (crate::ray::gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+            * inv_det.abs();
+        if !(t > delta_t && t < t_max) {
+            return None;
+        }
+        Some(TriHit {
+            t,
+            b: [u * inv_det, v * inv_det, w * inv_det],
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn barycentrics_reproduce_the_hit_point() {
+        let (p0, p1, p2) = (
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 3.0, 0.5),
+        );
+        let o = Vec3::new(0.4, 0.9, 5.0);
+        let d = Vec3::new(0.05, -0.1, -1.0);
+        let h = WatertightRay::new(o, d)
+            .intersect(p0, p1, p2, f32::INFINITY)
+            .unwrap();
+        let p = p0 * h.b[0] + p1 * h.b[1] + p2 * h.b[2];
+        // Both are single-precision evaluations of the same point: agree to a few ulps of |p| ~ 5.
+        assert!(
+            (p - (o + d * h.t)).length() < 1e-5,
+            "{p} vs {}",
+            o + d * h.t
+        );
+        assert!((h.b.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        // Back side and t_max.
+        assert!(WatertightRay::new(Vec3::new(0.4, 0.9, -5.0), -d)
+            .intersect(p0, p1, p2, f32::INFINITY)
+            .is_some());
+        assert!(WatertightRay::new(o, d)
+            .intersect(p0, p1, p2, h.t * 0.99)
+            .is_none());
+        // Behind the origin.
+        assert!(WatertightRay::new(o, -d)
+            .intersect(p0, p1, p2, f32::INFINITY)
+            .is_none());
+    }
+}
