@@ -5,11 +5,6 @@
 //! the definition; we say so when a reference is written before its target. A `<null id="x"/>`
 //! defines `x` as nothing: a `<ref id="x"/>` to it adds nothing (handy with `$param` ids).
 
-// The data model shares objects through `Arc<Object>` although `Properties` holds `Cell` flags
-// (not `Sync`): the tree is built and read on one thread; render-time structures built from it
-// are what threads share.
-#![allow(clippy::arc_with_non_send_sync)]
-
 use crate::expand::{check_attrs, required};
 use crate::raw::Element;
 use crate::transform::parse_transform;

@@ -3,7 +3,7 @@
 
 use crate::{Error, Location, Object, ObjectKind, Result, SpectrumValue};
 use glam::{DMat4, DVec3};
-use std::cell::Cell;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// A property value as written in the XML.
@@ -43,7 +43,7 @@ pub struct Property {
     pub name: String,
     pub value: Value,
     pub location: Location,
-    used: Cell<bool>,
+    used: AtomicBool,
 }
 
 impl Property {
@@ -52,20 +52,21 @@ impl Property {
             name: name.into(),
             value,
             location,
-            used: Cell::new(false),
+            used: AtomicBool::new(false),
         }
     }
     pub fn was_used(&self) -> bool {
-        self.used.get()
+        self.used.load(Ordering::Relaxed)
     }
     pub fn mark_used(&self) {
-        self.used.set(true)
+        self.used.store(true, Ordering::Relaxed)
     }
 }
 
 /// The parameters of one plugin, in file order, with the plugin's type and location for messages.
 ///
-/// Not `Sync` (the used flags are `Cell`s): plugins are built on one thread, then the render-time
+/// `Sync` (the used flags are relaxed atomics, which only ever go from false to true), so a tree may
+/// be shared between threads; plugins are still built on one thread, and the render-time
 /// structures they produce are shared.
 #[derive(Debug)]
 pub struct Properties {

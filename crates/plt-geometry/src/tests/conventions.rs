@@ -223,8 +223,6 @@ fn cylinder_is_open_with_outward_normals_and_mitsuba_uv() {
 }
 
 #[test]
-// plt_xml's Value::Object holds an Arc<Object> (Object is not Sync: Cell flags); that is its API.
-#[allow(clippy::arc_with_non_send_sync)]
 fn load_shape_reads_geometry_only() {
     // The nested <bsdf> stays unread (the renderer takes it); a misspelt parameter stays unused.
     let bsdf = Object {
