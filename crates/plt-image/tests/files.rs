@@ -250,3 +250,32 @@ fn write_into_proc_fails_cleanly() {
     assert!(write_png("/proc/plt-image-test-out.png", &img).is_err());
     assert!(!path.exists());
 }
+
+/// A finished image is an ordinary file (0666 less the umask), not the 0600 of a temporary file.
+#[cfg(unix)]
+#[test]
+fn written_images_have_ordinary_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let img = plt_image::Image::new(2, 2, 3);
+    for name in ["a.exr", "a.png"] {
+        let p = dir.path().join(name);
+        plt_image::write_image(&p, &img).unwrap();
+        let mode = std::fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+        assert!(
+            mode & 0o044 != 0 || mode == 0o600 && umask_is_077(),
+            "{name}: mode {mode:o}"
+        );
+    }
+}
+
+#[cfg(unix)]
+fn umask_is_077() -> bool {
+    // The test only asserts group/other read access when the umask allows it; check the umask by
+    // creating a plain file.
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("probe");
+    std::fs::write(&p, b"x").unwrap();
+    std::fs::metadata(&p).unwrap().permissions().mode() & 0o077 == 0
+}
