@@ -1,0 +1,197 @@
+//! Textures: spectra that vary over a surface's `(u, v)` coordinates.
+//!
+//! [`Texture`] is a closed enum evaluated with `match`; the plugins live in one file each:
+//! [`bitmap`] (`<texture type="bitmap">`) and [`checkerboard`]. A BSDF parameter that is a plain
+//! spectrum becomes [`Texture::Constant`] (see [`texture_param`]).
+//!
+//! Both 2-D textures share Mitsuba 0.6's `Texture2D` coordinate mapping: the lookup happens at
+//! `(u·uscale + uoffset, v·vscale + voffset)` (`uvscale` sets both scales).
+
+pub mod bitmap;
+pub mod checkerboard;
+
+pub use bitmap::{Bitmap, FilterType, SpectralImage, Texel, WrapMode};
+pub use checkerboard::Checkerboard;
+
+use crate::{try_spectrum_from_value, BuildCache};
+use glam::Vec2;
+use plt_spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
+use plt_xml::{Error, Object, ObjectKind, Properties, Result};
+use std::sync::Arc;
+
+/// A render-time texture. Cheap to clone (image data is shared).
+#[derive(Clone, Debug)]
+pub enum Texture {
+    /// The same spectrum everywhere.
+    Constant(Spectrum),
+    /// An image (`bitmap`).
+    Bitmap(Arc<Bitmap>),
+    /// Mitsuba 0.6's two-colour `checkerboard`.
+    Checkerboard(Arc<Checkerboard>),
+}
+
+impl Texture {
+    /// The texture's spectrum at surface coordinates `uv`, at the sampled wavelengths.
+    #[inline]
+    pub fn eval<const N: usize>(&self, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        match self {
+            Texture::Constant(s) => s.sample(wl),
+            Texture::Bitmap(b) => b.eval(uv, wl),
+            Texture::Checkerboard(c) => c.eval(uv, wl),
+        }
+    }
+
+    /// True for [`Texture::Constant`].
+    pub fn is_constant(&self) -> bool {
+        matches!(self, Texture::Constant(_))
+    }
+}
+
+/// `uv ↦ uv · scale + offset` (Mitsuba 0.6's `Texture2D`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    pub scale: Vec2,
+    pub offset: Vec2,
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        UvTransform {
+            scale: Vec2::ONE,
+            offset: Vec2::ZERO,
+        }
+    }
+}
+
+impl UvTransform {
+    /// Reads `uscale`, `vscale` (default `uvscale`, default 1), `uoffset`, `voffset` (default 0)
+    /// and checks `coordinates` is `uv` (the only mode Mitsuba 0.6 has).
+    pub fn from_props(props: &Properties) -> Result<Self> {
+        let coords = props.string("coordinates", "uv")?;
+        if coords != "uv" {
+            return Err(Error::at(
+                &props.location,
+                format!(
+                    "{}: coordinates=\"{coords}\" is not supported (only \"uv\")",
+                    props.plugin
+                ),
+            ));
+        }
+        let uvscale = props.float("uvscale", 1.0)?;
+        Ok(UvTransform {
+            scale: Vec2::new(
+                props.float("uscale", uvscale)? as f32,
+                props.float("vscale", uvscale)? as f32,
+            ),
+            offset: Vec2::new(
+                props.float("uoffset", 0.0)? as f32,
+                props.float("voffset", 0.0)? as f32,
+            ),
+        })
+    }
+
+    #[inline]
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        uv * self.scale + self.offset
+    }
+}
+
+/// A texture plugin constructor.
+pub type TextureConstructor = fn(&Object, &mut BuildCache) -> Result<Texture>;
+
+/// XML `type` → constructor, one entry per file in this module.
+pub const TEXTURE_PLUGINS: &[(&str, TextureConstructor)] = &[
+    ("bitmap", bitmap::build),
+    ("checkerboard", checkerboard::build),
+];
+
+/// True when plt implements `<texture type="...">`.
+pub fn is_known_texture(plugin_type: &str) -> bool {
+    TEXTURE_PLUGINS.iter().any(|(n, _)| *n == plugin_type)
+}
+
+/// Builds a `<texture>` (shared: an object referenced twice is built once).
+pub fn build_texture(obj: &Object, cache: &mut BuildCache) -> Result<Texture> {
+    if obj.kind != ObjectKind::Texture {
+        return Err(Error::at(
+            &obj.location,
+            format!("expected a texture, found a <{}>", obj.kind.tag()),
+        ));
+    }
+    let key = obj as *const Object as usize;
+    if let Some(t) = cache.textures.get(&key) {
+        return Ok(t.clone());
+    }
+    let ctor = TEXTURE_PLUGINS
+        .iter()
+        .find(|(n, _)| *n == obj.plugin_type)
+        .map(|(_, c)| *c)
+        .ok_or_else(|| {
+            Error::at(
+                &obj.location,
+                format!(
+                    "unsupported texture type \"{}\" (plt implements: {})",
+                    obj.plugin_type,
+                    TEXTURE_PLUGINS
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?;
+    let t = ctor(obj, cache)?;
+    cache.textures.insert(key, t.clone());
+    Ok(t)
+}
+
+/// A spectrum-valued parameter that may be a nested texture (`<texture name="reflectance">`,
+/// `<ref name="reflectance" id=.../>`) or a spectrum (`<rgb>`, `<spectrum>`, `<float>`);
+/// `None` when absent.
+pub fn texture_param_opt(
+    props: &Properties,
+    name: &str,
+    cache: &mut BuildCache,
+) -> Result<Option<Texture>> {
+    if let Some(obj) = props.object(name) {
+        return build_texture(obj, cache).map(Some);
+    }
+    spectrum_param_opt(props, name).map(|s| s.map(Texture::Constant))
+}
+
+/// [`texture_param_opt`] with a constant default.
+pub fn texture_param(
+    props: &Properties,
+    name: &str,
+    default: f32,
+    cache: &mut BuildCache,
+) -> Result<Texture> {
+    Ok(texture_param_opt(props, name, cache)?
+        .unwrap_or(Texture::Constant(Spectrum::constant(default))))
+}
+
+/// A spectrum-valued parameter (no textures), converted by Mitsuba 0.6's rules
+/// ([`crate::spectrum_from_value`]); an invalid `λ:v` list is an error at the property.
+pub fn spectrum_param_opt(props: &Properties, name: &str) -> Result<Option<Spectrum>> {
+    if let Some(obj) = props.object(name) {
+        return Err(Error::at(
+            &obj.location,
+            format!(
+                "{}: \"{name}\" must be a spectrum here, not a <{}>",
+                props.plugin,
+                obj.kind.tag()
+            ),
+        ));
+    }
+    let Some(v) = props.spectrum_opt(name)? else {
+        return Ok(None);
+    };
+    try_spectrum_from_value(&v).map(Some).map_err(|e| {
+        let loc = props
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.location.clone())
+            .unwrap_or_else(|| props.location.clone());
+        Error::at(&loc, format!("{}: \"{name}\": {e}", props.plugin))
+    })
+}
