@@ -1,1 +1,39 @@
-//! plt-render
+//! plt-render: cameras, films, reconstruction filters, samplers, scene construction and the
+//! integrators of plt.
+//!
+//! ```ignore
+//! let tree = plt_xml::load_file(path, &Default::default())?;
+//! let scene = plt_render::Scene::build(&tree)?;          // every unsupported plugin in one error
+//! for w in &scene.warnings { eprintln!("warning: {w}"); } // unused properties with file:line
+//! let result = plt_render::render(&scene, &plt_render::RenderOptions::default(), &|p| {
+//!     eprintln!("{}/{} tiles", p.tiles_done, p.tiles_total);
+//! })?;
+//! plt_image::write_exr(out, &result.image)?;
+//! ```
+//!
+//! Modules by concept, plugin files named after their XML `type`: [`sensors`] (perspective,
+//! thinlens), [`films`] (hdrfilm, ldrfilm, the image block), [`rfilters`], [`sampler`] (one sampler
+//! behind every name), [`emitters`], [`integrators`] (path), [`light_state`] (the light-state type
+//! parameter), [`tiles`] (deterministic parallel tiles), [`scene`] (construction), [`render`].
+
+// `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod check;
+pub mod emitters;
+pub mod films;
+pub mod integrators;
+pub mod light_state;
+pub mod render;
+pub mod rfilters;
+pub mod sampler;
+pub mod scene;
+pub mod sensors;
+#[doc(hidden)]
+pub mod test_scenes;
+pub mod tiles;
+
+pub use light_state::{LightState, Radiometric};
+pub use render::{render, RenderOptions, RenderResult, RenderStats, SUPPORTED_WAVELENGTHS};
+pub use scene::Scene;
+pub use tiles::Progress;

@@ -1,0 +1,159 @@
+//! Films (`<film>`): image size, crop window, reconstruction filter and output settings.
+//!
+//! The integrator splats samples into [`ImageBlock`]s (one per tile, padded by the filter radius),
+//! which are merged into the final block in tile order, so the result does not depend on the number
+//! of threads. See [`hdrfilm`] and [`ldrfilm`] for the parameters.
+
+pub mod block;
+pub mod hdrfilm;
+pub mod ldrfilm;
+
+pub use block::ImageBlock;
+pub use ldrfilm::{LdrSettings, Tonemap};
+
+use crate::rfilters::RFilter;
+use plt_xml::{Error, Object, ObjectKind, Properties, Result};
+
+/// Which film plugin was used: decides the default output format.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FilmKind {
+    /// `hdrfilm`: linear output, OpenEXR by default.
+    Hdr,
+    /// `ldrfilm`: tonemapped 8-bit output (PNG).
+    Ldr(LdrSettings),
+}
+
+/// The sub-rectangle of the film that is rendered and written, in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CropWindow {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A film's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Film {
+    pub kind: FilmKind,
+    /// Full film size in pixels (the camera's projection uses it).
+    pub width: u32,
+    pub height: u32,
+    pub crop: CropWindow,
+    pub filter: RFilter,
+    /// `fileFormat` as written (`openexr`, `png`, ...), lower case.
+    pub file_format: String,
+    /// `pixelFormat` as written (`rgb`, `rgba`, ...), lower case.
+    pub pixel_format: String,
+}
+
+type Constructor = fn(&Object) -> Result<Film>;
+
+/// The plugin table: XML `type` → constructor.
+pub const FILMS: &[(&str, Constructor)] =
+    &[("hdrfilm", hdrfilm::build), ("ldrfilm", ldrfilm::build)];
+
+impl Film {
+    /// Builds a film from a `<film>` object (with its nested `<rfilter>`, if any).
+    pub fn from_object(obj: &Object) -> Result<Self> {
+        match FILMS.iter().find(|(n, _)| *n == obj.plugin_type) {
+            Some((_, make)) => make(obj),
+            None => Err(Error::at(
+                &obj.location,
+                format!(
+                    "unsupported film type \"{}\" (supported: {})",
+                    obj.plugin_type,
+                    FILMS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+                ),
+            )),
+        }
+    }
+
+    /// Mitsuba 0.6's default film: a 768×576 hdrfilm with a gaussian filter.
+    pub fn default_hdr() -> Self {
+        Film {
+            kind: FilmKind::Hdr,
+            width: 768,
+            height: 576,
+            crop: CropWindow {
+                x: 0,
+                y: 0,
+                width: 768,
+                height: 576,
+            },
+            filter: RFilter::default(),
+            file_format: "openexr".into(),
+            pixel_format: "rgb".into(),
+        }
+    }
+}
+
+/// Reads width, height, crop window and rfilter: the part shared by both films.
+pub(crate) fn common(obj: &Object, kind: FilmKind, default_format: &str) -> Result<Film> {
+    let p = &obj.props;
+    let width = positive(p, "width", 768)?;
+    let height = positive(p, "height", 576)?;
+    let crop_x = non_negative(p, "cropOffsetX", 0)?;
+    let crop_y = non_negative(p, "cropOffsetY", 0)?;
+    let crop_w = positive(p, "cropWidth", width as i64 - crop_x as i64)?;
+    let crop_h = positive(p, "cropHeight", height as i64 - crop_y as i64)?;
+    if crop_x + crop_w > width || crop_y + crop_h > height {
+        return Err(Error::at(
+            &obj.location,
+            format!(
+                "crop window {crop_w}×{crop_h} at ({crop_x}, {crop_y}) does not fit the {width}×{height} film"
+            ),
+        ));
+    }
+    let filters = p.objects(ObjectKind::RFilter);
+    let filter = match filters.as_slice() {
+        [] => RFilter::default(),
+        [f] => RFilter::from_object(f)?,
+        [_, second, ..] => {
+            return Err(Error::at(
+                &second.location,
+                "a film takes at most one rfilter",
+            ))
+        }
+    };
+    // Output decorations without effect on the pixel values.
+    for ignored in ["banner", "highQualityEdges", "attachLog", "componentFormat"] {
+        let _ = p.get(ignored);
+    }
+    Ok(Film {
+        kind,
+        width,
+        height,
+        crop: CropWindow {
+            x: crop_x,
+            y: crop_y,
+            width: crop_w,
+            height: crop_h,
+        },
+        filter,
+        file_format: p.string("fileFormat", default_format)?.to_ascii_lowercase(),
+        pixel_format: p.string("pixelFormat", "rgb")?.to_ascii_lowercase(),
+    })
+}
+
+fn positive(p: &Properties, name: &str, default: i64) -> Result<u32> {
+    let v = p.int(name, default)?;
+    if !(1..=1 << 16).contains(&v) {
+        return Err(Error::at(
+            &p.location,
+            format!("{} of {} must be in 1..=65536, got {v}", name, p.plugin),
+        ));
+    }
+    Ok(v as u32)
+}
+
+fn non_negative(p: &Properties, name: &str, default: i64) -> Result<u32> {
+    let v = p.int(name, default)?;
+    if !(0..=1 << 16).contains(&v) {
+        return Err(Error::at(
+            &p.location,
+            format!("{} of {} must be in 0..=65536, got {v}", name, p.plugin),
+        ));
+    }
+    Ok(v as u32)
+}

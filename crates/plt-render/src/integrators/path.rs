@@ -1,0 +1,281 @@
+//! `path`: unidirectional path tracing with next-event estimation (NEE) and multiple importance
+//! sampling (power heuristic), generic over the [`LightState`](crate::light_state::LightState) and
+//! the number `N` of hero wavelengths. Follows Mitsuba 0.6's `path` integrator:
+//!
+//! * a path of `k` segments (camera ray = segment 1) contributes only if `k ≤ maxDepth`; `maxDepth`
+//!   = 1 shows the directly visible emitters, 2 adds direct illumination, −1 is unlimited;
+//! * emitters hit by the camera ray contribute fully (unless `hideEmitters`); emitters hit by a
+//!   BSDF-sampled ray are weighted against NEE by the power heuristic; NEE toward delta lights
+//!   (point, spot, directional) has weight 1;
+//! * Russian roulette from the `rrDepth`-th vertex on, survival q = min(max throughput · η², 0.95);
+//! * `strictNormals` ends a path (or rejects a light sample) when a direction lies on different
+//!   sides of the geometric and the shading normal.
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `maxDepth` | integer | −1 | longest path (segments); −1 = unlimited |
+//! | `rrDepth` | integer | 5 | path depth at which Russian roulette starts |
+//! | `strictNormals` | boolean | false | be strict about shading-normal inconsistencies |
+//! | `hideEmitters` | boolean | false | directly visible emitters render black |
+//!
+//! ```xml
+//! <integrator type="path">
+//!     <integer name="maxDepth" value="65"/>
+//!     <boolean name="strictNormals" value="true"/>
+//! </integrator>
+//! ```
+
+use plt_xml::{Error, Object, Result};
+
+/// The settings of the `path` integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PathSettings {
+    /// Longest path in segments; negative = unlimited.
+    pub max_depth: i32,
+    pub rr_depth: i32,
+    pub strict_normals: bool,
+    pub hide_emitters: bool,
+}
+
+impl Default for PathSettings {
+    fn default() -> Self {
+        PathSettings {
+            max_depth: -1,
+            rr_depth: 5,
+            strict_normals: false,
+            hide_emitters: false,
+        }
+    }
+}
+
+impl PathSettings {
+    pub fn from_object(obj: &Object) -> Result<Self> {
+        let p = &obj.props;
+        let max_depth = p.int("maxDepth", -1)?;
+        let rr_depth = p.int("rrDepth", 5)?;
+        if max_depth < -1 || max_depth == 0 || max_depth > i32::MAX as i64 {
+            return Err(Error::at(
+                &obj.location,
+                format!("maxDepth must be −1 (unlimited) or positive, got {max_depth}"),
+            ));
+        }
+        if !(1..=i32::MAX as i64).contains(&rr_depth) {
+            return Err(Error::at(
+                &obj.location,
+                format!("rrDepth must be positive, got {rr_depth}"),
+            ));
+        }
+        Ok(PathSettings {
+            max_depth: max_depth as i32,
+            rr_depth: rr_depth as i32,
+            strict_normals: p.bool("strictNormals", false)?,
+            hide_emitters: p.bool("hideEmitters", false)?,
+        })
+    }
+
+    /// Mitsuba 0.6's `direct`: emission + direct illumination = `path` with `maxDepth` 2. Its sample
+    /// counts (`emitterSamples`, `bsdfSamples`, `shadingSamples`) change only the noise and are
+    /// accepted and ignored.
+    pub fn direct_from_object(obj: &Object) -> Result<Self> {
+        let p = &obj.props;
+        for ignored in ["emitterSamples", "bsdfSamples", "shadingSamples"] {
+            let _ = p.get(ignored);
+        }
+        Ok(PathSettings {
+            max_depth: 2,
+            rr_depth: 5,
+            strict_normals: p.bool("strictNormals", false)?,
+            hide_emitters: p.bool("hideEmitters", false)?,
+        })
+    }
+}
+
+use crate::emitters::Emitters;
+use crate::light_state::{LightState, ScatterVertex};
+use crate::sampler::PixelSampler;
+use crate::scene::Scene;
+use plt_geometry::Ray;
+use plt_materials::{BsdfContext, Frame};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// Per-thread counters of a render.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Camera, bounce and shadow rays traced.
+    pub rays: u64,
+    /// Camera samples taken.
+    pub samples: u64,
+    /// Samples dropped because their value was not finite.
+    pub nonfinite: u64,
+}
+
+impl std::ops::AddAssign for Counters {
+    fn add_assign(&mut self, o: Counters) {
+        self.rays += o.rays;
+        self.samples += o.samples;
+        self.nonfinite += o.nonfinite;
+    }
+}
+
+/// The power heuristic (β = 2) weight of a strategy with density `a` against one with density `b`.
+#[inline]
+fn power_heuristic(a: f32, b: f32) -> f32 {
+    let (a2, b2) = (a * a, b * b);
+    if a2.is_infinite() {
+        return 1.0;
+    }
+    if a2 + b2 > 0.0 {
+        a2 / (a2 + b2)
+    } else {
+        0.0
+    }
+}
+
+/// The radiance arriving at the camera along `ray` (sampled at the wavelengths `wl`), estimated
+/// by one path. Sample dimensions are drawn from `s` in a fixed order per vertex.
+pub fn li<L: LightState<N>, const N: usize>(
+    scene: &Scene,
+    settings: &PathSettings,
+    mut ray: Ray,
+    wl: &SampledWavelengths<N>,
+    s: &mut PixelSampler,
+    counters: &mut Counters,
+) -> SampledSpectrum<N> {
+    let geom = &scene.geometry;
+    let emitters: &Emitters = &scene.emitters;
+    let mut l = SampledSpectrum::<N>::zero();
+    let mut beta = L::camera();
+    let mut depth: i32 = 1;
+    let mut eta_scale = 1.0f32;
+    // The previous scattering vertex (position, BSDF pdf of the sampled direction, delta lobe).
+    let mut prev: Option<(glam::Vec3, f32, bool)> = None;
+    loop {
+        counters.rays += 1;
+        let visible = depth > 1 || !settings.hide_emitters;
+        let Some(hit) = geom.intersect(&ray) else {
+            if visible {
+                for (light, e) in emitters.infinite() {
+                    let le = e.le_escaped(ray.d.normalize(), wl);
+                    if le.is_black() {
+                        continue;
+                    }
+                    let w = match prev {
+                        Some((p, pdf, false)) => {
+                            let pdf_light =
+                                emitters.pmf(light) * e.pdf_li(geom, p, ray.d.normalize(), None);
+                            power_heuristic(pdf, pdf_light)
+                        }
+                        _ => 1.0,
+                    };
+                    l += beta.measure(le) * w;
+                }
+            }
+            break;
+        };
+        let wi = -ray.d.normalize();
+        if visible {
+            if let Some(light) = emitters.area_light(hit.shape) {
+                let e = emitters.get(light);
+                let le = e.le(&hit, wi, wl);
+                if !le.is_black() {
+                    let w = match prev {
+                        Some((p, pdf, false)) => {
+                            let pdf_light =
+                                emitters.pmf(light) * e.pdf_li(geom, p, -wi, Some(&hit));
+                            power_heuristic(pdf, pdf_light)
+                        }
+                        _ => 1.0,
+                    };
+                    l += beta.measure(le) * w;
+                }
+            }
+        }
+        if settings.max_depth > 0 && depth >= settings.max_depth {
+            break;
+        }
+        let bsdf = &scene.bsdfs[hit.shape as usize];
+        let frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
+        let wi_local = frame.to_local(wi);
+        if settings.strict_normals && wi.dot(hit.ng) * wi_local.z <= 0.0 {
+            break;
+        }
+        let ctx = BsdfContext::new(hit.uv, wl);
+
+        // Next-event estimation.
+        let u_light = s.next_1d();
+        let u_light2 = s.next_2d();
+        if !bsdf.is_delta() {
+            if let Some((light, pmf)) = emitters.sample(u_light) {
+                let e = emitters.get(light);
+                if let Some(ls) = e.sample_li(geom, hit.p, u_light2, wl) {
+                    let wo_local = frame.to_local(ls.wi);
+                    let consistent =
+                        !settings.strict_normals || ls.wi.dot(hit.ng) * wo_local.z > 0.0;
+                    if ls.pdf > 0.0 && consistent && !ls.li.is_black() {
+                        let f = bsdf.eval(wi_local, wo_local, &ctx);
+                        if !f.is_black() {
+                            let shadow = if ls.dist.is_finite() {
+                                hit.spawn_ray_to(hit.p + ls.wi * ls.dist)
+                            } else {
+                                hit.spawn_ray(ls.wi)
+                            };
+                            counters.rays += 1;
+                            if !geom.occluded(&shadow) {
+                                let pdf_light = pmf * ls.pdf;
+                                let w = if ls.delta {
+                                    1.0
+                                } else {
+                                    power_heuristic(pdf_light, bsdf.pdf(wi_local, wo_local, &ctx))
+                                };
+                                let v = ScatterVertex {
+                                    p: hit.p,
+                                    n: hit.ns,
+                                    wi,
+                                    wo: ls.wi,
+                                };
+                                let weight = f * (wo_local.z.abs() * w / pdf_light);
+                                l += beta.scatter(&v, weight).measure(ls.li);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+
+        // BSDF sampling.
+        let u_lobe = s.next_1d();
+        let u_dir = s.next_2d();
+        let u_rr = s.next_1d();
+        let Some(bs) = bsdf.sample(wi_local, u_lobe, u_dir, &ctx) else {
+            break;
+        };
+        if !(bs.pdf > 0.0) || bs.f.is_black() {
+            break;
+        }
+        let wo = frame.to_world(bs.wo);
+        if settings.strict_normals && wo.dot(hit.ng) * bs.wo.z <= 0.0 {
+            break;
+        }
+        let v = ScatterVertex {
+            p: hit.p,
+            n: hit.ns,
+            wi,
+            wo,
+        };
+        beta = beta.scatter(&v, bs.f * (bs.wo.z.abs() / bs.pdf));
+        eta_scale *= bs.eta * bs.eta;
+        prev = Some((hit.p, bs.pdf, bs.delta));
+        ray = hit.spawn_ray(wo);
+
+        // Russian roulette (Mitsuba 0.6: from the rrDepth-th vertex on).
+        if depth >= settings.rr_depth {
+            let q = (beta.envelope().max_component() * eta_scale).min(0.95);
+            if !(u_rr < q) {
+                break;
+            }
+            beta = beta.scale(1.0 / q);
+        }
+        depth += 1;
+    }
+    l
+}

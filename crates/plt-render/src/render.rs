@@ -1,0 +1,462 @@
+//! [`render`]: the entry point. Cuts the crop window into tiles, renders them in parallel with the
+//! scene's integrator (monomorphised over the light state and the number of hero wavelengths),
+//! merges them deterministically and develops XYZ into linear sRGB.
+
+use crate::films::ImageBlock;
+use crate::integrators::path::{self, Counters};
+use crate::integrators::IntegratorSettings;
+use crate::light_state::{LightState, Radiometric};
+use crate::sampler::PixelSampler;
+use crate::scene::Scene;
+use crate::tiles::{render_tiles, Progress, Tile};
+use glam::Vec2;
+use plt_geometry::Ray;
+use plt_image::Image;
+use plt_spectrum::{to_xyz, xyz_to_linear_srgb, SampledWavelengths};
+use std::time::{Duration, Instant};
+
+/// Numbers of hero wavelengths per sample that [`render`] supports.
+pub const SUPPORTED_WAVELENGTHS: &[usize] = &[1, 2, 4, 8, 16];
+
+/// How to render (everything the command line can override).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Samples per pixel instead of the sampler's `sampleCount`.
+    pub spp_override: Option<u32>,
+    /// Seed instead of the sampler's `seed`.
+    pub seed: Option<u64>,
+    /// Worker threads; 0 = one per core.
+    pub threads: usize,
+    /// Hero wavelengths per camera sample (one of [`SUPPORTED_WAVELENGTHS`]).
+    pub wavelengths: usize,
+    /// Tile edge in pixels.
+    pub tile_size: u32,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            spp_override: None,
+            seed: None,
+            threads: 0,
+            wavelengths: plt_spectrum::DEFAULT_N,
+            tile_size: 16,
+        }
+    }
+}
+
+/// Timing and throughput of a render.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderStats {
+    pub wall_time: Duration,
+    /// Camera samples per second (all pixels, all threads).
+    pub samples_per_sec: f64,
+    /// Camera + bounce + shadow rays per second.
+    pub rays_per_sec: f64,
+    pub samples: u64,
+    pub rays: u64,
+    /// Samples dropped because their value was NaN or infinite.
+    pub nonfinite_samples: u64,
+    pub spp: u32,
+    pub threads: usize,
+}
+
+/// A rendered image (linear sRGB, the crop window's size, 3 channels) and its statistics.
+#[derive(Clone, Debug)]
+pub struct RenderResult {
+    pub image: Image,
+    pub stats: RenderStats,
+}
+
+/// Renders `scene`. `progress` is called (from worker threads) after each finished tile.
+pub fn render(
+    scene: &Scene,
+    opts: &RenderOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> anyhow::Result<RenderResult> {
+    let spp = opts.spp_override.unwrap_or(scene.sampler.sample_count);
+    anyhow::ensure!(
+        spp >= 1,
+        "the number of samples per pixel must be at least 1"
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads)
+        .build()?;
+    let threads = pool.current_num_threads();
+    let start = Instant::now();
+    let (block, counters) = pool.install(|| match opts.wavelengths {
+        1 => Ok(render_with::<Radiometric<1>, 1>(scene, opts, spp, progress)),
+        2 => Ok(render_with::<Radiometric<2>, 2>(scene, opts, spp, progress)),
+        4 => Ok(render_with::<Radiometric<4>, 4>(scene, opts, spp, progress)),
+        8 => Ok(render_with::<Radiometric<8>, 8>(scene, opts, spp, progress)),
+        16 => Ok(render_with::<Radiometric<16>, 16>(
+            scene, opts, spp, progress,
+        )),
+        n => Err(anyhow::anyhow!(
+            "{n} wavelengths per sample are not supported (choose one of {SUPPORTED_WAVELENGTHS:?})"
+        )),
+    })?;
+    let wall_time = start.elapsed();
+    let secs = wall_time.as_secs_f64().max(1e-9);
+    let mut data = Vec::with_capacity(block.width as usize * block.height as usize * 3);
+    for xyz in block.develop() {
+        data.extend_from_slice(&xyz_to_linear_srgb(xyz));
+    }
+    let image = Image::from_data(block.width as usize, block.height as usize, 3, data)?;
+    Ok(RenderResult {
+        image,
+        stats: RenderStats {
+            wall_time,
+            samples_per_sec: counters.samples as f64 / secs,
+            rays_per_sec: counters.rays as f64 / secs,
+            samples: counters.samples,
+            rays: counters.rays,
+            nonfinite_samples: counters.nonfinite,
+            spp,
+            threads,
+        },
+    })
+}
+
+/// Renders with light state `L` and `N` hero wavelengths; returns the merged XYZ block.
+fn render_with<L: LightState<N>, const N: usize>(
+    scene: &Scene,
+    opts: &RenderOptions,
+    spp: u32,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> (ImageBlock, Counters) {
+    let film = &scene.film;
+    let crop = film.crop;
+    let seed = opts.seed.unwrap_or(scene.sampler.seed);
+    let render_tile = |t: &Tile, block: &mut ImageBlock| {
+        let mut c = Counters::default();
+        for y in t.y..t.y + t.height {
+            for x in t.x..t.x + t.width {
+                let (fx, fy) = (x + crop.x, y + crop.y);
+                for i in 0..spp {
+                    let mut s = PixelSampler::new(fx, fy, i, spp, seed);
+                    let u_film = s.next_2d();
+                    let u_lens = s.next_2d();
+                    let u_lambda = s.next_1d();
+                    let film_pos = Vec2::new(fx as f32, fy as f32) + u_film;
+                    let cr = scene.camera.generate_ray(film_pos, u_lens);
+                    let ray = Ray {
+                        o: cr.o + cr.d * cr.t_min,
+                        d: cr.d,
+                        t_max: cr.t_max - cr.t_min,
+                    };
+                    let wl = sample_visible_wavelengths::<N>(u_lambda);
+                    let value = match &scene.integrator {
+                        IntegratorSettings::Path(p) => {
+                            path::li::<L, N>(scene, p, ray, &wl, &mut s, &mut c)
+                        }
+                    };
+                    let xyz = to_xyz(&value, &wl);
+                    c.samples += 1;
+                    let pos = film_pos - Vec2::new(crop.x as f32, crop.y as f32);
+                    if !block.splat(&film.filter, pos, xyz) {
+                        c.nonfinite += 1;
+                    }
+                }
+            }
+        }
+        c
+    };
+    let (block, stats) = render_tiles(
+        crop.width,
+        crop.height,
+        opts.tile_size,
+        &film.filter,
+        render_tile,
+        progress,
+    );
+    let mut total = Counters::default();
+    for s in stats {
+        total += s;
+    }
+    (block, total)
+}
+
+/// `N` hero wavelengths importance-sampled by the visual response (pbrt-v4's
+/// `SampleVisibleWavelengths`: density ∝ 1/cosh²(0.0072 (λ − 538 nm)) on 360–830 nm): λᵢ is drawn
+/// from the stratified offsets u + i/N (wrapped), each with its own density, so [`to_xyz`]'s
+/// estimate stays unbiased while few samples fall where the CIE functions vanish. Noticeably
+/// less colour noise than uniform sampling over 360–830 nm.
+pub fn sample_visible_wavelengths<const N: usize>(u: f32) -> SampledWavelengths<N> {
+    let mut lambda = [0.0f32; N];
+    let mut pdf = [0.0f32; N];
+    for i in 0..N {
+        let mut ui = u + i as f32 / N as f32;
+        if ui >= 1.0 {
+            ui -= 1.0;
+        }
+        let l = (538.0 - 138.888_89 * (0.856_910_6 - 1.827_502 * ui).atanh())
+            .clamp(plt_spectrum::LAMBDA_MIN_NM, plt_spectrum::LAMBDA_MAX_NM);
+        let c = (0.0072 * (l - 538.0)).cosh();
+        lambda[i] = l;
+        pdf[i] = 0.003_939_804 / (c * c);
+    }
+    SampledWavelengths::from_parts(lambda, pdf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_scenes::{cornell_xml, furnace_xml};
+    use std::path::Path;
+
+    fn scene(xml: &str) -> Scene {
+        let tree = plt_xml::load_str(xml, Path::new("test.xml"), &Default::default()).unwrap();
+        Scene::build(&tree).unwrap()
+    }
+
+    fn opts(threads: usize) -> RenderOptions {
+        RenderOptions {
+            threads,
+            tile_size: 8,
+            ..Default::default()
+        }
+    }
+
+    fn luminance(px: &[f32]) -> f64 {
+        plt_spectrum::linear_srgb_to_xyz([px[0], px[1], px[2]])[1] as f64
+    }
+
+    /// White furnace: inside a closed sphere with diffuse albedo ρ emitting Le everywhere, the
+    /// radiance is Le (1 + ρ + ρ² + …) = Le / (1 − ρ) in every direction. With an equal-energy Le
+    /// (Y = Le): ρ = 0.5, Le = 1 → Y = 2; ρ = 0.8 (long paths, Russian roulette active), Le = 0.5 → 2.5.
+    ///
+    /// Tolerance from the measured noise: all 256 pixels share the expectation, so their spread
+    /// estimates the per-pixel standard deviation σ and the image mean has standard error σ/√256;
+    /// the mean must be within 5 standard errors (+ 0.1 % for f32 accumulation), every pixel within
+    /// 6σ, and σ itself must be small (a biased or broken estimator is usually also noisy).
+    #[test]
+    fn white_furnace_converges_to_le_over_one_minus_albedo() {
+        for (albedo, le) in [(0.5f32, 1.0f32), (0.8, 0.5)] {
+            let s = scene(&furnace_xml(16, 64, albedo, le));
+            let r = render(&s, &opts(2), &|_| {}).unwrap();
+            let ys: Vec<f64> = r.image.data.chunks_exact(3).map(luminance).collect();
+            let n = ys.len() as f64;
+            let mean = ys.iter().sum::<f64>() / n;
+            let sigma = (ys.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let expect = le as f64 / (1.0 - albedo as f64);
+            eprintln!("white furnace ρ = {albedo}: mean Y {mean:.5} (expected {expect}), per-pixel σ {sigma:.5}");
+            assert!(
+                (mean - expect).abs() < 5.0 * sigma / n.sqrt() + 1e-3 * expect,
+                "ρ = {albedo}: mean Y {mean} vs {expect} (σ = {sigma})"
+            );
+            assert!(
+                sigma < 0.1 * expect,
+                "ρ = {albedo}: per-pixel σ {sigma} is too large"
+            );
+            for y in &ys {
+                assert!(
+                    (y - expect).abs() < 6.0 * sigma + 1e-3,
+                    "ρ = {albedo}: pixel Y {y}"
+                );
+            }
+        }
+    }
+
+    /// Same scene, seed and spp with 1 and 2 threads: bit-identical images (gaussian filter, so
+    /// samples splat across tile borders).
+    #[test]
+    fn images_are_identical_for_any_thread_count() {
+        let s = scene(&cornell_xml(24, 20, 4, "gaussian"));
+        let a = render(&s, &opts(1), &|_| {}).unwrap();
+        let b = render(&s, &opts(2), &|_| {}).unwrap();
+        assert_eq!(a.image.data.len(), 24 * 20 * 3);
+        assert!(a
+            .image
+            .data
+            .iter()
+            .zip(&b.image.data)
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
+        // A different seed gives a different image (the seed is honoured).
+        let c = render(
+            &s,
+            &RenderOptions {
+                seed: Some(7),
+                ..opts(2)
+            },
+            &|_| {},
+        )
+        .unwrap();
+        assert_ne!(a.image.data, c.image.data);
+    }
+
+    /// The Cornell-like box: every pixel finite, the light directly visible where the camera
+    /// projects its centre, the red wall on the LEFT and the green wall on the right (Mitsuba's
+    /// camera frame; a mirrored camera swaps them), and the statistics count rays and samples.
+    #[test]
+    fn cornell_box_renders_with_light_visible_and_walls_not_mirrored() {
+        let (w, h) = (32u32, 32u32);
+        let s = scene(&cornell_xml(w, h, 8, "tent"));
+        let progress_calls = std::sync::atomic::AtomicUsize::new(0);
+        let r = render(&s, &opts(2), &|p| {
+            assert!(p.tiles_done <= p.tiles_total);
+            progress_calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        })
+        .unwrap();
+        let img = &r.image;
+        assert!(img.data.iter().all(|v| v.is_finite()), "non-finite pixel");
+        assert_eq!(r.stats.nonfinite_samples, 0);
+        assert_eq!(r.stats.samples, (w * h * 8) as u64);
+        assert!(
+            r.stats.rays > r.stats.samples,
+            "bounce and shadow rays are counted"
+        );
+        assert_eq!(progress_calls.into_inner(), 16);
+        let px = |x: u32, y: u32| &img.data[((y * w + x) * 3) as usize..][..3];
+        let light = s.camera.project(glam::Vec3::new(0.0, 1.98, 0.0)).unwrap();
+        let l = luminance(px(light.x as u32, light.y as u32));
+        let mean = img.data.chunks_exact(3).map(luminance).sum::<f64>() / (w * h) as f64;
+        assert!(l > 5.0 * mean, "light pixel Y {l}, image mean {mean}");
+        // Left and right walls: the 3 outermost columns of the middle rows.
+        let (mut left, mut right) = ([0.0f64; 3], [0.0f64; 3]);
+        for y in 12..20 {
+            for x in 0..3 {
+                for c in 0..3 {
+                    left[c] += px(x, y)[c] as f64;
+                    right[c] += px(w - 1 - x, y)[c] as f64;
+                }
+            }
+        }
+        assert!(left[0] > 2.0 * left[1], "left wall is not red: {left:?}");
+        assert!(
+            right[1] > 1.5 * right[0],
+            "right wall is not green: {right:?}"
+        );
+    }
+
+    /// The visible-wavelength density integrates to 1 over 360–830 nm (midpoint rule, 4700 steps;
+    /// pbrt's constants are rounded to ~1e-4), and its samples follow it: the mean of 1/pdf over
+    /// many samples estimates the range 470 nm (Monte Carlo, 4096 stratified samples: 0.5 %).
+    #[test]
+    fn visible_wavelengths_are_a_proper_density() {
+        let h = 0.1f64;
+        let integral: f64 = (0..4700)
+            .map(|i| {
+                let l = 360.0 + (i as f64 + 0.5) * h;
+                0.003_939_804 / (0.0072 * (l - 538.0)).cosh().powi(2) * h
+            })
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-3, "{integral}");
+        let n = 4096;
+        let mut range = 0.0f64;
+        for k in 0..n {
+            let wl = sample_visible_wavelengths::<4>((k as f32 + 0.5) / n as f32);
+            for i in 0..4 {
+                assert!((360.0..=830.0).contains(&wl.lambda(i)));
+                range += 1.0 / wl.pdf()[i] as f64;
+            }
+        }
+        range /= (4 * n) as f64;
+        assert!((range / 470.0 - 1.0).abs() < 5e-3, "{range}");
+    }
+
+    #[test]
+    fn unsupported_wavelength_count_is_an_error() {
+        let s = scene(&cornell_xml(4, 4, 1, "box"));
+        let e = render(
+            &s,
+            &RenderOptions {
+                wavelengths: 3,
+                ..opts(1)
+            },
+            &|_| {},
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("wavelengths"), "{e}");
+    }
+
+    /// Every plugin plt lacks is listed in one error, each with its line.
+    #[test]
+    fn all_unsupported_plugins_reported_at_once() {
+        let xml = r#"<scene version="0.6.0">
+            <integrator type="bdpt"/>
+            <sensor type="perspective"><film type="hdrfilm"/></sensor>
+            <shape type="sphere"><bsdf type="plastic"/></shape>
+            <shape type="sphere"><bsdf type="diffuse"/></shape>
+            <medium type="homogeneous" id="unused"/>
+        </scene>"#;
+        let tree = plt_xml::load_str(xml, Path::new("bad.xml"), &Default::default()).unwrap();
+        let e = Scene::build(&tree).err().expect("must fail").to_string();
+        assert!(e.contains("2 plugins"), "{e}");
+        assert!(
+            e.contains("bad.xml:2:") && e.contains("integrator type \"bdpt\""),
+            "{e}"
+        );
+        assert!(
+            e.contains("bad.xml:4:") && e.contains("bsdf type \"plastic\""),
+            "{e}"
+        );
+        assert!(
+            !e.contains("homogeneous"),
+            "an unused medium is only a warning: {e}"
+        );
+    }
+
+    /// A misspelt parameter becomes a warning naming it and its line.
+    #[test]
+    fn unused_properties_are_warned() {
+        let xml = r#"<scene version="0.6.0">
+            <sensor type="perspective"><float name="fvo" value="30"/></sensor>
+            <shape type="sphere"><bsdf type="diffuse"><float name="reflectnce" value="0.3"/></bsdf></shape>
+        </scene>"#;
+        let tree = plt_xml::load_str(xml, Path::new("typo.xml"), &Default::default()).unwrap();
+        let s = Scene::build(&tree).unwrap();
+        let w = s.warnings.join("\n");
+        assert!(w.contains("typo.xml:2:") && w.contains("fvo"), "{w}");
+        assert!(w.contains("typo.xml:3:") && w.contains("reflectnce"), "{w}");
+    }
+
+    /// Bad film and sensor parameters are errors naming the problem, not panics.
+    #[test]
+    fn bad_film_and_sensor_parameters_are_errors() {
+        let base = cornell_xml(16, 16, 1, "box");
+        let cases = [
+            (
+                base.replace(
+                    r#"<rfilter type="box"/>"#,
+                    r#"<rfilter type="box"/><integer name="cropOffsetX" value="10"/><integer name="cropWidth" value="8"/>"#,
+                ),
+                "crop window",
+            ),
+            (base.replace(r#"value="19.5""#, r#"value="-3""#), "fov"),
+            (base.replace(r#"<rfilter type="box"/>"#, r#"<rfilter type="blackman"/>"#), "blackman"),
+            (
+                base.replace(r#"<sensor type="perspective">"#, r#"<sensor type="thinlens">"#),
+                "apertureRadius",
+            ),
+        ];
+        for (xml, needle) in cases {
+            let tree = plt_xml::load_str(&xml, Path::new("bad.xml"), &Default::default()).unwrap();
+            let e = Scene::build(&tree).err().expect("must fail").to_string();
+            assert!(e.contains(needle), "expected {needle:?} in: {e}");
+        }
+    }
+
+    /// The crop window renders only its pixels, identical to the same pixels of the full render.
+    #[test]
+    fn crop_window_matches_full_render() {
+        let full_xml = cornell_xml(16, 16, 2, "box");
+        let crop_xml = full_xml.replace(
+            r#"<rfilter type="box"/>"#,
+            r#"<rfilter type="box"/><integer name="cropOffsetX" value="4"/><integer name="cropOffsetY" value="6"/>
+               <integer name="cropWidth" value="8"/><integer name="cropHeight" value="5"/>"#,
+        );
+        let full = render(&scene(&full_xml), &opts(1), &|_| {}).unwrap().image;
+        let crop = render(&scene(&crop_xml), &opts(1), &|_| {}).unwrap().image;
+        assert_eq!((crop.width, crop.height), (8, 5));
+        for y in 0..5 {
+            for x in 0..8 {
+                for c in 0..3 {
+                    let a = crop.data[(y * 8 + x) * 3 + c];
+                    let b = full.data[((y + 6) * 16 + x + 4) * 3 + c];
+                    assert_eq!(a.to_bits(), b.to_bits(), "({x}, {y})");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,312 @@
+//! Samplers: one low-discrepancy sampler behind every Mitsuba 0.6 sampler name.
+//!
+//! Mitsuba 0.6 offers `independent`, `stratified`, `ldsampler`, `halton`, `hammersley` and `sobol`.
+//! They differ only in how quickly they converge, not in what they converge to, so plt maps every
+//! name onto one good sampler: a *padded, Owen-scrambled Sobol'* sampler (pbrt-v4's
+//! `PaddedSobolSampler` with the fast Owen scrambler of Burley 2020). Each pair of dimensions is a
+//! (0, 2)-sequence in base 2 — the first two Sobol' dimensions — whose sample index is permuted and
+//! whose digits are Owen-scrambled with a hash of (pixel, dimension, seed). So every 2D projection is
+//! well stratified for any sample count (best for powers of two), the dimensions are decorrelated, and
+//! the value depends only on (pixel, sample index, dimension, seed): images are bit-identical for any
+//! number of threads and any tile order.
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `sampleCount` | integer | 4 | samples per pixel (honoured exactly; no power-of-two rounding) |
+//! | `seed` | integer | 0 | seed of the scrambling; `RenderOptions::seed` overrides it |
+//! | `dimension`, `scramble`, `resolution`, `maxDimension` | — | — | accepted and ignored (they tune the original samplers) |
+//!
+//! ```xml
+//! <sampler type="ldsampler">
+//!     <integer name="sampleCount" value="64"/>
+//! </sampler>
+//! ```
+
+use glam::Vec2;
+use plt_xml::{Error, Object, Result};
+
+/// Every sampler name Mitsuba 0.6 knows; all map onto [`SamplerSettings`].
+pub const SAMPLER_TYPES: &[&str] = &[
+    "independent",
+    "stratified",
+    "ldsampler",
+    "halton",
+    "hammersley",
+    "sobol",
+];
+
+/// Sampler parameters read from the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SamplerSettings {
+    pub sample_count: u32,
+    pub seed: u64,
+}
+
+impl Default for SamplerSettings {
+    fn default() -> Self {
+        SamplerSettings {
+            sample_count: 4,
+            seed: 0,
+        }
+    }
+}
+
+impl SamplerSettings {
+    /// Builds the settings from a `<sampler>` of any supported type.
+    pub fn from_object(obj: &Object) -> Result<Self> {
+        if !SAMPLER_TYPES.contains(&obj.plugin_type.as_str()) {
+            return Err(Error::at(
+                &obj.location,
+                format!(
+                    "unknown sampler type \"{}\" (expected one of {})",
+                    obj.plugin_type,
+                    SAMPLER_TYPES.join(", ")
+                ),
+            ));
+        }
+        let p = &obj.props;
+        let count = p.int("sampleCount", 4)?;
+        if !(1..=(1 << 24)).contains(&count) {
+            return Err(Error::at(
+                &obj.location,
+                format!("sampleCount must be in 1..=16777216, got {count}"),
+            ));
+        }
+        let seed = p.int("seed", 0)?;
+        // Parameters that tune the original samplers; they do not change the converged image.
+        for ignored in ["dimension", "scramble", "resolution", "maxDimension"] {
+            let _ = p.get(ignored);
+        }
+        Ok(SamplerSettings {
+            sample_count: count as u32,
+            seed: seed as u64,
+        })
+    }
+}
+
+/// The sample stream of one pixel sample: call [`PixelSampler::next_1d`] / [`PixelSampler::next_2d`]
+/// in a fixed order; the n-th call always returns the same value for the same (pixel, index, seed).
+#[derive(Clone, Debug)]
+pub struct PixelSampler {
+    pixel_hash: u64,
+    index: u32,
+    spp: u32,
+    dimension: u32,
+}
+
+impl PixelSampler {
+    /// The stream of sample `index` (of `spp`) of pixel `(x, y)` (full-film coordinates).
+    pub fn new(x: u32, y: u32, index: u32, spp: u32, seed: u64) -> Self {
+        let pixel_hash = mix64(
+            ((x as u64) | ((y as u64) << 32)) ^ mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15)),
+        );
+        PixelSampler {
+            pixel_hash,
+            index,
+            spp: spp.max(1),
+            dimension: 0,
+        }
+    }
+
+    fn dimension_hash(&mut self) -> u64 {
+        let h =
+            mix64(self.pixel_hash ^ (self.dimension as u64).wrapping_mul(0xd1b5_4a32_d192_ed03));
+        self.dimension += 1;
+        h
+    }
+
+    /// The next 1D sample in [0, 1).
+    pub fn next_1d(&mut self) -> f32 {
+        let h = self.dimension_hash();
+        let i = permutation_element(self.index, self.spp, h as u32);
+        to_unit(owen_scramble_reversed(i, (h >> 32) as u32))
+    }
+
+    /// The next 2D sample in [0, 1)².
+    pub fn next_2d(&mut self) -> Vec2 {
+        let h = self.dimension_hash();
+        let i = permutation_element(self.index, self.spp, h as u32);
+        let h2 = mix64(h);
+        Vec2::new(
+            to_unit(owen_scramble_reversed(i, h2 as u32)),
+            to_unit(owen_scramble_reversed(
+                sobol_dim1_reversed(i),
+                (h2 >> 32) as u32,
+            )),
+        )
+    }
+}
+
+const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
+
+fn to_unit(v: u32) -> f32 {
+    (v as f32 * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
+}
+
+/// A 64-bit finaliser (splitmix64 / Murmur3 style): a bijective, well-mixing hash.
+pub(crate) fn mix64(mut v: u64) -> u64 {
+    v ^= v >> 31;
+    v = v.wrapping_mul(0x7fb5_d329_728e_a185);
+    v ^= v >> 27;
+    v = v.wrapping_mul(0x81da_def4_bc2d_d44d);
+    v ^= v >> 33;
+    v
+}
+
+/// Sobol' dimension 1 (Pascal matrix mod 2) *bit-reversed*; with dimension 0 (whose reversed form
+/// is the index itself) it forms a (0, 2)-sequence. Working in the reversed domain saves the bit
+/// reversals the Owen scrambler would otherwise undo.
+fn sobol_dim1_reversed(mut i: u32) -> u32 {
+    let mut r = 0u32;
+    let mut v = 1u32;
+    while i != 0 {
+        if i & 1 != 0 {
+            r ^= v;
+        }
+        i >>= 1;
+        v ^= v << 1;
+    }
+    r
+}
+
+/// Burley's fast hash-based Owen scrambling (pbrt-v4's `FastOwenScrambler`) of the value whose
+/// bit reversal is `v_reversed`; returns the scrambled value (not reversed).
+#[inline]
+fn owen_scramble_reversed(mut v: u32, seed: u32) -> u32 {
+    v ^= v.wrapping_mul(0x3d20_adea);
+    v = v.wrapping_add(seed);
+    v = v.wrapping_mul((seed >> 16) | 1);
+    v ^= v.wrapping_mul(0x0552_6c56);
+    v ^= v.wrapping_mul(0x53a2_2864);
+    v.reverse_bits()
+}
+
+/// Element `i` of a pseudo-random permutation of `0..l` selected by `p` (Kensler 2013).
+fn permutation_element(mut i: u32, l: u32, p: u32) -> u32 {
+    if l <= 1 {
+        return 0;
+    }
+    let mut w = l - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    loop {
+        i ^= p;
+        i = i.wrapping_mul(0xe170_893d);
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i = i.wrapping_mul(0x0929_eb3f);
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i = i.wrapping_mul(1 | (p >> 27));
+        i = i.wrapping_mul(0x6935_fa69);
+        i ^= (i & w) >> 11;
+        i = i.wrapping_mul(0x74dc_b303);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0x9e50_1cc3);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0xc860_a3df);
+        i &= w;
+        i ^= i >> 5;
+        if i < l {
+            break;
+        }
+    }
+    (i.wrapping_add(p)) % l
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deterministic_per_pixel_index_seed() {
+        let draw = |x, y, i, seed| {
+            let mut s = PixelSampler::new(x, y, i, 16, seed);
+            (s.next_2d(), s.next_1d(), s.next_2d())
+        };
+        assert_eq!(draw(3, 5, 7, 1), draw(3, 5, 7, 1));
+        assert_ne!(draw(3, 5, 7, 1), draw(3, 5, 7, 2));
+        assert_ne!(draw(3, 5, 7, 1), draw(4, 5, 7, 1));
+        assert_ne!(draw(3, 5, 7, 1), draw(3, 5, 8, 1));
+    }
+
+    /// The reversed-domain shortcuts equal the textbook definitions: Sobol' dimension 1 by
+    /// direction numbers v₁ = 2³¹, vₖ₊₁ = vₖ ⊕ (vₖ ≫ 1), then Owen scrambling with the reversal.
+    #[test]
+    fn reversed_domain_matches_definition() {
+        fn sobol_dim1(mut i: u32) -> u32 {
+            let (mut r, mut v) = (0u32, 1u32 << 31);
+            while i != 0 {
+                if i & 1 != 0 {
+                    r ^= v;
+                }
+                i >>= 1;
+                v ^= v >> 1;
+            }
+            r
+        }
+        // pbrt-v4's FastOwenScrambler, verbatim in structure: reverse, hash, reverse.
+        fn owen(v: u32, seed: u32) -> u32 {
+            let mut v = v.reverse_bits();
+            v ^= v.wrapping_mul(0x3d20_adea);
+            v = v.wrapping_add(seed);
+            v = v.wrapping_mul((seed >> 16) | 1);
+            v ^= v.wrapping_mul(0x0552_6c56);
+            v ^= v.wrapping_mul(0x53a2_2864);
+            v.reverse_bits()
+        }
+        for i in [0u32, 1, 2, 3, 7, 100, 4095, 65_537, u32::MAX] {
+            assert_eq!(sobol_dim1_reversed(i), sobol_dim1(i).reverse_bits(), "{i}");
+            assert_eq!(owen_scramble_reversed(i.reverse_bits(), 99), owen(i, 99));
+        }
+    }
+
+    #[test]
+    fn permutation_is_a_bijection() {
+        for l in [1u32, 2, 3, 7, 16, 100] {
+            let mut seen = vec![false; l as usize];
+            for i in 0..l {
+                let j = permutation_element(i, l, 0x1234_5678);
+                assert!(!seen[j as usize], "duplicate {j} for l = {l}");
+                seen[j as usize] = true;
+            }
+        }
+    }
+
+    /// With 16 samples, each of the 16 strata [k/16, (k+1)/16) of a 1D dimension holds exactly one
+    /// sample, and each of the 4×4 cells of a 2D dimension pair holds exactly one: the (0, 2)-sequence
+    /// property survives the index permutation and the Owen scrambling.
+    #[test]
+    fn samples_are_stratified() {
+        let n = 16u32;
+        let mut strata_1d = vec![0; n as usize];
+        let mut cells_2d = vec![0; n as usize];
+        for i in 0..n {
+            let mut s = PixelSampler::new(11, 2, i, n, 5);
+            let u2 = s.next_2d();
+            let u1 = s.next_1d();
+            assert!((0.0..1.0).contains(&u1) && (0.0..1.0).contains(&u2.x));
+            strata_1d[(u1 * n as f32) as usize] += 1;
+            cells_2d[(u2.x * 4.0) as usize + 4 * (u2.y * 4.0) as usize] += 1;
+        }
+        assert!(strata_1d.iter().all(|&c| c == 1), "{strata_1d:?}");
+        assert!(cells_2d.iter().all(|&c| c == 1), "{cells_2d:?}");
+    }
+
+    /// The mean of many scrambled samples is 1/2 within the Monte Carlo error of a uniform variable
+    /// (σ = 1/√12 per sample; 5σ/√n with n = 4096 is 0.023, far looser than stratification gives).
+    #[test]
+    fn uniform_mean() {
+        let mut sum = 0.0f64;
+        let n = 4096;
+        for p in 0..n {
+            let mut s = PixelSampler::new(p, 0, 0, 1, 0);
+            sum += s.next_1d() as f64;
+        }
+        assert!((sum / n as f64 - 0.5).abs() < 0.023);
+    }
+}

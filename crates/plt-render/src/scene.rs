@@ -1,0 +1,150 @@
+//! [`Scene`]: everything a render needs, built from a loaded [`SceneTree`].
+//!
+//! Construction follows the architecture's plugin tables: each object is handed to the table of its
+//! kind ([`SENSORS`](crate::sensors::SENSORS), [`FILMS`](crate::films::FILMS),
+//! [`RFILTERS`](crate::rfilters::RFILTERS), [`SAMPLER_TYPES`](crate::sampler::SAMPLER_TYPES),
+//! [`INTEGRATORS`](crate::integrators::INTEGRATORS), plt-geometry's `SHAPE_TYPES`, plt-materials'
+//! `BSDF_PLUGINS`/`TEXTURE_PLUGINS`, the emitters' table). Before building, every unimplemented plugin
+//! in the whole tree is reported in one error; after building, every property no plugin read becomes
+//! a warning with its file:line.
+//!
+//! Mitsuba 0.6 rules applied here: a shape without a BSDF gets `diffuse` with reflectance 0.5; the
+//! first `<sensor>` is used; a scene without `<integrator>` uses `path`; a sensor without
+//! `<film>`/`<sampler>` gets a 768×576 `hdrfilm` with a gaussian filter and `independent` with 4 spp.
+
+use crate::check::{unsupported_plugins, unused_properties};
+use crate::emitters::Emitters;
+use crate::films::Film;
+use crate::integrators::IntegratorSettings;
+use crate::sampler::SamplerSettings;
+use crate::sensors::Camera;
+use glam::Vec2;
+use plt_geometry::Geometry;
+use plt_materials::{build_bsdf, Bsdf, BuildCache};
+use plt_xml::{Error, Object, ObjectKind, Properties, Result, SceneTree};
+
+/// A scene ready to render. Immutable and `Sync`: shared by all render threads.
+pub struct Scene {
+    pub geometry: Geometry,
+    /// The BSDF of each shape (index = `Hit::shape`).
+    pub bsdfs: Vec<Bsdf>,
+    pub emitters: Emitters,
+    pub camera: Camera,
+    pub film: Film,
+    pub sampler: SamplerSettings,
+    pub integrator: IntegratorSettings,
+    /// Loader warnings, dropped-geometry warnings, ignored declarations and unused properties.
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// Builds the scene of a loaded tree.
+    pub fn build(tree: &SceneTree) -> Result<Scene> {
+        let root = &tree.root;
+        let mut warnings = tree.warnings.clone();
+
+        let unsupported = unsupported_plugins(root, &mut warnings);
+        if !unsupported.is_empty() {
+            // Each line carries its own file:line:col, so the error itself has no single location.
+            return Err(Error::new(format!(
+                "the scene uses {} plugin{} plt does not implement:\n  {}",
+                unsupported.len(),
+                if unsupported.len() == 1 { "" } else { "s" },
+                unsupported.join("\n  ")
+            )));
+        }
+
+        let props = &root.props;
+        let integrator = match props.objects(ObjectKind::Integrator).as_slice() {
+            [] => IntegratorSettings::default(),
+            [one] => IntegratorSettings::from_object(one)?,
+            [first, rest @ ..] => {
+                for r in rest {
+                    warnings.push(format!("{}: extra <integrator> ignored", r.location));
+                }
+                IntegratorSettings::from_object(first)?
+            }
+        };
+
+        let sensors = props.objects(ObjectKind::Sensor);
+        let Some(sensor) = sensors.first() else {
+            return Err(Error::at(&root.location, "the scene has no <sensor>"));
+        };
+        for extra in &sensors[1..] {
+            warnings.push(format!(
+                "{}: extra <sensor> ignored (plt renders the first)",
+                extra.location
+            ));
+        }
+        let film = match sensor.props.objects(ObjectKind::Film).as_slice() {
+            [] => Film::default_hdr(),
+            [f] => Film::from_object(f)?,
+            [_, second, ..] => return Err(Error::at(&second.location, "a sensor takes one film")),
+        };
+        let sampler = match sensor.props.objects(ObjectKind::Sampler).as_slice() {
+            [] => SamplerSettings::default(),
+            [s] => SamplerSettings::from_object(s)?,
+            [_, second, ..] => {
+                return Err(Error::at(&second.location, "a sensor takes one sampler"))
+            }
+        };
+        let camera = Camera::from_object(sensor, Vec2::new(film.width as f32, film.height as f32))?;
+
+        let mut cache = BuildCache::new();
+        let shape_objs = props.objects(ObjectKind::Shape);
+        let mut shapes = Vec::with_capacity(shape_objs.len());
+        let mut bsdfs = Vec::with_capacity(shape_objs.len());
+        for obj in &shape_objs {
+            shapes.push(plt_geometry::load_shape(obj)?);
+            bsdfs.push(match obj.props.objects(ObjectKind::Bsdf).as_slice() {
+                [] => default_bsdf(obj, &mut cache)?,
+                [b] => build_bsdf(b, &mut cache)?,
+                [_, second, ..] => {
+                    return Err(Error::at(
+                        &second.location,
+                        "a shape takes at most one bsdf",
+                    ))
+                }
+            });
+        }
+        let geometry = Geometry::build(shapes);
+        warnings.extend(geometry.warnings().iter().cloned());
+
+        let emitters =
+            crate::emitters::build_scene_emitters(root, &shape_objs, &geometry, &mut cache)?;
+
+        // Declarations at the top level (materials, textures referenced by id) count as used.
+        for kind in [
+            ObjectKind::Bsdf,
+            ObjectKind::Texture,
+            ObjectKind::Medium,
+            ObjectKind::Phase,
+        ] {
+            let _ = props.objects(kind);
+        }
+        warnings.extend(unused_properties(root));
+
+        Ok(Scene {
+            geometry,
+            bsdfs,
+            emitters,
+            camera,
+            film,
+            sampler,
+            integrator,
+            warnings,
+        })
+    }
+}
+
+/// Mitsuba 0.6 gives a shape without a BSDF a diffuse one with reflectance 0.5.
+fn default_bsdf(shape: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
+    let obj = Object {
+        kind: ObjectKind::Bsdf,
+        plugin_type: "diffuse".into(),
+        id: None,
+        props: Properties::new("diffuse", shape.location.clone()),
+        location: shape.location.clone(),
+    };
+    build_bsdf(&obj, cache)
+}

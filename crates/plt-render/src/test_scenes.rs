@@ -1,0 +1,74 @@
+//! Small scenes written inline, shared by the tests and the benchmark (no files needed).
+
+/// A Cornell-box-like scene made of rectangles: box [−1, 1] × [0, 2] × [−1, 1], red wall at x = −1
+/// (left in the image, as in Bitterli's box), green wall at x = +1, a 0.5 × 0.5 light facing down
+/// under the ceiling, and Bitterli's camera (at (0, 1, 6.8), looking down −z, fov 19.5°).
+pub fn cornell_xml(width: u32, height: u32, spp: u32, rfilter: &str) -> String {
+    let wall = |name: &str, matrix: &str, rgb: &str| {
+        format!(
+            r#"<shape type="rectangle" id="{name}">
+                <transform name="toWorld"><matrix value="{matrix}"/></transform>
+                <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="{rgb}"/></bsdf></bsdf>
+            </shape>"#
+        )
+    };
+    let white = "0.725, 0.71, 0.68";
+    format!(
+        r#"<scene version="0.6.0">
+        <integrator type="path"><integer name="maxDepth" value="8"/></integrator>
+        <sensor type="perspective">
+            <float name="fov" value="19.5"/>
+            <transform name="toWorld"><matrix value="-1 0 0 0 0 1 0 1 0 0 -1 6.8 0 0 0 1"/></transform>
+            <sampler type="sobol"><integer name="sampleCount" value="{spp}"/></sampler>
+            <film type="hdrfilm">
+                <integer name="width" value="{width}"/><integer name="height" value="{height}"/>
+                <rfilter type="{rfilter}"/>
+            </film>
+        </sensor>
+        {floor}{ceiling}{back}{left}{right}
+        <shape type="rectangle">
+            <transform name="toWorld"><matrix value="0.25 0 0 0 0 0 -0.25 1.98 0 0.25 0 0 0 0 0 1"/></transform>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0, 0, 0"/></bsdf>
+            <emitter type="area"><rgb name="radiance" value="17, 12, 4"/></emitter>
+        </shape>
+        </scene>"#,
+        floor = wall("floor", "1 0 0 0 0 0 1 0 0 -1 0 0 0 0 0 1", white),
+        ceiling = wall("ceiling", "1 0 0 0 0 0 1 2 0 -1 0 0 0 0 0 1", white),
+        back = wall("back", "1 0 0 0 0 1 0 1 0 0 1 -1 0 0 0 1", white),
+        left = wall(
+            "left",
+            "0 0 1 -1 0 1 0 1 -1 0 0 0 0 0 0 1",
+            "0.63, 0.065, 0.05"
+        ),
+        right = wall(
+            "right",
+            "0 0 1 1 0 1 0 1 -1 0 0 0 0 0 0 1",
+            "0.14, 0.45, 0.091"
+        ),
+    )
+}
+
+/// The white furnace: the camera at the centre of a sphere of radius 10 whose inward-facing walls are
+/// diffuse with albedo `albedo` and emit a constant (equal-energy) radiance `le`. Every pixel
+/// converges to Le / (1 − albedo) in luminance Y.
+pub fn furnace_xml(width: u32, spp: u32, albedo: f32, le: f32) -> String {
+    format!(
+        r#"<scene version="0.6.0">
+        <integrator type="path"><integer name="maxDepth" value="-1"/></integrator>
+        <sensor type="perspective">
+            <float name="fov" value="90"/>
+            <sampler type="independent"><integer name="sampleCount" value="{spp}"/></sampler>
+            <film type="hdrfilm">
+                <integer name="width" value="{width}"/><integer name="height" value="{width}"/>
+                <rfilter type="box"/>
+            </film>
+        </sensor>
+        <shape type="sphere">
+            <float name="radius" value="10"/>
+            <boolean name="flipNormals" value="true"/>
+            <bsdf type="diffuse"><spectrum name="reflectance" value="{albedo}"/></bsdf>
+            <emitter type="area"><spectrum name="radiance" value="{le}" intent="reflectance"/></emitter>
+        </shape>
+        </scene>"#
+    )
+}
