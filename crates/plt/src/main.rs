@@ -1,1 +1,73 @@
-fn main() {}
+//! `plt`: render, check and compare Mitsuba 0.6 scenes.
+//!
+//! ```text
+//! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
+//! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
+//! plt compare A.exr REF.exr [--max-relmse X]
+//! ```
+//! Every error is printed as one message naming the file, line and what was expected, and the process
+//! exits non-zero; no image is ever left half-written at the output path.
+
+mod check;
+mod compare;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "plt",
+    version,
+    about = "Physical light transport renderer for Mitsuba 0.6 scenes"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options shared by `render` and `check`: how the scene is loaded.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SceneArgs {
+    /// The Mitsuba 0.5/0.6 XML scene file.
+    pub scene: std::path::PathBuf,
+    /// Set a scene parameter `$name` (beats the scene's `<default>`); may be repeated.
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub defines: Vec<(String, String)>,
+    /// Replace the scene's integrator by this one (keeping its maxDepth/rrDepth): path, bdpt, ...
+    #[arg(long, value_name = "TYPE")]
+    pub integrator: Option<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene to an EXR (linear) or PNG (sRGB) image.
+    Render(render::RenderArgs),
+    /// Load and validate a scene (files, meshes, plugins, properties) without rendering.
+    Check(SceneArgs),
+    /// Compare an EXR image with a reference: rmse, relmse, max_abs, mean_ratio over R, G, B.
+    Compare(compare::CompareArgs),
+}
+
+fn parse_define(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((name, value)) if !name.is_empty() => Ok((name.to_string(), value.to_string())),
+        _ => Err(format!("expected NAME=VALUE, got \"{s}\"")),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render::run(&args),
+        Command::Check(args) => check::run(&args),
+        Command::Compare(args) => compare::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}

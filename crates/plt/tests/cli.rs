@@ -1,0 +1,303 @@
+//! End-to-end behaviour of the `plt` binary: exit codes, error messages with file:line, no partial
+//! images, the default output name, determinism across thread counts and `compare`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn plt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_plt"))
+        .args(args)
+        .output()
+        .expect("run plt")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A tiny closed scene: a diffuse box lit by an area light, 16×16 pixels.
+const SCENE: &str = r#"<?xml version="1.0"?>
+<scene version="0.6.0">
+    <default name="spp" value="4"/>
+    <integrator type="path"><integer name="maxDepth" value="4"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="60"/>
+        <transform name="toWorld"><lookat origin="0, 0, 3.5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sampleCount" value="$spp"/></sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="16"/><integer name="height" value="16"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+    <shape type="cube">
+        <transform name="toWorld"><scale value="2"/></transform>
+        <boolean name="flipNormals" value="true"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.4, 0.3"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <float name="radius" value="0.5"/>
+        <emitter type="area"><rgb name="radiance" value="4"/></emitter>
+    </shape>
+</scene>
+"#;
+
+fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn renders_to_exr_and_png_and_reports_throughput() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    for out in ["out.exr", "out.png"] {
+        let out = dir.path().join(out);
+        let o = plt(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(out.is_file());
+        let text = stderr(&o);
+        assert!(
+            text.contains("samples/s") && text.contains("rays/s"),
+            "no statistics line: {text}"
+        );
+        let img = plt_image::read_image(&out).unwrap();
+        assert_eq!((img.width, img.height), (16, 16));
+        assert!(img.data.iter().all(|v| v.is_finite()));
+        assert!(
+            img.data.iter().any(|&v| v > 0.0),
+            "the lit box renders black"
+        );
+    }
+    // No temporary files are left beside the outputs.
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 3, "unexpected files: {names:?}");
+}
+
+#[test]
+fn default_output_is_next_to_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let o = plt(&["render", scene.to_str().unwrap(), "--spp", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("box.exr").is_file());
+}
+
+#[test]
+fn image_is_identical_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let mut images = Vec::new();
+    for threads in ["1", "2", "3"] {
+        let out = dir.path().join(format!("t{threads}.exr"));
+        let o = plt(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--seed",
+            "7",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        images.push(plt_image::read_image(&out).unwrap().data);
+    }
+    assert_eq!(images[0], images[1]);
+    assert_eq!(images[0], images[2]);
+}
+
+#[test]
+fn defines_and_spp_override_change_the_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let a = dir.path().join("a.exr");
+    let b = dir.path().join("b.exr");
+    let oa = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-D",
+        "spp=1",
+        "-o",
+        a.to_str().unwrap(),
+    ]);
+    let ob = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--spp",
+        "2",
+        "-o",
+        b.to_str().unwrap(),
+    ]);
+    assert!(oa.status.success() && ob.status.success());
+    assert!(stderr(&oa).contains(" 1 spp"), "{}", stderr(&oa));
+    assert!(stderr(&ob).contains(" 2 spp"), "{}", stderr(&ob));
+}
+
+#[test]
+fn malformed_xml_names_file_and_line_and_leaves_no_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = SCENE.replace("<shape type=\"sphere\">", "<shape type=\"sphere\"");
+    let scene = write_scene(dir.path(), "broken.xml", &broken);
+    let out = dir.path().join("out.exr");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let text = stderr(&o);
+    assert!(text.contains("broken.xml:"), "no file:line in {text}");
+    assert!(!text.contains("panicked"), "{text}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn unknown_plugins_are_all_reported_with_locations() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SCENE
+        .replace(
+            "<rfilter type=\"box\"/>",
+            "<rfilter type=\"nosuchfilter\"/>",
+        )
+        .replace("<bsdf type=\"diffuse\">", "<bsdf type=\"nosuchbsdf\">");
+    let scene = write_scene(dir.path(), "unknown.xml", &text);
+    let o = plt(&["check", scene.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("nosuchfilter") && err.contains("nosuchbsdf"),
+        "{err}"
+    );
+    assert!(
+        err.contains("unknown.xml:11:") && err.contains("unknown.xml:17:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn missing_mesh_file_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SCENE.replace(
+        "<shape type=\"sphere\">",
+        "<shape type=\"obj\"><string name=\"filename\" value=\"missing.obj\"/></shape>\n    <shape type=\"sphere\">",
+    );
+    let scene = write_scene(dir.path(), "mesh.xml", &text);
+    let o = plt(&["check", scene.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("missing.obj") && err.contains("mesh.xml:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn misspelt_property_is_a_warning_with_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SCENE.replace("name=\"fov\"", "name=\"fvo\"");
+    let scene = write_scene(dir.path(), "typo.xml", &text);
+    let o = plt(&["check", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("fvo") && err.contains("typo.xml:6:"), "{err}");
+}
+
+#[test]
+fn check_prints_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let o = plt(&["check", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("ok") && out.contains("2 shapes"), "{out}");
+}
+
+#[test]
+fn unwritable_output_fails_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let out = dir.path().join("no/such/dir/out.exr");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("does not exist"), "{}", stderr(&o));
+    let bad_ext = dir.path().join("out.tiff");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        bad_ext.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains(".exr or .png"), "{}", stderr(&o));
+}
+
+#[test]
+fn compare_prints_the_statistics_and_honours_the_threshold() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.exr");
+    let b = dir.path().join("b.exr");
+    let img = |v: f32| plt_image::Image {
+        width: 2,
+        height: 1,
+        channels: 3,
+        data: vec![v; 6],
+    };
+    plt_image::write_exr(&a, &img(0.5)).unwrap();
+    plt_image::write_exr(&b, &img(0.4)).unwrap();
+    let o = plt(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert!(o.status.success());
+    let line = String::from_utf8_lossy(&o.stdout);
+    // (0.1)² / (0.4² + 0.01) = 0.01 / 0.17
+    assert!(
+        line.contains("rmse=0.100000") && line.contains("relmse=0.058824"),
+        "{line}"
+    );
+    assert!(line.contains("mean_ratio=1.250000"), "{line}");
+    let o = plt(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--max-relmse",
+        "0.05",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = plt(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--max-relmse",
+        "0.06",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+}
+
+#[test]
+fn undefined_parameter_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SCENE.replace("<default name=\"spp\" value=\"4\"/>", "");
+    let scene = write_scene(dir.path(), "param.xml", &text);
+    let o = plt(&["check", scene.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("$spp") || stderr(&o).contains("\"spp\""),
+        "{}",
+        stderr(&o)
+    );
+    let o = plt(&["check", scene.to_str().unwrap(), "-D", "spp=2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -1,0 +1,3 @@
+//! Regression image tests (one module per bundled scene).
+
+mod cornell_box;
