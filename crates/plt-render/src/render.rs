@@ -145,7 +145,7 @@ fn render_with<L: LightState<N>, const N: usize>(
                         d: cr.d,
                         t_max: cr.t_max - cr.t_min,
                     };
-                    let wl = sample_visible_wavelengths::<N>(u_lambda);
+                    let wl = SampledWavelengths::<N>::sample_visible(u_lambda);
                     let value = match &scene.integrator {
                         IntegratorSettings::Path(p) => {
                             path::li::<L, N>(scene, p, ray, &wl, &mut s, &mut c)
@@ -175,28 +175,6 @@ fn render_with<L: LightState<N>, const N: usize>(
         total += s;
     }
     (block, total)
-}
-
-/// `N` hero wavelengths importance-sampled by the visual response (pbrt-v4's
-/// `SampleVisibleWavelengths`: density ∝ 1/cosh²(0.0072 (λ − 538 nm)) on 360–830 nm): λᵢ is drawn
-/// from the stratified offsets u + i/N (wrapped), each with its own density, so [`to_xyz`]'s
-/// estimate stays unbiased while few samples fall where the CIE functions vanish. Noticeably
-/// less colour noise than uniform sampling over 360–830 nm.
-pub fn sample_visible_wavelengths<const N: usize>(u: f32) -> SampledWavelengths<N> {
-    let mut lambda = [0.0f32; N];
-    let mut pdf = [0.0f32; N];
-    for i in 0..N {
-        let mut ui = u + i as f32 / N as f32;
-        if ui >= 1.0 {
-            ui -= 1.0;
-        }
-        let l = (538.0 - 138.888_89 * (0.856_910_6 - 1.827_502 * ui).atanh())
-            .clamp(plt_spectrum::LAMBDA_MIN_NM, plt_spectrum::LAMBDA_MAX_NM);
-        let c = (0.0072 * (l - 538.0)).cosh();
-        lambda[i] = l;
-        pdf[i] = 0.003_939_804 / (c * c);
-    }
-    SampledWavelengths::from_parts(lambda, pdf)
 }
 
 #[cfg(test)]
@@ -327,32 +305,6 @@ mod tests {
             right[1] > 1.5 * right[0],
             "right wall is not green: {right:?}"
         );
-    }
-
-    /// The visible-wavelength density integrates to 1 over 360–830 nm (midpoint rule, 4700 steps;
-    /// pbrt's constants are rounded to ~1e-4), and its samples follow it: the mean of 1/pdf over
-    /// many samples estimates the range 470 nm (Monte Carlo, 4096 stratified samples: 0.5 %).
-    #[test]
-    fn visible_wavelengths_are_a_proper_density() {
-        let h = 0.1f64;
-        let integral: f64 = (0..4700)
-            .map(|i| {
-                let l = 360.0 + (i as f64 + 0.5) * h;
-                0.003_939_804 / (0.0072 * (l - 538.0)).cosh().powi(2) * h
-            })
-            .sum();
-        assert!((integral - 1.0).abs() < 1e-3, "{integral}");
-        let n = 4096;
-        let mut range = 0.0f64;
-        for k in 0..n {
-            let wl = sample_visible_wavelengths::<4>((k as f32 + 0.5) / n as f32);
-            for i in 0..4 {
-                assert!((360.0..=830.0).contains(&wl.lambda(i)));
-                range += 1.0 / wl.pdf()[i] as f64;
-            }
-        }
-        range /= (4 * n) as f64;
-        assert!((range / 470.0 - 1.0).abs() < 5e-3, "{range}");
     }
 
     #[test]

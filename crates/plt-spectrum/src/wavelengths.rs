@@ -6,8 +6,10 @@ use crate::{SampledSpectrum, LAMBDA_MAX_NM, LAMBDA_MIN_NM, LAMBDA_RANGE_NM};
 ///
 /// Hero-wavelength sampling (Wilkie, Nawaz, Droske, Weidlich, Hanika 2014): the hero
 /// `λ₀ = 360 + u·470` nm is uniform, and `λᵢ = λ₀ + i·470/N`, wrapped back into
-/// [360, 830). Each `λᵢ` is marginally uniform, so each density is `1/470` per nm. After a
-/// dispersive event [`terminate_secondary`](Self::terminate_secondary) keeps only the hero.
+/// [360, 830). Each `λᵢ` is marginally uniform, so each density is `1/470` per nm.
+/// [`sample_visible`](Self::sample_visible) spaces the N offsets equally in the CDF of a visual
+/// importance density instead — what the renderer uses, for less colour noise. After a dispersive
+/// event [`terminate_secondary`](Self::terminate_secondary) keeps only the hero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SampledWavelengths<const N: usize> {
     lambda_nm: [f32; N],
@@ -32,6 +34,28 @@ impl<const N: usize> SampledWavelengths<N> {
             lambda_nm,
             pdf: [1.0 / LAMBDA_RANGE_NM; N],
         }
+    }
+
+    /// `N` hero wavelengths importance-sampled by the visual response (pbrt-v4's
+    /// `SampleVisibleWavelengths`: density ∝ 1/cosh²(0.0072 (λ − 538 nm)) on 360–830 nm): λᵢ is drawn
+    /// from the stratified offsets u + i/N (wrapped), each with its own density, so [`to_xyz`](crate::to_xyz)'s
+    /// estimate stays unbiased while few samples fall where the CIE functions vanish. Noticeably
+    /// less colour noise than uniform sampling over 360–830 nm.
+    pub fn sample_visible(u: f32) -> Self {
+        let mut lambda = [0.0f32; N];
+        let mut pdf = [0.0f32; N];
+        for i in 0..N {
+            let mut ui = u + i as f32 / N as f32;
+            if ui >= 1.0 {
+                ui -= 1.0;
+            }
+            let l = (538.0 - 138.888_89 * (0.856_910_6 - 1.827_502 * ui).atanh())
+                .clamp(LAMBDA_MIN_NM, LAMBDA_MAX_NM);
+            let c = (0.0072 * (l - 538.0)).cosh();
+            lambda[i] = l;
+            pdf[i] = 0.003_939_804 / (c * c);
+        }
+        Self::from_parts(lambda, pdf)
     }
 
     /// Explicit wavelengths and densities (for tests and special integrators).
@@ -82,6 +106,32 @@ impl<const N: usize> SampledWavelengths<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The visible-wavelength density integrates to 1 over 360–830 nm (midpoint rule, 4700 steps;
+    /// pbrt's constants are rounded to ~1e-4), and its samples follow it: the mean of 1/pdf over
+    /// many samples estimates the range 470 nm (Monte Carlo, 4096 stratified samples: 0.5 %).
+    #[test]
+    fn visible_wavelengths_are_a_proper_density() {
+        let h = 0.1f64;
+        let integral: f64 = (0..4700)
+            .map(|i| {
+                let l = 360.0 + (i as f64 + 0.5) * h;
+                0.003_939_804 / (0.0072 * (l - 538.0)).cosh().powi(2) * h
+            })
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-3, "{integral}");
+        let n = 4096;
+        let mut range = 0.0f64;
+        for k in 0..n {
+            let wl = SampledWavelengths::<4>::sample_visible((k as f32 + 0.5) / n as f32);
+            for i in 0..4 {
+                assert!((360.0..=830.0).contains(&wl.lambda(i)));
+                range += 1.0 / wl.pdf()[i] as f64;
+            }
+        }
+        range /= (4 * n) as f64;
+        assert!((range / 470.0 - 1.0).abs() < 5e-3, "{range}");
+    }
 
     #[test]
     fn hero_wavelengths_in_range_equally_spaced_with_uniform_pdf() {
