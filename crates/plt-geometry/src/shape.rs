@@ -62,20 +62,7 @@ pub const SHAPE_TYPES: &[(&str, Loader)] = &[
 /// Builds the geometry of a `<shape>`. Reads (and marks used) only geometric parameters; the nested
 /// `<bsdf>`/`<emitter>` are left to the renderer.
 pub fn load_shape(obj: &Object) -> Result<ShapeGeometry> {
-    let Some((_, loader)) = SHAPE_TYPES
-        .iter()
-        .find(|(name, _)| *name == obj.plugin_type)
-    else {
-        let known: Vec<&str> = SHAPE_TYPES.iter().map(|(n, _)| *n).collect();
-        return Err(Error::at(
-            &obj.location,
-            format!(
-                "unsupported shape type \"{}\" (supported: {})",
-                obj.plugin_type,
-                known.join(", ")
-            ),
-        ));
-    };
+    let loader = plt_xml::plugins::constructor(SHAPE_TYPES, obj)?;
     // A broken file must never take the renderer down: a panic inside a third-party parser becomes
     // an error naming the shape.
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| loader(obj))) {

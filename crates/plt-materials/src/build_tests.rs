@@ -1,9 +1,6 @@
 //! Plugin construction from scene objects: registry, shared references, textures from files,
 //! errors naming the plugin and the location.
 
-// plt-xml hands out `Arc<Object>` (not Sync by design); tests build objects the same way.
-#![allow(clippy::arc_with_non_send_sync)]
-
 use crate::{build_bsdf, is_known_bsdf, is_known_texture, Bsdf, BsdfContext, BuildCache, Texture};
 use glam::{Vec2, Vec3};
 use plt_image::Image;

@@ -6,6 +6,7 @@ use crate::integrators::is_known_integrator;
 use crate::rfilters::RFILTERS;
 use crate::sampler::SAMPLER_TYPES;
 use crate::sensors::SENSORS;
+use plt_xml::plugins::is_registered;
 use plt_xml::{Object, ObjectKind, Value};
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -15,13 +16,11 @@ pub fn is_known_plugin(kind: ObjectKind, plugin_type: &str) -> bool {
     match kind {
         ObjectKind::Scene => true,
         ObjectKind::Integrator => is_known_integrator(plugin_type),
-        ObjectKind::Sensor => SENSORS.iter().any(|(n, _)| *n == plugin_type),
-        ObjectKind::Film => FILMS.iter().any(|(n, _)| *n == plugin_type),
+        ObjectKind::Sensor => is_registered(SENSORS, plugin_type),
+        ObjectKind::Film => is_registered(FILMS, plugin_type),
         ObjectKind::Sampler => SAMPLER_TYPES.contains(&plugin_type),
-        ObjectKind::RFilter => RFILTERS.iter().any(|(n, _)| *n == plugin_type),
-        ObjectKind::Shape => plt_geometry::SHAPE_TYPES
-            .iter()
-            .any(|(n, _)| *n == plugin_type),
+        ObjectKind::RFilter => is_registered(RFILTERS, plugin_type),
+        ObjectKind::Shape => is_registered(plt_geometry::SHAPE_TYPES, plugin_type),
         ObjectKind::Bsdf => plt_materials::is_known_bsdf(plugin_type),
         ObjectKind::Texture => plt_materials::is_known_texture(plugin_type),
         ObjectKind::Emitter => crate::emitters::is_known_emitter(plugin_type),

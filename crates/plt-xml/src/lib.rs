@@ -34,6 +34,7 @@ mod build;
 mod error;
 mod expand;
 mod location;
+pub mod plugins;
 mod properties;
 mod raw;
 mod subst;

@@ -22,7 +22,7 @@ const SCENE: &str = r#"<?xml version="1.0"?>
     <integrator type="path"><integer name="maxDepth" value="4"/></integrator>
     <sensor type="perspective">
         <float name="fov" value="60"/>
-        <transform name="toWorld"><lookat origin="0, 0, 3.5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <transform name="toWorld"><lookat origin="0, 0, 1.5" target="0, 0, 0" up="0, 1, 0"/></transform>
         <sampler type="independent"><integer name="sampleCount" value="$spp"/></sampler>
         <film type="hdrfilm">
             <integer name="width" value="16"/><integer name="height" value="16"/>

@@ -166,7 +166,7 @@ pub const BSDF_PLUGINS: &[(&str, BsdfConstructor)] =
 
 /// True when plt implements `<bsdf type="...">`.
 pub fn is_known_bsdf(plugin_type: &str) -> bool {
-    BSDF_PLUGINS.iter().any(|(n, _)| *n == plugin_type)
+    plt_xml::plugins::is_registered(BSDF_PLUGINS, plugin_type)
 }
 
 /// Builds a `<bsdf>` (shared: an object referenced several times is built once). An
@@ -182,24 +182,7 @@ pub fn build_bsdf(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     if let Some(b) = cache.bsdfs.get(&key) {
         return Ok(b.clone());
     }
-    let ctor = BSDF_PLUGINS
-        .iter()
-        .find(|(n, _)| *n == obj.plugin_type)
-        .map(|(_, c)| *c)
-        .ok_or_else(|| {
-            Error::at(
-                &obj.location,
-                format!(
-                    "unsupported bsdf type \"{}\" (plt implements: {})",
-                    obj.plugin_type,
-                    BSDF_PLUGINS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )
-        })?;
+    let ctor = plt_xml::plugins::constructor(BSDF_PLUGINS, obj)?;
     let b = ctor(obj, cache)?;
     cache.bsdfs.insert(key, b.clone());
     Ok(b)

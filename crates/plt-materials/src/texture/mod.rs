@@ -107,7 +107,7 @@ pub const TEXTURE_PLUGINS: &[(&str, TextureConstructor)] = &[
 
 /// True when plt implements `<texture type="...">`.
 pub fn is_known_texture(plugin_type: &str) -> bool {
-    TEXTURE_PLUGINS.iter().any(|(n, _)| *n == plugin_type)
+    plt_xml::plugins::is_registered(TEXTURE_PLUGINS, plugin_type)
 }
 
 /// Builds a `<texture>` (shared: an object referenced twice is built once).
@@ -122,24 +122,7 @@ pub fn build_texture(obj: &Object, cache: &mut BuildCache) -> Result<Texture> {
     if let Some(t) = cache.textures.get(&key) {
         return Ok(t.clone());
     }
-    let ctor = TEXTURE_PLUGINS
-        .iter()
-        .find(|(n, _)| *n == obj.plugin_type)
-        .map(|(_, c)| *c)
-        .ok_or_else(|| {
-            Error::at(
-                &obj.location,
-                format!(
-                    "unsupported texture type \"{}\" (plt implements: {})",
-                    obj.plugin_type,
-                    TEXTURE_PLUGINS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )
-        })?;
+    let ctor = plt_xml::plugins::constructor(TEXTURE_PLUGINS, obj)?;
     let t = ctor(obj, cache)?;
     cache.textures.insert(key, t.clone());
     Ok(t)

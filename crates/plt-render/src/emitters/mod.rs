@@ -393,7 +393,7 @@ pub const EMITTER_PLUGINS: &[(&str, EmitterConstructor)] = &[
 
 /// True when plt implements `<emitter type="...">`.
 pub fn is_known_emitter(plugin_type: &str) -> bool {
-    EMITTER_PLUGINS.iter().any(|(n, _)| *n == plugin_type)
+    plt_xml::plugins::is_registered(EMITTER_PLUGINS, plugin_type)
 }
 
 /// Builds one `<emitter>`; an unimplemented type is an error naming it and its location.
@@ -402,24 +402,7 @@ pub fn build_emitter(
     ctx: &EmitterBuildContext,
     cache: &mut BuildCache,
 ) -> Result<Emitter> {
-    let ctor = EMITTER_PLUGINS
-        .iter()
-        .find(|(n, _)| *n == obj.plugin_type)
-        .map(|(_, c)| *c)
-        .ok_or_else(|| {
-            Error::at(
-                &obj.location,
-                format!(
-                    "unsupported emitter type \"{}\" (plt implements: {})",
-                    obj.plugin_type,
-                    EMITTER_PLUGINS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )
-        })?;
+    let ctor = plt_xml::plugins::constructor(EMITTER_PLUGINS, obj)?;
     if ctx.shape.is_some() && obj.plugin_type != "area" {
         return Err(Error::at(
             &obj.location,

@@ -56,17 +56,7 @@ pub const FILMS: &[(&str, Constructor)] =
 impl Film {
     /// Builds a film from a `<film>` object (with its nested `<rfilter>`, if any).
     pub fn from_object(obj: &Object) -> Result<Self> {
-        match FILMS.iter().find(|(n, _)| *n == obj.plugin_type) {
-            Some((_, make)) => make(obj),
-            None => Err(Error::at(
-                &obj.location,
-                format!(
-                    "unsupported film type \"{}\" (supported: {})",
-                    obj.plugin_type,
-                    FILMS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
-                ),
-            )),
-        }
+        plt_xml::plugins::constructor(FILMS, obj)?(obj)
     }
 
     /// Mitsuba 0.6's default film: a 768×576 hdrfilm with a gaussian filter.

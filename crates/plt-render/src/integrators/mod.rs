@@ -9,7 +9,7 @@ pub mod path;
 
 pub use path::PathSettings;
 
-use plt_xml::{Error, Object, Result};
+use plt_xml::{Object, Result};
 
 /// The integrator of a scene and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,25 +39,11 @@ pub const INTEGRATORS: &[(&str, Constructor)] = &[
 
 /// True when plt implements `<integrator type="...">`.
 pub fn is_known_integrator(plugin_type: &str) -> bool {
-    INTEGRATORS.iter().any(|(n, _)| *n == plugin_type)
+    plt_xml::plugins::is_registered(INTEGRATORS, plugin_type)
 }
 
 impl IntegratorSettings {
     pub fn from_object(obj: &Object) -> Result<Self> {
-        match INTEGRATORS.iter().find(|(n, _)| *n == obj.plugin_type) {
-            Some((_, make)) => make(obj),
-            None => Err(Error::at(
-                &obj.location,
-                format!(
-                    "unsupported integrator type \"{}\" (supported: {})",
-                    obj.plugin_type,
-                    INTEGRATORS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-        }
+        plt_xml::plugins::constructor(INTEGRATORS, obj)?(obj)
     }
 }

@@ -34,7 +34,7 @@ pub use mitchell::Mitchell;
 pub use r#box::BoxFilter;
 pub use tent::Tent;
 
-use plt_xml::{Error, Object, Properties, Result};
+use plt_xml::{Object, Properties, Result};
 
 /// A reconstruction filter (closed set; `match` dispatch on the hot path).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,21 +73,7 @@ pub const RFILTERS: &[(&str, Constructor)] = &[
 impl RFilter {
     /// Builds a filter from an `<rfilter>` object.
     pub fn from_object(obj: &Object) -> Result<Self> {
-        match RFILTERS.iter().find(|(name, _)| *name == obj.plugin_type) {
-            Some((_, make)) => make(&obj.props),
-            None => Err(Error::at(
-                &obj.location,
-                format!(
-                    "unknown rfilter type \"{}\" (expected one of {})",
-                    obj.plugin_type,
-                    RFILTERS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-        }
+        plt_xml::plugins::constructor(RFILTERS, obj)?(&obj.props)
     }
 
     /// The radius in pixels beyond which the filter is zero.

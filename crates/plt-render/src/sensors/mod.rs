@@ -15,7 +15,7 @@ pub mod perspective;
 pub mod thinlens;
 
 use glam::{Mat4, Vec2, Vec3};
-use plt_xml::{Error, Object, Result};
+use plt_xml::{Object, Result};
 
 /// A camera ray: origin, unit direction and the valid parametric range (near and far clip planes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,21 +63,7 @@ pub const SENSORS: &[(&str, Constructor)] = &[
 impl Camera {
     /// Builds the camera of a `<sensor>` for a film of `resolution` (full width, height) pixels.
     pub fn from_object(obj: &Object, resolution: Vec2) -> Result<Self> {
-        match SENSORS.iter().find(|(n, _)| *n == obj.plugin_type) {
-            Some((_, make)) => make(obj, resolution),
-            None => Err(Error::at(
-                &obj.location,
-                format!(
-                    "unsupported sensor type \"{}\" (supported: {})",
-                    obj.plugin_type,
-                    SENSORS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-        }
+        plt_xml::plugins::constructor(SENSORS, obj)?(obj, resolution)
     }
 
     /// The point on the z = 1 plane of camera space seen through film position `film` (pixels).
