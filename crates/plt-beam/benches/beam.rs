@@ -1,0 +1,66 @@
+//! Per-call cost of the beam math that bdpt_plt will run per vertex and wavelength:
+//! `cargo bench -p plt-beam`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use glam::{DMat2, DVec2, DVec3};
+use num_complex::Complex64;
+use plt_beam::{DiskGaussian, EnvelopeSampler, Fresnel, GaussianSurface, LobeGeometry};
+use std::f64::consts::TAU;
+use std::hint::black_box;
+
+fn envelope(c: &mut Criterion) {
+    let surf = GaussianSurface {
+        q_m: 0.1e-6,
+        sigma_s2_m2: 1e-12,
+    };
+    // σ²_min = (15 nm)², the default global bound of plt-spec §3.
+    let w = surf.envelope_w(2.25e-16);
+    let geom = LobeGeometry::reflection(TAU / 500e-9, DVec2::new(0.3, 0.2));
+    let smp = EnvelopeSampler::from_envelope(w, &geom, false);
+    c.bench_function("EnvelopeSampler::from_envelope", |b| {
+        b.iter(|| EnvelopeSampler::from_envelope(black_box(w), black_box(&geom), false))
+    });
+    c.bench_function("EnvelopeSampler::sample", |b| {
+        b.iter(|| smp.sample(black_box(DVec2::new(0.31, 0.77))))
+    });
+    c.bench_function("EnvelopeSampler::pdf", |b| {
+        b.iter(|| smp.pdf(black_box(DVec3::new(0.1, 0.2, 0.97))))
+    });
+}
+
+fn disk_mass(c: &mut Criterion) {
+    for (name, cov) in [
+        ("disk_mass wide envelope", DMat2::IDENTITY * 20.0),
+        ("disk_mass lobe sigma 0.2", DMat2::IDENTITY * 0.04),
+        (
+            "disk_mass anisotropic",
+            DMat2::from_diagonal(DVec2::new(0.0025, 0.0004)),
+        ),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| DiskGaussian::new(black_box(DVec2::new(0.3, 0.1)), cov).disk_mass())
+        });
+    }
+}
+
+fn fresnel(c: &mut Criterion) {
+    let gold = Complex64::new(0.2, 3.0);
+    let glass = Complex64::new(1.5, 0.0);
+    c.bench_function("Fresnel::new conductor", |b| {
+        b.iter(|| Fresnel::new(black_box(0.5), 1.0, gold))
+    });
+    c.bench_function("Fresnel reflection Jones to Mueller", |b| {
+        b.iter(|| {
+            Fresnel::new(black_box(0.5), 1.0, glass)
+                .reflection_jones()
+                .to_mueller()
+        })
+    });
+    c.bench_function("Mueller::decompose", |b| {
+        let m = Fresnel::new(0.5, 1.0, glass).reflection_mueller();
+        b.iter(|| black_box(&m).decompose())
+    });
+}
+
+criterion_group!(benches, envelope, disk_mass, fresnel);
+criterion_main!(benches);
