@@ -1,7 +1,9 @@
 //! plt-render: cameras, films, reconstruction filters, samplers, scene construction and the
 //! integrators of plt.
 //!
-//! ```ignore
+//! ```no_run
+//! # fn main() -> anyhow::Result<()> {
+//! # let (path, out) = (std::path::Path::new("scene.xml"), std::path::Path::new("scene.exr"));
 //! let tree = plt_xml::load_file(path, &Default::default())?;
 //! let scene = plt_render::Scene::build(&tree)?;          // every unsupported plugin in one error
 //! for w in &scene.warnings { eprintln!("warning: {w}"); } // unused properties with file:line
@@ -9,6 +11,8 @@
 //!     eprintln!("{}/{} tiles", p.tiles_done, p.tiles_total);
 //! })?;
 //! plt_image::write_exr(out, &result.image)?;
+//! # Ok(())
+//! # }
 //! ```
 //!
 //! Modules by concept, plugin files named after their XML `type`: [`sensors`] (perspective,
