@@ -19,7 +19,7 @@
 
 use crate::expand::{check_attrs, required};
 use crate::raw::Element;
-use crate::values::{parse_f64, parse_list, parse_xyz, tokens};
+use crate::values::{parse_finite, parse_list, parse_xyz, tokens};
 use crate::{Error, Result};
 use glam::{DMat3, DMat4, DVec3};
 
@@ -46,7 +46,7 @@ pub(crate) fn parse_transform(el: &Element) -> Result<DMat4> {
             }
             "rotate" => {
                 check_attrs(op, &["x", "y", "z", "value", "angle"])?;
-                let angle = parse_f64(required(op, "angle")?, &what, &op.location)?;
+                let angle = parse_finite(required(op, "angle")?, &what, &op.location)?;
                 let mut axis_el = op.clone();
                 axis_el.attrs.retain(|(k, _)| k != "angle");
                 let axis = parse_xyz(&axis_el, Some(0.0))?;
@@ -75,7 +75,7 @@ pub(crate) fn parse_transform(el: &Element) -> Result<DMat4> {
                         ))
                     }
                     (Some(v), false) if tokens(v).len() == 1 => {
-                        DVec3::splat(parse_f64(v, &what, &op.location)?)
+                        DVec3::splat(parse_finite(v, &what, &op.location)?)
                     }
                     _ => parse_xyz(op, Some(1.0))?,
                 };

@@ -33,6 +33,20 @@ pub(crate) fn parse_f64(text: &str, what: &str, loc: &Location) -> Result<f64> {
     })
 }
 
+/// A number that must be finite: colours, spectra, points, vectors and transform components
+/// (`<float>` itself may be `inf`; its plugin decides). An `inf` or `nan` there is always a mistake
+/// that would otherwise surface as black or dropped pixels far from its cause.
+pub(crate) fn parse_finite(text: &str, what: &str, loc: &Location) -> Result<f64> {
+    let v = parse_f64(text, what, loc)?;
+    if !v.is_finite() {
+        return Err(Error::at(
+            loc,
+            format!("{what}: \"{}\" is not a finite number", text.trim()),
+        ));
+    }
+    Ok(v)
+}
+
 pub(crate) fn parse_i64(text: &str, what: &str, loc: &Location) -> Result<i64> {
     text.trim().parse::<i64>().map_err(|_| {
         Error::at(
@@ -66,7 +80,7 @@ pub(crate) fn parse_list(text: &str, n: usize, what: &str, loc: &Location) -> Re
             ),
         ));
     }
-    t.iter().map(|s| parse_f64(s, what, loc)).collect()
+    t.iter().map(|s| parse_finite(s, what, loc)).collect()
 }
 
 /// Three components from `x`/`y`/`z` attributes (each defaulting to `default`, or required when
@@ -87,7 +101,7 @@ pub(crate) fn parse_xyz(el: &Element, default: Option<f64>) -> Result<DVec3> {
     let mut c = [0.0; 3];
     for (i, a) in ["x", "y", "z"].into_iter().enumerate() {
         c[i] = match (el.attr(a), default) {
-            (Some(t), _) => parse_f64(t, &format!("{what} attribute \"{a}\""), &el.location)?,
+            (Some(t), _) => parse_finite(t, &format!("{what} attribute \"{a}\""), &el.location)?,
             (None, Some(d)) => d,
             (None, None) => {
                 return Err(Error::at(
@@ -147,11 +161,11 @@ pub(crate) fn parse_rgb(el: &Element, in_emitter: bool) -> Result<SpectrumValue>
                 })?;
             [(n >> 16) & 0xff, (n >> 8) & 0xff, n & 0xff].map(|c| c as f64 / 255.0)
         }
-        [v] => [parse_f64(v, &what, &el.location)?; 3],
+        [v] => [parse_finite(v, &what, &el.location)?; 3],
         [r, g, b] => [
-            parse_f64(r, &what, &el.location)?,
-            parse_f64(g, &what, &el.location)?,
-            parse_f64(b, &what, &el.location)?,
+            parse_finite(r, &what, &el.location)?,
+            parse_finite(g, &what, &el.location)?,
+            parse_finite(b, &what, &el.location)?,
         ],
         _ => {
             return Err(Error::at(
@@ -201,7 +215,7 @@ pub(crate) fn parse_spectrum(el: &Element, in_emitter: bool) -> Result<SpectrumV
             if let [v] = t.as_slice() {
                 if !v.contains(':') {
                     return Ok(SpectrumValue::Constant {
-                        value: parse_f64(v, &what, loc)?,
+                        value: parse_finite(v, &what, loc)?,
                         intent: intent(el, in_emitter)?,
                     });
                 }

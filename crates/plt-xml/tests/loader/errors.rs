@@ -46,6 +46,30 @@ fn unparsable_numbers_name_property_text_and_place() {
 }
 
 #[test]
+fn non_finite_colours_points_and_transforms_are_errors() {
+    for (xml, text) in [
+        ("<rgb name=\"c\" value=\"inf, 1, 1\"/>", "\"inf\""),
+        ("<spectrum name=\"c\" value=\"nan\"/>", "\"nan\""),
+        ("<point name=\"p\" x=\"1\" y=\"inf\" z=\"0\"/>", "\"inf\""),
+        ("<vector name=\"v\" value=\"0, NaN, 1\"/>", "\"NaN\""),
+        (
+            "<transform name=\"t\"><scale value=\"inf\"/></transform>",
+            "\"inf\"",
+        ),
+    ] {
+        let m = error(&scene(xml));
+        assert_error(&m, 2, &[text, "not a finite number"]);
+    }
+    // A bare <float> may be infinite (a far clipping plane, say): its plugin decides.
+    assert!(plt_xml::load_str(
+        &scene("<float name=\"farClip\" value=\"inf\"/>"),
+        std::path::Path::new("test.xml"),
+        &Default::default()
+    )
+    .is_ok());
+}
+
+#[test]
 fn missing_attributes() {
     let m = error(&scene("<shape/>"));
     assert_error(&m, 2, &["<shape>", "\"type\""]);
