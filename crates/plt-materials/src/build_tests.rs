@@ -13,17 +13,7 @@ fn loc() -> Location {
 }
 
 fn object(kind: ObjectKind, ty: &str, props: Vec<(&str, Value)>) -> Arc<Object> {
-    let mut p = Properties::new(ty, loc());
-    for (n, v) in props {
-        p.insert(Property::new(n, v, loc())).unwrap();
-    }
-    Arc::new(Object {
-        kind,
-        plugin_type: ty.into(),
-        id: None,
-        props: p,
-        location: loc(),
-    })
+    Object::build(kind, ty, loc(), props).unwrap()
 }
 
 fn rgb(v: [f64; 3]) -> Value {

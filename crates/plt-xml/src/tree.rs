@@ -1,4 +1,4 @@
-use crate::{Location, Properties, Value};
+use crate::{Location, Properties, Property, Result, Value};
 use glam::DMat4;
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -65,6 +65,29 @@ pub struct Object {
     pub id: Option<String>,
     pub props: Properties,
     pub location: Location,
+}
+
+impl Object {
+    /// An object made in code rather than parsed (tests, scenes built programmatically): the object
+    /// and each of its properties at `location`. A repeated property name is an error, as in a file.
+    pub fn build<'a>(
+        kind: ObjectKind,
+        plugin_type: &str,
+        location: Location,
+        props: impl IntoIterator<Item = (&'a str, Value)>,
+    ) -> Result<Arc<Object>> {
+        let mut p = Properties::new(plugin_type, location.clone());
+        for (name, value) in props {
+            p.insert(Property::new(name, value, location.clone()))?;
+        }
+        Ok(Arc::new(Object {
+            kind,
+            plugin_type: plugin_type.to_string(),
+            id: None,
+            props: p,
+            location,
+        }))
+    }
 }
 
 /// How an RGB or single-valued spectrum is to be upsampled (pbrt's spectrum intents).

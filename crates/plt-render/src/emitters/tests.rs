@@ -9,7 +9,7 @@ use glam::{DMat4, DVec3, Mat3};
 use plt_geometry::{Disk, ShapeGeometry, Sphere, TriangleMesh};
 use plt_image::Image;
 use plt_spectrum::named::d65;
-use plt_xml::{Location, Property, Value};
+use plt_xml::{Location, Value};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f32::consts::PI;
@@ -454,17 +454,7 @@ fn loc() -> Location {
 }
 
 fn object(kind: ObjectKind, ty: &str, props: Vec<(&str, Value)>) -> Arc<Object> {
-    let mut p = Properties::new(ty, loc());
-    for (n, v) in props {
-        p.insert(Property::new(n, v, loc())).unwrap();
-    }
-    Arc::new(Object {
-        kind,
-        plugin_type: ty.into(),
-        id: None,
-        props: p,
-        location: loc(),
-    })
+    Object::build(kind, ty, loc(), props).unwrap()
 }
 
 #[test]
