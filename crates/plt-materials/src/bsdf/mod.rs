@@ -36,16 +36,37 @@ pub struct BsdfContext<'a, const N: usize> {
     /// Surface texture coordinates (for textured parameters).
     pub uv: Vec2,
     pub wl: &'a SampledWavelengths<N>,
+    /// Radiance (camera paths) or importance (light paths): decides the η² factor on refraction.
     pub mode: TransportMode,
+    /// ∂p/∂u and ∂p/∂v in the local shading frame (not normalised): the frame that `bumpmap`
+    /// perturbs and that anisotropic roughness follows (`+x` is along ∂p/∂u by construction).
+    pub dpdu: Vec3,
+    pub dpdv: Vec3,
 }
 
 impl<'a, const N: usize> BsdfContext<'a, N> {
+    /// A radiance query at `uv` with unit tangents along the local `x` and `y` axes.
     pub fn new(uv: Vec2, wl: &'a SampledWavelengths<N>) -> Self {
         BsdfContext {
             uv,
             wl,
             mode: TransportMode::Radiance,
+            dpdu: Vec3::X,
+            dpdv: Vec3::Y,
         }
+    }
+
+    /// The same query for the given transport mode.
+    pub fn with_mode(mut self, mode: TransportMode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// The same query with the surface's tangents (local shading frame).
+    pub fn with_tangents(mut self, dpdu: Vec3, dpdv: Vec3) -> Self {
+        self.dpdu = dpdu;
+        self.dpdv = dpdv;
+        self
     }
 }
 
@@ -147,6 +168,17 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(_) => BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION,
             Bsdf::TwoSided(b) => b.front.flags() | b.back.flags(),
+        }
+    }
+
+    /// True when the BSDF scatters all incident energy at every angle (albedo exactly 1): the
+    /// smooth `dielectric` and `thindielectric` with unit `specularReflectance` and
+    /// `specularTransmittance`, `null`, and wrappers of lossless BSDFs only. `plt chi2` checks that
+    /// these have albedo 1 and all others albedo ≤ 1.
+    pub fn is_lossless(&self) -> bool {
+        match self {
+            Bsdf::Diffuse(_) => false,
+            Bsdf::TwoSided(b) => b.front.is_lossless() && b.back.is_lossless(),
         }
     }
 
