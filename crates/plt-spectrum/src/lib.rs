@@ -9,6 +9,7 @@
 //! * Colorimetry: CIE 1931 2° matching functions ([`cie`]), [`to_xyz`] (normalised so that a
 //!   constant spectrum of 1 has Y = 1), [`xyz_to_linear_srgb`].
 //! * RGB → spectrum by Jakob & Hanika 2019 ([`rgb`]), from a table generated at build time.
+//! * [`ior`]: indices of refraction by name (Mitsuba 0.6's dielectric media, measured conductors).
 //! * [`blackbody`] (Planck's law in W·m⁻²·sr⁻¹·nm⁻¹, Mitsuba 0.6's `<blackbody>` unit), and
 //!   [`named()`] spectra (`"d65"`).
 //!
@@ -16,6 +17,7 @@
 
 pub mod blackbody;
 pub mod cie;
+pub mod ior;
 pub mod named;
 pub mod rgb;
 mod sampled;

@@ -1,6 +1,5 @@
-//! Named and tabulated spectra: CIE standard illuminant D65, and [`named`] look-up.
-//!
-//! Later issues add the conductor IOR tables (η, k) here, next to [`named`].
+//! Named and tabulated spectra: CIE standard illuminant D65, and [`named`] look-up. The
+//! conductor IOR tables (η, k) are in [`crate::ior`].
 
 use crate::cie::{lerp_table, TABLE_LEN, TABLE_STEP_NM};
 use crate::{Spectrum, CIE_Y_INTEGRAL, LAMBDA_MIN_NM};
@@ -76,9 +75,7 @@ pub fn d65(lambda_nm: f32) -> f32 {
 }
 
 /// A spectrum by name (case-insensitive): `"d65"`. `None` for unknown names.
-///
-/// Hook: the conductor IOR tables (`"Au"`, `"Cu"`, … as η and k pairs) arrive with a later
-/// issue as a sibling function; plain named spectra stay here.
+/// (Conductor indices are pairs of spectra: [`crate::ior::conductor`].)
 pub fn named(name: &str) -> Option<Spectrum> {
     match name.to_ascii_lowercase().as_str() {
         "d65" | "cie-d65" | "stdillum-d65" => Some(Spectrum::d65()),
