@@ -28,6 +28,9 @@
 pub mod bsdf;
 mod cache;
 pub mod frame;
+pub mod fresnel;
+pub mod math;
+pub mod microfacet;
 pub mod sampling;
 mod spectrum_value;
 pub mod texture;
