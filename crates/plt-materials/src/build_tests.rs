@@ -96,13 +96,10 @@ fn defaults_and_diffuse_reflectance_alias() {
 #[test]
 fn unknown_plugins_are_errors_naming_type_and_location() {
     let mut cache = BuildCache::new();
-    let err = build_bsdf(&object(ObjectKind::Bsdf, "plastic", vec![]), &mut cache)
+    let err = build_bsdf(&object(ObjectKind::Bsdf, "irawan", vec![]), &mut cache)
         .unwrap_err()
         .to_string();
-    assert!(
-        err.contains("plastic") && err.contains("scene.xml"),
-        "{err}"
-    );
+    assert!(err.contains("irawan") && err.contains("scene.xml"), "{err}");
     let t = object(ObjectKind::Texture, "wireframe", vec![]);
     let d = object(
         ObjectKind::Bsdf,
@@ -113,7 +110,12 @@ fn unknown_plugins_are_errors_naming_type_and_location() {
     assert!(err.contains("wireframe"), "{err}");
     let none = object(ObjectKind::Bsdf, "twosided", vec![]);
     assert!(build_bsdf(&none, &mut cache).is_err());
-    assert!(is_known_bsdf("diffuse") && is_known_bsdf("twosided") && !is_known_bsdf("plastic"));
+    assert!(
+        is_known_bsdf("diffuse")
+            && is_known_bsdf("twosided")
+            && is_known_bsdf("plastic")
+            && !is_known_bsdf("irawan")
+    );
     assert!(
         is_known_texture("bitmap")
             && is_known_texture("checkerboard")

@@ -56,6 +56,12 @@ pub fn erf_inv(x: f32) -> f32 {
     y
 }
 
+/// Mirror reflection about the shading normal: `(−x, −y, z)`.
+#[inline]
+pub fn mirror(w: Vec3) -> Vec3 {
+    Vec3::new(-w.x, -w.y, w.z)
+}
+
 /// Mirror reflection of `wi` about `m` (both unit; the result points to the same side of `m`).
 #[inline]
 pub fn reflect(wi: Vec3, m: Vec3) -> Vec3 {

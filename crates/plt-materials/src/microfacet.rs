@@ -5,10 +5,12 @@
 //!
 //! * `alpha` is the Beckmann RMS slope; Phong converts it to the exponent `2/α² − 2` (Walter et
 //!   al. 2007) so that one `alpha` looks alike in all three models. 0.6 clamps `alpha` to ≥ 1e-4.
-//! * G1 is Mitsuba 0.6's: exact Smith for GGX; for Beckmann (and Phong, which uses the Beckmann
-//!   form with its `alpha`) the rational approximation (< 0.35 % error) of the Smith integral.
-//!   With visible-normal sampling the pdf carries that same G1, so `sample` and `pdf` agree to the
-//!   approximation's error — below what a χ² test with 10⁶ samples detects.
+//! * G1 in `g1`/`g` (what the BSDFs evaluate) is Mitsuba 0.6's: exact Smith for GGX; for
+//!   Beckmann (and Phong, which uses the Beckmann form with its `alpha`) the rational
+//!   approximation (< 0.35 % error) of the Smith integral. The visible-normal *pdf* uses the exact
+//!   Smith G1 of the distribution the sampler draws from, so `sample` and `pdf` agree exactly
+//!   (0.6 uses the approximation there too, a 0.35 % mismatch that a χ² test with 10⁶ samples in
+//!   a narrow lobe detects).
 //! * Visible normals (`sampleVisible`, default true; never for Phong) are sampled exactly: GGX
 //!   by the hemisphere-section construction of Heitz 2018, Beckmann by inverting the CDF of the
 //!   visible slope marginal (Newton steps safeguarded by bisection, in the erf domain).
@@ -21,7 +23,7 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// Which distribution (Mitsuba's `distribution` parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MicrofacetType {
     Beckmann,
     Ggx,
@@ -203,13 +205,29 @@ impl Microfacet {
         }
     }
 
-    /// The density of visible normals, G1(wi, m) |wi·m| D(m) / |wi.z|.
+    /// The density of visible normals, G1(wi, m) |wi·m| D(m) / |wi.z| with the exact G1.
     #[inline]
     fn pdf_visible(&self, wi: Vec3, m: Vec3) -> f32 {
         if wi.z == 0.0 {
             return 0.0;
         }
-        self.g1(wi, m) * wi.dot(m).abs() * self.d(m) / wi.z.abs()
+        self.g1_exact(wi, m) * wi.dot(m).abs() * self.d(m) / wi.z.abs()
+    }
+
+    /// Smith's exact G1 = 1/(1 + Λ): for Beckmann Λ(a) = (erf(a) − 1)/2 + e^{−a²}/(2a√π) with
+    /// a = 1/(α tan θ); GGX's [`Microfacet::g1`] is already exact.
+    pub fn g1_exact(&self, v: Vec3, m: Vec3) -> f32 {
+        if self.kind == MicrofacetType::Ggx || v.dot(m) * v.z <= 0.0 {
+            return self.g1(v, m);
+        }
+        let sin = (1.0 - v.z * v.z).max(0.0).sqrt();
+        let tan = (sin / v.z).abs();
+        if tan == 0.0 {
+            return 1.0;
+        }
+        let a = 1.0 / (self.projected_alpha(v) * tan);
+        let lambda = 0.5 * (erf(a) - 1.0) + (-a * a).exp() / (2.0 * a * PI.sqrt());
+        1.0 / (1.0 + lambda.max(0.0))
     }
 
     /// All normals, with density D(m) m.z.
@@ -550,6 +568,24 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn rational_g1_approximates_the_exact_one() {
+        // 0.6's rational Beckmann G1 is within 0.35 % of Smith's exact form (its documented
+        // accuracy), at every angle and roughness.
+        for alpha in [0.05f32, 0.3, 1.0] {
+            let d = Microfacet::new(MicrofacetType::Beckmann, alpha, alpha, true);
+            for i in 1..200 {
+                let c = i as f32 / 200.0;
+                let v = Vec3::new((1.0 - c * c).sqrt(), 0.0, c);
+                let (g, e) = (d.g1(v, Vec3::Z), d.g1_exact(v, Vec3::Z));
+                assert!(
+                    (g - e).abs() <= 0.0035 * e + 1e-6,
+                    "α {alpha} cos {c}: {g} vs {e}"
+                );
             }
         }
     }

@@ -7,6 +7,7 @@
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `reflectance` (or `diffuseReflectance`) | spectrum or texture | 0.5 | albedo ρ |
+//! | `ensureEnergyConservation` | boolean | true | scale ρ down (with a warning) where it exceeds 1 |
 //!
 //! ```xml
 //! <bsdf type="diffuse">
@@ -14,7 +15,8 @@
 //! </bsdf>
 //! ```
 
-use super::{Bsdf, BsdfContext, BsdfFlags, BsdfSample};
+use super::params::EnergyConservation;
+use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::sampling::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
 use crate::texture::{texture_param, Texture};
 use crate::BuildCache;
@@ -28,14 +30,9 @@ pub struct Diffuse {
     pub reflectance: Texture,
 }
 
-impl Diffuse {
+impl BsdfModel for Diffuse {
     #[inline]
-    pub fn eval<const N: usize>(
-        &self,
-        wi: Vec3,
-        wo: Vec3,
-        ctx: &BsdfContext<N>,
-    ) -> SampledSpectrum<N> {
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
@@ -43,7 +40,7 @@ impl Diffuse {
     }
 
     #[inline]
-    pub fn sample<const N: usize>(
+    fn sample<const N: usize>(
         &self,
         wi: Vec3,
         _u: f32,
@@ -69,11 +66,15 @@ impl Diffuse {
     }
 
     #[inline]
-    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, _ctx: &BsdfContext<N>) -> f32 {
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, _ctx: &BsdfContext<N>) -> f32 {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
         cosine_hemisphere_pdf(wo.z)
+    }
+
+    fn flags(&self) -> BsdfFlags {
+        BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION
     }
 }
 
@@ -86,6 +87,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         "diffuseReflectance"
     };
     let reflectance = texture_param(props, name, 0.5, cache)?;
+    let reflectance = EnergyConservation::new(obj)?.check(reflectance, name, 1.0, cache);
     Ok(Bsdf::Diffuse(Diffuse { reflectance }))
 }
 

@@ -3,19 +3,63 @@
 //! * `wi` is the direction towards the viewer / the previous path vertex, `wo` the scattered
 //!   direction; both point away from the surface and are unit vectors.
 //! * [`Bsdf::eval`] returns `f(wi, wo)` **without** the cosine factor (Mitsuba's `eval`
-//!   includes it; plt does not).
-//! * [`Bsdf::sample`] returns `wo`, `f`, and the solid-angle `pdf` (for a delta lobe: `f` and
-//!   `pdf` carry the same delta, so `f / pdf` is the weight and `pdf` is only a MIS number).
-//! * [`Bsdf::pdf`] is the density [`Bsdf::sample`] would produce `wo` with.
+//!   includes it; plt does not). It is 0 for delta lobes.
+//! * [`Bsdf::sample`] returns `wo`, `f`, and the solid-angle `pdf`. For a non-delta sample `f`
+//!   and `pdf` are exactly what `eval` and `pdf` give for that `wo` (all lobes summed, as MIS
+//!   needs); for a delta lobe `f` and `pdf` carry the same delta, so the sample weight is
+//!   `f·|cos θo| / pdf` and `pdf` is only a MIS number (the lobe's selection probability).
+//! * [`Bsdf::pdf`] is the density of the non-delta part of [`Bsdf::sample`]; with delta lobes
+//!   present it integrates to 1 − P(delta).
+//! * `u` chooses a lobe (reused, remapped to [0, 1), by wrappers), `u2` the direction within it.
+//! * [`TransportMode`]: refraction scales radiance by 1/η² (η = the index ratio across the
+//!   interface along `wo`), importance not (Veach 1997, §5.2; Mitsuba 0.6's `ERadiance`). The
+//!   shading-normal correction of light paths belongs to the integrator (as in Mitsuba 0.6).
 //!
-//! [`Bsdf`] is a closed enum dispatched with `match`; the plugins live in one file each
-//! ([`diffuse`], [`twosided`]) and are registered in [`BSDF_PLUGINS`].
+//! Semantics, parameter names and defaults are Mitsuba 0.6's (the documentation block of each
+//! `src/bsdfs/*.cpp`); each plugin's file documents them with an XML example, and notes where plt
+//! deliberately differs. One file per plugin, named by its XML `type`; the list in
+//! [`bsdf_plugins!`] generates the closed enum [`Bsdf`], its `match` dispatch and the plugin table
+//! [`BSDF_PLUGINS`], so a plugin touches its own file and one line here.
+//!
+//! | type | file | model |
+//! |---|---|---|
+//! | `diffuse` | [`diffuse`] | Lambertian |
+//! | `roughdiffuse` | [`roughdiffuse`] | Oren–Nayar |
+//! | `difftrans` | [`difftrans`] | Lambertian transmission |
+//! | `null` | [`null`] | invisible (pass-through) |
+//! | `conductor`, `roughconductor` | [`conductor`], [`roughconductor`] | measured metals, smooth / microfacet |
+//! | `dielectric`, `roughdielectric`, `thindielectric` | [`dielectric`], [`roughdielectric`], [`thindielectric`] | glass |
+//! | `plastic`, `roughplastic` | [`plastic`], [`roughplastic`] | dielectric coat over diffuse |
+//! | `coating`, `roughcoating` | [`coating`], [`roughcoating`] | dielectric coat over any BSDF |
+//! | `phong`, `ward` | [`phong`], [`ward`] | empirical glossy + diffuse |
+//! | `twosided`, `mixturebsdf`, `blendbsdf`, `mask` | [`twosided`], [`mixturebsdf`], [`blendbsdf`], [`mask`] | wrappers |
+//! | `bumpmap`, `normalmap` | [`bumpmap`], [`normalmap`] | perturbed shading frames |
 
+pub mod blendbsdf;
+pub mod bumpmap;
+pub mod coating;
+pub mod conductor;
+pub mod dielectric;
+pub mod difftrans;
 pub mod diffuse;
+pub mod mask;
+mod mix;
+pub mod mixturebsdf;
+pub mod normalmap;
+pub mod null;
+pub mod params;
+mod perturbed;
+pub mod phong;
+pub mod plastic;
+pub mod rough_transmittance;
+pub mod roughcoating;
+pub mod roughconductor;
+pub mod roughdielectric;
+pub mod roughdiffuse;
+pub mod roughplastic;
+pub mod thindielectric;
 pub mod twosided;
-
-pub use diffuse::Diffuse;
-pub use twosided::TwoSided;
+pub mod ward;
 
 use crate::BuildCache;
 use glam::{Vec2, Vec3};
@@ -81,6 +125,9 @@ impl BsdfFlags {
     pub const DIFFUSE: BsdfFlags = BsdfFlags(4);
     pub const GLOSSY: BsdfFlags = BsdfFlags(8);
     pub const DELTA: BsdfFlags = BsdfFlags(16);
+    /// A pass-through lobe (`wo = −wi`, weight ≤ 1): `null` and the transparent part of `mask`.
+    /// Mitsuba 0.6's `ENull`: the path continues as if the surface were not there.
+    pub const NULL: BsdfFlags = BsdfFlags(32);
 
     #[inline]
     pub fn contains(self, other: BsdfFlags) -> bool {
@@ -116,72 +163,168 @@ pub struct BsdfSample<const N: usize> {
     pub eta: f32,
 }
 
-/// A render-time BSDF. Cheap to clone (textures share their data).
-#[derive(Clone, Debug)]
-pub enum Bsdf {
-    Diffuse(Diffuse),
-    TwoSided(TwoSided),
-}
-
-impl Bsdf {
-    /// `f(wi, wo)` (no cosine), local frame.
+impl<const N: usize> BsdfSample<N> {
+    /// A non-delta sample: `f` and `pdf` as `eval` and `pdf` give them.
     #[inline]
-    pub fn eval<const N: usize>(
-        &self,
-        wi: Vec3,
-        wo: Vec3,
-        ctx: &BsdfContext<N>,
-    ) -> SampledSpectrum<N> {
-        match self {
-            Bsdf::Diffuse(b) => b.eval(wi, wo, ctx),
-            Bsdf::TwoSided(b) => b.eval(wi, wo, ctx),
+    pub fn smooth(wo: Vec3, f: SampledSpectrum<N>, pdf: f32, flags: BsdfFlags, eta: f32) -> Self {
+        BsdfSample {
+            wo,
+            f,
+            pdf,
+            delta: false,
+            flags,
+            eta,
         }
     }
 
-    /// Samples `wo` given `wi`: `u` picks a lobe, `u2` the direction within it. `None` when
-    /// nothing is scattered (e.g. `wi` below a one-sided surface).
+    /// A delta-lobe sample with sample weight `weight` (= f·|cos θo|/pdf) chosen with
+    /// probability `pdf`; `None` when `wo` is tangent (the delta's f would be infinite).
     #[inline]
-    pub fn sample<const N: usize>(
+    pub fn delta(
+        wo: Vec3,
+        weight: SampledSpectrum<N>,
+        pdf: f32,
+        flags: BsdfFlags,
+        eta: f32,
+    ) -> Option<Self> {
+        let c = wo.z.abs();
+        if !(c > 0.0 && pdf > 0.0) {
+            return None;
+        }
+        Some(BsdfSample {
+            wo,
+            f: weight * (pdf / c),
+            pdf,
+            delta: true,
+            flags: flags | BsdfFlags::DELTA,
+            eta,
+        })
+    }
+
+    /// The sample weight `f·|cos θo| / pdf`.
+    #[inline]
+    pub fn weight(&self) -> SampledSpectrum<N> {
+        if self.pdf > 0.0 {
+            self.f * (self.wo.z.abs() / self.pdf)
+        } else {
+            SampledSpectrum::zero()
+        }
+    }
+}
+
+/// What every BSDF plugin implements; [`Bsdf`] forwards to it by `match`.
+pub trait BsdfModel {
+    /// `f(wi, wo)` without the cosine (0 for delta lobes).
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N>;
+    /// Samples `wo`; `None` when nothing is scattered.
+    fn sample<const N: usize>(
         &self,
         wi: Vec3,
         u: f32,
         u2: Vec2,
         ctx: &BsdfContext<N>,
-    ) -> Option<BsdfSample<N>> {
-        match self {
-            Bsdf::Diffuse(b) => b.sample(wi, u, u2, ctx),
-            Bsdf::TwoSided(b) => b.sample(wi, u, u2, ctx),
-        }
-    }
-
-    /// Solid-angle density with which [`Bsdf::sample`] returns `wo`.
-    #[inline]
-    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
-        match self {
-            Bsdf::Diffuse(b) => b.pdf(wi, wo, ctx),
-            Bsdf::TwoSided(b) => b.pdf(wi, wo, ctx),
-        }
-    }
-
+    ) -> Option<BsdfSample<N>>;
+    /// Density of the non-delta part of [`BsdfModel::sample`].
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32;
     /// The union of the lobes' flags.
-    pub fn flags(&self) -> BsdfFlags {
-        match self {
-            Bsdf::Diffuse(_) => BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION,
-            Bsdf::TwoSided(b) => b.front.flags() | b.back.flags(),
-        }
+    fn flags(&self) -> BsdfFlags;
+    /// Albedo exactly 1 at every angle (see [`Bsdf::is_lossless`]).
+    fn is_lossless(&self) -> bool {
+        false
     }
+}
 
-    /// True when the BSDF scatters all incident energy at every angle (albedo exactly 1): the
-    /// smooth `dielectric` and `thindielectric` with unit `specularReflectance` and
-    /// `specularTransmittance`, `null`, and wrappers of lossless BSDFs only. `plt chi2` checks that
-    /// these have albedo 1 and all others albedo ≤ 1.
-    pub fn is_lossless(&self) -> bool {
-        match self {
-            Bsdf::Diffuse(_) => false,
-            Bsdf::TwoSided(b) => b.front.is_lossless() && b.back.is_lossless(),
+/// Generates [`Bsdf`] (one variant per plugin), its forwarding methods and [`BSDF_PLUGINS`].
+macro_rules! bsdf_plugins {
+    ($($variant:ident($ty:ty) = $($name:literal)|+ => $build:path;)*) => {
+        /// A render-time BSDF, one variant per plugin. Cheap to clone (textures share data).
+        #[derive(Clone, Debug)]
+        pub enum Bsdf {
+            $($variant($ty),)*
         }
-    }
 
+        impl Bsdf {
+            /// `f(wi, wo)` (no cosine), local frame.
+            #[inline]
+            pub fn eval<const N: usize>(
+                &self,
+                wi: Vec3,
+                wo: Vec3,
+                ctx: &BsdfContext<N>,
+            ) -> SampledSpectrum<N> {
+                match self { $(Bsdf::$variant(b) => b.eval(wi, wo, ctx),)* }
+            }
+
+            /// Samples `wo` given `wi`: `u` picks a lobe, `u2` the direction within it. `None`
+            /// when nothing is scattered (e.g. `wi` below a one-sided surface).
+            #[inline]
+            pub fn sample<const N: usize>(
+                &self,
+                wi: Vec3,
+                u: f32,
+                u2: Vec2,
+                ctx: &BsdfContext<N>,
+            ) -> Option<BsdfSample<N>> {
+                match self { $(Bsdf::$variant(b) => b.sample(wi, u, u2, ctx),)* }
+            }
+
+            /// Solid-angle density with which [`Bsdf::sample`] returns `wo` (non-delta part).
+            #[inline]
+            pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+                match self { $(Bsdf::$variant(b) => b.pdf(wi, wo, ctx),)* }
+            }
+
+            /// The union of the lobes' flags.
+            pub fn flags(&self) -> BsdfFlags {
+                match self { $(Bsdf::$variant(b) => b.flags(),)* }
+            }
+
+            /// True when the BSDF scatters all incident energy at every angle (albedo exactly
+            /// 1): the smooth `dielectric` and `thindielectric` with unit `specularReflectance`
+            /// and `specularTransmittance`, `null`, and wrappers of lossless BSDFs only. `plt
+            /// chi2` checks that these have albedo 1 and all others albedo ≤ 1.
+            pub fn is_lossless(&self) -> bool {
+                match self { $(Bsdf::$variant(b) => b.is_lossless(),)* }
+            }
+
+            /// The XML `type` of this BSDF (its first name in the plugin table).
+            pub fn type_name(&self) -> &'static str {
+                match self { $(Bsdf::$variant(_) => [$($name),+][0],)* }
+            }
+        }
+
+        /// XML `type` → constructor, one entry per file in this module.
+        pub const BSDF_PLUGINS: &[(&str, BsdfConstructor)] = &[
+            $($(($name, $build),)+)*
+        ];
+    };
+}
+
+bsdf_plugins! {
+    Diffuse(diffuse::Diffuse) = "diffuse" => diffuse::build;
+    RoughDiffuse(roughdiffuse::RoughDiffuse) = "roughdiffuse" => roughdiffuse::build;
+    DiffTrans(difftrans::DiffTrans) = "difftrans" => difftrans::build;
+    Null(null::Null) = "null" => null::build;
+    Conductor(conductor::Conductor) = "conductor" => conductor::build;
+    RoughConductor(roughconductor::RoughConductor) = "roughconductor" => roughconductor::build;
+    Dielectric(dielectric::Dielectric) = "dielectric" => dielectric::build;
+    RoughDielectric(roughdielectric::RoughDielectric) = "roughdielectric" => roughdielectric::build;
+    ThinDielectric(thindielectric::ThinDielectric) = "thindielectric" => thindielectric::build;
+    Plastic(plastic::Plastic) = "plastic" => plastic::build;
+    RoughPlastic(roughplastic::RoughPlastic) = "roughplastic" => roughplastic::build;
+    Coating(coating::Coating) = "coating" => coating::build;
+    RoughCoating(roughcoating::RoughCoating) = "roughcoating" => roughcoating::build;
+    Phong(phong::Phong) = "phong" => phong::build;
+    Ward(ward::Ward) = "ward" => ward::build;
+    TwoSided(twosided::TwoSided) = "twosided" => twosided::build;
+    Mixture(mixturebsdf::Mixture) = "mixturebsdf" => mixturebsdf::build;
+    Blend(blendbsdf::Blend) = "blendbsdf" => blendbsdf::build;
+    Mask(mask::Mask) = "mask" => mask::build;
+    BumpMap(bumpmap::BumpMap) = "bumpmap" => bumpmap::build;
+    NormalMap(normalmap::NormalMap) = "normalmap" => normalmap::build;
+}
+
+impl Bsdf {
     /// True when every lobe is a delta (next-event estimation is useless).
     pub fn is_delta(&self) -> bool {
         let f = self.flags();
@@ -191,10 +334,6 @@ impl Bsdf {
 
 /// A BSDF plugin constructor.
 pub type BsdfConstructor = fn(&Object, &mut BuildCache) -> Result<Bsdf>;
-
-/// XML `type` → constructor, one entry per file in this module.
-pub const BSDF_PLUGINS: &[(&str, BsdfConstructor)] =
-    &[("diffuse", diffuse::build), ("twosided", twosided::build)];
 
 /// True when plt implements `<bsdf type="...">`.
 pub fn is_known_bsdf(plugin_type: &str) -> bool {
@@ -220,5 +359,7 @@ pub fn build_bsdf(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     Ok(b)
 }
 
+#[cfg(test)]
+pub(crate) mod test_extra;
 #[cfg(test)]
 pub(crate) mod test_util;

@@ -80,7 +80,7 @@ pub fn chi2_check(b: &Bsdf, wi: Vec3) {
         }
     }
     let mut exp = vec![0f64; nt * np];
-    let sub = 6;
+    let sub = 24;
     for t in 0..nt {
         for p in 0..np {
             let mut acc = 0.0f64;
@@ -99,8 +99,10 @@ pub fn chi2_check(b: &Bsdf, wi: Vec3) {
         }
     }
     let total_exp: f64 = exp.iter().sum();
+    // Delta lobes and failed samples take the rest of the probability: the non-delta pdf
+    // integrates to at most 1 (1 % slack for the midpoint rule).
     assert!(
-        (total_exp / n as f64 - 1.0).abs() < 0.01,
+        total_exp / n as f64 <= 1.01,
         "pdf integrates to {}",
         total_exp / n as f64
     );

@@ -17,7 +17,7 @@
 //! </bsdf>
 //! ```
 
-use super::{build_bsdf, Bsdf, BsdfContext, BsdfFlags, BsdfSample};
+use super::{build_bsdf, Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::BuildCache;
 use glam::{Vec2, Vec3};
 use plt_spectrum::SampledSpectrum;
@@ -34,14 +34,9 @@ fn flip(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
 }
 
-impl TwoSided {
+impl BsdfModel for TwoSided {
     #[inline]
-    pub fn eval<const N: usize>(
-        &self,
-        wi: Vec3,
-        wo: Vec3,
-        ctx: &BsdfContext<N>,
-    ) -> SampledSpectrum<N> {
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z < 0.0 {
             self.back.eval(flip(wi), flip(wo), ctx)
         } else {
@@ -50,7 +45,7 @@ impl TwoSided {
     }
 
     #[inline]
-    pub fn sample<const N: usize>(
+    fn sample<const N: usize>(
         &self,
         wi: Vec3,
         u: f32,
@@ -67,12 +62,20 @@ impl TwoSided {
     }
 
     #[inline]
-    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         if wi.z < 0.0 {
             self.back.pdf(flip(wi), flip(wo), ctx)
         } else {
             self.front.pdf(wi, wo, ctx)
         }
+    }
+
+    fn flags(&self) -> BsdfFlags {
+        self.front.flags() | self.back.flags()
+    }
+
+    fn is_lossless(&self) -> bool {
+        self.front.is_lossless() && self.back.is_lossless()
     }
 }
 
@@ -111,8 +114,8 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::diffuse::Diffuse;
     use super::super::test_util::*;
-    use super::super::Diffuse;
     use super::*;
     use crate::texture::Texture;
     use plt_spectrum::Spectrum;

@@ -116,7 +116,7 @@ impl WrapMode {
 
     /// Maps an integer texel coordinate into `[0, n)`, or `Err(texel)` for zero/one.
     #[inline]
-    fn wrap(self, x: i64, n: usize) -> std::result::Result<usize, Texel> {
+    pub(crate) fn wrap(self, x: i64, n: usize) -> std::result::Result<usize, Texel> {
         let n = n as i64;
         match self {
             WrapMode::Repeat => Ok(x.rem_euclid(n) as usize),
@@ -145,12 +145,37 @@ pub struct SpectralImage {
     pub width: usize,
     pub height: usize,
     pub texels: Vec<Texel>,
+    /// The largest linear RGB component of any texel (Mitsuba's `getMaximum`, for the BSDFs'
+    /// energy-conservation check).
+    pub max_rgb: f32,
+    /// The mean linear luminance of the texels (Mitsuba's `getAverage().getLuminance()`, for
+    /// the BSDFs' lobe-sampling weights).
+    pub mean_luminance: f32,
 }
 
 impl SpectralImage {
     /// Upsamples every pixel of a linear RGB(A) image (alpha ignored); see [`Texel::from_rgb`].
     pub fn from_image(img: &Image, albedo: bool) -> SpectralImage {
         let (w, h, c) = (img.width, img.height, img.channels);
+        let max_rgb = (0..w * h)
+            .flat_map(|i| img.data[i * c..i * c + c.min(3)].iter().copied())
+            .filter(|v| !v.is_nan())
+            .fold(0.0f32, f32::max);
+        let lum_sum: f64 = (0..w * h)
+            .map(|i| {
+                let p = &img.data[i * c..];
+                let rgb = if c >= 3 {
+                    [p[0], p[1], p[2]]
+                } else {
+                    [p[0]; 3]
+                };
+                (0..3)
+                    .map(|k| (super::rgb::LUMINANCE[k] * rgb[k]) as f64)
+                    .sum::<f64>()
+            })
+            .filter(|v| v.is_finite())
+            .sum();
+        let mean_luminance = (lum_sum / (w * h).max(1) as f64) as f32;
         let texels = (0..w * h)
             .map(|i| {
                 let p = &img.data[i * c..];
@@ -166,6 +191,8 @@ impl SpectralImage {
             width: w,
             height: h,
             texels,
+            max_rgb,
+            mean_luminance,
         }
     }
 
@@ -298,51 +325,80 @@ pub fn load_image_linear(path: &Path, gamma: f32, loc: &Location) -> Result<Imag
     Ok(img)
 }
 
+/// What a `bitmap` element says besides its pixels: the file, and how it is looked up.
+#[derive(Clone, Debug)]
+pub struct BitmapSettings {
+    pub path: PathBuf,
+    /// Location of the `filename` property (for read errors).
+    pub location: Location,
+    /// Mitsuba 0.6's `gamma` override (0 = automatic).
+    pub gamma: f32,
+    pub uv: UvTransform,
+    pub filter: FilterType,
+    pub wrap_u: WrapMode,
+    pub wrap_v: WrapMode,
+}
+
+impl BitmapSettings {
+    /// Reads the parameters of a `<texture type="bitmap">` (the table in the module docs).
+    pub fn from_object(obj: &Object) -> Result<Self> {
+        let props = &obj.props;
+        let (path, location) = resolve_filename(obj, "filename")?;
+        let wrap_all = props.string("wrapMode", "repeat")?;
+        let parse_wrap = |name: &str| -> Result<WrapMode> {
+            let s = props.string(name, &wrap_all)?;
+            WrapMode::parse(&s.to_ascii_lowercase()).ok_or_else(|| {
+                Error::at(
+                    &obj.location,
+                    format!(
+                        "bitmap: unknown {name} \"{s}\" (expected repeat, mirror, clamp, zero, one)"
+                    ),
+                )
+            })
+        };
+        let wrap_u = parse_wrap("wrapModeU")?;
+        let wrap_v = parse_wrap("wrapModeV")?;
+        let gamma = props.float("gamma", 0.0)? as f32;
+        let filter = match props
+            .string("filterType", "ewa")?
+            .to_ascii_lowercase()
+            .as_str()
+        {
+            "ewa" | "trilinear" | "bilinear" => FilterType::Bilinear,
+            "nearest" => FilterType::Nearest,
+            other => {
+                return Err(Error::at(
+                    &obj.location,
+                    format!(
+                        "bitmap: unknown filterType \"{other}\" (expected ewa, trilinear, nearest)"
+                    ),
+                ))
+            }
+        };
+        props.float("maxAnisotropy", 20.0)?;
+        props.bool("cache", false)?;
+        Ok(BitmapSettings {
+            path,
+            location,
+            gamma,
+            uv: UvTransform::from_props(props)?,
+            filter,
+            wrap_u,
+            wrap_v,
+        })
+    }
+}
+
 /// Builds a `bitmap` texture.
 pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Texture> {
-    let props = &obj.props;
-    let (path, loc) = resolve_filename(obj, "filename")?;
-    let wrap_all = props.string("wrapMode", "repeat")?;
-    let parse_wrap = |name: &str| -> Result<WrapMode> {
-        let s = props.string(name, &wrap_all)?;
-        WrapMode::parse(&s.to_ascii_lowercase()).ok_or_else(|| {
-            Error::at(
-                &obj.location,
-                format!(
-                    "bitmap: unknown {name} \"{s}\" (expected repeat, mirror, clamp, zero, one)"
-                ),
-            )
-        })
-    };
-    let wrap_u = parse_wrap("wrapModeU")?;
-    let wrap_v = parse_wrap("wrapModeV")?;
-    let gamma = props.float("gamma", 0.0)? as f32;
-    let filter = match props
-        .string("filterType", "ewa")?
-        .to_ascii_lowercase()
-        .as_str()
-    {
-        "ewa" | "trilinear" | "bilinear" => FilterType::Bilinear,
-        "nearest" => FilterType::Nearest,
-        other => {
-            return Err(Error::at(
-                &obj.location,
-                format!(
-                    "bitmap: unknown filterType \"{other}\" (expected ewa, trilinear, nearest)"
-                ),
-            ))
-        }
-    };
-    props.float("maxAnisotropy", 20.0)?;
-    props.bool("cache", false)?;
-    let uv = UvTransform::from_props(props)?;
-    let image = cache.spectral_image(&path, gamma, true, &loc)?;
+    let s = BitmapSettings::from_object(obj)?;
+    let image = cache.spectral_image(&s.path, s.gamma, true, &s.location)?;
     Ok(Texture::Bitmap(Arc::new(Bitmap {
         image,
-        uv,
-        filter,
-        wrap_u,
-        wrap_v,
+        uv: s.uv,
+        filter: s.filter,
+        wrap_u: s.wrap_u,
+        wrap_v: s.wrap_v,
     })))
 }
 
@@ -358,6 +414,8 @@ mod tests {
             width: w,
             height: h,
             texels,
+            max_rgb: 1.0,
+            mean_luminance: 0.5,
         }
     }
 

@@ -9,9 +9,13 @@
 
 pub mod bitmap;
 pub mod checkerboard;
+pub mod rgb;
 
 pub use bitmap::{Bitmap, FilterType, SpectralImage, Texel, WrapMode};
 pub use checkerboard::Checkerboard;
+pub use rgb::{
+    build_rgb_texture, float_texture_param, float_texture_param_opt, FloatTexture, RgbTexture,
+};
 
 use crate::{try_spectrum_from_value, BuildCache};
 use glam::Vec2;
@@ -28,6 +32,8 @@ pub enum Texture {
     Bitmap(Arc<Bitmap>),
     /// Mitsuba 0.6's two-colour `checkerboard`.
     Checkerboard(Arc<Checkerboard>),
+    /// A texture times a constant (what the BSDFs' energy-conservation rule builds).
+    Scaled(Arc<(Texture, f32)>),
 }
 
 impl Texture {
@@ -38,6 +44,42 @@ impl Texture {
             Texture::Constant(s) => s.sample(wl),
             Texture::Bitmap(b) => b.eval(uv, wl),
             Texture::Checkerboard(c) => c.eval(uv, wl),
+            Texture::Scaled(t) => t.0.eval(uv, wl) * t.1,
+        }
+    }
+
+    /// An upper bound of the texture's values (Mitsuba 0.6's `getMaximum().max()`): the largest
+    /// spectral value of a constant, the largest linear RGB component of an image.
+    pub fn max_value(&self) -> f32 {
+        match self {
+            Texture::Constant(s) => s.max_value(),
+            Texture::Bitmap(b) => b.image.max_rgb,
+            Texture::Checkerboard(c) => c.color0.max_value().max(c.color1.max_value()),
+            Texture::Scaled(t) => t.0.max_value() * t.1,
+        }
+    }
+
+    /// The texture's mean luminance (Mitsuba's `getAverage().getLuminance()`): steers how often
+    /// a BSDF samples one lobe rather than another. For a constant, the CIE Y of the spectrum
+    /// (1 for the constant 1).
+    pub fn mean_luminance(&self) -> f32 {
+        match self {
+            Texture::Constant(s) => plt_spectrum::cie::integrate_xyz(s)[1],
+            Texture::Bitmap(b) => b.image.mean_luminance,
+            Texture::Checkerboard(c) => {
+                let y = |s: &Spectrum| plt_spectrum::cie::integrate_xyz(s)[1];
+                0.5 * (y(&c.color0) + y(&c.color1))
+            }
+            Texture::Scaled(t) => t.0.mean_luminance() * t.1,
+        }
+    }
+
+    /// The texture multiplied by `k` (Mitsuba's `scale` texture), e.g. to restore energy
+    /// conservation.
+    pub fn scaled(&self, k: f32) -> Texture {
+        match self {
+            Texture::Constant(s) => Texture::Constant(s.scaled(k)),
+            other => Texture::Scaled(Arc::new((other.clone(), k))),
         }
     }
 

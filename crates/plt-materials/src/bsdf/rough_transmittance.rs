@@ -1,0 +1,283 @@
+//! The energy a rough dielectric interface transmits, tabulated at load time for
+//! `roughplastic` and `roughcoating` (Mitsuba 0.6's `RoughTransmittance`).
+//!
+//! `T(μ)` is the directional albedo of the refraction lobe of `roughdielectric` for light
+//! arriving at `cos θ = μ` (importance transport: no 1/η² factor), i.e. the expected
+//! `(1 − F(wi·m)) G(wi, wt, m) |wi·m| D(m) / (p(m) μ)` over sampled microfacet normals `m`; its
+//! cosine-weighted hemispherical average `2 ∫ T(μ) μ dμ` is the diffuse transmittance. Mitsuba
+//! ships these as a precomputed 3-D table (η × α × μ) read from `data/microfacet/*.dat`; plt
+//! computes the slice a material needs when the scene loads — a 1-D table in μ for a constant
+//! roughness, a 2-D table over the roughness range of a texture — with deterministic stratified
+//! quadrature over the microfacet sampler, so there is no data file and no range limit.
+//!
+//! Grid: μ = t⁴ with t uniform (as 0.6: dense at grazing angles where T changes fastest),
+//! linear interpolation; the first node at t = Δt/10. The diffuse average is not taken from the
+//! table but by Gauss–Legendre quadrature in μ split at the critical angle (light leaving a
+//! denser medium has a kink there that a table would smear). The stratified quadrature
+//! converges like 1/strata (the refraction cut-off is a discontinuity in the sample square):
+//! with 64² strata T is within 1e-3 of a 4× finer rule (2e-3 for Phong at grazing angles, which
+//! has no visible-normal sampler; tested).
+
+use crate::fresnel::fresnel_dielectric;
+use crate::math::refract;
+use crate::microfacet::{Microfacet, MicrofacetType};
+use glam::{Vec2, Vec3};
+
+/// Nodes in t = μ^¼.
+const MU_NODES: usize = 64;
+/// Strata per axis of the microfacet sample square.
+const STRATA: usize = 64;
+/// Roughness nodes of a textured roughness.
+const ALPHA_NODES: usize = 16;
+
+/// `T(μ)` (and its diffuse average) for one distribution type and relative index, over a
+/// roughness range.
+#[derive(Clone, Debug)]
+pub struct RoughTransmittance {
+    alpha_min: f32,
+    alpha_max: f32,
+    /// `alphas × MU_NODES` values, row per roughness node.
+    table: Vec<f32>,
+    /// Diffuse transmittance per roughness node.
+    diffuse: Vec<f32>,
+}
+
+/// t of μ-node `i`.
+fn node_t(i: usize) -> f32 {
+    let dt = 1.0 / (MU_NODES - 1) as f32;
+    if i == 0 {
+        dt / 10.0
+    } else {
+        i as f32 * dt
+    }
+}
+
+/// T(μ) by stratified quadrature over the sample square of `d`'s normal sampler.
+pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
+    let mu = mu.clamp(1e-6, 1.0);
+    let wi = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
+    let mut sum = 0.0f64;
+    for i in 0..strata {
+        for j in 0..strata {
+            let u = Vec2::new(
+                (i as f32 + 0.5) / strata as f32,
+                (j as f32 + 0.5) / strata as f32,
+            );
+            let Some((m, pdf)) = d.sample(wi, u) else {
+                continue;
+            };
+            let (f, cos_t) = fresnel_dielectric(wi.dot(m), eta);
+            if cos_t == 0.0 {
+                continue;
+            }
+            let wt = refract(wi, m, eta, cos_t);
+            if wt.z >= 0.0 {
+                continue;
+            }
+            let w = (1.0 - f) * d.d(m) * d.g(wi, wt, m) * wi.dot(m).abs() / (pdf * mu);
+            if w.is_finite() {
+                sum += w as f64;
+            }
+        }
+    }
+    ((sum / (strata * strata) as f64) as f32).clamp(0.0, 1.0)
+}
+
+impl RoughTransmittance {
+    /// Tables for `kind` with relative index `eta` (the side light arrives from over the other)
+    /// and roughness in `[alpha_min, alpha_max]` (one row when they are equal).
+    pub fn new(kind: MicrofacetType, eta: f32, alpha_min: f32, alpha_max: f32, vis: bool) -> Self {
+        let rows = if alpha_max > alpha_min {
+            ALPHA_NODES
+        } else {
+            1
+        };
+        let mut table = Vec::with_capacity(rows * MU_NODES);
+        let mut diffuse = Vec::with_capacity(rows);
+        for r in 0..rows {
+            let alpha = if rows == 1 {
+                alpha_min
+            } else {
+                alpha_min + (alpha_max - alpha_min) * r as f32 / (rows - 1) as f32
+            };
+            let d = Microfacet::new(kind, alpha, alpha, vis);
+            table.extend((0..MU_NODES).map(|i| transmittance(&d, eta, node_t(i).powi(4), STRATA)));
+            diffuse.push(diffuse_transmittance(&d, eta));
+        }
+        RoughTransmittance {
+            alpha_min,
+            alpha_max,
+            table,
+            diffuse,
+        }
+    }
+
+    /// The roughness row coordinate of `alpha` (clamped to the table's range).
+    #[inline]
+    fn row(&self, alpha: f32) -> (usize, f32) {
+        let rows = self.diffuse.len();
+        if rows == 1 {
+            return (0, 0.0);
+        }
+        let x = ((alpha - self.alpha_min) / (self.alpha_max - self.alpha_min)).clamp(0.0, 1.0)
+            * (rows - 1) as f32;
+        let r = (x as usize).min(rows - 2);
+        (r, x - r as f32)
+    }
+
+    /// `T(|μ|)` at roughness `alpha`.
+    #[inline]
+    pub fn eval(&self, mu: f32, alpha: f32) -> f32 {
+        let t = mu.abs().min(1.0).sqrt().sqrt();
+        let dt = 1.0 / (MU_NODES - 1) as f32;
+        let i = ((t / dt) as usize).min(MU_NODES - 2);
+        let at_row = |r: usize| {
+            let row = &self.table[r * MU_NODES..(r + 1) * MU_NODES];
+            // node 0 sits at dt/10: below it, hold its value (T varies little there)
+            if i == 0 && t < node_t(0) {
+                return row[0];
+            }
+            let (t0, t1) = (node_t(i), node_t(i + 1));
+            let g = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+            row[i] + g * (row[i + 1] - row[i])
+        };
+        let (r, fr) = self.row(alpha);
+        if fr == 0.0 {
+            return at_row(r);
+        }
+        at_row(r) * (1.0 - fr) + at_row(r + 1) * fr
+    }
+
+    /// The diffuse transmittance `2 ∫ T(μ) μ dμ` at roughness `alpha`.
+    #[inline]
+    pub fn eval_diffuse(&self, alpha: f32) -> f32 {
+        let (r, fr) = self.row(alpha);
+        if fr == 0.0 {
+            return self.diffuse[r];
+        }
+        self.diffuse[r] * (1.0 - fr) + self.diffuse[r + 1] * fr
+    }
+}
+
+/// `2 ∫₀¹ T(μ) μ dμ` by 24-point Gauss–Legendre on each side of the critical cosine
+/// `√(1 − η²)` (for `eta` < 1; one interval otherwise).
+pub fn diffuse_transmittance(d: &Microfacet, eta: f32) -> f32 {
+    let mu_c = if eta < 1.0 {
+        (1.0 - eta * eta).max(0.0).sqrt()
+    } else {
+        0.0
+    };
+    let mut sum = 0.0f64;
+    for (a, b) in [(0.0f64, mu_c as f64), (mu_c as f64, 1.0)] {
+        if b <= a {
+            continue;
+        }
+        for (x, w) in GAUSS_LEGENDRE_24 {
+            let mu = 0.5 * (a + b) + 0.5 * (b - a) * x;
+            sum += 0.5 * (b - a) * w * 2.0 * mu * transmittance(d, eta, mu as f32, STRATA) as f64;
+        }
+    }
+    (sum as f32).clamp(0.0, 1.0)
+}
+
+/// Nodes and weights of the 24-point Gauss–Legendre rule on [−1, 1] (Abramowitz & Stegun,
+/// table 25.4), as (node, weight) pairs for both signs.
+const GAUSS_LEGENDRE_24: [(f64, f64); 24] = {
+    const H: [(f64, f64); 12] = [
+        (0.064_056_892_862_605_6, 0.127_938_195_346_752_2),
+        (0.191_118_867_473_616_3, 0.125_837_456_346_828_3),
+        (0.315_042_679_696_163_4, 0.121_670_472_927_803_4),
+        (0.433_793_507_626_045_1, 0.115_505_668_053_725_6),
+        (0.545_421_471_388_839_5, 0.107_444_270_115_965_6),
+        (0.648_093_651_936_975_6, 0.097_618_652_104_113_9),
+        (0.740_124_191_578_554_4, 0.086_190_161_531_953_3),
+        (0.820_001_985_973_902_9, 0.073_346_481_411_080_3),
+        (0.886_415_527_004_401_0, 0.059_298_584_915_436_8),
+        (0.938_274_552_002_732_8, 0.044_277_438_817_419_8),
+        (0.974_728_555_971_309_5, 0.028_531_388_628_933_7),
+        (0.995_187_219_997_021_4, 0.012_341_229_799_987_2),
+    ];
+    let mut out = [(0.0, 0.0); 24];
+    let mut i = 0;
+    while i < 12 {
+        out[2 * i] = (H[i].0, H[i].1);
+        out[2 * i + 1] = (-H[i].0, H[i].1);
+        i += 1;
+    }
+    out
+};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fresnel::fresnel_diffuse_reflectance;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials() {
+        // exact up to degree 47: ∫ x^46 dx over [−1, 1] = 2/47
+        let s: f64 = GAUSS_LEGENDRE_24.iter().map(|(x, w)| w * x.powi(46)).sum();
+        assert!((s - 2.0 / 47.0).abs() < 1e-13, "{s}");
+        let w: f64 = GAUSS_LEGENDRE_24.iter().map(|(_, w)| w).sum();
+        assert!((w - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn smooth_limit_is_one_minus_fresnel() {
+        // α → 0: T(μ) = 1 − F(μ), and the diffuse average 1 − F_dr.
+        for eta in [1.33f32, 1.5, 1.0 / 1.5] {
+            let t = RoughTransmittance::new(MicrofacetType::Ggx, eta, 1e-3, 1e-3, true);
+            for mu in [1.0f32, 0.7, 0.3, 0.1] {
+                let want = 1.0 - fresnel_dielectric(mu, eta).0;
+                assert!((t.eval(mu, 1e-3) - want).abs() < 2e-3, "η {eta} μ {mu}");
+            }
+            let want = 1.0 - fresnel_diffuse_reflectance(eta);
+            assert!(
+                (t.eval_diffuse(1e-3) - want).abs() < 3e-3,
+                "η {eta}: {}",
+                t.eval_diffuse(1e-3)
+            );
+        }
+    }
+
+    #[test]
+    fn quadrature_has_converged() {
+        for kind in [
+            MicrofacetType::Beckmann,
+            MicrofacetType::Ggx,
+            MicrofacetType::Phong,
+        ] {
+            let d = Microfacet::new(kind, 0.4, 0.4, true);
+            for mu in [0.9f32, 0.3, 0.05] {
+                let a = transmittance(&d, 1.5, mu, STRATA);
+                let b = transmittance(&d, 1.5, mu, 4 * STRATA);
+                // Phong has no visible-normal sampler: its weights grow like 1/μ at grazing
+                // incidence (measured: 1.2e-3 at μ = 0.05), the others stay below 1e-3.
+                let tol = if kind == MicrofacetType::Phong {
+                    2e-3
+                } else {
+                    1e-3
+                };
+                assert!((a - b).abs() < tol, "{kind:?} μ {mu}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn interpolation_and_roughness_rows() {
+        let t = RoughTransmittance::new(MicrofacetType::Beckmann, 1.5, 0.1, 0.5, true);
+        let d = Microfacet::new(MicrofacetType::Beckmann, 0.3, 0.3, true);
+        for mu in [0.95f32, 0.5, 0.2] {
+            let direct = transmittance(&d, 1.5, mu, STRATA);
+            // α = 0.3 lies between rows; linear interpolation in α and t is accurate to 1e-2
+            assert!((t.eval(mu, 0.3) - direct).abs() < 1e-2, "μ {mu}");
+        }
+        // values stay in [0, 1], also at and below the first node
+        for a in [0.1f32, 0.3, 0.5] {
+            for mu in [0.0f32, 1e-4, 0.5, 1.0] {
+                let v = t.eval(mu, a);
+                assert!((0.0..=1.0).contains(&v));
+            }
+            assert!((0.0..=1.0).contains(&t.eval_diffuse(a)));
+        }
+    }
+}

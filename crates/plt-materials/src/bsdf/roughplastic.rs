@@ -1,0 +1,201 @@
+//! `roughplastic`: a rough dielectric coating over a diffuse base, Mitsuba 0.6's
+//! `RoughPlastic` (Weidlich & Wilkie's layered model with a microfacet interface).
+//!
+//! `f = F D G / (4 cos θi cos θo) · specularReflectance + ρ/(1 − F_dr) · T(θi) T(θo) / (π η²)`:
+//! the coating's microfacet reflection plus light that is transmitted through the rough
+//! interface twice (`T`, the rough transmittance of [`super::rough_transmittance`]), scattered
+//! diffusely by the base in between, with the internal reflections multiplied out
+//! (`F_dr` = 1 − the interface's diffuse transmittance from inside; `nonlinear` as in
+//! [`plastic`](super::plastic)). Lobe selection follows `1 − T(θi)`, steered by the
+//! reflectances' luminances. Isotropic roughness only (as 0.6). One-sided.
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `distribution` | string | `beckmann` | `beckmann`, `ggx`, `phong` |
+//! | `alpha` | float or texture | 0.1 | RMS slope of the coating's surface |
+//! | `sampleVisible` | boolean | true | visible-normal sampling |
+//! | `intIOR`, `extIOR` | float or string | `polypropylene`, `air` | indices (must differ) |
+//! | `diffuseReflectance`, `specularReflectance` | spectrum or texture | 0.5, 1 | base albedo, coating factor |
+//! | `nonlinear` | boolean | false | account for internal scattering colour shifts |
+//!
+//! ```xml
+//! <bsdf type="roughplastic">
+//!     <string name="distribution" value="ggx"/>
+//!     <float name="alpha" value="0.2"/>
+//!     <srgb name="diffuseReflectance" value="#ff2020"/>
+//! </bsdf>
+//! ```
+
+use super::params::{relative_ior, EnergyConservation, MicrofacetParams};
+use super::plastic::{internal_scattering, lobe_weight, steer};
+use super::rough_transmittance::RoughTransmittance;
+use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
+use crate::fresnel::fresnel_dielectric;
+use crate::math::reflect;
+use crate::sampling::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
+use crate::texture::{texture_param, Texture};
+use crate::BuildCache;
+use glam::{Vec2, Vec3};
+use plt_spectrum::SampledSpectrum;
+use plt_xml::{Object, Result};
+use std::f32::consts::FRAC_1_PI;
+use std::sync::Arc;
+
+#[derive(Clone, Debug)]
+pub struct RoughPlastic {
+    pub eta: f32,
+    pub distribution: MicrofacetParams,
+    pub diffuse_reflectance: Texture,
+    pub specular_reflectance: Texture,
+    pub nonlinear: bool,
+    pub specular_weight: f32,
+    /// Transmittance entering from outside (η).
+    pub external: Arc<RoughTransmittance>,
+    /// Transmittance leaving from inside (1/η), for the diffuse internal reflectance.
+    pub internal: Arc<RoughTransmittance>,
+}
+
+impl RoughPlastic {
+    /// Probability of the specular lobe at `wi` for roughness `alpha`.
+    #[inline]
+    fn p_specular(&self, cos_i: f32, alpha: f32) -> f32 {
+        steer(1.0 - self.external.eval(cos_i, alpha), self.specular_weight)
+    }
+}
+
+impl BsdfModel for RoughPlastic {
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return SampledSpectrum::zero();
+        }
+        let d = self.distribution.at(ctx.uv);
+        let alpha = d.alpha_u;
+        let h = (wi + wo).normalize();
+        let dv = d.d(h);
+        let mut f = SampledSpectrum::zero();
+        if dv > 0.0 {
+            let fr = fresnel_dielectric(wi.dot(h), self.eta).0;
+            let spec = fr * dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
+            f = self.specular_reflectance.eval(ctx.uv, ctx.wl) * spec;
+        }
+        let t12 = self.external.eval(wi.z, alpha);
+        let t21 = self.external.eval(wo.z, alpha);
+        let fdr = 1.0 - self.internal.eval_diffuse(alpha);
+        let rho = self.diffuse_reflectance.eval(ctx.uv, ctx.wl);
+        f + internal_scattering(rho, fdr, self.nonlinear)
+            * (t12 * t21 * FRAC_1_PI / (self.eta * self.eta))
+    }
+
+    fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        if wi.z <= 0.0 {
+            return None;
+        }
+        let d = self.distribution.at(ctx.uv);
+        let (wo, flags) = if u < self.p_specular(wi.z, d.alpha_u) {
+            let (m, _) = d.sample(wi, u2)?;
+            let wo = reflect(wi, m);
+            if wo.z <= 0.0 {
+                return None;
+            }
+            (wo, BsdfFlags::GLOSSY | BsdfFlags::REFLECTION)
+        } else {
+            (
+                square_to_cosine_hemisphere(u2),
+                BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION,
+            )
+        };
+        let pdf = self.pdf(wi, wo, ctx);
+        (pdf > 0.0).then(|| BsdfSample::smooth(wo, self.eval(wi, wo, ctx), pdf, flags, 1.0))
+    }
+
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return 0.0;
+        }
+        let d = self.distribution.at(ctx.uv);
+        let p_spec = self.p_specular(wi.z, d.alpha_u);
+        let h = (wi + wo).normalize();
+        let spec = d.pdf(wi, h) / (4.0 * wo.dot(h));
+        p_spec * spec + (1.0 - p_spec) * cosine_hemisphere_pdf(wo.z)
+    }
+
+    fn flags(&self) -> BsdfFlags {
+        BsdfFlags::GLOSSY | BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION
+    }
+}
+
+/// Builds a `roughplastic` BSDF.
+pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
+    let eta = relative_ior(obj, "polypropylene", "air", true)?;
+    let distribution = MicrofacetParams::from_object(obj, 0.1, true, cache)?;
+    let ec = EnergyConservation::new(obj)?;
+    let sr = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
+    let dr = texture_param(&obj.props, "diffuseReflectance", 0.5, cache)?;
+    let specular_reflectance = ec.check(sr, "specularReflectance", 1.0, cache);
+    let diffuse_reflectance = ec.check(dr, "diffuseReflectance", 1.0, cache);
+    let (lo, hi) = distribution.alpha_range();
+    let (lo, hi) = (
+        lo.max(crate::microfacet::ALPHA_MIN),
+        hi.max(crate::microfacet::ALPHA_MIN),
+    );
+    Ok(Bsdf::RoughPlastic(RoughPlastic {
+        eta,
+        external: cache.rough_transmittance(distribution.kind, eta, lo, hi),
+        internal: cache.rough_transmittance(distribution.kind, 1.0 / eta, lo, hi),
+        distribution,
+        specular_weight: lobe_weight(&specular_reflectance, &diffuse_reflectance),
+        diffuse_reflectance,
+        specular_reflectance,
+        nonlinear: obj.props.bool("nonlinear", false)?,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_extra::*;
+    use super::super::test_util::*;
+    use super::*;
+    use crate::microfacet::MicrofacetType;
+
+    pub(crate) fn rough_plastic(kind: MicrofacetType, alpha: f32, rho: f32) -> Bsdf {
+        let eta = 1.49;
+        Bsdf::RoughPlastic(RoughPlastic {
+            eta,
+            distribution: MicrofacetParams::constant(kind, alpha, true),
+            diffuse_reflectance: constant(rho),
+            specular_reflectance: constant(1.0),
+            nonlinear: false,
+            specular_weight: lobe_weight(&constant(1.0), &constant(rho)),
+            external: Arc::new(RoughTransmittance::new(kind, eta, alpha, alpha, true)),
+            internal: Arc::new(RoughTransmittance::new(kind, 1.0 / eta, alpha, alpha, true)),
+        })
+    }
+
+    #[test]
+    fn sampling_matches_pdf_and_energy_is_bounded() {
+        for kind in [
+            MicrofacetType::Beckmann,
+            MicrofacetType::Ggx,
+            MicrofacetType::Phong,
+        ] {
+            let b = rough_plastic(kind, 0.2, 0.8);
+            for wi in [Vec3::new(0.1, 0.2, 0.97), Vec3::new(0.85, 0.0, 0.53)] {
+                let wi = wi.normalize();
+                chi2_check(&b, wi);
+                sample_matches_eval(&b, wi);
+            }
+            no_nan_at_grazing(&b);
+            // a white base under a nearly smooth coat keeps (almost) all the energy: the
+            // loss is the interface's masking, a few per cent at most
+            let white = rough_plastic(kind, 0.05, 1.0);
+            let (a, se) = albedo_se(&white, Vec3::Z);
+            assert!(a <= 1.0 + 4.0 * se && a > 0.95, "{kind:?}: {a}");
+        }
+    }
+}
