@@ -262,25 +262,31 @@ impl Geometry {
         let p_error = gamma(7) * ((p0 * b[0]).abs() + (p1 * b[1]).abs() + (p2 * b[2]).abs());
         let (e1, e2) = (p1 - p0, p2 - p0);
         let mut ng = e1.cross(e2).normalize();
-        let (uv, dpdu) = match &m.uvs {
+        let (uv, dpdu, dpdv) = match &m.uvs {
             Some(uvs) => {
                 let [t0, t1, t2] = idx.map(|i| uvs[i as usize]);
                 let uv = t0 * b[0] + t1 * b[1] + t2 * b[2];
                 let (d1, d2) = (t1 - t0, t2 - t0);
                 let det = d1.x * d2.y - d1.y * d2.x;
-                let dpdu = if det != 0.0 {
-                    (e1 * d2.y - e2 * d1.y) / det
+                if det != 0.0 {
+                    let inv = 1.0 / det;
+                    (
+                        uv,
+                        (e1 * d2.y - e2 * d1.y) * inv,
+                        (e2 * d1.x - e1 * d2.x) * inv,
+                    )
                 } else {
-                    Vec3::ZERO
-                };
-                (uv, dpdu)
+                    (uv, Vec3::ZERO, Vec3::ZERO)
+                }
             }
-            None => (Vec2::ZERO, Vec3::ZERO),
+            None => (Vec2::ZERO, Vec3::ZERO, Vec3::ZERO),
         };
-        let dpdu = if dpdu.is_finite() && dpdu.length_squared() > 0.0 {
-            dpdu
+        let good = |v: Vec3| v.is_finite() && v.length_squared() > 0.0;
+        let (dpdu, dpdv) = if good(dpdu) && good(dpdv) && dpdu.cross(dpdv).length_squared() > 0.0 {
+            (dpdu, dpdv)
         } else {
-            ng.any_orthonormal_vector()
+            let t = ng.any_orthonormal_vector();
+            (t, ng.cross(t))
         };
         let ns = match &m.normals {
             Some(ns) => {
@@ -306,6 +312,7 @@ impl Geometry {
             ns,
             uv,
             dpdu,
+            dpdv,
             shape,
             prim: tri,
         }

@@ -52,6 +52,9 @@ pub struct Hit {
     pub uv: Vec2,
     /// ∂p/∂u (not normalised; an arbitrary tangent when the parameterisation is degenerate).
     pub dpdu: Vec3,
+    /// ∂p/∂v (not normalised; `ng × dpdu` when the parameterisation is degenerate, as Mitsuba's
+    /// `coordinateSystem`).
+    pub dpdv: Vec3,
     /// Index of the shape in the `Vec` given to [`crate::Geometry::build`].
     pub shape: u32,
     /// Triangle index within a mesh; 0 for analytic shapes.

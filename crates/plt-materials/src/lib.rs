@@ -43,6 +43,8 @@ pub use cache::BuildCache;
 pub use frame::Frame;
 pub use spectrum_value::{spectrum_from_value, try_spectrum_from_value};
 #[cfg(test)]
+mod bsdf_build_tests;
+#[cfg(test)]
 mod build_tests;
 
 pub use texture::{

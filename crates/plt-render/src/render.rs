@@ -328,7 +328,7 @@ mod tests {
         let xml = r#"<scene version="0.6.0">
             <integrator type="bdpt"/>
             <sensor type="perspective"><film type="hdrfilm"/></sensor>
-            <shape type="sphere"><bsdf type="plastic"/></shape>
+            <shape type="sphere"><bsdf type="irawan"/></shape>
             <shape type="sphere"><bsdf type="diffuse"/></shape>
             <medium type="homogeneous" id="unused"/>
         </scene>"#;
@@ -340,7 +340,7 @@ mod tests {
             "{e}"
         );
         assert!(
-            e.contains("bad.xml:4:") && e.contains("bsdf type \"plastic\""),
+            e.contains("bad.xml:4:") && e.contains("bsdf type \"irawan\""),
             "{e}"
         );
         assert!(

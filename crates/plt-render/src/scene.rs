@@ -112,6 +112,7 @@ impl Scene {
 
         let emitters =
             crate::emitters::build_scene_emitters(root, &shape_objs, &geometry, &mut cache)?;
+        warnings.extend(cache.take_warnings());
 
         // Declarations at the top level (materials, textures referenced by id) count as used.
         for kind in [

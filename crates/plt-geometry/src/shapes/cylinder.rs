@@ -144,7 +144,7 @@ impl Cylinder {
     }
 
     /// Geometry at a local point (projected onto the surface).
-    fn at_local(&self, l: DVec3) -> (Vec3, Vec3, Vec3, Vec2, Vec3) {
+    fn at_local(&self, l: DVec3) -> (Vec3, Vec3, Vec3, Vec2, Vec3, Vec3) {
         let rxy = (l.x * l.x + l.y * l.y).sqrt();
         let l = if rxy > 0.0 {
             DVec3::new(l.x * self.radius / rxy, l.y * self.radius / rxy, l.z)
@@ -177,13 +177,13 @@ impl Cylinder {
                 + (m.y_axis.truncate() * lf.y).abs()
                 + (m.z_axis.truncate() * lf.z).abs()
                 + m.w_axis.truncate().abs());
-        (p, err, n, uv, dpdu.as_vec3())
+        (p, err, n, uv, dpdu.as_vec3(), dpdv.as_vec3())
     }
 
     pub fn hit(&self, ray: &Ray, t: f32) -> Hit {
         let lo = self.to_object.transform_point3(ray.o.as_dvec3());
         let ld = self.to_object.transform_vector3(ray.d.as_dvec3());
-        let (p, p_error, n, uv, dpdu) = self.at_local(lo + ld * t as f64);
+        let (p, p_error, n, uv, dpdu, dpdv) = self.at_local(lo + ld * t as f64);
         Hit {
             t,
             p,
@@ -192,6 +192,7 @@ impl Cylinder {
             ns: n,
             uv,
             dpdu,
+            dpdv,
             shape: 0,
             prim: 0,
         }
@@ -205,7 +206,7 @@ impl Cylinder {
             (phi.sin() as f64) * self.radius,
             u.x as f64 * self.length,
         );
-        let (p, p_error, n, uv, _) = self.at_local(l);
+        let (p, p_error, n, uv, _, _) = self.at_local(l);
         SurfaceSample {
             p,
             p_error,

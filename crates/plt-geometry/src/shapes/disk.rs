@@ -78,17 +78,25 @@ impl Disk {
         (l.x * l.x + l.y * l.y <= 1.0).then_some(t)
     }
 
-    fn at_local(&self, x: f32, y: f32) -> (Vec3, Vec3, Vec2, Vec3) {
+    fn at_local(&self, x: f32, y: f32) -> (Vec3, Vec3, Vec2, Vec3, Vec3) {
         let r = (x * x + y * y).sqrt();
         let mut phi = y.atan2(x);
         if phi < 0.0 {
             phi += 2.0 * PI;
         }
-        let dpdu = if r > 0.0 {
-            self.to_world
-                .transform_vector3(Vec3::new(x / r, y / r, 0.0))
+        // u = r, v = φ/2π
+        let (dpdu, dpdv) = if r > 0.0 {
+            (
+                self.to_world
+                    .transform_vector3(Vec3::new(x / r, y / r, 0.0)),
+                self.to_world
+                    .transform_vector3(Vec3::new(-y, x, 0.0) * (2.0 * PI)),
+            )
         } else {
-            self.to_world.transform_vector3(Vec3::X)
+            (
+                self.to_world.transform_vector3(Vec3::X),
+                self.to_world.transform_vector3(Vec3::Y),
+            )
         };
         let m = &self.to_world;
         let p = m.transform_point3(Vec3::new(x, y, 0.0));
@@ -96,14 +104,14 @@ impl Disk {
             * ((m.x_axis.truncate() * x).abs()
                 + (m.y_axis.truncate() * y).abs()
                 + m.w_axis.truncate().abs());
-        (p, err, Vec2::new(r, phi / (2.0 * PI)), dpdu)
+        (p, err, Vec2::new(r, phi / (2.0 * PI)), dpdu, dpdv)
     }
 
     pub fn hit(&self, ray: &Ray, t: f32) -> Hit {
         let lo = self.to_object.transform_point3(ray.o);
         let ld = self.to_object.transform_vector3(ray.d);
         let l = lo + ld * t;
-        let (p, p_error, uv, dpdu) = self.at_local(l.x, l.y);
+        let (p, p_error, uv, dpdu, dpdv) = self.at_local(l.x, l.y);
         Hit {
             t,
             p,
@@ -112,6 +120,7 @@ impl Disk {
             ns: self.normal,
             uv,
             dpdu,
+            dpdv,
             shape: 0,
             prim: 0,
         }
@@ -119,7 +128,7 @@ impl Disk {
 
     pub fn sample(&self, u: Vec2) -> SurfaceSample {
         let d = concentric_disk(u);
-        let (p, p_error, uv, _) = self.at_local(d.x, d.y);
+        let (p, p_error, uv, _, _) = self.at_local(d.x, d.y);
         SurfaceSample {
             p,
             p_error,

@@ -120,7 +120,7 @@ impl Sphere {
         None
     }
 
-    fn local_geometry(&self, p: Vec3) -> (Vec3, Vec2, Vec3) {
+    fn local_geometry(&self, p: Vec3) -> (Vec3, Vec2, Vec3, Vec3) {
         let n = (p - self.center).normalize();
         let local = self.frame.transpose() * n;
         let theta = local.z.clamp(-1.0, 1.0).acos();
@@ -130,17 +130,27 @@ impl Sphere {
         }
         let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
         let mut dpdu = self.frame * (Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI * self.radius));
+        // v = θ/π: ∂p/∂v = π r (cos θ cos φ, cos θ sin φ, −sin θ)
+        let rxy = (local.x * local.x + local.y * local.y).sqrt();
+        let (cp, sp) = if rxy > 0.0 {
+            (local.x / rxy, local.y / rxy)
+        } else {
+            (1.0, 0.0)
+        };
+        let mut dpdv =
+            self.frame * (Vec3::new(local.z * cp, local.z * sp, -rxy) * (PI * self.radius));
         if dpdu.length_squared() == 0.0 {
             dpdu = n.any_orthonormal_vector();
+            dpdv = n.cross(dpdu);
         }
-        (n, uv, dpdu)
+        (n, uv, dpdu, dpdv)
     }
 
     pub fn hit(&self, ray: &Ray, t: f32) -> Hit {
         let p0 = ray.at(t);
         let dir = (p0.as_dvec3() - self.center.as_dvec3()).normalize();
         let p = (self.center.as_dvec3() + dir * self.radius as f64).as_vec3();
-        let (n, uv, dpdu) = self.local_geometry(p);
+        let (n, uv, dpdu, dpdv) = self.local_geometry(p);
         let n = if self.flip_normals { -n } else { n };
         // Re-projection leaves ≈ 1 ulp of |p| plus the rounding of the centre addition.
         let p_error = gamma(5) * (p.abs() + self.center.abs());
@@ -152,6 +162,7 @@ impl Sphere {
             ns: n,
             uv,
             dpdu,
+            dpdv,
             shape: 0,
             prim: 0,
         }
@@ -164,7 +175,7 @@ impl Sphere {
         let phi = 2.0 * PI * u.y;
         let v = self.frame * Vec3::new(r * phi.cos(), r * phi.sin(), z);
         let p = self.center + v * self.radius;
-        let (n, uv, _) = self.local_geometry(p);
+        let (n, uv, _, _) = self.local_geometry(p);
         let n = if self.flip_normals { -n } else { n };
         SurfaceSample {
             p,
@@ -212,7 +223,7 @@ impl Sphere {
         let (t1, t2) = wc.any_orthonormal_pair();
         let n = -(t1 * (sin_alpha * phi.cos()) + t2 * (sin_alpha * phi.sin()) + wc * cos_alpha);
         let pt = self.center + n * self.radius;
-        let (_, uv, _) = self.local_geometry(pt);
+        let (_, uv, _, _) = self.local_geometry(pt);
         let n = if self.flip_normals { -n } else { n };
         let sample = SurfaceSample {
             p: pt,

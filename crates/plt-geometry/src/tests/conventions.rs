@@ -248,3 +248,56 @@ fn load_shape_reads_geometry_only() {
             && unused.iter().any(|u| u.contains("flipNormal"))
     );
 }
+
+/// ∂p/∂v by finite differences of the hit point along a small change of the ray: for two rays
+/// whose hits differ by (Δu, Δv), Δp ≈ dpdu Δu + dpdv Δv.
+fn check_tangents(shape: impl Fn() -> ShapeGeometry, o: Vec3, d: Vec3, offset: Vec3) {
+    let a = hit(shape(), o, d).unwrap();
+    let b = hit(shape(), o + offset, d).unwrap();
+    let (du, dv) = (b.uv.x - a.uv.x, b.uv.y - a.uv.y);
+    let predicted = a.dpdu * du + a.dpdv * dv;
+    let actual = b.p - a.p;
+    assert!(
+        (predicted - actual).length() < 0.02 * actual.length(),
+        "predicted {predicted} vs actual {actual} (Δuv {du}, {dv})"
+    );
+    assert!(a.dpdu.dot(a.ng).abs() < 1e-4 * a.dpdu.length());
+    assert!(a.dpdv.dot(a.ng).abs() < 1e-4 * a.dpdv.length());
+}
+
+#[test]
+fn dpdu_and_dpdv_are_the_derivatives_of_the_parameterisation() {
+    let off = Vec3::new(0.003, 0.002, 0.0);
+    check_tangents(
+        || load("rectangle", vec![]),
+        Vec3::new(0.2, -0.3, 5.0),
+        -Vec3::Z,
+        off,
+    );
+    check_tangents(
+        || load("disk", vec![]),
+        Vec3::new(0.4, 0.3, 5.0),
+        -Vec3::Z,
+        off,
+    );
+    check_tangents(
+        || load("sphere", vec![]),
+        Vec3::new(0.3, 0.2, 5.0),
+        -Vec3::Z,
+        off,
+    );
+    let side = Vec3::new(0.0, 0.002, 0.003);
+    check_tangents(
+        || load("cylinder", vec![]),
+        Vec3::new(5.0, 0.2, 0.5),
+        -Vec3::X,
+        side,
+    );
+    // cube faces are meshes with per-face uv
+    check_tangents(
+        || load("cube", vec![]),
+        Vec3::new(0.2, 0.3, 5.0),
+        -Vec3::Z,
+        off,
+    );
+}

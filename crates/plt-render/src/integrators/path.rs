@@ -4,7 +4,8 @@
 //!
 //! * a path of `k` segments (camera ray = segment 1) contributes only if `k ≤ maxDepth`; `maxDepth`
 //!   = 1 shows the directly visible emitters, 2 adds direct illumination, −1 is unlimited;
-//! * emitters hit by the camera ray contribute fully (unless `hideEmitters`); emitters hit by a
+//! * emitters hit by the camera ray (or through pass-through surfaces: `null`, `mask`) contribute
+//!   fully unless `hideEmitters`; emitters hit by a
 //!   BSDF-sampled ray are weighted against NEE by the power heuristic; NEE toward delta lights
 //!   (point, spot, directional) has weight 1;
 //! * Russian roulette from the `rrDepth`-th vertex on, survival q = min(max throughput · η², 0.95);
@@ -95,7 +96,7 @@ use crate::light_state::{LightState, ScatterVertex};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use plt_geometry::Ray;
-use plt_materials::{BsdfContext, Frame};
+use plt_materials::{BsdfContext, BsdfFlags, Frame};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
 /// Per-thread counters of a render.
@@ -147,11 +148,14 @@ pub fn li<L: LightState<N>, const N: usize>(
     let mut beta = L::camera();
     let mut depth: i32 = 1;
     let mut eta_scale = 1.0f32;
+    let mut scattered = false;
     // The previous scattering vertex (position, BSDF pdf of the sampled direction, delta lobe).
     let mut prev: Option<(glam::Vec3, f32, bool)> = None;
     loop {
         counters.rays += 1;
-        let visible = depth > 1 || !settings.hide_emitters;
+        // Mitsuba 0.6: `hideEmitters` hides emitters until the path has scattered off something
+        // other than a pass-through (null, the transparent part of a mask).
+        let visible = scattered || !settings.hide_emitters;
         let Some(hit) = geom.intersect(&ray) else {
             if visible {
                 for (light, e) in emitters.infinite() {
@@ -199,7 +203,8 @@ pub fn li<L: LightState<N>, const N: usize>(
         if settings.strict_normals && wi.dot(hit.ng) * wi_local.z <= 0.0 {
             break;
         }
-        let ctx = BsdfContext::new(hit.uv, wl);
+        let ctx = BsdfContext::new(hit.uv, wl)
+            .with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
 
         // Next-event estimation.
         let u_light = s.next_1d();
@@ -263,6 +268,7 @@ pub fn li<L: LightState<N>, const N: usize>(
             wo,
         };
         beta = beta.scatter(&v, bs.f * (bs.wo.z.abs() / bs.pdf));
+        scattered |= !bs.flags.contains(BsdfFlags::NULL);
         eta_scale *= bs.eta * bs.eta;
         prev = Some((hit.p, bs.pdf, bs.delta));
         ray = hit.spawn_ray(wo);
