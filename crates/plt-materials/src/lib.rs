@@ -26,6 +26,7 @@
 //! the scene builder can warn about unused ones afterwards.
 
 pub mod bsdf;
+pub mod bsdf_test;
 mod cache;
 pub mod frame;
 pub mod sampling;
