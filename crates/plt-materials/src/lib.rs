@@ -7,6 +7,8 @@
 //!   generic over the number `N` of hero wavelengths.
 //! * [`Frame`] (local shading frame) and [`sampling`] (warps, 1-D/2-D distributions), shared
 //!   with the emitters in `plt-render`.
+//! * [`bsdf_test`]: the statistical BSDF tests (χ² of `sample` against `pdf`, pdf mass,
+//!   sample/eval consistency, albedo), run by the BSDF unit tests and by `plt chi2`.
 //!
 //! # Conventions (pbrt's)
 //! BSDFs work in the local shading frame (`+z` = shading normal; build it with

@@ -1,14 +1,16 @@
-//! `plt`: render, check and compare Mitsuba 0.6 scenes.
+//! `plt`: render, check and compare Mitsuba 0.6 scenes; test BSDFs.
 //!
 //! ```text
 //! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
 //! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
 //! plt compare A.exr REF.exr [--max-relmse X]
+//! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [-v]
 //! ```
 //! Every error is printed as one message naming the file, line and what was expected, and the process
 //! exits non-zero; no image is ever left half-written at the output path.
 
 mod check;
+mod chi2;
 mod compare;
 mod render;
 
@@ -47,6 +49,8 @@ enum Command {
     Check(SceneArgs),
     /// Compare an EXR image with a reference: rmse, relmse, max_abs, mean_ratio over R, G, B.
     Compare(compare::CompareArgs),
+    /// Test the sampling of every top-level BSDF in a file: χ² of sample against pdf, energy.
+    Chi2(chi2::Chi2Args),
 }
 
 fn parse_define(s: &str) -> Result<(String, String), String> {
@@ -62,6 +66,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Chi2(args) => chi2::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -72,19 +72,27 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
     let nf = n as f64;
 
     let mut failures = Vec::new();
-    let mut fail = |check, detail: String| failures.push(Failure { check, detail });
+    let mut fail = |check, value: String, detail: String| {
+        failures.push(Failure {
+            check,
+            value,
+            detail,
+        })
+    };
 
     // Per-sample checks, both transport modes.
     for t in [&main, &radiance] {
         if let Some(e) = &t.first_invalid {
             fail(
                 Check::InvalidSample,
+                format!("{} of {}", t.invalid, t.samples),
                 format!("{} of {} samples, e.g. {e}", t.invalid, t.samples),
             );
         }
         if let Some(e) = &t.first_mismatch {
             fail(
                 Check::SampleEval,
+                format!("{} of {}", t.mismatched, t.non_delta),
                 format!(
                     "{} of {} non-delta samples, e.g. {e}",
                     t.mismatched, t.non_delta
@@ -95,6 +103,7 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
     if let Some(c) = reference.nonfinite_cell {
         fail(
             Check::NonFinite,
+            "NaN".into(),
             format!(
                 "pdf or eval is NaN/Inf near grid (θ, φ) = ({:.4}, {:.4})",
                 c[0], c[1]
@@ -115,6 +124,7 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
     if !within(cfg.alpha, chi2.p_value) {
         fail(
             Check::Chi2,
+            format!("p={:.2e}", chi2.p_value),
             format!(
                 "p = {:.2e} (χ² = {:.1}, {} dof, {})",
                 chi2.p_value,
@@ -128,6 +138,7 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
     if !within(cfg.alpha, mass_p) {
         fail(
             Check::PdfMass,
+            format!("p={mass_p:.2e}"),
             format!(
                 "p = {mass_p:.2e}: ∫pdf = {pdf_mass:.6} ± {pdf_err:.1e} but {:.6} of the samples \
                  are non-delta",
@@ -165,6 +176,7 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
         };
         fail(
             check,
+            format!("albedo={m:.5}"),
             format!("albedo {m:.5} ± {se:.1e} {what} (wavelength {k})"),
         );
     }
@@ -175,6 +187,7 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
         let ((m, se), (q, qe)) = (albedo_nd[k], albedo_quad[k]);
         fail(
             Check::AlbedoQuadrature,
+            format!("sampled={m:.5} quadrature={q:.5}"),
             format!(
                 "non-delta albedo {m:.5} ± {se:.1e} by sampling, {q:.5} ± {qe:.1e} by quadrature \
                  of eval (wavelength {k})"

@@ -158,6 +158,9 @@ impl fmt::Display for Check {
 #[derive(Clone, Debug)]
 pub struct Failure {
     pub check: Check,
+    /// The deciding number, short (`p=3.1e-09`, `albedo=1.0213`).
+    pub value: String,
+    /// Everything needed to start debugging.
     pub detail: String,
 }
 
@@ -197,7 +200,15 @@ impl DirectionReport {
 
     /// The albedo averaged over the wavelengths.
     pub fn mean_albedo(&self) -> f64 {
-        self.albedo.iter().map(|a| a.0).sum::<f64>() / NW as f64
+        average(&self.albedo)
+    }
+
+    /// Its non-delta part, sampled and by quadrature, averaged over the wavelengths.
+    pub fn mean_albedo_non_delta(&self) -> (f64, f64) {
+        (
+            average(&self.albedo_non_delta),
+            average(&self.albedo_quadrature),
+        )
     }
 
     /// The smaller of the χ² and pdf-mass p-values.
@@ -212,6 +223,10 @@ impl DirectionReport {
         let phi = w.y.atan2(w.x).to_degrees().rem_euclid(360.0);
         format!("θ={theta:.0}° φ={phi:.0}°")
     }
+}
+
+fn average(v: &[(f64, f64); NW]) -> f64 {
+    v.iter().map(|a| a.0).sum::<f64>() / NW as f64
 }
 
 /// Incident directions `(θ, φ)` in degrees: normal, oblique, grazing, and near-tangent, at
