@@ -5,10 +5,12 @@
 //!
 //! A lobe much narrower than a region can fall between all 17 nodes: the rule then reports a
 //! near-zero integral with a near-zero error and adaptivity never looks there. Guidance points
-//! (where a sampler's draws actually landed) close that hole: a region holding clearly more points
-//! than its estimated integral predicts is split into four until the estimate accounts for them
-//! or the region reaches a minimum size. The points only steer refinement; the value is always
-//! the cubature of `f`, so guidance cannot make a wrong integrand look right.
+//! (where a sampler's draws actually landed, each with the integrand's value there) close that
+//! hole: a region whose points show more than its estimate accounts for — more points than the
+//! estimate predicts, or a point where the integrand far exceeds the region's mean — is split
+//! into four until the estimate accounts for them or the region reaches a minimum size. The
+//! points only steer refinement; the value is always the cubature of `f`, so guidance cannot
+//! make a wrong integrand look right.
 
 /// An axis-aligned rectangle `[lo, hi]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -140,17 +142,31 @@ pub struct Integral<const M: usize> {
     pub converged: bool,
 }
 
+/// A guidance point: coordinates and the value of the integrand's first component there.
+pub type Point = [f64; 3];
+
+/// What guidance sees of a region.
+pub struct RegionView<'a, const M: usize> {
+    pub estimate: &'a Estimate<M>,
+    pub area: f64,
+    /// Guidance points inside.
+    pub count: usize,
+    /// The largest first-component value at those points (0 without points).
+    pub peak: f64,
+}
+
 struct Region<const M: usize> {
     rect: Rect,
     est: Estimate<M>,
     axis: usize,
     /// Range of the guidance points inside this region.
     pts: (usize, usize),
+    peak: f64,
     priority: f64,
 }
 
 /// Reorders `pts` so that those with `p[axis] < mid` come first; returns their number.
-fn partition(pts: &mut [[f64; 2]], axis: usize, mid: f64) -> usize {
+fn partition(pts: &mut [Point], axis: usize, mid: f64) -> usize {
     let mut k = 0;
     for i in 0..pts.len() {
         if pts[i][axis] < mid {
@@ -164,15 +180,15 @@ fn partition(pts: &mut [[f64; 2]], axis: usize, mid: f64) -> usize {
 /// Integrates `f` over `rect` adaptively until `done(total)` holds.
 ///
 /// * `points`: guidance points inside `rect` (reordered in place).
-/// * `underestimated(count, estimate)`: whether a region holding `count` points has an estimate
-///   too small to explain them; such regions are split into four first.
+/// * `underestimated(region)`: whether a region's estimate is too small to explain its points;
+///   such regions are split into four first.
 pub fn integrate<const M: usize>(
     f: &impl Fn([f64; 2]) -> [f64; M],
     rect: Rect,
-    points: &mut [[f64; 2]],
+    points: &mut [Point],
     opts: &Options<M>,
     done: &impl Fn(&Estimate<M>) -> bool,
-    underestimated: &impl Fn(usize, &Estimate<M>) -> bool,
+    underestimated: &impl Fn(&RegionView<M>) -> bool,
 ) -> Integral<M> {
     integrate_from(f, rect, 1, points, opts, done, underestimated)
 }
@@ -182,19 +198,24 @@ pub fn integrate_from<const M: usize>(
     f: &impl Fn([f64; 2]) -> [f64; M],
     rect: Rect,
     k: usize,
-    points: &mut [[f64; 2]],
+    points: &mut [Point],
     opts: &Options<M>,
     done: &impl Fn(&Estimate<M>) -> bool,
-    underestimated: &impl Fn(usize, &Estimate<M>) -> bool,
+    underestimated: &impl Fn(&RegionView<M>) -> bool,
 ) -> Integral<M> {
-    let make = |r: Rect, pts: (usize, usize)| {
+    let make = |r: Rect, pts: (usize, usize), points: &[Point]| {
         let (est, axis) = genz_malik(f, &r, &opts.scale);
         let priority = (0..M).map(|m| est.error[m] * opts.scale[m]).sum();
+        let peak = points[pts.0..pts.1]
+            .iter()
+            .map(|p| p[2])
+            .fold(0.0, f64::max);
         Region {
             rect: r,
             est,
             axis,
             pts,
+            peak,
             priority,
         }
     };
@@ -230,7 +251,7 @@ pub fn integrate_from<const M: usize>(
                 lo: [edge(0, i), edge(1, j)],
                 hi: [edge(0, i + 1), edge(1, j + 1)],
             };
-            regions.push(make(r, (s, e)));
+            regions.push(make(r, (s, e), points));
             s = e;
         }
         start = end;
@@ -241,7 +262,12 @@ pub fn integrate_from<const M: usize>(
             let w = [r.rect.hi[0] - r.rect.lo[0], r.rect.hi[1] - r.rect.lo[1]];
             w[0] > opts.min_size[0]
                 && w[1] > opts.min_size[1]
-                && underestimated(r.pts.1 - r.pts.0, &r.est)
+                && underestimated(&RegionView {
+                    estimate: &r.est,
+                    area: r.rect.area(),
+                    count: r.pts.1 - r.pts.0,
+                    peak: r.peak,
+                })
         });
         let mut total = Estimate::ZERO;
         for r in &regions {
@@ -263,8 +289,8 @@ pub fn integrate_from<const M: usize>(
                 for (half, (a, b)) in [(left, (s, kx)), (right, (kx, e))] {
                     let (lo, hi) = half.halves(1);
                     let ky = a + partition(&mut points[a..b], 1, lo.hi[1]);
-                    regions.push(make(lo, (a, ky)));
-                    regions.push(make(hi, (ky, b)));
+                    regions.push(make(lo, (a, ky), points));
+                    regions.push(make(hi, (ky, b), points));
                 }
                 evaluations += 4 * NODES;
             }
@@ -276,8 +302,8 @@ pub fn integrate_from<const M: usize>(
                 let (s, e) = r.pts;
                 let (a, b) = r.rect.halves(r.axis);
                 let k = s + partition(&mut points[s..e], r.axis, a.hi[r.axis]);
-                regions.push(make(a, (s, k)));
-                regions.push(make(b, (k, e)));
+                regions.push(make(a, (s, k), points));
+                regions.push(make(b, (k, e), points));
                 evaluations += 2 * NODES;
             }
         }
@@ -362,9 +388,9 @@ mod tests {
         };
         let n = 1e6;
         let done = |e: &Estimate<1>| n * e.error[0] <= 0.1 * (n * e.value[0]).max(1.0).sqrt();
-        let under = |count: usize, e: &Estimate<1>| {
-            let exp = n * e.value[0];
-            count >= 3 && count as f64 > exp + 3.0 * exp.sqrt() + 3.0
+        let under = |r: &RegionView<1>| {
+            let exp = n * r.estimate.value[0];
+            r.count >= 3 && r.count as f64 > exp + 3.0 * exp.sqrt() + 3.0
         };
         let blind = integrate(&f, rect, &mut [], &opts, &done, &under);
         assert!(
@@ -372,10 +398,11 @@ mod tests {
             "{blind:?}"
         );
         // Deterministic "samples" of the bump: a small grid at ±2σ.
-        let mut pts: Vec<[f64; 2]> = (0..100)
+        let mut pts: Vec<Point> = (0..100)
             .map(|i| {
                 let (a, b) = ((i % 10) as f64 / 9.0 - 0.5, (i / 10) as f64 / 9.0 - 0.5);
-                [cx + 4.0 * s * a, cy + 4.0 * s * b]
+                let (x, y) = (cx + 4.0 * s * a, cy + 4.0 * s * b);
+                [x, y, f([x, y])[0]]
             })
             .collect();
         let guided = integrate(&f, rect, &mut pts, &opts, &done, &under);
@@ -398,14 +425,9 @@ mod tests {
             max_regions: 200,
             min_size: [0.0, 0.0],
         };
-        let r = integrate(
-            &f,
-            rect,
-            &mut [],
-            &opts,
-            &|e| e.error[0] < 1e-12,
-            &|_, _| false,
-        );
+        let r = integrate(&f, rect, &mut [], &opts, &|e| e.error[0] < 1e-12, &|_| {
+            false
+        });
         assert!(!r.converged && r.regions == 200);
         // Still close, and the error estimate covers the true error.
         let exact = 0.5 + 0.5 * 0.37; // area right of x = 0.5 − 0.37 y

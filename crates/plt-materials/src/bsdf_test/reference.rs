@@ -14,7 +14,7 @@
 //! test adds to the cell's variance (the test gets weaker there, never falsely strict).
 
 use super::grid::SphereGrid;
-use super::quadrature::{integrate_from, Estimate, Options};
+use super::quadrature::{integrate_from, Estimate, Options, Point, RegionView};
 use super::{Subject, NW};
 use crate::bsdf::TransportMode;
 use glam::Vec3;
@@ -56,18 +56,23 @@ pub fn integrate_cells<S: Subject + ?Sized>(
     s: &S,
     wi: Vec3,
     grid: &SphereGrid,
-    points: &[(u32, [f64; 2])],
+    points: &[(u32, [f64; 3])],
     n: usize,
 ) -> Reference {
     let n = n as f64;
-    let mut sorted: Vec<(u32, [f64; 2])> = points.to_vec();
-    sorted.sort_by_key(|p| p.0);
+    // Counting sort by cell (stable: draw order within a cell).
     let mut starts = vec![0usize; grid.cells() + 1];
-    for p in &sorted {
+    for p in points {
         starts[p.0 as usize + 1] += 1;
     }
     for i in 0..grid.cells() {
         starts[i + 1] += starts[i];
+    }
+    let mut sorted: Vec<Point> = vec![[0.0; 3]; points.len()];
+    let mut next = starts.clone();
+    for p in points {
+        sorted[next[p.0 as usize]] = p.1;
+        next[p.0 as usize] += 1;
     }
     let f = |c: [f64; 2]| -> [f64; M] {
         let d = grid.direction(c).as_vec3();
@@ -86,10 +91,7 @@ pub fn integrate_cells<S: Subject + ?Sized>(
         .into_par_iter()
         .map(|i| {
             let rect = grid.cell_rect(i);
-            let mut pts: Vec<[f64; 2]> = sorted[starts[i]..starts[i + 1]]
-                .iter()
-                .map(|p| p.1)
-                .collect();
+            let mut pts: Vec<Point> = sorted[starts[i]..starts[i + 1]].to_vec();
             let count = pts.len() as f64;
             let omega = (rect.lo[0].cos() - rect.hi[0].cos()) * (rect.hi[1] - rect.lo[1]);
             let share = omega / (4.0 * std::f64::consts::PI);
@@ -108,9 +110,16 @@ pub fn integrate_cells<S: Subject + ?Sized>(
                 n * e.error[0] <= count_tolerance(exp)
                     && (1..M).all(|k| e.error[k] <= 1e-4 * (e.value[k].abs() + share))
             };
-            let under = |cnt: usize, e: &Estimate<M>| {
-                let exp = n * e.value[0].max(0.0);
-                (cnt >= 1 && exp == 0.0) || (cnt >= 3 && cnt as f64 > exp + 3.0 * exp.sqrt() + 3.0)
+            let under = |r: &RegionView<M>| {
+                let exp = n * r.estimate.value[0].max(0.0);
+                let mean = r.estimate.value[0] / r.area;
+                // Points but nothing expected; clearly more points than expected; or a point
+                // where the density is 4× the region's mean while that density over the region
+                // would amount to half a count (a lobe's tail spilling into a cell with a broad
+                // background, too few points to show in the count).
+                (r.count >= 1 && exp == 0.0)
+                    || (r.count >= 2 && r.count as f64 > exp + 3.0 * exp.sqrt() + 1.0)
+                    || (r.peak > 4.0 * mean && n * r.peak * r.area > 0.5)
             };
             // Start from 2 × 2 regions: a feature is then missed only if it hides from 68 nodes.
             integrate_from(&f, rect, 2, &mut pts, &opts, &done, &under)

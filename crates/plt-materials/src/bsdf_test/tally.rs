@@ -43,8 +43,9 @@ pub struct Tally {
     pub first_mismatch: Option<String>,
     /// Counts per grid cell (non-delta, valid samples).
     pub counts: Vec<f64>,
-    /// `(cell, grid coordinates)` of each binned sample, in draw order.
-    pub points: Vec<(u32, [f64; 2])>,
+    /// `(cell, [θ, φ, pdf·sin θ])` of each binned sample (grid coordinates and the density in
+    /// them), in draw order.
+    pub points: Vec<(u32, [f64; 3])>,
     /// Directions of the non-delta samples (pilot pass only).
     pub directions: Vec<Vec3>,
     /// Σ w and Σ w² per wavelength, over all samples (`all`) and over non-delta ones only
@@ -226,7 +227,8 @@ fn draw<S: Subject + ?Sized>(
             let c = g.coords(bs.wo);
             let cell = g.cell_of(c);
             t.counts[cell] += 1.0;
-            t.points.push((cell as u32, c));
+            t.points
+                .push((cell as u32, [c[0], c[1], bs.pdf as f64 * c[0].sin()]));
         }
         (Record::Directions, _) => t.directions.push(bs.wo),
         _ => {}

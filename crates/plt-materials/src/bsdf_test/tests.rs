@@ -102,6 +102,12 @@ struct Lobe {
     rho: f64,
     p_delta: f64,
     normalised: bool,
+    /// One-sided: no sample, zero pdf and eval below the horizon (a microfacet lobe at grazing
+    /// incidence loses the part of the lobe that points into the surface).
+    cut: bool,
+    /// GGX-like tails instead of Gaussian ones: density `1/(π(1 + u² + v²)²)` in the scaled
+    /// tangent plane `(x/sx, y/sy)`, so that the mass beyond `r` falls as `1/r²`.
+    heavy: bool,
 }
 
 impl Lobe {
@@ -119,9 +125,14 @@ impl Lobe {
             rho: 0.9,
             p_delta: 0.0,
             normalised: true,
+            cut: false,
+            heavy: false,
         }
     }
     fn lobe_pdf(&self, wo: Vec3) -> f64 {
+        if self.cut && wo.z <= 0.0 {
+            return 0.0;
+        }
         let w = wo.as_dvec3();
         let (x, y) = (w.dot(self.t), w.dot(self.b));
         let s = (x * x + y * y).sqrt();
@@ -133,7 +144,12 @@ impl Lobe {
             (0.0, 0.0, 1.0)
         };
         let (sx, sy) = (self.pdf_sx, self.sy);
-        let g = (-0.5 * (px * px / (sx * sx) + py * py / (sy * sy))).exp() / (TAU * sx * sy);
+        let q = px * px / (sx * sx) + py * py / (sy * sy);
+        let g = if self.heavy {
+            1.0 / (PI * (1.0 + q) * (1.0 + q) * sx * sy)
+        } else {
+            (-0.5 * q).exp() / (TAU * sx * sy)
+        };
         let scale = if self.normalised {
             1.0 - self.p_delta
         } else {
@@ -157,9 +173,13 @@ impl Subject for Lobe {
                 eta: 1.0,
             });
         }
-        // Box–Muller.
+        // Box–Muller, or the inverse of the heavy tail's radial CDF ρ²/(1 + ρ²).
         let (u1, v) = (1.0 - u2.x as f64, u2.y as f64);
-        let rad = (-2.0 * u1.ln()).sqrt();
+        let rad = if self.heavy {
+            ((1.0 - u1) / u1).sqrt()
+        } else {
+            (-2.0 * u1.ln()).sqrt()
+        };
         let (x, y) = (
             self.sx * rad * (TAU * v).cos(),
             self.sy * rad * (TAU * v).sin(),
@@ -170,6 +190,9 @@ impl Subject for Lobe {
         }
         let d = self.axis * r.cos() + (self.t * (x / r) + self.b * (y / r)) * r.sin();
         let wo = d.as_vec3();
+        if self.cut && wo.z <= 0.0 {
+            return None;
+        }
         let pdf = self.pdf(wi, wo, m);
         Some(BsdfSample {
             wo,
@@ -381,4 +404,147 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(a.chi2, b.chi2);
     assert_eq!(a.albedo, b.albedo);
     assert_eq!(a.pdf_mass, b.pdf_mass);
+}
+
+/// Half Lambertian, half a narrow lobe: a lobe on the default grid (the pilot is not concentrated).
+struct Mix(Cosine, Lobe);
+
+impl Subject for Mix {
+    fn sample(&self, wi: Vec3, u: f32, u2: Vec2, m: TransportMode) -> Option<BsdfSample<NW>> {
+        let mut s = if u < 0.5 {
+            self.0.sample(wi, u, u2, m)?
+        } else {
+            self.1.sample(wi, 0.99, u2, m)?
+        };
+        s.pdf = self.pdf(wi, s.wo, m);
+        s.f = self.eval(wi, s.wo, m);
+        Some(s)
+    }
+    fn eval(&self, wi: Vec3, wo: Vec3, m: TransportMode) -> SampledSpectrum<NW> {
+        (self.0.eval(wi, wo, m) + self.1.eval(wi, wo, m)) * 0.5
+    }
+    fn pdf(&self, wi: Vec3, wo: Vec3, m: TransportMode) -> f32 {
+        0.5 * (self.0.pdf(wi, wo, m) + self.1.pdf(wi, wo, m))
+    }
+    fn is_lossless(&self) -> bool {
+        false
+    }
+}
+
+/// Calibration (slow, run with `cargo test --release -p plt-materials -- --ignored`): correct
+/// samplers of every shape the tests are meant for must pass for any seed.
+#[test]
+#[ignore]
+fn pvalue_calibration() {
+    let subjects: Vec<(&str, Box<dyn Subject>, Vec3)> = vec![
+        ("cosine", Box::new(Cosine::new(0.8)), direction(45.0, 30.0)),
+        (
+            "lobe aniso",
+            Box::new(Lobe::new(direction(45.0, 200.0), 0.01, 0.002)),
+            direction(45.0, 20.0),
+        ),
+        (
+            "lobe wide",
+            Box::new(Lobe::new(direction(50.0, 200.0), 0.2, 0.1)),
+            direction(45.0, 20.0),
+        ),
+        (
+            "lobe delta",
+            Box::new(Lobe {
+                p_delta: 0.3,
+                ..Lobe::new(direction(60.0, 100.0), 0.05, 0.03)
+            }),
+            direction(60.0, 280.0),
+        ),
+        (
+            "lobe tiny zoom",
+            Box::new(Lobe {
+                p_delta: 0.5,
+                ..Lobe::new(direction(30.0, 77.0), 3e-3, 1e-3)
+            }),
+            direction(30.0, 257.0),
+        ),
+        (
+            "mix default grid",
+            Box::new(Mix(
+                Cosine::new(0.8),
+                Lobe::new(direction(30.0, 77.0), 4e-3, 1e-3),
+            )),
+            direction(30.0, 257.0),
+        ),
+        (
+            "grazing cut",
+            Box::new(Lobe {
+                cut: true,
+                ..Lobe::new(direction(88.0, 77.0), 0.03, 0.01)
+            }),
+            direction(88.0, 257.0),
+        ),
+        (
+            "heavy zoom",
+            Box::new(Lobe {
+                heavy: true,
+                ..Lobe::new(direction(40.0, 77.0), 0.01, 0.005)
+            }),
+            direction(40.0, 257.0),
+        ),
+        (
+            "heavy grazing cut",
+            Box::new(Lobe {
+                heavy: true,
+                cut: true,
+                ..Lobe::new(direction(87.0, 77.0), 0.01, 0.01)
+            }),
+            direction(87.0, 257.0),
+        ),
+        (
+            "heavy mix",
+            Box::new(Mix(
+                Cosine::new(0.8),
+                Lobe {
+                    heavy: true,
+                    ..Lobe::new(direction(30.0, 77.0), 0.01, 0.003)
+                },
+            )),
+            direction(30.0, 257.0),
+        ),
+    ];
+    // Correct samplers over 40 seeds: no check may fail (10 subjects × 40 seeds × 4 checks at
+    // 1e-5 each: family-wise 0.016), and the χ² p-values should look uniform (mean ≈ ½,
+    // tenth-smallest of 40 ≈ 0.1).
+    let mut failures = Vec::new();
+    for (name, s, wi) in &subjects {
+        let t0 = std::time::Instant::now();
+        let (mut ps, mut ms, mut evals) = (Vec::new(), Vec::new(), 0);
+        for seed in 0..40u64 {
+            let c = Config {
+                seed: seed * 7919 + 1,
+                ..Config::default()
+            };
+            let r = test_direction(s.as_ref(), *wi, &c);
+            ps.push(r.chi2.p_value);
+            ms.push(r.mass_p);
+            evals += r.evaluations;
+            failures.extend(
+                r.failures
+                    .into_iter()
+                    .map(|f| format!("{name} seed {seed}: {f:?}")),
+            );
+        }
+        ps.sort_by(f64::total_cmp);
+        ms.sort_by(f64::total_cmp);
+        let mean = ps.iter().sum::<f64>() / ps.len() as f64;
+        eprintln!(
+            "{name}: χ² p mean {mean:.3}, min {:.1e}, 4th {:.3}, median {:.3}; mass p min {:.1e}, \
+             median {:.3}; {:.2} s and {} evaluations per test",
+            ps[0],
+            ps[3],
+            ps[20],
+            ms[0],
+            ms[20],
+            t0.elapsed().as_secs_f64() / 40.0,
+            evals / 40
+        );
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
