@@ -8,7 +8,7 @@
 //! checks in the file has significance 0.01 (Šidák). One line per BSDF:
 //!
 //! ```text
-//! bsdfs.xml:3 diffuse ok  albedo 0.500–0.500, worst p 0.12
+//! bsdfs.xml:3 diffuse ok  albedo 0.500–0.500 (loss up to 0.500), worst p 1.2e-1
 //! bsdfs.xml:7 roughconductor FAIL chi2 p=3.10e-09 at θ=45° φ=30°
 //!     chi2 at θ=45° φ=30°: p = 3.10e-09 (χ² = 612.0, 401 dof, 16×32 cells)
 //! 1 of 2 passed
@@ -133,9 +133,12 @@ fn write_report(
         .collect();
     let (lo, hi) = r.albedo_range();
     match failures.first() {
+        // 1 − albedo is absorption plus, for single-scattering microfacet models, the energy
+        // lost to the missing multiple scattering: shown, not hidden.
         None => writeln!(
             out,
-            "{place} ok  albedo {lo:.3}–{hi:.3}, worst p {:.2e}",
+            "{place} ok  albedo {lo:.3}–{hi:.3} (loss up to {:.3}), worst p {:.2e}",
+            (1.0 - lo).max(0.0),
             r.worst_p()
         )?,
         Some((d, f)) => {

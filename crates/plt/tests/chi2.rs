@@ -55,7 +55,11 @@ fn a_file_of_good_bsdfs_passes_with_one_line_each() {
         "{}",
         lines[0]
     );
-    assert!(lines[0].contains("albedo 0.400–0.400"), "{}", lines[0]);
+    assert!(
+        lines[0].contains("albedo 0.400–0.400 (loss up to 0.600)"),
+        "{}",
+        lines[0]
+    );
     assert!(
         lines[1].starts_with(&format!("{path}:7 twosided ok")),
         "{}",

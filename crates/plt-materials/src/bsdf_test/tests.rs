@@ -113,7 +113,12 @@ struct Lobe {
 impl Lobe {
     fn new(axis: Vec3, sx: f64, sy: f64) -> Self {
         let axis = axis.as_dvec3().normalize();
-        let t = DVec3::Z.cross(axis).normalize();
+        let t = if axis.z.abs() > 0.999 {
+            DVec3::X
+        } else {
+            DVec3::Z.cross(axis).normalize()
+        };
+        let t = (t - axis * t.dot(axis)).normalize();
         let b = axis.cross(t);
         Lobe {
             axis,
@@ -508,9 +513,22 @@ fn pvalue_calibration() {
             )),
             direction(30.0, 257.0),
         ),
+        (
+            "heavy at the pole",
+            Box::new(Lobe {
+                heavy: true,
+                ..Lobe::new(Vec3::Z, 0.01, 0.01)
+            }),
+            Vec3::Z,
+        ),
+        (
+            "mix at the pole",
+            Box::new(Mix(Cosine::new(0.8), Lobe::new(Vec3::Z, 0.004, 0.002))),
+            Vec3::Z,
+        ),
     ];
-    // Correct samplers over 40 seeds: no check may fail (10 subjects × 40 seeds × 4 checks at
-    // 1e-5 each: family-wise 0.016), and the χ² p-values should look uniform (mean ≈ ½,
+    // Correct samplers over 40 seeds: no check may fail (12 subjects × 40 seeds × 4 checks at
+    // 1e-5 each: family-wise 0.02), and the χ² p-values should look uniform (mean ≈ ½,
     // tenth-smallest of 40 ≈ 0.1).
     let mut failures = Vec::new();
     for (name, s, wi) in &subjects {
