@@ -6,11 +6,12 @@
 //! 1. **sampling matches the pdf**: Pearson's χ² of where `sample` puts `wo` against the cell
 //!    probabilities `∫ pdf dω` over a (θ, φ) grid on the whole sphere ([`grid`]; centred on the
 //!    lobe when an independent pilot run finds it concentrated), the cell integrals computed by
-//!    adaptive cubature guided by the samples ([`quadrature`], [`reference`](mod@reference): regions where the
-//!    samples show mass or density the cubature's nodes missed are refined), so that a lobe much
-//!    narrower than a cell (roughness 0.01) is integrated correctly. Delta samples are not
-//!    binned: they share one cell with failed draws, whose probability is `1 − ∫ pdf` (the pdf
-//!    describes the non-delta part only), and that fraction is tested on its own too;
+//!    adaptive cubature guided by the samples ([`quadrature`], [`reference`](mod@reference):
+//!    regions where the samples show mass or density the cubature's nodes missed are refined),
+//!    so that a lobe much narrower than a cell (roughness 0.01) is integrated correctly. Delta
+//!    samples are not binned: they share one cell with failed draws, whose probability is
+//!    `1 − ∫ pdf` (the pdf describes the non-delta part only), and that fraction is tested on
+//!    its own too;
 //! 2. **every sample is sound**: finite, unit `wo`, `pdf > 0`, `f ≥ 0`, and for a non-delta lobe
 //!    `f`, `pdf` equal `eval(wi, wo)`, `pdf(wi, wo)` (in both transport modes);
 //! 3. **energy**: the directional albedo (mean weight `f·|cos θₒ|/pdf`) is ≤ 1 (= 1 for
