@@ -98,6 +98,25 @@ pub fn integrate_xyz(s: &Spectrum) -> [f32; 3] {
     xyz.map(|v| (v * h / CIE_Y_INTEGRAL as f64) as f32)
 }
 
+/// The linear sRGB colour of a reflectance spectrum seen under D65 (the illuminant sRGB and the
+/// RGB upsampling are defined for): `XYZ(s · D65)` → sRGB, so the constant 1 is (1, 1, 1) and an
+/// RGB albedo round-trips. Precomputation only (1 nm steps).
+pub fn reflectance_to_linear_srgb(s: &Spectrum) -> [f32; 3] {
+    let mut xyz = [0.0f64; 3];
+    let mut norm = 0.0f64;
+    for k in 0..=470 {
+        let l = LAMBDA_MIN_NM + k as f32;
+        let w = if k == 0 || k == 470 { 0.5 } else { 1.0 };
+        let d = crate::named::d65(l) as f64 * w;
+        let v = s.eval(l) as f64 * d;
+        xyz[0] += v * x_bar(l) as f64;
+        xyz[1] += v * y_bar(l) as f64;
+        xyz[2] += v * z_bar(l) as f64;
+        norm += d * y_bar(l) as f64;
+    }
+    xyz_to_linear_srgb(xyz.map(|v| (v / norm) as f32))
+}
+
 /// XYZ → linear sRGB (Rec. 709 primaries, D65 white; IEC 61966-2-1 matrix).
 pub const XYZ_TO_SRGB: [[f32; 3]; 3] = [
     [3.240_454_2, -1.537_138_5, -0.498_531_4],
@@ -127,6 +146,26 @@ pub fn xyz_to_linear_srgb(xyz: [f32; 3]) -> [f32; 3] {
 #[inline]
 pub fn linear_srgb_to_xyz(rgb: [f32; 3]) -> [f32; 3] {
     mat_vec(&SRGB_TO_XYZ, rgb)
+}
+
+#[cfg(test)]
+mod reflectance_tests {
+    use super::*;
+    use crate::RgbIntent;
+
+    #[test]
+    fn rgb_albedos_round_trip_under_d65() {
+        let white = reflectance_to_linear_srgb(&Spectrum::constant(1.0));
+        for c in white {
+            assert!((c - 1.0).abs() < 0.01, "{white:?}");
+        }
+        for rgb in [[0.25f32, 0.29, 0.54], [0.9, 0.1, 0.05], [0.5, 0.5, 0.5]] {
+            let back = reflectance_to_linear_srgb(&Spectrum::from_rgb(rgb, RgbIntent::Albedo));
+            for i in 0..3 {
+                assert!((back[i] - rgb[i]).abs() < 0.01, "{rgb:?} → {back:?}");
+            }
+        }
+    }
 }
 
 #[cfg(test)]

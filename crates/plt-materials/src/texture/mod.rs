@@ -52,9 +52,9 @@ impl Texture {
     /// spectral value of a constant, the largest linear RGB component of an image.
     pub fn max_value(&self) -> f32 {
         match self {
-            Texture::Constant(s) => s.max_value(),
+            Texture::Constant(s) => constant_max(s),
             Texture::Bitmap(b) => b.image.max_rgb,
-            Texture::Checkerboard(c) => c.color0.max_value().max(c.color1.max_value()),
+            Texture::Checkerboard(c) => constant_max(&c.color0).max(constant_max(&c.color1)),
             Texture::Scaled(t) => t.0.max_value() * t.1,
         }
     }
@@ -86,6 +86,18 @@ impl Texture {
     /// True for [`Texture::Constant`].
     pub fn is_constant(&self) -> bool {
         matches!(self, Texture::Constant(_))
+    }
+}
+
+/// The largest value of a spectrum as its scene value: for an RGB colour the largest linear
+/// component (what Mitsuba's `getMaximum` sees — the upsampled spectrum of a saturated colour
+/// peaks above its RGB components), otherwise the largest spectral value.
+fn constant_max(s: &Spectrum) -> f32 {
+    match s {
+        Spectrum::Rgb { .. } => plt_spectrum::cie::reflectance_to_linear_srgb(s)
+            .into_iter()
+            .fold(0.0, f32::max),
+        _ => s.max_value(),
     }
 }
 
