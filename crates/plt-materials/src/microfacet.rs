@@ -11,6 +11,11 @@
 //!   Smith G1 of the distribution the sampler draws from, so `sample` and `pdf` agree exactly
 //!   (0.6 uses the approximation there too, a 0.35 % mismatch that a χ² test with 10⁶ samples in
 //!   a narrow lobe detects).
+//! * Energy: single scattering loses energy at high roughness (GGX more, for its long tail). The
+//!   Phong distribution combined with 0.6's Beckmann-form shadowing is not energy consistent for
+//!   `alpha` ≳ 0.4 (exponents ≲ 10): at grazing incidence a perfect mirror reflects more than it
+//!   receives — `plt chi2` measures albedo 1.02 at 85° for α = 0.5 and 1.17 for α = 1. plt keeps
+//!   0.6's model (scenes must render as in 0.6); prefer `beckmann` or `ggx` for rough surfaces.
 //! * Visible normals (`sampleVisible`, default true; never for Phong) are sampled exactly: GGX
 //!   by the hemisphere-section construction of Heitz 2018, Beckmann by inverting the CDF of the
 //!   visible slope marginal (Newton steps safeguarded by bisection, in the erf domain).
@@ -126,9 +131,13 @@ impl Microfacet {
                 1.0 / (PI * au * av * root * root)
             }
             MicrofacetType::Phong => {
+                // cos^e θ = exp(½ e ln(1 − sin²θ)) with sin²θ from the tangential components: for
+                // the exponents of small alpha (2/α² − 2 ≈ 2·10⁴ at α = 0.01) m.z itself is too
+                // coarsely quantised in f32 near 1.
+                let sin2 = m.x * m.x + m.y * m.y;
                 ((self.exp_u + 2.0) * (self.exp_v + 2.0)).sqrt()
                     * (0.5 * FRAC_1_PI)
-                    * m.z.powf(self.phong_exponent(m))
+                    * (0.5 * self.phong_exponent(m) * libm::log1pf(-sin2.min(1.0))).exp()
             }
         };
         // As Mitsuba: flush tiny values, which would only cause trouble downstream.
@@ -233,7 +242,8 @@ impl Microfacet {
     /// All normals, with density D(m) m.z.
     fn sample_all(&self, u: Vec2) -> Option<(Vec3, f32)> {
         let (au, av) = (self.alpha_u, self.alpha_v);
-        let (sin_phi, cos_phi, cos_theta) = match self.kind {
+        // (sin θ, cos θ) computed without forming 1 − cos² (precision of sharp lobes)
+        let (sin_phi, cos_phi, sin_theta, cos_theta) = match self.kind {
             MicrofacetType::Beckmann | MicrofacetType::Ggx => {
                 let (sin_phi, cos_phi, alpha2) = if self.is_isotropic() {
                     let (s, c) = (2.0 * PI * u.y).sin_cos();
@@ -248,11 +258,12 @@ impl Microfacet {
                     (s, c, 1.0 / (cs * cs + sn * sn))
                 };
                 let tan2 = if self.kind == MicrofacetType::Beckmann {
-                    -alpha2 * (1.0 - u.x).ln()
+                    -alpha2 * libm::log1pf(-u.x)
                 } else {
                     alpha2 * u.x / (1.0 - u.x)
                 };
-                (sin_phi, cos_phi, 1.0 / (1.0 + tan2).sqrt())
+                let cos_t = 1.0 / (1.0 + tan2).sqrt();
+                (sin_phi, cos_phi, tan2.sqrt() * cos_t, cos_t)
             }
             MicrofacetType::Phong => {
                 let (phi, exponent) = if self.is_isotropic() {
@@ -280,13 +291,15 @@ impl Microfacet {
                     }
                 };
                 let (s, c) = phi.sin_cos();
-                (s, c, u.x.powf(1.0 / (exponent + 2.0)))
+                // cos θ = u^(1/(e+2)); sin²θ = 1 − u^(2/(e+2)) = −expm1(2 ln u/(e+2))
+                let l = u.x.max(f32::MIN_POSITIVE).ln() / (exponent + 2.0);
+                let sin2 = -libm::expm1f(2.0 * l);
+                (s, c, sin2.clamp(0.0, 1.0).sqrt(), l.exp())
             }
         };
         if !(cos_theta > 0.0) {
             return None;
         }
-        let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
         let m = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
         let pdf = self.d(m) * m.z;
         Some((m, pdf))

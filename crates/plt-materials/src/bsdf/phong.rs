@@ -40,17 +40,28 @@ pub struct Phong {
     pub specular_weight: f32,
 }
 
+/// `cos^n α` of the angle between `wo` and the mirror direction `r`, from `1 − cos α = |wo − r|²/2`
+/// (accurate for the sharp lobes of large exponents, where `wo·r` rounds to 1 in f32); 0 when
+/// α ≥ 90°.
+#[inline]
+fn lobe(wo: Vec3, r: Vec3, n: f32) -> f32 {
+    let d2 = (wo - r).length_squared();
+    if d2 >= 2.0 {
+        return 0.0;
+    }
+    (n * libm::log1pf(-0.5 * d2)).exp()
+}
+
 impl BsdfModel for Phong {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
         let mut f = self.diffuse_reflectance.eval(ctx.uv, ctx.wl) * FRAC_1_PI;
-        let c = wo.dot(mirror(wi));
+        let n = self.exponent.eval(ctx.uv);
+        let c = lobe(wo, mirror(wi), n);
         if c > 0.0 {
-            let n = self.exponent.eval(ctx.uv);
-            f += self.specular_reflectance.eval(ctx.uv, ctx.wl)
-                * ((n + 2.0) * 0.5 * FRAC_1_PI * c.powf(n));
+            f += self.specular_reflectance.eval(ctx.uv, ctx.wl) * ((n + 2.0) * 0.5 * FRAC_1_PI * c);
         }
         f
     }
@@ -67,8 +78,10 @@ impl BsdfModel for Phong {
         }
         let (wo, flags) = if u < self.specular_weight {
             let n = self.exponent.eval(ctx.uv);
-            let cos_a = u2.y.powf(1.0 / (n + 1.0));
-            let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
+            // cos α = u^(1/(n+1)), sin²α = −expm1(2 ln u/(n+1)) (precise for sharp lobes)
+            let l = u2.y.max(f32::MIN_POSITIVE).ln() / (n + 1.0);
+            let cos_a = l.exp();
+            let sin_a = (-libm::expm1f(2.0 * l)).clamp(0.0, 1.0).sqrt();
             let (s, c) = (2.0 * PI * u2.x).sin_cos();
             let local = Vec3::new(sin_a * c, sin_a * s, cos_a);
             let wo = Frame::from_normal(mirror(wi)).to_world(local);
@@ -90,13 +103,8 @@ impl BsdfModel for Phong {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
-        let c = wo.dot(mirror(wi));
-        let spec = if c > 0.0 {
-            let n = self.exponent.eval(ctx.uv);
-            c.powf(n) * (n + 1.0) * 0.5 * FRAC_1_PI
-        } else {
-            0.0
-        };
+        let n = self.exponent.eval(ctx.uv);
+        let spec = lobe(wo, mirror(wi), n) * (n + 1.0) * 0.5 * FRAC_1_PI;
         let w = self.specular_weight;
         w * spec + (1.0 - w) * cosine_hemisphere_pdf(wo.z)
     }

@@ -135,6 +135,9 @@ impl BsdfModel for RoughCoating {
         let (wo, flags, eta) = if u < p_spec {
             let a = Vec3::new(wi.x, wi.y, wi.z.abs());
             let (m, _) = d.sample(a, u2)?;
+            if a.dot(m) <= 0.0 {
+                return None; // a back-facing normal (all-normal sampling): reflects nothing
+            }
             let mut wo = reflect(a, m);
             if wo.z <= 0.0 {
                 return None;

@@ -86,6 +86,9 @@ impl BsdfModel for RoughConductor {
         }
         let d = self.distribution.at(ctx.uv);
         let (m, _) = d.sample(wi, u2)?;
+        if wi.dot(m) <= 0.0 {
+            return None; // a back-facing normal (all-normal sampling): reflects nothing
+        }
         let wo = reflect(wi, m);
         if wo.z <= 0.0 {
             return None;
@@ -209,6 +212,17 @@ pub(crate) mod tests {
                 assert!((a - c).abs() <= 1e-5 * a.max(1e-3), "{a} vs {c}");
             }
         }
+    }
+
+    #[test]
+    fn phong_with_beckmann_shadowing_gains_energy_only_when_very_rough() {
+        // 0.6's model (see the microfacet module): a perfect mirror at 85° keeps ≤ 1 at α = 0.3
+        // but reflects more than it receives at α = 1.
+        let grazing = Vec3::new(0.996, 0.0, 0.0872).normalize();
+        let smooth = mirror_metal(MicrofacetType::Phong, 0.3, 0.3, false);
+        assert!(albedo_consistent(&smooth, grazing) <= 1.0);
+        let rough = mirror_metal(MicrofacetType::Phong, 1.0, 1.0, false);
+        assert!(albedo_measured(&rough, grazing) > 1.05);
     }
 
     #[test]

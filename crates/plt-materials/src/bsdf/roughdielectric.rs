@@ -127,6 +127,12 @@ impl BsdfModel for RoughDielectric {
         let sd = self.sampling_distribution(d, wi.z);
         let side = wi.z.signum();
         let (m, _) = sd.sample(wi * side, u2)?;
+        // A normal facing away from wi (possible when all normals are sampled) connects nothing:
+        // 0.6 gives it zero weight through G1; here it would pair wi with a direction whose own
+        // half vector differs from m.
+        if wi.dot(m) * side <= 0.0 {
+            return None;
+        }
         let (f, cos_t) = fresnel_dielectric(wi.dot(m), self.eta);
         let (wo, eta, flags) = if u < f {
             let wo = reflect(wi, m);

@@ -99,6 +99,9 @@ impl BsdfModel for RoughPlastic {
         let d = self.distribution.at(ctx.uv);
         let (wo, flags) = if u < self.p_specular(wi.z, d.alpha_u) {
             let (m, _) = d.sample(wi, u2)?;
+            if wi.dot(m) <= 0.0 {
+                return None; // a back-facing normal (all-normal sampling): reflects nothing
+            }
             let wo = reflect(wi, m);
             if wo.z <= 0.0 {
                 return None;

@@ -52,9 +52,9 @@ pub fn albedo_by_eval(b: &Bsdf, wi: Vec3) -> (f32, f32) {
     (mean as f32, se as f32)
 }
 
-/// The sampled albedo agrees with the independent quadrature within 4 combined standard errors
-/// (for BSDFs without delta lobes) and does not exceed 1; returns it.
-pub fn albedo_consistent(b: &Bsdf, wi: Vec3) -> f32 {
+/// The sampled albedo, asserted to agree with the independent quadrature within 4 combined
+/// standard errors (for BSDFs without delta lobes).
+pub fn albedo_measured(b: &Bsdf, wi: Vec3) -> f32 {
     let (a, se) = albedo_se(b, wi);
     let (q, sq) = albedo_by_eval(b, wi);
     let tol = 4.0 * (se * se + sq * sq).sqrt() + 1e-4;
@@ -62,6 +62,13 @@ pub fn albedo_consistent(b: &Bsdf, wi: Vec3) -> f32 {
         (a - q).abs() <= tol,
         "sampled albedo {a} ± {se} vs quadrature {q} ± {sq}"
     );
+    a
+}
+
+/// [`albedo_measured`], also asserting that it does not exceed 1 (within 4 standard errors).
+pub fn albedo_consistent(b: &Bsdf, wi: Vec3) -> f32 {
+    let (_, se) = albedo_se(b, wi);
+    let a = albedo_measured(b, wi);
     assert!(a <= 1.0 + 4.0 * se + 1e-4, "albedo {a} > 1");
     a
 }

@@ -27,6 +27,10 @@ use glam::Vec3;
 /// error of any of the tests at the sample counts used.
 pub const ALBEDO_SLACK: f64 = 1e-4;
 
+/// Slack on ∫pdf for the f32 arithmetic of the BSDFs' pdfs (a few ulp per evaluation, systematic
+/// over a lobe): 1e-5, far below the 1e-3..1e-2 mass errors of a wrong sampler.
+pub const PDF_MASS_SLACK: f64 = 1e-5;
+
 /// Mean and standard error of the mean from Σw, Σw² over `n` draws.
 fn mean_se(s1: f64, s2: f64, n: usize) -> (f64, f64) {
     let n = n.max(1) as f64;
@@ -134,7 +138,12 @@ pub fn test_direction<S: Subject + ?Sized>(s: &S, wi: Vec3, cfg: &Config) -> Dir
             ),
         );
     }
-    let mass_p = count_pvalue(main.non_delta as f64, nf, pdf_mass, pdf_err);
+    let mass_p = count_pvalue(
+        main.non_delta as f64,
+        nf,
+        pdf_mass,
+        pdf_err + PDF_MASS_SLACK,
+    );
     if !within(cfg.alpha, mass_p) {
         fail(
             Check::PdfMass,
