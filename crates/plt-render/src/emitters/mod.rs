@@ -38,6 +38,7 @@
 
 pub mod area;
 pub mod constant;
+pub mod daylight;
 pub mod directional;
 pub mod envmap;
 pub mod point;
@@ -470,6 +471,16 @@ fn sampling_weight(props: &Properties) -> Result<f32> {
         ));
     }
     Ok(w as f32)
+}
+
+/// An error about parameter `name`, at its location (the emitter's when it is absent).
+fn param_error(props: &Properties, name: &str, msg: impl Into<String>) -> Error {
+    let loc = props
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.location.clone())
+        .unwrap_or_else(|| props.location.clone());
+    Error::at(&loc, format!("{}: {}", props.plugin, msg.into()))
 }
 
 /// An emission spectrum parameter, D65 × 1 when absent (see the module doc).
