@@ -37,6 +37,7 @@
 //! geometry ([`BoundingSphere`]).
 
 pub mod area;
+mod bounding_sphere;
 pub mod constant;
 pub mod daylight;
 pub mod directional;
@@ -45,6 +46,7 @@ pub mod point;
 pub mod spot;
 
 pub use area::AreaLight;
+pub use bounding_sphere::BoundingSphere;
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::EnvMap;
@@ -53,8 +55,8 @@ pub use spot::SpotLight;
 
 use glam::{DMat4, Mat3, Vec2, Vec3};
 use plt_geometry::{Geometry, Hit, Ray};
-use plt_materials::sampling::{square_to_disk_concentric, Distribution1D};
-use plt_materials::{spectrum_param_opt, BuildCache, Frame};
+use plt_materials::sampling::Distribution1D;
+use plt_materials::{spectrum_param_opt, BuildCache};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 use plt_xml::{Error, Object, ObjectKind, Properties, Result};
 use std::sync::Arc;
@@ -331,43 +333,6 @@ impl Emitters {
             s += e.le_escaped(dir, wl);
         }
         s
-    }
-}
-
-/// The bounding sphere of the scene's geometry (infinite lights live outside it).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BoundingSphere {
-    pub center: Vec3,
-    pub radius: f32,
-}
-
-impl BoundingSphere {
-    /// Centre of the bounding box and half its diagonal; an empty scene gives the unit sphere.
-    pub fn of_geometry(geom: &Geometry) -> BoundingSphere {
-        let (lo, hi) = geom.bounds();
-        if !(lo.cmple(hi).all() && lo.is_finite() && hi.is_finite()) {
-            return BoundingSphere {
-                center: Vec3::ZERO,
-                radius: 1.0,
-            };
-        }
-        let radius = (0.5 * (hi - lo).length()).max(1e-4);
-        BoundingSphere {
-            center: 0.5 * (lo + hi),
-            radius,
-        }
-    }
-
-    /// A ray entering the scene along `d` from the disk of radius `radius` perpendicular to
-    /// `d`, at `u` (concentric map), and the area density `1 / (π r²)` of its origin.
-    fn ray_from_disk(&self, d: Vec3, u: Vec2) -> (Ray, f32) {
-        let p = square_to_disk_concentric(u) * self.radius;
-        let f = Frame::from_normal(d);
-        let o = self.center + self.radius * (f.to_world(Vec3::new(p.x, p.y, 0.0)) - d);
-        (
-            Ray::new(o, d),
-            1.0 / (std::f32::consts::PI * self.radius * self.radius),
-        )
     }
 }
 

@@ -317,6 +317,16 @@ fn directional_light_gives_its_irradiance() {
     assert!((s.ray.d - d).length() < 1e-6);
     // the ray starts outside the bounding sphere, upstream
     assert!((s.ray.o - sphere.center).dot(d) < -0.99 * sphere.radius);
+    // on the disk of the sphere's radius (the rim at u = (1, ½)), not of radius²
+    let rim = e
+        .sample_le(&geom, Vec2::new(1.0, 0.5), Vec2::ZERO, &w)
+        .unwrap();
+    let o = rim.ray.o - sphere.center;
+    let across = (o - o.dot(d) * d).length();
+    assert!(
+        (across - sphere.radius).abs() < 1e-4 * sphere.radius,
+        "{across}"
+    );
 }
 
 #[test]
