@@ -10,6 +10,7 @@
 //! |---|---|---|---|
 //! | `radiance` | spectrum | D65 × 1 | emitted radiance, W·m⁻²·sr⁻¹·nm⁻¹ |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
+//! | `A`, `Omega` | float | 1e−6 m², 1e−6 sr | coherence (see [`source`](super::source)) |
 //!
 //! ```xml
 //! <shape type="rectangle">
@@ -19,6 +20,7 @@
 //! </shape>
 //! ```
 
+use super::source::Source;
 use super::{
     emission_param, sampling_weight, spectrum_mean, EmissionSample, Emitter, EmitterBuildContext,
     LightSample,
@@ -40,6 +42,7 @@ pub struct AreaLight {
     pub area: f32,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
     /// For meshes: triangle selection ∝ area.
     triangles: Option<Arc<Distribution1D>>,
     /// For spheres: centre, radius and whether the normals point inwards (cone sampling).
@@ -89,6 +92,7 @@ impl AreaLight {
             sampling_weight,
             triangles,
             sphere,
+            source: Source::LOCAL_DEFAULT,
         }
     }
 
@@ -303,10 +307,7 @@ pub fn build(obj: &Object, ctx: &EmitterBuildContext, _cache: &mut BuildCache) -
     }
     let radiance = emission_param(props, "radiance")?;
     let w = sampling_weight(props)?;
-    Ok(Emitter::Area(AreaLight::new(
-        ctx.geometry,
-        shape,
-        radiance,
-        w,
-    )))
+    let mut light = AreaLight::new(ctx.geometry, shape, radiance, w);
+    light.source = Source::local(props)?;
+    Ok(Emitter::Area(light))
 }

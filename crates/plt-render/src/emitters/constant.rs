@@ -6,6 +6,7 @@
 //! |---|---|---|---|
 //! | `radiance` | spectrum | D65 × 1 | radiance, W·m⁻²·sr⁻¹·nm⁻¹ |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
+//! | `distance`, `source_area` | float | the sun's | coherence (see [`source`](super::source)) |
 //!
 //! ```xml
 //! <emitter type="constant">
@@ -13,6 +14,7 @@
 //! </emitter>
 //! ```
 
+use super::source::Source;
 use super::{
     emission_param, sampling_weight, spectrum_mean, BoundingSphere, EmissionSample, Emitter,
     EmitterBuildContext, LightSample,
@@ -31,6 +33,7 @@ pub struct ConstantLight {
     pub sphere: BoundingSphere,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
 }
 
 impl ConstantLight {
@@ -42,6 +45,7 @@ impl ConstantLight {
             sphere,
             power,
             sampling_weight,
+            source: Source::DISTANT_DEFAULT,
         }
     }
 
@@ -101,7 +105,7 @@ pub fn build(obj: &Object, ctx: &EmitterBuildContext, _cache: &mut BuildCache) -
     let props = &obj.props;
     let radiance = emission_param(props, "radiance")?;
     let w = sampling_weight(props)?;
-    Ok(Emitter::Constant(ConstantLight::new(
-        radiance, ctx.sphere, w,
-    )))
+    let mut light = ConstantLight::new(radiance, ctx.sphere, w);
+    light.source = Source::distant(props)?;
+    Ok(Emitter::Constant(light))
 }

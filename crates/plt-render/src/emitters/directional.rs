@@ -8,6 +8,7 @@
 //! | `direction` | vector | — | propagation direction (alternative to `toWorld`) |
 //! | `toWorld` | transform | identity | light travels along `toWorld · (0, 0, 1)` |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
+//! | `distance`, `source_area` | float | the sun's | coherence (see [`source`](super::source)) |
 //!
 //! ```xml
 //! <emitter type="directional">
@@ -16,6 +17,7 @@
 //! </emitter>
 //! ```
 
+use super::source::Source;
 use super::{
     emission_param, sampling_weight, spectrum_mean, BoundingSphere, EmissionSample, Emitter,
     EmitterBuildContext, LightSample,
@@ -35,6 +37,7 @@ pub struct DirectionalLight {
     pub sphere: BoundingSphere,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
 }
 
 impl DirectionalLight {
@@ -51,6 +54,7 @@ impl DirectionalLight {
             sphere,
             power,
             sampling_weight,
+            source: Source::DISTANT_DEFAULT,
         }
     }
 
@@ -119,7 +123,7 @@ pub fn build(obj: &Object, ctx: &EmitterBuildContext, _cache: &mut BuildCache) -
     }
     let irradiance = emission_param(props, "irradiance")?;
     let w = sampling_weight(props)?;
-    Ok(Emitter::Directional(DirectionalLight::new(
-        d, irradiance, ctx.sphere, w,
-    )))
+    let mut light = DirectionalLight::new(d, irradiance, ctx.sphere, w);
+    light.source = Source::distant(props)?;
+    Ok(Emitter::Directional(light))
 }

@@ -21,6 +21,7 @@
 //! | `gamma` | float | 0 (auto) | as for `bitmap` |
 //! | `cache` | boolean | | accepted and ignored |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
+//! | `distance`, `source_area` | float | the sun's | coherence (see [`source`](super::source)) |
 //!
 //! ```xml
 //! <emitter type="envmap">
@@ -30,6 +31,7 @@
 //! </emitter>
 //! ```
 
+use super::source::Source;
 use super::{
     linear_part, sampling_weight, spectrum_mean, BoundingSphere, EmissionSample, Emitter,
     EmitterBuildContext, LightSample,
@@ -57,6 +59,7 @@ pub struct EnvMap {
     pub sphere: BoundingSphere,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
 }
 
 /// Rec. 709 luminance of linear RGB (negative and NaN → 0).
@@ -142,6 +145,7 @@ impl EnvMap {
             sphere,
             power,
             sampling_weight,
+            source: Source::DISTANT_DEFAULT,
         }
     }
 
@@ -245,8 +249,9 @@ pub fn build(obj: &Object, ctx: &EmitterBuildContext, _cache: &mut BuildCache) -
     let scale = props.float("scale", 1.0)? as f32;
     let (to_world, _) = linear_part(props.transform("toWorld")?, props)?;
     let w = sampling_weight(props)?;
+    let source = Source::distant(props)?;
     let img = load_image_linear(&path, gamma, &loc)?;
-    Ok(Emitter::EnvMap(EnvMap::new(
-        &img, scale, to_world, ctx.sphere, w,
-    )))
+    let mut light = EnvMap::new(&img, scale, to_world, ctx.sphere, w);
+    light.source = source;
+    Ok(Emitter::EnvMap(light))
 }

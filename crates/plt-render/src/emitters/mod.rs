@@ -2,6 +2,7 @@
 //!
 //! [`Emitter`] is a closed enum (one file per plugin, named after its XML `type`); [`Emitters`]
 //! holds a scene's lights, the light-selection distribution and the shape → area-light map.
+//! [`source`]: what each emitter reports for coherent rendering.
 //!
 //! # Conventions
 //! * [`Emitter::sample_li`] (next-event estimation) samples a direction `wi` from a reference
@@ -43,6 +44,7 @@ pub mod daylight;
 pub mod directional;
 pub mod envmap;
 pub mod point;
+pub mod source;
 pub mod spot;
 
 pub use area::AreaLight;
@@ -51,6 +53,7 @@ pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::EnvMap;
 pub use point::PointLight;
+pub use source::Source;
 pub use spot::SpotLight;
 
 use glam::{DMat4, Mat3, Vec2, Vec3};
@@ -194,6 +197,11 @@ impl Emitter {
     /// direction `d`; a delta component reports 0 (pbrt's convention).
     pub fn pdf_le(&self, p: Vec3, n: Vec3, d: Vec3) -> (f32, f32) {
         dispatch!(self, l => l.pdf_le(p, n, d))
+    }
+
+    /// What the emitter reports for coherent rendering (see [`source`]).
+    pub fn source(&self) -> Source {
+        dispatch!(self, l => l.source)
     }
 
     /// Point, spot and directional lights.

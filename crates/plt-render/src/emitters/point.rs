@@ -7,6 +7,7 @@
 //! | `position` | point | — | the light's position (alternative to `toWorld`) |
 //! | `toWorld` | transform | identity | the light is at `toWorld · (0, 0, 0)` |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
+//! | `A`, `Omega` | float | 1e−6 m², 1e−6 sr | coherence (see [`source`](super::source)) |
 //!
 //! ```xml
 //! <emitter type="point">
@@ -15,6 +16,7 @@
 //! </emitter>
 //! ```
 
+use super::source::Source;
 use super::{
     emission_param, sampling_weight, spectrum_mean, EmissionSample, Emitter, EmitterBuildContext,
     LightSample,
@@ -33,6 +35,7 @@ pub struct PointLight {
     pub intensity: Spectrum,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
 }
 
 impl PointLight {
@@ -43,6 +46,7 @@ impl PointLight {
             intensity,
             power,
             sampling_weight,
+            source: Source::LOCAL_DEFAULT,
         }
     }
 
@@ -108,9 +112,7 @@ pub fn build(obj: &Object, _ctx: &EmitterBuildContext, _cache: &mut BuildCache) 
     };
     let intensity = emission_param(props, "intensity")?;
     let w = sampling_weight(props)?;
-    Ok(Emitter::Point(PointLight::new(
-        position.as_vec3(),
-        intensity,
-        w,
-    )))
+    let mut light = PointLight::new(position.as_vec3(), intensity, w);
+    light.source = Source::local(props)?;
+    Ok(Emitter::Point(light))
 }

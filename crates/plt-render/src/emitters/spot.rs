@@ -21,6 +21,7 @@
 //! </emitter>
 //! ```
 
+use super::source::Source;
 use super::{
     emission_param, linear_part, sampling_weight, spectrum_mean, EmissionSample, Emitter,
     EmitterBuildContext, LightSample,
@@ -47,6 +48,7 @@ pub struct SpotLight {
     cos_beam: f32,
     pub power: f32,
     pub sampling_weight: f32,
+    pub source: Source,
 }
 
 impl SpotLight {
@@ -71,6 +73,7 @@ impl SpotLight {
             cos_beam: beam_width.cos(),
             power: 0.0,
             sampling_weight,
+            source: Source::LOCAL_DEFAULT,
         };
         // ∫ falloff dω = 2π ∫₀^cutoff falloff(θ) sin θ dθ (midpoint rule, 1024 steps: < 1e-5).
         let steps = 1024;
