@@ -1,5 +1,6 @@
 //! [`BoundingSphere`]: where infinite lights start the rays they emit.
 
+use super::{EmissionSample, LightSample};
 use glam::{Vec2, Vec3};
 use plt_geometry::{Geometry, Ray};
 use plt_materials::sampling::square_to_disk_concentric;
@@ -42,5 +43,26 @@ impl BoundingSphere {
     #[inline]
     pub fn disk_pdf(&self) -> f32 {
         1.0 / (std::f32::consts::PI * self.radius * self.radius)
+    }
+
+    /// The emitted ray of an infinite light whose direction sampling gave `ls` (`wi` towards the
+    /// light): it travels along `−wi` from the disk at `u_pos`, carrying `li` with `pdf` as
+    /// its direction density (and `delta` as its direction's delta flag).
+    pub(super) fn emission_from<const N: usize>(
+        &self,
+        ls: LightSample<N>,
+        u_pos: Vec2,
+    ) -> EmissionSample<N> {
+        let d = -ls.wi;
+        let (ray, pdf_pos) = self.ray_from_disk(d, u_pos);
+        EmissionSample {
+            ray,
+            n: d,
+            le: ls.li,
+            pdf_pos,
+            pdf_dir: ls.pdf,
+            delta_pos: false,
+            delta_dir: ls.delta,
+        }
     }
 }

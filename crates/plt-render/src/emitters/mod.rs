@@ -1,8 +1,10 @@
-//! Emitters: Mitsuba 0.6's `area`, `point`, `spot`, `directional`, `constant` and `envmap`.
+//! Emitters: all of Mitsuba 0.6's — `area`, `point`, `spot`, `directional`, `collimated`,
+//! `constant`, `envmap`, `sky`, `sun` and `sunsky`.
 //!
 //! [`Emitter`] is a closed enum (one file per plugin, named after its XML `type`); [`Emitters`]
 //! holds a scene's lights, the light-selection distribution and the shape → area-light map.
-//! [`source`]: what each emitter reports for coherent rendering.
+//! [`daylight`] holds what the sun and sky share (solar position, the Hosek–Wilkie sky model,
+//! the solar spectrum); [`source`] what each emitter reports for coherent rendering.
 //!
 //! # Conventions
 //! * [`Emitter::sample_li`] (next-event estimation) samples a direction `wi` from a reference
@@ -17,14 +19,19 @@
 //!   (`wo = −ray.d`). Area lights emit on the side of the geometric normal `ng` only (Mitsuba
 //!   0.6's `AreaLight::eval`; `ng` and `ns` are on the same side in plt-geometry), and the same
 //!   side test is used in `sample_li`, so both MIS strategies agree.
-//! * [`Emitter::le_escaped`]: radiance of an infinite light (constant, envmap) seen along a
-//!   ray direction that left the scene.
+//! * [`Emitter::le_escaped`]: radiance of an infinite light (constant, envmap, sky, sun,
+//!   sunsky) seen along a ray direction that left the scene.
 //! * [`Emitter::sample_le`] (light tracing, bdpt): a ray leaving the light with its position
 //!   density (per area, or 1 for a delta position) and direction density (per solid angle, or 1
 //!   for a delta direction); [`EmissionSample::le`] is the emitted radiance (area, constant,
-//!   envmap), intensity (point, spot) or irradiance (directional), so the light-path
-//!   throughput is `le · |cos θ| / (pdf_pos · pdf_dir)` (cosine only for area lights).
-//!   [`Emitter::pdf_le`] gives the two densities for an existing ray.
+//!   envmap, sky, sun), intensity (point, spot), irradiance (directional, the delta sun) or
+//!   power (collimated), so the light-path throughput is `le · |cos θ| / (pdf_pos · pdf_dir)`
+//!   (cosine only for area lights) and its mean is the emitted power. Infinite lights start
+//!   their rays on the disk of the bounding sphere's radius perpendicular to the direction,
+//!   one radius upstream of the centre (`pdf_pos = 1 / πR²`). [`Emitter::pdf_le`] gives the
+//!   two densities for an existing ray; a delta component reports 0 (pbrt-v4's convention).
+//!   `sunsky` with a delta sun is a mixture: its sun branch reports `pdf_dir = p` (the
+//!   probability of that discrete choice) with `delta_dir` set.
 //! * [`Emitter::power`]: emitted power in W (spectrum averaged over 360–830 nm), used by
 //!   [`LightSelection::Power`].
 //!
@@ -34,27 +41,35 @@
 //!
 //! Default emission values: where Mitsuba 0.6 defaults an emitter's spectrum to 1, plt uses
 //! D65 × 1, the meaning a written value of 1 has inside an emitter (`spectrum_from_value`).
-//! Infinite lights (directional, constant, envmap) use the bounding sphere of the scene's
-//! geometry ([`BoundingSphere`]).
+//! Infinite lights (directional, constant, envmap, sky, sun, sunsky) use the bounding sphere
+//! of the scene's geometry ([`BoundingSphere`]).
 
 pub mod area;
 mod bounding_sphere;
+pub mod collimated;
 pub mod constant;
 pub mod daylight;
 pub mod directional;
 pub mod envmap;
 pub mod point;
+pub mod sky;
 pub mod source;
 pub mod spot;
+pub mod sun;
+pub mod sunsky;
 
 pub use area::AreaLight;
 pub use bounding_sphere::BoundingSphere;
+pub use collimated::CollimatedBeam;
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::EnvMap;
 pub use point::PointLight;
+pub use sky::SkyLight;
 pub use source::Source;
 pub use spot::SpotLight;
+pub use sun::SunLight;
+pub use sunsky::SunSkyLight;
 
 use glam::{DMat4, Mat3, Vec2, Vec3};
 use plt_geometry::{Geometry, Hit, Ray};
@@ -102,8 +117,12 @@ pub enum Emitter {
     Point(PointLight),
     Spot(SpotLight),
     Directional(DirectionalLight),
+    Collimated(CollimatedBeam),
     Constant(ConstantLight),
     EnvMap(EnvMap),
+    Sky(SkyLight),
+    Sun(SunLight),
+    SunSky(SunSkyLight),
 }
 
 macro_rules! dispatch {
@@ -113,8 +132,12 @@ macro_rules! dispatch {
             Emitter::Point($l) => $e,
             Emitter::Spot($l) => $e,
             Emitter::Directional($l) => $e,
+            Emitter::Collimated($l) => $e,
             Emitter::Constant($l) => $e,
             Emitter::EnvMap($l) => $e,
+            Emitter::Sky($l) => $e,
+            Emitter::Sun($l) => $e,
+            Emitter::SunSky($l) => $e,
         }
     };
 }
@@ -140,7 +163,13 @@ impl Emitter {
             Emitter::Area(l) => l.pdf_li(geom, ref_p, wi, hit),
             Emitter::Constant(l) => l.pdf_li(wi),
             Emitter::EnvMap(l) => l.pdf_li(wi),
-            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => 0.0,
+            Emitter::Sky(l) => l.pdf_li(wi),
+            Emitter::Sun(l) => l.pdf_li(wi),
+            Emitter::SunSky(l) => l.pdf_li(wi),
+            Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_) => 0.0,
         }
     }
 
@@ -154,7 +183,15 @@ impl Emitter {
     ) -> SampledSpectrum<N> {
         match self {
             Emitter::Area(l) => l.le(hit, wo, wl),
-            _ => SampledSpectrum::zero(),
+            Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::Sun(_)
+            | Emitter::SunSky(_) => SampledSpectrum::zero(),
         }
     }
 
@@ -168,7 +205,14 @@ impl Emitter {
         match self {
             Emitter::Constant(l) => l.le_escaped(wl),
             Emitter::EnvMap(l) => l.le_escaped(dir, wl),
-            _ => SampledSpectrum::zero(),
+            Emitter::Sky(l) => l.le_escaped(dir, wl),
+            Emitter::Sun(l) => l.le_escaped(dir, wl),
+            Emitter::SunSky(l) => l.le_escaped(dir, wl),
+            Emitter::Area(_)
+            | Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_) => SampledSpectrum::zero(),
         }
     }
 
@@ -204,24 +248,53 @@ impl Emitter {
         dispatch!(self, l => l.source)
     }
 
-    /// Point, spot and directional lights.
+    /// Lights that are delta distributions as a whole: point, spot, directional, collimated
+    /// and a sun with `sunRadiusScale = 0` (a `sunsky` with such a sun is not: its sky is
+    /// sampled by density, and each [`LightSample::delta`] says which part was drawn).
     pub fn is_delta(&self) -> bool {
-        matches!(
-            self,
-            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_)
-        )
+        match self {
+            Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_) => true,
+            Emitter::Sun(l) => l.is_delta(),
+            Emitter::Area(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::SunSky(_) => false,
+        }
     }
 
-    /// Lights at infinity that rays escaping the scene can see (constant, envmap).
+    /// Lights at infinity that rays escaping the scene can see (constant, envmap, sky, a sun
+    /// with a disk, sunsky).
     pub fn is_infinite(&self) -> bool {
-        matches!(self, Emitter::Constant(_) | Emitter::EnvMap(_))
+        match self {
+            Emitter::Constant(_) | Emitter::EnvMap(_) | Emitter::Sky(_) | Emitter::SunSky(_) => {
+                true
+            }
+            Emitter::Sun(l) => !l.is_delta(),
+            Emitter::Area(_)
+            | Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_) => false,
+        }
     }
 
     /// The shape an area light is attached to.
     pub fn shape(&self) -> Option<u32> {
         match self {
             Emitter::Area(l) => Some(l.shape),
-            _ => None,
+            Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::Sun(_)
+            | Emitter::SunSky(_) => None,
         }
     }
 }
@@ -361,8 +434,12 @@ pub const EMITTER_PLUGINS: &[(&str, EmitterConstructor)] = &[
     ("point", point::build),
     ("spot", spot::build),
     ("directional", directional::build),
+    ("collimated", collimated::build),
     ("constant", constant::build),
     ("envmap", envmap::build),
+    ("sky", sky::build),
+    ("sun", sun::build),
+    ("sunsky", sunsky::build),
 ];
 
 /// True when plt implements `<emitter type="...">`.

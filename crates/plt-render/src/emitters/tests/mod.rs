@@ -1,8 +1,16 @@
 //! Emitter tests: sample_li/pdf_li consistency, Monte Carlo irradiance against closed forms,
-//! emission sampling against power, falloff, the envmap mapping, scene assembly.
+//! emission sampling against power, falloff, the envmap mapping, scene assembly; [`emission`]:
+//! `sample_le`/`pdf_le` of every emitter against its power; [`daylight`]: `sky`, `sun`,
+//! `sunsky` (χ², irradiance, illuminance, parameters).
 //!
 //! Monte Carlo tolerances are 5 standard errors of the estimator, measured from its samples
-//! (fixed seed), plus 1e-4 relative for f32 accumulation.
+//! (fixed seed), plus 1e-4 relative for f32 accumulation. χ² tests reject at p < 1e-4 (fixed
+//! seeds, so they are deterministic).
+
+mod chi2;
+mod daylight;
+mod emission;
+mod scene;
 
 use super::*;
 use glam::{DMat4, DVec3, Mat3};
@@ -457,7 +465,7 @@ fn envmap_sampling_is_consistent_and_importance_sampled() {
     );
 }
 
-// ---- scene assembly from XML objects ----
+// ---- XML objects ----
 
 fn loc() -> Location {
     Location::synthetic("test")
@@ -465,123 +473,4 @@ fn loc() -> Location {
 
 fn object(kind: ObjectKind, ty: &str, props: Vec<(&str, Value)>) -> Arc<Object> {
     Object::build(kind, ty, loc(), props).unwrap()
-}
-
-#[test]
-fn scene_emitters_from_objects() {
-    use plt_xml::{Intent, SpectrumValue};
-    let geom = square_geometry(1.0);
-    let area = object(
-        ObjectKind::Emitter,
-        "area",
-        vec![(
-            "radiance",
-            Value::Spectrum(SpectrumValue::Constant {
-                value: 5.0,
-                intent: Intent::Illuminant,
-            }),
-        )],
-    );
-    let shape = object(ObjectKind::Shape, "obj", vec![("", Value::Object(area))]);
-    let point = object(
-        ObjectKind::Emitter,
-        "point",
-        vec![("position", Value::Point(DVec3::new(0.0, 0.0, 3.0)))],
-    );
-    let env = object(ObjectKind::Emitter, "constant", vec![]);
-    let root = object(
-        ObjectKind::Scene,
-        "",
-        vec![("", Value::Object(point)), ("", Value::Object(env))],
-    );
-    let mut cache = BuildCache::new();
-    let em = build_scene_emitters(&root, &[&shape], &geom, &mut cache).unwrap();
-    assert_eq!(em.len(), 3);
-    assert_eq!(em.area_light(0), Some(0));
-    assert_eq!(em.area_light(1), None);
-    assert_eq!(em.infinite().map(|(i, _)| i).collect::<Vec<_>>(), vec![2]);
-    for i in 0..3 {
-        assert!((em.pmf(i) - 1.0 / 3.0).abs() < 1e-6, "uniform selection");
-    }
-    let (i, pmf) = em.sample(0.5).unwrap();
-    assert_eq!(i, 1);
-    assert!((pmf - 1.0 / 3.0).abs() < 1e-6);
-    // the area light's radiance is D65 × 5 (Mitsuba 0.6's rule for values in emitters)
-    let w = wl();
-    let ls = em
-        .get(0)
-        .sample_li(&geom, Vec3::ZERO, Vec2::new(0.4, 0.4), &w)
-        .unwrap();
-    assert!((ls.li[0] - 5.0 * d65(w.lambda(0))).abs() < 1e-4 * ls.li[0]);
-    // power-based selection weights by power
-    let lights = em.lights().to_vec();
-    let total: f32 = lights.iter().map(|l| l.power()).sum();
-    let by_power = Emitters::new(lights.clone(), 1, LightSelection::Power);
-    assert!((by_power.pmf(1) - lights[1].power() / total).abs() < 1e-5);
-    // errors: an unknown type, an area light outside a shape
-    let bad = object(ObjectKind::Emitter, "sunsky", vec![]);
-    let ctx = EmitterBuildContext {
-        geometry: &geom,
-        shape: None,
-        sphere: BoundingSphere::of_geometry(&geom),
-    };
-    let err = build_emitter(&bad, &ctx, &mut cache)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("sunsky") && err.contains("<test>"), "{err}");
-    let lone_area = object(ObjectKind::Emitter, "area", vec![]);
-    assert!(build_emitter(&lone_area, &ctx, &mut cache).is_err());
-    assert!(is_known_emitter("envmap") && !is_known_emitter("sky"));
-}
-
-#[test]
-fn envmap_builds_from_an_exr_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("env.exr");
-    plt_image::write_exr(&path, &image(8, 4, |_, _| [1.0; 3])).unwrap();
-    let geom = square_geometry(1.0);
-    let obj = object(
-        ObjectKind::Emitter,
-        "envmap",
-        vec![
-            (
-                "filename",
-                Value::String(path.to_string_lossy().into_owned()),
-            ),
-            ("scale", Value::Float(3.0)),
-        ],
-    );
-    let ctx = EmitterBuildContext {
-        geometry: &geom,
-        shape: None,
-        sphere: BoundingSphere::of_geometry(&geom),
-    };
-    let e = build_emitter(&obj, &ctx, &mut BuildCache::new()).unwrap();
-    let w = wl();
-    let le = e.le_escaped(Vec3::new(0.3, 0.5, -0.2).normalize(), &w);
-    assert!((le[0] - 3.0 * d65(w.lambda(0))).abs() < 1e-3 * le[0]);
-    assert!(obj.props.unused().is_empty(), "{:?}", obj.props.unused());
-    // a missing file is an error naming it
-    let missing = object(
-        ObjectKind::Emitter,
-        "envmap",
-        vec![("filename", Value::String("nope.exr".into()))],
-    );
-    let err = build_emitter(&missing, &ctx, &mut BuildCache::new())
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("nope.exr"), "{err}");
-}
-
-#[test]
-fn empty_and_zero_power_emitters() {
-    let e = Emitters::new(vec![], 3, LightSelection::Power);
-    assert!(
-        e.is_empty() && e.sample(0.3).is_none() && e.pmf(0) == 0.0 && e.area_light(1).is_none()
-    );
-    assert!(e.le_escaped(Vec3::Z, &wl()).is_black());
-    // all-black lights under power selection fall back to uniform instead of never sampling
-    let black = Emitter::Point(PointLight::new(Vec3::ZERO, Spectrum::constant(0.0), 1.0));
-    let e = Emitters::new(vec![black.clone(), black], 0, LightSelection::Power);
-    assert!((e.pmf(1) - 0.5).abs() < 1e-6);
 }
