@@ -137,3 +137,31 @@ fn empty_and_zero_power_emitters() {
     let e = Emitters::new(vec![black.clone(), black], 0, LightSelection::Power);
     assert!((e.pmf(1) - 0.5).abs() < 1e-6);
 }
+
+#[test]
+fn the_sunsky_demo_scene_renders() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../mitsuba_scenes/sunsky/sunsky.xml");
+    let options = plt_xml::LoadOptions {
+        defines: vec![("res".into(), "24".into()), ("spp".into(), "8".into())],
+        ..Default::default()
+    };
+    let tree = plt_xml::load_file(&path, &options).expect("the demo scene loads");
+    let scene = crate::Scene::build(&tree).expect("and builds");
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let opts = crate::RenderOptions {
+        threads: 1,
+        seed: Some(1),
+        ..Default::default()
+    };
+    let r = crate::render(&scene, &opts, &|_| {}).unwrap();
+    assert_eq!(r.stats.nonfinite_samples, 0);
+    let img = &r.image;
+    assert!(img.data.iter().all(|v| v.is_finite() && *v >= 0.0));
+    // the top row is sky: blue over red; the bottom row is sunlit ground: not black
+    let row_mean = |y: usize, c: usize| {
+        (0..img.width).map(|x| img.pixel(x, y)[c]).sum::<f32>() / img.width as f32
+    };
+    assert!(row_mean(0, 2) > 1.2 * row_mean(0, 0), "a blue sky");
+    assert!(row_mean(img.height - 1, 1) > 0.05, "a lit ground");
+}
