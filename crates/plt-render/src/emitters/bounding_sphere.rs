@@ -39,7 +39,7 @@ impl BoundingSphere {
         (Ray::new(o, d), self.disk_pdf())
     }
 
-    /// Area density `1 / (π r²)` of [`BoundingSphere::ray_from_disk`]'s origins.
+    /// Area density `1 / (π r²)` of the origins of the rays infinite lights emit.
     #[inline]
     pub fn disk_pdf(&self) -> f32 {
         1.0 / (std::f32::consts::PI * self.radius * self.radius)

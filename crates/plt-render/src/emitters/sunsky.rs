@@ -14,7 +14,7 @@
 //! |---|---|---|---|
 //! | `turbidity` | float | 3 | in [1, 10], for both |
 //! | `albedo` | spectrum | 0.2 | ground albedo (sky) |
-//! | time, place or `sunDirection` | | Tokyo, 2010-07-10 15:00 | the sun's position ([`daylight`]) |
+//! | time, place or `sunDirection` | | Tokyo, 2010-07-10 15:00 | the sun's position ([`daylight`](super::daylight)) |
 //! | `scale` | float | 1 | default of both scales |
 //! | `sunScale`, `skyScale` | float | `scale` | radiance scale of each part |
 //! | `sunRadiusScale` | float | 1 | as `sun` |

@@ -1,6 +1,6 @@
 //! What `sky`, `sun` and `sunsky` share: the sun's position from Mitsuba 0.6's parameters, the
 //! sky model ([`hosek_wilkie`]), the solar spectrum ([`solar_spectrum`]) and the solar position
-//! algorithm ([`solar_position`]).
+//! algorithm ([`solar_position`](mod@solar_position)).
 //!
 //! # The emitter frame (Mitsuba 0.6's `toSphere` / `fromSphere`, checked against its source)
 //! `+y` is up; a direction at zenith angle θ and azimuth φ is `(sin φ sin θ, cos θ, −cos φ sin θ)`,

@@ -448,6 +448,42 @@ fn sun_and_sky_illuminance_on_a_horizontal_plane() {
     assert!((est.0 - want).abs() <= 5.0 * est.1 + 2e-3 * want);
 }
 
+/// Mitsuba 3.9.1's `sunsky` (pip package, variant `scalar_spectral`, `sun_scale` 0, defaults:
+/// Tokyo 2010-07-10 15:00, turbidity 3, albedo 0.3), evaluated along directions given here as
+/// (elevation °, azimuth ° from north towards east) and mapped to its frame (`+z` up, `+x` south,
+/// `+y` west): radiance at 360, 400, 500, 600, 700, 720 nm. It is an independent implementation of
+/// the same sky model with its own solar position code, so this checks the whole path from date and
+/// place to radiance. (Beyond 720 nm Mitsuba 3 is black; plt extrapolates.)
+#[rustfmt::skip]
+const MITSUBA3_SKY: [((f64, f64), [f64; 6]); 7] = [
+    ((90.0, 0.0), [7.0058763e-02, 9.5224045e-02, 6.4672194e-02, 2.9728053e-02, 1.5476280e-02, 1.3609532e-02]),
+    ((60.0, 0.0), [7.3719360e-02, 1.0178167e-01, 7.1390226e-02, 3.2048266e-02, 1.6074995e-02, 1.4053250e-02]),
+    ((30.0, 90.0), [8.8957995e-02, 1.3227081e-01, 1.0400461e-01, 4.6633866e-02, 2.1990631e-02, 1.8876441e-02]),
+    ((10.0, 180.0), [1.0523568e-01, 1.8920885e-01, 1.9015491e-01, 1.0081664e-01, 5.3269185e-02, 4.6969038e-02]),
+    ((45.0, 300.0), [1.0110472e-01, 1.5223536e-01, 1.3465258e-01, 7.7165663e-02, 4.6589259e-02, 4.1775439e-02]),
+    ((5.0, 200.0), [1.0196332e-01, 2.0049803e-01, 2.4090271e-01, 1.4311008e-01, 8.1379041e-02, 7.2853602e-02]),
+    ((20.0, 295.0), [1.2580359e-01, 2.0722921e-01, 2.0062919e-01, 1.1421589e-01, 6.5673992e-02, 5.8789905e-02]),
+];
+
+#[test]
+fn sky_matches_mitsuba3_on_the_default_day() {
+    let (e, _) = build("sky", vec![("albedo", Value::Float(0.3))]);
+    let e = e.unwrap();
+    let w = SampledWavelengths::from_parts([360.0, 400.0, 500.0, 600.0, 700.0, 720.0], [1.0; 6]);
+    let mut worst = 0.0f64;
+    for ((el, az), want) in MITSUBA3_SKY {
+        let d = coords(90.0 - el, az).direction().as_vec3();
+        let got = e.le_escaped(d, &w);
+        for (g, m) in got.0.iter().zip(want) {
+            let rel = (*g as f64 - m).abs() / m;
+            worst = worst.max(rel);
+            // 1e-4: both evaluate in f32; the sun positions differ by ≈ 0.001°
+            assert!(rel < 1e-4, "elevation {el}, azimuth {az}: {g} vs {m}");
+        }
+    }
+    eprintln!("sky vs Mitsuba 3 sunsky: worst relative difference {worst:.1e} (42 values)");
+}
+
 // ---- XML parameters ----
 
 fn build(ty: &str, props: Vec<(&str, Value)>) -> (plt_xml::Result<Emitter>, Arc<Object>) {
