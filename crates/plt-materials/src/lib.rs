@@ -27,6 +27,9 @@
 //! once. Constructors read their parameters through `plt_xml::Properties`' typed getters, so
 //! the scene builder can warn about unused ones afterwards.
 
+// `!(x > 0.0)` is the NaN-rejecting test throughout the BSDFs (a NaN must fail it).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod bsdf;
 pub mod bsdf_test;
 mod cache;

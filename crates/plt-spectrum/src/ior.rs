@@ -157,8 +157,8 @@ mod tests {
         // Cu.eta.spd begins "302.400421 1.380000" / "306.133759 1.358438": a knot and a midpoint
         // (the table starts below 360 nm, so nothing is prepended there).
         let cu = conductor("Cu").unwrap();
-        assert_eq!(cu.eta.eval(302.400421), 1.38);
-        let mid = 0.5 * (302.400421 + 306.133759);
+        assert_eq!(cu.eta.eval(302.400_42), 1.38);
+        let mid = 0.5 * (302.400_42 + 306.133_76);
         assert!((cu.eta.eval(mid) - 0.5 * (1.38 + 1.358438)).abs() < 1e-5);
         // Copper's normal-incidence reflectance is low in the blue and high in the red
         // ((n−1)² + k²)/((n+1)² + k²): about 0.6 at 450 nm and 0.95 at 700 nm.

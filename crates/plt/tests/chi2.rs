@@ -73,9 +73,13 @@ fn a_file_of_good_bsdfs_passes_with_one_line_each() {
 
 #[test]
 fn a_bsdf_that_creates_energy_fails_with_exit_1() {
-    // No plugin can be written broken in XML, but a reflectance above 1 is an albedo above 1.
+    // No plugin can be written broken in XML, but a reflectance above 1 is an albedo above 1
+    // (once the BSDF is told not to scale it down, as 0.6's ensureEnergyConservation would).
     let dir = tempfile::tempdir().unwrap();
-    let text = GOOD.replace("$rho", "1.5");
+    let text = GOOD.replace(
+        "<float name=\"reflectance\" value=\"$rho\"/>",
+        "<float name=\"reflectance\" value=\"1.5\"/><boolean name=\"ensureEnergyConservation\" value=\"false\"/>",
+    );
     let file = write(dir.path(), "hot.xml", &text);
     let path = file.to_str().unwrap();
     let o = plt(&[&["chi2", path], FEW].concat());

@@ -31,12 +31,12 @@ impl Perturbed {
     }
 
     #[inline]
-    fn to_local(&self, v: Vec3) -> Vec3 {
+    fn to_local(self, v: Vec3) -> Vec3 {
         Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
     }
 
     #[inline]
-    fn to_outer(&self, v: Vec3) -> Vec3 {
+    fn to_outer(self, v: Vec3) -> Vec3 {
         self.s * v.x + self.t * v.y + self.n * v.z
     }
 

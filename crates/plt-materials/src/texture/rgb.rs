@@ -82,10 +82,8 @@ impl RgbBitmap {
             g[1][c] = h * ((1.0 - fx) * (t01[c] - t00[c]) + fx * (t11[c] - t10[c]));
         }
         // chain rule through uv ↦ uv·scale + offset
-        for c in 0..3 {
-            g[0][c] *= self.uv.scale.x;
-            g[1][c] *= self.uv.scale.y;
-        }
+        g[0].iter_mut().for_each(|d| *d *= self.uv.scale.x);
+        g[1].iter_mut().for_each(|d| *d *= self.uv.scale.y);
         (v, g)
     }
 }
