@@ -1,7 +1,8 @@
 //! The bundled Cornell box at 64×64 against a reference rendered by plt itself at high spp.
 //!
 //! The reference (`tests/references/cornell-box-64.exr`) and the tolerances come from
-//! `tools/make_reference.sh cornell-box`, which renders the reference with 16384 spp and then the
+//! `tools/make_reference.sh mitsuba_scenes/cornell-box/cornell-box.xml tests/references/cornell-box-64.exr`,
+//! which renders the reference with 8192 spp and then the
 //! test's 64 spp render with 8 different seeds, printing each seed's relMSE and mean ratio against the
 //! reference. The bounds below are set above the worst of those 8 seeds with a margin, so the test
 //! fails on a real change (a wrong colour, a missing bounce, a mirrored camera) but not on noise.

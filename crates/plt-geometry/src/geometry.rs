@@ -262,31 +262,22 @@ impl Geometry {
         let p_error = gamma(7) * ((p0 * b[0]).abs() + (p1 * b[1]).abs() + (p2 * b[2]).abs());
         let (e1, e2) = (p1 - p0, p2 - p0);
         let mut ng = e1.cross(e2).normalize();
-        let (uv, dpdu, dpdv) = match &m.uvs {
-            Some(uvs) => {
-                let [t0, t1, t2] = idx.map(|i| uvs[i as usize]);
-                let uv = t0 * b[0] + t1 * b[1] + t2 * b[2];
-                let (d1, d2) = (t1 - t0, t2 - t0);
-                let det = d1.x * d2.y - d1.y * d2.x;
-                if det != 0.0 {
-                    let inv = 1.0 / det;
-                    (
-                        uv,
-                        (e1 * d2.y - e2 * d1.y) * inv,
-                        (e2 * d1.x - e1 * d2.x) * inv,
-                    )
-                } else {
-                    (uv, Vec3::ZERO, Vec3::ZERO)
-                }
+        let uv_tangents = m.uvs.as_ref().map(|uvs| {
+            let [t0, t1, t2] = idx.map(|i| uvs[i as usize]);
+            let (d1, d2) = (t1 - t0, t2 - t0);
+            let det = d1.x * d2.y - d1.y * d2.x;
+            let inv = 1.0 / det;
+            let dpdu = (e1 * d2.y - e2 * d1.y) * inv;
+            let dpdv = (e2 * d1.x - e1 * d2.x) * inv;
+            (t0 * b[0] + t1 * b[1] + t2 * b[2], dpdu, dpdv)
+        });
+        // Degenerate uvs (det = 0 gives non-finite tangents) or none: an orthonormal pair.
+        let (uv, dpdu, dpdv) = match uv_tangents {
+            Some((uv, u, v)) if u.is_finite() && v.is_finite() && u != Vec3::ZERO => (uv, u, v),
+            other => {
+                let t = ng.any_orthonormal_vector();
+                (other.map_or(Vec2::ZERO, |o| o.0), t, ng.cross(t))
             }
-            None => (Vec2::ZERO, Vec3::ZERO, Vec3::ZERO),
-        };
-        let good = |v: Vec3| v.is_finite() && v.length_squared() > 0.0;
-        let (dpdu, dpdv) = if good(dpdu) && good(dpdv) && dpdu.cross(dpdv).length_squared() > 0.0 {
-            (dpdu, dpdv)
-        } else {
-            let t = ng.any_orthonormal_vector();
-            (t, ng.cross(t))
         };
         let ns = match &m.normals {
             Some(ns) => {

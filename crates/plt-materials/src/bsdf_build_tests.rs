@@ -243,3 +243,58 @@ fn adjustments_warn_as_mitsuba_0_6_does() {
         .iter()
         .any(|w| w.contains("specularReflectance\" + \"diffuseReflectance")));
 }
+
+#[test]
+fn no_nan_or_inf_at_the_extremes() {
+    // IOR → 1 and 3, roughness 0.001 and 1, for every distribution; grazing wi and wi exactly
+    // on the horizon are covered by `no_nan_at_grazing` (every pair of six directions, and
+    // sample() at the corners of the unit square).
+    let mut xmls = vec![];
+    for d in ["beckmann", "ggx", "phong"] {
+        for a in ["0.001", "1"] {
+            for ior in ["1.0001", "3"] {
+                let p = format!(
+                    r#"<string name="distribution" value="{d}"/><float name="alpha" value="{a}"/>"#
+                );
+                let i = format!(
+                    r#"<float name="intIOR" value="{ior}"/><float name="extIOR" value="1"/>"#
+                );
+                xmls.push(format!(r#"<bsdf type="roughconductor">{p}</bsdf>"#));
+                xmls.push(format!(r#"<bsdf type="roughdielectric">{p}{i}</bsdf>"#));
+                xmls.push(format!(r#"<bsdf type="roughplastic">{p}{i}</bsdf>"#));
+                xmls.push(format!(
+                    r#"<bsdf type="roughcoating">{p}{i}<bsdf type="roughconductor">{p}</bsdf></bsdf>"#
+                ));
+            }
+        }
+    }
+    for ior in ["1.0001", "3"] {
+        let i = format!(r#"<float name="intIOR" value="{ior}"/><float name="extIOR" value="1"/>"#);
+        for t in ["dielectric", "thindielectric", "plastic"] {
+            xmls.push(format!(r#"<bsdf type="{t}">{i}</bsdf>"#));
+        }
+        xmls.push(format!(
+            r#"<bsdf type="coating">{i}<bsdf type="diffuse"/></bsdf>"#
+        ));
+    }
+    for a in ["0.001", "1"] {
+        xmls.push(format!(
+            r#"<bsdf type="roughdiffuse"><float name="alpha" value="{a}"/></bsdf>"#
+        ));
+        xmls.push(format!(
+            r#"<bsdf type="ward"><float name="alpha" value="{a}"/></bsdf>"#
+        ));
+    }
+    xmls.push(r#"<bsdf type="phong"><float name="exponent" value="100000"/></bsdf>"#.into());
+    xmls.push(r#"<bsdf type="phong"><float name="exponent" value="0"/></bsdf>"#.into());
+    xmls.push(r#"<bsdf type="conductor"><string name="material" value="W"/></bsdf>"#.into());
+    xmls.push(
+        r#"<bsdf type="conductor"><float name="eta" value="0.1"/><float name="k" value="10000"/></bsdf>"#
+            .into(),
+    );
+    for xml in &xmls {
+        let (b, _, _) = build(xml);
+        let b = b.unwrap_or_else(|e| panic!("{xml}: {e}"));
+        crate::bsdf::test_util::no_nan_at_grazing(&b);
+    }
+}

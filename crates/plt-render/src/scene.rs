@@ -28,6 +28,9 @@ pub struct Scene {
     pub geometry: Geometry,
     /// The BSDF of each shape (index = `Hit::shape`).
     pub bsdfs: Vec<Bsdf>,
+    /// Per shape: its BSDF reads the surface tangents (bump/normal maps), see
+    /// [`Bsdf::uses_tangents`].
+    pub bsdf_uses_tangents: Vec<bool>,
     pub emitters: Emitters,
     pub camera: Camera,
     pub film: Film,
@@ -127,6 +130,7 @@ impl Scene {
 
         Ok(Scene {
             geometry,
+            bsdf_uses_tangents: bsdfs.iter().map(Bsdf::uses_tangents).collect(),
             bsdfs,
             emitters,
             camera,

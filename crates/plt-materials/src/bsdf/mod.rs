@@ -325,6 +325,33 @@ bsdf_plugins! {
 }
 
 impl Bsdf {
+    /// True when the BSDF reads [`BsdfContext::dpdu`]/[`BsdfContext::dpdv`] (bump and normal
+    /// maps, also inside wrappers): integrators may skip computing the local tangents otherwise.
+    pub fn uses_tangents(&self) -> bool {
+        match self {
+            Bsdf::BumpMap(_) | Bsdf::NormalMap(_) => true,
+            Bsdf::TwoSided(b) => b.front.uses_tangents() || b.back.uses_tangents(),
+            Bsdf::Mixture(b) => b.parts.iter().any(Bsdf::uses_tangents),
+            Bsdf::Blend(b) => b.parts.iter().any(Bsdf::uses_tangents),
+            Bsdf::Mask(b) => b.nested.uses_tangents(),
+            Bsdf::Coating(b) => b.nested.uses_tangents(),
+            Bsdf::RoughCoating(b) => b.nested.uses_tangents(),
+            Bsdf::Diffuse(_)
+            | Bsdf::RoughDiffuse(_)
+            | Bsdf::DiffTrans(_)
+            | Bsdf::Null(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::ThinDielectric(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Phong(_)
+            | Bsdf::Ward(_) => false,
+        }
+    }
+
     /// True when every lobe is a delta (next-event estimation is useless).
     pub fn is_delta(&self) -> bool {
         let f = self.flags();

@@ -203,8 +203,10 @@ pub fn li<L: LightState<N>, const N: usize>(
         if settings.strict_normals && wi.dot(hit.ng) * wi_local.z <= 0.0 {
             break;
         }
-        let ctx = BsdfContext::new(hit.uv, wl)
-            .with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
+        let mut ctx = BsdfContext::new(hit.uv, wl);
+        if scene.bsdf_uses_tangents[hit.shape as usize] {
+            ctx = ctx.with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
+        }
 
         // Next-event estimation.
         let u_light = s.next_1d();
