@@ -1,3 +1,4 @@
 //! Regression image tests (one module per bundled scene).
 
 mod cornell_box;
+mod material_preview;
