@@ -16,16 +16,20 @@ const MEAN_RATIO_TOL: f64 = 0.01;
 
 #[test]
 fn material_preview_64px_matches_reference() {
-    let scene = load("material-preview/material-preview.xml", &[("res", "64")], None)
-        .expect("bundled scene loads");
+    let scene = load(
+        "material-preview/material-preview.xml",
+        &[("res", "64")],
+        None,
+    )
+    .expect("bundled scene loads");
     assert!(
         scene.warnings.is_empty(),
         "the preview's parameters need no adjustment: {:?}",
         scene.warnings
     );
     let image = render(&scene, 64, 1).expect("renders");
-    let reference = plt_image::read_image(reference_path("material-preview-64.exr"))
-        .expect("reference exists");
+    let reference =
+        plt_image::read_image(reference_path("material-preview-64.exr")).expect("reference exists");
     let s = plt_image::compare(&image, &reference).expect("same size");
     assert_eq!(s.nonfinite_a, 0, "NaN/Inf in the render");
     assert!(

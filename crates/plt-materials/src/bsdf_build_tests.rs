@@ -298,3 +298,47 @@ fn no_nan_or_inf_at_the_extremes() {
         crate::bsdf::test_util::no_nan_at_grazing(&b);
     }
 }
+
+#[test]
+fn reflection_models_are_reciprocal() {
+    // f(wi, wo) = f(wo, wi) for every reflection-only model that is reciprocal by construction
+    // (all but the single-scattering refraction of rough dielectrics, which is tested for
+    // generalised reciprocity in its own file). Relative 1e-4: f32 evaluation of the same terms in
+    // a different order.
+    let w = wl();
+    let ctx = BsdfContext::new(Vec2::new(0.3, 0.6), &w);
+    let pairs = [
+        (Vec3::new(0.3, 0.2, 0.93), Vec3::new(-0.5, 0.1, 0.86)),
+        (Vec3::new(0.9, 0.0, 0.43), Vec3::new(-0.2, 0.6, 0.77)),
+        (Vec3::new(0.1, -0.7, 0.7), Vec3::new(0.6, 0.3, 0.74)),
+    ];
+    for xml in [
+        r#"<bsdf type="diffuse"/>"#,
+        r#"<bsdf type="roughdiffuse"><float name="alpha" value="0.7"/></bsdf>"#,
+        r#"<bsdf type="roughdiffuse"><boolean name="useFastApprox" value="true"/></bsdf>"#,
+        r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alphaU" value="0.1"/><float name="alphaV" value="0.4"/></bsdf>"#,
+        r#"<bsdf type="plastic"/>"#,
+        r#"<bsdf type="roughplastic"><float name="alpha" value="0.3"/></bsdf>"#,
+        r#"<bsdf type="coating"><bsdf type="roughconductor"/></bsdf>"#,
+        r#"<bsdf type="roughcoating"><bsdf type="diffuse"/></bsdf>"#,
+        r#"<bsdf type="phong"/>"#,
+        r#"<bsdf type="ward"><float name="alphaU" value="0.1"/><float name="alphaV" value="0.3"/></bsdf>"#,
+        r#"<bsdf type="ward"><string name="variant" value="ward"/></bsdf>"#,
+        r#"<bsdf type="ward"><string name="variant" value="ward-duer"/></bsdf>"#,
+    ] {
+        let b = ok(xml);
+        for (a, c) in pairs {
+            let (a, c) = (a.normalize(), c.normalize());
+            let (f, g) = (b.eval(a, c, &ctx), b.eval(c, a, &ctx));
+            for i in 0..4 {
+                assert!(f[i] > 0.0, "{xml}: no reflection at {a} {c}");
+                assert!(
+                    (f[i] - g[i]).abs() <= 1e-4 * f[i],
+                    "{xml}: {} vs {}",
+                    f[i],
+                    g[i]
+                );
+            }
+        }
+    }
+}
