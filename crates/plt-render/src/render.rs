@@ -1,22 +1,52 @@
-//! [`render`]: the entry point. Cuts the crop window into tiles, renders them in parallel with the
-//! scene's integrator (monomorphised over the light state and the number of hero wavelengths),
-//! merges them deterministically and develops XYZ into linear sRGB.
+//! [`render`]: the entry point. Instantiates the scene's integrator for the chosen light state and
+//! number of hero wavelengths (in one place, [`with_wavelengths!`]), renders the crop window in
+//! tiles in parallel, merges everything deterministically and develops XYZ into linear sRGB.
+//!
+//! Determinism: a sample's value depends only on (pixel, sample index, seed); tiles write into
+//! their own padded blocks and splat lists, which are merged in tile order (splats by bands, see
+//! [`SplatFilm`]); so the image is bit-identical for any number of threads. Integrators that
+//! splat (bdpt) render in passes of [`SPLAT_PASS_SPP`] samples over chunks of [`TILE_CHUNK`] tiles,
+//! which bounds the memory of the splat lists independently of the film size and sample count.
 
-use crate::films::ImageBlock;
-use crate::integrators::path::{self, Counters};
-use crate::integrators::IntegratorSettings;
-use crate::light_state::{LightState, Radiometric};
+use crate::films::{ImageBlock, Splat, SplatFilm};
+use crate::integrators::bdpt::Bdpt;
+use crate::integrators::path::PathIntegrator;
+use crate::integrators::{CameraSample, Counters, Integrator, IntegratorSettings, SampleSink};
+use crate::light_state::Radiometric;
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
-use crate::tiles::{render_tiles, Progress, Tile};
+use crate::tiles::{tiles, Progress, Tile};
 use glam::Vec2;
 use plt_geometry::Ray;
 use plt_image::Image;
-use plt_spectrum::{to_xyz, xyz_to_linear_srgb, SampledWavelengths};
+use plt_spectrum::{xyz_to_linear_srgb, SampledWavelengths};
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Numbers of hero wavelengths per sample that [`render`] supports.
 pub const SUPPORTED_WAVELENGTHS: &[usize] = &[1, 2, 4, 8, 16];
+
+/// Samples per pixel per pass of a splatting integrator.
+pub const SPLAT_PASS_SPP: u32 = 16;
+/// Tiles rendered in parallel before their splats are merged.
+pub const TILE_CHUNK: usize = 64;
+
+/// Calls `$f::<N>($args…)` for the runtime wavelength count `$n` (one of
+/// [`SUPPORTED_WAVELENGTHS`]): every monomorphised instance of the renderer is generated here.
+macro_rules! with_wavelengths {
+    ($n:expr, $f:ident($($arg:expr),*)) => {
+        match $n {
+            1 => Ok($f::<1>($($arg),*)),
+            2 => Ok($f::<2>($($arg),*)),
+            4 => Ok($f::<4>($($arg),*)),
+            8 => Ok($f::<8>($($arg),*)),
+            16 => Ok($f::<16>($($arg),*)),
+            n => Err(anyhow::anyhow!(
+                "{n} wavelengths per sample are not supported (choose one of {SUPPORTED_WAVELENGTHS:?})"
+            )),
+        }
+    };
+}
 
 /// How to render (everything the command line can override).
 #[derive(Clone, Debug, PartialEq)]
@@ -31,6 +61,8 @@ pub struct RenderOptions {
     pub wavelengths: usize,
     /// Tile edge in pixels.
     pub tile_size: u32,
+    /// bdpt: write per-strategy layers for paths of up to this many segments (0 = none).
+    pub strategy_layers: u32,
 }
 
 impl Default for RenderOptions {
@@ -41,6 +73,7 @@ impl Default for RenderOptions {
             threads: 0,
             wavelengths: plt_spectrum::DEFAULT_N,
             tile_size: 16,
+            strategy_layers: 0,
         }
     }
 }
@@ -51,21 +84,30 @@ pub struct RenderStats {
     pub wall_time: Duration,
     /// Camera samples per second (all pixels, all threads).
     pub samples_per_sec: f64,
-    /// Camera + bounce + shadow rays per second.
+    /// Camera, bounce, connection and shadow rays per second.
     pub rays_per_sec: f64,
     pub samples: u64,
     pub rays: u64,
-    /// Samples dropped because their value was NaN or infinite.
+    /// Samples and splats dropped because their value was NaN or infinite.
     pub nonfinite_samples: u64,
     pub spp: u32,
     pub threads: usize,
 }
 
-/// A rendered image (linear sRGB, the crop window's size, 3 channels) and its statistics.
+/// A rendered image (linear sRGB, the crop window's size, 3 channels), the integrator's extra
+/// layers (name, image), and the statistics.
 #[derive(Clone, Debug)]
 pub struct RenderResult {
     pub image: Image,
+    pub layers: Vec<(String, Image)>,
     pub stats: RenderStats,
+}
+
+/// The developed film: the filtered camera-sample images and the splat film, per layer.
+struct Developed {
+    block: ImageBlock,
+    splats: SplatFilm,
+    names: Vec<String>,
 }
 
 /// Renders `scene`. `progress` is called (from worker threads) after each finished tile.
@@ -84,27 +126,36 @@ pub fn render(
         .build()?;
     let threads = pool.current_num_threads();
     let start = Instant::now();
-    let (block, counters) = pool.install(|| match opts.wavelengths {
-        1 => Ok(render_with::<Radiometric<1>, 1>(scene, opts, spp, progress)),
-        2 => Ok(render_with::<Radiometric<2>, 2>(scene, opts, spp, progress)),
-        4 => Ok(render_with::<Radiometric<4>, 4>(scene, opts, spp, progress)),
-        8 => Ok(render_with::<Radiometric<8>, 8>(scene, opts, spp, progress)),
-        16 => Ok(render_with::<Radiometric<16>, 16>(
-            scene, opts, spp, progress,
-        )),
-        n => Err(anyhow::anyhow!(
-            "{n} wavelengths per sample are not supported (choose one of {SUPPORTED_WAVELENGTHS:?})"
-        )),
-    })?;
+    let (dev, counters) =
+        pool.install(|| with_wavelengths!(opts.wavelengths, render_n(scene, opts, spp, progress)))?;
     let wall_time = start.elapsed();
     let secs = wall_time.as_secs_f64().max(1e-9);
-    let mut data = Vec::with_capacity(block.width as usize * block.height as usize * 3);
-    for xyz in block.develop() {
-        data.extend_from_slice(&xyz_to_linear_srgb(xyz));
+    let develop = |layer: usize| -> anyhow::Result<Image> {
+        let mut pix = dev.block.develop(layer);
+        if dev.splats.width > 0 {
+            for (a, b) in pix
+                .iter_mut()
+                .zip(dev.splats.develop(layer, 1.0 / spp as f32))
+            {
+                a[0] += b[0];
+                a[1] += b[1];
+                a[2] += b[2];
+            }
+        }
+        let mut data = Vec::with_capacity(pix.len() * 3);
+        for a in &pix {
+            data.extend_from_slice(&xyz_to_linear_srgb(*a));
+        }
+        Image::from_data(dev.block.width as usize, dev.block.height as usize, 3, data)
+    };
+    let image = develop(0)?;
+    let mut layers = Vec::with_capacity(dev.names.len());
+    for (i, name) in dev.names.iter().enumerate() {
+        layers.push((name.clone(), develop(1 + i)?));
     }
-    let image = Image::from_data(block.width as usize, block.height as usize, 3, data)?;
     Ok(RenderResult {
         image,
+        layers,
         stats: RenderStats {
             wall_time,
             samples_per_sec: counters.samples as f64 / secs,
@@ -118,63 +169,146 @@ pub fn render(
     })
 }
 
-/// Renders with light state `L` and `N` hero wavelengths; returns the merged XYZ block.
-fn render_with<L: LightState<N>, const N: usize>(
+/// The scene's integrator with `N` wavelengths (the radiometric light state).
+fn render_n<const N: usize>(
     scene: &Scene,
     opts: &RenderOptions,
     spp: u32,
     progress: &(dyn Fn(Progress) + Sync),
-) -> (ImageBlock, Counters) {
+) -> (Developed, Counters) {
+    match scene.integrator {
+        IntegratorSettings::Path(p) => render_with(
+            &PathIntegrator::<Radiometric<N>>::new(p),
+            scene,
+            opts,
+            spp,
+            progress,
+        ),
+        IntegratorSettings::Bdpt(mut b) => {
+            b.strategy_layers = opts.strategy_layers as i32;
+            render_with::<Bdpt, N>(&Bdpt::new(b), scene, opts, spp, progress)
+        }
+    }
+}
+
+/// What one tile pass produces.
+struct TileOutput {
+    block: ImageBlock,
+    splats: Vec<Splat>,
+    counters: Counters,
+}
+
+/// Renders with integrator `I`.
+fn render_with<I: Integrator<N>, const N: usize>(
+    integrator: &I,
+    scene: &Scene,
+    opts: &RenderOptions,
+    spp: u32,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> (Developed, Counters) {
     let film = &scene.film;
     let crop = film.crop;
+    let filter = &film.filter;
     let seed = opts.seed.unwrap_or(scene.sampler.seed);
-    let render_tile = |t: &Tile, block: &mut ImageBlock| {
+    let names = integrator.layers();
+    let nl = names.len();
+    let splatting = integrator.splats();
+    let pass = if splatting {
+        SPLAT_PASS_SPP.min(spp)
+    } else {
+        spp
+    };
+    let crop_origin = Vec2::new(crop.x as f32, crop.y as f32);
+
+    let render_tile = |t: &Tile, samples: std::ops::Range<u32>| -> TileOutput {
+        let mut block = ImageBlock::padded(t.x as i32, t.y as i32, t.width, t.height, filter, nl);
+        let mut splats = Vec::new();
         let mut c = Counters::default();
+        let mut scratch = integrator.scratch();
+        let mut pixel = vec![[0.0f32; 3]; 1 + nl];
         for y in t.y..t.y + t.height {
             for x in t.x..t.x + t.width {
                 let (fx, fy) = (x + crop.x, y + crop.y);
-                for i in 0..spp {
+                for i in samples.clone() {
                     let mut s = PixelSampler::new(fx, fy, i, spp, seed);
                     let u_film = s.next_2d();
                     let u_lens = s.next_2d();
                     let u_lambda = s.next_1d();
                     let film_pos = Vec2::new(fx as f32, fy as f32) + u_film;
                     let cr = scene.camera.generate_ray(film_pos, u_lens);
-                    let ray = Ray {
-                        o: cr.o + cr.d * cr.t_min,
-                        d: cr.d,
-                        t_max: cr.t_max - cr.t_min,
+                    let cs = CameraSample {
+                        film: film_pos,
+                        ray: Ray {
+                            o: cr.o + cr.d * cr.t_min,
+                            d: cr.d,
+                            t_max: cr.t_max - cr.t_min,
+                        },
+                        lens: cr.o,
+                        wl: SampledWavelengths::<N>::sample_visible(u_lambda),
                     };
-                    let wl = SampledWavelengths::<N>::sample_visible(u_lambda);
-                    let value = match &scene.integrator {
-                        IntegratorSettings::Path(p) => {
-                            path::li::<L, N>(scene, p, ray, &wl, &mut s, &mut c)
-                        }
-                    };
-                    let xyz = to_xyz(&value, &wl);
+                    pixel.iter_mut().for_each(|p| *p = [0.0; 3]);
+                    let mut sink = SampleSink::new(&cs.wl, &mut pixel, &mut splats, crop_origin);
+                    integrator.sample(scene, &cs, &mut s, &mut scratch, &mut sink, &mut c);
+                    c.nonfinite += sink.nonfinite;
                     c.samples += 1;
-                    let pos = film_pos - Vec2::new(crop.x as f32, crop.y as f32);
-                    if !block.splat(&film.filter, pos, xyz) {
+                    if !block.splat(filter, film_pos - crop_origin, &pixel) {
                         c.nonfinite += 1;
                     }
                 }
             }
         }
-        c
+        TileOutput {
+            block,
+            splats,
+            counters: c,
+        }
     };
-    let (block, stats) = render_tiles(
-        crop.width,
-        crop.height,
-        opts.tile_size,
-        &film.filter,
-        render_tile,
-        progress,
-    );
-    let mut total = Counters::default();
-    for s in stats {
-        total += s;
+
+    let list = tiles(crop.width, crop.height, opts.tile_size);
+    let passes = spp.div_ceil(pass);
+    let total = list.len() * passes as usize;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut image = ImageBlock::new(0, 0, crop.width, crop.height, nl);
+    let mut splat_film = if splatting {
+        SplatFilm::new(crop.width, crop.height, nl, filter)
+    } else {
+        SplatFilm::new(0, 0, nl, filter)
+    };
+    let mut counters = Counters::default();
+    for p in 0..passes {
+        let samples = p * pass..((p + 1) * pass).min(spp);
+        for chunk in list.chunks(TILE_CHUNK) {
+            let outputs: Vec<TileOutput> = chunk
+                .par_iter()
+                .map(|t| {
+                    let out = render_tile(t, samples.clone());
+                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    progress(Progress {
+                        tiles_done: d,
+                        tiles_total: total,
+                    });
+                    out
+                })
+                .collect();
+            let mut splat_lists = Vec::with_capacity(outputs.len());
+            for o in outputs {
+                image.merge(&o.block);
+                counters += o.counters;
+                splat_lists.push(o.splats);
+            }
+            if splatting {
+                splat_film.apply(filter, &splat_lists);
+            }
+        }
     }
-    (block, total)
+    (
+        Developed {
+            block: image,
+            splats: splat_film,
+            names,
+        },
+        counters,
+    )
 }
 
 #[cfg(test)]
@@ -326,7 +460,7 @@ mod tests {
     #[test]
     fn all_unsupported_plugins_reported_at_once() {
         let xml = r#"<scene version="0.6.0">
-            <integrator type="bdpt"/>
+            <integrator type="photonmapper"/>
             <sensor type="perspective"><film type="hdrfilm"/></sensor>
             <shape type="sphere"><bsdf type="irawan"/></shape>
             <shape type="sphere"><bsdf type="diffuse"/></shape>
@@ -336,7 +470,7 @@ mod tests {
         let e = Scene::build(&tree).err().expect("must fail").to_string();
         assert!(e.contains("2 plugins"), "{e}");
         assert!(
-            e.contains("bad.xml:2:") && e.contains("integrator type \"bdpt\""),
+            e.contains("bad.xml:2:") && e.contains("integrator type \"photonmapper\""),
             "{e}"
         );
         assert!(

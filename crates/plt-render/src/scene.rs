@@ -17,7 +17,7 @@ use crate::emitters::Emitters;
 use crate::films::Film;
 use crate::integrators::IntegratorSettings;
 use crate::sampler::SamplerSettings;
-use crate::sensors::Camera;
+use crate::sensors::{Camera, Importance};
 use glam::Vec2;
 use plt_geometry::Geometry;
 use plt_materials::{build_bsdf, Bsdf, BuildCache};
@@ -33,6 +33,8 @@ pub struct Scene {
     pub bsdf_uses_tangents: Vec<bool>,
     pub emitters: Emitters,
     pub camera: Camera,
+    /// The camera as a light-path endpoint over the film's crop window (bdpt).
+    pub importance: Importance,
     pub film: Film,
     pub sampler: SamplerSettings,
     pub integrator: IntegratorSettings,
@@ -128,7 +130,9 @@ impl Scene {
         }
         warnings.extend(unused_properties(root));
 
+        let importance = Importance::new(&camera, &film.crop);
         Ok(Scene {
+            importance,
             geometry,
             bsdf_uses_tangents: bsdfs.iter().map(Bsdf::uses_tangents).collect(),
             bsdfs,

@@ -1,15 +1,10 @@
-//! Tiles: the crop window cut into fixed-size rectangles, rendered in parallel with rayon and merged
-//! in a fixed order.
+//! Tiles: the crop window cut into fixed-size rectangles, which [`crate::render`] renders in
+//! parallel with rayon and merges in a fixed order.
 //!
 //! Every sample's value depends only on (pixel, sample index, seed) (see [`crate::sampler`]); each
 //! tile splats into its own padded [`ImageBlock`](crate::films::ImageBlock), and the blocks are added
 //! into the image in tile order on one thread. So the floating-point sums, and therefore the image,
 //! are bit-identical for any number of threads.
-
-use crate::films::ImageBlock;
-use crate::rfilters::RFilter;
-use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A rectangle of pixels in crop-window coordinates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,46 +39,6 @@ pub fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
         }
     }
     out
-}
-
-/// Renders every tile with `render_tile` (in parallel on the current rayon pool), calling `progress`
-/// after each, and merges the padded blocks in tile order into one `width`×`height` block.
-/// `render_tile` also returns a statistic that is summed (in tile order).
-pub fn render_tiles<S, F>(
-    width: u32,
-    height: u32,
-    tile_size: u32,
-    filter: &RFilter,
-    render_tile: F,
-    progress: &(dyn Fn(Progress) + Sync),
-) -> (ImageBlock, Vec<S>)
-where
-    S: Send,
-    F: Fn(&Tile, &mut ImageBlock) -> S + Sync,
-{
-    let list = tiles(width, height, tile_size);
-    let done = AtomicUsize::new(0);
-    let total = list.len();
-    let results: Vec<(ImageBlock, S)> = list
-        .par_iter()
-        .map(|t| {
-            let mut block = ImageBlock::padded(t.x as i32, t.y as i32, t.width, t.height, filter);
-            let s = render_tile(t, &mut block);
-            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-            progress(Progress {
-                tiles_done: d,
-                tiles_total: total,
-            });
-            (block, s)
-        })
-        .collect();
-    let mut image = ImageBlock::new(0, 0, width, height);
-    let mut stats = Vec::with_capacity(results.len());
-    for (block, s) in results {
-        image.merge(&block);
-        stats.push(s);
-    }
-    (image, stats)
 }
 
 #[cfg(test)]

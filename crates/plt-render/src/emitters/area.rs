@@ -137,6 +137,7 @@ impl AreaLight {
         Some(LightSample {
             wi,
             dist: t,
+            n,
             li: self.radiance.sample(wl),
             pdf,
             delta: false,
@@ -209,6 +210,7 @@ impl AreaLight {
         Some(LightSample {
             wi,
             dist,
+            n: s.n,
             li: self.radiance.sample(wl),
             pdf,
             delta: false,
@@ -249,7 +251,18 @@ impl AreaLight {
         wo: Vec3,
         wl: &SampledWavelengths<N>,
     ) -> SampledSpectrum<N> {
-        if hit.ng.dot(wo) > 0.0 {
+        self.le_surface(hit.ng, wo, wl)
+    }
+
+    /// [`AreaLight::le`] at a point with geometric normal `ng`.
+    #[inline]
+    pub fn le_surface<const N: usize>(
+        &self,
+        ng: Vec3,
+        wo: Vec3,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
+        if ng.dot(wo) > 0.0 {
             self.radiance.sample(wl)
         } else {
             SampledSpectrum::zero()

@@ -59,6 +59,7 @@ impl ConstantLight {
         Some(LightSample {
             wi: square_to_uniform_sphere(u),
             dist: f32::INFINITY,
+            n: Vec3::ZERO,
             li: self.radiance.sample(wl),
             pdf: UNIFORM_SPHERE_PDF,
             delta: false,

@@ -68,6 +68,7 @@ impl DirectionalLight {
         Some(LightSample {
             wi: -self.direction,
             dist: f32::INFINITY,
+            n: Vec3::ZERO,
             li: self.irradiance.sample(wl),
             pdf: 1.0,
             delta: true,

@@ -192,6 +192,7 @@ impl EnvMap {
         Some(LightSample {
             wi,
             dist: f32::INFINITY,
+            n: Vec3::ZERO,
             li: self.eval_uv(uv, wl),
             pdf: pdf_uv / (2.0 * PI * PI * sin_theta),
             delta: false,

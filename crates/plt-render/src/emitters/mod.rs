@@ -86,6 +86,9 @@ pub struct LightSample<const N: usize> {
     pub wi: Vec3,
     /// Distance to the sampled light point; `f32::INFINITY` for infinite lights.
     pub dist: f32,
+    /// Surface normal at the sampled point of an area light; zero for point, spot and infinite
+    /// lights.
+    pub n: Vec3,
     /// Arriving radiance (delta lights: `I/d²` or irradiance), not divided by `pdf`.
     pub li: SampledSpectrum<N>,
     /// Solid-angle density of `wi` (1 for delta lights).
@@ -192,6 +195,61 @@ impl Emitter {
             | Emitter::Sky(_)
             | Emitter::Sun(_)
             | Emitter::SunSky(_) => SampledSpectrum::zero(),
+        }
+    }
+
+    /// Radiance leaving an area light at a point with geometric normal `ng` towards `wo` (zero
+    /// for other emitters): [`Emitter::le`] without the hit.
+    #[inline]
+    pub fn le_surface<const N: usize>(
+        &self,
+        ng: Vec3,
+        wo: Vec3,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            Emitter::Area(l) => l.le_surface(ng, wo, wl),
+            Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Directional(_)
+            | Emitter::Collimated(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::Sun(_)
+            | Emitter::SunSky(_) => SampledSpectrum::zero(),
+        }
+    }
+
+    /// Lights whose emitted directions form a delta (directional, collimated, a point-like sun):
+    /// no direction chosen elsewhere can reach them.
+    pub fn has_delta_direction(&self) -> bool {
+        match self {
+            Emitter::Directional(_) | Emitter::Collimated(_) => true,
+            Emitter::Sun(l) => l.is_delta(),
+            Emitter::Area(_)
+            | Emitter::Point(_)
+            | Emitter::Spot(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::SunSky(_) => false,
+        }
+    }
+
+    /// Lights at infinity, whose light paths start on the disk of the scene's bounding sphere:
+    /// directional, constant, envmap, sky, sun, sunsky.
+    pub fn is_at_infinity(&self) -> bool {
+        match self {
+            Emitter::Directional(_)
+            | Emitter::Constant(_)
+            | Emitter::EnvMap(_)
+            | Emitter::Sky(_)
+            | Emitter::Sun(_)
+            | Emitter::SunSky(_) => true,
+            Emitter::Area(_) | Emitter::Point(_) | Emitter::Spot(_) | Emitter::Collimated(_) => {
+                false
+            }
         }
     }
 

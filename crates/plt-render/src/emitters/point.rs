@@ -66,6 +66,7 @@ impl PointLight {
         Some(LightSample {
             wi: d / dist,
             dist,
+            n: Vec3::ZERO,
             li: self.intensity.sample(wl) * (1.0 / dist2),
             pdf: 1.0,
             delta: true,

@@ -273,6 +273,7 @@ impl SkyLight {
         Some(LightSample {
             wi,
             dist: f32::INFINITY,
+            n: Vec3::ZERO,
             li: self.eval_local(local, wl),
             pdf: pdf_uv / (2.0 * PI * PI * sin_theta),
             delta: false,

@@ -191,6 +191,7 @@ impl SpotLight {
         Some(LightSample {
             wi,
             dist,
+            n: Vec3::ZERO,
             li: i * (1.0 / dist2),
             pdf: 1.0,
             delta: true,

@@ -211,6 +211,7 @@ impl SunLight {
             return Some(LightSample {
                 wi: self.to_sun,
                 dist: f32::INFINITY,
+                n: Vec3::ZERO,
                 li: self.emission.sample(wl),
                 pdf: 1.0,
                 delta: true,
@@ -219,6 +220,7 @@ impl SunLight {
         Some(LightSample {
             wi: self.sample_cone(u),
             dist: f32::INFINITY,
+            n: Vec3::ZERO,
             li: self.emission.sample(wl),
             pdf: self.cone_pdf(),
             delta: false,

@@ -1,9 +1,11 @@
 //! An image block: a rectangle of pixels accumulating filter-weighted sample values (Mitsuba 0.6's
 //! `ImageBlock`).
 //!
-//! Each pixel holds Σ wᵢ·vᵢ for three value channels and Σ wᵢ; the developed value is their ratio.
-//! A sample at film position p (pixels) contributes to every pixel whose centre c = (i + ½, j + ½)
-//! satisfies |c − p| < radius on both axes, with weight `filter.eval(c − p)`.
+//! Each pixel holds Σ wᵢ and, for the main image and each extra layer, Σ wᵢ·vᵢ of an XYZ value;
+//! the developed value is their ratio. A sample at film position p (pixels) contributes to every
+//! pixel whose centre c = (i + ½, j + ½) satisfies |c − p| < radius on both axes, with weight
+//! `filter.eval(c − p)`. Layers (bdpt's per-strategy images) share the main image's weights: a
+//! camera sample adds its value to every layer, 0 where it has nothing.
 
 use crate::rfilters::RFilter;
 use glam::Vec2;
@@ -18,39 +20,60 @@ pub struct ImageBlock {
     pub y0: i32,
     pub width: u32,
     pub height: u32,
-    data: Vec<[f32; 4]>,
+    /// Extra layers besides the main image.
+    pub layers: usize,
+    /// Per pixel: the weight, then 3 values per image (main first).
+    data: Vec<f32>,
 }
 
 impl ImageBlock {
-    pub fn new(x0: i32, y0: i32, width: u32, height: u32) -> Self {
+    pub fn new(x0: i32, y0: i32, width: u32, height: u32, layers: usize) -> Self {
+        let stride = 1 + 3 * (1 + layers);
         ImageBlock {
             x0,
             y0,
             width,
             height,
-            data: vec![[0.0; 4]; width as usize * height as usize],
+            layers,
+            data: vec![0.0; width as usize * height as usize * stride],
         }
+    }
+
+    #[inline]
+    fn stride(&self) -> usize {
+        1 + 3 * (1 + self.layers)
     }
 
     /// The block that receives every splat of samples taken inside the pixel rectangle
     /// (`x0`, `y0`, `width`, `height`): the rectangle padded by the filter's footprint.
-    pub fn padded(x0: i32, y0: i32, width: u32, height: u32, filter: &RFilter) -> Self {
+    pub fn padded(
+        x0: i32,
+        y0: i32,
+        width: u32,
+        height: u32,
+        filter: &RFilter,
+        layers: usize,
+    ) -> Self {
         let border = filter.radius().ceil() as i32 + 1;
         ImageBlock::new(
             x0 - border,
             y0 - border,
             width + 2 * border as u32,
             height + 2 * border as u32,
+            layers,
         )
     }
 
-    /// Adds the sample `value` taken at `pos` (crop-window pixel coordinates) with the filter's
-    /// weights. Samples with a non-finite component are dropped (and reported as `false`).
-    pub fn splat(&mut self, filter: &RFilter, pos: Vec2, value: [f32; 3]) -> bool {
-        if !value.iter().all(|v| v.is_finite()) || !pos.is_finite() {
+    /// Adds the sample `values` (main image first, then one per layer) taken at `pos`
+    /// (crop-window pixel coordinates) with the filter's weights. Samples with a non-finite
+    /// component are dropped (and reported as `false`).
+    pub fn splat(&mut self, filter: &RFilter, pos: Vec2, values: &[[f32; 3]]) -> bool {
+        debug_assert_eq!(values.len(), 1 + self.layers);
+        if !values.iter().flatten().all(|v| v.is_finite()) || !pos.is_finite() {
             return false;
         }
         let r = filter.radius();
+        let stride = self.stride();
         let (x_lo, wx, nx) = axis_weights(filter, pos.x, r, self.x0, self.width);
         let (y_lo, wy, ny) = axis_weights(filter, pos.y, r, self.y0, self.height);
         for (j, wyj) in wy.iter().enumerate().take(ny) {
@@ -63,29 +86,32 @@ impl ImageBlock {
                 if w == 0.0 {
                     continue;
                 }
-                let px = &mut self.data[row + x_lo + i];
-                px[0] += w * value[0];
-                px[1] += w * value[1];
-                px[2] += w * value[2];
-                px[3] += w;
+                let base = (row + x_lo + i) * stride;
+                let px = &mut self.data[base..base + stride];
+                px[0] += w;
+                for (dst, v) in px[1..].chunks_exact_mut(3).zip(values) {
+                    dst[0] += w * v[0];
+                    dst[1] += w * v[1];
+                    dst[2] += w * v[2];
+                }
             }
         }
         true
     }
 
-    /// Adds the overlapping pixels of `other` into `self`.
+    /// Adds the overlapping pixels of `other` (same layer count) into `self`.
     pub fn merge(&mut self, other: &ImageBlock) {
+        debug_assert_eq!(self.layers, other.layers);
+        let stride = self.stride();
         let x_lo = self.x0.max(other.x0);
         let y_lo = self.y0.max(other.y0);
         let x_hi = (self.x0 + self.width as i32).min(other.x0 + other.width as i32);
         let y_hi = (self.y0 + self.height as i32).min(other.y0 + other.height as i32);
         for y in y_lo..y_hi {
             for x in x_lo..x_hi {
-                let src = other.data[other.index(x, y)];
-                let i = self.index(x, y);
-                let dst = &mut self.data[i];
-                for c in 0..4 {
-                    dst[c] += src[c];
+                let (s, d) = (other.index(x, y) * stride, self.index(x, y) * stride);
+                for c in 0..stride {
+                    self.data[d + c] += other.data[s + c];
                 }
             }
         }
@@ -95,19 +121,27 @@ impl ImageBlock {
         (y - self.y0) as usize * self.width as usize + (x - self.x0) as usize
     }
 
-    /// Σ w·v and Σ w of pixel (x, y) (block coordinates: 0 ≤ x < width).
+    /// Σ w and Σ w·v (main image) of pixel (x, y) (block coordinates: 0 ≤ x < width).
     pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
-        self.data[(y * self.width + x) as usize]
+        let b = (y * self.width + x) as usize * self.stride();
+        [
+            self.data[b + 1],
+            self.data[b + 2],
+            self.data[b + 3],
+            self.data[b],
+        ]
     }
 
-    /// The developed pixel values (Σ w·v / Σ w, 0 where no weight), 3 channels, row-major.
-    pub fn develop(&self) -> Vec<[f32; 3]> {
+    /// The developed pixel values of image `layer` (0 = main; Σ w·v / Σ w, 0 where no weight),
+    /// row-major.
+    pub fn develop(&self, layer: usize) -> Vec<[f32; 3]> {
+        let o = 1 + 3 * layer;
         self.data
-            .iter()
+            .chunks_exact(self.stride())
             .map(|p| {
-                if p[3] != 0.0 {
-                    let inv = 1.0 / p[3];
-                    [p[0] * inv, p[1] * inv, p[2] * inv]
+                if p[0] != 0.0 {
+                    let inv = 1.0 / p[0];
+                    [p[o] * inv, p[o + 1] * inv, p[o + 2] * inv]
                 } else {
                     [0.0; 3]
                 }
@@ -147,8 +181,8 @@ mod tests {
     #[test]
     fn box_filter_hits_one_pixel() {
         let f = RFilter::Box(BoxFilter { radius: 0.5 });
-        let mut b = ImageBlock::new(0, 0, 4, 4);
-        assert!(b.splat(&f, Vec2::new(2.3, 1.7), [1.0, 2.0, 3.0]));
+        let mut b = ImageBlock::new(0, 0, 4, 4, 0);
+        assert!(b.splat(&f, Vec2::new(2.3, 1.7), &[[1.0, 2.0, 3.0]]));
         for y in 0..4 {
             for x in 0..4 {
                 let expect = if (x, y) == (2, 1) {
@@ -167,41 +201,43 @@ mod tests {
     #[test]
     fn weights_normalise_and_blocks_merge() {
         let f = RFilter::Gaussian(Gaussian::new(0.5));
-        let mut whole = ImageBlock::new(0, 0, 8, 8);
-        let mut left = ImageBlock::padded(0, 0, 4, 8, &f);
-        let mut right = ImageBlock::padded(4, 0, 4, 8, &f);
+        let mut whole = ImageBlock::new(0, 0, 8, 8, 1);
+        let mut left = ImageBlock::padded(0, 0, 4, 8, &f, 1);
+        let mut right = ImageBlock::padded(4, 0, 4, 8, &f, 1);
         for k in 0..256 {
             let p = Vec2::new((k % 16) as f32 * 0.5 + 0.13, (k / 16) as f32 * 0.5 + 0.29);
-            whole.splat(&f, p, [0.5, 0.5, 0.5]);
+            let v = [[0.5, 0.5, 0.5], [0.25, 0.0, 1.0]];
+            whole.splat(&f, p, &v);
             if p.x < 4.0 {
-                left.splat(&f, p, [0.5, 0.5, 0.5]);
+                left.splat(&f, p, &v);
             } else {
-                right.splat(&f, p, [0.5, 0.5, 0.5]);
+                right.splat(&f, p, &v);
             }
         }
-        let mut merged = ImageBlock::new(0, 0, 8, 8);
+        let mut merged = ImageBlock::new(0, 0, 8, 8, 1);
         merged.merge(&left);
         merged.merge(&right);
         for (a, b) in whole.data.iter().zip(&merged.data) {
-            for c in 0..4 {
-                assert!((a[c] - b[c]).abs() <= 1e-6 * a[c].abs().max(1.0));
-            }
+            assert!((a - b).abs() <= 1e-6 * a.abs().max(1.0));
         }
-        for v in whole.develop() {
+        for v in whole.develop(0) {
             assert!((v[0] - 0.5).abs() < 1e-6);
+        }
+        for v in whole.develop(1) {
+            assert!((v[0] - 0.25).abs() < 1e-6 && (v[2] - 1.0).abs() < 1e-6 && v[1] == 0.0);
         }
     }
 
     #[test]
     fn tent_weights_and_nonfinite_samples() {
         let f = RFilter::Tent(Tent);
-        let mut b = ImageBlock::new(0, 0, 3, 1);
+        let mut b = ImageBlock::new(0, 0, 3, 1, 0);
         // A sample at x = 1.25: pixel centres 0.5, 1.5, 2.5 are 0.75, 0.25, 1.25 away.
-        b.splat(&f, Vec2::new(1.25, 0.5), [1.0, 1.0, 1.0]);
+        b.splat(&f, Vec2::new(1.25, 0.5), &[[1.0, 1.0, 1.0]]);
         assert!((b.pixel(0, 0)[3] - 0.25).abs() < 1e-6);
         assert!((b.pixel(1, 0)[3] - 0.75).abs() < 1e-6);
         assert_eq!(b.pixel(2, 0)[3], 0.0);
-        assert!(!b.splat(&f, Vec2::new(1.0, 0.5), [f32::NAN, 0.0, 0.0]));
+        assert!(!b.splat(&f, Vec2::new(1.0, 0.5), &[[f32::NAN, 0.0, 0.0]]));
         assert!((b.pixel(1, 0)[3] - 0.75).abs() < 1e-6);
     }
 }

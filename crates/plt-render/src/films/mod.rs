@@ -7,9 +7,11 @@
 pub mod block;
 pub mod hdrfilm;
 pub mod ldrfilm;
+pub mod splat;
 
 pub use block::ImageBlock;
 pub use ldrfilm::{LdrSettings, Tonemap};
+pub use splat::{Splat, SplatFilm};
 
 use crate::rfilters::RFilter;
 use plt_xml::{Error, Object, ObjectKind, Properties, Result};

@@ -26,71 +26,9 @@
 //! </integrator>
 //! ```
 
-use plt_xml::{Error, Object, Result};
-
-/// The settings of the `path` integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PathSettings {
-    /// Longest path in segments; negative = unlimited.
-    pub max_depth: i32,
-    pub rr_depth: i32,
-    pub strict_normals: bool,
-    pub hide_emitters: bool,
-}
-
-impl Default for PathSettings {
-    fn default() -> Self {
-        PathSettings {
-            max_depth: -1,
-            rr_depth: 5,
-            strict_normals: false,
-            hide_emitters: false,
-        }
-    }
-}
-
-impl PathSettings {
-    pub fn from_object(obj: &Object) -> Result<Self> {
-        let p = &obj.props;
-        let max_depth = p.int("maxDepth", -1)?;
-        let rr_depth = p.int("rrDepth", 5)?;
-        if max_depth < -1 || max_depth == 0 || max_depth > i32::MAX as i64 {
-            return Err(Error::at(
-                &obj.location,
-                format!("maxDepth must be −1 (unlimited) or positive, got {max_depth}"),
-            ));
-        }
-        if !(1..=i32::MAX as i64).contains(&rr_depth) {
-            return Err(Error::at(
-                &obj.location,
-                format!("rrDepth must be positive, got {rr_depth}"),
-            ));
-        }
-        Ok(PathSettings {
-            max_depth: max_depth as i32,
-            rr_depth: rr_depth as i32,
-            strict_normals: p.bool("strictNormals", false)?,
-            hide_emitters: p.bool("hideEmitters", false)?,
-        })
-    }
-
-    /// Mitsuba 0.6's `direct`: emission + direct illumination = `path` with `maxDepth` 2. Its sample
-    /// counts (`emitterSamples`, `bsdfSamples`, `shadingSamples`) change only the noise and are
-    /// accepted and ignored.
-    pub fn direct_from_object(obj: &Object) -> Result<Self> {
-        let p = &obj.props;
-        for ignored in ["emitterSamples", "bsdfSamples", "shadingSamples"] {
-            let _ = p.get(ignored);
-        }
-        Ok(PathSettings {
-            max_depth: 2,
-            rr_depth: 5,
-            strict_normals: p.bool("strictNormals", false)?,
-            hide_emitters: p.bool("hideEmitters", false)?,
-        })
-    }
-}
-
+use super::mis::power_heuristic;
+use super::vertex::PrevVertex;
+use super::{CameraSample, Counters, Integrator, PathSettings, SampleSink};
 use crate::emitters::Emitters;
 use crate::light_state::{LightState, ScatterVertex};
 use crate::sampler::PixelSampler;
@@ -98,37 +36,40 @@ use crate::scene::Scene;
 use plt_geometry::Ray;
 use plt_materials::{BsdfContext, BsdfFlags, Frame};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+use std::marker::PhantomData;
 
-/// Per-thread counters of a render.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Counters {
-    /// Camera, bounce and shadow rays traced.
-    pub rays: u64,
-    /// Camera samples taken.
-    pub samples: u64,
-    /// Samples dropped because their value was not finite.
-    pub nonfinite: u64,
+/// The `path` integrator for light state `L`.
+pub struct PathIntegrator<L> {
+    pub settings: PathSettings,
+    state: PhantomData<fn() -> L>,
 }
 
-impl std::ops::AddAssign for Counters {
-    fn add_assign(&mut self, o: Counters) {
-        self.rays += o.rays;
-        self.samples += o.samples;
-        self.nonfinite += o.nonfinite;
+impl<L> PathIntegrator<L> {
+    pub fn new(settings: PathSettings) -> Self {
+        PathIntegrator {
+            settings,
+            state: PhantomData,
+        }
     }
 }
 
-/// The power heuristic (β = 2) weight of a strategy with density `a` against one with density `b`.
-#[inline]
-fn power_heuristic(a: f32, b: f32) -> f32 {
-    let (a2, b2) = (a * a, b * b);
-    if a2.is_infinite() {
-        return 1.0;
-    }
-    if a2 + b2 > 0.0 {
-        a2 / (a2 + b2)
-    } else {
-        0.0
+impl<L: LightState<N>, const N: usize> Integrator<N> for PathIntegrator<L> {
+    type Scratch = ();
+
+    fn scratch(&self) {}
+
+    #[inline]
+    fn sample(
+        &self,
+        scene: &Scene,
+        cs: &CameraSample<N>,
+        sampler: &mut PixelSampler,
+        _scratch: &mut (),
+        sink: &mut SampleSink<N>,
+        counters: &mut Counters,
+    ) {
+        let l = li::<L, N>(scene, &self.settings, cs.ray, &cs.wl, sampler, counters);
+        sink.add(0, &l);
     }
 }
 
@@ -150,7 +91,7 @@ pub fn li<L: LightState<N>, const N: usize>(
     let mut eta_scale = 1.0f32;
     let mut scattered = false;
     // The previous scattering vertex (position, BSDF pdf of the sampled direction, delta lobe).
-    let mut prev: Option<(glam::Vec3, f32, bool)> = None;
+    let mut prev: Option<PrevVertex> = None;
     loop {
         counters.rays += 1;
         // Mitsuba 0.6: `hideEmitters` hides emitters until the path has scattered off something
@@ -164,10 +105,10 @@ pub fn li<L: LightState<N>, const N: usize>(
                         continue;
                     }
                     let w = match prev {
-                        Some((p, pdf, false)) => {
+                        Some(v) if !v.delta => {
                             let pdf_light =
-                                emitters.pmf(light) * e.pdf_li(geom, p, ray.d.normalize(), None);
-                            power_heuristic(pdf, pdf_light)
+                                emitters.pmf(light) * e.pdf_li(geom, v.p, ray.d.normalize(), None);
+                            power_heuristic(v.pdf, pdf_light)
                         }
                         _ => 1.0,
                     };
@@ -183,10 +124,10 @@ pub fn li<L: LightState<N>, const N: usize>(
                 let le = e.le(&hit, wi, wl);
                 if !le.is_black() {
                     let w = match prev {
-                        Some((p, pdf, false)) => {
+                        Some(v) if !v.delta => {
                             let pdf_light =
-                                emitters.pmf(light) * e.pdf_li(geom, p, -wi, Some(&hit));
-                            power_heuristic(pdf, pdf_light)
+                                emitters.pmf(light) * e.pdf_li(geom, v.p, -wi, Some(&hit));
+                            power_heuristic(v.pdf, pdf_light)
                         }
                         _ => 1.0,
                     };
@@ -272,7 +213,11 @@ pub fn li<L: LightState<N>, const N: usize>(
         beta = beta.scatter(&v, bs.f * (bs.wo.z.abs() / bs.pdf));
         scattered |= !bs.flags.contains(BsdfFlags::NULL);
         eta_scale *= bs.eta * bs.eta;
-        prev = Some((hit.p, bs.pdf, bs.delta));
+        prev = Some(PrevVertex {
+            p: hit.p,
+            pdf: bs.pdf,
+            delta: bs.delta,
+        });
         ray = hit.spawn_ray(wo);
 
         // Russian roulette (Mitsuba 0.6: from the rrDepth-th vertex on).

@@ -103,6 +103,18 @@ impl RFilter {
     }
 
     /// The separable 2D weight at offset (dx, dy) pixels.
+    /// ∫∫ h(x, y) dx dy of the (separable) filter over the plane, in pixels² (midpoint rule on
+    /// 4096 intervals per axis: exact to 1e-6 for these smooth or piecewise-polynomial profiles).
+    pub fn integral(&self) -> f32 {
+        let r = self.radius() as f64;
+        let n = 4096;
+        let h = 2.0 * r / n as f64;
+        let one: f64 = (0..n)
+            .map(|i| self.eval_1d((-r + (i as f64 + 0.5) * h) as f32) as f64 * h)
+            .sum();
+        (one * one) as f32
+    }
+
     #[inline]
     pub fn eval(&self, dx: f32, dy: f32) -> f32 {
         self.eval_1d(dx) * self.eval_1d(dy)

@@ -11,8 +11,11 @@
 //! The plugin table [`SENSORS`] maps the XML type to its constructor; see [`perspective`] and
 //! [`thinlens`] for the parameters.
 
+pub mod importance;
 pub mod perspective;
 pub mod thinlens;
+
+pub use importance::{Importance, ImportanceSample};
 
 use glam::{Mat4, Vec2, Vec3};
 use plt_xml::{Object, Result};

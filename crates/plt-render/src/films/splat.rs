@@ -1,0 +1,195 @@
+//! The splat film: contributions that land anywhere on the film (bdpt's light tracing, t = 1),
+//! accumulated unnormalised and divided by the sample count when developed — not by filter weight,
+//! which would bias them (Veach 1997, §10.3.4; Mitsuba 0.6's light image).
+//!
+//! A splat of value v at film position p adds `v · h(c − p) / ∫h` to every pixel centre c within
+//! the filter's radius: the filter normalised to unit integral, so a splat's expected contribution
+//! to a pixel is the same measurement the camera samples make (their filter-weighted average).
+//!
+//! Determinism: integrators record splats per tile as [`Splat`]s; [`SplatFilm::apply`] adds a set
+//! of tiles' records in tile order, record order within a tile, in parallel over horizontal bands
+//! of the film (each pixel belongs to one band and sees the records in the same order whatever the
+//! thread count). So images stay bit-identical for any `--threads`.
+
+use crate::rfilters::RFilter;
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// One contribution at a film position (crop-window pixel coordinates), in XYZ, for image
+/// `layer` (0 = main).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Splat {
+    pub pos: Vec2,
+    pub xyz: [f32; 3],
+    pub layer: u32,
+}
+
+/// Rows of the film per band of the parallel application.
+const BAND_ROWS: usize = 16;
+
+/// The accumulated splats of a crop window, for the main image and `layers` extra layers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SplatFilm {
+    pub width: u32,
+    pub height: u32,
+    pub layers: usize,
+    /// Per pixel 3 values per image (main first).
+    data: Vec<f32>,
+    /// 1 / ∫h over the plane.
+    inv_integral: f32,
+}
+
+impl SplatFilm {
+    pub fn new(width: u32, height: u32, layers: usize, filter: &RFilter) -> Self {
+        SplatFilm {
+            width,
+            height,
+            layers,
+            data: vec![0.0; width as usize * height as usize * 3 * (1 + layers)],
+            inv_integral: 1.0 / filter.integral(),
+        }
+    }
+
+    /// Adds `tiles` (each a list of splats, in tile order) with the filter `filter`.
+    pub fn apply(&mut self, filter: &RFilter, tiles: &[Vec<Splat>]) {
+        if tiles.iter().all(|t| t.is_empty()) {
+            return;
+        }
+        let (w, stride) = (self.width as usize, 3 * (1 + self.layers));
+        let row_len = w * stride;
+        let (inv, r) = (self.inv_integral, filter.radius());
+        let (width, height) = (self.width as i32, self.height as i32);
+        self.data
+            .par_chunks_mut(BAND_ROWS * row_len)
+            .enumerate()
+            .for_each(|(band, rows)| {
+                let y_band = (band * BAND_ROWS) as i32;
+                let y_end = y_band + (rows.len() / row_len) as i32;
+                for s in tiles.iter().flatten() {
+                    // pixel rows whose centre is within r of the splat
+                    let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(y_band).max(0);
+                    let y_hi = ((s.pos.y - 0.5 + r).floor() as i32)
+                        .min(y_end - 1)
+                        .min(height - 1);
+                    if y_hi < y_lo {
+                        continue;
+                    }
+                    let x_lo = ((s.pos.x - 0.5 - r).ceil() as i32).max(0);
+                    let x_hi = ((s.pos.x - 0.5 + r).floor() as i32).min(width - 1);
+                    let o = 3 * s.layer as usize;
+                    for y in y_lo..=y_hi {
+                        let wy = filter.eval_1d(y as f32 + 0.5 - s.pos.y);
+                        if wy == 0.0 {
+                            continue;
+                        }
+                        let row = (y - y_band) as usize * row_len;
+                        for x in x_lo..=x_hi {
+                            let wgt = wy * filter.eval_1d(x as f32 + 0.5 - s.pos.x) * inv;
+                            if wgt == 0.0 {
+                                continue;
+                            }
+                            let px = &mut rows[row + x as usize * stride + o..][..3];
+                            px[0] += wgt * s.xyz[0];
+                            px[1] += wgt * s.xyz[1];
+                            px[2] += wgt * s.xyz[2];
+                        }
+                    }
+                }
+            });
+    }
+
+    /// The accumulated values of image `layer` times `scale` (1/spp), row-major.
+    pub fn develop(&self, layer: usize, scale: f32) -> Vec<[f32; 3]> {
+        let (stride, o) = (3 * (1 + self.layers), 3 * layer);
+        self.data
+            .chunks_exact(stride)
+            .map(|p| [p[o] * scale, p[o + 1] * scale, p[o + 2] * scale])
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rfilters::{BoxFilter, Gaussian};
+
+    #[test]
+    fn a_splat_integrates_to_its_value_and_lands_in_its_layer() {
+        // Far from the borders, the splatted weights of the normalised filter sum to 1: the
+        // pixel-centre sum of a Gaussian of σ = 1 px equals its integral to ~1e-4 (Poisson
+        // summation, e^(−2π²σ²) plus the kink at the truncation radius). At σ = ½ the sum ripples
+        // by ±0.7 % with the sub-pixel position; its mean over positions is still exactly 1.
+        let f = RFilter::Gaussian(Gaussian::new(1.0));
+        let mut film = SplatFilm::new(32, 40, 1, &f);
+        let tiles = vec![vec![
+            Splat {
+                pos: Vec2::new(10.3, 20.7),
+                xyz: [1.0, 2.0, 4.0],
+                layer: 0,
+            },
+            Splat {
+                pos: Vec2::new(20.5, 30.5),
+                xyz: [3.0, 3.0, 3.0],
+                layer: 1,
+            },
+        ]];
+        film.apply(&f, &tiles);
+        let main = film.develop(0, 1.0);
+        let layer = film.develop(1, 0.5);
+        let sum = |img: &[[f32; 3]], c: usize| img.iter().map(|p| p[c] as f64).sum::<f64>();
+        assert!((sum(&main, 0) - 1.0).abs() < 1e-3 && (sum(&main, 2) - 4.0).abs() < 4e-3);
+        assert!((sum(&layer, 1) - 1.5).abs() < 2e-3, "{}", sum(&layer, 1));
+        // the layer-1 splat did not touch the main image near its position
+        assert_eq!(main[30 * 32 + 20], [0.0; 3]);
+        // box filter of radius ½: the whole value lands in one pixel
+        let b = RFilter::Box(BoxFilter { radius: 0.5 });
+        let mut film = SplatFilm::new(4, 4, 0, &b);
+        film.apply(
+            &b,
+            &[vec![Splat {
+                pos: Vec2::new(2.3, 1.6),
+                xyz: [1.0; 3],
+                layer: 0,
+            }]],
+        );
+        let img = film.develop(0, 1.0);
+        assert_eq!(img[4 + 2], [1.0; 3]);
+        assert_eq!(img.iter().filter(|p| p[0] != 0.0).count(), 1);
+    }
+
+    #[test]
+    fn bands_do_not_change_the_result() {
+        // Splats across band borders (16 rows) give the same pixels as a band-free reference sum.
+        let f = RFilter::Gaussian(Gaussian::new(0.5));
+        let splats: Vec<Splat> = (0..200)
+            .map(|i| Splat {
+                pos: Vec2::new((i * 7 % 30) as f32 + 0.37, (i * 13 % 50) as f32 + 0.61),
+                xyz: [i as f32, 1.0, 0.5],
+                layer: 0,
+            })
+            .collect();
+        let mut film = SplatFilm::new(30, 50, 0, &f);
+        film.apply(&f, &[splats.clone()]);
+        let img = film.develop(0, 1.0);
+        let inv = 1.0 / f.integral();
+        for (y, x) in [
+            (15usize, 3usize),
+            (16, 3),
+            (31, 20),
+            (32, 29),
+            (0, 0),
+            (49, 10),
+        ] {
+            let mut want = 0.0f32;
+            for s in &splats {
+                let w = f.eval(x as f32 + 0.5 - s.pos.x, y as f32 + 0.5 - s.pos.y) * inv;
+                want += w * s.xyz[0];
+            }
+            let got = img[y * 30 + x][0];
+            assert!(
+                (got - want).abs() <= 1e-4 * want.abs().max(1.0),
+                "({x}, {y}): {got} vs {want}"
+            );
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! Connecting a light subpath prefix of s vertices with a camera subpath prefix of t vertices:
+//! the unweighted contribution of strategy (s, t) and, for t = 1, the film position it lands on
+//! (pbrt-v4's `ConnectBDPT`, Mitsuba 0.6's strategies).
+//!
+//! * s = 0: the camera subpath itself ends on an emitter (area light, or the environment).
+//! * t = 1: a light subpath vertex is connected to a lens point (light tracing; `lightImage`).
+//!   With `sampleDirect` the lens point is sampled anew for the vertex, otherwise the camera
+//!   subpath's own is used.
+//! * s = 1: a camera subpath vertex is connected to a light point — sampled directly by the
+//!   emitter's `sample_li` (`sampleDirect`), otherwise the light subpath's own origin (for area
+//!   lights; delta and infinite lights are always sampled directly, which is the same estimator).
+//! * otherwise the two endpoints are joined by a shadow ray.
+//!
+//! (s, t) = (1, 1) — an emitter traced straight into the lens — is not used: (0, 2) covers
+//! directly visible emitters with weight 1 (as pbrt).
+
+use super::super::vertex::{Vertex, VertexKind};
+use super::super::{BdptSettings, Counters};
+use super::mis::{mis_weight, Endpoints};
+use super::subpath::Walk;
+use crate::sampler::PixelSampler;
+use glam::{Vec2, Vec3};
+use plt_geometry::{spawn_ray_to, Ray};
+use plt_materials::TransportMode;
+use plt_spectrum::SampledSpectrum;
+
+/// The outcome of a strategy: its unweighted contribution, MIS weight and (t = 1) film position.
+pub(super) struct Contribution<const N: usize> {
+    pub l: SampledSpectrum<N>,
+    pub weight: f32,
+    pub raster: Option<Vec2>,
+}
+
+/// Whether the segment between vertex `a` and point `b` is unoccluded (`b` at infinity along
+/// the direction `b − a.p` when `to_infinity`).
+fn visible<const N: usize>(
+    w: &Walk<N>,
+    a: &Vertex<N>,
+    b: Vec3,
+    to_infinity: bool,
+    counters: &mut Counters,
+) -> bool {
+    counters.rays += 1;
+    let ray = if to_infinity {
+        let d = b - a.p;
+        match a.kind {
+            VertexKind::Surface => {
+                let o = plt_geometry::offset_ray_origin(a.p, a.p_error, a.ng, d);
+                Ray::new(o, d)
+            }
+            _ => Ray::new(a.p, d),
+        }
+    } else {
+        match a.kind {
+            VertexKind::Surface => spawn_ray_to(a.p, a.p_error, a.ng, b),
+            _ => spawn_ray_to(a.p, Vec3::ZERO, Vec3::ZERO, b),
+        }
+    };
+    !w.scene.geometry.occluded(&ray)
+}
+
+/// |cos| of the direction `d` at vertex `v` (shading normal on surfaces, the geometric one on
+/// area lights; 1 elsewhere).
+#[inline]
+fn cos_at<const N: usize>(v: &Vertex<N>, d: Vec3) -> f32 {
+    match v.kind {
+        VertexKind::Surface => v.frame.n.dot(d).abs(),
+        _ if v.on_surface() => v.ng.dot(d).abs(),
+        _ => 1.0,
+    }
+}
+
+/// The geometry term between two finite vertices (cosines by [`cos_at`], 1/d²).
+#[inline]
+fn g<const N: usize>(a: &Vertex<N>, b: &Vertex<N>) -> f32 {
+    let d = b.p - a.p;
+    let d2 = d.length_squared();
+    if !(d2 > 0.0) {
+        return 0.0;
+    }
+    let dn = d / d2.sqrt();
+    cos_at(a, dn) * cos_at(b, dn) / d2
+}
+
+/// Strategy (s, t) of the sampled subpaths; `None` when it contributes nothing.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn connect<const N: usize>(
+    w: &Walk<N>,
+    settings: &BdptSettings,
+    light: &[Vertex<N>],
+    camera: &[Vertex<N>],
+    s: usize,
+    t: usize,
+    sampler: &mut PixelSampler,
+    counters: &mut Counters,
+) -> Option<Contribution<N>> {
+    let (scene, wl) = (w.scene, w.wl);
+    // An escaped camera ray ends in the environment: only s = 0 can use that vertex.
+    if t > 1 && s != 0 && camera[t - 1].kind == VertexKind::Light {
+        return None;
+    }
+    let (l, sampled, raster) = if s == 0 {
+        let pt = &camera[t - 1];
+        if pt.light.is_none() && !pt.infinite {
+            return None;
+        }
+        (pt.beta * pt.le(scene, camera[t - 2].p, wl), None, None)
+    } else if t == 1 {
+        let qs = &light[s - 1];
+        let u = sampler.next_2d();
+        if !settings.light_image || qs.kind != VertexKind::Surface || !qs.connectible(scene) {
+            return None;
+        }
+        let cs = if settings.sample_direct {
+            w.camera.sample_wi(qs.p, u)?
+        } else {
+            w.camera.connect(qs.p, camera[0].p)?
+        };
+        let cam = Vertex::camera(
+            cs.lens,
+            w.camera.forward(),
+            SampledSpectrum::splat(cs.we / cs.pdf),
+        );
+        let l = qs.beta
+            * qs.f(scene, cs.lens, wl, TransportMode::Importance)
+            * cam.beta
+            * cos_at(qs, cs.wi);
+        if l.is_black() || !visible(w, qs, cs.lens, false, counters) {
+            return None;
+        }
+        (l, Some(cam), Some(cs.raster))
+    } else if s == 1 {
+        let pt = &camera[t - 1];
+        let (u_light, u_pos) = (sampler.next_1d(), sampler.next_2d());
+        if !pt.connectible(scene) {
+            return None;
+        }
+        let own = light.first().filter(|l0| {
+            !settings.sample_direct
+                && l0
+                    .light
+                    .is_some_and(|i| scene.emitters.get(i as usize).shape().is_some())
+        });
+        if let Some(qs) = own {
+            // the light subpath's own origin on an area light
+            let le = qs.le(scene, pt.p, wl) * (1.0 / qs.pdf_fwd);
+            let l = pt.beta * pt.f(scene, qs.p, wl, TransportMode::Radiance) * le * g(qs, pt);
+            if l.is_black() || !visible(w, pt, qs.p, false, counters) {
+                return None;
+            }
+            let weight = mis_weight(
+                w,
+                settings,
+                light,
+                camera,
+                s,
+                t,
+                Endpoints { qs: Some(qs), pt },
+            );
+            return Some(Contribution {
+                l,
+                weight,
+                raster: None,
+            });
+        }
+        let emitters = &scene.emitters;
+        let (li, pmf) = emitters.sample(u_light)?;
+        let e = emitters.get(li);
+        let ls = e.sample_li(&scene.geometry, pt.p, u_pos, wl)?;
+        if !(ls.pdf > 0.0) || ls.li.is_black() {
+            return None;
+        }
+        let infinite = !ls.dist.is_finite();
+        let lp = if infinite {
+            pt.p + ls.wi
+        } else {
+            pt.p + ls.wi * ls.dist
+        };
+        let mut lv = Vertex::light(li as u32, lp, ls.n, ls.li * (1.0 / (ls.pdf * pmf)), 0.0);
+        if infinite {
+            lv.infinite = true;
+            lv.ng = -ls.wi;
+        }
+        lv.pdf_fwd = lv.pdf_light_origin(scene, pt);
+        let l =
+            pt.beta * pt.f(scene, lp, wl, TransportMode::Radiance) * lv.beta * cos_at(pt, ls.wi);
+        if l.is_black() || !visible(w, pt, lp, infinite, counters) {
+            return None;
+        }
+        (l, Some(lv), None)
+    } else {
+        let (qs, pt) = (&light[s - 1], &camera[t - 1]);
+        if qs.kind != VertexKind::Surface || !qs.connectible(scene) || !pt.connectible(scene) {
+            return None;
+        }
+        let l = qs.beta
+            * qs.f(scene, pt.p, wl, TransportMode::Importance)
+            * pt.f(scene, qs.p, wl, TransportMode::Radiance)
+            * pt.beta;
+        if l.is_black() {
+            return None;
+        }
+        let l = l * g(qs, pt);
+        if l.is_black() || !visible(w, qs, pt.p, false, counters) {
+            return None;
+        }
+        (l, None, None)
+    };
+    let ends = match (s, t, sampled.as_ref()) {
+        (1, _, Some(lv)) => Endpoints {
+            qs: Some(lv),
+            pt: &camera[t - 1],
+        },
+        (_, 1, Some(cam)) => Endpoints {
+            qs: Some(&light[s - 1]),
+            pt: cam,
+        },
+        _ => Endpoints {
+            qs: (s > 0).then(|| &light[s - 1]),
+            pt: &camera[t - 1],
+        },
+    };
+    let weight = mis_weight(w, settings, light, camera, s, t, ends);
+    Some(Contribution { l, weight, raster })
+}

@@ -1,0 +1,194 @@
+//! `bdpt`: bidirectional path tracing (Veach & Guibas 1995; Veach 1997, ch. 10), Mitsuba 0.6's
+//! `bdpt`. For every camera sample a camera subpath and a light subpath are traced, and every
+//! pair of prefixes (s light vertices, t camera vertices) is connected; the strategies are
+//! combined with the power heuristic. Light tracing (t = 1) lands anywhere on the film and is
+//! splatted, normalised by the number of samples.
+//!
+//! `maxDepth` counts segments as in `path`: a strategy (s, t) forms a path of s + t − 1 segments.
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `maxDepth` | integer | −1 | longest path (segments); −1 = unlimited |
+//! | `rrDepth` | integer | 5 | subpath depth at which Russian roulette starts |
+//! | `lightImage` | boolean | true | use the light-tracing strategies (t = 1), splatted to the film |
+//! | `sampleDirect` | boolean | true | sample emitters (s = 1) and the sensor (t = 1) directly |
+//!
+//! ```xml
+//! <integrator type="bdpt">
+//!     <integer name="maxDepth" value="8"/>
+//! </integrator>
+//! ```
+//!
+//! Both built-in sensors (pinhole and thin lens) have an importance function, so light tracing
+//! and direct sensor sampling are always available; a sensor without one would have to refuse
+//! `lightImage` and `sampleDirect` here rather than render wrong. `--strategies K` (the CLI)
+//! writes, for every strategy of at most K segments, its MIS-weighted contribution
+//! (`sSTt`) and its unweighted one (`sSTt.unweighted`) as extra image layers.
+
+mod connect;
+mod mis;
+mod subpath;
+
+use super::vertex::Vertex;
+use super::{BdptSettings, CameraSample, Counters, Integrator, SampleSink};
+use crate::sampler::PixelSampler;
+use crate::scene::Scene;
+use subpath::Walk;
+
+/// Subpath length when `maxDepth` is unlimited (Russian roulette ends paths long before).
+const UNLIMITED_VERTICES: usize = 1024;
+
+/// The `bdpt` integrator for `N` wavelengths.
+pub struct Bdpt {
+    pub settings: BdptSettings,
+    /// Most camera subpath vertices (camera included): maxDepth + 1.
+    camera_vertices: usize,
+    /// Most light subpath vertices (light included): maxDepth.
+    light_vertices: usize,
+    /// The strategies with debug layers, in layer order.
+    layer_table: Vec<(usize, usize)>,
+}
+
+/// Per-thread memory: the two subpaths.
+pub struct Scratch<const N: usize> {
+    camera: Vec<Vertex<N>>,
+    light: Vec<Vertex<N>>,
+}
+
+impl Bdpt {
+    pub fn new(settings: BdptSettings) -> Self {
+        let (camera_vertices, light_vertices) = if settings.max_depth < 0 {
+            (UNLIMITED_VERTICES + 1, UNLIMITED_VERTICES)
+        } else {
+            let d = settings.max_depth as usize;
+            (d + 1, d)
+        };
+        Bdpt {
+            settings,
+            camera_vertices,
+            light_vertices,
+            layer_table: Self::layer_strategies(settings.strategy_layers),
+        }
+    }
+
+    /// The strategies that get debug layers (every (s, t) of at most `k` segments), in order.
+    fn layer_strategies(k: i32) -> Vec<(usize, usize)> {
+        let k = k.max(0) as usize;
+        let mut v = Vec::new();
+        for depth in 1..=k {
+            for s in 0..=depth + 1 {
+                let t = depth + 1 - s;
+                if t >= 1 && (s, t) != (1, 1) {
+                    v.push((s, t));
+                }
+            }
+        }
+        v
+    }
+
+    /// Layer index (weighted; the unweighted one follows it) of strategy (s, t), if it has one.
+    #[inline]
+    fn layer_of(&self, s: usize, t: usize) -> Option<usize> {
+        if self.layer_table.is_empty() {
+            return None;
+        }
+        self.layer_table
+            .iter()
+            .position(|&st| st == (s, t))
+            .map(|i| 1 + 2 * i)
+    }
+}
+
+impl<const N: usize> Integrator<N> for Bdpt {
+    type Scratch = Scratch<N>;
+
+    fn scratch(&self) -> Scratch<N> {
+        Scratch {
+            camera: Vec::with_capacity(self.camera_vertices.min(64)),
+            light: Vec::with_capacity(self.light_vertices.min(64)),
+        }
+    }
+
+    fn layers(&self) -> Vec<String> {
+        self.layer_table
+            .iter()
+            .flat_map(|(s, t)| [format!("s{s}t{t}"), format!("s{s}t{t}.unweighted")])
+            .collect()
+    }
+
+    fn splats(&self) -> bool {
+        self.settings.light_image
+    }
+
+    fn sample(
+        &self,
+        scene: &Scene,
+        cs: &CameraSample<N>,
+        sampler: &mut PixelSampler,
+        scratch: &mut Scratch<N>,
+        sink: &mut SampleSink<N>,
+        counters: &mut Counters,
+    ) {
+        let walk = Walk {
+            scene,
+            camera: &scene.importance,
+            wl: &cs.wl,
+            rr_depth: self.settings.rr_depth,
+        };
+        let Scratch { camera, light } = scratch;
+        walk.camera_subpath(
+            cs.ray,
+            cs.lens,
+            self.camera_vertices,
+            sampler,
+            camera,
+            counters,
+        );
+        walk.light_subpath(self.light_vertices, sampler, light, counters);
+        let max_depth = self.settings.max_depth;
+        for t in 1..=camera.len() {
+            for s in 0..=light.len() {
+                let depth = s as i64 + t as i64 - 1;
+                if depth < 1 || (max_depth >= 0 && depth > max_depth as i64) || (s, t) == (1, 1) {
+                    continue;
+                }
+                if t == 1 && !self.settings.light_image {
+                    continue;
+                }
+                let Some(c) = connect::connect(
+                    &walk,
+                    &self.settings,
+                    light,
+                    camera,
+                    s,
+                    t,
+                    sampler,
+                    counters,
+                ) else {
+                    continue;
+                };
+                let weighted = c.l * c.weight;
+                let layer = self.layer_of(s, t);
+                match c.raster {
+                    Some(film) => {
+                        sink.splat(0, film, &weighted);
+                        if let Some(i) = layer {
+                            sink.splat(i, film, &weighted);
+                            sink.splat(i + 1, film, &c.l);
+                        }
+                    }
+                    None => {
+                        sink.add(0, &weighted);
+                        if let Some(i) = layer {
+                            sink.add(i, &weighted);
+                            sink.add(i + 1, &c.l);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

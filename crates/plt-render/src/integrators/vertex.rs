@@ -1,0 +1,354 @@
+//! [`Vertex`]: a point of a light-transport path, shared by `path` (the scattering vertex a ray left
+//! from, for MIS) and `bdpt` (every vertex of both subpaths, with the densities of its MIS
+//! recurrence) — pbrt-v4's `Vertex`, in Mitsuba 0.6's conventions.
+//!
+//! Densities: `pdf_fwd` is the density of this vertex when sampled from its predecessor on its
+//! own subpath, `pdf_rev` when sampled from its successor going the other way; both per unit area
+//! (per solid angle for a vertex of an infinite light, which has no position), 0 for delta
+//! interactions. `pdf_dir` is the solid-angle density of the direction that left this vertex.
+
+use crate::emitters::Emitter;
+use crate::scene::Scene;
+use crate::sensors::Importance;
+use glam::{Vec2, Vec3};
+use plt_geometry::Hit;
+use plt_materials::{Bsdf, BsdfContext, Frame, TransportMode};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// What a vertex is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VertexKind {
+    /// The lens point of the sensor.
+    Camera,
+    /// A point on (or a direction from) an emitter.
+    Light,
+    /// A scattering point on a surface.
+    Surface,
+}
+
+/// A path vertex; see the module doc.
+#[derive(Clone, Copy, Debug)]
+pub struct Vertex<const N: usize> {
+    pub kind: VertexKind,
+    pub p: Vec3,
+    pub p_error: Vec3,
+    /// Geometric normal (surfaces, area lights); zero where there is none (point lights, the
+    /// camera); the propagation direction for infinite lights.
+    pub ng: Vec3,
+    /// Shading frame (surfaces).
+    pub frame: Frame,
+    pub uv: Vec2,
+    /// World tangents (for BSDFs that read them).
+    pub dpdu: Vec3,
+    pub dpdv: Vec3,
+    pub shape: u32,
+    /// The emitter of a light vertex, or the area light of an emitting surface.
+    pub light: Option<u32>,
+    /// A vertex of an infinite light (environment, sun, directional): a direction, not a point.
+    pub infinite: bool,
+    /// A delta interaction here (specular BSDF lobe, delta light position).
+    pub delta: bool,
+    /// Path throughput up to and including this vertex.
+    pub beta: SampledSpectrum<N>,
+    pub pdf_fwd: f32,
+    pub pdf_rev: f32,
+    /// Solid-angle density of the direction sampled at this vertex (0 for delta lobes).
+    pub pdf_dir: f32,
+    /// Unit direction towards the predecessor on this vertex's own subpath.
+    pub wi: Vec3,
+}
+
+impl<const N: usize> Vertex<N> {
+    fn blank(kind: VertexKind, p: Vec3) -> Self {
+        Vertex {
+            kind,
+            p,
+            p_error: Vec3::ZERO,
+            ng: Vec3::ZERO,
+            frame: Frame::from_normal(Vec3::Z),
+            uv: Vec2::ZERO,
+            dpdu: Vec3::X,
+            dpdv: Vec3::Y,
+            shape: u32::MAX,
+            light: None,
+            infinite: false,
+            delta: false,
+            beta: SampledSpectrum::zero(),
+            pdf_fwd: 0.0,
+            pdf_rev: 0.0,
+            pdf_dir: 0.0,
+            wi: Vec3::ZERO,
+        }
+    }
+
+    /// The camera endpoint at lens point `lens`.
+    pub fn camera(lens: Vec3, forward: Vec3, beta: SampledSpectrum<N>) -> Self {
+        let mut v = Self::blank(VertexKind::Camera, lens);
+        v.ng = forward;
+        v.beta = beta;
+        v
+    }
+
+    /// A light endpoint at `p` (normal `n`, zero for point lights) of emitter `light`.
+    pub fn light(light: u32, p: Vec3, n: Vec3, beta: SampledSpectrum<N>, pdf_fwd: f32) -> Self {
+        let mut v = Self::blank(VertexKind::Light, p);
+        v.ng = n;
+        v.light = Some(light);
+        v.beta = beta;
+        v.pdf_fwd = pdf_fwd;
+        v
+    }
+
+    /// The endpoint of a camera path that escaped towards the infinite lights along `dir` from
+    /// `origin`.
+    pub fn escaped(origin: Vec3, dir: Vec3, beta: SampledSpectrum<N>, pdf_fwd: f32) -> Self {
+        let mut v = Self::blank(VertexKind::Light, origin + dir);
+        v.ng = -dir;
+        v.infinite = true;
+        v.beta = beta;
+        v.pdf_fwd = pdf_fwd;
+        v.wi = -dir;
+        v
+    }
+
+    /// A scattering vertex at `hit`, reached along `-wi`.
+    pub fn surface(
+        scene: &Scene,
+        hit: &Hit,
+        wi: Vec3,
+        beta: SampledSpectrum<N>,
+        pdf_fwd: f32,
+    ) -> Self {
+        let mut v = Self::blank(VertexKind::Surface, hit.p);
+        v.p_error = hit.p_error;
+        v.ng = hit.ng;
+        v.frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
+        v.uv = hit.uv;
+        v.dpdu = hit.dpdu;
+        v.dpdv = hit.dpdv;
+        v.shape = hit.shape;
+        v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
+        v.beta = beta;
+        v.pdf_fwd = pdf_fwd;
+        v.wi = wi;
+        v
+    }
+
+    /// Whether a connection can be made to this vertex (it is not a pure delta).
+    #[inline]
+    pub fn connectible(&self, scene: &Scene) -> bool {
+        match self.kind {
+            VertexKind::Camera => true,
+            VertexKind::Light => match self.light {
+                Some(l) => !emitter_has_delta_direction(scene.emitters.get(l as usize)),
+                None => false,
+            },
+            VertexKind::Surface => !scene.bsdfs[self.shape as usize].is_delta(),
+        }
+    }
+
+    /// The BSDF of a surface vertex.
+    #[inline]
+    pub fn bsdf<'s>(&self, scene: &'s Scene) -> &'s Bsdf {
+        &scene.bsdfs[self.shape as usize]
+    }
+
+    /// The BSDF query context at this vertex for transport `mode`.
+    #[inline]
+    pub fn context<'w>(
+        &self,
+        scene: &Scene,
+        wl: &'w SampledWavelengths<N>,
+        mode: TransportMode,
+    ) -> BsdfContext<'w, N> {
+        let mut ctx = BsdfContext::new(self.uv, wl).with_mode(mode);
+        if scene.bsdf_uses_tangents[self.shape as usize] {
+            ctx = ctx.with_tangents(
+                self.frame.to_local(self.dpdu),
+                self.frame.to_local(self.dpdv),
+            );
+        }
+        ctx
+    }
+
+    /// f(wi → towards `next`) of a surface vertex for transport `mode`, with the adjoint
+    /// shading-normal correction of light paths (Veach 1997, §5.3): importance is scattered by
+    /// `f · |wi·ns| |wo·ng| / (|wi·ng| |wo·ns|)` (`wi` towards the previous vertex, `wo` the new
+    /// direction) so that shading normals keep light and camera paths consistent (Mitsuba 0.6's
+    /// `PathVertex`, pbrt's `CorrectShadingNormal`).
+    pub fn f(
+        &self,
+        scene: &Scene,
+        next: Vec3,
+        wl: &SampledWavelengths<N>,
+        mode: TransportMode,
+    ) -> SampledSpectrum<N> {
+        let wo = (next - self.p).normalize();
+        if !wo.is_finite() {
+            return SampledSpectrum::zero();
+        }
+        let ctx = self.context(scene, wl, mode);
+        let f = self
+            .bsdf(scene)
+            .eval(self.frame.to_local(self.wi), self.frame.to_local(wo), &ctx);
+        match mode {
+            TransportMode::Radiance => f,
+            TransportMode::Importance => f * shading_correction(self, self.wi, wo),
+        }
+    }
+
+    /// Density (per area at `next`, per solid angle if `next` is infinite) of sampling `next`
+    /// from this vertex when the path arrived from `prev` (pbrt's `Vertex::PDF`).
+    pub fn pdf(
+        &self,
+        scene: &Scene,
+        camera: &Importance,
+        prev: Option<&Vertex<N>>,
+        next: &Vertex<N>,
+        wl: &SampledWavelengths<N>,
+    ) -> f32 {
+        if self.kind == VertexKind::Light {
+            return self.pdf_light(scene, next);
+        }
+        let wn = next.p - self.p;
+        if wn.length_squared() == 0.0 {
+            return 0.0;
+        }
+        let wn = wn.normalize();
+        let pdf_dir = match self.kind {
+            VertexKind::Camera => camera.pdf_we(self.p, wn).1,
+            VertexKind::Surface => {
+                let Some(prev) = prev else { return 0.0 };
+                let wp = (prev.p - self.p).normalize();
+                let ctx = self.context(scene, wl, TransportMode::Radiance);
+                self.bsdf(scene)
+                    .pdf(self.frame.to_local(wp), self.frame.to_local(wn), &ctx)
+            }
+            VertexKind::Light => unreachable!(),
+        };
+        convert_density(pdf_dir, self, next)
+    }
+
+    /// Density of a light vertex emitting towards `next` (pbrt's `Vertex::PDFLight`): the
+    /// direction density converted to area at `next`, or for an infinite light the density of
+    /// the ray's origin on the scene's disk.
+    pub fn pdf_light(&self, scene: &Scene, next: &Vertex<N>) -> f32 {
+        let Some(l) = self.light else { return 0.0 };
+        let e = scene.emitters.get(l as usize);
+        let w = next.p - self.p;
+        let d2 = w.length_squared();
+        if !(d2 > 0.0) {
+            return 0.0;
+        }
+        let w = w / d2.sqrt();
+        let pdf = if self.infinite {
+            // the origin's density on the disk of the scene's bounding sphere
+            e.pdf_le(self.p, self.ng, w).0
+        } else {
+            e.pdf_le(self.p, self.ng, w).1 / d2
+        };
+        if next.on_surface() {
+            pdf * next.ng.dot(w).abs()
+        } else {
+            pdf
+        }
+    }
+
+    /// Density of this vertex as the origin of a light path (pbrt's `PDFLightOrigin`): light
+    /// selection × position density; for an infinite light the direction density of the
+    /// infinite lights towards `next` (−w).
+    pub fn pdf_light_origin(&self, scene: &Scene, next: &Vertex<N>) -> f32 {
+        let w = (next.p - self.p).normalize();
+        if !w.is_finite() {
+            return 0.0;
+        }
+        if self.infinite {
+            return infinite_light_density(scene, -w);
+        }
+        let Some(l) = self.light else { return 0.0 };
+        let e = scene.emitters.get(l as usize);
+        scene.emitters.pmf(l as usize) * e.pdf_le(self.p, self.ng, w).0
+    }
+
+    /// A surface vertex or an area-light vertex (a vertex whose normal takes a cosine).
+    #[inline]
+    pub fn on_surface(&self) -> bool {
+        match self.kind {
+            VertexKind::Surface => true,
+            VertexKind::Light => !self.infinite && self.ng != Vec3::ZERO,
+            VertexKind::Camera => false,
+        }
+    }
+
+    /// Radiance this vertex emits towards `to` (area lights and escaped camera rays).
+    pub fn le(&self, scene: &Scene, to: Vec3, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        if self.infinite {
+            return scene.emitters.le_escaped(-self.wi, wl);
+        }
+        let Some(l) = self.light else {
+            return SampledSpectrum::zero();
+        };
+        let w = (to - self.p).normalize();
+        scene.emitters.get(l as usize).le_surface(self.ng, w, wl)
+    }
+}
+
+/// The scattering vertex a path-traced ray left from: what `path`'s MIS needs of it.
+#[derive(Clone, Copy, Debug)]
+pub struct PrevVertex {
+    pub p: Vec3,
+    /// Solid-angle density of the sampled direction.
+    pub pdf: f32,
+    /// The sampled lobe was a delta.
+    pub delta: bool,
+}
+
+/// Converts a solid-angle density at `from` into an area density at `to` (unchanged for an
+/// infinite vertex).
+#[inline]
+pub fn convert_density<const N: usize>(pdf: f32, from: &Vertex<N>, to: &Vertex<N>) -> f32 {
+    if to.infinite {
+        return pdf;
+    }
+    let w = to.p - from.p;
+    let d2 = w.length_squared();
+    if !(d2 > 0.0) {
+        return 0.0;
+    }
+    let mut p = pdf / d2;
+    if to.on_surface() {
+        p *= to.ng.dot(w / d2.sqrt()).abs();
+    }
+    p
+}
+
+/// The adjoint correction factor for shading normals (see [`Vertex::f`]) of a light path
+/// arriving along `wi` (towards its previous vertex) and leaving along `wo`; 0 where the
+/// directions are tangent to the geometric surface.
+#[inline]
+pub fn shading_correction<const N: usize>(v: &Vertex<N>, wi: Vec3, wo: Vec3) -> f32 {
+    let ns = v.frame.n;
+    let num = wi.dot(ns).abs() * wo.dot(v.ng).abs();
+    let den = wi.dot(v.ng).abs() * wo.dot(ns).abs();
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Σ over the infinite lights of selection probability × their density towards `dir`.
+pub fn infinite_light_density(scene: &Scene, dir: Vec3) -> f32 {
+    let geom = &scene.geometry;
+    scene
+        .emitters
+        .infinite()
+        .map(|(i, e)| scene.emitters.pmf(i) * e.pdf_li(geom, Vec3::ZERO, dir, None))
+        .sum()
+}
+
+/// Lights whose emission directions are a delta (directional, collimated, a point-like sun): a
+/// light vertex of theirs cannot be connected to by a direction chosen elsewhere.
+fn emitter_has_delta_direction(e: &Emitter) -> bool {
+    e.has_delta_direction()
+}
