@@ -72,3 +72,66 @@ pub fn furnace_xml(width: u32, spp: u32, albedo: f32, le: f32) -> String {
         </scene>"#
     )
 }
+
+/// A glass caustic: a `dielectric` sphere (radius 0.5, glass) resting on a diffuse floor under a
+/// square area light of half-edge `light_half` at height 3, seen from the front and above. The
+/// focused light under the sphere is reachable by `path` only by hitting the light through the
+/// glass by chance; bdpt's light tracing finds it directly.
+pub fn caustic_xml(width: u32, height: u32, spp: u32, light_half: f32) -> String {
+    // radiance scaled so the light's power does not depend on its size
+    let radiance = 2.0 / (light_half * light_half);
+    format!(
+        r#"<scene version="0.6.0">
+        <integrator type="path"/>
+        <sensor type="perspective">
+            <float name="fov" value="40"/>
+            <transform name="toWorld"><lookat origin="0, 2.2, 3.6" target="0, 0.35, 0" up="0, 1, 0"/></transform>
+            <sampler type="independent"><integer name="sampleCount" value="{spp}"/></sampler>
+            <film type="hdrfilm">
+                <integer name="width" value="{width}"/><integer name="height" value="{height}"/>
+                <rfilter type="box"/>
+            </film>
+        </sensor>
+        <shape type="rectangle">
+            <transform name="toWorld"><scale value="3"/><rotate x="1" angle="-90"/></transform>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.6, 0.6"/></bsdf>
+        </shape>
+        <shape type="sphere">
+            <point name="center" x="0" y="0.5" z="0"/><float name="radius" value="0.5"/>
+            <bsdf type="dielectric"/>
+        </shape>
+        <shape type="rectangle">
+            <transform name="toWorld"><scale value="{light_half}"/><rotate x="1" angle="90"/><translate x="0.4" y="3" z="-0.3"/></transform>
+            <emitter type="area"><spectrum name="radiance" value="{radiance}"/></emitter>
+        </shape>
+        </scene>"#
+    )
+}
+
+/// An open scene for testing light types: a diffuse floor and a diffuse sphere lit by `emitter`
+/// (an `<emitter>` element, or several), seen from the front and above.
+pub fn open_xml(width: u32, spp: u32, emitter: &str) -> String {
+    format!(
+        r#"<scene version="0.6.0">
+        <integrator type="path"/>
+        <sensor type="perspective">
+            <float name="fov" value="45"/>
+            <transform name="toWorld"><lookat origin="0, 2, 4" target="0, 0.4, 0" up="0, 1, 0"/></transform>
+            <sampler type="independent"><integer name="sampleCount" value="{spp}"/></sampler>
+            <film type="hdrfilm">
+                <integer name="width" value="{width}"/><integer name="height" value="{width}"/>
+                <rfilter type="box"/>
+            </film>
+        </sensor>
+        <shape type="rectangle">
+            <transform name="toWorld"><scale value="4"/><rotate x="1" angle="-90"/></transform>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.5, 0.5"/></bsdf>
+        </shape>
+        <shape type="sphere">
+            <point name="center" x="0" y="0.6" z="0"/><float name="radius" value="0.6"/>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.2"/></bsdf>
+        </shape>
+        {emitter}
+        </scene>"#
+    )
+}

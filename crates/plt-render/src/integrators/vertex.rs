@@ -233,8 +233,6 @@ impl<const N: usize> Vertex<N> {
     /// direction density converted to area at `next`, or for an infinite light the density of
     /// the ray's origin on the scene's disk.
     pub fn pdf_light(&self, scene: &Scene, next: &Vertex<N>) -> f32 {
-        let Some(l) = self.light else { return 0.0 };
-        let e = scene.emitters.get(l as usize);
         let w = next.p - self.p;
         let d2 = w.length_squared();
         if !(d2 > 0.0) {
@@ -242,10 +240,19 @@ impl<const N: usize> Vertex<N> {
         }
         let w = w / d2.sqrt();
         let pdf = if self.infinite {
-            // the origin's density on the disk of the scene's bounding sphere
+            // The origin's density on the disk of the scene's bounding sphere, the same for
+            // every infinite light (an escaped camera vertex names none).
+            let e = match self.light {
+                Some(l) => scene.emitters.get(l as usize),
+                None => match scene.emitters.infinite().next() {
+                    Some((_, e)) => e,
+                    None => return 0.0,
+                },
+            };
             e.pdf_le(self.p, self.ng, w).0
         } else {
-            e.pdf_le(self.p, self.ng, w).1 / d2
+            let Some(l) = self.light else { return 0.0 };
+            scene.emitters.get(l as usize).pdf_le(self.p, self.ng, w).1 / d2
         };
         if next.on_surface() {
             pdf * next.ng.dot(w).abs()
