@@ -3,7 +3,8 @@
 //! * [`Image`]: linear `f32` pixels, RGB or RGBA, row-major, top row first.
 //! * [`read_image`]: OpenEXR (any channel layout: half/float/uint, RGB, RGBA, Y, YA) and
 //!   PNG/JPEG (decoded from sRGB to linear; alpha kept linear).
-//! * [`write_exr`] (float RGB or RGBA) and [`write_png`] (sRGB-encoded 8-bit): both write a
+//! * [`write_exr`] (float RGB or RGBA; [`write_exr_layers`] adds named layers, read back by
+//!   [`read_exr_layer`]) and [`write_png`] (sRGB-encoded 8-bit): both write a
 //!   temporary file in the destination directory and rename it over the path, so a reader
 //!   never sees a half-written file and a failed write leaves nothing behind.
 //! * [`srgb_to_linear`], [`linear_to_srgb`]: the IEC 61966-2-1 transfer function.
@@ -15,9 +16,9 @@ mod srgb;
 mod write;
 
 pub use compare::{compare, CompareStats};
-pub use read::read_image;
+pub use read::{read_exr_layer, read_image};
 pub use srgb::{linear_to_srgb, srgb_to_linear};
-pub use write::{write_exr, write_image, write_png};
+pub use write::{write_exr, write_exr_layers, write_image, write_png};
 
 /// A linear image: `data[(y * width + x) * channels + c]`, `y = 0` the top row; `channels` is
 /// 3 (RGB) or 4 (RGBA, alpha not premultiplied).

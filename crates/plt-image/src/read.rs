@@ -32,7 +32,17 @@ pub fn read_image(path: impl AsRef<Path>) -> Result<Image> {
     }
 }
 
+/// Reads the layer `layer` of an OpenEXR file: channels `layer.R`, `layer.G`, `layer.B` (and
+/// `layer.A`), as [`write_exr_layers`](crate::write_exr_layers) writes them.
+pub fn read_exr_layer(path: impl AsRef<Path>, layer: &str) -> Result<Image> {
+    read_exr_channels(path.as_ref(), Some(layer))
+}
+
 fn read_exr(path: &Path) -> Result<Image> {
+    read_exr_channels(path, None)
+}
+
+fn read_exr_channels(path: &Path, prefix: Option<&str>) -> Result<Image> {
     use exr::prelude::*;
     let img = read_first_flat_layer_from_file(path)
         .with_context(|| format!("{}: cannot read OpenEXR file", path.display()))?;
@@ -51,13 +61,23 @@ fn read_exr(path: &Path) -> Result<Image> {
         }
     }
     let names: Vec<String> = chans.iter().map(|c| c.name.to_string()).collect();
-    // exact name first, then a layer-prefixed name ("*.R"), case-sensitive as in OpenEXR
+    // The channels of one layer: the named one; else the unnamed layer (bare `R`, `G`, …) when
+    // it has colour, else the first layer-prefixed colour channel's layer ("diffuse.R").
+    let colour = |n: &str| matches!(n, "R" | "G" | "B" | "Y");
+    let prefix: String = match prefix {
+        Some(p) => format!("{p}."),
+        None if names.iter().any(|n| colour(n)) => String::new(),
+        None => names
+            .iter()
+            .find_map(|n| {
+                let (p, c) = n.rsplit_once('.')?;
+                colour(c).then(|| format!("{p}."))
+            })
+            .unwrap_or_default(),
+    };
     let find = |want: &str| -> Option<usize> {
-        names.iter().position(|n| n == want).or_else(|| {
-            names
-                .iter()
-                .position(|n| n.rsplit('.').next() == Some(want))
-        })
+        let full = format!("{prefix}{want}");
+        names.iter().position(|n| *n == full)
     };
     let (r, g, b, a, y) = (find("R"), find("G"), find("B"), find("A"), find("Y"));
     let values = |i: usize| -> Vec<f32> { chans[i].sample_data.values_as_f32().collect() };
@@ -69,8 +89,13 @@ fn read_exr(path: &Path) -> Result<Image> {
         [Some(v.clone()), Some(v.clone()), Some(v)]
     } else {
         bail!(
-            "{}: no colour channels: expected R, G, B (or Y), found {}",
+            "{}: no colour channels: expected {}R, G, B (or Y), found {}",
             path.display(),
+            if prefix.is_empty() {
+                String::new()
+            } else {
+                format!("layer {}: ", prefix.trim_end_matches('.'))
+            },
             if names.is_empty() {
                 "none".to_string()
             } else {

@@ -54,21 +54,55 @@ fn write_atomically(
 
 /// Writes a float OpenEXR file (channels R, G, B, and A for 4-channel images; ZIP compressed).
 pub fn write_exr(path: impl AsRef<Path>, img: &Image) -> Result<()> {
+    write_exr_layers(path, img, &[])
+}
+
+/// Writes a float OpenEXR file holding `img` as the unnamed layer (R, G, B[, A]) and every
+/// `(name, image)` of `layers` as channels `name.R`, `name.G`, … of the same part: the OpenEXR
+/// layer convention that viewers (tev, Nuke, `exrheader`) show as layers. All images must have
+/// the size of `img`; names must be distinct, non-empty and free of whitespace.
+pub fn write_exr_layers(
+    path: impl AsRef<Path>,
+    img: &Image,
+    layers: &[(String, Image)],
+) -> Result<()> {
     use exr::prelude::*;
     let path = path.as_ref();
     img.validate()
         .with_context(|| format!("{}: cannot write image", path.display()))?;
-    let plane = |c: usize| -> Vec<f32> {
-        img.data
-            .chunks_exact(img.channels)
-            .map(|px| px[c])
-            .collect()
-    };
+    let mut seen = std::collections::HashSet::new();
+    for (name, l) in layers {
+        l.validate()
+            .with_context(|| format!("{}: cannot write layer {name}", path.display()))?;
+        if (l.width, l.height) != (img.width, img.height) {
+            bail!(
+                "{}: layer {name} is {}x{}, the image {}x{}",
+                path.display(),
+                l.width,
+                l.height,
+                img.width,
+                img.height
+            );
+        }
+        if name.is_empty() || name.chars().any(char::is_whitespace) || !seen.insert(name) {
+            bail!("{}: bad or repeated layer name {name:?}", path.display());
+        }
+    }
     let mut list: SmallVec<[AnyChannel<FlatSamples>; 4]> = SmallVec::new();
-    for (c, name) in ["R", "G", "B", "A"].iter().enumerate().take(img.channels) {
-        let mut ch = AnyChannel::new(*name, FlatSamples::F32(plane(c)));
-        ch.quantize_linearly = c == 3;
-        list.push(ch);
+    let mut add = |prefix: &str, im: &crate::Image| {
+        for (c, name) in ["R", "G", "B", "A"].iter().enumerate().take(im.channels) {
+            let plane: Vec<f32> = im.data.chunks_exact(im.channels).map(|px| px[c]).collect();
+            let mut ch = AnyChannel::new(
+                Text::from(format!("{prefix}{name}").as_str()),
+                FlatSamples::F32(plane),
+            );
+            ch.quantize_linearly = c == 3;
+            list.push(ch);
+        }
+    };
+    add("", img);
+    for (name, l) in layers {
+        add(&format!("{name}."), l);
     }
     let layer = Layer::new(
         (img.width, img.height),

@@ -279,3 +279,44 @@ fn umask_is_077() -> bool {
     std::fs::write(&p, b"x").unwrap();
     std::fs::metadata(&p).unwrap().permissions().mode() & 0o077 == 0
 }
+
+/// Named layers: written as `name.R` … channels of one part, read back bit-exactly by name; the
+/// unnamed layer stays what `read_image` returns; bad layers are refused before anything is written.
+#[test]
+fn exr_layers_round_trip_and_bad_layers_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("layers.exr");
+    let main = gradient(6, 4, 3);
+    let mut other = gradient(6, 4, 3);
+    other.data.iter_mut().for_each(|v| *v = 3.0 - *v);
+    let layers = vec![
+        ("s1t2".to_string(), other.clone()),
+        ("s1t2.unweighted".to_string(), gradient(6, 4, 4)),
+    ];
+    write_exr_layers(&path, &main, &layers).unwrap();
+    assert_eq!(read_image(&path).unwrap(), main);
+    assert_eq!(read_exr_layer(&path, "s1t2").unwrap(), other);
+    assert_eq!(
+        read_exr_layer(&path, "s1t2.unweighted").unwrap(),
+        gradient(6, 4, 4)
+    );
+    let e = read_exr_layer(&path, "s9t9").unwrap_err();
+    assert!(format!("{e:#}").contains("layer s9t9"), "{e:#}");
+
+    let bad = dir.path().join("bad.exr");
+    for layers in [
+        vec![("small".to_string(), gradient(5, 4, 3))],
+        vec![
+            ("a".to_string(), other.clone()),
+            ("a".to_string(), other.clone()),
+        ],
+        vec![("has space".to_string(), other.clone())],
+    ] {
+        assert!(write_exr_layers(&bad, &main, &layers).is_err());
+        assert!(!bad.exists());
+    }
+    assert_eq!(
+        stray_files(dir.path(), &["layers.exr"]),
+        Vec::<String>::new()
+    );
+}

@@ -4,6 +4,7 @@ use crate::SceneArgs;
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use plt_render::films::FilmKind;
+use plt_render::integrators::IntegratorSettings;
 use plt_render::{RenderOptions, Scene};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -29,6 +30,17 @@ pub struct RenderArgs {
     /// Hero wavelengths per camera sample.
     #[arg(long, value_name = "N", default_value_t = plt_spectrum::DEFAULT_N)]
     pub wavelengths: usize,
+    /// bdpt only: also write, as EXR layers `sStT` (MIS-weighted) and `sStT.unweighted`, every
+    /// strategy (s light and t camera vertices) of paths of at most K segments.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    pub strategies: u32,
+}
+
+/// Deepest `--strategies` (each depth d adds 2(d + 1) layers, d = 1 adds 2).
+const MAX_STRATEGY_DEPTH: u32 = 10;
+
+fn strategy_layer_count(k: u32) -> u32 {
+    2 * (1..=k).map(|d| if d == 1 { 1 } else { d + 1 }).sum::<u32>()
 }
 
 enum Format {
@@ -74,11 +86,30 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let scene = crate::check::load(&args.scene)?;
     let (out, format) = output_path(args, &scene)?;
     check_parent(&out)?;
+    if args.strategies > 0 {
+        if !matches!(scene.integrator, IntegratorSettings::Bdpt(_)) {
+            bail!("--strategies: the scene's integrator is not bdpt (only bdpt has strategies)");
+        }
+        if !matches!(format, Format::Exr) {
+            bail!(
+                "--strategies: the strategy layers need an EXR output, not {}",
+                out.display()
+            );
+        }
+        if args.strategies > MAX_STRATEGY_DEPTH {
+            bail!(
+                "--strategies {}: at most {MAX_STRATEGY_DEPTH} (that is already {} layers)",
+                args.strategies,
+                strategy_layer_count(MAX_STRATEGY_DEPTH)
+            );
+        }
+    }
     let opts = RenderOptions {
         spp_override: args.spp,
         seed: args.seed,
         threads: args.threads,
         wavelengths: args.wavelengths,
+        strategy_layers: args.strategies,
         ..RenderOptions::default()
     };
     let bar = if std::io::stderr().is_terminal() {
@@ -105,7 +136,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let mut image = result.image;
     match format {
-        Format::Exr => plt_image::write_exr(&out, &image),
+        Format::Exr => plt_image::write_exr_layers(&out, &image, &result.layers),
         Format::Png => {
             if let FilmKind::Ldr(ldr) = scene.film.kind {
                 let channels = image.channels;

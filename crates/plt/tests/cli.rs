@@ -301,3 +301,67 @@ fn undefined_parameter_is_an_error_naming_it() {
     let o = plt(&["check", scene.to_str().unwrap(), "-D", "spp=2"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// `--strategies K` on a bdpt scene writes one weighted and one unweighted EXR layer per strategy
+/// of at most K segments; with maxDepth = K the weighted layers sum to the image. It is refused
+/// (non-zero exit, nothing written) for other integrators and for PNG output.
+#[test]
+fn strategies_write_layers_for_bdpt_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let bdpt = SCENE.replace(
+        r#"<integrator type="path"><integer name="maxDepth" value="4"/></integrator>"#,
+        r#"<integrator type="bdpt"><integer name="maxDepth" value="2"/></integrator>"#,
+    );
+    let scene = write_scene(dir.path(), "bdpt.xml", &bdpt);
+    let out = dir.path().join("layers.exr");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--strategies",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let main = plt_image::read_image(&out).unwrap();
+    let mut sum = vec![0.0f64; main.data.len()];
+    for name in ["s0t2", "s0t3", "s1t2", "s2t1"] {
+        let l = plt_image::read_exr_layer(&out, name).unwrap();
+        let u = plt_image::read_exr_layer(&out, &format!("{name}.unweighted")).unwrap();
+        assert!(l.data.iter().chain(&u.data).all(|v| v.is_finite()));
+        sum.iter_mut()
+            .zip(&l.data)
+            .for_each(|(a, b)| *a += *b as f64);
+    }
+    for (a, b) in sum.iter().zip(&main.data) {
+        assert!(
+            (a - *b as f64).abs() <= 1e-4 * (1.0 + b.abs() as f64),
+            "{a} vs {b}"
+        );
+    }
+
+    let path_scene = write_scene(dir.path(), "path.xml", SCENE);
+    let refused = dir.path().join("refused.exr");
+    let o = plt(&[
+        "render",
+        path_scene.to_str().unwrap(),
+        "-o",
+        refused.to_str().unwrap(),
+        "--strategies",
+        "1",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("not bdpt"), "{}", stderr(&o));
+    let png = dir.path().join("refused.png");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--strategies",
+        "1",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("EXR"), "{}", stderr(&o));
+    assert!(!refused.exists() && !png.exists());
+}

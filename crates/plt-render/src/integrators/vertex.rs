@@ -46,8 +46,12 @@ pub struct Vertex<const N: usize> {
     pub light: Option<u32>,
     /// A vertex of an infinite light (environment, sun, directional): a direction, not a point.
     pub infinite: bool,
-    /// A delta interaction here (specular BSDF lobe, delta light position).
+    /// A delta interaction here (specular BSDF lobe).
     pub delta: bool,
+    /// A light vertex whose emission, as sampled, is a delta in position or direction (point,
+    /// spot, directional, collimated lights; the point-like sun of a `sunsky`, which is so only
+    /// for the samples that chose it): no camera path can hit it.
+    pub delta_light: bool,
     /// Path throughput up to and including this vertex.
     pub beta: SampledSpectrum<N>,
     pub pdf_fwd: f32,
@@ -73,6 +77,7 @@ impl<const N: usize> Vertex<N> {
             light: None,
             infinite: false,
             delta: false,
+            delta_light: false,
             beta: SampledSpectrum::zero(),
             pdf_fwd: 0.0,
             pdf_rev: 0.0,

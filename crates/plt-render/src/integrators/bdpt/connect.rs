@@ -181,6 +181,7 @@ pub(super) fn connect<const N: usize>(
             lv.infinite = true;
             lv.ng = -ls.wi;
         }
+        lv.delta_light = e.is_delta() || ls.delta;
         lv.pdf_fwd = lv.pdf_light_origin(scene, pt);
         let l =
             pt.beta * pt.f(scene, lp, wl, TransportMode::Radiance) * lv.beta * cos_at(pt, ls.wi);

@@ -101,9 +101,7 @@ pub(super) fn mis_weight<const N: usize>(
         };
         // the light endpoint: the resampled one for s = 1
         let origin = if s == 1 { q } else { &light[0] };
-        let delta_light = origin
-            .light
-            .is_some_and(|l| scene.emitters.get(l as usize).is_delta());
+        let delta_light = origin.delta_light;
         let mut ri = 1.0f32;
         for i in (0..s).rev() {
             let (fwd, rev, delta) = light_at(i);

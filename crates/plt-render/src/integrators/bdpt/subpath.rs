@@ -88,6 +88,7 @@ impl<const N: usize> Walk<'_, N> {
         let infinite = e.is_at_infinity();
         let mut v = Vertex::light(light as u32, es.ray.o, es.n, es.le, es.pdf_pos * pmf);
         v.infinite = infinite;
+        v.delta_light = e.is_delta() || es.delta_pos || es.delta_dir;
         v.pdf_dir = es.pdf_dir;
         if infinite {
             v.ng = es.ray.d;

@@ -378,6 +378,18 @@ fn bdpt_equals_path_for_every_light_type() {
             "sun",
             r#"<emitter type="sun"><float name="hour" value="10"/><float name="scale" value="1"/><float name="sunRadiusScale" value="20"/></emitter>"#,
         ),
+        (
+            "point-like sun",
+            r#"<emitter type="sun"><float name="hour" value="10"/><float name="sunRadiusScale" value="0"/></emitter>"#,
+        ),
+        (
+            "sunsky",
+            r#"<emitter type="sunsky"><float name="hour" value="10"/><float name="sunRadiusScale" value="20"/></emitter>"#,
+        ),
+        (
+            "sunsky with a point-like sun",
+            r#"<emitter type="sunsky"><float name="hour" value="10"/><float name="sunRadiusScale" value="0"/></emitter>"#,
+        ),
     ];
     // an environment map with a bright spot (importance sampling matters)
     let dir = std::env::temp_dir().join(format!("plt-bdpt-envmap-{}", std::process::id()));
