@@ -169,7 +169,7 @@ mod tests {
             })
             .collect();
         let mut film = SplatFilm::new(30, 50, 0, &f);
-        film.apply(&f, &[splats.clone()]);
+        film.apply(&f, std::slice::from_ref(&splats));
         let img = film.develop(0, 1.0);
         let inv = 1.0 / f.integral();
         for (y, x) in [

@@ -108,11 +108,11 @@ impl Estimate {
         for y in 0..height {
             for x in 0..self.width {
                 let b = (y / edge) * bx + x / edge;
-                for c in 0..3 {
-                    let i = (y * self.width + x) * 3 + c;
-                    for k in [b, bx * by] {
-                        out[k][c].0 += self.mean[i];
-                        out[k][c].1 += self.var[i];
+                let i = (y * self.width + x) * 3;
+                for k in [b, bx * by] {
+                    for (c, acc) in out[k].iter_mut().enumerate() {
+                        acc.0 += self.mean[i + c];
+                        acc.1 += self.var[i + c];
                     }
                 }
             }
