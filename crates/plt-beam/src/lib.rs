@@ -12,6 +12,7 @@
 //! - [`mueller`]: Mueller matrices, frame rotation T (Eq. 59), polariser, retarder, depolariser,
 //!   the non-depolarising decomposition (App. D, Eqs. 51–54, as corrected in spec §5);
 //! - [`fresnel`]: complex Fresnel coefficients and their Mueller forms in the s/p frame (Eq. 29, x̂ = s);
+//! - [`fresnel_real`]: the unpolarised reflectance in closed real form (the classical BSDFs' fast path);
 //! - [`beam`]: the generalised radiance with Gaussian coherence (Definition 3.1, Eqs. 11–12, 25, App. A);
 //! - [`shape_matrix`]: scattered coherence shape matrices (Eqs. 18–20, spec §5);
 //! - [`psd`]: surface power spectral densities (Gaussian Eq. 27; K-correlation/ABC);
@@ -32,6 +33,7 @@ pub mod diffraction;
 pub mod disk;
 pub mod frame;
 pub mod fresnel;
+pub mod fresnel_real;
 pub mod jones;
 pub mod mueller;
 pub mod psd;

@@ -52,6 +52,15 @@ impl Frame {
     pub fn to_world(&self, v: Vec3) -> Vec3 {
         self.s * v.x + self.t * v.y + self.n * v.z
     }
+
+    /// The same frame as plt-beam's `f64` frame — the one stated relation between the two: x̂ = `s`
+    /// (the normalised ∂p/∂u of [`Frame::from_normal_tangent`]), ẑ = `n`, ŷ = ẑ × x̂ (= `t`),
+    /// re-orthonormalised in `f64` (Gram–Schmidt of `s` against `n`) so plt-beam's rotation angles are
+    /// exact to f64 rounding.
+    pub fn to_beam(&self) -> plt_beam::Frame {
+        let z = self.n.as_dvec3().normalize_or(glam::DVec3::Z);
+        plt_beam::Frame::from_z_x(z, self.s.as_dvec3())
+    }
 }
 
 #[cfg(test)]

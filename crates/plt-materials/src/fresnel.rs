@@ -1,9 +1,9 @@
 //! Unpolarised Fresnel reflectance for the classical BSDFs, in `f32`.
 //!
-//! These are the power reflectances (|r_s|² + |r_p|²)/2 of the amplitude coefficients in
-//! `plt-beam`'s complex `f64` Fresnel (plt-spec §1); the tests compare the two to 1e-5 over the
-//! whole angle range, for dielectrics from both sides (total internal reflection included) and for
-//! conductors up to κ = 1e4, so classical and wave materials cannot disagree.
+//! One Fresnel for classical and wave materials: these are `f32` wrappers over the closed real
+//! forms in `plt_beam::fresnel_real`, which that crate's tests hold to its complex `f64`
+//! coefficients (plt-spec §1) to 1e-12; the tests here check the `f32` rounding (1e-5) over the
+//! whole angle range, so classical and wave materials cannot disagree.
 //!
 //! Conventions (Mitsuba 0.6's): `cos_i` is the cosine between the incident direction and the
 //! surface normal, positive on the exterior side; `eta` is the interior index over the exterior
@@ -11,66 +11,26 @@
 
 use plt_spectrum::SampledSpectrum;
 
-/// Reflectance of a dielectric interface and the cosine of the refracted direction.
+/// Reflectance of a dielectric interface and the cosine of the refracted direction:
+/// [`plt_beam::fresnel_real::dielectric_reflectance`] in `f32` (evaluated in `f64`: near the
+/// critical angle R has an infinite slope, and f32 cancellation in cos²θt would cost 1e-4 there).
 ///
 /// Returns `(R, cos_t)`, `cos_t` signed opposite to `cos_i` (the refracted ray is on the other
 /// side). Under total internal reflection `R = 1` and `cos_t = 0`; for `eta = 1`, `R = 0` and
 /// `cos_t = −cos_i`.
 #[inline]
 pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> (f32, f32) {
-    if eta == 1.0 {
-        return (0.0, -cos_i);
-    }
-    // f64 inside: near the critical angle R has an infinite slope, and f32 cancellation in
-    // cos²θt would cost 1e-4 there; scalar f64 costs the same adds and multiplies.
-    let (ci, e) = ((cos_i.abs() as f64).min(1.0), eta as f64);
-    // cos²θt from Snell's law, without cancellation near index matching: from the exterior
-    // 1 − (1 − cos²θi)/η² = ((η − 1)(η + 1) + cos²θi)/η², from the interior
-    // 1 − (1 − cos²θi)η² = cos²θi η² − (η − 1)(η + 1).
-    let d = (e - 1.0) * (e + 1.0);
-    let cos2_t = if cos_i >= 0.0 {
-        (d + ci * ci) / (e * e)
-    } else {
-        ci * ci * e * e - d
-    };
-    if cos2_t <= 0.0 {
-        return (1.0, 0.0);
-    }
-    let ct = cos2_t.sqrt();
-    // The unpolarised reflectance is symmetric under η ↔ 1/η with the two cosines fixed (r_s and
-    // r_p exchange), so the exterior form serves both sides.
-    let rs = (ci - e * ct) / (ci + e * ct);
-    let rp = (e * ci - ct) / (e * ci + ct);
-    let r = (0.5 * (rs * rs + rp * rp)) as f32;
-    let ct = ct as f32;
-    (r.clamp(0.0, 1.0), if cos_i >= 0.0 { -ct } else { ct })
+    let (r, ct) = plt_beam::fresnel_real::dielectric_reflectance(cos_i as f64, eta as f64);
+    (r as f32, ct as f32)
 }
 
 /// Reflectance of a conductor of complex relative index `eta + i k` (both divided by the
-/// exterior index) at incidence `cos_i` (its absolute value is used): the exact unpolarised
-/// formula (evaluated in f64). `eta = 0, k = 1` (Mitsuba's material `none`) is a perfect mirror.
+/// exterior index) at incidence `cos_i` (its absolute value is used):
+/// [`plt_beam::fresnel_real::conductor_reflectance`] in `f32`. `eta = 0, k = 1` (Mitsuba's
+/// material `none`) is a perfect mirror.
 #[inline]
 pub fn fresnel_conductor(cos_i: f32, eta: f32, k: f32) -> f32 {
-    let c = (cos_i.abs() as f64).min(1.0);
-    let (eta, k) = (eta as f64, k as f64);
-    let c2 = c * c;
-    let s2 = 1.0 - c2;
-    let (eta2, k2) = (eta * eta, k * k);
-    let t0 = eta2 - k2 - s2;
-    let a2b2 = (t0 * t0 + 4.0 * eta2 * k2).sqrt();
-    let t1 = a2b2 + c2;
-    let a = (0.5 * (a2b2 + t0)).max(0.0).sqrt();
-    let t2 = 2.0 * c * a;
-    let rs = (t1 - t2) / (t1 + t2);
-    let t3 = c2 * a2b2 + s2 * s2;
-    let t4 = t2 * s2;
-    let rp = rs * (t3 - t4) / (t3 + t4);
-    let r = (0.5 * (rp + rs)) as f32;
-    if r.is_finite() {
-        r.clamp(0.0, 1.0)
-    } else {
-        1.0
-    }
+    plt_beam::fresnel_real::conductor_reflectance(cos_i as f64, eta as f64, k as f64) as f32
 }
 
 /// [`fresnel_conductor`] at every sampled wavelength.

@@ -7,6 +7,8 @@
 //!   generic over the number `N` of hero wavelengths.
 //! * [`Frame`] (local shading frame) and [`sampling`] (warps, 1-D/2-D distributions), shared
 //!   with the emitters in `plt-render`.
+//! * [`wave`]: the wave BSDFs of `bdpt_plt` (envelope + full beam evaluation), built from the same
+//!   `<bsdf>` elements, and the forward [`wave::LightState`] that both materials and integrators name.
 //! * [`bsdf_test`]: the statistical BSDF tests (χ² of `sample` against `pdf`, pdf mass,
 //!   sample/eval consistency, albedo), run by the BSDF unit tests and by `plt chi2`.
 //!
@@ -40,6 +42,7 @@ pub mod microfacet;
 pub mod sampling;
 mod spectrum_value;
 pub mod texture;
+pub mod wave;
 
 pub use bsdf::{
     build_bsdf, is_known_bsdf, Bsdf, BsdfContext, BsdfFlags, BsdfSample, TransportMode,

@@ -123,6 +123,7 @@ impl BsdfModel for Conductor {
 /// Builds a `conductor` BSDF.
 pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     let index = ConductorIndex::from_object(obj)?;
+    super::params::read_wave_roughness(obj)?;
     let spec = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
     let specular_reflectance =
         EnergyConservation::new(obj)?.check(spec, "specularReflectance", 1.0, cache);

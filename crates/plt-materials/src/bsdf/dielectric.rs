@@ -102,6 +102,7 @@ impl BsdfModel for Dielectric {
 /// Builds a `dielectric` BSDF.
 pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     let eta = relative_ior(obj, "bk7", "air", false)?;
+    super::params::read_wave_roughness(obj)?;
     let ec = EnergyConservation::new(obj)?;
     let sr = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
     let st = texture_param(&obj.props, "specularTransmittance", 1.0, cache)?;

@@ -34,6 +34,7 @@
 //! | `phong`, `ward` | [`phong`], [`ward`] | empirical glossy + diffuse |
 //! | `twosided`, `mixturebsdf`, `blendbsdf`, `mask` | [`twosided`], [`mixturebsdf`], [`blendbsdf`], [`mask`] | wrappers |
 //! | `bumpmap`, `normalmap` | [`bumpmap`], [`normalmap`] | perturbed shading frames |
+//! | `polarizer`, `retarder` | [`sheet`] | ideal thin sheets (plt's; polarising under `bdpt_plt`) |
 
 pub mod blendbsdf;
 pub mod bumpmap;
@@ -57,6 +58,7 @@ pub mod roughconductor;
 pub mod roughdielectric;
 pub mod roughdiffuse;
 pub mod roughplastic;
+pub mod sheet;
 pub mod thindielectric;
 pub mod twosided;
 pub mod ward;
@@ -322,6 +324,7 @@ bsdf_plugins! {
     Mask(mask::Mask) = "mask" => mask::build;
     BumpMap(bumpmap::BumpMap) = "bumpmap" => bumpmap::build;
     NormalMap(normalmap::NormalMap) = "normalmap" => normalmap::build;
+    Sheet(sheet::Sheet) = "polarizer" | "retarder" => sheet::build;
 }
 
 impl Bsdf {
@@ -348,7 +351,8 @@ impl Bsdf {
             | Bsdf::Plastic(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::Phong(_)
-            | Bsdf::Ward(_) => false,
+            | Bsdf::Ward(_)
+            | Bsdf::Sheet(_) => false,
         }
     }
 

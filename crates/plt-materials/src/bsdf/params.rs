@@ -260,3 +260,13 @@ impl<'a> EnergyConservation<'a> {
         )
     }
 }
+
+/// Reads (and so accepts) the wave-roughness parameters `q`, `sigma2` and `psd` of `conductor` and
+/// `dielectric` (plt-spec §8): they shape the wave BSDF of `bdpt_plt` ([`crate::wave`]); the
+/// classical integrators render these plugins smooth, as Mitsuba 0.6 does.
+pub fn read_wave_roughness(obj: &Object) -> Result<()> {
+    obj.props.float("q", 0.0)?;
+    obj.props.float("sigma2", 1.0)?;
+    obj.props.string("psd", "gaussian")?;
+    Ok(())
+}

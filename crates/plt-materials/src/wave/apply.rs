@@ -1,0 +1,46 @@
+//! The frame bookkeeping every wave BSDF shares: the incident and outgoing s/p frames of a scattering
+//! event (plt-spec §6, x̂ = s), the angle φ from the incident beam frame to the incident s/p frame
+//! (Eq. 58), and the outgoing beam: Stokes in the outgoing s/p frame, shape matrices by Eq. 20
+//! (θo = U · Rot(cos²φ θ + sin²φ θ′) · Uᵀ, the frame rule θ′ = R(φ)ᵀ θ R(φ)).
+
+use glam::{DMat2, DVec3};
+use plt_beam::shape_matrix::scatter;
+use plt_beam::{Beam, Frame, Stokes};
+
+/// One scattering event seen by one beam (local matter frame).
+#[derive(Clone, Copy, Debug)]
+pub struct Event {
+    /// Incident s/p frame (s, (−ŝ) × s, −ŝ).
+    pub fi: Frame,
+    /// Outgoing s/p frame (s, r̂ × s, r̂).
+    pub fo: Frame,
+    /// Angle from the beam's frame to `fi` about the propagation axis.
+    pub phi: f64,
+}
+
+impl Event {
+    /// The event for `beam` (travelling along −`s`) scattered into `r`.
+    #[inline]
+    pub fn new(beam: &Beam, s: DVec3, r: DVec3) -> Event {
+        let (fi, fo) = Frame::sp_frames(s, r, beam.frame.x);
+        let phi = beam.frame.rotation_angle_to(&fi);
+        Event { fi, fo, phi }
+    }
+
+    /// The beam's Stokes vector re-expressed in the incident s/p frame.
+    #[inline]
+    pub fn incident_stokes(&self, beam: &Beam) -> Stokes {
+        beam.stokes().rotated(self.phi)
+    }
+
+    /// Replaces `beam` by the scattered beam: Stokes `out` (outgoing s/p frame), shapes by Eq. 20 with
+    /// deformations `u_x`, `u_y` (identity for specular, diffuse and sheet lobes).
+    #[inline]
+    pub fn finish(&self, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
+        let (tx, ty) = scatter(beam.theta_x, beam.theta_y, self.phi, u_x, u_y);
+        beam.theta_x = tx;
+        beam.theta_y = ty;
+        beam.frame = self.fo;
+        beam.set_stokes(out);
+    }
+}

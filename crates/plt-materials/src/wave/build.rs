@@ -1,0 +1,296 @@
+//! Building wave BSDFs from `<bsdf>` elements, and the mapping of every classical plugin.
+//!
+//! | XML type | wave model |
+//! |---|---|
+//! | `diffuse` | ideal depolariser (Lambertian) |
+//! | `conductor`, `dielectric` | Gaussian rough surface with `q`, `sigma2` (smooth for q = 0) |
+//! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
+//! | `polarizer`, `retarder` | thin sheets |
+//! | `null` | invisible |
+//! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf` | the same wrapper of the wave children |
+//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, plastics, coatings, bump and normal maps, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
+//!
+//! **Rough microfacet plugins.** σs is chosen so that the lobe width 1/(k σs) at 550 nm equals the
+//! microfacet width α/√2 (α the mean of `alphaU`/`alphaV`, the largest texel of a textured α), and q so
+//! that Davies' α_direct = exp(−(2kq)²) at normal incidence is 1e−3 at 830 nm (smaller at every shorter
+//! wavelength), so nearly everything is scattered. The wave lobe then narrows ∝ λ (1/(kσs)), a physical
+//! dispersion the microfacet model lacks: at 400 nm it is 0.73×, at 700 nm 1.27× the microfacet width.
+
+use super::gaussian::{GaussianInterface, Interface, ReflectanceTable};
+use super::wrappers::{MixWeights, Wrapper};
+use super::{depolariser::Depolariser, incoherent::Incoherent, WaveBsdf};
+use crate::bsdf::conductor::ConductorIndex;
+use crate::bsdf::params::ior_param;
+use crate::texture::Texture;
+use crate::{build_bsdf, Bsdf, BuildCache};
+use plt_beam::GaussianSurface;
+use plt_xml::{Error, Object, ObjectKind, Result};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// Scene-wide settings of the wave materials (from the integrator and the emitters).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaveSettings {
+    /// σ²_min (m²), the envelope's incident coherence variance (plt-spec §3).
+    pub sigma2_min_m2: f64,
+}
+
+impl Default for WaveSettings {
+    /// σ²_min = r²λ²Ω/(2πA) with r = 10 cm, λ = 360 nm and the default Ω = A = 1e−6: ≈ (14 nm)².
+    fn default() -> Self {
+        let (r, l) = (0.1f64, 360e-9f64);
+        WaveSettings {
+            sigma2_min_m2: r * r * l * l / TAU,
+        }
+    }
+}
+
+/// The wave number at 550 nm and 830 nm (rad/m).
+const K_550: f64 = TAU / 550e-9;
+const K_830: f64 = TAU / 830e-9;
+
+/// (q, σs²) in metres of the Gaussian surface standing in for a microfacet lobe of roughness `alpha`.
+pub fn gaussian_for_microfacet(alpha: f64) -> GaussianSurface {
+    let alpha = alpha.clamp(1e-4, 2.0);
+    let sigma_s = std::f64::consts::SQRT_2 / (K_550 * alpha);
+    let q = (1000f64).ln().sqrt() / (2.0 * K_830);
+    GaussianSurface {
+        q_m: q,
+        sigma_s2_m2: sigma_s * sigma_s,
+    }
+}
+
+fn surface_params(obj: &Object) -> Result<GaussianSurface> {
+    let props = &obj.props;
+    let q = props.float("q", 0.0)?;
+    let sigma2 = props.float("sigma2", 1.0)?;
+    let psd = props.string("psd", "gaussian")?;
+    let loc = |n: &str| props.get(n).map(|p| p.location.clone()).unwrap_or(obj.location.clone());
+    if !(q >= 0.0) || !q.is_finite() {
+        return Err(Error::at(&loc("q"), format!("{}: q must be ≥ 0 µm, got {q}", obj.plugin_type)));
+    }
+    if !(sigma2 > 0.0) || !sigma2.is_finite() {
+        return Err(Error::at(
+            &loc("sigma2"),
+            format!("{}: sigma2 must be > 0 µm², got {sigma2}", obj.plugin_type),
+        ));
+    }
+    match psd.as_str() {
+        "gaussian" => Ok(GaussianSurface::from_um(q, sigma2)),
+        other => Err(Error::at(
+            &loc("psd"),
+            format!(
+                "{}: psd \"{other}\" is not supported yet; expected \"gaussian\"",
+                obj.plugin_type
+            ),
+        )),
+    }
+}
+
+fn reflectance_tables(
+    int_ior: f64,
+    ext_ior: f64,
+    cache: &mut BuildCache,
+) -> Arc<[ReflectanceTable; 2]> {
+    cache
+        .reflectance_tables
+        .entry((int_ior.to_bits(), ext_ior.to_bits()))
+        .or_insert_with(|| {
+            Arc::new([
+                ReflectanceTable::new(int_ior / ext_ior),
+                ReflectanceTable::new(ext_ior / int_ior),
+            ])
+        })
+        .clone()
+}
+
+fn dielectric_interface(obj: &Object, cache: &mut BuildCache) -> Result<Interface> {
+    let int_ior = ior_param(&obj.props, "intIOR", "bk7")? as f64;
+    let ext_ior = ior_param(&obj.props, "extIOR", "air")? as f64;
+    Ok(Interface::Dielectric {
+        int_ior,
+        ext_ior,
+        rho: reflectance_tables(int_ior, ext_ior, cache),
+    })
+}
+
+fn conductor_interface(obj: &Object, index: &ConductorIndex) -> Result<Interface> {
+    Ok(Interface::Conductor {
+        index: index.clone(),
+        ext_eta: ior_param(&obj.props, "extEta", "air")? as f64,
+    })
+}
+
+fn gaussian(
+    interface: Interface,
+    surface: GaussianSurface,
+    settings: &WaveSettings,
+    spec_r: Texture,
+    spec_t: Texture,
+) -> WaveBsdf {
+    WaveBsdf::Gaussian(Box::new(GaussianInterface {
+        interface,
+        surface,
+        sigma2_min_m2: settings.sigma2_min_m2,
+        specular_reflectance: spec_r,
+        specular_transmittance: spec_t,
+    }))
+}
+
+fn one() -> Texture {
+    Texture::Constant(plt_spectrum::Spectrum::Constant(1.0))
+}
+
+/// Builds the wave BSDF of a `<bsdf>` (and its children), pushing one line per plugin to `log`
+/// (`file:line:col type → model, parameters`), which `plt check --integrator bdpt_plt` prints.
+pub fn build_wave_bsdf(
+    obj: &Object,
+    cache: &mut BuildCache,
+    settings: &WaveSettings,
+    log: &mut Vec<String>,
+) -> Result<WaveBsdf> {
+    let classical = build_bsdf(obj, cache)?;
+    let children = obj.props.objects(ObjectKind::Bsdf);
+    let mut line = |what: String| log.push(format!("{} {} → {what}", obj.location, obj.plugin_type));
+    let wave = match classical {
+        Bsdf::Diffuse(d) => {
+            line("ideal depolariser (Lambertian)".into());
+            WaveBsdf::Depolariser(Depolariser { lambert: d })
+        }
+        Bsdf::Conductor(c) => {
+            let surface = surface_params(obj)?;
+            let interface = conductor_interface(obj, &c.index)?;
+            let b = gaussian(interface, surface, settings, c.specular_reflectance, one());
+            line(describe_gaussian(&b));
+            b
+        }
+        Bsdf::Dielectric(d) => {
+            let surface = surface_params(obj)?;
+            let interface = dielectric_interface(obj, cache)?;
+            let b = gaussian(
+                interface,
+                surface,
+                settings,
+                d.specular_reflectance,
+                d.specular_transmittance,
+            );
+            line(describe_gaussian(&b));
+            b
+        }
+        Bsdf::RoughConductor(c) => {
+            let alpha = c.distribution.alpha_range().1 as f64;
+            let interface = conductor_interface(obj, &c.index)?;
+            let b = gaussian(
+                interface,
+                gaussian_for_microfacet(alpha),
+                settings,
+                c.specular_reflectance,
+                one(),
+            );
+            line(format!("{} (microfacet α = {alpha})", describe_gaussian(&b)));
+            b
+        }
+        Bsdf::RoughDielectric(d) => {
+            let alpha = d.distribution.alpha_range().1 as f64;
+            let interface = dielectric_interface(obj, cache)?;
+            let b = gaussian(
+                interface,
+                gaussian_for_microfacet(alpha),
+                settings,
+                d.specular_reflectance,
+                d.specular_transmittance,
+            );
+            line(format!("{} (microfacet α = {alpha})", describe_gaussian(&b)));
+            b
+        }
+        Bsdf::Null(_) => {
+            line("invisible".into());
+            WaveBsdf::Null
+        }
+        Bsdf::Sheet(s) => {
+            let b = WaveBsdf::Sheet(s);
+            line(format!("{}, θ = {:.3}°", b.model_name(), s.theta_rad.to_degrees()));
+            b
+        }
+        Bsdf::TwoSided(_) => {
+            line("two-sided (back turned by π about x̂)".into());
+            let front = build_wave_bsdf(&children[0], cache, settings, log)?;
+            let back = match children.get(1) {
+                Some(b) => build_wave_bsdf(b, cache, settings, log)?,
+                None => front.clone(),
+            };
+            WaveBsdf::Wrapper(Box::new(Wrapper::TwoSided { front, back }))
+        }
+        Bsdf::Mask(m) => {
+            line("mask over its wave child".into());
+            let nested = build_wave_bsdf(&children[0], cache, settings, log)?;
+            WaveBsdf::Wrapper(Box::new(Wrapper::Mask {
+                opacity: m.opacity,
+                nested,
+            }))
+        }
+        Bsdf::Mixture(m) => {
+            line("incoherent mixture of its wave children".into());
+            let parts = children
+                .iter()
+                .map(|c| build_wave_bsdf(c, cache, settings, log))
+                .collect::<Result<Vec<_>>>()?;
+            WaveBsdf::Wrapper(Box::new(Wrapper::Mix {
+                parts,
+                weights: MixWeights::Constant {
+                    weights: m.weights,
+                    probs: m.probs,
+                },
+            }))
+        }
+        Bsdf::Blend(b) => {
+            line("incoherent blend of its wave children".into());
+            let parts = children
+                .iter()
+                .map(|c| build_wave_bsdf(c, cache, settings, log))
+                .collect::<Result<Vec<_>>>()?;
+            WaveBsdf::Wrapper(Box::new(Wrapper::Mix {
+                parts,
+                weights: MixWeights::Blend(b.weight),
+            }))
+        }
+        other @ (Bsdf::RoughDiffuse(_)
+        | Bsdf::DiffTrans(_)
+        | Bsdf::ThinDielectric(_)
+        | Bsdf::Plastic(_)
+        | Bsdf::RoughPlastic(_)
+        | Bsdf::Coating(_)
+        | Bsdf::RoughCoating(_)
+        | Bsdf::Phong(_)
+        | Bsdf::Ward(_)
+        | Bsdf::BumpMap(_)
+        | Bsdf::NormalMap(_)) => {
+            line("classical lobe, unpolarised and incoherent".into());
+            WaveBsdf::Incoherent(Incoherent { bsdf: other })
+        }
+    };
+    Ok(wave)
+}
+
+fn describe_gaussian(b: &WaveBsdf) -> String {
+    let WaveBsdf::Gaussian(g) = b else {
+        return b.model_name().to_string();
+    };
+    let s = &g.surface;
+    format!(
+        "{}, q = {:.4} µm, σs² = {:.4e} µm²",
+        g.model_name(),
+        s.q_m * 1e6,
+        s.sigma_s2_m2 * 1e12
+    )
+}
+
+/// The mapping lines of every `<bsdf>` directly in `objs` (see [`build_wave_bsdf`]).
+pub fn describe(objs: &[&Object], settings: &WaveSettings) -> Result<Vec<String>> {
+    let mut cache = BuildCache::new();
+    let mut log = Vec::new();
+    for o in objs {
+        build_wave_bsdf(o, &mut cache, settings, &mut log)?;
+    }
+    Ok(log)
+}

@@ -1,0 +1,77 @@
+//! `diffuse` under `bdpt_plt`: the ideal depolariser (plt-spec §6). Lambertian, `f = ρ/π`, one-sided
+//! as the classical `diffuse`; whatever the incident polarisation, the scattered light is unpolarised:
+//! M = (ρ/π)·diag(1, 0, 0, 0) (not "(m00/π)·T", which would keep the incident polarisation). α = 0; the
+//! shape matrices are only re-expressed in the outgoing frame (U = I).
+
+use super::apply::Event;
+use super::{darken, WaveContext};
+use crate::bsdf::BsdfModel;
+use crate::bsdf::diffuse::Diffuse;
+use crate::{BsdfContext, BsdfSample};
+use glam::{DMat2, DVec3, Vec2, Vec3};
+use plt_beam::{Beam, Stokes};
+use plt_spectrum::SampledSpectrum;
+
+#[derive(Clone, Debug)]
+pub struct Depolariser {
+    /// The classical plugin: the envelope is exactly Lambert (cosine sampling).
+    pub lambert: Diffuse,
+}
+
+impl Depolariser {
+    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        self.lambert.eval(wi, wo, ctx)
+    }
+
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        self.lambert.sample(wi, u, u2, ctx)
+    }
+
+    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            0.0
+        } else {
+            crate::sampling::cosine_hemisphere_pdf(wo.z)
+        }
+    }
+
+    /// ρ/π for ŝ and r̂ both above the surface.
+    pub fn eval_forward<const N: usize>(
+        &self,
+        to_light: Vec3,
+        to_sensor: Vec3,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        self.lambert.eval(to_sensor, to_light, &ctx.bsdf())
+    }
+
+    pub fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) {
+        let f = if delta {
+            SampledSpectrum::zero()
+        } else {
+            self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
+        };
+        for (i, b) in beams.iter_mut().enumerate() {
+            if !(f[i] > 0.0) {
+                darken(b);
+                continue;
+            }
+            let ev = Event::new(b, s, r);
+            let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
+            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! The mass over the propagating disk |r̂⊥| ≤ 1 of an isotropic Gaussian (centre at distance `m` from
+//! the origin, per-axis standard deviation `std`), tabulated once per process: the envelope lobes of
+//! plt-spec §4 are renormalised by it on every evaluation, and the exact adaptive quadrature of
+//! [`plt_beam::DiskGaussian::disk_mass`] costs microseconds.
+//!
+//! Table: m ∈ [0, 4] in steps of 1/128, ln std ∈ [ln ½, ln 1000] in steps of 0.05, bilinear in (m, ln std) on
+//! the log of the mass (tested against the exact mass to 2e−3 relative + 1e−6 absolute; the worst case is a lobe of std ≈ ½ centred outside the disk, where the mass is a few %). Narrower lobes (std < ½) and
+//! centres beyond m = 4 use the exact quadrature; for std > 1000 the density is constant over the disk
+//! to 1e−6: mass = exp(−m²/2std²)/(2 std²).
+
+use glam::{DMat2, DVec2};
+use plt_beam::DiskGaussian;
+use std::sync::OnceLock;
+
+const M_MAX: f64 = 4.0;
+const M_STEPS: usize = 512;
+const LN_STD_MIN: f64 = -0.693_147_180_559_945_3; // ln ½
+const LN_STD_MAX: f64 = 6.907_755_278_982_137; // ln 1000
+const LN_STEP: f64 = 0.05;
+
+struct Table {
+    n_std: usize,
+    /// ln of the mass, row-major: [std index][m index] (the tails are near-quadratic in log).
+    v: Vec<f64>,
+}
+
+fn exact(m: f64, std: f64) -> f64 {
+    DiskGaussian::new(DVec2::new(m, 0.0), DMat2::IDENTITY * (std * std)).disk_mass()
+}
+
+fn table() -> &'static Table {
+    static T: OnceLock<Table> = OnceLock::new();
+    T.get_or_init(|| {
+        let n_std = ((LN_STD_MAX - LN_STD_MIN) / LN_STEP).ceil() as usize + 1;
+        let mut v = Vec::with_capacity(n_std * (M_STEPS + 1));
+        for j in 0..n_std {
+            let std = (LN_STD_MIN + j as f64 * LN_STEP).exp();
+            for i in 0..=M_STEPS {
+                v.push(exact(i as f64 * M_MAX / M_STEPS as f64, std).max(1e-300).ln());
+            }
+        }
+        Table { n_std, v }
+    })
+}
+
+/// ∫_{|r|≤1} N(r; c, std² I) d²r for |c| = `m`.
+pub fn isotropic_disk_mass(m: f64, std: f64) -> f64 {
+    let m = m.abs();
+    if !(std > 0.0) || !m.is_finite() {
+        return 0.0;
+    }
+    if std > 1000.0 {
+        return (-(m * m) / (2.0 * std * std)).exp() / (2.0 * std * std);
+    }
+    let ln = std.ln();
+    if ln < LN_STD_MIN || m >= M_MAX {
+        return exact(m, std);
+    }
+    let t = table();
+    let fy = ((ln - LN_STD_MIN) / LN_STEP).min((t.n_std - 1) as f64 - 1e-9);
+    let fx = m * M_STEPS as f64 / M_MAX;
+    let (j, i) = (fy as usize, fx as usize);
+    let (ty, tx) = (fy - j as f64, fx - i as f64);
+    let row = M_STEPS + 1;
+    let at = |j: usize, i: usize| t.v[j * row + i];
+    let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
+    let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
+    (a * (1.0 - ty) + b * ty).exp().clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_matches_the_exact_mass() {
+        let mut worst = 0.0f64;
+        for j in 0..40 {
+            let std = (LN_STD_MIN + (j as f64 + 0.37) * 0.21).exp();
+            for i in 0..60 {
+                let m = (i as f64 + 0.41) * 0.066;
+                let (got, want) = (isotropic_disk_mass(m, std), exact(m, std));
+                let err = (got - want).abs();
+                assert!(err <= 2e-3 * want + 1e-6, "m {m} std {std}: {got} vs {want}");
+                worst = worst.max(err / want.max(1e-300));
+            }
+        }
+        assert!(worst > 0.0, "the table interpolates, it does not look up");
+    }
+
+    #[test]
+    fn limits() {
+        // Narrow lobe well inside: all mass; centred on the rim: half; far outside: none.
+        assert!((isotropic_disk_mass(0.0, 1e-3) - 1.0).abs() < 1e-9);
+        assert!((isotropic_disk_mass(1.0, 1e-4) - 0.5).abs() < 1e-3);
+        assert!(isotropic_disk_mass(2.0, 1e-3) < 1e-12);
+        // Very wide: the disk's area times the central density.
+        let s = 5000.0;
+        assert!((isotropic_disk_mass(0.3, s) * 2.0 * s * s - 1.0).abs() < 1e-6);
+        assert_eq!(isotropic_disk_mass(0.5, 0.0), 0.0);
+        assert_eq!(isotropic_disk_mass(f64::NAN, 1.0), 0.0);
+    }
+}

@@ -1,0 +1,615 @@
+//! `conductor` and `dielectric` with `q` (rms height, µm) and `sigma2` (σs², µm²): Gaussian rough
+//! surfaces (plt-spec §4, Eqs. 27–31), also the wave form of `roughconductor`/`roughdielectric`.
+//!
+//! W = α·W_direct + (1 − α)·W_scat, α = exp(−(2 k q cos ϑi)²) (Davies' total integrated scatter with the
+//! round-trip factor 2; k = k0·ηi on the light's side; `q` = 0 is smooth, α = 1).
+//! - Direct: the mirror (and, for a dielectric, the Snell) delta with the Fresnel Mueller matrix at ϑi
+//!   (x̂ = s). Refracted radiance carries (ηt/ηi)² (radiance transport; importance as in
+//!   [`crate::TransportMode`]).
+//! - Scattered reflection: the coherence Gaussian of Eq. 28 in h⊥ = k(ŝ⊥ + r̂⊥), as a density over r̂⊥
+//!   renormalised over the propagating disk, times the Fresnel Mueller matrix about the wave half-vector
+//!   ĥ ∝ ŝ + r̂.
+//! - Scattered transmission (dielectric): the Gaussian in h⊥ = k0(ηi ŝ⊥ + ηt r̂⊥), centred on the
+//!   *refracted* direction (not the mirrored reflected lobe), renormalised over the transmitted disk.
+//!   Its energy is what scattered reflection leaves, (1 − ρ_R), ρ_R the scattered lobe's hemispherical
+//!   reflectance (tabulated per interface at load over cos ϑi and the lobe width); its polarisation is
+//!   the Fresnel transmission Mueller matrix about the refractive half-vector ĥ ∝ −(ηi ŝ + ηt r̂),
+//!   normalised to m00 = 1. (Fresnel at the refractive half-vector alone would lose up to 30 % of the
+//!   energy of wide lobes: steep implied facets; this split makes R + T = 1 exact for isotropic lobes.)
+//! - Shape matrices: Eq. 20 with the deformations U from the Hessians of cos ϑo·|f_ss|², cos ϑo·|f_pp|²
+//!   (finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
+//!
+//! The envelope (Eq. 31) replaces the incident coherence by σ²_min I: an isotropic Gaussian of variance
+//! w = 1/σ²_min + 1/σs² per h component, i.e. standard deviation √w/k_out in r̂⊥. It is sampled with
+//! plt-beam's square-truncated sampler on the hero wavelength (the first), so `pdf` is that sampler's
+//! (sub-probability) density times the lobe choice; all wavelengths are evaluated.
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `q` | float | 0 | rms height (µm); 0: smooth |
+//! | `sigma2` | float | 1 | σs², squared correlation length (µm²) |
+//! | `psd` | string | `gaussian` | surface spectrum (`gaussian`; `kcorrelation` is refused for now) |
+//! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
+
+use super::apply::Event;
+use super::disk_table::isotropic_disk_mass;
+use super::{darken, WaveContext};
+use crate::bsdf::conductor::ConductorIndex;
+use crate::bsdf::dielectric::refraction_scale;
+use crate::math::mirror;
+use crate::texture::Texture;
+use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use num_complex::Complex64;
+use plt_beam::beam::Component;
+use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
+use plt_beam::disk::gauss_legendre;
+use plt_beam::fresnel::{radiance_scale, Fresnel};
+use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
+use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf};
+use plt_beam::{Beam, EnvelopeSampler, Frame, GaussianSurface, Mueller};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// Finite-difference step (radians) of the pBSDF Hessians of Eq. 19.
+pub const HESSIAN_STEP: f64 = 1e-3;
+
+/// The material under the rough surface.
+#[derive(Clone, Debug)]
+pub enum Interface {
+    /// η + iκ relative to the exterior, whose absolute index is `ext_eta`.
+    Conductor {
+        index: ConductorIndex,
+        ext_eta: f64,
+    },
+    /// Absolute interior and exterior indices, with the scattered-reflectance tables of both sides.
+    Dielectric {
+        int_ior: f64,
+        ext_ior: f64,
+        rho: Arc<[ReflectanceTable; 2]>,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct GaussianInterface {
+    pub interface: Interface,
+    pub surface: GaussianSurface,
+    /// σ²_min (m²) of the envelope.
+    pub sigma2_min_m2: f64,
+    pub specular_reflectance: Texture,
+    pub specular_transmittance: Texture,
+}
+
+/// Per-wavelength optics of one interaction, the light on the side of index `n_s`.
+#[derive(Clone, Copy, Debug)]
+struct Optics {
+    k0: f64,
+    /// Absolute index on the light's side.
+    n_s: f64,
+    /// Index of the other side relative to `n_s` (complex for conductors).
+    eta: Complex64,
+}
+
+fn k0(lambda_nm: f32) -> f64 {
+    TAU / (lambda_nm as f64 * 1e-9)
+}
+
+#[inline]
+fn flip(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, v.y, -v.z)
+}
+
+/// The proper rotation by π about x̂ (turns the frame to the other side, keeps handedness).
+#[inline]
+fn turn(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, -v.y, -v.z)
+}
+
+fn gaussian_2d(d: DVec2, std: f64) -> f64 {
+    let v = std * std;
+    (-0.5 * d.length_squared() / v).exp() / (TAU * v)
+}
+
+impl GaussianInterface {
+    fn is_dielectric(&self) -> bool {
+        matches!(self.interface, Interface::Dielectric { .. })
+    }
+
+    /// (index on the side z > 0 ⇔ `above`, index of the other side), absolute.
+    fn sides(&self, above: bool) -> (f64, f64) {
+        match &self.interface {
+            Interface::Conductor { ext_eta, .. } => (*ext_eta, f64::NAN),
+            Interface::Dielectric {
+                int_ior, ext_ior, ..
+            } => {
+                if above {
+                    (*ext_ior, *int_ior)
+                } else {
+                    (*int_ior, *ext_ior)
+                }
+            }
+        }
+    }
+
+    fn optics<const N: usize>(&self, wl: &SampledWavelengths<N>, above: bool) -> [Optics; N] {
+        let (n_s, n_o) = self.sides(above);
+        let ck = match &self.interface {
+            Interface::Conductor { index, .. } => Some(index.at(wl)),
+            Interface::Dielectric { .. } => None,
+        };
+        std::array::from_fn(|i| Optics {
+            k0: k0(wl.lambda(i)),
+            n_s,
+            eta: match &ck {
+                Some((e, k)) => Complex64::new(e[i] as f64, k[i] as f64),
+                None => Complex64::new(n_o / n_s, 0.0),
+            },
+        })
+    }
+
+    fn alpha(&self, o: &Optics, cos: f64) -> f64 {
+        alpha_direct(o.k0 * o.n_s, self.surface.q_m, cos)
+    }
+
+    fn w(&self) -> f64 {
+        self.surface.envelope_w(self.sigma2_min_m2)
+    }
+
+    /// Unpolarised Fresnel reflectance at `cos` for these optics.
+    fn fresnel(&self, o: &Optics, cos: f64) -> f64 {
+        if o.eta.im != 0.0 || !self.is_dielectric() {
+            conductor_reflectance(cos, o.eta.re, o.eta.im)
+        } else {
+            dielectric_reflectance(cos, o.eta.re).0
+        }
+    }
+
+    fn rho_table(&self, above: bool) -> Option<&ReflectanceTable> {
+        match &self.interface {
+            Interface::Dielectric { rho, .. } => Some(&rho[if above { 0 } else { 1 }]),
+            Interface::Conductor { .. } => None,
+        }
+    }
+
+    /// The smooth (scattered) envelope value for light from `s` to `r`, both local with s.z > 0 after
+    /// the side flip, without the specular factors.
+    fn lobe_scalar(&self, s: DVec3, r: DVec3, o: &Optics, above: bool) -> f64 {
+        if self.surface.q_m <= 0.0 || s.z <= 0.0 || r.z == 0.0 {
+            return 0.0;
+        }
+        let w = self.w();
+        let a = 1.0 - self.alpha(o, s.z);
+        let s_perp = s.truncate();
+        if r.z > 0.0 {
+            let std = w.sqrt() / (o.k0 * o.n_s);
+            let mass = isotropic_disk_mass(s_perp.length(), std);
+            if !(mass > 0.0) {
+                return 0.0;
+            }
+            let g = gaussian_2d(r.truncate() + s_perp, std) / mass;
+            let h = (s + r).normalize_or_zero();
+            a * g * self.fresnel(o, s.dot(h).abs())
+        } else {
+            let Some(table) = self.rho_table(above) else {
+                return 0.0;
+            };
+            let n_r = o.n_s * o.eta.re;
+            let std = w.sqrt() / (o.k0 * n_r);
+            let c = -s_perp * (o.n_s / n_r);
+            let mass = isotropic_disk_mass(c.length(), std);
+            if !(mass > 0.0) {
+                return 0.0;
+            }
+            let g = gaussian_2d(r.truncate() - c, std) / mass;
+            let rho = table.lookup(s.z, w.sqrt() / (o.k0 * o.n_s));
+            a * (1.0 - rho) * g
+        }
+    }
+
+    /// Maps (wi, wo) of the classical conventions to (ŝ, r̂) and the side flag; dielectric light from
+    /// below is flipped to the upper side.
+    fn physical(&self, wi: Vec3, wo: Vec3, mode: TransportMode) -> (DVec3, DVec3, bool) {
+        let (s, r) = match mode {
+            TransportMode::Radiance => (wo.as_dvec3(), wi.as_dvec3()),
+            TransportMode::Importance => (wi.as_dvec3(), wo.as_dvec3()),
+        };
+        if s.z < 0.0 && self.is_dielectric() {
+            (flip(s), flip(r), false)
+        } else {
+            (s, r, true)
+        }
+    }
+
+    fn spec<const N: usize>(&self, reflect: bool, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        if reflect {
+            self.specular_reflectance.eval(uv, wl)
+        } else {
+            self.specular_transmittance.eval(uv, wl)
+        }
+    }
+
+    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        let (s, r, above) = self.physical(wi, wo, ctx.mode);
+        if s.z <= 0.0 || (r.z <= 0.0 && !self.is_dielectric()) {
+            return SampledSpectrum::zero();
+        }
+        let opt = self.optics(ctx.wl, above);
+        let mut f = SampledSpectrum::zero();
+        for (i, o) in opt.iter().enumerate() {
+            f[i] = self.lobe_scalar(s, r, o, above) as f32;
+        }
+        f * self.spec(r.z > 0.0, ctx.uv, ctx.wl)
+    }
+
+    /// Lobe selection for a given `wi` (local, already on the upper side): (P(direct), P(scattered
+    /// reflection | scattered)), and the optics of `wi`'s side.
+    fn selection<const N: usize>(&self, wi: DVec3, above: bool, wl: &SampledWavelengths<N>) -> (f64, f64, [Optics; N]) {
+        let opt = self.optics(wl, above);
+        let p_direct = if self.surface.q_m <= 0.0 {
+            1.0
+        } else {
+            opt.iter().map(|o| self.alpha(o, wi.z)).sum::<f64>() / N as f64
+        };
+        let p_refl = match self.rho_table(above) {
+            Some(t) => t
+                .lookup(wi.z, self.w().sqrt() / (opt[0].k0 * opt[0].n_s))
+                .clamp(0.05, 0.95),
+            None => 1.0,
+        };
+        (p_direct, p_refl, opt)
+    }
+
+    /// The envelope sampler of the scattered lobe on the chosen side, for the hero wavelength.
+    fn sampler(&self, wi: DVec3, o: &Optics, reflect: bool) -> EnvelopeSampler {
+        let w = self.w();
+        if reflect {
+            let g = LobeGeometry::reflection(o.k0 * o.n_s, wi.truncate());
+            EnvelopeSampler::from_envelope(w, &g, false)
+        } else {
+            let g = LobeGeometry::transmission(o.k0, o.n_s, o.n_s * o.eta.re, wi.truncate());
+            EnvelopeSampler::from_envelope(w, &g, true)
+        }
+    }
+
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        let diel = self.is_dielectric();
+        if wi.z == 0.0 || (!diel && wi.z < 0.0) {
+            return None;
+        }
+        let above = wi.z > 0.0;
+        let w_up = if above { wi.as_dvec3() } else { flip(wi.as_dvec3()) };
+        let back = |v: DVec3| if above { v.as_vec3() } else { flip(v).as_vec3() };
+        let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
+        let u = u as f64;
+        if u < p_direct {
+            let ud = u / p_direct;
+            let cos = w_up.z;
+            if !diel {
+                let mut wt = SampledSpectrum::zero();
+                for (i, o) in opt.iter().enumerate() {
+                    wt[i] = (self.alpha(o, cos) * self.fresnel(o, cos) / p_direct) as f32;
+                }
+                let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
+                let flags = BsdfFlags::REFLECTION;
+                return BsdfSample::delta(mirror(wi), wt, p_direct as f32, flags, 1.0);
+            }
+            let eta = opt[0].eta.re;
+            let (f, cos_t) = dielectric_reflectance(cos, eta);
+            if ud < f {
+                let mut wt = SampledSpectrum::zero();
+                for (i, o) in opt.iter().enumerate() {
+                    wt[i] = (self.alpha(o, cos) / p_direct) as f32;
+                }
+                let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
+                let pdf = (p_direct * f) as f32;
+                return BsdfSample::delta(mirror(wi), wt, pdf, BsdfFlags::REFLECTION, 1.0);
+            }
+            let wo_up = DVec3::new(-w_up.x / eta, -w_up.y / eta, cos_t);
+            // α belongs to the light's side: wo's (the far side) for radiance, wi's for importance.
+            let far = self.optics(ctx.wl, !above);
+            let mut wt = SampledSpectrum::zero();
+            for i in 0..N {
+                let a = match ctx.mode {
+                    TransportMode::Radiance => self.alpha(&far[i], cos_t.abs()),
+                    TransportMode::Importance => self.alpha(&opt[i], cos),
+                };
+                wt[i] = (a / p_direct) as f32;
+            }
+            let eta_t = eta as f32;
+            let wt = wt
+                * self.specular_transmittance.eval(ctx.uv, ctx.wl)
+                * refraction_scale(ctx.mode, eta_t);
+            let pdf = (p_direct * (1.0 - f)) as f32;
+            return BsdfSample::delta(back(wo_up), wt, pdf, BsdfFlags::TRANSMISSION, eta_t);
+        }
+        let us = (u - p_direct) / (1.0 - p_direct);
+        let reflect = us < p_refl;
+        let ds = self.sampler(w_up, &opt[0], reflect).sample(u2.as_dvec2())?;
+        let wo = back(ds.dir);
+        let f = self.eval(wi, wo, ctx);
+        let pdf = self.pdf(wi, wo, ctx);
+        let (flags, eta) = if reflect {
+            (BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0)
+        } else {
+            (BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY, opt[0].eta.re as f32)
+        };
+        (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, eta))
+    }
+
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        let diel = self.is_dielectric();
+        if wi.z == 0.0 || (!diel && (wi.z < 0.0 || wo.z <= 0.0)) || self.surface.q_m <= 0.0 {
+            return 0.0;
+        }
+        let above = wi.z > 0.0;
+        let (w_up, o_up) = if above {
+            (wi.as_dvec3(), wo.as_dvec3())
+        } else {
+            (flip(wi.as_dvec3()), flip(wo.as_dvec3()))
+        };
+        let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
+        let reflect = o_up.z > 0.0;
+        let p_side = if reflect { p_refl } else { 1.0 - p_refl };
+        let p = (1.0 - p_direct) * p_side * self.sampler(w_up, &opt[0], reflect).pdf(o_up);
+        if p.is_finite() {
+            p as f32
+        } else {
+            0.0
+        }
+    }
+
+    pub fn flags(&self) -> BsdfFlags {
+        let mut f = BsdfFlags::REFLECTION | BsdfFlags::DELTA;
+        if self.is_dielectric() {
+            f = f | BsdfFlags::TRANSMISSION;
+        }
+        if self.surface.q_m > 0.0 {
+            f = f | BsdfFlags::GLOSSY;
+        }
+        f
+    }
+
+    /// The physical scalar value (see [`super::WaveBsdf::eval_scalar`]).
+    pub fn eval_scalar<const N: usize>(
+        &self,
+        to_light: Vec3,
+        to_sensor: Vec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let (s, r, above) = self.physical(to_sensor, to_light, TransportMode::Radiance);
+        if s.z <= 0.0 || r.z == 0.0 || (r.z < 0.0 && !self.is_dielectric()) {
+            return SampledSpectrum::zero();
+        }
+        let opt = self.optics(ctx.wl, above);
+        let reflect = r.z > 0.0;
+        let mut f = SampledSpectrum::zero();
+        for (i, o) in opt.iter().enumerate() {
+            let v = if delta {
+                let a = self.alpha(o, s.z);
+                let fr = self.fresnel(o, s.z);
+                if reflect {
+                    a * fr / r.z
+                } else {
+                    a * (1.0 - fr) * o.eta.re * o.eta.re / r.z.abs()
+                }
+            } else {
+                self.lobe_scalar(s, r, o, above)
+            };
+            f[i] = if v.is_finite() { v.max(0.0) as f32 } else { 0.0 };
+        }
+        f * self.spec(reflect, ctx.uv, ctx.wl)
+    }
+
+    /// The full evaluation (see [`super::WaveBsdf::scatter_beams`]).
+    pub fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) {
+        let diel = self.is_dielectric();
+        let above = s.z > 0.0;
+        if s.z == 0.0 || r.z == 0.0 || (!diel && (!above || r.z < 0.0)) {
+            beams.iter_mut().for_each(darken);
+            return;
+        }
+        // Light from below a dielectric: turn the frame by π about x̂ (proper), so ŝ is above.
+        let t = |v: DVec3| if above { v } else { turn(v) };
+        let (s, r) = (t(s), t(r));
+        let reflect = r.z > 0.0;
+        let opt = self.optics(ctx.wl, above);
+        let spec = self.spec(reflect, ctx.uv, ctx.wl);
+        for (i, b) in beams.iter_mut().enumerate() {
+            b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
+            let ok = if delta {
+                self.scatter_direct(b, s, r, &opt[i], reflect)
+            } else {
+                self.scatter_lobe(b, s, r, &opt[i], reflect, above)
+            };
+            if ok {
+                super::scale_beam(b, spec[i] as f64);
+            } else {
+                darken(b);
+            }
+            b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
+        }
+    }
+
+    fn fresnel_at(&self, o: &Optics, cos: f64) -> Fresnel {
+        Fresnel::new(cos, 1.0, o.eta)
+    }
+
+    /// The delta lobes: α·M_F(ϑi) in the s/p frames, over |cos θo|.
+    fn scatter_direct(&self, b: &mut Beam, s: DVec3, r: DVec3, o: &Optics, reflect: bool) -> bool {
+        let fr = self.fresnel_at(o, s.z);
+        let m = if reflect {
+            fr.reflection_mueller()
+        } else {
+            fr.transmission_mueller().scale(radiance_scale(1.0, o.eta.re))
+        };
+        let k = self.alpha(o, s.z) / r.z.abs();
+        let ev = Event::new(b, s, r);
+        let out = m.scale(k).apply(ev.incident_stokes(b));
+        ev.finish(b, out, glam::DMat2::IDENTITY, glam::DMat2::IDENTITY);
+        b.radiance().is_finite()
+    }
+
+    /// The Fresnel Mueller matrix about the wave half-vector for light from `s` into `r` (s/p frames),
+    /// unnormalised (reflection or transmission).
+    fn half_vector_mueller(&self, s: DVec3, r: DVec3, o: &Optics) -> Mueller {
+        if r.z > 0.0 {
+            let h = (s + r).normalize_or_zero();
+            self.fresnel_at(o, s.dot(h).abs()).reflection_mueller()
+        } else {
+            let h = -(s + r * o.eta.re);
+            let h = if h.z < 0.0 { -h } else { h }.normalize_or_zero();
+            self.fresnel_at(o, s.dot(h).abs()).transmission_mueller()
+        }
+    }
+
+    /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
+    fn scatter_lobe(&self, b: &mut Beam, s: DVec3, r: DVec3, o: &Optics, reflect: bool, above: bool) -> bool {
+        if self.surface.q_m <= 0.0 {
+            return false;
+        }
+        let n_r = if reflect { o.n_s } else { o.n_s * o.eta.re };
+        let geom = if reflect {
+            LobeGeometry::reflection(o.k0 * o.n_s, s.truncate())
+        } else {
+            LobeGeometry::transmission(o.k0, o.n_s, n_r, s.truncate())
+        };
+        let bracket = self
+            .surface
+            .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
+        let ev = Event::new(b, s, r);
+        let m_h = self.half_vector_mueller(s, r, o);
+        let m = if reflect {
+            m_h
+        } else {
+            // Energy (1 − ρ_R), polarisation of the normalised transmission matrix.
+            let xi = xi_inverse_in_matter(&b.shape_matrix_inverse(Component::Half), &b.frame, &Frame::IDENTITY);
+            let sm = self.surface.s_matrix(&xi);
+            let std = sm.determinant().max(0.0).sqrt().sqrt() / (o.k0 * o.n_s);
+            let rho = self.rho_table(above).map_or(0.0, |t| t.lookup(s.z, std));
+            let t = m_h.m(0, 0);
+            if !(t > 0.0) {
+                return false;
+            }
+            m_h.scale((1.0 - rho) / t)
+        };
+        let a = 1.0 - self.alpha(o, s.z);
+        let out = m.scale(a).apply(bracket.rotated(ev.phi));
+        let sh = scatter_from_pbsdf(
+            b.theta_x,
+            b.theta_y,
+            &m_h,
+            Some(ev.phi),
+            |rho| {
+                let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
+                self.half_vector_mueller(s, rr, o).scale(rr.z.abs())
+            },
+            HESSIAN_STEP,
+        );
+        ev.finish(b, out, sh.u_x, sh.u_y);
+        b.radiance().is_finite()
+    }
+
+    pub fn model_name(&self) -> &'static str {
+        match (&self.interface, self.surface.q_m > 0.0) {
+            (Interface::Conductor { .. }, true) => "gaussian conductor",
+            (Interface::Conductor { .. }, false) => "smooth conductor",
+            (Interface::Dielectric { .. }, true) => "gaussian dielectric",
+            (Interface::Dielectric { .. }, false) => "smooth dielectric",
+        }
+    }
+}
+
+/// ρ_R(cos ϑi, std): the hemispherical reflectance of the scattered reflection lobe (an isotropic
+/// Gaussian of standard deviation `std` in r̂⊥ about the mirror direction, renormalised over the disk,
+/// times the unpolarised Fresnel reflectance about the half-vector) of one side of a dielectric.
+#[derive(Clone, Debug)]
+pub struct ReflectanceTable {
+    /// Relative index of the far side.
+    pub eta: f64,
+    v: Vec<f64>,
+}
+
+const RHO_COS: usize = 33;
+const RHO_LN_MIN: f64 = -6.907_755_278_982_137; // ln 1e-3
+const RHO_LN_STEP: f64 = 0.25;
+const RHO_STD: usize = 57; // to ln 1e3
+
+impl ReflectanceTable {
+    /// Tabulates ρ_R for relative index `eta` (far side over light side).
+    pub fn new(eta: f64) -> Self {
+        let mut v = Vec::with_capacity(RHO_COS * RHO_STD);
+        for j in 0..RHO_STD {
+            let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
+            for i in 0..RHO_COS {
+                let cos = i as f64 / (RHO_COS - 1) as f64;
+                v.push(Self::integrate(eta, cos, std));
+            }
+        }
+        ReflectanceTable { eta, v }
+    }
+
+    /// ∫ N(r⊥; −ŝ⊥, std²) F(ĥ) over the disk / the disk mass, by Gauss–Legendre × trapezoid in polar
+    /// coordinates about the lobe centre (narrow lobes) or the disk centre (wide ones).
+    pub fn integrate(eta: f64, cos: f64, std: f64) -> f64 {
+        let cos = cos.clamp(1e-6, 1.0);
+        let s = DVec3::new((1.0 - cos * cos).sqrt(), 0.0, cos);
+        let c = -s.truncate();
+        let narrow = 6.0 * std < 1.0;
+        let (origin, radius) = if narrow { (c, 6.0 * std) } else { (DVec2::ZERO, 1.0) };
+        const ANGLES: usize = 64;
+        let ring = |rad: f64, with_f: bool| {
+            let mut sum = 0.0;
+            for a in 0..ANGLES {
+                let (sn, cs) = (TAU * (a as f64 + 0.5) / ANGLES as f64).sin_cos();
+                let p = origin + DVec2::new(cs, sn) * rad;
+                if p.length_squared() >= 1.0 {
+                    continue;
+                }
+                let g = gaussian_2d(p - c, std) * rad;
+                sum += if with_f {
+                    let r = DVec3::new(p.x, p.y, (1.0 - p.length_squared()).sqrt());
+                    let h = (s + r).normalize_or_zero();
+                    g * dielectric_reflectance(s.dot(h).abs(), eta).0
+                } else {
+                    g
+                };
+            }
+            sum
+        };
+        let num = gauss_legendre(0.0, radius, 48, |rad| ring(rad, true));
+        let den = gauss_legendre(0.0, radius, 48, |rad| ring(rad, false));
+        if den > 0.0 {
+            (num / den).clamp(0.0, 1.0)
+        } else {
+            dielectric_reflectance(cos, eta).0
+        }
+    }
+
+    /// Bilinear lookup (clamped to the table's range).
+    pub fn lookup(&self, cos: f64, std: f64) -> f64 {
+        let fx = (cos.clamp(0.0, 1.0) * (RHO_COS - 1) as f64).min((RHO_COS - 1) as f64 - 1e-9);
+        let ln = if std > 0.0 { std.ln() } else { RHO_LN_MIN };
+        let fy = ((ln - RHO_LN_MIN) / RHO_LN_STEP).clamp(0.0, (RHO_STD - 1) as f64 - 1e-9);
+        let (i, j) = (fx as usize, fy as usize);
+        let (tx, ty) = (fx - i as f64, fy - j as f64);
+        let at = |j: usize, i: usize| self.v[j * RHO_COS + i];
+        let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
+        let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
+        a * (1.0 - ty) + b * ty
+    }
+}

@@ -1,0 +1,80 @@
+//! A classical lobe under `bdpt_plt`: unpolarised, incoherent scattering. The envelope *is* the
+//! classical BSDF (`phong`, `ward`, `roughdiffuse`, `difftrans`, ...), and a beam leaves unpolarised
+//! with S₀ = f·S₀(incident) (an ideal depolariser with the classical lobe's f), its shape matrices only
+//! re-expressed in the outgoing frame (U = I). Delta lobes of the classical BSDF are found by probing
+//! its sampler: the delta that sends r̂ to ŝ gives its value R/|cos θo|.
+
+use super::apply::Event;
+use super::{darken, WaveContext};
+use crate::{Bsdf, BsdfContext, BsdfSample};
+use glam::{DMat2, DVec3, Vec2, Vec3};
+use plt_beam::{Beam, Stokes};
+use plt_spectrum::SampledSpectrum;
+
+#[derive(Clone, Debug)]
+pub struct Incoherent {
+    pub bsdf: Bsdf,
+}
+
+impl Incoherent {
+    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        self.bsdf.eval(wi, wo, ctx)
+    }
+
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        self.bsdf.sample(wi, u, u2, ctx)
+    }
+
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        self.bsdf.pdf(wi, wo, ctx)
+    }
+
+    /// The physical value for light from ŝ to r̂: the classical radiance-mode f(wi = r̂, wo = ŝ).
+    pub fn eval_forward<const N: usize>(
+        &self,
+        to_light: Vec3,
+        to_sensor: Vec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let bctx = ctx.bsdf();
+        if !delta {
+            return self.bsdf.eval(to_sensor, to_light, &bctx);
+        }
+        // Probe the lobe choices of the classical sampler for the delta that maps r̂ to ŝ.
+        for u in [0.0, 0.25, 0.5, 0.75, 0.999_999] {
+            if let Some(s) = self.bsdf.sample(to_sensor, u, Vec2::splat(0.5), &bctx) {
+                if s.delta && (s.wo - to_light).length_squared() < 1e-6 {
+                    return s.f;
+                }
+            }
+        }
+        SampledSpectrum::zero()
+    }
+
+    pub fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) {
+        let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
+        for (i, b) in beams.iter_mut().enumerate() {
+            if !(f[i] > 0.0) {
+                darken(b);
+                continue;
+            }
+            let ev = Event::new(b, s, r);
+            let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
+            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        }
+    }
+}

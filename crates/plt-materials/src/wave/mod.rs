@@ -1,0 +1,261 @@
+//! Wave BSDFs: the materials of `bdpt_plt` (plt-spec §4–§6), built from the same `<bsdf>` elements as
+//! the classical ones, so that a scene does not change when its integrator does.
+//!
+//! # The interface
+//! Per wavelength a [`WaveBsdf`] offers
+//! 1. the scalar, maximally incoherent **envelope** (plt-spec §4, Eqs. 23–24: the incident coherence
+//!    replaced by σ²_min I): [`WaveBsdf::eval`], [`WaveBsdf::sample`], [`WaveBsdf::pdf`] with exactly the
+//!    classical [`crate::Bsdf`] conventions (local frame, `wi` toward the previous vertex, `f` without the
+//!    cosine, [`crate::TransportMode`]), usable from either end of a path, so that the bdpt subpath
+//!    machinery runs on it unchanged; `plt chi2` tests it like any BSDF;
+//! 2. the **full evaluation** on beams travelling from the light, [`WaveBsdf::scatter_beams`]: the
+//!    scattered Stokes radiance through the Mueller pBSDF in the right frames, and the scattered shape
+//!    matrices (Eq. 20 with the frame rule θ′ = Rᵀθ R), everything the forward walk of
+//!    [`state::LightState`] needs to continue the beam;
+//! 3. its scalar counterpart [`WaveBsdf::eval_scalar`] for the radiometric state.
+//!
+//! Envelope and full evaluation are physical values of light going from ŝ (toward the light) to r̂
+//! (toward the sensor). The envelope maps (`wi`, `wo`) to (ŝ, r̂) by the transport mode: radiance
+//! (camera subpaths) ŝ = `wo`, importance (light subpaths) ŝ = `wi`. Diffraction is not reciprocal
+//! (plt-spec §7), so both orders matter.
+//!
+//! # Frames and angles (every plugin)
+//! Angles and axes on a surface are given in its **shading frame**: x̂ = the normalised ∂p/∂u (for a
+//! `rectangle`, the shape's local +x), ẑ = the shading normal, ŷ = ẑ × x̂ (right-handed). `theta` turns
+//! from x̂ toward ŷ. The frame is geometric: it is never flipped toward the side the light comes from
+//! (two-sided materials turn it by π about x̂, a proper rotation, so Stokes handedness survives). The f32
+//! shading frame of the integrators relates to plt-beam's f64 frames by [`crate::Frame::to_beam`]
+//! (s → x̂, t → ŷ, n → ẑ, re-orthonormalised in f64); integrators must build it with
+//! [`crate::Frame::from_normal_tangent`] for wave materials.
+//!
+//! # Delta lobes
+//! Mirror, Snell and pass-through lobes are Dirac deltas. As for a classical delta
+//! [`crate::BsdfSample`], their value in `scatter_beams`/`eval_scalar` (with `delta = true`) is
+//! `R/|cos θo|`, R the lobe's reflectance (Mueller matrix for beams), so that the integrator's
+//! `|cos θo|/pdf` with pdf = the lobe's selection probability gives the sample weight.
+//!
+//! # Plugins and the mapping of classical BSDFs
+//! See [`build_wave_bsdf`] and [`describe`]: `conductor`/`dielectric` (with `q`, `sigma2`) are
+//! Gaussian rough surfaces ([`gaussian`]); rough conductors and dielectrics map to Gaussian surfaces
+//! whose lobe matches the microfacet width at 550 nm; `diffuse` is the ideal depolariser
+//! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); wrappers wrap their wave
+//! children ([`wrappers`]); the other classical lobes scatter as unpolarised, incoherent light
+//! ([`incoherent`]).
+
+pub mod apply;
+pub mod build;
+pub mod depolariser;
+pub mod disk_table;
+pub mod gaussian;
+pub mod incoherent;
+pub mod sheet;
+pub mod state;
+pub mod wrappers;
+
+#[cfg(test)]
+mod tests;
+
+pub use build::{build_wave_bsdf, describe, WaveSettings};
+pub use state::{Coherence, Coherent, LightState, Radiometric, WaveVertex};
+
+use crate::{BsdfContext, BsdfFlags, BsdfSample};
+use glam::{DVec3, Vec2, Vec3};
+use plt_beam::Beam;
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// What the full evaluation needs besides the directions: texture coordinates and wavelengths.
+#[derive(Clone, Copy, Debug)]
+pub struct WaveContext<'a, const N: usize> {
+    pub uv: Vec2,
+    pub wl: &'a SampledWavelengths<N>,
+}
+
+impl<'a, const N: usize> WaveContext<'a, N> {
+    pub fn new(uv: Vec2, wl: &'a SampledWavelengths<N>) -> Self {
+        WaveContext { uv, wl }
+    }
+
+    /// The classical context at the same point (radiance mode).
+    pub fn bsdf(&self) -> BsdfContext<'a, N> {
+        BsdfContext::new(self.uv, self.wl)
+    }
+}
+
+/// A render-time wave BSDF (closed enum, `match` dispatch).
+#[derive(Clone, Debug)]
+pub enum WaveBsdf {
+    /// `diffuse`: Lambertian ideal depolariser.
+    Depolariser(depolariser::Depolariser),
+    /// `conductor`, `dielectric` (and the mapped rough ones): Gaussian rough surfaces.
+    Gaussian(Box<gaussian::GaussianInterface>),
+    /// `polarizer`, `retarder`: thin sheets transmitting straight through.
+    Sheet(crate::bsdf::sheet::Sheet),
+    /// `null`: invisible.
+    Null,
+    /// A classical lobe scattering unpolarised, incoherent light (phong, ward, roughdiffuse, ...).
+    Incoherent(incoherent::Incoherent),
+    /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, plastics: wrappers of wave children.
+    Wrapper(Box<wrappers::Wrapper>),
+}
+
+impl WaveBsdf {
+    /// Envelope `f(wi, wo)` without the cosine (classical conventions, see the module doc).
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            WaveBsdf::Depolariser(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Gaussian(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Sheet(_) | WaveBsdf::Null => SampledSpectrum::zero(),
+            WaveBsdf::Incoherent(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
+        }
+    }
+
+    /// Samples the envelope: `u` picks a lobe, `u2` the direction.
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        match self {
+            WaveBsdf::Depolariser(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::Gaussian(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::Sheet(b) => b.wave_sample(wi),
+            WaveBsdf::Null => BsdfSample::delta(
+                -wi,
+                SampledSpectrum::splat(1.0),
+                1.0,
+                BsdfFlags::NULL | BsdfFlags::TRANSMISSION,
+                1.0,
+            ),
+            WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
+        }
+    }
+
+    /// Density of the non-delta part of [`WaveBsdf::sample`].
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        match self {
+            WaveBsdf::Depolariser(b) => b.pdf(wi, wo),
+            WaveBsdf::Gaussian(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
+            WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
+        }
+    }
+
+    /// The union of the lobes' flags.
+    pub fn flags(&self) -> BsdfFlags {
+        match self {
+            WaveBsdf::Depolariser(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
+            WaveBsdf::Gaussian(b) => b.flags(),
+            WaveBsdf::Sheet(_) | WaveBsdf::Null => {
+                BsdfFlags::NULL | BsdfFlags::TRANSMISSION | BsdfFlags::DELTA
+            }
+            WaveBsdf::Incoherent(b) => b.bsdf.flags(),
+            WaveBsdf::Wrapper(b) => b.flags(),
+        }
+    }
+
+    /// The scalar forward value (ŝ = `to_light`, r̂ = `to_sensor`, local frame) for unpolarised,
+    /// maximally incoherent light: the radiometric state's scattering factor. `delta` selects the delta
+    /// lobes (value R/|cos θo|) instead of the smooth ones.
+    pub fn eval_scalar<const N: usize>(
+        &self,
+        to_light: Vec3,
+        to_sensor: Vec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            WaveBsdf::Depolariser(b) => {
+                if delta {
+                    SampledSpectrum::zero()
+                } else {
+                    b.eval_forward(to_light, to_sensor, ctx)
+                }
+            }
+            WaveBsdf::Gaussian(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+            WaveBsdf::Sheet(b) => b.eval_scalar(to_light, to_sensor, delta),
+            WaveBsdf::Null => pass_through_scalar(to_light, to_sensor, delta),
+            WaveBsdf::Incoherent(b) => b.eval_forward(to_light, to_sensor, delta, ctx),
+            WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+        }
+    }
+
+    /// The full evaluation: each beam (local matter frame, travelling along −ŝ) is replaced by the
+    /// scattered beam leaving along r̂: its Stokes vector is f applied to the incident one (f without
+    /// the cosine; R/|cos θo| for `delta`), in the outgoing s/p frame (x̂ = s), with the scattered shape
+    /// matrices; r (cumulative) and σzz are kept. Beams are dark afterwards when nothing scatters.
+    pub fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        to_light: DVec3,
+        to_sensor: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) {
+        match self {
+            WaveBsdf::Depolariser(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Gaussian(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Sheet(b) => b.scatter_beams(beams, to_light, to_sensor, delta),
+            WaveBsdf::Null => {
+                let k = pass_through_scalar::<N>(to_light.as_vec3(), to_sensor.as_vec3(), delta);
+                for (i, b) in beams.iter_mut().enumerate() {
+                    scale_beam(b, k[i] as f64);
+                }
+            }
+            WaveBsdf::Incoherent(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+        }
+    }
+
+    /// The XML `type` this wave BSDF models, for logs.
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            WaveBsdf::Depolariser(_) => "ideal depolariser",
+            WaveBsdf::Gaussian(b) => b.model_name(),
+            WaveBsdf::Sheet(b) => b.model_name(),
+            WaveBsdf::Null => "null",
+            WaveBsdf::Incoherent(_) => "incoherent classical lobe",
+            WaveBsdf::Wrapper(b) => b.model_name(),
+        }
+    }
+}
+
+/// A straight pass-through (`to_sensor = −to_light`) as a delta of weight 1: 1/|cos θo|.
+pub(crate) fn pass_through_scalar<const N: usize>(
+    to_light: Vec3,
+    to_sensor: Vec3,
+    delta: bool,
+) -> SampledSpectrum<N> {
+    let c = to_sensor.z.abs();
+    if delta && c > 0.0 && (to_light + to_sensor).length_squared() < 1e-6 {
+        SampledSpectrum::splat(1.0 / c)
+    } else {
+        SampledSpectrum::zero()
+    }
+}
+
+/// Multiplies a beam's Stokes vector by `k` (≥ 0; NaN or negative gives a dark beam).
+#[inline]
+pub(crate) fn scale_beam(b: &mut Beam, k: f64) {
+    let k = if k > 0.0 && k.is_finite() { k } else { 0.0 };
+    b.lx *= k;
+    b.ly *= k;
+}
+
+/// Sets a beam dark (nothing scattered).
+#[inline]
+pub(crate) fn darken(b: &mut Beam) {
+    b.lx = 0.0;
+    b.ly = 0.0;
+    b.chi = 0.0;
+    b.varsigma = 0.0;
+}

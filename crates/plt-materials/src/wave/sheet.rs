@@ -1,0 +1,80 @@
+//! `polarizer` and `retarder` under `bdpt_plt` (see [`crate::bsdf::sheet`] for the plugins): a beam
+//! passing straight through is re-expressed in the sheet's frame for its direction of travel d̂ (ẑ = d̂,
+//! x̂ = the shading x̂), the axis angle is measured there from the shading-frame axis
+//! a = cos θ x̂ + sin θ ŷ (so light crossing from the back sees the mirrored angle, as a physical sheet
+//! does), and the Mueller matrix of the sheet is applied. Shape matrices only change frame (U = I).
+
+use super::apply::Event;
+use super::{darken, pass_through_scalar};
+use crate::bsdf::sheet::{Sheet, SheetKind};
+use crate::{BsdfFlags, BsdfSample};
+use glam::{DMat2, DVec3, Vec3};
+use plt_beam::{Beam, Frame, Mueller};
+use plt_spectrum::SampledSpectrum;
+
+impl Sheet {
+    /// The envelope's only lobe: straight through, weight ½ (polariser) or 1 (retarder).
+    pub(crate) fn wave_sample<const N: usize>(&self, wi: Vec3) -> Option<BsdfSample<N>> {
+        let t = SampledSpectrum::splat(self.unpolarised_transmission());
+        BsdfSample::delta(
+            -wi,
+            t,
+            1.0,
+            BsdfFlags::NULL | BsdfFlags::TRANSMISSION,
+            1.0,
+        )
+    }
+
+    pub(crate) fn eval_scalar<const N: usize>(
+        &self,
+        to_light: Vec3,
+        to_sensor: Vec3,
+        delta: bool,
+    ) -> SampledSpectrum<N> {
+        pass_through_scalar::<N>(to_light, to_sensor, delta) * self.unpolarised_transmission()
+    }
+
+    /// The sheet's Mueller matrix for light travelling along `d` (local frame), in the frame
+    /// `Frame::from_z_x(d, x̂)`.
+    pub fn mueller_along(&self, d: DVec3) -> (Mueller, Frame) {
+        let f = Frame::from_z_x(d, DVec3::X);
+        let (sn, cs) = self.theta_rad.sin_cos();
+        let a = DVec3::new(cs, sn, 0.0);
+        let theta = a.dot(f.y).atan2(a.dot(f.x));
+        let m = match self.kind {
+            SheetKind::Polarizer => Mueller::linear_polariser(theta),
+            SheetKind::Retarder { delta_rad } => Mueller::retarder(theta, delta_rad),
+        };
+        (m, f)
+    }
+
+    pub(crate) fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+    ) {
+        let c = r.z.abs();
+        if !delta || !(c > 0.0) || (s + r).length_squared() > 1e-6 {
+            beams.iter_mut().for_each(darken);
+            return;
+        }
+        let (m, f) = self.mueller_along(r);
+        for b in beams.iter_mut() {
+            // Straight through: the "s/p frames" are the sheet frame itself.
+            let phi = b.frame.rotation_angle_to(&f);
+            let ev = Event { fi: f, fo: f, phi };
+            let out = m.apply(ev.incident_stokes(b));
+            let out = plt_beam::Stokes(out.0 / c);
+            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        }
+    }
+
+    pub(crate) fn model_name(&self) -> &'static str {
+        match self.kind {
+            SheetKind::Polarizer => "ideal linear polariser",
+            SheetKind::Retarder { .. } => "linear retarder",
+        }
+    }
+}

@@ -1,0 +1,245 @@
+//! The light state: what a path carries from the light to the sensor, as a type parameter of the
+//! integrators (architecture: "light state as a type parameter").
+//!
+//! `bdpt_plt` samples both subpaths with the scalar envelopes and then *solves* each connected path
+//! forwards, from the emitter to the sensor (plt-spec §7): the state is emitted, propagated over each
+//! segment, scattered at each vertex and finally detected. The steps are the same for every model;
+//! what the state holds is not:
+//!
+//! | state | per wavelength | scatter | cost |
+//! |---|---|---|---|
+//! | [`Radiometric`] | radiance | the wave BSDF's scalar, maximally incoherent value | one multiply |
+//! | [`Coherent`] | a [`Beam`]: Stokes in its frame, θx, θy, r, σzz | the full wave BSDF (Stokes through the Mueller pBSDF, shape matrices by Eq. 20) | ≈ 1–10 µs |
+//!
+//! A state is mutated in place (`&mut self`): a [`Coherent`] of 16 beams is 3 KiB, so integrators keep
+//! one per thread in their scratch and never pass it by value per vertex. Nothing here allocates.
+//!
+//! Units: distances in metres (the integrator multiplies scene distances by its `sceneUnit`), angles in
+//! radians, directions in world space. Scattering takes the vertex's shading frame
+//! ([`WaveVertex::frame`], plt-beam's `f64` frame built from the `f32` shading frame by
+//! [`crate::Frame::to_beam`]) and the two directions at the vertex: `to_light` (ŝ, toward the previous
+//! vertex on the light side) and `to_sensor` (r̂, the scattered direction).
+
+use super::{WaveBsdf, WaveContext};
+use glam::DVec3;
+use plt_beam::{Beam, Frame as BeamFrame, Mueller, Stokes};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// How an emitter's light starts (plt-spec §3): a small radiator of area `A` into solid angle `Ω`, or a
+/// distant source of area `source_area` at `distance`. Only the shape matrices depend on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Coherence {
+    /// Area and point emitters: θ = (2πΩ/A) I, r = 0.
+    Radiator { area_m2: f64, omega_sr: f64 },
+    /// Directional, envmap, sun, sky: θ = ((2π)²/source_area) I, r = distance.
+    Distant {
+        distance_m: f64,
+        source_area_m2: f64,
+    },
+}
+
+impl Default for Coherence {
+    fn default() -> Self {
+        Coherence::Radiator {
+            area_m2: plt_beam::beam::DEFAULT_AREA_M2,
+            omega_sr: plt_beam::beam::DEFAULT_OMEGA_SR,
+        }
+    }
+}
+
+/// A scattering vertex as the forward walk sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct WaveVertex {
+    /// The shading frame (x̂ = normalised ∂p/∂u, ẑ = shading normal), world space.
+    pub frame: BeamFrame,
+    /// Unit direction toward the light side (ŝ), world space.
+    pub to_light: DVec3,
+    /// Unit scattered direction toward the sensor side (r̂), world space.
+    pub to_sensor: DVec3,
+    /// The sampled lobe was a Dirac delta (mirror, Snell, pass-through): the delta's value is applied
+    /// as f·|cos θo| = its weight, exactly like a classical delta [`crate::BsdfSample`].
+    pub delta: bool,
+}
+
+/// The forward light state; see the module documentation.
+pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
+    /// The model's name ("radiometric", "coherent"), for logs and statistics.
+    const NAME: &'static str;
+
+    /// A dark state at the given wavelengths (allocate once per thread, then [`LightState::emit`]).
+    fn new(wl: &SampledWavelengths<N>) -> Self;
+
+    /// Starts the walk at an emitter: unpolarised radiance `le` leaving along `dir` (world, unit).
+    fn emit(
+        &mut self,
+        wl: &SampledWavelengths<N>,
+        le: &SampledSpectrum<N>,
+        dir: DVec3,
+        coherence: Coherence,
+    );
+
+    /// Free propagation over `distance_m` metres in a medium of index `eta` (radiance is constant).
+    fn propagate(&mut self, distance_m: f64, eta: f64);
+
+    /// Scatters through `bsdf` at `v`: the state becomes f·(state), f without the cosine (the
+    /// integrator applies cosines, pdfs and MIS through [`LightState::scale`]).
+    fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
+
+    /// Multiplies by a model-independent factor per wavelength (cos/pdf, MIS weight, roulette).
+    fn scale(&mut self, k: &SampledSpectrum<N>);
+
+    /// What the sensor records: S₀ per wavelength after an optional ideal linear analyser at angle
+    /// `analyser` (radians, in the frame `sensor_frame` whose ẑ is the arriving direction).
+    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N>;
+}
+
+/// Classical spectral radiance: one value per wavelength; scattering multiplies by the wave BSDF's
+/// scalar, unpolarised, maximally incoherent value ([`WaveBsdf::eval_scalar`]). An analyser transmits
+/// ½ of unpolarised light.
+#[derive(Clone, Copy, Debug)]
+pub struct Radiometric<const N: usize>(pub SampledSpectrum<N>);
+
+impl<const N: usize> LightState<N> for Radiometric<N> {
+    const NAME: &'static str = "radiometric";
+
+    fn new(_wl: &SampledWavelengths<N>) -> Self {
+        Radiometric(SampledSpectrum::zero())
+    }
+
+    #[inline]
+    fn emit(&mut self, _: &SampledWavelengths<N>, le: &SampledSpectrum<N>, _: DVec3, _: Coherence) {
+        self.0 = *le;
+    }
+
+    #[inline]
+    fn propagate(&mut self, _distance_m: f64, _eta: f64) {}
+
+    #[inline]
+    fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
+        let s = v.frame.to_local(v.to_light).as_vec3();
+        let r = v.frame.to_local(v.to_sensor).as_vec3();
+        self.0 = self.0 * bsdf.eval_scalar(s, r, v.delta, ctx);
+    }
+
+    #[inline]
+    fn scale(&mut self, k: &SampledSpectrum<N>) {
+        self.0 = self.0 * *k;
+    }
+
+    #[inline]
+    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+        match analyser {
+            Some(_) => self.0 * 0.5,
+            None => self.0,
+        }
+    }
+}
+
+/// Partially coherent, polarised light: one [`Beam`] per wavelength (world-space frames).
+#[derive(Clone, Debug)]
+pub struct Coherent<const N: usize> {
+    pub beams: [Beam; N],
+}
+
+impl<const N: usize> LightState<N> for Coherent<N> {
+    const NAME: &'static str = "coherent";
+
+    fn new(wl: &SampledWavelengths<N>) -> Self {
+        let beams = std::array::from_fn(|i| {
+            Beam::emitted(
+                wl.lambda(i) as f64 * 1e-9,
+                0.0,
+                BeamFrame::default(),
+                0.0,
+                0.0,
+            )
+        });
+        Coherent { beams }
+    }
+
+    fn emit(
+        &mut self,
+        wl: &SampledWavelengths<N>,
+        le: &SampledSpectrum<N>,
+        dir: DVec3,
+        coherence: Coherence,
+    ) {
+        let frame = BeamFrame::from_z(dir);
+        for (i, b) in self.beams.iter_mut().enumerate() {
+            let lambda = wl.lambda(i) as f64 * 1e-9;
+            let l = le[i] as f64;
+            *b = match coherence {
+                Coherence::Radiator { area_m2, omega_sr } => {
+                    Beam::emitted(lambda, l, frame, area_m2, omega_sr)
+                }
+                Coherence::Distant {
+                    distance_m,
+                    source_area_m2,
+                } => Beam::distant(lambda, l, frame, distance_m, source_area_m2),
+            };
+        }
+    }
+
+    #[inline]
+    fn propagate(&mut self, distance_m: f64, eta: f64) {
+        for b in &mut self.beams {
+            b.propagate(distance_m, eta);
+        }
+    }
+
+    fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
+        let s = v.frame.to_local(v.to_light);
+        let r = v.frame.to_local(v.to_sensor);
+        for b in &mut self.beams {
+            b.frame = frame_to_local(&v.frame, &b.frame);
+        }
+        bsdf.scatter_beams(&mut self.beams, s, r, v.delta, ctx);
+        for b in &mut self.beams {
+            b.frame = frame_to_world(&v.frame, &b.frame);
+        }
+    }
+
+    #[inline]
+    fn scale(&mut self, k: &SampledSpectrum<N>) {
+        for (i, b) in self.beams.iter_mut().enumerate() {
+            let s = b.stokes();
+            b.set_stokes(Stokes(s.0 * k[i] as f64));
+        }
+    }
+
+    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+        let mut out = SampledSpectrum::zero();
+        for (i, b) in self.beams.iter().enumerate() {
+            let s0 = match analyser {
+                None => b.radiance(),
+                Some((theta, frame)) => {
+                    let phi = b.frame.rotation_angle_to(frame);
+                    Mueller::linear_polariser(theta)
+                        .apply(b.stokes().rotated(phi))
+                        .0
+                        .x
+                }
+            };
+            out[i] = if s0.is_finite() { s0.max(0.0) as f32 } else { 0.0 };
+        }
+        out
+    }
+}
+
+/// `f` (world axes) expressed in the coordinates of `m`.
+pub fn frame_to_local(m: &BeamFrame, f: &BeamFrame) -> BeamFrame {
+    BeamFrame {
+        x: m.to_local(f.x),
+        y: m.to_local(f.y),
+        z: m.to_local(f.z),
+    }
+}
+
+/// The inverse of [`frame_to_local`].
+pub fn frame_to_world(m: &BeamFrame, f: &BeamFrame) -> BeamFrame {
+    BeamFrame {
+        x: m.to_world(f.x),
+        y: m.to_world(f.y),
+        z: m.to_world(f.z),
+    }
+}

@@ -1,0 +1,396 @@
+//! Wave BSDFs against analytic optics (oracles that do not call the code under test): Gaussian-surface
+//! reflectance, energy, the smooth limit, Malus, a quarter-wave plate, Brewster, shape-matrix invariants
+//! and finiteness at the extremes.
+
+use super::apply::Event;
+use super::*;
+use crate::BuildCache;
+use glam::{DVec2, DVec3};
+use plt_beam::disk::gauss_legendre;
+use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
+use plt_beam::{Beam, Frame};
+use plt_spectrum::SampledWavelengths;
+use plt_xml::{LoadOptions, ObjectKind};
+use std::f64::consts::{PI, TAU};
+use std::path::Path;
+
+fn wave(xml: &str) -> WaveBsdf {
+    let doc = format!("<scene version=\"0.6.0\">\n{xml}\n</scene>");
+    let t = plt_xml::load_str(&doc, Path::new("wave.xml"), &LoadOptions::default()).unwrap();
+    let objs = t.root.props.objects(ObjectKind::Bsdf);
+    let mut log = Vec::new();
+    let b = build_wave_bsdf(objs[0], &mut BuildCache::new(), &WaveSettings::default(), &mut log)
+        .unwrap();
+    assert!(t.unused_warnings().is_empty(), "{:?}", t.unused_warnings());
+    assert!(!log.is_empty());
+    b
+}
+
+fn one_wl(lambda_nm: f32) -> SampledWavelengths<1> {
+    SampledWavelengths::from_parts([lambda_nm], [1.0])
+}
+
+/// ŝ at polar angle `deg` in the xz plane.
+fn toward(deg: f64) -> DVec3 {
+    let t = deg.to_radians();
+    DVec3::new(t.sin(), 0.0, t.cos())
+}
+
+/// An unpolarised emitted beam (default A, Ω) of unit radiance that has travelled 1 m along −ŝ.
+fn beam(lambda_nm: f32, s: DVec3) -> Beam {
+    let mut b = Beam::emitted(lambda_nm as f64 * 1e-9, 1.0, Frame::from_z(-s), 0.0, 0.0);
+    b.propagate(1.0, 1.0);
+    b
+}
+
+/// ∫ f(r⊥) d²r⊥ over the unit disk, by Gauss–Legendre × trapezoid in polar coordinates about
+/// `centre` (radius `radius`, points outside the disk skipped).
+fn disk_integral(centre: DVec2, radius: f64, f: impl Fn(DVec2) -> f64) -> f64 {
+    const ANGLES: usize = 256;
+    gauss_legendre(0.0, radius, 256, |rad| {
+        let mut sum = 0.0;
+        for a in 0..ANGLES {
+            let (sn, cs) = (TAU * (a as f64 + 0.5) / ANGLES as f64).sin_cos();
+            let p = centre + DVec2::new(cs, sn) * rad;
+            if p.length_squared() < 1.0 {
+                sum += f(p);
+            }
+        }
+        sum * rad * TAU / ANGLES as f64
+    })
+}
+
+fn up(p: DVec2) -> DVec3 {
+    DVec3::new(p.x, p.y, (1.0 - p.length_squared()).max(0.0).sqrt())
+}
+
+/// S0 leaving toward `r` (flux per unit projected solid angle) for the unpolarised unit beam.
+fn scattered_s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f64 {
+    let wl = one_wl(lambda);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    let mut beams = [beam(lambda, s)];
+    b.scatter_beams(&mut beams, s, r, delta, &ctx);
+    assert!(beams[0].is_valid(), "{beams:?}");
+    beams[0].radiance()
+}
+
+/// The oracle of the Gaussian-surface reflectance: α F(ϑi) + (1 − α) ∫ lobe F(ĥ), the lobe the
+/// coherence Gaussian of the beam of [`beam`] (θ = (2πΩ/A) I, r = 1 m, σzz = 1 mm) computed from its
+/// definition: S = σs⁻² I + tangent block of Ξ⁻¹, Ξ⁻¹ = Q diag(k²A/(2πΩr²), k²A/(2πΩr²), σzz⁻²) Qᵀ.
+fn oracle_reflectance(q_m: f64, sigma_s2: f64, lambda_nm: f64, deg: f64, fresnel: impl Fn(f64) -> f64) -> f64 {
+    let k = TAU / (lambda_nm * 1e-9);
+    let a = k * k * 1e-6 / (TAU * 1e-6);
+    let b = 1.0 / 1e-6;
+    let t = deg.to_radians();
+    let sxx = 1.0 / sigma_s2 + a * t.cos().powi(2) + b * t.sin().powi(2);
+    let syy = 1.0 / sigma_s2 + a;
+    let alpha = (-(2.0 * k * q_m * t.cos()).powi(2)).exp();
+    let s = toward(deg);
+    // Density over r⊥: N(r⊥ − c; S/k²), c = −ŝ⊥.
+    let (vx, vy) = (sxx / (k * k), syy / (k * k));
+    let g = |p: DVec2| {
+        let d = p + s.truncate();
+        (-0.5 * (d.x * d.x / vx + d.y * d.y / vy)).exp() / (TAU * (vx * vy).sqrt())
+    };
+    let c = -s.truncate();
+    let rad = (8.0 * vx.max(vy).sqrt()).min(2.0);
+    let mass = disk_integral(c, rad, g);
+    let lobe = disk_integral(c, rad, |p| {
+        let r = up(p);
+        let h = (s + r).normalize();
+        g(p) * fresnel(s.dot(h))
+    });
+    alpha * fresnel(t.cos()) + (1.0 - alpha) * lobe / mass
+}
+
+fn model_reflectance(b: &WaveBsdf, lambda: f32, deg: f64, lobe_radius: f64) -> f64 {
+    let s = toward(deg);
+    let mirror = DVec3::new(-s.x, -s.y, s.z);
+    let direct = scattered_s0(b, lambda, s, mirror, true) * mirror.z;
+    let c = -s.truncate();
+    let scat = disk_integral(c, lobe_radius.min(2.0), |p| scattered_s0(b, lambda, s, up(p), false));
+    direct + scat
+}
+
+#[test]
+fn gaussian_conductor_reflectance_equals_the_oracle_over_six_decades_of_sigma() {
+    let (eta, kappa) = (0.2, 3.0);
+    for sigma2_um2 in [1e-6, 1e-2, 1.0, 1e2, 1e4] {
+        let q_um = 0.03;
+        let b = wave(&format!(
+            "<bsdf type=\"conductor\"><spectrum name=\"eta\" value=\"{eta}\"/><spectrum name=\"k\" value=\"{kappa}\"/>\
+             <string name=\"extEta\" value=\"vacuum\"/><float name=\"q\" value=\"{q_um}\"/><float name=\"sigma2\" value=\"{sigma2_um2}\"/></bsdf>"
+        ));
+        for lambda in [360.0f32, 550.0, 830.0] {
+            let k = TAU / (lambda as f64 * 1e-9);
+            let width = (1.0 / (sigma2_um2 * 1e-12) + k * k / TAU).sqrt() / k;
+            for deg in [0.0, 30.0, 60.0, 80.0] {
+                let want = oracle_reflectance(q_um * 1e-6, sigma2_um2 * 1e-12, lambda as f64, deg, |c| {
+                    conductor_reflectance(c, eta, kappa)
+                });
+                let got = model_reflectance(&b, lambda, deg, 8.0 * width);
+                assert!(
+                    (got - want).abs() <= 0.01 * want,
+                    "σs² {sigma2_um2} µm², {lambda} nm, {deg}°: {got} vs {want}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn gaussian_dielectric_conserves_energy() {
+    for (q, sigma2) in [(0.05, 1e-4), (0.05, 0.01), (0.2, 1.0), (0.02, 100.0)] {
+        let b = wave(&format!(
+            "<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/>\
+             <float name=\"q\" value=\"{q}\"/><float name=\"sigma2\" value=\"{sigma2}\"/></bsdf>"
+        ));
+        for lambda in [360.0f32, 550.0, 830.0] {
+            let wl = one_wl(lambda);
+            let ctx = WaveContext::new(Vec2::ZERO, &wl);
+            // Light from outside and from inside (total internal reflection beyond 41.8°).
+            for (deg, n_s, n_t) in [(0.0, 1.0, 1.5), (45.0, 1.0, 1.5), (75.0, 1.0, 1.5), (30.0, 1.5, 1.0), (60.0, 1.5, 1.0)] {
+                let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
+                let sgn = s.z.signum();
+                let sf = s.as_vec3();
+                // Envelope, scalar forward value (flux: the delta transmission's (ηt/ηs)² removed).
+                let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
+                let direct_r = b.eval_scalar(sf, Vec3::new(-sf.x, -sf.y, sf.z), true, &ctx)[0] as f64 * s.z.abs();
+                let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
+                let direct_t = if f < 1.0 {
+                    b.eval_scalar(sf, refr.as_vec3(), true, &ctx)[0] as f64 * refr.z.abs() * (n_s / n_t).powi(2)
+                } else {
+                    0.0
+                };
+                let side = |p: DVec2, below: bool| {
+                    let mut r = up(p);
+                    if below == (sgn > 0.0) {
+                        r.z = -r.z;
+                    }
+                    b.eval_scalar(sf, r.as_vec3(), false, &ctx)[0] as f64
+                };
+                let refl = disk_integral(DVec2::ZERO, 1.0, |p| side(p, false));
+                let tran = disk_integral(DVec2::ZERO, 1.0, |p| side(p, true));
+                let total = direct_r + direct_t + refl + tran;
+                assert!(
+                    (total - 1.0).abs() < 0.01,
+                    "q {q} σ² {sigma2} {lambda} nm {deg}° from n={n_s}: R {direct_r}+{refl} T {direct_t}+{tran} = {total}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn smooth_limit_is_the_fresnel_mirror() {
+    let b = wave(
+        "<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/>\
+         <float name=\"q\" value=\"1e-9\"/></bsdf>",
+    );
+    let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+    let ctx = BsdfContext::new(Vec2::ZERO, &wl);
+    for deg in [0.0, 40.0, 89.0] {
+        let wi = toward(deg).as_vec3();
+        for i in 0..32 {
+            let u = (i as f32 + 0.5) / 32.0;
+            let s = b.sample(wi, u, Vec2::new(0.3, 0.7), &ctx).unwrap();
+            assert!(s.delta, "q → 0 scatters nothing diffusely");
+        }
+        let s = toward(deg);
+        let (f, _) = dielectric_reflectance(s.z, 1.5);
+        let r = scattered_s0(&b, 550.0, s, DVec3::new(-s.x, 0.0, s.z), true) * s.z;
+        assert!((r - f).abs() < 1e-9, "{deg}°: {r} vs Fresnel {f}");
+        assert!(scattered_s0(&b, 550.0, s, up(DVec2::new(0.1, 0.2)), false) < 1e-12);
+    }
+}
+
+#[test]
+fn ideal_diffuse_is_a_white_furnace_and_depolarises() {
+    let b = wave("<bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"1\"/></bsdf>");
+    for deg in [0.0, 60.0, 89.9] {
+        let s = toward(deg);
+        let wl = one_wl(500.0);
+        let ctx = WaveContext::new(Vec2::ZERO, &wl);
+        let albedo = disk_integral(DVec2::ZERO, 1.0, |p| {
+            let mut beams = [beam(500.0, s).with_stokes(plt_beam::Stokes::new(1.0, 0.8, 0.0, 0.6))];
+            b.scatter_beams(&mut beams, s, up(p), false, &ctx);
+            assert!(beams[0].degree_of_polarisation() < 1e-12);
+            beams[0].radiance()
+        });
+        assert!((albedo - 1.0).abs() < 1e-6, "{deg}°: {albedo}");
+    }
+}
+
+fn sheet(kind: &str, theta: f64) -> WaveBsdf {
+    wave(&format!("<bsdf type=\"{kind}\"><float name=\"theta\" value=\"{theta}\"/></bsdf>"))
+}
+
+/// Sends `beams` straight through `b` along `d` (local), returning the transmitted S0 × |cos|.
+fn through(b: &WaveBsdf, beams: &mut [Beam; 1], d: DVec3) -> f64 {
+    let wl = one_wl(beams[0].lambda_m as f32 * 1e9);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    b.scatter_beams(beams, -d, d, true, &ctx);
+    // The integrator's |cos θo|/pdf (pdf 1 for the only lobe) turns the delta's value into its weight.
+    super::scale_beam(&mut beams[0], d.z.abs());
+    beams[0].radiance()
+}
+
+#[test]
+fn malus_law_through_two_polarisers_from_either_side() {
+    for d in [-DVec3::Z, DVec3::Z, DVec3::new(0.3, -0.2, -0.93).normalize()] {
+        for step in 0..=12 {
+            let theta = 15.0 * step as f64;
+            let mut beams = [beam(550.0, -d)];
+            let t1 = through(&sheet("polarizer", 0.0), &mut beams, d);
+            assert!((t1 - 0.5).abs() < 1e-12, "unpolarised light is halved");
+            let t2 = through(&sheet("polarizer", theta), &mut beams, d);
+            // The sheets' axes as the beam sees them: projected onto the plane across d.
+            let axis = |deg: f64| {
+                let a = DVec3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
+                (a - d * d.dot(a)).normalize()
+            };
+            let want = 0.5 * axis(0.0).dot(axis(theta)).powi(2);
+            assert!((t2 - want).abs() < 1e-9, "{theta}° along {d}: {t2} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn quarter_wave_plate_at_45_degrees_makes_circular_light() {
+    let d = -DVec3::Z;
+    let mut beams = [beam(550.0, -d)];
+    through(&sheet("polarizer", 0.0), &mut beams, d);
+    let plate = wave("<bsdf type=\"retarder\"><float name=\"theta\" value=\"45\"/><float name=\"delta\" value=\"90\"/></bsdf>");
+    let t = through(&plate, &mut beams, d);
+    let s = beams[0].stokes().0;
+    assert!((t - 0.5).abs() < 1e-12, "a retarder is lossless: {t}");
+    assert!((s.w.abs() - s.x).abs() < 1e-9 * s.x, "|S3| = S0: {s}");
+}
+
+#[test]
+fn brewster_reflection_is_s_polarised() {
+    let b = wave("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/></bsdf>");
+    let s = toward(1.5f64.atan().to_degrees());
+    let wl = one_wl(550.0);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    let mut beams = [beam(550.0, s)];
+    b.scatter_beams(&mut beams, s, DVec3::new(-s.x, 0.0, s.z), true, &ctx);
+    let st = beams[0].stokes().0;
+    assert!(beams[0].degree_of_polarisation() > 0.999, "{st}");
+    assert!(st.y / st.x > 0.999, "x̂ = s: s-polarised is S1 = +S0: {st}");
+    // The outgoing frame's x̂ is perpendicular to the plane of incidence (the y axis here).
+    assert!(beams[0].frame.x.y.abs() > 1.0 - 1e-12);
+}
+
+fn random_dir(u: f64, v: f64, upper: bool) -> DVec3 {
+    let z = (1.0 - u).clamp(1e-3, 1.0);
+    let p = TAU * v;
+    let r = (1.0 - z * z).sqrt();
+    DVec3::new(r * p.cos(), r * p.sin(), if upper { z } else { -z })
+}
+
+#[test]
+fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
+    let materials = [
+        wave("<bsdf type=\"conductor\"><float name=\"q\" value=\"0.05\"/><float name=\"sigma2\" value=\"0.5\"/></bsdf>"),
+        wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.05\"/><float name=\"sigma2\" value=\"2\"/></bsdf>"),
+        wave("<bsdf type=\"diffuse\"/>"),
+        wave("<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.2\"/></bsdf>"),
+    ];
+    let mut seed = 0x1234_5678u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let wl = one_wl(480.0);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    for _path in 0..40 {
+        let mut b = beam(480.0, DVec3::Z);
+        for _vertex in 0..6 {
+            // A vertex in a random matter frame: express the beam there.
+            let m = &materials[(rnd() * 4.0) as usize % 4];
+            let s = random_dir(rnd(), rnd(), true);
+            // The beam arrives along −ŝ; its own frame turns with it (Stokes and θ are frame-relative).
+            b.frame = Frame::from_z(-s);
+            let r = random_dir(rnd(), rnd(), !matches!(m, WaveBsdf::Gaussian(g) if g.flags().contains(crate::BsdfFlags::TRANSMISSION)) || rnd() < 0.5);
+            let before = b;
+            let ev = Event::new(&before, s, r);
+            let mut beams = [b];
+            m.scatter_beams(&mut beams, s, r, false, &ctx);
+            let after = beams[0];
+            if after.radiance() == 0.0 {
+                continue;
+            }
+            for t in [after.theta_x, after.theta_y] {
+                assert!(plt_beam::shape_matrix::is_spd(t), "{t:?}");
+            }
+            let (c2, s2) = (ev.phi.cos().powi(2), ev.phi.sin().powi(2));
+            let dx = before.theta_x.determinant().sqrt();
+            let dy = before.theta_y.determinant().sqrt();
+            let ox = after.theta_x.determinant().sqrt();
+            assert!(ox >= (c2 * dx + s2 * dy) * (1.0 - 1e-9), "Minkowski: {ox} < {c2}·{dx} + {s2}·{dy}");
+            b = after;
+            b.propagate(0.5, 1.0);
+        }
+    }
+    // The deformation alone conserves |θ| exactly (isotropic incidence: θx = θy, no mixing change).
+    let b0 = beam(550.0, toward(30.0));
+    let mut beams = [b0];
+    materials[0].scatter_beams(&mut beams, toward(30.0), up(DVec2::new(-0.3, 0.1)), false, &ctx);
+    let (d0, d1) = (b0.theta_x.determinant(), beams[0].theta_x.determinant());
+    assert!((d1 - d0).abs() < 1e-9 * d0, "{d0} → {d1}");
+}
+
+#[test]
+fn no_nan_or_inf_at_the_extremes() {
+    let materials = [
+        wave("<bsdf type=\"diffuse\"/>"),
+        wave("<bsdf type=\"conductor\"/>"),
+        wave("<bsdf type=\"conductor\"><spectrum name=\"eta\" value=\"0.1\"/><spectrum name=\"k\" value=\"1e9\"/><float name=\"q\" value=\"0.1\"/></bsdf>"),
+        wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.1\"/><float name=\"sigma2\" value=\"1e-12\"/></bsdf>"),
+        wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.1\"/><float name=\"sigma2\" value=\"1e12\"/></bsdf>"),
+        wave("<bsdf type=\"dielectric\"/>"),
+        wave("<bsdf type=\"roughdielectric\"><float name=\"alpha\" value=\"0.001\"/></bsdf>"),
+        wave("<bsdf type=\"twosided\"><bsdf type=\"roughconductor\"/></bsdf>"),
+        wave("<bsdf type=\"mask\"><float name=\"opacity\" value=\"0.3\"/><bsdf type=\"diffuse\"/></bsdf>"),
+        wave("<bsdf type=\"mixturebsdf\"><string name=\"weights\" value=\"0.4, 0.6\"/><bsdf type=\"diffuse\"/><bsdf type=\"conductor\"><float name=\"q\" value=\"0.02\"/></bsdf></bsdf>"),
+        wave("<bsdf type=\"phong\"/>"),
+        sheet("polarizer", 30.0),
+    ];
+    let dirs = [
+        DVec3::Z,
+        toward(89.9999),
+        toward(-60.0),
+        -toward(50.0), // beyond the critical angle from inside glass
+        -DVec3::Z,
+        DVec3::new(0.6, 0.8, 1e-7).normalize(),
+    ];
+    for lambda in [360.0f32, 830.0] {
+        let wl4 = SampledWavelengths::<4>::from_parts([lambda; 4], [1.0; 4]);
+        let wl1 = one_wl(lambda);
+        let wctx = WaveContext::new(Vec2::new(0.2, 0.7), &wl1);
+        for m in &materials {
+            for &s in &dirs {
+                for &r in &dirs {
+                    for mode in [crate::TransportMode::Radiance, crate::TransportMode::Importance] {
+                        let ctx = BsdfContext::new(Vec2::new(0.2, 0.7), &wl4).with_mode(mode);
+                        let (sf, rf) = (s.as_vec3(), r.as_vec3());
+                        assert!(m.eval(sf, rf, &ctx).is_finite() && m.pdf(sf, rf, &ctx).is_finite());
+                        for u in [0.0, 0.5, 0.999] {
+                            if let Some(smp) = m.sample(sf, u, Vec2::new(0.999, 0.001), &ctx) {
+                                assert!(smp.f.is_finite() && smp.pdf.is_finite() && smp.wo.is_finite());
+                            }
+                        }
+                    }
+                    for delta in [false, true] {
+                        assert!(m.eval_scalar(s.as_vec3(), r.as_vec3(), delta, &wctx).is_finite());
+                        let mut beams = [beam(lambda, s)];
+                        m.scatter_beams(&mut beams, s, r, delta, &wctx);
+                        assert!(beams[0].is_valid(), "{} {s} → {r}: {:?}", m.model_name(), beams[0]);
+                    }
+                }
+            }
+        }
+    }
+    let _ = PI;
+}

@@ -1,0 +1,291 @@
+//! Wrappers of wave children: `twosided`, `mask`, `mixturebsdf`/`blendbsdf`.
+//!
+//! - `twosided`: light arriving from below (ŝ·ẑ < 0; for the envelope, `wi`·ẑ < 0 as the classical
+//!   plugin) sees the back child in the frame turned by π about x̂ — a proper rotation, so Stokes
+//!   handedness and `theta` conventions survive (the classical plugin mirrors z, fine for scalars).
+//! - `mask`: the opacity scales the child, the rest passes straight through (a delta of weight
+//!   1 − opacity, beams unchanged).
+//! - mixtures: f = Σ wᵢ fᵢ. Beams scattered by the parts are added incoherently (Property 3.2): the
+//!   Stokes vectors sum exactly; a beam has one pair of shape matrices, so the sum takes those of the
+//!   part carrying the most power (an approximation, exact when one part dominates or the parts agree).
+
+use super::{darken, pass_through_scalar, scale_beam, WaveBsdf, WaveContext};
+use crate::sampling::ONE_MINUS_EPSILON;
+use crate::texture::{FloatTexture, Texture};
+use crate::{BsdfContext, BsdfFlags, BsdfSample};
+use glam::{DVec3, Vec2, Vec3};
+use plt_beam::{Beam, Frame, Stokes};
+use plt_spectrum::SampledSpectrum;
+
+/// Mixture weights: constant (`mixturebsdf`) or a blend texture (`blendbsdf`, two parts).
+#[derive(Clone, Debug)]
+pub enum MixWeights {
+    Constant { weights: Vec<f32>, probs: Vec<f32> },
+    Blend(FloatTexture),
+}
+
+#[derive(Clone, Debug)]
+pub enum Wrapper {
+    TwoSided { front: WaveBsdf, back: WaveBsdf },
+    Mask { opacity: Texture, nested: WaveBsdf },
+    Mix { parts: Vec<WaveBsdf>, weights: MixWeights },
+}
+
+#[inline]
+fn flip(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, -v.z)
+}
+
+#[inline]
+fn turn(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, -v.y, -v.z)
+}
+
+impl MixWeights {
+    /// (evaluation weight, sampling probability) of part `i` at `uv`.
+    fn at(&self, i: usize, uv: Vec2) -> (f32, f32) {
+        match self {
+            MixWeights::Constant { weights, probs } => (weights[i], probs[i]),
+            MixWeights::Blend(t) => {
+                let w = t.eval(uv).clamp(0.0, 1.0);
+                let v = if i == 0 { 1.0 - w } else { w };
+                (v, v)
+            }
+        }
+    }
+}
+
+impl Wrapper {
+    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if wi.z < 0.0 {
+                    back.eval(flip(wi), flip(wo), ctx)
+                } else {
+                    front.eval(wi, wo, ctx)
+                }
+            }
+            Wrapper::Mask { opacity, nested } => {
+                nested.eval(wi, wo, ctx) * opacity.eval(ctx.uv, ctx.wl)
+            }
+            Wrapper::Mix { parts, weights } => {
+                let mut f = SampledSpectrum::zero();
+                for (i, p) in parts.iter().enumerate() {
+                    let w = weights.at(i, ctx.uv).0;
+                    if w > 0.0 {
+                        f += p.eval(wi, wo, ctx) * w;
+                    }
+                }
+                f
+            }
+        }
+    }
+
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if wi.z < 0.0 {
+                    let mut s = back.sample(flip(wi), u, u2, ctx)?;
+                    s.wo = flip(s.wo);
+                    Some(s)
+                } else {
+                    front.sample(wi, u, u2, ctx)
+                }
+            }
+            Wrapper::Mask { opacity, nested } => {
+                let alpha = opacity.eval(ctx.uv, ctx.wl);
+                let p = alpha.average().clamp(0.0, 1.0);
+                if u < p {
+                    let s = nested.sample(wi, (u / p).min(ONE_MINUS_EPSILON), u2, ctx)?;
+                    if s.delta {
+                        return BsdfSample::delta(s.wo, s.weight() * alpha / p, s.pdf * p, s.flags, s.eta);
+                    }
+                    return Some(BsdfSample::smooth(s.wo, s.f * alpha, s.pdf * p, s.flags, s.eta));
+                }
+                let w = (SampledSpectrum::splat(1.0) - alpha) / (1.0 - p);
+                BsdfSample::delta(-wi, w, 1.0 - p, BsdfFlags::NULL | BsdfFlags::TRANSMISSION, 1.0)
+            }
+            Wrapper::Mix { parts, weights } => {
+                let mut acc = 0.0;
+                for (i, part) in parts.iter().enumerate() {
+                    let (w, p) = weights.at(i, ctx.uv);
+                    if p <= 0.0 {
+                        continue;
+                    }
+                    if u < acc + p || i + 1 == parts.len() {
+                        let v = ((u - acc) / p).clamp(0.0, ONE_MINUS_EPSILON);
+                        let s = part.sample(wi, v, u2, ctx)?;
+                        if s.delta {
+                            return BsdfSample::delta(s.wo, s.weight() * (w / p), s.pdf * p, s.flags, s.eta);
+                        }
+                        let f = self.eval(wi, s.wo, ctx);
+                        let pdf = self.pdf(wi, s.wo, ctx);
+                        return (pdf > 0.0).then(|| BsdfSample::smooth(s.wo, f, pdf, s.flags, s.eta));
+                    }
+                    acc += p;
+                }
+                None
+            }
+        }
+    }
+
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if wi.z < 0.0 {
+                    back.pdf(flip(wi), flip(wo), ctx)
+                } else {
+                    front.pdf(wi, wo, ctx)
+                }
+            }
+            Wrapper::Mask { opacity, nested } => {
+                let p = opacity.eval(ctx.uv, ctx.wl).average().clamp(0.0, 1.0);
+                nested.pdf(wi, wo, ctx) * p
+            }
+            Wrapper::Mix { parts, weights } => parts
+                .iter()
+                .enumerate()
+                .map(|(i, b)| weights.at(i, ctx.uv).1 * b.pdf(wi, wo, ctx))
+                .sum(),
+        }
+    }
+
+    pub fn flags(&self) -> BsdfFlags {
+        match self {
+            Wrapper::TwoSided { front, back } => front.flags() | back.flags(),
+            Wrapper::Mask { nested, .. } => {
+                nested.flags() | BsdfFlags::NULL | BsdfFlags::TRANSMISSION | BsdfFlags::DELTA
+            }
+            Wrapper::Mix { parts, .. } => parts.iter().fold(BsdfFlags::NONE, |f, b| f | b.flags()),
+        }
+    }
+
+    pub fn eval_scalar<const N: usize>(
+        &self,
+        s: Vec3,
+        r: Vec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if s.z < 0.0 {
+                    back.eval_scalar(flip(s), flip(r), delta, ctx)
+                } else {
+                    front.eval_scalar(s, r, delta, ctx)
+                }
+            }
+            Wrapper::Mask { opacity, nested } => {
+                let a = opacity.eval(ctx.uv, ctx.wl);
+                let through = pass_through_scalar::<N>(s, r, delta);
+                nested.eval_scalar(s, r, delta, ctx) * a
+                    + through * (SampledSpectrum::splat(1.0) - a)
+            }
+            Wrapper::Mix { parts, weights } => {
+                let mut f = SampledSpectrum::zero();
+                for (i, p) in parts.iter().enumerate() {
+                    let w = weights.at(i, ctx.uv).0;
+                    if w > 0.0 {
+                        f += p.eval_scalar(s, r, delta, ctx) * w;
+                    }
+                }
+                f
+            }
+        }
+    }
+
+    pub fn scatter_beams<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if s.z >= 0.0 {
+                    return front.scatter_beams(beams, s, r, delta, ctx);
+                }
+                let tf = |f: &Frame| Frame::new(turn(f.x), turn(f.y), turn(f.z));
+                for b in beams.iter_mut() {
+                    b.frame = tf(&b.frame);
+                }
+                back.scatter_beams(beams, turn(s), turn(r), delta, ctx);
+                for b in beams.iter_mut() {
+                    b.frame = tf(&b.frame);
+                }
+            }
+            Wrapper::Mask { opacity, nested } => {
+                let a = opacity.eval(ctx.uv, ctx.wl);
+                let through = pass_through_scalar::<N>(s.as_vec3(), r.as_vec3(), delta);
+                if through.max_component() > 0.0 {
+                    for (i, b) in beams.iter_mut().enumerate() {
+                        scale_beam(b, ((1.0 - a[i]) * through[i]) as f64);
+                    }
+                } else {
+                    nested.scatter_beams(beams, s, r, delta, ctx);
+                    for (i, b) in beams.iter_mut().enumerate() {
+                        scale_beam(b, a[i] as f64);
+                    }
+                }
+            }
+            Wrapper::Mix { parts, weights } => {
+                let incident = beams.clone();
+                let mut sum = [Stokes::default(); N];
+                let mut best = [0.0f64; N];
+                let mut tmp = incident.clone();
+                for (k, p) in parts.iter().enumerate() {
+                    let w = weights.at(k, ctx.uv).0 as f64;
+                    if !(w > 0.0) {
+                        continue;
+                    }
+                    tmp.clone_from(&incident);
+                    p.scatter_beams(&mut tmp, s, r, delta, ctx);
+                    for i in 0..N {
+                        let st = tmp[i].stokes();
+                        let power = w * st.0.x;
+                        if !(power > 0.0) {
+                            continue;
+                        }
+                        // Stokes vectors add in a common frame: the outgoing one of the first lit part.
+                        if best[i] == 0.0 {
+                            beams[i] = tmp[i];
+                            sum[i] = Stokes(st.0 * w);
+                            best[i] = power;
+                            continue;
+                        }
+                        let phi = tmp[i].frame.rotation_angle_to(&beams[i].frame);
+                        sum[i] = Stokes(sum[i].0 + st.rotated(phi).0 * w);
+                        if power > best[i] {
+                            let frame = beams[i].frame;
+                            beams[i] = tmp[i].to_frame(&frame);
+                            best[i] = power;
+                        }
+                    }
+                }
+                for i in 0..N {
+                    if best[i] > 0.0 {
+                        beams[i].set_stokes(sum[i]);
+                    } else {
+                        darken(&mut beams[i]);
+                    }
+                }
+            }
+        }
+    }
+
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            Wrapper::TwoSided { .. } => "two-sided",
+            Wrapper::Mask { .. } => "mask",
+            Wrapper::Mix { .. } => "incoherent mixture",
+        }
+    }
+}
