@@ -13,6 +13,9 @@
 //!     chi2 at θ=45° φ=30°: p = 3.10e-09 (χ² = 612.0, 401 dof, 16×32 cells)
 //! 1 of 2 passed
 //! ```
+//! With `--wave` the scalar envelopes of the wave BSDFs built from the same elements (what
+//! `bdpt_plt` samples) are tested instead.
+//!
 //! Exit status 0 when every BSDF passes, 1 when one fails, 2 for unusable input.
 
 use anyhow::{bail, Context};
@@ -39,6 +42,9 @@ pub struct Chi2Args {
     /// Random seed (the test is deterministic for a given seed).
     #[arg(long, value_name = "N", default_value_t = Config::default().seed)]
     pub seed: u64,
+    /// Test the scalar envelopes of the wave BSDFs (`bdpt_plt`) built from the same elements.
+    #[arg(long)]
+    pub wave: bool,
     /// Print one line per incident direction as well.
     #[arg(short, long)]
     pub verbose: bool,
@@ -70,14 +76,26 @@ pub fn run(args: &Chi2Args) -> anyhow::Result<ExitCode> {
     }
     let mut cache = plt_materials::BuildCache::new();
     let mut bsdfs = Vec::with_capacity(objects.len());
+    let mut waves = Vec::new();
+    let settings = plt_materials::wave::WaveSettings::default();
     for obj in &objects {
         bsdfs.push(plt_materials::build_bsdf(obj, &mut cache)?);
+        if args.wave {
+            let mut log = Vec::new();
+            waves.push(plt_materials::wave::build_wave_bsdf(
+                obj, &mut cache, &settings, &mut log,
+            )?);
+        }
     }
     for w in ignored.iter().chain(&tree.unused_warnings()) {
         eprintln!("warning: {w}");
     }
 
-    let plans: Vec<_> = bsdfs.iter().map(bsdf_test::plan).collect();
+    let plans: Vec<_> = if args.wave {
+        waves.iter().map(bsdf_test::wave_plan).collect()
+    } else {
+        bsdfs.iter().map(bsdf_test::plan).collect()
+    };
     let checks: usize = plans.iter().map(|p| p.len() * CHECKS_PER_DIRECTION).sum();
     let cfg = Config {
         samples: args.samples,
@@ -96,13 +114,18 @@ pub fn run(args: &Chi2Args) -> anyhow::Result<ExitCode> {
     }
     let mut passed = 0;
     let mut out = std::io::stdout().lock();
-    for ((obj, bsdf), dirs) in objects.iter().zip(&bsdfs).zip(&plans) {
-        let report = bsdf_test::test_bsdf(bsdf, dirs, &cfg);
+    for (k, (obj, dirs)) in objects.iter().zip(&plans).enumerate() {
+        let report = if args.wave {
+            bsdf_test::test_wave_bsdf(&waves[k], dirs, &cfg)
+        } else {
+            bsdf_test::test_bsdf(&bsdfs[k], dirs, &cfg)
+        };
         let place = format!(
-            "{}:{} {}",
+            "{}:{} {}{}",
             obj.location.file.display(),
             obj.location.line,
-            obj.plugin_type
+            obj.plugin_type,
+            if args.wave { " (wave envelope)" } else { "" }
         );
         write_report(&mut out, &place, &report, args.verbose).context("cannot write to stdout")?;
         passed += usize::from(report.passed());

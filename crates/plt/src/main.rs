@@ -4,7 +4,7 @@
 //! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
 //! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
 //! plt compare A.exr REF.exr [--max-relmse X]
-//! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [-v]
+//! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [--wave] [-v]
 //! ```
 //! Every error is printed as one message naming the file, line and what was expected, and the process
 //! exits non-zero; no image is ever left half-written at the output path.

@@ -48,6 +48,7 @@ pub use chi2::{test_direction, ALBEDO_SLACK};
 pub use stats::Pearson;
 
 use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, TransportMode};
+use crate::wave::WaveBsdf;
 use glam::{Vec2, Vec3};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::fmt;
@@ -91,6 +92,31 @@ impl Subject for BsdfSubject<'_> {
     }
     fn is_lossless(&self) -> bool {
         self.bsdf.is_lossless()
+    }
+}
+
+/// A wave BSDF's scalar envelope at texture coordinates `uv` for wavelengths `wl`.
+pub struct WaveSubject<'a> {
+    pub bsdf: &'a WaveBsdf,
+    pub uv: Vec2,
+    pub wl: SampledWavelengths<NW>,
+}
+
+impl Subject for WaveSubject<'_> {
+    fn sample(&self, wi: Vec3, u: f32, u2: Vec2, mode: TransportMode) -> Option<BsdfSample<NW>> {
+        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
+        self.bsdf.sample(wi, u, u2, &ctx)
+    }
+    fn eval(&self, wi: Vec3, wo: Vec3, mode: TransportMode) -> SampledSpectrum<NW> {
+        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
+        self.bsdf.eval(wi, wo, &ctx)
+    }
+    fn pdf(&self, wi: Vec3, wo: Vec3, mode: TransportMode) -> f32 {
+        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
+        self.bsdf.pdf(wi, wo, &ctx)
+    }
+    fn is_lossless(&self) -> bool {
+        false
     }
 }
 
@@ -319,19 +345,52 @@ impl BsdfReport {
 /// texture coordinates, derived from `j` and `cfg.seed` alone (not from the BSDF's place in a
 /// file), so adding a BSDF to a file does not change the draws of the others.
 pub fn test_bsdf(bsdf: &Bsdf, dirs: &[Vec3], cfg: &Config) -> BsdfReport {
+    test_subjects(|uv, wl| BsdfSubject { bsdf, uv, wl }, dirs, cfg)
+}
+
+/// [`test_bsdf`] for the scalar envelope of a wave BSDF ([`crate::wave`]).
+pub fn test_wave_bsdf(bsdf: &WaveBsdf, dirs: &[Vec3], cfg: &Config) -> BsdfReport {
+    test_subjects(|uv, wl| WaveSubject { bsdf, uv, wl }, dirs, cfg)
+}
+
+/// The incident directions of a wave BSDF's envelope test: above, and below too when it transmits or
+/// is a two-sided wrapper.
+pub fn wave_plan(bsdf: &WaveBsdf) -> Vec<Vec3> {
+    let below = bsdf.flags().contains(BsdfFlags::TRANSMISSION)
+        || matches!(bsdf, WaveBsdf::Wrapper(w) if matches!(**w, crate::wave::wrappers::Wrapper::TwoSided { .. }));
+    let mut dirs: Vec<Vec3> = INCIDENT_ANGLES
+        .iter()
+        .map(|&(t, p)| direction(t, p))
+        .collect();
+    if below {
+        dirs.extend(
+            INCIDENT_ANGLES
+                .iter()
+                .map(|&(t, p)| direction(180.0 - t, p)),
+        );
+    }
+    dirs
+}
+
+/// Each direction `j` has its own seed, wavelengths and texture coordinates, derived from `j` and
+/// `cfg.seed` alone.
+fn test_subjects<S: Subject>(
+    make: impl Fn(Vec2, SampledWavelengths<NW>) -> S,
+    dirs: &[Vec3],
+    cfg: &Config,
+) -> BsdfReport {
     let directions = dirs
         .iter()
         .enumerate()
         .map(|(j, &wi)| {
             let jf = j as f32;
-            let subject = BsdfSubject {
-                bsdf,
-                uv: Vec2::new(
+            let subject = make(
+                Vec2::new(
                     (0.3 + 0.754_877 * jf).fract(),
                     (0.4 + 0.569_840 * jf).fract(),
                 ),
-                wl: SampledWavelengths::sample_visible((0.37 + 0.618_034 * jf).fract()),
-            };
+                SampledWavelengths::sample_visible((0.37 + 0.618_034 * jf).fract()),
+            );
             let cfg = Config {
                 seed: tally::mix(cfg.seed ^ (j as u64).wrapping_mul(0x9e37_79b9)),
                 ..cfg.clone()

@@ -3,8 +3,8 @@
 //! plt-spec §4 are renormalised by it on every evaluation, and the exact adaptive quadrature of
 //! [`plt_beam::DiskGaussian::disk_mass`] costs microseconds.
 //!
-//! Table: m ∈ [0, 4] in steps of 1/128, ln std ∈ [ln ½, ln 1000] in steps of 0.05, bilinear in (m, ln std) on
-//! the log of the mass (tested against the exact mass to 2e−3 relative + 1e−6 absolute; the worst case is a lobe of std ≈ ½ centred outside the disk, where the mass is a few %). Narrower lobes (std < ½) and
+//! Table: m ∈ [0, 4] in steps of 1/128, ln std ∈ [ln ½, ln 1000] in steps of 0.05, interpolated (linear in m, quadratic in ln std)
+//! on the log of the mass (tested against the exact mass to 3e−4 relative + 1e−6 absolute). Narrower lobes (std < ½) and
 //! centres beyond m = 4 use the exact quadrature; for std > 1000 the density is constant over the disk
 //! to 1e−6: mass = exp(−m²/2std²)/(2 std²).
 
@@ -57,15 +57,26 @@ pub fn isotropic_disk_mass(m: f64, std: f64) -> f64 {
         return exact(m, std);
     }
     let t = table();
-    let fy = ((ln - LN_STD_MIN) / LN_STEP).min((t.n_std - 1) as f64 - 1e-9);
+    let fy = (ln - LN_STD_MIN) / LN_STEP;
     let fx = m * M_STEPS as f64 / M_MAX;
-    let (j, i) = (fy as usize, fx as usize);
-    let (ty, tx) = (fy - j as f64, fx - i as f64);
+    let i = fx as usize;
+    let tx = fx - i as f64;
+    // Quadratic Lagrange through the three nodes nearest in ln std (the log-mass curves like
+    // −(m − 1)²/2std², too much for linear interpolation at small std), linear in m.
+    let j0 = (fy.round() as usize).clamp(1, t.n_std - 2) - 1;
+    let x = fy - j0 as f64; // in [0.5, 1.5] inside, up to 2 at the last node
+    let w = [
+        0.5 * (x - 1.0) * (x - 2.0),
+        -x * (x - 2.0),
+        0.5 * x * (x - 1.0),
+    ];
     let row = M_STEPS + 1;
-    let at = |j: usize, i: usize| t.v[j * row + i];
-    let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
-    let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
-    (a * (1.0 - ty) + b * ty).exp().clamp(0.0, 1.0)
+    let mut v = 0.0;
+    for (k, wk) in w.iter().enumerate() {
+        let base = (j0 + k) * row;
+        v += wk * (t.v[base + i] * (1.0 - tx) + t.v[base + i + 1] * tx);
+    }
+    v.exp().clamp(0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -81,7 +92,7 @@ mod tests {
                 let m = (i as f64 + 0.41) * 0.066;
                 let (got, want) = (isotropic_disk_mass(m, std), exact(m, std));
                 let err = (got - want).abs();
-                assert!(err <= 2e-3 * want + 1e-6, "m {m} std {std}: {got} vs {want}");
+                assert!(err <= 3e-4 * want + 1e-6, "m {m} std {std}: {got} vs {want}");
                 worst = worst.max(err / want.max(1e-300));
             }
         }

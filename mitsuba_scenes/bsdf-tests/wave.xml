@@ -1,0 +1,23 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- The scalar envelopes of the wave BSDFs (what bdpt_plt samples), tested by
+     `plt chi2 --wave mitsuba_scenes/bsdf-tests/wave.xml` in CI. Each line is one plugin as a scene
+     would write it; the rough microfacet plugins map to Gaussian surfaces. -->
+<scene version="0.6.0">
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.8"/></bsdf>
+    <bsdf type="conductor"><string name="material" value="Au"/><float name="q" value="0.05"/><float name="sigma2" value="0.5"/></bsdf>
+    <bsdf type="conductor"><string name="material" value="Al"/><float name="q" value="0.3"/><float name="sigma2" value="0.001"/></bsdf>
+    <bsdf type="conductor"><string name="material" value="Cu"/></bsdf>
+    <bsdf type="dielectric"><float name="intIOR" value="1.5"/><float name="q" value="0.05"/><float name="sigma2" value="1"/></bsdf>
+    <bsdf type="dielectric"><float name="intIOR" value="2.4"/><float name="q" value="0.2"/><float name="sigma2" value="0.01"/></bsdf>
+    <bsdf type="dielectric"/>
+    <bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf>
+    <bsdf type="roughdielectric"><float name="alpha" value="0.2"/></bsdf>
+    <bsdf type="polarizer"><float name="theta" value="30"/></bsdf>
+    <bsdf type="retarder"><float name="theta" value="45"/></bsdf>
+    <bsdf type="twosided"><bsdf type="conductor"><float name="q" value="0.1"/><float name="sigma2" value="0.2"/></bsdf></bsdf>
+    <bsdf type="mask"><float name="opacity" value="0.4"/><bsdf type="diffuse"/></bsdf>
+    <bsdf type="mixturebsdf"><string name="weights" value="0.3, 0.6"/><bsdf type="diffuse"/><bsdf type="conductor"><float name="q" value="0.1"/><float name="sigma2" value="0.2"/></bsdf></bsdf>
+    <bsdf type="blendbsdf"><float name="weight" value="0.25"/><bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf>
+    <bsdf type="phong"/>
+    <bsdf type="roughplastic"/>
+</scene>
