@@ -38,7 +38,11 @@ pub fn dielectric_reflectance(cos_i: f64, eta: f64) -> (f64, f64) {
     let rs = (ci - eta * ct) / (ci + eta * ct);
     let rp = (eta * ci - ct) / (eta * ci + ct);
     let r = 0.5 * (rs * rs + rp * rp);
-    let r = if r.is_finite() { r.clamp(0.0, 1.0) } else { 1.0 };
+    let r = if r.is_finite() {
+        r.clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     (r, if cos_i >= 0.0 { -ct } else { ct })
 }
 
@@ -120,7 +124,10 @@ mod tests {
             for c in cosines() {
                 let r = conductor_reflectance(c, n, k);
                 let want = complex(c, 1.0, n, k);
-                assert!((r - want).abs() < 1e-10, "η {n}+{k}i cos {c}: {r} vs {want}");
+                assert!(
+                    (r - want).abs() < 1e-10,
+                    "η {n}+{k}i cos {c}: {r} vs {want}"
+                );
             }
         }
         for c in cosines() {

@@ -27,7 +27,8 @@ pub struct BuildCache {
     rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
     /// Scattered-reflectance tables of wave dielectrics, by the bits of (interior, exterior) index.
-    pub(crate) reflectance_tables: HashMap<(u64, u64), Arc<[crate::wave::gaussian::ReflectanceTable; 2]>>,
+    pub(crate) reflectance_tables:
+        HashMap<(u64, u64), Arc<[crate::wave::gaussian::ReflectanceTable; 2]>>,
 }
 
 impl BuildCache {

@@ -17,8 +17,8 @@
 //!
 //! Modules by concept, plugin files named after their XML `type`: [`sensors`] (perspective,
 //! thinlens), [`films`] (hdrfilm, ldrfilm, the image block), [`rfilters`], [`sampler`] (one sampler
-//! behind every name), [`emitters`], [`integrators`] (path), [`light_state`] (the light-state type
-//! parameter), [`tiles`] (deterministic parallel tiles), [`scene`] (construction), [`render`].
+//! behind every name), [`emitters`], [`integrators`] (path, bdpt; the forward light states of
+//! `bdpt_plt` are `plt_materials::wave`'s, re-exported here), [`tiles`] (deterministic parallel tiles), [`scene`] (construction), [`render`].
 
 // `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -27,7 +27,6 @@ pub mod check;
 pub mod emitters;
 pub mod films;
 pub mod integrators;
-pub mod light_state;
 pub mod render;
 pub mod rfilters;
 pub mod sampler;
@@ -37,7 +36,8 @@ pub mod sensors;
 pub mod test_scenes;
 pub mod tiles;
 
-pub use light_state::{LightState, Radiometric};
+/// The forward light states (`bdpt_plt`), shared with the materials that scatter them.
+pub use plt_materials::wave::{Coherent, LightState, Radiometric};
 pub use render::{render, RenderOptions, RenderResult, RenderStats, SUPPORTED_WAVELENGTHS};
 pub use scene::Scene;
 pub use tiles::Progress;

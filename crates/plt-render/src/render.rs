@@ -12,7 +12,6 @@ use crate::films::{ImageBlock, Splat, SplatFilm};
 use crate::integrators::bdpt::Bdpt;
 use crate::integrators::path::PathIntegrator;
 use crate::integrators::{CameraSample, Counters, Integrator, IntegratorSettings, SampleSink};
-use crate::light_state::Radiometric;
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use crate::tiles::{tiles, Progress, Tile};
@@ -169,7 +168,7 @@ pub fn render(
     })
 }
 
-/// The scene's integrator with `N` wavelengths (the radiometric light state).
+/// The scene's integrator with `N` wavelengths.
 fn render_n<const N: usize>(
     scene: &Scene,
     opts: &RenderOptions,
@@ -177,13 +176,9 @@ fn render_n<const N: usize>(
     progress: &(dyn Fn(Progress) + Sync),
 ) -> (Developed, Counters) {
     match scene.integrator {
-        IntegratorSettings::Path(p) => render_with(
-            &PathIntegrator::<Radiometric<N>>::new(p),
-            scene,
-            opts,
-            spp,
-            progress,
-        ),
+        IntegratorSettings::Path(p) => {
+            render_with::<PathIntegrator, N>(&PathIntegrator::new(p), scene, opts, spp, progress)
+        }
         IntegratorSettings::Bdpt(mut b) => {
             b.strategy_layers = opts.strategy_layers as i32;
             render_with::<Bdpt, N>(&Bdpt::new(b), scene, opts, spp, progress)

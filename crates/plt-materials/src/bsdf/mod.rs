@@ -277,6 +277,7 @@ macro_rules! bsdf_plugins {
             }
 
             /// The union of the lobes' flags.
+            #[inline]
             pub fn flags(&self) -> BsdfFlags {
                 match self { $(Bsdf::$variant(b) => b.flags(),)* }
             }
@@ -357,6 +358,7 @@ impl Bsdf {
     }
 
     /// True when every lobe is a delta (next-event estimation is useless).
+    #[inline]
     pub fn is_delta(&self) -> bool {
         let f = self.flags();
         f.contains(BsdfFlags::DELTA) && !f.intersects(BsdfFlags::DIFFUSE | BsdfFlags::GLOSSY)

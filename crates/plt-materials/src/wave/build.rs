@@ -65,9 +65,17 @@ fn surface_params(obj: &Object) -> Result<GaussianSurface> {
     let q = props.float("q", 0.0)?;
     let sigma2 = props.float("sigma2", 1.0)?;
     let psd = props.string("psd", "gaussian")?;
-    let loc = |n: &str| props.get(n).map(|p| p.location.clone()).unwrap_or(obj.location.clone());
+    let loc = |n: &str| {
+        props
+            .get(n)
+            .map(|p| p.location.clone())
+            .unwrap_or(obj.location.clone())
+    };
     if !(q >= 0.0) || !q.is_finite() {
-        return Err(Error::at(&loc("q"), format!("{}: q must be ≥ 0 µm, got {q}", obj.plugin_type)));
+        return Err(Error::at(
+            &loc("q"),
+            format!("{}: q must be ≥ 0 µm, got {q}", obj.plugin_type),
+        ));
     }
     if !(sigma2 > 0.0) || !sigma2.is_finite() {
         return Err(Error::at(
@@ -151,7 +159,8 @@ pub fn build_wave_bsdf(
 ) -> Result<WaveBsdf> {
     let classical = build_bsdf(obj, cache)?;
     let children = obj.props.objects(ObjectKind::Bsdf);
-    let mut line = |what: String| log.push(format!("{} {} → {what}", obj.location, obj.plugin_type));
+    let mut line =
+        |what: String| log.push(format!("{} {} → {what}", obj.location, obj.plugin_type));
     let wave = match classical {
         Bsdf::Diffuse(d) => {
             line("ideal depolariser (Lambertian)".into());
@@ -187,7 +196,10 @@ pub fn build_wave_bsdf(
                 c.specular_reflectance,
                 one(),
             );
-            line(format!("{} (microfacet α = {alpha})", describe_gaussian(&b)));
+            line(format!(
+                "{} (microfacet α = {alpha})",
+                describe_gaussian(&b)
+            ));
             b
         }
         Bsdf::RoughDielectric(d) => {
@@ -200,7 +212,10 @@ pub fn build_wave_bsdf(
                 d.specular_reflectance,
                 d.specular_transmittance,
             );
-            line(format!("{} (microfacet α = {alpha})", describe_gaussian(&b)));
+            line(format!(
+                "{} (microfacet α = {alpha})",
+                describe_gaussian(&b)
+            ));
             b
         }
         Bsdf::Null(_) => {
@@ -209,12 +224,16 @@ pub fn build_wave_bsdf(
         }
         Bsdf::Sheet(s) => {
             let b = WaveBsdf::Sheet(s);
-            line(format!("{}, θ = {:.3}°", b.model_name(), s.theta_rad.to_degrees()));
+            line(format!(
+                "{}, θ = {:.3}°",
+                b.model_name(),
+                s.theta_rad.to_degrees()
+            ));
             b
         }
         Bsdf::TwoSided(_) => {
             line("two-sided (back turned by π about x̂)".into());
-            let front = build_wave_bsdf(&children[0], cache, settings, log)?;
+            let front = build_wave_bsdf(children[0], cache, settings, log)?;
             let back = match children.get(1) {
                 Some(b) => build_wave_bsdf(b, cache, settings, log)?,
                 None => front.clone(),
@@ -223,7 +242,7 @@ pub fn build_wave_bsdf(
         }
         Bsdf::Mask(m) => {
             line("mask over its wave child".into());
-            let nested = build_wave_bsdf(&children[0], cache, settings, log)?;
+            let nested = build_wave_bsdf(children[0], cache, settings, log)?;
             WaveBsdf::Wrapper(Box::new(Wrapper::Mask {
                 opacity: m.opacity,
                 nested,

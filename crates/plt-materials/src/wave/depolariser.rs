@@ -5,8 +5,8 @@
 
 use super::apply::Event;
 use super::{darken, WaveContext};
-use crate::bsdf::BsdfModel;
 use crate::bsdf::diffuse::Diffuse;
+use crate::bsdf::BsdfModel;
 use crate::{BsdfContext, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
 use plt_beam::{Beam, Stokes};
@@ -19,7 +19,12 @@ pub struct Depolariser {
 }
 
 impl Depolariser {
-    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
         self.lambert.eval(wi, wo, ctx)
     }
 

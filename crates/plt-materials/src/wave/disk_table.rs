@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 
 const M_MAX: f64 = 4.0;
 const M_STEPS: usize = 512;
-const LN_STD_MIN: f64 = -0.693_147_180_559_945_3; // ln ½
+const LN_STD_MIN: f64 = -std::f64::consts::LN_2; // ln ½
 const LN_STD_MAX: f64 = 6.907_755_278_982_137; // ln 1000
 const LN_STEP: f64 = 0.05;
 
@@ -36,7 +36,11 @@ fn table() -> &'static Table {
         for j in 0..n_std {
             let std = (LN_STD_MIN + j as f64 * LN_STEP).exp();
             for i in 0..=M_STEPS {
-                v.push(exact(i as f64 * M_MAX / M_STEPS as f64, std).max(1e-300).ln());
+                v.push(
+                    exact(i as f64 * M_MAX / M_STEPS as f64, std)
+                        .max(1e-300)
+                        .ln(),
+                );
             }
         }
         Table { n_std, v }
@@ -92,7 +96,10 @@ mod tests {
                 let m = (i as f64 + 0.41) * 0.066;
                 let (got, want) = (isotropic_disk_mass(m, std), exact(m, std));
                 let err = (got - want).abs();
-                assert!(err <= 3e-4 * want + 1e-6, "m {m} std {std}: {got} vs {want}");
+                assert!(
+                    err <= 3e-4 * want + 1e-6,
+                    "m {m} std {std}: {got} vs {want}"
+                );
                 worst = worst.max(err / want.max(1e-300));
             }
         }

@@ -59,10 +59,7 @@ pub const HESSIAN_STEP: f64 = 1e-3;
 #[derive(Clone, Debug)]
 pub enum Interface {
     /// η + iκ relative to the exterior, whose absolute index is `ext_eta`.
-    Conductor {
-        index: ConductorIndex,
-        ext_eta: f64,
-    },
+    Conductor { index: ConductorIndex, ext_eta: f64 },
     /// Absolute interior and exterior indices, with the scattered-reflectance tables of both sides.
     Dielectric {
         int_ior: f64,
@@ -221,7 +218,12 @@ impl GaussianInterface {
         }
     }
 
-    fn spec<const N: usize>(&self, reflect: bool, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+    fn spec<const N: usize>(
+        &self,
+        reflect: bool,
+        uv: Vec2,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
         if reflect {
             self.specular_reflectance.eval(uv, wl)
         } else {
@@ -229,7 +231,12 @@ impl GaussianInterface {
         }
     }
 
-    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
         let (s, r, above) = self.physical(wi, wo, ctx.mode);
         if s.z <= 0.0 || (r.z <= 0.0 && !self.is_dielectric()) {
             return SampledSpectrum::zero();
@@ -244,7 +251,12 @@ impl GaussianInterface {
 
     /// Lobe selection for a given `wi` (local, already on the upper side): (P(direct), P(scattered
     /// reflection | scattered)), and the optics of `wi`'s side.
-    fn selection<const N: usize>(&self, wi: DVec3, above: bool, wl: &SampledWavelengths<N>) -> (f64, f64, [Optics; N]) {
+    fn selection<const N: usize>(
+        &self,
+        wi: DVec3,
+        above: bool,
+        wl: &SampledWavelengths<N>,
+    ) -> (f64, f64, [Optics; N]) {
         let opt = self.optics(wl, above);
         let p_direct = if self.surface.q_m <= 0.0 {
             1.0
@@ -284,8 +296,18 @@ impl GaussianInterface {
             return None;
         }
         let above = wi.z > 0.0;
-        let w_up = if above { wi.as_dvec3() } else { flip(wi.as_dvec3()) };
-        let back = |v: DVec3| if above { v.as_vec3() } else { flip(v).as_vec3() };
+        let w_up = if above {
+            wi.as_dvec3()
+        } else {
+            flip(wi.as_dvec3())
+        };
+        let back = |v: DVec3| {
+            if above {
+                v.as_vec3()
+            } else {
+                flip(v).as_vec3()
+            }
+        };
         let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
         let u = u as f64;
         if u < p_direct {
@@ -338,7 +360,10 @@ impl GaussianInterface {
         let (flags, eta) = if reflect {
             (BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0)
         } else {
-            (BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY, opt[0].eta.re as f32)
+            (
+                BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
+                opt[0].eta.re as f32,
+            )
         };
         (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, eta))
     }
@@ -403,7 +428,11 @@ impl GaussianInterface {
             } else {
                 self.lobe_scalar(s, r, o, above)
             };
-            f[i] = if v.is_finite() { v.max(0.0) as f32 } else { 0.0 };
+            f[i] = if v.is_finite() {
+                v.max(0.0) as f32
+            } else {
+                0.0
+            };
         }
         f * self.spec(reflect, ctx.uv, ctx.wl)
     }
@@ -455,7 +484,8 @@ impl GaussianInterface {
         let m = if reflect {
             fr.reflection_mueller()
         } else {
-            fr.transmission_mueller().scale(radiance_scale(1.0, o.eta.re))
+            fr.transmission_mueller()
+                .scale(radiance_scale(1.0, o.eta.re))
         };
         let k = self.alpha(o, s.z) / r.z.abs();
         let ev = Event::new(b, s, r);
@@ -478,7 +508,15 @@ impl GaussianInterface {
     }
 
     /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
-    fn scatter_lobe(&self, b: &mut Beam, s: DVec3, r: DVec3, o: &Optics, reflect: bool, above: bool) -> bool {
+    fn scatter_lobe(
+        &self,
+        b: &mut Beam,
+        s: DVec3,
+        r: DVec3,
+        o: &Optics,
+        reflect: bool,
+        above: bool,
+    ) -> bool {
         if self.surface.q_m <= 0.0 {
             return false;
         }
@@ -488,16 +526,20 @@ impl GaussianInterface {
         } else {
             LobeGeometry::transmission(o.k0, o.n_s, n_r, s.truncate())
         };
-        let bracket = self
-            .surface
-            .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
+        let bracket =
+            self.surface
+                .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
         let ev = Event::new(b, s, r);
         let m_h = self.half_vector_mueller(s, r, o);
         let m = if reflect {
             m_h
         } else {
             // Energy (1 − ρ_R), polarisation of the normalised transmission matrix.
-            let xi = xi_inverse_in_matter(&b.shape_matrix_inverse(Component::Half), &b.frame, &Frame::IDENTITY);
+            let xi = xi_inverse_in_matter(
+                &b.shape_matrix_inverse(Component::Half),
+                &b.frame,
+                &Frame::IDENTITY,
+            );
             let sm = self.surface.s_matrix(&xi);
             let std = sm.determinant().max(0.0).sqrt().sqrt() / (o.k0 * o.n_s);
             let rho = self.rho_table(above).map_or(0.0, |t| t.lookup(s.z, std));
@@ -570,7 +612,11 @@ impl ReflectanceTable {
         let s = DVec3::new((1.0 - cos * cos).sqrt(), 0.0, cos);
         let c = -s.truncate();
         let narrow = 6.0 * std < 1.0;
-        let (origin, radius) = if narrow { (c, 6.0 * std) } else { (DVec2::ZERO, 1.0) };
+        let (origin, radius) = if narrow {
+            (c, 6.0 * std)
+        } else {
+            (DVec2::ZERO, 1.0)
+        };
         const ANGLES: usize = 64;
         let ring = |rad: f64, with_f: bool| {
             let mut sum = 0.0;

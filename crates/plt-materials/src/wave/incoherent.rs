@@ -17,7 +17,12 @@ pub struct Incoherent {
 }
 
 impl Incoherent {
-    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
         self.bsdf.eval(wi, wo, ctx)
     }
 

@@ -16,13 +16,7 @@ impl Sheet {
     /// The envelope's only lobe: straight through, weight ½ (polariser) or 1 (retarder).
     pub(crate) fn wave_sample<const N: usize>(&self, wi: Vec3) -> Option<BsdfSample<N>> {
         let t = SampledSpectrum::splat(self.unpolarised_transmission());
-        BsdfSample::delta(
-            -wi,
-            t,
-            1.0,
-            BsdfFlags::NULL | BsdfFlags::TRANSMISSION,
-            1.0,
-        )
+        BsdfSample::delta(-wi, t, 1.0, BsdfFlags::NULL | BsdfFlags::TRANSMISSION, 1.0)
     }
 
     pub(crate) fn eval_scalar<const N: usize>(

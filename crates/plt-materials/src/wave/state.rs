@@ -118,12 +118,12 @@ impl<const N: usize> LightState<N> for Radiometric<N> {
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
         let s = v.frame.to_local(v.to_light).as_vec3();
         let r = v.frame.to_local(v.to_sensor).as_vec3();
-        self.0 = self.0 * bsdf.eval_scalar(s, r, v.delta, ctx);
+        self.0 *= bsdf.eval_scalar(s, r, v.delta, ctx);
     }
 
     #[inline]
     fn scale(&mut self, k: &SampledSpectrum<N>) {
-        self.0 = self.0 * *k;
+        self.0 *= *k;
     }
 
     #[inline]
@@ -220,7 +220,11 @@ impl<const N: usize> LightState<N> for Coherent<N> {
                         .x
                 }
             };
-            out[i] = if s0.is_finite() { s0.max(0.0) as f32 } else { 0.0 };
+            out[i] = if s0.is_finite() {
+                s0.max(0.0) as f32
+            } else {
+                0.0
+            };
         }
         out
     }

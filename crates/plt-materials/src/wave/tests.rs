@@ -19,8 +19,13 @@ fn wave(xml: &str) -> WaveBsdf {
     let t = plt_xml::load_str(&doc, Path::new("wave.xml"), &LoadOptions::default()).unwrap();
     let objs = t.root.props.objects(ObjectKind::Bsdf);
     let mut log = Vec::new();
-    let b = build_wave_bsdf(objs[0], &mut BuildCache::new(), &WaveSettings::default(), &mut log)
-        .unwrap();
+    let b = build_wave_bsdf(
+        objs[0],
+        &mut BuildCache::new(),
+        &WaveSettings::default(),
+        &mut log,
+    )
+    .unwrap();
     assert!(t.unused_warnings().is_empty(), "{:?}", t.unused_warnings());
     assert!(!log.is_empty());
     b
@@ -77,7 +82,13 @@ fn scattered_s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f
 /// The oracle of the Gaussian-surface reflectance: α F(ϑi) + (1 − α) ∫ lobe F(ĥ), the lobe the
 /// coherence Gaussian of the beam of [`beam`] (θ = (2πΩ/A) I, r = 1 m, σzz = 1 mm) computed from its
 /// definition: S = σs⁻² I + tangent block of Ξ⁻¹, Ξ⁻¹ = Q diag(k²A/(2πΩr²), k²A/(2πΩr²), σzz⁻²) Qᵀ.
-fn oracle_reflectance(q_m: f64, sigma_s2: f64, lambda_nm: f64, deg: f64, fresnel: impl Fn(f64) -> f64) -> f64 {
+fn oracle_reflectance(
+    q_m: f64,
+    sigma_s2: f64,
+    lambda_nm: f64,
+    deg: f64,
+    fresnel: impl Fn(f64) -> f64,
+) -> f64 {
     let k = TAU / (lambda_nm * 1e-9);
     let a = k * k * 1e-6 / (TAU * 1e-6);
     let b = 1.0 / 1e-6;
@@ -108,7 +119,9 @@ fn model_reflectance(b: &WaveBsdf, lambda: f32, deg: f64, lobe_radius: f64) -> f
     let mirror = DVec3::new(-s.x, -s.y, s.z);
     let direct = scattered_s0(b, lambda, s, mirror, true) * mirror.z;
     let c = -s.truncate();
-    let scat = disk_integral(c, lobe_radius.min(2.0), |p| scattered_s0(b, lambda, s, up(p), false));
+    let scat = disk_integral(c, lobe_radius.min(2.0), |p| {
+        scattered_s0(b, lambda, s, up(p), false)
+    });
     direct + scat
 }
 
@@ -125,9 +138,10 @@ fn gaussian_conductor_reflectance_equals_the_oracle_over_six_decades_of_sigma() 
             let k = TAU / (lambda as f64 * 1e-9);
             let width = (1.0 / (sigma2_um2 * 1e-12) + k * k / TAU).sqrt() / k;
             for deg in [0.0, 30.0, 60.0, 80.0] {
-                let want = oracle_reflectance(q_um * 1e-6, sigma2_um2 * 1e-12, lambda as f64, deg, |c| {
-                    conductor_reflectance(c, eta, kappa)
-                });
+                let want =
+                    oracle_reflectance(q_um * 1e-6, sigma2_um2 * 1e-12, lambda as f64, deg, |c| {
+                        conductor_reflectance(c, eta, kappa)
+                    });
                 let got = model_reflectance(&b, lambda, deg, 8.0 * width);
                 assert!(
                     (got - want).abs() <= 0.01 * want,
@@ -149,16 +163,26 @@ fn gaussian_dielectric_conserves_energy() {
             let wl = one_wl(lambda);
             let ctx = WaveContext::new(Vec2::ZERO, &wl);
             // Light from outside and from inside (total internal reflection beyond 41.8°).
-            for (deg, n_s, n_t) in [(0.0, 1.0, 1.5), (45.0, 1.0, 1.5), (75.0, 1.0, 1.5), (30.0, 1.5, 1.0), (60.0, 1.5, 1.0)] {
+            for (deg, n_s, n_t) in [
+                (0.0, 1.0, 1.5),
+                (45.0, 1.0, 1.5),
+                (75.0, 1.0, 1.5),
+                (30.0, 1.5, 1.0),
+                (60.0, 1.5, 1.0),
+            ] {
                 let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
                 let sgn = s.z.signum();
                 let sf = s.as_vec3();
                 // Envelope, scalar forward value (flux: the delta transmission's (ηt/ηs)² removed).
                 let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
-                let direct_r = b.eval_scalar(sf, Vec3::new(-sf.x, -sf.y, sf.z), true, &ctx)[0] as f64 * s.z.abs();
+                let direct_r = b.eval_scalar(sf, Vec3::new(-sf.x, -sf.y, sf.z), true, &ctx)[0]
+                    as f64
+                    * s.z.abs();
                 let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
                 let direct_t = if f < 1.0 {
-                    b.eval_scalar(sf, refr.as_vec3(), true, &ctx)[0] as f64 * refr.z.abs() * (n_s / n_t).powi(2)
+                    b.eval_scalar(sf, refr.as_vec3(), true, &ctx)[0] as f64
+                        * refr.z.abs()
+                        * (n_s / n_t).powi(2)
                 } else {
                     0.0
                 };
@@ -222,7 +246,9 @@ fn ideal_diffuse_is_a_white_furnace_and_depolarises() {
 }
 
 fn sheet(kind: &str, theta: f64) -> WaveBsdf {
-    wave(&format!("<bsdf type=\"{kind}\"><float name=\"theta\" value=\"{theta}\"/></bsdf>"))
+    wave(&format!(
+        "<bsdf type=\"{kind}\"><float name=\"theta\" value=\"{theta}\"/></bsdf>"
+    ))
 }
 
 /// Sends `beams` straight through `b` along `d` (local), returning the transmitted S0 × |cos|.
@@ -237,7 +263,11 @@ fn through(b: &WaveBsdf, beams: &mut [Beam; 1], d: DVec3) -> f64 {
 
 #[test]
 fn malus_law_through_two_polarisers_from_either_side() {
-    for d in [-DVec3::Z, DVec3::Z, DVec3::new(0.3, -0.2, -0.93).normalize()] {
+    for d in [
+        -DVec3::Z,
+        DVec3::Z,
+        DVec3::new(0.3, -0.2, -0.93).normalize(),
+    ] {
         for step in 0..=12 {
             let theta = 15.0 * step as f64;
             let mut beams = [beam(550.0, -d)];
@@ -250,7 +280,10 @@ fn malus_law_through_two_polarisers_from_either_side() {
                 (a - d * d.dot(a)).normalize()
             };
             let want = 0.5 * axis(0.0).dot(axis(theta)).powi(2);
-            assert!((t2 - want).abs() < 1e-9, "{theta}° along {d}: {t2} vs {want}");
+            assert!(
+                (t2 - want).abs() < 1e-9,
+                "{theta}° along {d}: {t2} vs {want}"
+            );
         }
     }
 }
@@ -299,7 +332,9 @@ fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
     ];
     let mut seed = 0x1234_5678u64;
     let mut rnd = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     let wl = one_wl(480.0);
@@ -312,7 +347,12 @@ fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
             let s = random_dir(rnd(), rnd(), true);
             // The beam arrives along −ŝ; its own frame turns with it (Stokes and θ are frame-relative).
             b.frame = Frame::from_z(-s);
-            let r = random_dir(rnd(), rnd(), !matches!(m, WaveBsdf::Gaussian(g) if g.flags().contains(crate::BsdfFlags::TRANSMISSION)) || rnd() < 0.5);
+            let r = random_dir(
+                rnd(),
+                rnd(),
+                !matches!(m, WaveBsdf::Gaussian(g) if g.flags().contains(crate::BsdfFlags::TRANSMISSION))
+                    || rnd() < 0.5,
+            );
             let before = b;
             let ev = Event::new(&before, s, r);
             let mut beams = [b];
@@ -328,7 +368,10 @@ fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
             let dx = before.theta_x.determinant().sqrt();
             let dy = before.theta_y.determinant().sqrt();
             let ox = after.theta_x.determinant().sqrt();
-            assert!(ox >= (c2 * dx + s2 * dy) * (1.0 - 1e-9), "Minkowski: {ox} < {c2}·{dx} + {s2}·{dy}");
+            assert!(
+                ox >= (c2 * dx + s2 * dy) * (1.0 - 1e-9),
+                "Minkowski: {ox} < {c2}·{dx} + {s2}·{dy}"
+            );
             b = after;
             b.propagate(0.5, 1.0);
         }
@@ -336,7 +379,13 @@ fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
     // The deformation alone conserves |θ| exactly (isotropic incidence: θx = θy, no mixing change).
     let b0 = beam(550.0, toward(30.0));
     let mut beams = [b0];
-    materials[0].scatter_beams(&mut beams, toward(30.0), up(DVec2::new(-0.3, 0.1)), false, &ctx);
+    materials[0].scatter_beams(
+        &mut beams,
+        toward(30.0),
+        up(DVec2::new(-0.3, 0.1)),
+        false,
+        &ctx,
+    );
     let (d0, d1) = (b0.theta_x.determinant(), beams[0].theta_x.determinant());
     assert!((d1 - d0).abs() < 1e-9 * d0, "{d0} → {d1}");
 }
@@ -372,21 +421,35 @@ fn no_nan_or_inf_at_the_extremes() {
         for m in &materials {
             for &s in &dirs {
                 for &r in &dirs {
-                    for mode in [crate::TransportMode::Radiance, crate::TransportMode::Importance] {
+                    for mode in [
+                        crate::TransportMode::Radiance,
+                        crate::TransportMode::Importance,
+                    ] {
                         let ctx = BsdfContext::new(Vec2::new(0.2, 0.7), &wl4).with_mode(mode);
                         let (sf, rf) = (s.as_vec3(), r.as_vec3());
-                        assert!(m.eval(sf, rf, &ctx).is_finite() && m.pdf(sf, rf, &ctx).is_finite());
+                        assert!(
+                            m.eval(sf, rf, &ctx).is_finite() && m.pdf(sf, rf, &ctx).is_finite()
+                        );
                         for u in [0.0, 0.5, 0.999] {
                             if let Some(smp) = m.sample(sf, u, Vec2::new(0.999, 0.001), &ctx) {
-                                assert!(smp.f.is_finite() && smp.pdf.is_finite() && smp.wo.is_finite());
+                                assert!(
+                                    smp.f.is_finite() && smp.pdf.is_finite() && smp.wo.is_finite()
+                                );
                             }
                         }
                     }
                     for delta in [false, true] {
-                        assert!(m.eval_scalar(s.as_vec3(), r.as_vec3(), delta, &wctx).is_finite());
+                        assert!(m
+                            .eval_scalar(s.as_vec3(), r.as_vec3(), delta, &wctx)
+                            .is_finite());
                         let mut beams = [beam(lambda, s)];
                         m.scatter_beams(&mut beams, s, r, delta, &wctx);
-                        assert!(beams[0].is_valid(), "{} {s} → {r}: {:?}", m.model_name(), beams[0]);
+                        assert!(
+                            beams[0].is_valid(),
+                            "{} {s} → {r}: {:?}",
+                            m.model_name(),
+                            beams[0]
+                        );
                     }
                 }
             }

@@ -26,9 +26,18 @@ pub enum MixWeights {
 
 #[derive(Clone, Debug)]
 pub enum Wrapper {
-    TwoSided { front: WaveBsdf, back: WaveBsdf },
-    Mask { opacity: Texture, nested: WaveBsdf },
-    Mix { parts: Vec<WaveBsdf>, weights: MixWeights },
+    TwoSided {
+        front: WaveBsdf,
+        back: WaveBsdf,
+    },
+    Mask {
+        opacity: Texture,
+        nested: WaveBsdf,
+    },
+    Mix {
+        parts: Vec<WaveBsdf>,
+        weights: MixWeights,
+    },
 }
 
 #[inline]
@@ -56,7 +65,12 @@ impl MixWeights {
 }
 
 impl Wrapper {
-    pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if wi.z < 0.0 {
@@ -104,12 +118,30 @@ impl Wrapper {
                 if u < p {
                     let s = nested.sample(wi, (u / p).min(ONE_MINUS_EPSILON), u2, ctx)?;
                     if s.delta {
-                        return BsdfSample::delta(s.wo, s.weight() * alpha / p, s.pdf * p, s.flags, s.eta);
+                        return BsdfSample::delta(
+                            s.wo,
+                            s.weight() * alpha / p,
+                            s.pdf * p,
+                            s.flags,
+                            s.eta,
+                        );
                     }
-                    return Some(BsdfSample::smooth(s.wo, s.f * alpha, s.pdf * p, s.flags, s.eta));
+                    return Some(BsdfSample::smooth(
+                        s.wo,
+                        s.f * alpha,
+                        s.pdf * p,
+                        s.flags,
+                        s.eta,
+                    ));
                 }
                 let w = (SampledSpectrum::splat(1.0) - alpha) / (1.0 - p);
-                BsdfSample::delta(-wi, w, 1.0 - p, BsdfFlags::NULL | BsdfFlags::TRANSMISSION, 1.0)
+                BsdfSample::delta(
+                    -wi,
+                    w,
+                    1.0 - p,
+                    BsdfFlags::NULL | BsdfFlags::TRANSMISSION,
+                    1.0,
+                )
             }
             Wrapper::Mix { parts, weights } => {
                 let mut acc = 0.0;
@@ -122,11 +154,18 @@ impl Wrapper {
                         let v = ((u - acc) / p).clamp(0.0, ONE_MINUS_EPSILON);
                         let s = part.sample(wi, v, u2, ctx)?;
                         if s.delta {
-                            return BsdfSample::delta(s.wo, s.weight() * (w / p), s.pdf * p, s.flags, s.eta);
+                            return BsdfSample::delta(
+                                s.wo,
+                                s.weight() * (w / p),
+                                s.pdf * p,
+                                s.flags,
+                                s.eta,
+                            );
                         }
                         let f = self.eval(wi, s.wo, ctx);
                         let pdf = self.pdf(wi, s.wo, ctx);
-                        return (pdf > 0.0).then(|| BsdfSample::smooth(s.wo, f, pdf, s.flags, s.eta));
+                        return (pdf > 0.0)
+                            .then(|| BsdfSample::smooth(s.wo, f, pdf, s.flags, s.eta));
                     }
                     acc += p;
                 }
@@ -237,16 +276,15 @@ impl Wrapper {
                 }
             }
             Wrapper::Mix { parts, weights } => {
-                let incident = beams.clone();
+                let incident = *beams;
                 let mut sum = [Stokes::default(); N];
                 let mut best = [0.0f64; N];
-                let mut tmp = incident.clone();
                 for (k, p) in parts.iter().enumerate() {
                     let w = weights.at(k, ctx.uv).0 as f64;
                     if !(w > 0.0) {
                         continue;
                     }
-                    tmp.clone_from(&incident);
+                    let mut tmp = incident;
                     p.scatter_beams(&mut tmp, s, r, delta, ctx);
                     for i in 0..N {
                         let st = tmp[i].stokes();

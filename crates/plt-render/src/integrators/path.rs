@@ -1,6 +1,6 @@
 //! `path`: unidirectional path tracing with next-event estimation (NEE) and multiple importance
-//! sampling (power heuristic), generic over the [`LightState`](crate::light_state::LightState) and
-//! the number `N` of hero wavelengths. Follows Mitsuba 0.6's `path` integrator:
+//! sampling (power heuristic), generic over the number `N` of hero wavelengths (classical radiance:
+//! the path weight is a throughput per wavelength). Follows Mitsuba 0.6's `path` integrator:
 //!
 //! * a path of `k` segments (camera ray = segment 1) contributes only if `k ≤ maxDepth`; `maxDepth`
 //!   = 1 shows the directly visible emitters, 2 adds direct illumination, −1 is unlimited;
@@ -30,30 +30,25 @@ use super::mis::power_heuristic;
 use super::vertex::PrevVertex;
 use super::{CameraSample, Counters, Integrator, PathSettings, SampleSink};
 use crate::emitters::Emitters;
-use crate::light_state::{LightState, ScatterVertex};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use plt_geometry::Ray;
 use plt_materials::{BsdfContext, BsdfFlags, Frame};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
-use std::marker::PhantomData;
 
-/// The `path` integrator for light state `L`.
-pub struct PathIntegrator<L> {
+/// The `path` integrator: classical spectral radiance, so the path weight is a throughput per hero
+/// wavelength (the forward light states of `bdpt_plt` live in `plt_materials::wave`).
+pub struct PathIntegrator {
     pub settings: PathSettings,
-    state: PhantomData<fn() -> L>,
 }
 
-impl<L> PathIntegrator<L> {
+impl PathIntegrator {
     pub fn new(settings: PathSettings) -> Self {
-        PathIntegrator {
-            settings,
-            state: PhantomData,
-        }
+        PathIntegrator { settings }
     }
 }
 
-impl<L: LightState<N>, const N: usize> Integrator<N> for PathIntegrator<L> {
+impl<const N: usize> Integrator<N> for PathIntegrator {
     type Scratch = ();
 
     fn scratch(&self) {}
@@ -68,14 +63,14 @@ impl<L: LightState<N>, const N: usize> Integrator<N> for PathIntegrator<L> {
         sink: &mut SampleSink<N>,
         counters: &mut Counters,
     ) {
-        let l = li::<L, N>(scene, &self.settings, cs.ray, &cs.wl, sampler, counters);
+        let l = li::<N>(scene, &self.settings, cs.ray, &cs.wl, sampler, counters);
         sink.add(0, &l);
     }
 }
 
 /// The radiance arriving at the camera along `ray` (sampled at the wavelengths `wl`), estimated
 /// by one path. Sample dimensions are drawn from `s` in a fixed order per vertex.
-pub fn li<L: LightState<N>, const N: usize>(
+pub fn li<const N: usize>(
     scene: &Scene,
     settings: &PathSettings,
     mut ray: Ray,
@@ -86,7 +81,7 @@ pub fn li<L: LightState<N>, const N: usize>(
     let geom = &scene.geometry;
     let emitters: &Emitters = &scene.emitters;
     let mut l = SampledSpectrum::<N>::zero();
-    let mut beta = L::camera();
+    let mut beta = SampledSpectrum::<N>::splat(1.0);
     let mut depth: i32 = 1;
     let mut eta_scale = 1.0f32;
     let mut scattered = false;
@@ -112,7 +107,7 @@ pub fn li<L: LightState<N>, const N: usize>(
                         }
                         _ => 1.0,
                     };
-                    l += beta.measure(le) * w;
+                    l += beta * le * w;
                 }
             }
             break;
@@ -131,7 +126,7 @@ pub fn li<L: LightState<N>, const N: usize>(
                         }
                         _ => 1.0,
                     };
-                    l += beta.measure(le) * w;
+                    l += beta * le * w;
                 }
             }
         }
@@ -175,14 +170,8 @@ pub fn li<L: LightState<N>, const N: usize>(
                                 } else {
                                     power_heuristic(pdf_light, bsdf.pdf(wi_local, wo_local, &ctx))
                                 };
-                                let v = ScatterVertex {
-                                    p: hit.p,
-                                    n: hit.ns,
-                                    wi,
-                                    wo: ls.wi,
-                                };
                                 let weight = f * (wo_local.z.abs() * w / pdf_light);
-                                l += beta.scatter(&v, weight).measure(ls.li);
+                                l += beta * weight * ls.li;
                             }
                         }
                     }
@@ -204,13 +193,7 @@ pub fn li<L: LightState<N>, const N: usize>(
         if settings.strict_normals && wo.dot(hit.ng) * bs.wo.z <= 0.0 {
             break;
         }
-        let v = ScatterVertex {
-            p: hit.p,
-            n: hit.ns,
-            wi,
-            wo,
-        };
-        beta = beta.scatter(&v, bs.f * (bs.wo.z.abs() / bs.pdf));
+        beta *= bs.f * (bs.wo.z.abs() / bs.pdf);
         scattered |= !bs.flags.contains(BsdfFlags::NULL);
         eta_scale *= bs.eta * bs.eta;
         prev = Some(PrevVertex {
@@ -222,11 +205,11 @@ pub fn li<L: LightState<N>, const N: usize>(
 
         // Russian roulette (Mitsuba 0.6: from the rrDepth-th vertex on).
         if depth >= settings.rr_depth {
-            let q = (beta.envelope().max_component() * eta_scale).min(0.95);
+            let q = (beta.max_component() * eta_scale).min(0.95);
             if !(u_rr < q) {
                 break;
             }
-            beta = beta.scale(1.0 / q);
+            beta *= 1.0 / q;
         }
         depth += 1;
     }
