@@ -21,7 +21,67 @@ pub fn load(args: &SceneArgs) -> anyhow::Result<plt_render::Scene> {
     Ok(scene)
 }
 
+/// True for the names of the coherence-aware integrator (`plt` is the paper's renderer's name).
+fn is_wave_integrator(name: Option<&str>) -> bool {
+    matches!(name, Some("bdpt_plt") | Some("plt"))
+}
+
+/// The `<bsdf>` elements a scene uses as materials (top level or inside shapes), each once; wrappers
+/// report their own children.
+fn materials(
+    obj: &plt_xml::Object,
+    seen: &mut Vec<usize>,
+    out: &mut Vec<std::sync::Arc<plt_xml::Object>>,
+) {
+    for p in obj.props.iter() {
+        if let plt_xml::Value::Object(o) = &p.value {
+            if o.kind == plt_xml::ObjectKind::Bsdf {
+                let key = std::sync::Arc::as_ptr(o) as usize;
+                if !seen.contains(&key) {
+                    seen.push(key);
+                    out.push(o.clone());
+                }
+            } else {
+                materials(o, seen, out);
+            }
+        }
+    }
+}
+
+/// `plt check --integrator bdpt_plt`: the scene is checked as it is, then every material's wave BSDF
+/// is built and one line per mapped plugin printed (`scene.xml:12:5 roughconductor → gaussian
+/// conductor, q = …`).
+fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
+    let classical = SceneArgs {
+        integrator: None,
+        ..args.clone()
+    };
+    load(&classical)?;
+    let options = plt_xml::LoadOptions {
+        defines: args.defines.clone(),
+        integrator_override: None,
+    };
+    let tree = plt_xml::load_file(&args.scene, &options)?;
+    let mut found = Vec::new();
+    materials(&tree.root, &mut Vec::new(), &mut found);
+    let refs: Vec<&plt_xml::Object> = found.iter().map(|o| o.as_ref()).collect();
+    let settings = plt_materials::wave::WaveSettings::default();
+    for line in plt_materials::wave::describe(&refs, &settings)? {
+        println!("{line}");
+    }
+    println!(
+        "{}: ok under bdpt_plt's materials — {} materials (σ²_min = {:.3e} m²)",
+        args.scene.display(),
+        found.len(),
+        settings.sigma2_min_m2
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 pub fn run(args: &SceneArgs) -> anyhow::Result<ExitCode> {
+    if is_wave_integrator(args.integrator.as_deref()) {
+        return run_wave(args);
+    }
     let scene = load(args)?;
     println!(
         "{}: ok — {} shapes, {} BSDFs, {} emitters, {}x{} film, {} spp, integrator {:?}",

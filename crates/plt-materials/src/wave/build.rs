@@ -8,7 +8,8 @@
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf` | the same wrapper of the wave children |
-//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, plastics, coatings, bump and normal maps, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
+//! | `plastic`, `coating` | the classical lobes, with the coat's mirror polarising by its Fresnel matrix ([`super::incoherent`]) |
+//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughplastic`, `roughcoating`, bump and normal maps, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
 //!
 //! **Rough microfacet plugins.** σs is chosen so that the lobe width 1/(k σs) at 550 nm equals the
 //! microfacet width α/√2 (α the mean of `alphaU`/`alphaV`, the largest texel of a textured α), and q so
@@ -197,7 +198,7 @@ pub fn build_wave_bsdf(
                 one(),
             );
             line(format!(
-                "{} (microfacet α = {alpha})",
+                "{} (microfacet α = {alpha:.4})",
                 describe_gaussian(&b)
             ));
             b
@@ -213,7 +214,7 @@ pub fn build_wave_bsdf(
                 d.specular_transmittance,
             );
             line(format!(
-                "{} (microfacet α = {alpha})",
+                "{} (microfacet α = {alpha:.4})",
                 describe_gaussian(&b)
             ));
             b
@@ -273,19 +274,40 @@ pub fn build_wave_bsdf(
                 weights: MixWeights::Blend(b.weight),
             }))
         }
+        Bsdf::Plastic(p) => {
+            let eta = p.eta as f64;
+            line(format!(
+                "smooth dielectric coat (η = {eta:.4}) over an ideal depolariser, incoherent"
+            ));
+            WaveBsdf::Incoherent(Incoherent {
+                bsdf: Bsdf::Plastic(p),
+                coat_eta: Some(eta),
+            })
+        }
+        Bsdf::Coating(c) => {
+            let eta = c.eta as f64;
+            line(format!(
+                "smooth dielectric coat (η = {eta:.4}, no interference) over its base as an incoherent lobe"
+            ));
+            WaveBsdf::Incoherent(Incoherent {
+                bsdf: Bsdf::Coating(c),
+                coat_eta: Some(eta),
+            })
+        }
         other @ (Bsdf::RoughDiffuse(_)
         | Bsdf::DiffTrans(_)
         | Bsdf::ThinDielectric(_)
-        | Bsdf::Plastic(_)
         | Bsdf::RoughPlastic(_)
-        | Bsdf::Coating(_)
         | Bsdf::RoughCoating(_)
         | Bsdf::Phong(_)
         | Bsdf::Ward(_)
         | Bsdf::BumpMap(_)
         | Bsdf::NormalMap(_)) => {
             line("classical lobe, unpolarised and incoherent".into());
-            WaveBsdf::Incoherent(Incoherent { bsdf: other })
+            WaveBsdf::Incoherent(Incoherent {
+                bsdf: other,
+                coat_eta: None,
+            })
         }
     };
     Ok(wave)
@@ -296,6 +318,9 @@ fn describe_gaussian(b: &WaveBsdf) -> String {
         return b.model_name().to_string();
     };
     let s = &g.surface;
+    if s.q_m <= 0.0 {
+        return g.model_name().to_string();
+    }
     format!(
         "{}, q = {:.4} µm, σs² = {:.4e} µm²",
         g.model_name(),

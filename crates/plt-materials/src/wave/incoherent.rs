@@ -3,17 +3,27 @@
 //! with S₀ = f·S₀(incident) (an ideal depolariser with the classical lobe's f), its shape matrices only
 //! re-expressed in the outgoing frame (U = I). Delta lobes of the classical BSDF are found by probing
 //! its sampler: the delta that sends r̂ to ŝ gives its value R/|cos θo|.
+//!
+//! Layered plugins (`plastic`, `coating`) are a dielectric interface over a base: their mirror
+//! reflection off the coat is the Fresnel reflection of the coat's index, so under the full evaluation
+//! its Mueller matrix is the coat's Fresnel matrix (x̂ = s), normalised to the classical delta's value
+//! (which includes `specularReflectance`): it polarises as a real varnish does (fully s-polarised at
+//! Brewster's angle). The light that crossed the coat scatters off the base and leaves unpolarised and
+//! incoherent, without interference in the coat.
 
 use super::apply::Event;
 use super::{darken, WaveContext};
 use crate::{Bsdf, BsdfContext, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Stokes};
+use num_complex::Complex64;
+use plt_beam::{Beam, Fresnel, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
 pub struct Incoherent {
     pub bsdf: Bsdf,
+    /// The coat's index relative to the exterior, for layered plugins: the polarising mirror.
+    pub coat_eta: Option<f64>,
 }
 
 impl Incoherent {
@@ -72,13 +82,24 @@ impl Incoherent {
         ctx: &WaveContext<N>,
     ) {
         let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
+        let mirror = match self.coat_eta {
+            Some(eta) if delta && s.z > 0.0 && r.z > 0.0 => {
+                let m = Fresnel::new(s.z, 1.0, Complex64::new(eta, 0.0)).reflection_mueller();
+                let m00 = m.m(0, 0);
+                (m00 > 0.0).then(|| m.scale(1.0 / m00))
+            }
+            _ => None,
+        };
         for (i, b) in beams.iter_mut().enumerate() {
             if !(f[i] > 0.0) {
                 darken(b);
                 continue;
             }
             let ev = Event::new(b, s, r);
-            let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
+            let out = match &mirror {
+                Some(m) => Stokes(m.apply(ev.incident_stokes(b)).0 * f[i] as f64),
+                None => Stokes::unpolarised(f[i] as f64 * b.radiance()),
+            };
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
         }
     }

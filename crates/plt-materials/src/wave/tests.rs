@@ -315,6 +315,62 @@ fn brewster_reflection_is_s_polarised() {
     assert!(beams[0].frame.x.y.abs() > 1.0 - 1e-12);
 }
 
+#[test]
+fn plastic_varnish_polarises_its_mirror_reflection_at_brewster() {
+    let b = wave("<bsdf type=\"plastic\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/></bsdf>");
+    let s = toward(1.5f64.atan().to_degrees());
+    let wl = one_wl(550.0);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    let mut beams = [beam(550.0, s)];
+    let r = DVec3::new(-s.x, 0.0, s.z);
+    b.scatter_beams(&mut beams, s, r, true, &ctx);
+    assert!(beams[0].degree_of_polarisation() > 0.999);
+    // The magnitude is the classical plastic's: F(ϑB) (unit specularReflectance) over cos.
+    let (f, _) = dielectric_reflectance(s.z, 1.5);
+    assert!(
+        (beams[0].radiance() * r.z - f).abs() < 1e-5 * f.max(1e-3),
+        "{} vs {f}",
+        beams[0].radiance() * r.z
+    );
+    // The diffuse part leaves unpolarised.
+    let mut beams = [beam(550.0, s)];
+    b.scatter_beams(&mut beams, s, up(DVec2::new(0.2, -0.3)), false, &ctx);
+    assert!(beams[0].radiance() > 0.0 && beams[0].degree_of_polarisation() < 1e-12);
+}
+
+#[test]
+fn frame_relation_of_the_f32_shading_frame() {
+    let n = glam::Vec3::new(0.3, -0.2, 0.9).normalize();
+    let dpdu = glam::Vec3::new(1.0, 0.5, 0.1);
+    let f = crate::Frame::from_normal_tangent(n, dpdu);
+    let b = f.to_beam();
+    assert!(b.is_orthonormal(1e-12));
+    assert!(
+        (b.z - n.as_dvec3()).length() < 1e-6,
+        "ẑ = the shading normal"
+    );
+    let t = (dpdu - n * n.dot(dpdu)).normalize();
+    assert!(
+        (b.x - t.as_dvec3()).length() < 1e-6,
+        "x̂ = the normalised ∂p/∂u in the tangent plane"
+    );
+    assert!((b.y - b.z.cross(b.x)).length() < 1e-12, "ŷ = ẑ × x̂");
+    // A polariser at θ in the shading frame has its axis at cos θ x̂ + sin θ ŷ: aligned light (from the
+    // front, along −ẑ) passes unchanged.
+    let theta: f64 = 35.0;
+    let axis_world = b.x * theta.to_radians().cos() + b.y * theta.to_radians().sin();
+    let sheet_b = sheet("polarizer", theta);
+    let d_world = -b.z;
+    let bf = Frame::from_z_x(d_world, axis_world);
+    let mut beams = [Beam::emitted(550e-9, 1.0, bf, 0.0, 0.0)
+        .with_stokes(plt_beam::Stokes::new(1.0, 1.0, 0.0, 0.0))];
+    beams[0].propagate(1.0, 1.0);
+    // Into the local frame, as the light state does.
+    beams[0].frame = super::state::frame_to_local(&b, &beams[0].frame);
+    let t = through(&sheet_b, &mut beams, b.to_local(d_world));
+    assert!((t - 1.0).abs() < 1e-9, "aligned light passes: {t}");
+}
+
 fn random_dir(u: f64, v: f64, upper: bool) -> DVec3 {
     let z = (1.0 - u).clamp(1e-3, 1.0);
     let p = TAU * v;
