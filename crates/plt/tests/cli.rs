@@ -223,6 +223,31 @@ fn check_prints_a_summary() {
 }
 
 #[test]
+fn check_for_bdpt_plt_prints_one_mapping_line_per_material() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(
+        dir.path(),
+        "box.xml",
+        &SCENE.replace(
+            r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.4, 0.3"/></bsdf>"#,
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.1"/></bsdf>"#,
+        ),
+    );
+    let o = plt(&["check", "--integrator", "bdpt_plt", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out
+        .lines()
+        .find(|l| l.contains("roughconductor → gaussian conductor"))
+        .unwrap_or_else(|| panic!("no mapping line: {out}"));
+    assert!(line.starts_with(&format!("{}:", scene.display())), "{line}");
+    assert!(
+        line.contains("q = ") && line.contains("α = 0.1000"),
+        "{line}"
+    );
+}
+
+#[test]
 fn unwritable_output_fails_before_rendering() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write_scene(dir.path(), "box.xml", SCENE);
