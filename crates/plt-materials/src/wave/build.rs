@@ -137,6 +137,8 @@ fn gaussian(
     spec_r: Texture,
     spec_t: Texture,
 ) -> WaveBsdf {
+    // Build the process-wide disk-mass table now, at load, not on the first render-time call.
+    super::disk_table::isotropic_disk_mass(0.3, 1.0);
     WaveBsdf::Gaussian(Box::new(GaussianInterface {
         interface,
         surface,
