@@ -45,7 +45,7 @@ pub mod texture;
 pub mod wave;
 
 pub use bsdf::{
-    build_bsdf, is_known_bsdf, Bsdf, BsdfContext, BsdfFlags, BsdfSample, TransportMode,
+    build_bsdf, is_known_bsdf, Bsdf, BsdfContext, BsdfFlags, BsdfSample, ScalarBsdf, TransportMode,
     BSDF_PLUGINS,
 };
 pub use cache::BuildCache;

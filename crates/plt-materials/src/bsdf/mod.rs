@@ -365,6 +365,50 @@ impl Bsdf {
     }
 }
 
+/// A scalar BSDF as integrators and tests see it: the classical [`Bsdf`] and the envelope of a
+/// [`crate::wave::WaveBsdf`] (what `bdpt_plt` samples subpaths with) both are one.
+pub trait ScalarBsdf: Sync {
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N>;
+    fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>>;
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32;
+    fn flags(&self) -> BsdfFlags;
+    /// Albedo exactly 1 at every angle.
+    fn is_lossless(&self) -> bool;
+}
+
+impl ScalarBsdf for Bsdf {
+    #[inline]
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        Bsdf::eval(self, wi, wo, ctx)
+    }
+    #[inline]
+    fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        Bsdf::sample(self, wi, u, u2, ctx)
+    }
+    #[inline]
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        Bsdf::pdf(self, wi, wo, ctx)
+    }
+    fn flags(&self) -> BsdfFlags {
+        Bsdf::flags(self)
+    }
+    fn is_lossless(&self) -> bool {
+        Bsdf::is_lossless(self)
+    }
+}
+
 /// A BSDF plugin constructor.
 pub type BsdfConstructor = fn(&Object, &mut BuildCache) -> Result<Bsdf>;
 

@@ -47,7 +47,7 @@ mod tests;
 pub use chi2::{test_direction, ALBEDO_SLACK};
 pub use stats::Pearson;
 
-use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, TransportMode};
+use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, ScalarBsdf, TransportMode};
 use crate::wave::WaveBsdf;
 use glam::{Vec2, Vec3};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
@@ -70,14 +70,15 @@ pub trait Subject: Sync {
     fn is_lossless(&self) -> bool;
 }
 
-/// A [`Bsdf`] at texture coordinates `uv` for wavelengths `wl`.
-pub struct BsdfSubject<'a> {
-    pub bsdf: &'a Bsdf,
+/// A scalar BSDF at texture coordinates `uv` for wavelengths `wl`: a classical [`Bsdf`] or the
+/// envelope of a [`WaveBsdf`].
+pub struct BsdfSubject<'a, B: ScalarBsdf + ?Sized = Bsdf> {
+    pub bsdf: &'a B,
     pub uv: Vec2,
     pub wl: SampledWavelengths<NW>,
 }
 
-impl Subject for BsdfSubject<'_> {
+impl<B: ScalarBsdf + ?Sized> Subject for BsdfSubject<'_, B> {
     fn sample(&self, wi: Vec3, u: f32, u2: Vec2, mode: TransportMode) -> Option<BsdfSample<NW>> {
         let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
         self.bsdf.sample(wi, u, u2, &ctx)
@@ -92,31 +93,6 @@ impl Subject for BsdfSubject<'_> {
     }
     fn is_lossless(&self) -> bool {
         self.bsdf.is_lossless()
-    }
-}
-
-/// A wave BSDF's scalar envelope at texture coordinates `uv` for wavelengths `wl`.
-pub struct WaveSubject<'a> {
-    pub bsdf: &'a WaveBsdf,
-    pub uv: Vec2,
-    pub wl: SampledWavelengths<NW>,
-}
-
-impl Subject for WaveSubject<'_> {
-    fn sample(&self, wi: Vec3, u: f32, u2: Vec2, mode: TransportMode) -> Option<BsdfSample<NW>> {
-        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
-        self.bsdf.sample(wi, u, u2, &ctx)
-    }
-    fn eval(&self, wi: Vec3, wo: Vec3, mode: TransportMode) -> SampledSpectrum<NW> {
-        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
-        self.bsdf.eval(wi, wo, &ctx)
-    }
-    fn pdf(&self, wi: Vec3, wo: Vec3, mode: TransportMode) -> f32 {
-        let ctx = BsdfContext::new(self.uv, &self.wl).with_mode(mode);
-        self.bsdf.pdf(wi, wo, &ctx)
-    }
-    fn is_lossless(&self) -> bool {
-        false
     }
 }
 
@@ -350,7 +326,7 @@ pub fn test_bsdf(bsdf: &Bsdf, dirs: &[Vec3], cfg: &Config) -> BsdfReport {
 
 /// [`test_bsdf`] for the scalar envelope of a wave BSDF ([`crate::wave`]).
 pub fn test_wave_bsdf(bsdf: &WaveBsdf, dirs: &[Vec3], cfg: &Config) -> BsdfReport {
-    test_subjects(|uv, wl| WaveSubject { bsdf, uv, wl }, dirs, cfg)
+    test_subjects(|uv, wl| BsdfSubject { bsdf, uv, wl }, dirs, cfg)
 }
 
 /// The incident directions of a wave BSDF's envelope test: above, and below too when it transmits or

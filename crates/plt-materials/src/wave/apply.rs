@@ -6,6 +6,7 @@
 use glam::{DMat2, DVec3};
 use plt_beam::shape_matrix::scatter;
 use plt_beam::{Beam, Frame, Stokes};
+use plt_spectrum::SampledSpectrum;
 
 /// One scattering event seen by one beam (local matter frame).
 #[derive(Clone, Copy, Debug)]
@@ -42,5 +43,31 @@ impl Event {
         beam.theta_y = ty;
         beam.frame = self.fo;
         beam.set_stokes(out);
+    }
+}
+
+/// The proper rotation by π about x̂: turns a frame to the other side of the surface and keeps its
+/// handedness (two-sided materials and light from inside a dielectric).
+#[inline]
+pub fn turn(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, -v.y, -v.z)
+}
+
+/// Scatters every beam into unpolarised light of S₀ = f·S₀(incident) (ideal depolarisers and incoherent
+/// classical lobes), shapes only re-expressed in the outgoing frame; beams with f ≤ 0 go dark.
+pub fn scatter_unpolarised<const N: usize>(
+    beams: &mut [Beam; N],
+    f: &SampledSpectrum<N>,
+    s: DVec3,
+    r: DVec3,
+) {
+    for (i, b) in beams.iter_mut().enumerate() {
+        if !(f[i] > 0.0) {
+            super::darken(b);
+            continue;
+        }
+        let ev = Event::new(b, s, r);
+        let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
+        ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
     }
 }

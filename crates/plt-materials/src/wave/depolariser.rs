@@ -3,13 +3,13 @@
 //! M = (ρ/π)·diag(1, 0, 0, 0) (not "(m00/π)·T", which would keep the incident polarisation). α = 0; the
 //! shape matrices are only re-expressed in the outgoing frame (U = I).
 
-use super::apply::Event;
-use super::{darken, WaveContext};
+use super::apply::scatter_unpolarised;
+use super::WaveContext;
 use crate::bsdf::diffuse::Diffuse;
 use crate::bsdf::BsdfModel;
 use crate::{BsdfContext, BsdfSample};
-use glam::{DMat2, DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Stokes};
+use glam::{DVec3, Vec2, Vec3};
+use plt_beam::Beam;
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -69,14 +69,6 @@ impl Depolariser {
         } else {
             self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
         };
-        for (i, b) in beams.iter_mut().enumerate() {
-            if !(f[i] > 0.0) {
-                darken(b);
-                continue;
-            }
-            let ev = Event::new(b, s, r);
-            let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
-            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
-        }
+        scatter_unpolarised(beams, &f, s, r);
     }
 }

@@ -31,7 +31,7 @@
 //! | `psd` | string | `gaussian` | surface spectrum (`gaussian`; `kcorrelation` is refused for now) |
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
-use super::apply::Event;
+use super::apply::{turn, Event};
 use super::disk_table::isotropic_disk_mass;
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
@@ -95,12 +95,6 @@ fn k0(lambda_nm: f32) -> f64 {
 #[inline]
 fn flip(v: DVec3) -> DVec3 {
     DVec3::new(v.x, v.y, -v.z)
-}
-
-/// The proper rotation by π about x̂ (turns the frame to the other side, keeps handedness).
-#[inline]
-fn turn(v: DVec3) -> DVec3 {
-    DVec3::new(v.x, -v.y, -v.z)
 }
 
 fn gaussian_2d(d: DVec2, std: f64) -> f64 {

@@ -229,6 +229,35 @@ impl WaveBsdf {
     }
 }
 
+impl crate::bsdf::ScalarBsdf for WaveBsdf {
+    #[inline]
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        WaveBsdf::eval(self, wi, wo, ctx)
+    }
+    #[inline]
+    fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        WaveBsdf::sample(self, wi, u, u2, ctx)
+    }
+    #[inline]
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        WaveBsdf::pdf(self, wi, wo, ctx)
+    }
+    fn flags(&self) -> BsdfFlags {
+        WaveBsdf::flags(self)
+    }
+    /// The envelope's albedo check is always "≤ 1": even a lossless wave dielectric has its scattered
+    /// transmission's energy from a table (3e−4).
+    fn is_lossless(&self) -> bool {
+        false
+    }
+}
+
 /// A straight pass-through (`to_sensor = −to_light`) as a delta of weight 1: 1/|cos θo|.
 pub(crate) fn pass_through_scalar<const N: usize>(
     to_light: Vec3,

@@ -9,6 +9,7 @@
 //!   Stokes vectors sum exactly; a beam has one pair of shape matrices, so the sum takes those of the
 //!   part carrying the most power (an approximation, exact when one part dominates or the parts agree).
 
+use super::apply::turn;
 use super::{darken, pass_through_scalar, scale_beam, WaveBsdf, WaveContext};
 use crate::sampling::ONE_MINUS_EPSILON;
 use crate::texture::{FloatTexture, Texture};
@@ -43,11 +44,6 @@ pub enum Wrapper {
 #[inline]
 fn flip(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
-}
-
-#[inline]
-fn turn(v: DVec3) -> DVec3 {
-    DVec3::new(v.x, -v.y, -v.z)
 }
 
 impl MixWeights {
