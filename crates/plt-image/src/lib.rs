@@ -7,14 +7,18 @@
 //!   [`read_exr_layer`]) and [`write_png`] (sRGB-encoded 8-bit): both write a
 //!   temporary file in the destination directory and rename it over the path, so a reader
 //!   never sees a half-written file and a failed write leaves nothing behind.
+//! * [`write_exr_channels`] / [`read_exr_channels`]: raw named `f32` planes with text header
+//!   attributes (plt's checkpoints and mergeable renders).
 //! * [`srgb_to_linear`], [`linear_to_srgb`]: the IEC 61966-2-1 transfer function.
 //! * [`compare`]: the statistics of `/work/shared/tools/exrdiff.py` (used by `plt compare`).
 
+mod channels;
 mod compare;
 mod read;
 mod srgb;
 mod write;
 
+pub use channels::{ascii_escape, read_exr_channels, write_exr_channels, ExrChannels};
 pub use compare::{compare, CompareStats};
 pub use read::{read_exr_layer, read_image};
 pub use srgb::{linear_to_srgb, srgb_to_linear};

@@ -18,16 +18,21 @@
 //! Modules by concept, plugin files named after their XML `type`: [`sensors`] (perspective,
 //! thinlens), [`films`] (hdrfilm, ldrfilm, the image block), [`rfilters`], [`sampler`] (one sampler
 //! behind every name), [`emitters`], [`integrators`] (path), [`light_state`] (the light-state type
-//! parameter), [`tiles`] (deterministic parallel tiles), [`scene`] (construction), [`render`].
+//! parameter), [`tiles`] (deterministic parallel tiles), [`scene`] (construction), [`render`] (passes, time
+//! budgets), [`accumulation`] (sums and weights: resume, merge), [`checkpoint`] (their EXR files and
+//! the settings fingerprint), [`memory`] (the estimate checked before allocating).
 
 // `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod accumulation;
 pub mod check;
+pub mod checkpoint;
 pub mod emitters;
 pub mod films;
 pub mod integrators;
 pub mod light_state;
+pub mod memory;
 pub mod render;
 pub mod rfilters;
 pub mod sampler;
@@ -37,7 +42,11 @@ pub mod sensors;
 pub mod test_scenes;
 pub mod tiles;
 
+pub use accumulation::{Accumulation, SampleRange};
 pub use light_state::{LightState, Radiometric};
-pub use render::{render, RenderOptions, RenderResult, RenderStats, SUPPORTED_WAVELENGTHS};
+pub use render::{
+    render, render_resumable, AfterPass, PassInfo, RenderOptions, RenderResult, RenderStats,
+    SUPPORTED_WAVELENGTHS,
+};
 pub use scene::Scene;
 pub use tiles::Progress;

@@ -1,14 +1,22 @@
 //! [`render`]: the entry point. Instantiates the scene's integrator for the chosen light state and
 //! number of hero wavelengths (in one place, [`with_wavelengths!`]), renders the crop window in
-//! tiles in parallel, merges everything deterministically and develops XYZ into linear sRGB.
+//! tiles in parallel and in passes of samples, merges everything deterministically into an
+//! [`Accumulation`] (sums and weights) and develops XYZ into linear sRGB.
 //!
 //! Determinism: a sample's value depends only on (pixel, sample index, seed); tiles write into
 //! their own padded blocks and splat lists, which are merged in tile order (splats by bands, see
 //! [`SplatFilm`]); so the image is bit-identical for any number of threads. Integrators that
 //! splat (bdpt) render in passes of [`SPLAT_PASS_SPP`] samples over chunks of [`TILE_CHUNK`] tiles,
 //! which bounds the memory of the splat lists independently of the film size and sample count.
+//!
+//! Passes: a render is a sequence of passes over the whole window, each adding the next sample
+//! indices. [`render_resumable`] stops starting passes when a time budget would be exceeded
+//! ([`budget_allows_next_pass`]), hands the running [`Accumulation`] to a callback after each pass
+//! (checkpoints) and continues a stored one with the following sample indices: a resumed render
+//! with the same pass size is bit-identical to an uninterrupted one.
 
-use crate::films::{ImageBlock, Splat, SplatFilm};
+use crate::accumulation::{Accumulation, SampleRange};
+use crate::films::Splat;
 use crate::integrators::bdpt::Bdpt;
 use crate::integrators::path::PathIntegrator;
 use crate::integrators::{CameraSample, Counters, Integrator, IntegratorSettings, SampleSink};
@@ -16,10 +24,11 @@ use crate::light_state::Radiometric;
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use crate::tiles::{tiles, Progress, Tile};
+use anyhow::bail;
 use glam::Vec2;
 use plt_geometry::Ray;
 use plt_image::Image;
-use plt_spectrum::{xyz_to_linear_srgb, SampledWavelengths};
+use plt_spectrum::SampledWavelengths;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -51,7 +60,8 @@ macro_rules! with_wavelengths {
 /// How to render (everything the command line can override).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
-    /// Samples per pixel instead of the sampler's `sampleCount`.
+    /// Samples per pixel instead of the sampler's `sampleCount`. With a time budget: the most
+    /// samples per pixel (none: as many as the budget allows).
     pub spp_override: Option<u32>,
     /// Seed instead of the sampler's `seed`.
     pub seed: Option<u64>,
@@ -63,6 +73,10 @@ pub struct RenderOptions {
     pub tile_size: u32,
     /// bdpt: write per-strategy layers for paths of up to this many segments (0 = none).
     pub strategy_layers: u32,
+    /// Samples per pixel per pass (none: all at once, [`SPLAT_PASS_SPP`] for splatting integrators).
+    pub pass_spp: Option<u32>,
+    /// Render whole passes until this much time is spent (see [`budget_allows_next_pass`]).
+    pub time_budget: Option<Duration>,
 }
 
 impl Default for RenderOptions {
@@ -74,6 +88,8 @@ impl Default for RenderOptions {
             wavelengths: plt_spectrum::DEFAULT_N,
             tile_size: 16,
             strategy_layers: 0,
+            pass_spp: None,
+            time_budget: None,
         }
     }
 }
@@ -86,35 +102,74 @@ pub struct RenderStats {
     pub samples_per_sec: f64,
     /// Camera, bounce, connection and shadow rays per second.
     pub rays_per_sec: f64,
+    /// Camera samples and rays of this run (not of a resumed part).
     pub samples: u64,
     pub rays: u64,
     /// Samples and splats dropped because their value was NaN or infinite.
     pub nonfinite_samples: u64,
+    /// Samples per pixel in the image (a resumed part included).
     pub spp: u32,
     pub threads: usize,
+    /// Passes of this run, the longest of them and the time spent in them.
+    pub passes: u32,
+    pub longest_pass: Duration,
+    pub pass_time: Duration,
 }
 
 /// A rendered image (linear sRGB, the crop window's size, 3 channels), the integrator's extra
-/// layers (name, image), and the statistics.
+/// layers (name, image), the sums they were developed from, and the statistics.
 #[derive(Clone, Debug)]
 pub struct RenderResult {
     pub image: Image,
     pub layers: Vec<(String, Image)>,
+    pub accumulation: Accumulation,
     pub stats: RenderStats,
 }
 
-/// The developed film: the filtered camera-sample images and the splat film, per layer.
-struct Developed {
-    block: ImageBlock,
-    splats: SplatFilm,
-    names: Vec<String>,
+/// After a pass: what the callback of [`render_resumable`] is told besides the sums.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PassInfo {
+    /// Passes of this run so far.
+    pub passes: u32,
+    /// Time since this run's first pass began.
+    pub elapsed: Duration,
 }
+
+/// Whether a time-budgeted render starts another pass: always the first; afterwards only when the
+/// last pass, taken as the estimate of the next, still fits into the budget. So the render ends
+/// within one pass of the budget on either side: it stops short by less than the last pass, and it
+/// overruns only by how much the next pass takes longer than the last.
+pub fn budget_allows_next_pass(
+    budget: Duration,
+    elapsed: Duration,
+    last_pass: Duration,
+    passes_done: u32,
+) -> bool {
+    passes_done == 0 || elapsed + last_pass <= budget
+}
+
+/// The callback [`render_resumable`] calls between passes with the running sums.
+pub type AfterPass<'a> = &'a mut (dyn FnMut(&Accumulation, &PassInfo) -> anyhow::Result<()> + Send);
 
 /// Renders `scene`. `progress` is called (from worker threads) after each finished tile.
 pub fn render(
     scene: &Scene,
     opts: &RenderOptions,
     progress: &(dyn Fn(Progress) + Sync),
+) -> anyhow::Result<RenderResult> {
+    render_resumable(scene, opts, None, progress, &mut |_, _| Ok(()))
+}
+
+/// Renders `scene` in passes, continuing `resume` (a render of the same scene and settings, see
+/// [`crate::checkpoint`]) when given: its seed and sample-block length, from its next sample index
+/// up to the requested spp. `after_pass` is called between passes (one at a time) with the running
+/// sums; an error from it ends the render with that error.
+pub fn render_resumable(
+    scene: &Scene,
+    opts: &RenderOptions,
+    resume: Option<Accumulation>,
+    progress: &(dyn Fn(Progress) + Sync),
+    after_pass: AfterPass,
 ) -> anyhow::Result<RenderResult> {
     let spp = opts.spp_override.unwrap_or(scene.sampler.sample_count);
     anyhow::ensure!(
@@ -126,33 +181,16 @@ pub fn render(
         .build()?;
     let threads = pool.current_num_threads();
     let start = Instant::now();
-    let (dev, counters) =
-        pool.install(|| with_wavelengths!(opts.wavelengths, render_n(scene, opts, spp, progress)))?;
+    let job = Job {
+        scene,
+        opts,
+        progress,
+    };
+    let (acc, counters, passes) =
+        pool.install(|| with_wavelengths!(opts.wavelengths, render_n(&job, resume, after_pass)))??;
     let wall_time = start.elapsed();
     let secs = wall_time.as_secs_f64().max(1e-9);
-    let develop = |layer: usize| -> anyhow::Result<Image> {
-        let mut pix = dev.block.develop(layer);
-        if dev.splats.width > 0 {
-            for (a, b) in pix
-                .iter_mut()
-                .zip(dev.splats.develop(layer, 1.0 / spp as f32))
-            {
-                a[0] += b[0];
-                a[1] += b[1];
-                a[2] += b[2];
-            }
-        }
-        let mut data = Vec::with_capacity(pix.len() * 3);
-        for a in &pix {
-            data.extend_from_slice(&xyz_to_linear_srgb(*a));
-        }
-        Image::from_data(dev.block.width as usize, dev.block.height as usize, 3, data)
-    };
-    let image = develop(0)?;
-    let mut layers = Vec::with_capacity(dev.names.len());
-    for (i, name) in dev.names.iter().enumerate() {
-        layers.push((name.clone(), develop(1 + i)?));
-    }
+    let (image, layers) = acc.develop_all();
     Ok(RenderResult {
         image,
         layers,
@@ -163,65 +201,167 @@ pub fn render(
             samples: counters.samples,
             rays: counters.rays,
             nonfinite_samples: counters.nonfinite,
-            spp,
+            spp: acc.spp().min(u32::MAX as u64) as u32,
             threads,
+            passes: passes.passes,
+            longest_pass: passes.longest,
+            pass_time: passes.total,
         },
+        accumulation: acc,
     })
 }
 
+/// The inputs every instance of the renderer shares.
+struct Job<'a> {
+    scene: &'a Scene,
+    opts: &'a RenderOptions,
+    progress: &'a (dyn Fn(Progress) + Sync),
+}
+
+#[derive(Default)]
+struct PassTimes {
+    passes: u32,
+    longest: Duration,
+    total: Duration,
+}
+
+type Rendered = anyhow::Result<(Accumulation, Counters, PassTimes)>;
+
 /// The scene's integrator with `N` wavelengths (the radiometric light state).
 fn render_n<const N: usize>(
-    scene: &Scene,
-    opts: &RenderOptions,
-    spp: u32,
-    progress: &(dyn Fn(Progress) + Sync),
-) -> (Developed, Counters) {
-    match scene.integrator {
+    job: &Job,
+    resume: Option<Accumulation>,
+    after_pass: AfterPass,
+) -> Rendered {
+    match job.scene.integrator {
         IntegratorSettings::Path(p) => render_with(
             &PathIntegrator::<Radiometric<N>>::new(p),
-            scene,
-            opts,
-            spp,
-            progress,
+            job,
+            resume,
+            after_pass,
         ),
         IntegratorSettings::Bdpt(mut b) => {
-            b.strategy_layers = opts.strategy_layers as i32;
-            render_with::<Bdpt, N>(&Bdpt::new(b), scene, opts, spp, progress)
+            b.strategy_layers = job.opts.strategy_layers as i32;
+            render_with::<Bdpt, N>(&Bdpt::new(b), job, resume, after_pass)
         }
     }
 }
 
 /// What one tile pass produces.
 struct TileOutput {
-    block: ImageBlock,
+    block: crate::films::ImageBlock,
     splats: Vec<Splat>,
     counters: Counters,
+}
+
+/// Checks that `acc` can be continued by this integrator on this film.
+fn check_resumable(
+    acc: &Accumulation,
+    names: &[String],
+    splatting: bool,
+    job: &Job,
+) -> anyhow::Result<SampleRange> {
+    let crop = job.scene.film.crop;
+    if (acc.width(), acc.height()) != (crop.width, crop.height) {
+        bail!(
+            "it is {}x{}, the scene's film {}x{}",
+            acc.width(),
+            acc.height(),
+            crop.width,
+            crop.height
+        );
+    }
+    if acc.names != names || acc.splatting() != splatting {
+        bail!(
+            "its layers ({:?}, splat film {}) are not this integrator's ({:?}, splat film {})",
+            acc.names,
+            acc.splatting(),
+            names,
+            splatting
+        );
+    }
+    let [range] = acc.ranges[..] else {
+        bail!(
+            "it merges {} renders; only a single render can be continued",
+            acc.ranges.len()
+        );
+    };
+    if let Some(seed) = job.opts.seed {
+        if seed != range.seed {
+            bail!(
+                "it was rendered with seed {}, not --seed {seed}",
+                range.seed
+            );
+        }
+    }
+    Ok(range)
 }
 
 /// Renders with integrator `I`.
 fn render_with<I: Integrator<N>, const N: usize>(
     integrator: &I,
-    scene: &Scene,
-    opts: &RenderOptions,
-    spp: u32,
-    progress: &(dyn Fn(Progress) + Sync),
-) -> (Developed, Counters) {
+    job: &Job,
+    resume: Option<Accumulation>,
+    after_pass: AfterPass,
+) -> Rendered {
+    let (scene, opts) = (job.scene, job.opts);
     let film = &scene.film;
     let crop = film.crop;
     let filter = &film.filter;
-    let seed = opts.seed.unwrap_or(scene.sampler.seed);
     let names = integrator.layers();
     let nl = names.len();
     let splatting = integrator.splats();
-    let pass = if splatting {
-        SPLAT_PASS_SPP.min(spp)
-    } else {
-        spp
+    let requested = opts.spp_override.unwrap_or(scene.sampler.sample_count);
+    // The last sample index (exclusive): with a time budget only an explicit --spp limits it.
+    let target = match (opts.time_budget, opts.spp_override) {
+        (Some(_), None) => u32::MAX,
+        _ => requested,
     };
+    let range = match &resume {
+        Some(acc) => check_resumable(acc, &names, splatting, job)
+            .map_err(|e| anyhow::anyhow!("cannot continue the stored render: {e}"))?,
+        None => SampleRange {
+            seed: opts.seed.unwrap_or(scene.sampler.seed),
+            block: requested,
+            start: 0,
+            end: 0,
+        },
+    };
+    let pass = opts
+        .pass_spp
+        .unwrap_or(if splatting { SPLAT_PASS_SPP } else { target })
+        .clamp(1, target.max(1));
+    let border = filter.radius().ceil() as u32 + 1;
+    let est = crate::memory::estimate(
+        crop.width,
+        crop.height,
+        nl,
+        splatting,
+        opts.tile_size,
+        border,
+        TILE_CHUNK as u64,
+        if splatting {
+            (opts.tile_size as u64).pow(2) * pass as u64 * 8
+        } else {
+            0
+        },
+    );
+    crate::memory::check(
+        &est,
+        crop.width,
+        crop.height,
+        crate::memory::available_bytes(),
+    )?;
+    let mut acc = match resume {
+        Some(acc) => acc,
+        None => Accumulation::empty(crop.width, crop.height, names, splatting, filter, range),
+    };
+    let (seed, block) = (range.seed, range.block);
     let crop_origin = Vec2::new(crop.x as f32, crop.y as f32);
 
     let render_tile = |t: &Tile, samples: std::ops::Range<u32>| -> TileOutput {
-        let mut block = ImageBlock::padded(t.x as i32, t.y as i32, t.width, t.height, filter, nl);
+        let mut block_img =
+            crate::films::ImageBlock::padded(t.x as i32, t.y as i32, t.width, t.height, filter, nl);
         let mut splats = Vec::new();
         let mut c = Counters::default();
         let mut scratch = integrator.scratch();
@@ -230,7 +370,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
             for x in t.x..t.x + t.width {
                 let (fx, fy) = (x + crop.x, y + crop.y);
                 for i in samples.clone() {
-                    let mut s = PixelSampler::new(fx, fy, i, spp, seed);
+                    let mut s = PixelSampler::new(fx, fy, i, block, seed);
                     let u_film = s.next_2d();
                     let u_lens = s.next_2d();
                     let u_lambda = s.next_1d();
@@ -251,65 +391,88 @@ fn render_with<I: Integrator<N>, const N: usize>(
                     integrator.sample(scene, &cs, &mut s, &mut scratch, &mut sink, &mut c);
                     c.nonfinite += sink.nonfinite;
                     c.samples += 1;
-                    if !block.splat(filter, film_pos - crop_origin, &pixel) {
+                    if !block_img.splat(filter, film_pos - crop_origin, &pixel) {
                         c.nonfinite += 1;
                     }
                 }
             }
         }
         TileOutput {
-            block,
+            block: block_img,
             splats,
             counters: c,
         }
     };
 
     let list = tiles(crop.width, crop.height, opts.tile_size);
-    let passes = spp.div_ceil(pass);
-    let total = list.len() * passes as usize;
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let mut image = ImageBlock::new(0, 0, crop.width, crop.height, nl);
-    let mut splat_film = if splatting {
-        SplatFilm::new(crop.width, crop.height, nl, filter)
+    let first = range.end;
+    let passes_planned = if target == u32::MAX {
+        None
     } else {
-        SplatFilm::new(0, 0, nl, filter)
+        Some(target.saturating_sub(first).div_ceil(pass) as usize)
     };
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let mut counters = Counters::default();
-    for p in 0..passes {
-        let samples = p * pass..((p + 1) * pass).min(spp);
+    let mut times = PassTimes::default();
+    let mut last_pass = Duration::ZERO;
+    let t0 = Instant::now();
+    let mut next = first;
+    while next < target {
+        if let Some(budget) = opts.time_budget {
+            if !budget_allows_next_pass(budget, t0.elapsed(), last_pass, times.passes) {
+                break;
+            }
+        }
+        let pass_start = Instant::now();
+        let samples = next..next.saturating_add(pass).min(target);
+        let spp_before = acc.spp();
         for chunk in list.chunks(TILE_CHUNK) {
             let outputs: Vec<TileOutput> = chunk
                 .par_iter()
                 .map(|t| {
                     let out = render_tile(t, samples.clone());
                     let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                    progress(Progress {
+                    (job.progress)(Progress {
                         tiles_done: d,
-                        tiles_total: total,
+                        tiles_total: list.len()
+                            * passes_planned.unwrap_or(times.passes as usize + 1),
+                        spp_done: spp_before,
+                        spp_target: passes_planned.map(|_| target),
+                        elapsed: t0.elapsed(),
+                        time_budget: opts.time_budget,
                     });
                     out
                 })
                 .collect();
             let mut splat_lists = Vec::with_capacity(outputs.len());
             for o in outputs {
-                image.merge(&o.block);
+                acc.film.merge(&o.block);
                 counters += o.counters;
                 splat_lists.push(o.splats);
             }
             if splatting {
-                splat_film.apply(filter, &splat_lists);
+                acc.splats.apply(filter, &splat_lists);
             }
         }
+        acc.ranges[0].end = samples.end;
+        next = samples.end;
+        last_pass = pass_start.elapsed();
+        times.passes += 1;
+        times.longest = times.longest.max(last_pass);
+        times.total = t0.elapsed();
+        after_pass(
+            &acc,
+            &PassInfo {
+                passes: times.passes,
+                elapsed: times.total,
+            },
+        )?;
     }
-    (
-        Developed {
-            block: image,
-            splats: splat_film,
-            names,
-        },
-        counters,
-    )
+    Ok((acc, counters, times))
 }
+
+#[cfg(test)]
+mod passes_tests;
 
 #[cfg(test)]
 mod tests {

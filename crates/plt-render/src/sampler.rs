@@ -95,15 +95,29 @@ pub struct PixelSampler {
 }
 
 impl PixelSampler {
-    /// The stream of sample `index` (of `spp`) of pixel `(x, y)` (full-film coordinates).
+    /// The stream of sample `index` of pixel `(x, y)` (full-film coordinates) in a sequence made of
+    /// blocks of `spp` samples.
+    ///
+    /// Indices `0..spp` are one padded, scrambled Sobol' block (stratified over all `spp`); an index
+    /// beyond it (a time-budgeted render, or one resumed or extended past its first sample count)
+    /// falls into block `index / spp`, whose scrambling seed is the seed mixed with the block number:
+    /// a fresh, independently scrambled block. So every index gives a new sample, never a repeat, and
+    /// indices below `spp` give exactly what they always gave.
     pub fn new(x: u32, y: u32, index: u32, spp: u32, seed: u64) -> Self {
+        let spp = spp.max(1);
+        let (block, index) = (index / spp, index % spp);
+        let seed = if block == 0 {
+            seed
+        } else {
+            mix64(seed ^ (block as u64).wrapping_mul(0xa076_1d64_78bd_642f))
+        };
         let pixel_hash = mix64(
             ((x as u64) | ((y as u64) << 32)) ^ mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15)),
         );
         PixelSampler {
             pixel_hash,
             index,
-            spp: spp.max(1),
+            spp,
             dimension: 0,
         }
     }
@@ -262,6 +276,30 @@ mod tests {
         for i in [0u32, 1, 2, 3, 7, 100, 4095, 65_537, u32::MAX] {
             assert_eq!(sobol_dim1_reversed(i), sobol_dim1(i).reverse_bits(), "{i}");
             assert_eq!(owen_scramble_reversed(i.reverse_bits(), 99), owen(i, 99));
+        }
+    }
+
+    /// Indices past the block length are fresh samples: no index of blocks 1 and 2 reproduces a
+    /// sample of block 0 (or of each other), while each block is itself stratified.
+    #[test]
+    fn indices_past_the_block_never_repeat_and_stay_stratified() {
+        let n = 16u32;
+        let draw = |i: u32| {
+            let mut s = PixelSampler::new(5, 9, i, n, 3);
+            (s.next_2d(), s.next_1d())
+        };
+        let all: Vec<_> = (0..3 * n).map(draw).collect();
+        for i in 0..all.len() {
+            for j in 0..i {
+                assert_ne!(all[i], all[j], "indices {i} and {j} repeat");
+            }
+        }
+        for block in 0..3usize {
+            let mut strata = vec![0; n as usize];
+            for (_, u1) in &all[block * n as usize..(block + 1) * n as usize] {
+                strata[(u1 * n as f32) as usize] += 1;
+            }
+            assert!(strata.iter().all(|&c| c == 1), "block {block}: {strata:?}");
         }
     }
 

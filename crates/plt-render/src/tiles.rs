@@ -19,8 +19,17 @@ pub struct Tile {
 /// Progress of a render, passed to the progress callback after each finished tile.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
+    /// Tiles of this run done, over all passes.
     pub tiles_done: usize,
+    /// Tiles of all passes planned (with an open-ended time budget: up to the current pass).
     pub tiles_total: usize,
+    /// Samples per pixel of the passes completed (a resumed part included).
+    pub spp_done: u64,
+    /// The last sample index to reach; `None` with an open-ended time budget.
+    pub spp_target: Option<u32>,
+    /// Time since this run's first pass began.
+    pub elapsed: std::time::Duration,
+    pub time_budget: Option<std::time::Duration>,
 }
 
 /// The tiles covering a `width`×`height` window, row by row.

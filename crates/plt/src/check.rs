@@ -6,6 +6,11 @@ use std::process::ExitCode;
 /// Loads the scene tree and builds the render-time scene (files, meshes, plugins, properties),
 /// printing the loader's and builder's warnings to stderr.
 pub fn load(args: &SceneArgs) -> anyhow::Result<plt_render::Scene> {
+    Ok(load_with_tree(args)?.0)
+}
+
+/// [`load`], also returning the loaded tree (what a render's settings fingerprint hashes).
+pub fn load_with_tree(args: &SceneArgs) -> anyhow::Result<(plt_render::Scene, plt_xml::SceneTree)> {
     let options = plt_xml::LoadOptions {
         defines: args.defines.clone(),
         integrator_override: args.integrator.clone(),
@@ -18,7 +23,7 @@ pub fn load(args: &SceneArgs) -> anyhow::Result<plt_render::Scene> {
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    Ok(scene)
+    Ok((scene, tree))
 }
 
 pub fn run(args: &SceneArgs) -> anyhow::Result<ExitCode> {

@@ -2,6 +2,9 @@
 //!
 //! ```text
 //! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
+//!                      [--time S] [--checkpoint S [--checkpoint-file F]] [--resume F] [--quiet]
+//! plt merge A.exr B.exr... -o OUT.exr
+//! plt converge SCENE.xml [--reference REF.exr] [--set key=v1,v2]... [--budgets 5,10,20,40]
 //! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
 //! plt compare A.exr REF.exr [--max-relmse X]
 //! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [-v]
@@ -12,6 +15,9 @@
 mod check;
 mod chi2;
 mod compare;
+mod converge;
+mod merge;
+mod progress;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -51,6 +57,10 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Test the sampling of every top-level BSDF in a file: χ² of sample against pdf, energy.
     Chi2(chi2::Chi2Args),
+    /// Combine independent renders or checkpoints (distinct seeds) by their sums and weights.
+    Merge(merge::MergeArgs),
+    /// RMSE against a reference versus render time, per setting: a CSV, a log-log plot, summaries.
+    Converge(converge::ConvergeArgs),
 }
 
 fn parse_define(s: &str) -> Result<(String, String), String> {
@@ -67,6 +77,8 @@ fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Chi2(args) => chi2::run(&args),
+        Command::Merge(args) => merge::run(&args),
+        Command::Converge(args) => converge::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -1,24 +1,27 @@
-//! `plt render`: load, render, write the image atomically, print the statistics.
+//! `plt render`: load, render (in passes, within a time budget, with checkpoints, continuing one),
+//! write the image atomically, print the statistics.
 
+use crate::progress::Bar;
 use crate::SceneArgs;
 use anyhow::{bail, Context};
-use indicatif::{ProgressBar, ProgressStyle};
+use plt_render::checkpoint::{self, Settings};
 use plt_render::films::FilmKind;
 use plt_render::integrators::IntegratorSettings;
-use plt_render::{RenderOptions, Scene};
-use std::io::IsTerminal;
+use plt_render::{Accumulation, RenderOptions, RenderResult, Scene};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Output image: `.exr` (linear float RGB) or `.png` (sRGB 8-bit). Default: the scene's name with
-    /// `.exr` (`.png` for an ldrfilm), next to the scene.
+    /// Output image: `.exr` (linear float RGB, with the sums that `--resume` and `plt merge` read)
+    /// or `.png` (sRGB 8-bit). Default: the scene's name with `.exr` (`.png` for an ldrfilm), next
+    /// to the scene.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
-    /// Samples per pixel (overrides the sampler's sampleCount).
+    /// Samples per pixel (overrides the sampler's sampleCount); with --time, the most to render.
     #[arg(long, value_name = "N")]
     pub spp: Option<u32>,
     /// Worker threads (default: one per core). The image does not depend on it.
@@ -34,6 +37,30 @@ pub struct RenderArgs {
     /// strategy (s light and t camera vertices) of paths of at most K segments.
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub strategies: u32,
+    /// Render whole passes of 1 spp until SECONDS are spent (at most --spp when given); prints the
+    /// spp reached.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub time: Option<f64>,
+    /// Write the running sums every SECONDS (after the pass that crosses it) to --checkpoint-file.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub checkpoint: Option<f64>,
+    /// Where checkpoints go (default: the output's name with `.checkpoint.exr`).
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint_file: Option<PathBuf>,
+    /// Continue the render stored in FILE (a checkpoint or an EXR output of the same scene and
+    /// settings) with its seed and the next sample indices, up to --spp (or the time budget).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+    /// No progress bar (the summary line is still printed).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("expected a number of seconds ≥ 0, got \"{s}\"")),
+    }
 }
 
 /// Deepest `--strategies` (each depth d adds 2(d + 1) layers, d = 1 adds 2).
@@ -43,7 +70,8 @@ fn strategy_layer_count(k: u32) -> u32 {
     2 * (1..=k).map(|d| if d == 1 { 1 } else { d + 1 }).sum::<u32>()
 }
 
-enum Format {
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Format {
     Exr,
     Png,
 }
@@ -75,7 +103,16 @@ fn output_path(args: &RenderArgs, scene: &Scene) -> anyhow::Result<(PathBuf, For
     Ok((path, format))
 }
 
-pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+/// A render as `plt render` and `plt converge` do it: loaded, checked, rendered; nothing written.
+pub struct Prepared {
+    pub scene: Scene,
+    pub settings: Settings,
+    pub opts: RenderOptions,
+    pub resume: Option<Accumulation>,
+}
+
+/// Loads the scene and checks the options (and the checkpoint to resume) before anything renders.
+pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
     if !plt_render::SUPPORTED_WAVELENGTHS.contains(&args.wavelengths) {
         bail!(
             "--wavelengths {}: expected one of {:?}",
@@ -83,18 +120,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             plt_render::SUPPORTED_WAVELENGTHS
         );
     }
-    let scene = crate::check::load(&args.scene)?;
-    let (out, format) = output_path(args, &scene)?;
-    check_parent(&out)?;
+    let (scene, tree) = crate::check::load_with_tree(&args.scene)?;
     if args.strategies > 0 {
         if !matches!(scene.integrator, IntegratorSettings::Bdpt(_)) {
             bail!("--strategies: the scene's integrator is not bdpt (only bdpt has strategies)");
-        }
-        if !matches!(format, Format::Exr) {
-            bail!(
-                "--strategies: the strategy layers need an EXR output, not {}",
-                out.display()
-            );
         }
         if args.strategies > MAX_STRATEGY_DEPTH {
             bail!(
@@ -104,55 +133,147 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
+    if args.spp == Some(0) {
+        bail!("--spp 0: expected at least 1 sample per pixel");
+    }
+    let passes = args.time.is_some() || args.checkpoint.is_some() || args.resume.is_some();
     let opts = RenderOptions {
         spp_override: args.spp,
         seed: args.seed,
         threads: args.threads,
         wavelengths: args.wavelengths,
         strategy_layers: args.strategies,
+        // Passes of 1 spp: a time budget is kept to within one of them, a checkpoint loses at
+        // most one, and a resumed render has the same passes as an uninterrupted one.
+        pass_spp: passes.then_some(1),
+        time_budget: args.time.map(Duration::from_secs_f64),
         ..RenderOptions::default()
     };
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(0);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} rendering [{bar:40}] {pos}/{len} tiles, {elapsed} (eta {eta})",
-            )
-            .expect("static template")
-            .progress_chars("=> "),
-        );
-        Some(bar)
-    } else {
-        None
-    };
-    let result = plt_render::render(&scene, &opts, &|p| {
-        if let Some(bar) = &bar {
-            bar.set_length(p.tiles_total as u64);
-            bar.set_position(p.tiles_done as u64);
+    let settings = Settings::new(&scene, &tree, &args.scene.scene, &args.scene.defines, &opts);
+    let resume = match &args.resume {
+        None => None,
+        Some(file) => {
+            let (acc, stored) = checkpoint::read(file, &scene.film.filter)?;
+            let diff = stored.differences(&settings);
+            if !diff.is_empty() {
+                bail!(
+                    "--resume {}: it was rendered with other settings than this render's:\n  {}",
+                    file.display(),
+                    diff.join("\n  ")
+                );
+            }
+            let done = acc.spp();
+            let target = args.spp.unwrap_or(scene.sampler.sample_count) as u64;
+            if args.time.is_none() && done >= target {
+                bail!(
+                    "--resume {}: it already holds {done} spp, as many as the {target} requested; ask for more with --spp",
+                    file.display()
+                );
+            }
+            Some(acc)
         }
-    })?;
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
+    };
+    Ok(Prepared {
+        scene,
+        settings,
+        opts,
+        resume,
+    })
+}
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    let p = prepare(args)?;
+    let (out, format) = output_path(args, &p.scene)?;
+    check_parent(&out)?;
+    if args.strategies > 0 && format == Format::Png {
+        bail!(
+            "--strategies: the strategy layers need an EXR output, not {}",
+            out.display()
+        );
     }
-    let mut image = result.image;
+    let checkpoint_file = args
+        .checkpoint_file
+        .clone()
+        .unwrap_or_else(|| out.with_extension("checkpoint.exr"));
+    if args.checkpoint.is_some() {
+        check_parent(&checkpoint_file)?;
+    }
+    let result = render_prepared(&p, args, args.checkpoint.map(|s| (s, checkpoint_file)))?;
+    write_output(&out, format, &p, &result)?;
+    eprintln!("{}", summary(&out, &result));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Renders a prepared scene with the progress bar; with `checkpoint` = (interval, file), writes the
+/// running sums to the file whenever the interval has passed since the last write, and at the end.
+pub fn render_prepared(
+    p: &Prepared,
+    args: &RenderArgs,
+    checkpoint: Option<(f64, PathBuf)>,
+) -> anyhow::Result<RenderResult> {
+    let bar = Bar::new(args.quiet);
+    let mut last_write = Instant::now();
+    let settings = &p.settings;
+    let mut after_pass = |acc: &Accumulation, _: &plt_render::PassInfo| -> anyhow::Result<()> {
+        if let Some((interval, file)) = &checkpoint {
+            if last_write.elapsed().as_secs_f64() >= *interval {
+                checkpoint::write(file, acc, settings)
+                    .with_context(|| format!("cannot write the checkpoint {}", file.display()))?;
+                last_write = Instant::now();
+            }
+        }
+        Ok(())
+    };
+    let result = plt_render::render_resumable(
+        &p.scene,
+        &p.opts,
+        p.resume.clone(),
+        &|pr| bar.update(pr),
+        &mut after_pass,
+    );
+    bar.finish();
+    let result = result?;
+    if let Some((_, file)) = &checkpoint {
+        checkpoint::write(file, &result.accumulation, settings)
+            .with_context(|| format!("cannot write the checkpoint {}", file.display()))?;
+    }
+    Ok(result)
+}
+
+/// Writes the image: an EXR with the developed image, the layers and the sums (see
+/// [`plt_render::checkpoint`]), or a PNG.
+pub fn write_output(
+    out: &Path,
+    format: Format,
+    p: &Prepared,
+    result: &RenderResult,
+) -> anyhow::Result<()> {
     match format {
-        Format::Exr => plt_image::write_exr_layers(&out, &image, &result.layers),
+        Format::Exr => checkpoint::write(out, &result.accumulation, &p.settings),
         Format::Png => {
-            if let FilmKind::Ldr(ldr) = scene.film.kind {
+            let mut image = result.image.clone();
+            if let FilmKind::Ldr(ldr) = p.scene.film.kind {
                 let channels = image.channels;
                 ldr.apply(&mut image.data, channels);
             }
-            plt_image::write_png(&out, &image)
+            plt_image::write_png(out, &image)
         }
     }
-    .with_context(|| format!("cannot write {}", out.display()))?;
+    .with_context(|| format!("cannot write {}", out.display()))
+}
+
+/// `OUT: WxH, N spp (P passes), T threads, S s, X Msamples/s, Y Mrays/s`.
+pub fn summary(out: &Path, result: &RenderResult) -> String {
     let s = &result.stats;
-    eprintln!(
-        "{}: {}x{}, {} spp, {} threads, {:.2} s, {:.3} Msamples/s, {:.3} Mrays/s{}",
+    format!(
+        "{}: {}x{}, {} spp ({} this run in {} pass{}), {} threads, {:.2} s, {:.3} Msamples/s, {:.3} Mrays/s{}",
         out.display(),
-        image.width,
-        image.height,
+        result.image.width,
+        result.image.height,
         s.spp,
+        s.samples / (result.image.width * result.image.height).max(1) as u64,
+        s.passes,
+        if s.passes == 1 { "" } else { "es" },
         s.threads,
         s.wall_time.as_secs_f64(),
         s.samples_per_sec / 1e6,
@@ -162,13 +283,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         } else {
             String::new()
         }
-    );
-    Ok(ExitCode::SUCCESS)
+    )
 }
 
 /// Fails before rendering when the output cannot be written (a missing directory), so a long render
 /// is not lost at the end.
-fn check_parent(out: &Path) -> anyhow::Result<()> {
+pub fn check_parent(out: &Path) -> anyhow::Result<()> {
     let parent = match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),

@@ -121,6 +121,26 @@ impl ImageBlock {
         (y - self.y0) as usize * self.width as usize + (x - self.x0) as usize
     }
 
+    /// The raw accumulation, per pixel row-major: Σ w, then Σ w·v (XYZ) of the main image and of
+    /// each layer (what checkpoints store).
+    pub fn data(&self) -> &[f32] {
+        &self.data
+    }
+
+    /// A block at (0, 0) from raw data as [`ImageBlock::data`] returns it; `None` when the length
+    /// does not match.
+    pub fn from_data(width: u32, height: u32, layers: usize, data: Vec<f32>) -> Option<Self> {
+        let b = ImageBlock {
+            x0: 0,
+            y0: 0,
+            width,
+            height,
+            layers,
+            data,
+        };
+        (b.data.len() == width as usize * height as usize * b.stride()).then_some(b)
+    }
+
     /// Σ w and Σ w·v (main image) of pixel (x, y) (block coordinates: 0 ≤ x < width).
     pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
         let b = (y * self.width + x) as usize * self.stride();

@@ -98,6 +98,36 @@ impl SplatFilm {
             });
     }
 
+    /// The raw unnormalised sums, per pixel row-major: XYZ of the main image, then of each layer.
+    pub fn data(&self) -> &[f32] {
+        &self.data
+    }
+
+    /// A film from raw sums as [`SplatFilm::data`] returns them; `None` when the length does not
+    /// match.
+    pub fn from_data(
+        width: u32,
+        height: u32,
+        layers: usize,
+        filter: &RFilter,
+        data: Vec<f32>,
+    ) -> Option<Self> {
+        let f = SplatFilm {
+            data,
+            ..SplatFilm::new(0, 0, layers, filter)
+        };
+        let f = SplatFilm { width, height, ..f };
+        (f.data.len() == width as usize * height as usize * 3 * (1 + layers)).then_some(f)
+    }
+
+    /// Adds the sums of `other` (same size and layers).
+    pub fn add(&mut self, other: &SplatFilm) {
+        debug_assert_eq!(self.data.len(), other.data.len());
+        for (a, b) in self.data.iter_mut().zip(&other.data) {
+            *a += b;
+        }
+    }
+
     /// The accumulated values of image `layer` times `scale` (1/spp), row-major.
     pub fn develop(&self, layer: usize, scale: f32) -> Vec<[f32; 3]> {
         let (stride, o) = (3 * (1 + self.layers), 3 * layer);

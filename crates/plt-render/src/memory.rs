@@ -1,0 +1,123 @@
+//! The memory a render will need, estimated before anything is allocated, and the check against
+//! what the machine has (`MemAvailable` of `/proc/meminfo`; where that is unknown, no check).
+//!
+//! The big items scale with the crop window: the film's sums and weights (1 + 3 per image
+//! floats per pixel), the splat film (3 per image), and at the end the developed images and the
+//! EXR planes written from them. Per-tile blocks and splat lists are bounded by the tile chunk.
+
+use anyhow::{bail, Result};
+
+/// Bytes per item of a render (see [`estimate`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// Σ w and Σ w·v per pixel, main image and layers.
+    pub film: u64,
+    /// The splat film (bdpt's light image).
+    pub splat_film: u64,
+    /// The padded blocks and splat lists of the tiles in flight.
+    pub tiles: u64,
+    /// Developed images and the EXR planes written from them.
+    pub output: u64,
+}
+
+impl MemoryEstimate {
+    pub fn total(&self) -> u64 {
+        self.film + self.splat_film + self.tiles + self.output
+    }
+}
+
+/// What a render of a `width`×`height` crop window with `layers` extra layers needs. `tile` is
+/// the tile edge, `border` the filter's padding in pixels, `tiles_in_flight` how many tiles are
+/// rendered before their results are merged, `splats_per_tile` the splat records a tile pass may
+/// hold (0 without a splat film).
+#[allow(clippy::too_many_arguments)]
+pub fn estimate(
+    width: u32,
+    height: u32,
+    layers: usize,
+    splatting: bool,
+    tile: u32,
+    border: u32,
+    tiles_in_flight: u64,
+    splats_per_tile: u64,
+) -> MemoryEstimate {
+    let px = width as u64 * height as u64;
+    let images = 1 + layers as u64;
+    let f = 4u64;
+    let film = px * (1 + 3 * images) * f;
+    let splat_film = if splatting { px * 3 * images * f } else { 0 };
+    let padded = (tile as u64 + 2 * border as u64).pow(2);
+    let tiles_total = px.div_ceil((tile as u64).pow(2).max(1));
+    let in_flight = tiles_in_flight.min(tiles_total.max(1));
+    let tiles = in_flight
+        * (padded * (1 + 3 * images) * f
+            + splats_per_tile * std::mem::size_of::<crate::films::Splat>() as u64);
+    // develop: XYZ and RGB per image; writing: one plane per channel of the file (RGB per image,
+    // the sums, the splat sums and the weight).
+    let output = px * images * 3 * f * 2 + px * (3 * images * 3 + 1) * f;
+    MemoryEstimate {
+        film,
+        splat_film,
+        tiles,
+        output,
+    }
+}
+
+/// `MemAvailable` of `/proc/meminfo` in bytes; `None` where that is not readable.
+pub fn available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn gib(b: u64) -> f64 {
+    b as f64 / (1u64 << 30) as f64
+}
+
+/// Refuses an estimate above `available` bytes, with a message giving each item.
+pub fn check(est: &MemoryEstimate, width: u32, height: u32, available: Option<u64>) -> Result<()> {
+    let Some(avail) = available else {
+        return Ok(());
+    };
+    if est.total() > avail {
+        bail!(
+            "a {width}x{height} render needs about {:.1} GiB (film sums {:.1}, splat film {:.1}, \
+             tiles in flight {:.1}, output {:.1}) but this machine has {:.1} GiB available: \
+             use a smaller film or crop window, or fewer --strategies layers",
+            gib(est.total()),
+            gib(est.film),
+            gib(est.splat_film),
+            gib(est.tiles),
+            gib(est.output),
+            gib(avail)
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The film of the issue's example (60000² pixels, no layers) alone is 60000² × 4 floats ×
+    /// 4 bytes = 57.6 GB, and the check refuses it on a 24 GiB machine naming the sizes.
+    #[test]
+    fn a_huge_film_is_refused_with_its_size() {
+        let e = estimate(60000, 60000, 0, false, 16, 2, 64, 0);
+        assert_eq!(e.film, 60000u64 * 60000 * 16);
+        assert!(e.total() > e.film + e.output / 2);
+        let msg = check(&e, 60000, 60000, Some(24 << 30))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("60000x60000") && msg.contains("24.0 GiB"),
+            "{msg}"
+        );
+        // a 64×64 render passes
+        let small = estimate(64, 64, 0, true, 16, 2, 64, 1000);
+        assert!(small.total() < 10 << 20);
+        check(&small, 64, 64, Some(24 << 30)).unwrap();
+        check(&e, 60000, 60000, None).unwrap();
+    }
+}

@@ -1,0 +1,64 @@
+//! `plt merge A.exr B.exr … -o OUT.exr`: adds independent renders or checkpoints of the same scene
+//! and settings (distinct seeds) by their sums and weights, so the result is what one render with
+//! all their samples gives; refuses other sizes, scenes or settings, and repeated seeds.
+
+use anyhow::{bail, Context};
+use plt_render::checkpoint;
+use plt_render::rfilters::{BoxFilter, RFilter};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// EXR renders or checkpoints written by `plt render`.
+    #[arg(required = true, num_args = 2..)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged render (EXR; it can be merged again).
+    #[arg(short = 'o', long = "output", value_name = "OUT.exr")]
+    pub output: PathBuf,
+}
+
+pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
+    if !args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
+    {
+        bail!(
+            "output {}: expected a file name ending in .exr",
+            args.output.display()
+        );
+    }
+    crate::render::check_parent(&args.output)?;
+    // Merging only adds splat sums; the filter matters only to splatting, so any filter will do.
+    let filter = RFilter::Box(BoxFilter { radius: 0.5 });
+    let (first, rest) = args.inputs.split_first().expect("clap requires 2 inputs");
+    let (mut acc, settings) = checkpoint::read(first, &filter)?;
+    for file in rest {
+        let (other, s) = checkpoint::read(file, &filter)?;
+        let diff = settings.differences(&s);
+        if !diff.is_empty() {
+            bail!(
+                "{} and {} were rendered with different settings:\n  {}",
+                first.display(),
+                file.display(),
+                diff.join("\n  ")
+            );
+        }
+        acc.merge(&other)
+            .with_context(|| format!("cannot merge {} into {}", file.display(), first.display()))?;
+    }
+    checkpoint::write(&args.output, &acc, &settings)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    let seeds: Vec<String> = acc.ranges.iter().map(|r| r.seed.to_string()).collect();
+    eprintln!(
+        "{}: {} renders, {}x{}, {} spp (seeds {})",
+        args.output.display(),
+        args.inputs.len(),
+        acc.width(),
+        acc.height(),
+        acc.spp(),
+        seeds.join(", ")
+    );
+    Ok(ExitCode::SUCCESS)
+}
