@@ -17,6 +17,7 @@ mod chi2;
 mod compare;
 mod converge;
 mod merge;
+mod plot;
 mod progress;
 mod render;
 
