@@ -215,7 +215,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
                 .unwrap_or(4.0 * args.budgets.0.iter().cloned().fold(0.0, f64::max));
             let (scene, mut opts) = build(args, &Setting(vec![]))?;
             opts.time_budget = Some(Duration::from_secs_f64(secs));
-            opts.seed = Some(0x5eed_0ef);
+            opts.seed = Some(0); // the budgets use seeds 1, 2, …
             eprintln!("reference: rendering the scene as given for {secs} s");
             let r = plt_render::render(&scene, &opts, &|_| {})?;
             let path = dir.join("reference.exr");
