@@ -1,4 +1,5 @@
-//! Regression image tests (one module per bundled scene).
+//! Regression image tests: every demo scene against its reference ([`scenes`], one line per
+//! scene), and scene-specific checks.
 
 mod cornell_box;
-mod material_preview;
+mod scenes;
