@@ -189,6 +189,47 @@ fn time_to(target: f64, line: Option<(f64, f64)>) -> Option<f64> {
     (k < -0.05).then(|| ((target.ln() - b) / k).exp())
 }
 
+/// How a time to reach a target RMSE was found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Reach {
+    /// Interpolated (log-log) between the two measured points around the target.
+    Measured,
+    /// Already below the target at the first budget: at most that time.
+    AtMost,
+    /// Beyond the measured points, from the power-law fit.
+    Extrapolated,
+}
+
+impl Reach {
+    fn note(self) -> &'static str {
+        match self {
+            Reach::Measured => "",
+            Reach::AtMost => " (or less: below it at the first budget)",
+            Reach::Extrapolated => " (extrapolated by the fit)",
+        }
+    }
+}
+
+/// When the RMSE first falls to `target`: interpolated between measured points where it does,
+/// else extrapolated along the fitted power law when that falls.
+fn time_to_reach(target: f64, pts: &[Point]) -> Option<(f64, Reach)> {
+    match pts.iter().position(|p| p.rmse <= target) {
+        Some(0) => Some((pts[0].time_s, Reach::AtMost)),
+        Some(i) => {
+            let (a, b) = (&pts[i - 1], &pts[i]);
+            let (la, lb) = (a.rmse.ln(), b.rmse.ln());
+            let f = if lb < la {
+                (target.ln() - la) / (lb - la)
+            } else {
+                1.0
+            };
+            let lt = a.time_s.ln() + f * (b.time_s.ln() - a.time_s.ln());
+            Some((lt.exp(), Reach::Measured))
+        }
+        None => time_to(target, fit(pts)).map(|t| (t, Reach::Extrapolated)),
+    }
+}
+
 pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
     let dir = args.output.clone().unwrap_or_else(|| {
         let stem = args
@@ -263,14 +304,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
     let png = dir.join("converge.png");
     crate::plot::rmse_vs_time(
         &png,
-        &format!(
-            "{}: RMSE vs render time",
-            args.scene
-                .scene
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-        ),
+        &format!("{}: RMSE vs render time", title_of(&args.scene.scene)),
         &settings
             .iter()
             .zip(&results)
@@ -279,22 +313,25 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
     )?;
     // Summaries: the target is the first setting's RMSE at its longest budget.
     let target = results[0].last().map(|p| p.rmse).unwrap_or(0.0);
-    let t_first = time_to(target, fit(&results[0]));
+    let t_first = time_to_reach(target, &results[0]).map(|(t, _)| t);
     for (setting, pts) in settings.iter().zip(&results) {
         let line = fit(pts);
         let last = pts.last().expect("at least one budget");
         let (time, samples, spp) = pts.iter().fold((0.0, 0u64, 0u64), |a, p| {
             (a.0 + p.time_s, a.1 + p.samples, a.2 + p.spp as u64)
         });
-        let reach = match (time_to(target, line), t_first) {
-            (Some(t), Some(t0)) => format!(
-                "reaches RMSE {target:.4} in {t:.1} s = {:.2}x the first setting's time",
+        let reach = match (time_to_reach(target, pts), t_first) {
+            (Some((t, how)), Some(t0)) => format!(
+                "reaches RMSE {target:.4} in {t:.2} s{} = {:.2}x the first setting's time",
+                how.note(),
                 t / t0
             ),
-            _ => format!("does not converge towards RMSE {target:.4} (bias or too few points)"),
+            _ => {
+                format!("does not reach RMSE {target:.4} (no point below it, and no falling trend)")
+            }
         };
         println!(
-            "{}: {:.3} us/sample, {:.3} s/spp, RMSE {:.4} at {:.1} s ({} spp), slope {}; {reach}",
+            "{}: {:.3} us/sample, {:.4} s/spp, RMSE {:.4} at {:.1} s ({} spp), slope {}; {reach}",
             setting.label(),
             time * 1e6 / samples.max(1) as f64,
             time / spp.max(1) as f64,
@@ -306,6 +343,13 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
     }
     println!("{}\n{}", csv.display(), png.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The scene's folder and file name (`cornell-box/cornell-box.xml`): the plot's title.
+fn title_of(scene: &Path) -> String {
+    let parts: Vec<_> = scene.iter().collect();
+    let tail: PathBuf = parts[parts.len().saturating_sub(2)..].iter().collect();
+    tail.display().to_string()
 }
 
 fn write_csv(
@@ -381,5 +425,12 @@ mod tests {
         assert!((t - 16.0).abs() < 1e-6, "{t}");
         let flat: Vec<Point> = pts.iter().map(|p| Point { rmse: 0.05, ..*p }).collect();
         assert_eq!(time_to(0.01, fit(&flat)), None);
+        // measured crossing between 2 s and 4 s, interpolated on the log-log line
+        let (t, how) = time_to_reach(0.1 / 3.0_f64.sqrt(), &pts).unwrap();
+        assert_eq!(how, Reach::Measured);
+        assert!((t - 3.0).abs() < 1e-9, "{t}");
+        assert_eq!(time_to_reach(0.2, &pts), Some((1.0, Reach::AtMost)));
+        assert_eq!(time_to_reach(0.025, &pts).unwrap().1, Reach::Extrapolated);
+        assert_eq!(time_to_reach(0.01, &flat), None);
     }
 }

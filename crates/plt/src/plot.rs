@@ -57,6 +57,10 @@ pub fn rmse_vs_time(
                 )?;
             chart
                 .configure_mesh()
+                .x_labels(10)
+                .y_labels(10)
+                .x_label_formatter(&|v| significant(*v))
+                .y_label_formatter(&|v| significant(*v))
                 .x_desc("render time (s)")
                 .y_desc("RMSE against the reference")
                 .label_style(("sans-serif", 14))
@@ -95,6 +99,20 @@ pub fn rmse_vs_time(
         .collect();
     let img = plt_image::Image::from_data(SIZE.0 as usize, SIZE.1 as usize, 3, data)?;
     plt_image::write_png(path, &img).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// `v` with 3 significant digits and no trailing zeros (axis labels).
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 #[cfg(test)]
@@ -140,5 +158,8 @@ mod tests {
             assert_eq!((v * 255.0 + 0.5) as u8, b);
         }
         assert!(rmse_vs_time(&dir.path().join("q.png"), "x", &[]).is_err());
+        assert_eq!(significant(0.7000000001), "0.7");
+        assert_eq!(significant(0.01234567), "0.0123");
+        assert_eq!(significant(40.0), "40");
     }
 }
