@@ -438,6 +438,8 @@ fn render_with<I: Integrator<N>, const N: usize>(
                             * passes_planned.unwrap_or(times.passes as usize + 1),
                         spp_done: spp_before,
                         spp_target: passes_planned.map(|_| target),
+                        pass: times.passes + 1,
+                        passes: passes_planned.map(|n| n as u32),
                         elapsed: t0.elapsed(),
                         time_budget: opts.time_budget,
                     });

@@ -27,6 +27,9 @@ pub struct Progress {
     pub spp_done: u64,
     /// The last sample index to reach; `None` with an open-ended time budget.
     pub spp_target: Option<u32>,
+    /// The pass of this run under way (1 = first) and the passes planned (`None`: open-ended).
+    pub pass: u32,
+    pub passes: Option<u32>,
     /// Time since this run's first pass began.
     pub elapsed: std::time::Duration,
     pub time_budget: Option<std::time::Duration>,

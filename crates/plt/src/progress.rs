@@ -57,9 +57,10 @@ impl Bar {
             }
         }
         let target = p.spp_target.map_or(String::new(), |t| format!("/{t}"));
+        let passes = p.passes.map_or(String::new(), |n| format!("/{n}"));
         bar.set_message(format!(
-            "{}/{} tiles, {}{target} spp",
-            p.tiles_done, p.tiles_total, p.spp_done
+            "{}/{} tiles, pass {}{passes}, {}{target} spp done",
+            p.tiles_done, p.tiles_total, p.pass, p.spp_done
         ));
     }
 
