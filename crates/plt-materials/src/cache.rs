@@ -8,12 +8,17 @@
 use crate::bsdf::rough_transmittance::RoughTransmittance;
 use crate::bsdf::Bsdf;
 use crate::microfacet::MicrofacetType;
-use crate::texture::{bitmap::load_image_linear, SpectralImage, Texture};
+use crate::texture::bitmap::{load_image_linear, BitmapSettings, WrapMode};
+use crate::texture::{MipMap, Texture};
 use plt_image::Image;
 use plt_xml::{Location, Result};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// What decides a MIP map's texels: file, gamma, channel, wrap modes (they decide the
+/// downsampling's borders) and whether levels above 0 are needed.
+type MipKey = (PathBuf, u32, Option<usize>, WrapMode, WrapMode, bool);
 
 /// Build-time cache; create one per scene build and pass it to every constructor. It keys
 /// objects by address, so it must not outlive the scene tree it was used with (a dropped
@@ -22,7 +27,7 @@ use std::sync::Arc;
 pub struct BuildCache {
     pub(crate) bsdfs: HashMap<usize, Bsdf>,
     pub(crate) textures: HashMap<usize, Texture>,
-    images: HashMap<(PathBuf, u32, bool), Arc<SpectralImage>>,
+    mipmaps: HashMap<MipKey, Arc<MipMap>>,
     rgb_images: HashMap<(PathBuf, u32), Arc<Image>>,
     rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
@@ -33,25 +38,36 @@ impl BuildCache {
         Self::default()
     }
 
-    /// An image file as texel spectra (albedo upsampling when `albedo`, else unbounded), read
-    /// once per (path, gamma, albedo). Errors name `loc` (the `filename` property).
-    pub fn spectral_image(
-        &mut self,
-        path: &Path,
-        gamma: f32,
-        albedo: bool,
-        loc: &Location,
-    ) -> Result<Arc<SpectralImage>> {
-        let key = (path.to_path_buf(), gamma.to_bits(), albedo);
-        if let Some(img) = self.images.get(&key) {
-            return Ok(img.clone());
+    /// The MIP map of a `bitmap`, built once per (file, gamma, channel, wrap modes, pyramid) and
+    /// shared by every texture that names it. A pyramid serves nearest and bilinear lookups too,
+    /// so an existing one is reused for them. Errors name the `filename` property.
+    pub fn mipmap(&mut self, s: &BitmapSettings) -> Result<Arc<MipMap>> {
+        let pyramid = s.filter.uses_pyramid();
+        let key = |p: bool| -> MipKey {
+            (
+                s.path.clone(),
+                s.gamma.to_bits(),
+                s.channel,
+                s.wrap_u,
+                s.wrap_v,
+                p,
+            )
+        };
+        if let Some(m) = self.mipmaps.get(&key(true)) {
+            return Ok(m.clone());
         }
-        let img = Arc::new(SpectralImage::from_image(
-            &load_image_linear(path, gamma, loc)?,
-            albedo,
-        ));
-        self.images.insert(key, img.clone());
-        Ok(img)
+        if let Some(m) = self.mipmaps.get(&key(pyramid)) {
+            return Ok(m.clone());
+        }
+        let img = load_image_linear(&s.path, s.gamma, &s.location)?;
+        let m = Arc::new(MipMap::new(s.level0(&img)?, s.wrap_u, s.wrap_v, pyramid));
+        self.mipmaps.insert(key(pyramid), m.clone());
+        Ok(m)
+    }
+
+    /// Total bytes of the MIP maps built so far.
+    pub fn mipmap_bytes(&self) -> usize {
+        self.mipmaps.values().map(|m| m.bytes()).sum()
     }
 
     /// An image file as linear RGB(A) (bump and normal maps, textured roughness), read once per

@@ -99,7 +99,7 @@ impl Coating {
         wo: Vec3,
         ctx: &BsdfContext<N>,
     ) -> SampledSpectrum<N> {
-        let sigma = self.sigma_a.eval(ctx.uv, ctx.wl) * self.thickness;
+        let sigma = self.sigma_a.lookup(ctx) * self.thickness;
         if sigma.is_black() {
             return SampledSpectrum::splat(1.0);
         }
@@ -133,7 +133,7 @@ impl BsdfModel for Coating {
         let (r12, wi_in) = refract_in(wi, self.eta);
         let p_spec = self.p_specular(r12);
         if u < p_spec {
-            let w = self.specular_reflectance.eval(ctx.uv, ctx.wl) * (r12 / p_spec);
+            let w = self.specular_reflectance.lookup(ctx) * (r12 / p_spec);
             return BsdfSample::delta(mirror(wi), w, p_spec, BsdfFlags::REFLECTION, 1.0);
         }
         if r12 >= 1.0 {

@@ -107,7 +107,7 @@ impl BsdfModel for Conductor {
         if wi.z <= 0.0 {
             return None;
         }
-        let r = self.index.fresnel(wi.z, ctx.wl) * self.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let r = self.index.fresnel(wi.z, ctx.wl) * self.specular_reflectance.lookup(ctx);
         BsdfSample::delta(mirror(wi), r, 1.0, self.flags(), 1.0)
     }
 

@@ -70,7 +70,7 @@ impl BsdfModel for Dielectric {
         }
         let (r, cos_t) = fresnel_dielectric(wi.z, self.eta);
         if u < r {
-            let w = self.specular_reflectance.eval(ctx.uv, ctx.wl);
+            let w = self.specular_reflectance.lookup(ctx);
             BsdfSample::delta(mirror(wi), w, r, BsdfFlags::REFLECTION, 1.0)
         } else {
             // Snell: the tangential components scale by 1/η_t (η_t = the index ratio along wo).
@@ -80,8 +80,7 @@ impl BsdfModel for Dielectric {
                 1.0 / self.eta
             };
             let wo = Vec3::new(-wi.x / eta_t, -wi.y / eta_t, cos_t);
-            let w = self.specular_transmittance.eval(ctx.uv, ctx.wl)
-                * refraction_scale(ctx.mode, eta_t);
+            let w = self.specular_transmittance.lookup(ctx) * refraction_scale(ctx.mode, eta_t);
             BsdfSample::delta(wo, w, 1.0 - r, BsdfFlags::TRANSMISSION, eta_t)
         }
     }

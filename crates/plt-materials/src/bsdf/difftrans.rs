@@ -34,7 +34,7 @@ impl BsdfModel for DiffTrans {
         if wi.z * wo.z >= 0.0 {
             return SampledSpectrum::zero();
         }
-        self.transmittance.eval(ctx.uv, ctx.wl) * FRAC_1_PI
+        self.transmittance.lookup(ctx) * FRAC_1_PI
     }
 
     fn sample<const N: usize>(
@@ -53,7 +53,7 @@ impl BsdfModel for DiffTrans {
         }
         let pdf = cosine_hemisphere_pdf(wo.z.abs());
         (pdf > 0.0).then(|| {
-            let f = self.transmittance.eval(ctx.uv, ctx.wl) * FRAC_1_PI;
+            let f = self.transmittance.lookup(ctx) * FRAC_1_PI;
             BsdfSample::smooth(wo, f, pdf, self.flags(), 1.0)
         })
     }

@@ -36,7 +36,7 @@ impl BsdfModel for Diffuse {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        self.reflectance.eval(ctx.uv, ctx.wl) * FRAC_1_PI
+        self.reflectance.lookup(ctx) * FRAC_1_PI
     }
 
     #[inline]
@@ -57,7 +57,7 @@ impl BsdfModel for Diffuse {
         }
         Some(BsdfSample {
             wo,
-            f: self.reflectance.eval(ctx.uv, ctx.wl) * FRAC_1_PI,
+            f: self.reflectance.lookup(ctx) * FRAC_1_PI,
             pdf,
             delta: false,
             flags: BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION,

@@ -36,7 +36,7 @@ pub struct Mask {
 
 impl BsdfModel for Mask {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
-        self.nested.eval(wi, wo, ctx) * self.opacity.eval(ctx.uv, ctx.wl)
+        self.nested.eval(wi, wo, ctx) * self.opacity.lookup(ctx)
     }
 
     fn sample<const N: usize>(
@@ -46,7 +46,7 @@ impl BsdfModel for Mask {
         u2: Vec2,
         ctx: &BsdfContext<N>,
     ) -> Option<BsdfSample<N>> {
-        let alpha = self.opacity.eval(ctx.uv, ctx.wl);
+        let alpha = self.opacity.lookup(ctx);
         let p = alpha.average().clamp(0.0, 1.0);
         if u < p {
             let s = self
@@ -75,7 +75,7 @@ impl BsdfModel for Mask {
     }
 
     fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
-        let p = self.opacity.eval(ctx.uv, ctx.wl).average().clamp(0.0, 1.0);
+        let p = self.opacity.lookup(ctx).average().clamp(0.0, 1.0);
         self.nested.pdf(wi, wo, ctx) * p
     }
 

@@ -86,6 +86,12 @@ pub struct BsdfContext<'a, const N: usize> {
     /// perturbs and that anisotropic roughness follows (`+x` is along ∂p/∂u by construction).
     pub dpdu: Vec3,
     pub dpdv: Vec3,
+    /// The uv footprint of one pixel, `∂uv/∂x` and `∂uv/∂y` (zero: none; textures read their
+    /// full resolution).
+    pub duv_dx: Vec2,
+    pub duv_dy: Vec2,
+    /// The interpolated vertex colour (linear RGB), for `vertexcolors`.
+    pub color: [f32; 3],
 }
 
 impl<'a, const N: usize> BsdfContext<'a, N> {
@@ -97,6 +103,35 @@ impl<'a, const N: usize> BsdfContext<'a, N> {
             mode: TransportMode::Radiance,
             dpdu: Vec3::X,
             dpdv: Vec3::Y,
+            duv_dx: Vec2::ZERO,
+            duv_dy: Vec2::ZERO,
+            color: [0.0; 3],
+        }
+    }
+
+    /// The same query with the pixel's uv footprint (from ray differentials).
+    #[inline]
+    pub fn with_footprint(mut self, duv_dx: Vec2, duv_dy: Vec2) -> Self {
+        self.duv_dx = duv_dx;
+        self.duv_dy = duv_dy;
+        self
+    }
+
+    /// The same query with the surface's vertex colour.
+    #[inline]
+    pub fn with_color(mut self, color: [f32; 3]) -> Self {
+        self.color = color;
+        self
+    }
+
+    /// Where textures are looked up.
+    #[inline]
+    pub fn tex_coord(&self) -> crate::texture::TexCoord {
+        crate::texture::TexCoord {
+            uv: self.uv,
+            duv_dx: self.duv_dx,
+            duv_dy: self.duv_dy,
+            color: self.color,
         }
     }
 

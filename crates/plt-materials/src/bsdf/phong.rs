@@ -57,11 +57,11 @@ impl BsdfModel for Phong {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        let mut f = self.diffuse_reflectance.eval(ctx.uv, ctx.wl) * FRAC_1_PI;
+        let mut f = self.diffuse_reflectance.lookup(ctx) * FRAC_1_PI;
         let n = self.exponent.eval(ctx.uv);
         let c = lobe(wo, mirror(wi), n);
         if c > 0.0 {
-            f += self.specular_reflectance.eval(ctx.uv, ctx.wl) * ((n + 2.0) * 0.5 * FRAC_1_PI * c);
+            f += self.specular_reflectance.lookup(ctx) * ((n + 2.0) * 0.5 * FRAC_1_PI * c);
         }
         f
     }

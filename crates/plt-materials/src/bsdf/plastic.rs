@@ -90,7 +90,7 @@ impl BsdfModel for Plastic {
         }
         let fi = fresnel_dielectric(wi.z, self.eta).0;
         let fo = fresnel_dielectric(wo.z, self.eta).0;
-        let rho = self.diffuse_reflectance.eval(ctx.uv, ctx.wl);
+        let rho = self.diffuse_reflectance.lookup(ctx);
         internal_scattering(rho, self.fdr_int, self.nonlinear)
             * ((1.0 - fi) * (1.0 - fo) * FRAC_1_PI / (self.eta * self.eta))
     }
@@ -108,7 +108,7 @@ impl BsdfModel for Plastic {
         let fi = fresnel_dielectric(wi.z, self.eta).0;
         let p_spec = steer(fi, self.specular_weight);
         if u < p_spec {
-            let w = self.specular_reflectance.eval(ctx.uv, ctx.wl) * (fi / p_spec);
+            let w = self.specular_reflectance.lookup(ctx) * (fi / p_spec);
             return BsdfSample::delta(mirror(wi), w, p_spec, BsdfFlags::REFLECTION, 1.0);
         }
         let wo = square_to_cosine_hemisphere(u2);

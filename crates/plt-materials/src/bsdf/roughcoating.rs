@@ -87,7 +87,7 @@ impl RoughCoating {
         wo: Vec3,
         ctx: &BsdfContext<N>,
     ) -> SampledSpectrum<N> {
-        let sigma = self.sigma_a.eval(ctx.uv, ctx.wl) * self.thickness;
+        let sigma = self.sigma_a.lookup(ctx) * self.thickness;
         if sigma.is_black() {
             return SampledSpectrum::splat(1.0);
         }
@@ -106,7 +106,7 @@ impl BsdfModel for RoughCoating {
             if dv > 0.0 {
                 let fr = fresnel_dielectric(a.dot(h), self.eta).0;
                 let v = fr * dv * d.g(a, b, h) / (4.0 * a.z * b.z);
-                f = self.specular_reflectance.eval(ctx.uv, ctx.wl) * v;
+                f = self.specular_reflectance.lookup(ctx) * v;
             }
         }
         let inv = 1.0 / self.eta;

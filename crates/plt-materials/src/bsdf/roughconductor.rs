@@ -59,8 +59,7 @@ impl RoughConductor {
             return SampledSpectrum::zero();
         }
         let g = d.g(wi, wo, h);
-        let f =
-            self.index.fresnel(wi.dot(h), ctx.wl) * self.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let f = self.index.fresnel(wi.dot(h), ctx.wl) * self.specular_reflectance.lookup(ctx);
         f * (dv * g / (4.0 * wi.z * wo.z))
     }
 }

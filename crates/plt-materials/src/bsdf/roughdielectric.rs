@@ -102,14 +102,13 @@ impl BsdfModel for RoughDielectric {
         let g = d.g(wi, wo, h);
         let cos = (wi.z * wo.z).abs();
         if is_reflection {
-            self.specular_reflectance.eval(ctx.uv, ctx.wl) * (f * dv * g / (4.0 * cos))
+            self.specular_reflectance.lookup(ctx) * (f * dv * g / (4.0 * cos))
         } else {
             let e = if wi.z > 0.0 { self.eta } else { 1.0 / self.eta };
             let denom = wi.dot(h) + e * wo.dot(h);
             let value =
                 (1.0 - f) * dv * g * e * e * (wi.dot(h) * wo.dot(h)).abs() / (cos * denom * denom);
-            self.specular_transmittance.eval(ctx.uv, ctx.wl)
-                * (value * refraction_scale(ctx.mode, e))
+            self.specular_transmittance.lookup(ctx) * (value * refraction_scale(ctx.mode, e))
         }
     }
 

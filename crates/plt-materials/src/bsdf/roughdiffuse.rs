@@ -92,7 +92,7 @@ impl BsdfModel for RoughDiffuse {
         }
         let sigma = self.alpha.eval(ctx.uv) * std::f32::consts::FRAC_1_SQRT_2;
         let (single, double) = self.factors(wi, wo, sigma * sigma);
-        let rho = self.reflectance.eval(ctx.uv, ctx.wl);
+        let rho = self.reflectance.lookup(ctx);
         (rho * single + rho * rho * double) * FRAC_1_PI
     }
 

@@ -76,12 +76,12 @@ impl BsdfModel for RoughPlastic {
         if dv > 0.0 {
             let fr = fresnel_dielectric(wi.dot(h), self.eta).0;
             let spec = fr * dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
-            f = self.specular_reflectance.eval(ctx.uv, ctx.wl) * spec;
+            f = self.specular_reflectance.lookup(ctx) * spec;
         }
         let t12 = self.external.eval(wi.z, alpha);
         let t21 = self.external.eval(wo.z, alpha);
         let fdr = 1.0 - self.internal.eval_diffuse(alpha);
-        let rho = self.diffuse_reflectance.eval(ctx.uv, ctx.wl);
+        let rho = self.diffuse_reflectance.lookup(ctx);
         f + internal_scattering(rho, fdr, self.nonlinear)
             * (t12 * t21 * FRAC_1_PI / (self.eta * self.eta))
     }

@@ -63,10 +63,10 @@ impl BsdfModel for ThinDielectric {
         }
         let r = sheet_reflectance(fresnel_dielectric(wi.z.abs(), self.eta).0);
         if u < r {
-            let w = self.specular_reflectance.eval(ctx.uv, ctx.wl);
+            let w = self.specular_reflectance.lookup(ctx);
             BsdfSample::delta(mirror(wi), w, r, BsdfFlags::REFLECTION, 1.0)
         } else {
-            let w = self.specular_transmittance.eval(ctx.uv, ctx.wl);
+            let w = self.specular_transmittance.lookup(ctx);
             BsdfSample::delta(-wi, w, 1.0 - r, BsdfFlags::TRANSMISSION, 1.0)
         }
     }

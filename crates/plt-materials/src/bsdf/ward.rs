@@ -65,7 +65,7 @@ impl BsdfModel for Ward {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        let mut f = self.diffuse_reflectance.eval(ctx.uv, ctx.wl) * FRAC_1_PI;
+        let mut f = self.diffuse_reflectance.lookup(ctx) * FRAC_1_PI;
         let (au, av) = self.alphas(ctx.uv);
         let h = wi + wo;
         let k = match self.variant {
@@ -77,7 +77,7 @@ impl BsdfModel for Ward {
         let spec = k * (-(x * x + y * y) / (h.z * h.z)).exp();
         // As 0.6: drop minuscule values (they only make the pdf ratio unstable).
         if spec > 1e-10 && spec.is_finite() {
-            f += self.specular_reflectance.eval(ctx.uv, ctx.wl) * spec;
+            f += self.specular_reflectance.lookup(ctx) * spec;
         }
         f
     }

@@ -1,23 +1,29 @@
 //! `bitmap`: an image texture (PNG, JPEG, OpenEXR), Mitsuba 0.6's `BitmapTexture`.
 //!
 //! The image is read with [`plt_image::read_image`] (PNG/JPEG decoded from sRGB to linear, EXR
-//! as stored) and every texel's linear RGB is upsampled once, at load, to a spectrum
-//! (Jakob–Hanika sigmoid coefficients, [`Texel`]): albedo upsampling when the texel is within
-//! [0, 1], unbounded upsampling otherwise. Lookups interpolate the texel *spectra*.
+//! as stored) into a [`MipMap`] of linear RGB, built once at load (in parallel) and shared by
+//! every `bitmap` naming the same file with the same gamma, channel and wrap modes. A lookup
+//! filters RGB and converts the result once to a spectrum (Jakob–Hanika sigmoid, [`Texel`]):
+//! albedo upsampling when within [0, 1], unbounded otherwise — where Mitsuba 0.6 calls
+//! `fromLinearRGB`.
 //!
 //! Texel `(x, y)` with `y = 0` the image's top row covers `u ∈ [x/w, (x+1)/w)`,
 //! `v ∈ [y/h, (y+1)/h)` (Mitsuba's convention; its OBJ loader flips `v` by default to match).
-//! Bilinear lookups use texel centres at `(x + ½)/w` as Mitsuba's `MIPMap::evalBilinear`.
-//! Without ray differentials plt always reads the full-resolution level: `ewa` and
-//! `trilinear` become a bilinear lookup, `nearest` a nearest-texel lookup.
+//! With a footprint from ray differentials (`∂uv/∂x`, `∂uv/∂y` of one pixel, scaled by
+//! `1/√spp` as Mitsuba does), `ewa` and `trilinear` filter over the MIP map exactly as Mitsuba
+//! 0.6's `TMIPMap::eval`; without one (a path vertex without differentials) they read level 0
+//! bilinearly, as Mitsuba's `eval(uv)`. `bilinear` (accepted by Mitsuba, undocumented) always reads
+//! level 0; `nearest` the level-0 texel.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `filename` | string | required | image file, relative to the XML file that names it |
+//! | `filterType` | string | `ewa` | `ewa`, `trilinear`, `bilinear`, `nearest` |
+//! | `maxAnisotropy` | float | 20 | largest eccentricity of an EWA footprint (more: blurred) |
 //! | `wrapMode`, `wrapModeU`, `wrapModeV` | string | `repeat` | `repeat`, `mirror`, `clamp`, `zero`/`black`, `one`/`white` |
 //! | `gamma` | float | 0 (auto) | override: 1 linear, −1 sRGB, else a power law applied to the stored values |
-//! | `filterType` | string | `ewa` | `ewa`, `trilinear` (both bilinear here), `nearest` |
-//! | `maxAnisotropy`, `cache` | float, boolean | | accepted and ignored |
+//! | `channel` | string | all | a monochrome texture from one channel: `r`, `g`, `b`, `a` (alpha is linear) |
+//! | `cache` | boolean | | accepted; results never depend on it (plt keeps MIP maps in memory) |
 //! | `uscale`, `vscale`, `uvscale`, `uoffset`, `voffset` | float | 1, 1, 1, 0, 0 | see [`super::UvTransform`] |
 //!
 //! ```xml
@@ -27,6 +33,7 @@
 //! </texture>
 //! ```
 
+use super::mipmap::{Level, MipMap};
 use super::{Texture, UvTransform};
 use crate::BuildCache;
 use glam::Vec2;
@@ -44,21 +51,9 @@ pub struct Texel {
 }
 
 impl Texel {
-    pub const ZERO: Texel = Texel {
-        sigmoid: RgbSigmoid {
-            c: [0.0, 0.0, f32::NEG_INFINITY],
-        },
-        scale: 0.0,
-    };
-    pub const ONE: Texel = Texel {
-        sigmoid: RgbSigmoid {
-            c: [0.0, 0.0, f32::INFINITY],
-        },
-        scale: 1.0,
-    };
-
     /// Upsamples linear RGB: albedo when `albedo` and every component is in [0, 1], else
     /// unbounded (negative and NaN components become 0).
+    #[inline]
     pub fn from_rgb(rgb: [f32; 3], albedo: bool) -> Texel {
         let up = rgb_upsampler();
         if albedo && rgb.iter().all(|&c| (0.0..=1.0).contains(&c)) {
@@ -81,7 +76,7 @@ impl Texel {
     }
 
     #[inline]
-    fn sample<const N: usize>(&self, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+    pub fn sample<const N: usize>(&self, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
         let mut s = SampledSpectrum::zero();
         if self.scale != 0.0 {
             for i in 0..N {
@@ -93,7 +88,7 @@ impl Texel {
 }
 
 /// Behaviour of lookups outside `[0, 1]`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum WrapMode {
     Repeat,
     Mirror,
@@ -114,9 +109,9 @@ impl WrapMode {
         })
     }
 
-    /// Maps an integer texel coordinate into `[0, n)`, or `Err(texel)` for zero/one.
+    /// Maps an integer texel coordinate into `[0, n)`, or `Err(value)` (0 or 1) for zero/one.
     #[inline]
-    pub(crate) fn wrap(self, x: i64, n: usize) -> std::result::Result<usize, Texel> {
+    pub fn wrap(self, x: i64, n: usize) -> std::result::Result<usize, f32> {
         let n = n as i64;
         match self {
             WrapMode::Repeat => Ok(x.rem_euclid(n) as usize),
@@ -126,155 +121,81 @@ impl WrapMode {
                 Ok(if m >= n { 2 * n - m - 1 } else { m } as usize)
             }
             WrapMode::Zero | WrapMode::One if (0..n).contains(&x) => Ok(x as usize),
-            WrapMode::Zero => Err(Texel::ZERO),
-            WrapMode::One => Err(Texel::ONE),
+            WrapMode::Zero => Err(0.0),
+            WrapMode::One => Err(1.0),
         }
     }
 }
 
-/// Texture filtering.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Texture filtering (`filterType`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FilterType {
-    Bilinear,
     Nearest,
+    Bilinear,
+    Trilinear,
+    Ewa,
 }
 
-/// An image of texel spectra, row-major, top row first.
-#[derive(Clone, Debug)]
-pub struct SpectralImage {
-    pub width: usize,
-    pub height: usize,
-    pub texels: Vec<Texel>,
-    /// The largest linear RGB component of any texel (Mitsuba's `getMaximum`, for the BSDFs'
-    /// energy-conservation check).
-    pub max_rgb: f32,
-    /// The mean linear luminance of the texels (Mitsuba's `getAverage().getLuminance()`, for
-    /// the BSDFs' lobe-sampling weights).
-    pub mean_luminance: f32,
-}
-
-impl SpectralImage {
-    /// Upsamples every pixel of a linear RGB(A) image (alpha ignored); see [`Texel::from_rgb`].
-    pub fn from_image(img: &Image, albedo: bool) -> SpectralImage {
-        let (w, h, c) = (img.width, img.height, img.channels);
-        let max_rgb = (0..w * h)
-            .flat_map(|i| img.data[i * c..i * c + c.min(3)].iter().copied())
-            .filter(|v| !v.is_nan())
-            .fold(0.0f32, f32::max);
-        let lum_sum: f64 = (0..w * h)
-            .map(|i| {
-                let p = &img.data[i * c..];
-                let rgb = if c >= 3 {
-                    [p[0], p[1], p[2]]
-                } else {
-                    [p[0]; 3]
-                };
-                (0..3)
-                    .map(|k| (super::rgb::LUMINANCE[k] * rgb[k]) as f64)
-                    .sum::<f64>()
-            })
-            .filter(|v| v.is_finite())
-            .sum();
-        let mean_luminance = (lum_sum / (w * h).max(1) as f64) as f32;
-        let texels = (0..w * h)
-            .map(|i| {
-                let p = &img.data[i * c..];
-                let rgb = if c >= 3 {
-                    [p[0], p[1], p[2]]
-                } else {
-                    [p[0]; 3]
-                };
-                Texel::from_rgb(rgb, albedo)
-            })
-            .collect();
-        SpectralImage {
-            width: w,
-            height: h,
-            texels,
-            max_rgb,
-            mean_luminance,
-        }
-    }
-
-    #[inline]
-    pub fn texel(&self, x: i64, y: i64, wrap_u: WrapMode, wrap_v: WrapMode) -> Texel {
-        let xi = match wrap_u.wrap(x, self.width) {
-            Ok(i) => i,
-            Err(t) => return t,
-        };
-        let yi = match wrap_v.wrap(y, self.height) {
-            Ok(i) => i,
-            Err(t) => return t,
-        };
-        self.texels[yi * self.width + xi]
-    }
-
-    /// Bilinear interpolation of the texel spectra at `uv` (texel centres at `(x + ½)/w`).
-    /// Non-finite `uv` gives 0.
-    pub fn eval_bilinear<const N: usize>(
-        &self,
-        uv: Vec2,
-        wrap_u: WrapMode,
-        wrap_v: WrapMode,
-        wl: &SampledWavelengths<N>,
-    ) -> SampledSpectrum<N> {
-        if !uv.is_finite() {
-            return SampledSpectrum::zero();
-        }
-        let x = uv.x * self.width as f32 - 0.5;
-        let y = uv.y * self.height as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (xi, yi) = (x0 as i64, y0 as i64);
-        let mut s = SampledSpectrum::zero();
-        for (dx, dy, w) in [
-            (0, 0, (1.0 - fx) * (1.0 - fy)),
-            (1, 0, fx * (1.0 - fy)),
-            (0, 1, (1.0 - fx) * fy),
-            (1, 1, fx * fy),
-        ] {
-            if w > 0.0 {
-                s += self.texel(xi + dx, yi + dy, wrap_u, wrap_v).sample(wl) * w;
-            }
-        }
-        s
-    }
-
-    /// The texel containing `uv`.
-    pub fn eval_nearest<const N: usize>(
-        &self,
-        uv: Vec2,
-        wrap_u: WrapMode,
-        wrap_v: WrapMode,
-        wl: &SampledWavelengths<N>,
-    ) -> SampledSpectrum<N> {
-        if !uv.is_finite() {
-            return SampledSpectrum::zero();
-        }
-        let x = (uv.x * self.width as f32).floor() as i64;
-        let y = (uv.y * self.height as f32).floor() as i64;
-        self.texel(x, y, wrap_u, wrap_v).sample(wl)
+impl FilterType {
+    /// True when lookups read levels above 0 (the pyramid must be built).
+    pub fn uses_pyramid(self) -> bool {
+        matches!(self, FilterType::Trilinear | FilterType::Ewa)
     }
 }
 
 /// A `bitmap` texture.
 #[derive(Clone, Debug)]
 pub struct Bitmap {
-    pub image: Arc<SpectralImage>,
+    pub mipmap: Arc<MipMap>,
     pub uv: UvTransform,
     pub filter: FilterType,
-    pub wrap_u: WrapMode,
-    pub wrap_v: WrapMode,
+    pub max_anisotropy: f32,
 }
 
 impl Bitmap {
+    /// The linear RGB at `uv` without a footprint (Mitsuba's `eval(uv)`).
     #[inline]
-    pub fn eval<const N: usize>(&self, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+    pub fn rgb(&self, uv: Vec2) -> [f32; 3] {
         let uv = self.uv.apply(uv);
         match self.filter {
-            FilterType::Bilinear => self.image.eval_bilinear(uv, self.wrap_u, self.wrap_v, wl),
-            FilterType::Nearest => self.image.eval_nearest(uv, self.wrap_u, self.wrap_v, wl),
+            FilterType::Nearest => self.mipmap.eval_box(0, uv),
+            _ => self.mipmap.eval_bilinear(0, uv),
         }
+    }
+
+    /// The linear RGB at `uv` filtered over the footprint `∂uv/∂x`, `∂uv/∂y` (surface uv; the
+    /// texture's scale applies to them as in Mitsuba's `Texture2D::eval`).
+    #[inline]
+    pub fn rgb_filtered(&self, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> [f32; 3] {
+        let p = self.uv.apply(uv);
+        let (d0, d1) = (duv_dx * self.uv.scale, duv_dy * self.uv.scale);
+        match self.filter {
+            FilterType::Nearest => self.mipmap.eval_box(0, p),
+            FilterType::Bilinear => self.mipmap.eval_bilinear(0, p),
+            FilterType::Trilinear => self.mipmap.eval_filtered(p, d0, d1, false, 1.0),
+            FilterType::Ewa => self
+                .mipmap
+                .eval_filtered(p, d0, d1, true, self.max_anisotropy),
+        }
+    }
+
+    #[inline]
+    pub fn eval<const N: usize>(&self, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        Texel::from_rgb(self.rgb(uv), true).sample(wl)
+    }
+
+    #[inline]
+    pub fn eval_filtered<const N: usize>(
+        &self,
+        uv: Vec2,
+        duv_dx: Vec2,
+        duv_dy: Vec2,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
+        if duv_dx == Vec2::ZERO && duv_dy == Vec2::ZERO {
+            return self.eval(uv, wl);
+        }
+        Texel::from_rgb(self.rgb_filtered(uv, duv_dx, duv_dy), true).sample(wl)
     }
 }
 
@@ -335,9 +256,17 @@ pub struct BitmapSettings {
     pub gamma: f32,
     pub uv: UvTransform,
     pub filter: FilterType,
+    pub max_anisotropy: f32,
     pub wrap_u: WrapMode,
     pub wrap_v: WrapMode,
+    /// `channel`: the index of the one channel to read (a monochrome texture), if any.
+    pub channel: Option<usize>,
+    /// The object's location (for errors found once the image is read).
+    pub object_location: Location,
 }
+
+/// The channel names of `channel` (Mitsuba's, lower case) and their indices.
+const CHANNELS: &[(&str, usize)] = &[("r", 0), ("g", 1), ("b", 2), ("a", 3)];
 
 impl BitmapSettings {
     /// Reads the parameters of a `<texture type="bitmap">` (the table in the module docs).
@@ -364,7 +293,9 @@ impl BitmapSettings {
             .to_ascii_lowercase()
             .as_str()
         {
-            "ewa" | "trilinear" | "bilinear" => FilterType::Bilinear,
+            "ewa" => FilterType::Ewa,
+            "trilinear" => FilterType::Trilinear,
+            "bilinear" => FilterType::Bilinear,
             "nearest" => FilterType::Nearest,
             other => {
                 return Err(Error::at(
@@ -375,16 +306,83 @@ impl BitmapSettings {
                 ))
             }
         };
-        props.float("maxAnisotropy", 20.0)?;
+        let max_anisotropy = props.float("maxAnisotropy", 20.0)? as f32;
+        if !(max_anisotropy >= 1.0) {
+            return Err(Error::at(
+                &obj.location,
+                format!("bitmap: maxAnisotropy must be at least 1, found {max_anisotropy}"),
+            ));
+        }
+        // Mitsuba: anything but EWA uses an anisotropy of 1
+        let max_anisotropy = if filter == FilterType::Ewa {
+            max_anisotropy
+        } else {
+            1.0
+        };
         props.bool("cache", false)?;
+        let channel = match props.string_opt("channel")? {
+            None => None,
+            Some(c) if c.is_empty() => None,
+            Some(c) => {
+                let lc = c.to_ascii_lowercase();
+                Some(
+                    CHANNELS
+                        .iter()
+                        .find(|(n, _)| *n == lc)
+                        .map(|&(_, i)| i)
+                        .ok_or_else(|| {
+                            Error::at(
+                                &obj.location,
+                                format!("bitmap: channel \"{c}\" not found (expected r, g, b, a)"),
+                            )
+                        })?,
+                )
+            }
+        };
         Ok(BitmapSettings {
             path,
             location,
             gamma,
             uv: UvTransform::from_props(props)?,
             filter,
+            max_anisotropy,
             wrap_u,
             wrap_v,
+            channel,
+            object_location: obj.location.clone(),
+        })
+    }
+
+    /// Level 0 of the texture from a linear image: its RGB, or one channel as grey.
+    pub fn level0(&self, img: &Image) -> Result<Level> {
+        let c = img.channels;
+        if let Some(ch) = self.channel {
+            if ch >= c {
+                return Err(Error::at(
+                    &self.object_location,
+                    format!(
+                        "bitmap: channel \"{}\" not found in {} (it has {})",
+                        CHANNELS[ch].0,
+                        self.path.display(),
+                        if c == 4 { "r, g, b, a" } else { "r, g, b" }
+                    ),
+                ));
+            }
+        }
+        let texels = (0..img.width * img.height)
+            .map(|i| {
+                let p = &img.data[i * c..i * c + c];
+                match self.channel {
+                    Some(ch) => [p[ch]; 3],
+                    None if c >= 3 => [p[0], p[1], p[2]],
+                    None => [p[0]; 3],
+                }
+            })
+            .collect();
+        Ok(Level {
+            width: img.width,
+            height: img.height,
+            texels,
         })
     }
 }
@@ -392,13 +390,12 @@ impl BitmapSettings {
 /// Builds a `bitmap` texture.
 pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Texture> {
     let s = BitmapSettings::from_object(obj)?;
-    let image = cache.spectral_image(&s.path, s.gamma, true, &s.location)?;
+    let mipmap = cache.mipmap(&s)?;
     Ok(Texture::Bitmap(Arc::new(Bitmap {
-        image,
+        mipmap,
         uv: s.uv,
         filter: s.filter,
-        wrap_u: s.wrap_u,
-        wrap_v: s.wrap_v,
+        max_anisotropy: s.max_anisotropy,
     })))
 }
 
@@ -406,16 +403,22 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Texture> {
 mod tests {
     use super::*;
 
-    fn grid(w: usize, h: usize, f: impl Fn(usize, usize) -> [f32; 3]) -> SpectralImage {
-        let texels = (0..w * h)
-            .map(|i| Texel::from_rgb(f(i % w, i / w), true))
-            .collect();
-        SpectralImage {
-            width: w,
-            height: h,
-            texels,
-            max_rgb: 1.0,
-            mean_luminance: 0.5,
+    fn grid(w: usize, h: usize, f: impl Fn(usize, usize) -> [f32; 3], wrap: WrapMode) -> Bitmap {
+        let texels = (0..w * h).map(|i| f(i % w, i / w)).collect();
+        Bitmap {
+            mipmap: Arc::new(MipMap::new(
+                Level {
+                    width: w,
+                    height: h,
+                    texels,
+                },
+                wrap,
+                WrapMode::Repeat,
+                true,
+            )),
+            uv: UvTransform::default(),
+            filter: FilterType::Ewa,
+            max_anisotropy: 20.0,
         }
     }
 
@@ -426,21 +429,22 @@ mod tests {
     #[test]
     fn bilinear_hits_texel_centres_and_interpolates() {
         // 2×1 image: grey 0.2 | grey 0.6 (greys upsample to exact constants)
-        let img = grid(2, 1, |x, _| [if x == 0 { 0.2 } else { 0.6 }; 3]);
         let w = wl();
-        let at = |u: f32, wrap| img.eval_bilinear(Vec2::new(u, 0.5), wrap, WrapMode::Repeat, &w)[0];
+        let at = |u: f32, wrap| {
+            grid(2, 1, |x, _| [if x == 0 { 0.2 } else { 0.6 }; 3], wrap).eval(Vec2::new(u, 0.5), &w)
+                [0]
+        };
         assert!((at(0.25, WrapMode::Clamp) - 0.2).abs() < 1e-5);
         assert!((at(0.75, WrapMode::Clamp) - 0.6).abs() < 1e-5);
         assert!((at(0.5, WrapMode::Clamp) - 0.4).abs() < 1e-5);
         // repeat wraps the left edge onto the right texel: u = 0 is halfway between them
         assert!((at(0.0, WrapMode::Repeat) - 0.4).abs() < 1e-5);
         assert!((at(0.0, WrapMode::Clamp) - 0.2).abs() < 1e-5);
-        // zero outside the image blends towards black
+        // zero outside the image blends towards black, one towards white
         assert!((at(0.0, WrapMode::Zero) - 0.1).abs() < 1e-5);
-        assert_eq!(
-            img.eval_bilinear(Vec2::NAN, WrapMode::Repeat, WrapMode::Repeat, &w)[0],
-            0.0
-        );
+        assert!((at(0.0, WrapMode::One) - 0.6).abs() < 1e-5);
+        let b = grid(2, 1, |_, _| [0.5; 3], WrapMode::Repeat);
+        assert_eq!(b.eval(Vec2::NAN, &w)[0], 0.0);
     }
 
     #[test]
@@ -450,19 +454,40 @@ mod tests {
         assert_eq!(WrapMode::Clamp.wrap(-5, 4), Ok(0));
         assert_eq!(WrapMode::Mirror.wrap(4, 4), Ok(3));
         assert_eq!(WrapMode::Mirror.wrap(-1, 4), Ok(0));
-        assert_eq!(WrapMode::One.wrap(4, 4), Err(Texel::ONE));
-        assert_eq!(Texel::ONE.eval(500.0), 1.0);
-        assert_eq!(Texel::ZERO.eval(500.0), 0.0);
+        assert_eq!(WrapMode::Mirror.wrap(-5, 4), Ok(3));
+        assert_eq!(WrapMode::One.wrap(4, 4), Err(1.0));
+        assert_eq!(WrapMode::Zero.wrap(-1, 4), Err(0.0));
     }
 
     #[test]
     fn nearest_and_top_row_first() {
-        // 1×2 image: top row red-ish 0.9 grey, bottom row 0.1 grey; v = 0 is the top row.
-        let img = grid(1, 2, |_, y| [if y == 0 { 0.9 } else { 0.1 }; 3]);
+        // 1×2 image: top row 0.9 grey, bottom row 0.1 grey; v = 0 is the top row.
+        let mut b = grid(
+            1,
+            2,
+            |_, y| [if y == 0 { 0.9 } else { 0.1 }; 3],
+            WrapMode::Repeat,
+        );
+        b.filter = FilterType::Nearest;
         let w = wl();
-        let top = img.eval_nearest(Vec2::new(0.5, 0.1), WrapMode::Repeat, WrapMode::Repeat, &w);
-        let bottom = img.eval_nearest(Vec2::new(0.5, 0.9), WrapMode::Repeat, WrapMode::Repeat, &w);
+        let top = b.eval(Vec2::new(0.5, 0.1), &w);
+        let bottom = b.eval_filtered(Vec2::new(0.5, 0.9), Vec2::X, Vec2::Y, &w);
         assert!((top[0] - 0.9).abs() < 1e-5 && (bottom[0] - 0.1).abs() < 1e-5);
+    }
+
+    #[test]
+    fn uv_transform_scales_the_footprint() {
+        // a 64-texel checkerboard seen through uscale = vscale = 4: a footprint of 1/64 in
+        // surface uv covers 4 texels, enough to average the pattern to its mean
+        let mut b = grid(64, 64, |x, y| [((x + y) % 2) as f32; 3], WrapMode::Repeat);
+        let w = wl();
+        let d = Vec2::splat(1.0 / 64.0);
+        let at = Vec2::splat(19.5 / 64.0); // a texel centre
+        let unscaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, &w)[0];
+        b.uv.scale = Vec2::splat(4.0);
+        let scaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, &w)[0];
+        assert!((scaled - 0.5).abs() < 0.05, "{scaled}");
+        assert!((unscaled - 0.5).abs() > (scaled - 0.5).abs());
     }
 
     #[test]

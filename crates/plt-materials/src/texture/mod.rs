@@ -9,10 +9,13 @@
 
 pub mod bitmap;
 pub mod checkerboard;
+pub mod mipmap;
+mod resample;
 pub mod rgb;
 
-pub use bitmap::{Bitmap, FilterType, SpectralImage, Texel, WrapMode};
+pub use bitmap::{Bitmap, FilterType, Texel, WrapMode};
 pub use checkerboard::Checkerboard;
+pub use mipmap::MipMap;
 pub use rgb::{
     build_rgb_texture, float_texture_param, float_texture_param_opt, FloatTexture, RgbTexture,
 };
@@ -37,14 +40,34 @@ pub enum Texture {
 }
 
 impl Texture {
-    /// The texture's spectrum at surface coordinates `uv`, at the sampled wavelengths.
+    /// The texture's spectrum at surface coordinates `uv`, at the sampled wavelengths, without
+    /// a footprint (Mitsuba's unfiltered `eval`).
     #[inline]
     pub fn eval<const N: usize>(&self, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        self.eval_at(&TexCoord::point(uv), wl)
+    }
+
+    /// The texture seen by a BSDF query: at its uv, filtered over its footprint.
+    #[inline]
+    pub fn lookup<const N: usize>(&self, ctx: &crate::BsdfContext<N>) -> SampledSpectrum<N> {
+        match self {
+            Texture::Constant(s) => s.sample(ctx.wl),
+            _ => self.eval_at(&ctx.tex_coord(), ctx.wl),
+        }
+    }
+
+    /// The texture at `tc` (filtered over its footprint where the plugin filters).
+    #[inline]
+    pub fn eval_at<const N: usize>(
+        &self,
+        tc: &TexCoord,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
         match self {
             Texture::Constant(s) => s.sample(wl),
-            Texture::Bitmap(b) => b.eval(uv, wl),
-            Texture::Checkerboard(c) => c.eval(uv, wl),
-            Texture::Scaled(t) => t.0.eval(uv, wl) * t.1,
+            Texture::Bitmap(b) => b.eval_filtered(tc.uv, tc.duv_dx, tc.duv_dy, wl),
+            Texture::Checkerboard(c) => c.eval(tc.uv, wl),
+            Texture::Scaled(t) => t.0.eval_at(tc, wl) * t.1,
         }
     }
 
@@ -53,7 +76,7 @@ impl Texture {
     pub fn max_value(&self) -> f32 {
         match self {
             Texture::Constant(s) => constant_max(s),
-            Texture::Bitmap(b) => b.image.max_rgb,
+            Texture::Bitmap(b) => b.mipmap.max_rgb,
             Texture::Checkerboard(c) => constant_max(&c.color0).max(constant_max(&c.color1)),
             Texture::Scaled(t) => t.0.max_value() * t.1,
         }
@@ -65,7 +88,7 @@ impl Texture {
     pub fn mean_luminance(&self) -> f32 {
         match self {
             Texture::Constant(s) => plt_spectrum::cie::integrate_xyz(s)[1],
-            Texture::Bitmap(b) => b.image.mean_luminance,
+            Texture::Bitmap(b) => b.mipmap.mean_luminance,
             Texture::Checkerboard(c) => {
                 let y = |s: &Spectrum| plt_spectrum::cie::integrate_xyz(s)[1];
                 0.5 * (y(&c.color0) + y(&c.color1))
@@ -98,6 +121,30 @@ fn constant_max(s: &Spectrum) -> f32 {
             .into_iter()
             .fold(0.0, f32::max),
         _ => s.max_value(),
+    }
+}
+
+/// Where a texture is looked up: surface uv, its footprint of one pixel (`∂uv/∂x`, `∂uv/∂y`
+/// from ray differentials; zero = no footprint), and the interpolated vertex colour (linear
+/// RGB, for `vertexcolors`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexCoord {
+    pub uv: Vec2,
+    pub duv_dx: Vec2,
+    pub duv_dy: Vec2,
+    pub color: [f32; 3],
+}
+
+impl TexCoord {
+    /// A lookup at `uv` without a footprint.
+    #[inline]
+    pub fn point(uv: Vec2) -> Self {
+        TexCoord {
+            uv,
+            duv_dx: Vec2::ZERO,
+            duv_dy: Vec2::ZERO,
+            color: [0.0; 3],
+        }
     }
 }
 

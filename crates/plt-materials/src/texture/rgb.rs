@@ -43,11 +43,11 @@ impl RgbBitmap {
         let img = &self.image;
         let xi = match self.wrap_u.wrap(x, img.width) {
             Ok(i) => i,
-            Err(t) => return [t.scale; 3],
+            Err(v) => return [v; 3],
         };
         let yi = match self.wrap_v.wrap(y, img.height) {
             Ok(i) => i,
-            Err(t) => return [t.scale; 3],
+            Err(v) => return [v; 3],
         };
         img.rgb(xi, yi)
     }
