@@ -27,6 +27,7 @@
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
 pub mod bvh;
+pub mod differential;
 pub mod geometry;
 pub mod mesh;
 pub mod ray;
@@ -34,6 +35,7 @@ pub mod shape;
 pub mod shapes;
 pub mod triangle;
 
+pub use differential::{Footprint, RayDifferential, Scatter};
 pub use geometry::Geometry;
 pub use mesh::{MeshOptions, RawMesh, TriangleMesh};
 pub use ray::{offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, SHADOW_EPSILON};

@@ -31,6 +31,7 @@ pub struct BuildCache {
     rgb_images: HashMap<(PathBuf, u32), Arc<Image>>,
     rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
+    footprints: bool,
 }
 
 impl BuildCache {
@@ -53,16 +54,24 @@ impl BuildCache {
                 p,
             )
         };
+        self.footprints |= pyramid;
         if let Some(m) = self.mipmaps.get(&key(true)) {
             return Ok(m.clone());
         }
         if let Some(m) = self.mipmaps.get(&key(pyramid)) {
             return Ok(m.clone());
         }
+        self.footprints |= pyramid;
         let img = load_image_linear(&s.path, s.gamma, &s.location)?;
         let m = Arc::new(MipMap::new(s.level0(&img)?, s.wrap_u, s.wrap_v, pyramid));
         self.mipmaps.insert(key(pyramid), m.clone());
         Ok(m)
+    }
+
+    /// True when a texture built so far filters over a pixel footprint (`ewa`, `trilinear`): the
+    /// integrators then carry ray differentials.
+    pub fn uses_footprints(&self) -> bool {
+        self.footprints
     }
 
     /// Total bytes of the MIP maps built so far.

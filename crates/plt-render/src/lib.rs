@@ -35,6 +35,8 @@ pub mod scene;
 pub mod sensors;
 #[doc(hidden)]
 pub mod test_scenes;
+#[cfg(test)]
+mod texture_tests;
 pub mod tiles;
 
 pub use light_state::{LightState, Radiometric};

@@ -245,6 +245,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
                         },
                         lens: cr.o,
                         wl: SampledWavelengths::<N>::sample_visible(u_lambda),
+                        diff_scale: 1.0 / (spp as f32).sqrt(),
                     };
                     pixel.iter_mut().for_each(|p| *p = [0.0; 3]);
                     let mut sink = SampleSink::new(&cs.wl, &mut pixel, &mut splats, crop_origin);

@@ -31,6 +31,8 @@ pub struct Scene {
     /// Per shape: its BSDF reads the surface tangents (bump/normal maps), see
     /// [`Bsdf::uses_tangents`].
     pub bsdf_uses_tangents: Vec<bool>,
+    /// True when a texture filters over pixel footprints: camera rays then carry differentials.
+    pub texture_footprints: bool,
     pub emitters: Emitters,
     pub camera: Camera,
     /// The camera as a light-path endpoint over the film's crop window (bdpt).
@@ -118,6 +120,7 @@ impl Scene {
         let emitters =
             crate::emitters::build_scene_emitters(root, &shape_objs, &geometry, &mut cache)?;
         warnings.extend(cache.take_warnings());
+        let texture_footprints = cache.uses_footprints();
 
         // Declarations at the top level (materials, textures referenced by id) count as used.
         for kind in [
@@ -135,6 +138,7 @@ impl Scene {
             importance,
             geometry,
             bsdf_uses_tangents: bsdfs.iter().map(Bsdf::uses_tangents).collect(),
+            texture_footprints,
             bsdfs,
             emitters,
             camera,

@@ -51,6 +51,25 @@ pub struct Texel {
 }
 
 impl Texel {
+    /// The constant spectrum 0 or 1 (what the zero/one wrap modes give outside the image).
+    #[inline]
+    pub fn constant(v: f32) -> Texel {
+        Texel {
+            sigmoid: RgbSigmoid {
+                c: [
+                    0.0,
+                    0.0,
+                    if v > 0.0 {
+                        f32::INFINITY
+                    } else {
+                        f32::NEG_INFINITY
+                    },
+                ],
+            },
+            scale: v,
+        }
+    }
+
     /// Upsamples linear RGB: albedo when `albedo` and every component is in [0, 1], else
     /// unbounded (negative and NaN components become 0).
     #[inline]

@@ -12,6 +12,7 @@ pub mod checkerboard;
 pub mod mipmap;
 mod resample;
 pub mod rgb;
+pub mod spectral_image;
 
 pub use bitmap::{Bitmap, FilterType, Texel, WrapMode};
 pub use checkerboard::Checkerboard;
@@ -19,6 +20,7 @@ pub use mipmap::MipMap;
 pub use rgb::{
     build_rgb_texture, float_texture_param, float_texture_param_opt, FloatTexture, RgbTexture,
 };
+pub use spectral_image::SpectralImage;
 
 use crate::{try_spectrum_from_value, BuildCache};
 use glam::Vec2;

@@ -98,6 +98,8 @@ pub struct CameraSample<const N: usize> {
     /// The ray's point on the lens (the pinhole for the pinhole camera).
     pub lens: Vec3,
     pub wl: SampledWavelengths<N>,
+    /// Scale of the ray differentials (Mitsuba 0.6: `1/√spp`).
+    pub diff_scale: f32,
 }
 
 /// What an integrator writes for one camera sample: XYZ values at the sample's film position for

@@ -33,8 +33,8 @@ use crate::emitters::Emitters;
 use crate::light_state::{LightState, ScatterVertex};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
-use plt_geometry::Ray;
-use plt_materials::{BsdfContext, BsdfFlags, Frame};
+use plt_geometry::{Ray, RayDifferential, Scatter};
+use plt_materials::{BsdfContext, BsdfFlags, BsdfSample, Frame};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::marker::PhantomData;
 
@@ -68,17 +68,30 @@ impl<L: LightState<N>, const N: usize> Integrator<N> for PathIntegrator<L> {
         sink: &mut SampleSink<N>,
         counters: &mut Counters,
     ) {
-        let l = li::<L, N>(scene, &self.settings, cs.ray, &cs.wl, sampler, counters);
+        let diff = scene
+            .texture_footprints
+            .then(|| scene.camera.differential(cs.film, cs.lens, cs.diff_scale));
+        let l = li::<L, N>(
+            scene,
+            &self.settings,
+            cs.ray,
+            diff,
+            &cs.wl,
+            sampler,
+            counters,
+        );
         sink.add(0, &l);
     }
 }
 
 /// The radiance arriving at the camera along `ray` (sampled at the wavelengths `wl`), estimated
-/// by one path. Sample dimensions are drawn from `s` in a fixed order per vertex.
+/// by one path; `diff`, the camera ray's differentials, gives textures their footprint (see
+/// [`plt_geometry::differential`]). Sample dimensions are drawn from `s` in a fixed order per vertex.
 pub fn li<L: LightState<N>, const N: usize>(
     scene: &Scene,
     settings: &PathSettings,
     mut ray: Ray,
+    mut diff: Option<RayDifferential>,
     wl: &SampledWavelengths<N>,
     s: &mut PixelSampler,
     counters: &mut Counters,
@@ -147,6 +160,10 @@ pub fn li<L: LightState<N>, const N: usize>(
         let mut ctx = BsdfContext::new(hit.uv, wl);
         if scene.bsdf_uses_tangents[hit.shape as usize] {
             ctx = ctx.with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
+        }
+        let footprint = diff.as_ref().map(|d| d.footprint(&hit));
+        if let Some(fp) = &footprint {
+            ctx = ctx.with_footprint(fp.duv_dx, fp.duv_dy);
         }
 
         // Next-event estimation.
@@ -219,6 +236,9 @@ pub fn li<L: LightState<N>, const N: usize>(
             delta: bs.delta,
         });
         ray = hit.spawn_ray(wo);
+        if let (Some(d), Some(fp)) = (&diff, &footprint) {
+            diff = Some(fp.spawn(&hit, d, wi, wo, scatter_kind(&bs)));
+        }
 
         // Russian roulette (Mitsuba 0.6: from the rrDepth-th vertex on).
         if depth >= settings.rr_depth {
@@ -231,4 +251,19 @@ pub fn li<L: LightState<N>, const N: usize>(
         depth += 1;
     }
     l
+}
+
+/// How a sampled direction carries ray differentials: through a pass-through unchanged, through a
+/// specular lobe mirrored or refracted, after a diffuse or glossy lobe as a wide cone.
+#[inline]
+fn scatter_kind<const N: usize>(bs: &BsdfSample<N>) -> Scatter {
+    if bs.flags.contains(BsdfFlags::NULL) {
+        Scatter::Pass
+    } else if !bs.delta {
+        Scatter::Wide
+    } else if bs.flags.contains(BsdfFlags::TRANSMISSION) {
+        Scatter::Refract { eta: bs.eta }
+    } else {
+        Scatter::Reflect
+    }
 }

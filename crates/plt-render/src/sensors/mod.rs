@@ -18,6 +18,7 @@ pub mod thinlens;
 pub use importance::{Importance, ImportanceSample};
 
 use glam::{Mat4, Vec2, Vec3};
+use plt_geometry::RayDifferential;
 use plt_xml::{Object, Result};
 
 /// A camera ray: origin, unit direction and the valid parametric range (near and far clip planes).
@@ -106,6 +107,31 @@ impl Camera {
             d: d / len,
             t_min: self.near_clip * inv_z * len,
             t_max: self.far_clip * inv_z * len,
+        }
+    }
+
+    /// The differentials of the camera ray through film position `film` that leaves the lens at
+    /// `lens` (world space): the rays from the same lens point through the focus points of the
+    /// film positions one pixel over in x and in y, with their offsets scaled by `scale`
+    /// (Mitsuba 0.6 scales by `1/√spp`, `scaleDifferential`).
+    pub fn differential(&self, film: Vec2, lens: Vec3, scale: f32) -> RayDifferential {
+        let o_cam = self.world_to_camera.transform_point3(lens);
+        let focus = match self.lens {
+            Lens::Pinhole => 1.0,
+            Lens::ThinLens { focus_distance, .. } => focus_distance,
+        };
+        let dir = |f: Vec2| {
+            let d = self.film_to_camera(f) * focus - o_cam;
+            self.to_world.transform_vector3(d).normalize()
+        };
+        let d = dir(film);
+        let dx = dir(film + Vec2::X);
+        let dy = dir(film + Vec2::Y);
+        RayDifferential {
+            rx_o: lens,
+            rx_d: (d + (dx - d) * scale).normalize(),
+            ry_o: lens,
+            ry_d: (d + (dy - d) * scale).normalize(),
         }
     }
 
