@@ -131,6 +131,31 @@ impl Geometry {
         &self.shapes[i]
     }
 
+    /// The vertex colour (linear RGB) of triangle `prim` of mesh `shape` at `p`, interpolated
+    /// barycentrically; black for shapes without colours.
+    pub fn vertex_color(&self, shape: u32, prim: u32, p: Vec3) -> [f32; 3] {
+        let ShapeGeometry::Mesh(m) = &self.shapes[shape as usize] else {
+            return [0.0; 3];
+        };
+        let (Some(cs), Some(idx)) = (&m.colors, m.indices.get(prim as usize)) else {
+            return [0.0; 3];
+        };
+        let [a, b, c] = m.vertices(prim as usize);
+        let n = (b - a).cross(c - a);
+        let nn = n.length_squared();
+        if nn.is_nan() || nn <= 0.0 {
+            return cs[idx[0] as usize];
+        }
+        let w1 = (p - a).cross(c - a).dot(n) / nn;
+        let w2 = (b - a).cross(p - a).dot(n) / nn;
+        let w = [1.0 - w1 - w2, w1, w2].map(|x| x.clamp(0.0, 1.0));
+        let mut out = [0.0f32; 3];
+        for (k, &vi) in idx.iter().enumerate() {
+            (0..3).for_each(|ch| out[ch] += w[k] * cs[vi as usize][ch]);
+        }
+        out
+    }
+
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }

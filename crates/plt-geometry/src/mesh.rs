@@ -27,6 +27,8 @@ pub struct TriangleMesh {
     pub positions: Vec<Vec3>,
     pub normals: Option<Vec<Vec3>>,
     pub uvs: Option<Vec<Vec2>>,
+    /// Linear RGB vertex colours (PLY `red`, `green`, `blue`), for `vertexcolors`.
+    pub colors: Option<Vec<[f32; 3]>>,
     pub indices: Vec<[u32; 3]>,
     /// Non-fatal problems found while loading (dropped triangles, ...).
     pub warnings: Vec<String>,
@@ -82,6 +84,8 @@ pub struct RawMesh {
     pub positions: Vec<DVec3>,
     pub normals: Option<Vec<DVec3>>,
     pub uvs: Option<Vec<Vec2>>,
+    /// Linear RGB vertex colours.
+    pub colors: Option<Vec<[f32; 3]>>,
     pub indices: Vec<[u32; 3]>,
 }
 
@@ -115,6 +119,11 @@ impl RawMesh {
                     "vertex {i} has non-finite texture coordinates {}",
                     uvs[i]
                 ));
+            }
+        }
+        if let Some(cs) = &self.colors {
+            if cs.len() != n {
+                return Err(format!("{} vertex colours for {n} vertices", cs.len()));
             }
         }
         for (t, tri) in self.indices.iter().enumerate() {
@@ -218,6 +227,7 @@ impl RawMesh {
             positions,
             normals,
             uvs: self.uvs,
+            colors: self.colors,
             indices,
             warnings,
         })
@@ -285,6 +295,7 @@ impl RawMesh {
             positions: p,
             normals: None,
             uvs: None,
+            colors: None,
             indices: f,
         }
     }
@@ -329,6 +340,7 @@ impl RawMesh {
         }
         let mut new_pos = Vec::new();
         let mut new_uv = Vec::new();
+        let mut new_col = Vec::new();
         let mut new_idx = self.indices.clone();
         for k in order {
             let members = &groups[&k];
@@ -343,6 +355,9 @@ impl RawMesh {
                 new_pos.push(self.positions[src]);
                 if let Some(uvs) = &self.uvs {
                     new_uv.push(uvs[src]);
+                }
+                if let Some(cs) = &self.colors {
+                    new_col.push(cs[src]);
                 }
                 let n1 = face_n[ta as usize];
                 for b in a..members.len() {
@@ -361,6 +376,9 @@ impl RawMesh {
         self.positions = new_pos;
         if self.uvs.is_some() {
             self.uvs = Some(new_uv);
+        }
+        if self.colors.is_some() {
+            self.colors = Some(new_col);
         }
         self.indices = new_idx;
         self.normals = None;
@@ -417,6 +435,7 @@ mod tests {
             ],
             normals: None,
             uvs: None,
+            colors: None,
             indices: vec![[0, 1, 2], [0, 2, 3]],
         }
     }
@@ -482,6 +501,7 @@ mod tests {
             ],
             normals: None,
             uvs: None,
+            colors: None,
             indices: vec![[0, 1, 2], [0, 3, 1]],
         };
         let mut flat = m.clone();

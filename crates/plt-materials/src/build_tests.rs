@@ -1,7 +1,10 @@
 //! Plugin construction from scene objects: registry, shared references, textures from files,
 //! errors naming the plugin and the location.
 
-use crate::{build_bsdf, is_known_bsdf, is_known_texture, Bsdf, BsdfContext, BuildCache, Texture};
+use crate::{
+    build_bsdf, build_texture, is_known_bsdf, is_known_texture, Bsdf, BsdfContext, BuildCache,
+    Texture,
+};
 use glam::{Vec2, Vec3};
 use plt_image::Image;
 use plt_spectrum::SampledWavelengths;
@@ -119,7 +122,8 @@ fn unknown_plugins_are_errors_naming_type_and_location() {
     assert!(
         is_known_texture("bitmap")
             && is_known_texture("checkerboard")
-            && !is_known_texture("scale")
+            && is_known_texture("scale")
+            && !is_known_texture("wireframe")
     );
 }
 
@@ -205,4 +209,41 @@ fn bitmap_texture_from_png_and_exr_files() {
         err.contains("absent.png") && err.contains("scene.xml"),
         "{err}"
     );
+}
+
+#[test]
+fn gridtexture_scale_and_vertexcolors_build_from_objects() {
+    let mut cache = BuildCache::new();
+    let grid = object(
+        ObjectKind::Texture,
+        "gridtexture",
+        vec![
+            ("color1", rgb([0.8, 0.8, 0.8])),
+            ("lineWidth", Value::Float(0.1)),
+        ],
+    );
+    let t = build_texture(&grid, &mut cache).unwrap();
+    let w = wl();
+    assert!((t.eval(glam::Vec2::new(0.05, 0.5), &w)[0] - 0.8).abs() < 1e-3);
+    assert!((t.eval(glam::Vec2::new(0.5, 0.5), &w)[0] - 0.2).abs() < 1e-3);
+    assert!((t.max_value() - 0.8).abs() < 1e-3);
+    let scale = object(
+        ObjectKind::Texture,
+        "scale",
+        vec![
+            ("scale", Value::Float(0.5)),
+            ("nested", Value::Object(grid.clone())),
+        ],
+    );
+    let s = build_texture(&scale, &mut cache).unwrap();
+    assert!((s.eval(glam::Vec2::new(0.05, 0.5), &w)[0] - 0.4).abs() < 1e-3);
+    let empty = object(ObjectKind::Texture, "scale", vec![]);
+    let e = build_texture(&empty, &mut cache).unwrap_err().to_string();
+    assert!(e.contains("nested texture"), "{e}");
+    let vc = object(ObjectKind::Texture, "vertexcolors", vec![]);
+    let v = build_texture(&vc, &mut cache).unwrap();
+    assert!(cache.uses_vertex_colors());
+    let mut tc = crate::texture::TexCoord::point(glam::Vec2::ZERO);
+    tc.color = [0.25; 3];
+    assert!((v.eval_at(&tc, &w)[0] - 0.25).abs() < 1e-4);
 }

@@ -32,6 +32,7 @@ pub struct BuildCache {
     rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
     footprints: bool,
+    pub(crate) vertex_colors: bool,
 }
 
 impl BuildCache {
@@ -72,6 +73,11 @@ impl BuildCache {
     /// integrators then carry ray differentials.
     pub fn uses_footprints(&self) -> bool {
         self.footprints
+    }
+
+    /// True when a `vertexcolors` texture was built.
+    pub fn uses_vertex_colors(&self) -> bool {
+        self.vertex_colors
     }
 
     /// Total bytes of the MIP maps built so far.

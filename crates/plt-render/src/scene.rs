@@ -33,6 +33,8 @@ pub struct Scene {
     pub bsdf_uses_tangents: Vec<bool>,
     /// True when a texture filters over pixel footprints: camera rays then carry differentials.
     pub texture_footprints: bool,
+    /// True when a `vertexcolors` texture is used: hits then interpolate vertex colours.
+    pub vertex_colors: bool,
     pub emitters: Emitters,
     pub camera: Camera,
     /// The camera as a light-path endpoint over the film's crop window (bdpt).
@@ -139,6 +141,7 @@ impl Scene {
             geometry,
             bsdf_uses_tangents: bsdfs.iter().map(Bsdf::uses_tangents).collect(),
             texture_footprints,
+            vertex_colors: cache.uses_vertex_colors(),
             bsdfs,
             emitters,
             camera,

@@ -86,6 +86,7 @@ pub(crate) fn raw() -> RawMesh {
         positions: POSITIONS.iter().map(|p| DVec3::from_array(*p)).collect(),
         normals: Some((0..24).map(|i| DVec3::from_array(NORMALS[i / 4])).collect()),
         uvs: Some((0..24).map(|i| Vec2::from_array(UVS[i % 4])).collect()),
+        colors: None,
         indices: TRIANGLES.to_vec(),
     }
 }

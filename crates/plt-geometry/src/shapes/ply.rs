@@ -7,6 +7,7 @@
 //! | `faceNormals` | boolean | false | flat shading |
 //! | `flipNormals` | boolean | false | reverse the normals |
 //! | `maxSmoothAngle` | float | — | regenerate normals, splitting creases sharper than this (degrees) |
+//! | `srgb` | boolean | true | vertex colours (`red green blue`, 8-bit /255 or float) are sRGB-encoded; false: linear |
 //!
 //! Vertex properties `x y z`, optional `nx ny nz` and texture coordinates named `u v`, `s t`,
 //! `texture_u texture_v` or `texture_s texture_t`; faces from the list `vertex_indices` (or
@@ -24,6 +25,15 @@ use glam::{DVec3, Vec2};
 use plt_xml::{Object, Result};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{DefaultElement, Property};
+
+/// The sRGB transfer function, decoded.
+fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
 
 fn scalar(p: &Property) -> Option<f64> {
     Some(match *p {
@@ -55,7 +65,15 @@ pub fn load(obj: &Object) -> Result<ShapeGeometry> {
     let (path, loc) = resolve_filename(obj)?;
     let opts = mesh_options(obj, false)?;
     let bytes = read_file(&loc, &path)?;
-    let raw = parse(&bytes).map_err(|e| file_error(&loc, &path, e))?;
+    let mut raw = parse(&bytes).map_err(|e| file_error(&loc, &path, e))?;
+    // Mitsuba 0.6: vertex colours are sRGB-encoded unless `srgb` is false
+    if obj.props.bool("srgb", true)? {
+        if let Some(cs) = &mut raw.colors {
+            for c in cs.iter_mut() {
+                *c = c.map(srgb_to_linear);
+            }
+        }
+    }
     let name = path.display().to_string();
     raw.finish(&name, &opts)
         .map(ShapeGeometry::Mesh)
@@ -110,6 +128,36 @@ pub fn parse(bytes: &[u8]) -> std::result::Result<RawMesh, String> {
                 .collect();
             raw.uvs = Some(uvs.ok_or("some vertices lack texture coordinates")?);
             break;
+        }
+    }
+    if let Some(first) = verts.first() {
+        if let Some(k) = ["red", "r", "diffuse_red"]
+            .iter()
+            .position(|k| first.contains_key(*k))
+        {
+            let keys = [
+                ["red", "green", "blue"],
+                ["r", "g", "b"],
+                ["diffuse_red", "diffuse_green", "diffuse_blue"],
+            ][k];
+            let colors: Option<Vec<[f32; 3]>> = verts
+                .iter()
+                .map(|v| {
+                    let mut c = [0.0f32; 3];
+                    for (ci, key) in keys.iter().enumerate() {
+                        let p = v.get(*key)?;
+                        // 8-bit colours are 0..255 (Mitsuba 0.6 divides by 255)
+                        let s = if matches!(p, Property::UChar(_)) {
+                            255.0
+                        } else {
+                            1.0
+                        };
+                        c[ci] = (scalar(p)? / s) as f32;
+                    }
+                    Some(c)
+                })
+                .collect();
+            raw.colors = Some(colors.ok_or("some vertices lack red, green, blue")?);
         }
     }
     let faces = ply.payload.get("face").map(|f| f.as_slice()).unwrap_or(&[]);

@@ -54,6 +54,7 @@ pub(crate) fn raw() -> RawMesh {
             Vec2::new(1.0, 1.0),
             Vec2::new(0.0, 1.0),
         ]),
+        colors: None,
         indices: vec![[0, 1, 2], [2, 3, 0]],
     }
 }

@@ -303,6 +303,7 @@ fn geometric_normal_follows_the_vertex_normals() {
         positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
         normals: Some(vec![-DVec3::Z; 3]),
         uvs: None,
+        colors: None,
         indices: vec![[0, 1, 2]],
     };
     let m = raw.finish("t", &MeshOptions::default()).unwrap();

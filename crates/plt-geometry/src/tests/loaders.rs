@@ -402,3 +402,30 @@ fn unknown_type_and_missing_filename_are_errors_with_location() {
     let e = load_shape(&obj_at("obj", vec![])).unwrap_err().to_string();
     assert!(e.contains("filename"), "{e}");
 }
+
+#[test]
+fn ply_vertex_colours_are_read_decoded_and_interpolated() {
+    let d = Dir::new();
+    let ply = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n";
+    d.write("c.ply", ply);
+    let m = mesh(d.load("ply", "c.ply", vec![]).unwrap());
+    let cs = m.colors.as_ref().expect("colours read");
+    assert_eq!(cs[0], [1.0, 0.0, 0.0]);
+    assert_eq!(cs[2], [0.0, 0.0, 1.0]);
+    let g = crate::Geometry::build(vec![ShapeGeometry::Mesh(m)]);
+    // at the centroid every vertex weighs 1/3
+    let c = g.vertex_color(0, 0, Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0));
+    for v in c {
+        assert!((v - 1.0 / 3.0).abs() < 1e-5, "{c:?}");
+    }
+    // 8-bit 128 is sRGB-encoded by default (≈ 0.2158 linear), linear with srgb = false
+    let half = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 128 128 128\n1 0 0 128 128 128\n0 1 0 128 128 128\n3 0 1 2\n";
+    d.write("h.ply", half);
+    let srgb = mesh(d.load("ply", "h.ply", vec![]).unwrap());
+    assert!((srgb.colors.unwrap()[0][0] - 0.2158).abs() < 1e-3);
+    let lin = mesh(
+        d.load("ply", "h.ply", vec![("srgb", Value::Boolean(false))])
+            .unwrap(),
+    );
+    assert!((lin.colors.unwrap()[0][0] - 128.0 / 255.0).abs() < 1e-6);
+}

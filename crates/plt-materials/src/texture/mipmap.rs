@@ -73,12 +73,9 @@ impl MipMap {
         let mean_luminance = (lum / base.texels.len().max(1) as f64) as f32;
         let clamp_max = max_rgb.max(1.0);
         let mut levels = vec![base];
-        while pyramid {
+        while pyramid && levels.last().is_some_and(|l| l.width > 1 || l.height > 1) {
             let prev = levels.last().expect("level 0 exists");
-            if prev.width <= 1 && prev.height <= 1 {
-                break;
-            }
-            let (w, h) = ((prev.width + 1) / 2, (prev.height + 1) / 2);
+            let (w, h) = (prev.width.div_ceil(2), prev.height.div_ceil(2));
             let (w, h) = (w.max(1), h.max(1));
             let texels = downsample(
                 &prev.texels,

@@ -9,13 +9,17 @@
 
 pub mod bitmap;
 pub mod checkerboard;
+pub mod gridtexture;
 pub mod mipmap;
 mod resample;
 pub mod rgb;
+pub mod scale;
 pub mod spectral_image;
+pub mod vertexcolors;
 
 pub use bitmap::{Bitmap, FilterType, Texel, WrapMode};
 pub use checkerboard::Checkerboard;
+pub use gridtexture::GridTexture;
 pub use mipmap::MipMap;
 pub use rgb::{
     build_rgb_texture, float_texture_param, float_texture_param_opt, FloatTexture, RgbTexture,
@@ -37,8 +41,14 @@ pub enum Texture {
     Bitmap(Arc<Bitmap>),
     /// Mitsuba 0.6's two-colour `checkerboard`.
     Checkerboard(Arc<Checkerboard>),
-    /// A texture times a constant (what the BSDFs' energy-conservation rule builds).
+    /// Mitsuba 0.6's `gridtexture`.
+    Grid(Arc<GridTexture>),
+    /// A texture times a constant (what the BSDFs' energy-conservation rule and `scale` build).
     Scaled(Arc<(Texture, f32)>),
+    /// A texture times a spectrum (`scale` with a spectral factor).
+    SpectralScale(Arc<(Texture, Spectrum)>),
+    /// The mesh's interpolated vertex colours (`vertexcolors`).
+    VertexColors,
 }
 
 impl Texture {
@@ -69,7 +79,10 @@ impl Texture {
             Texture::Constant(s) => s.sample(wl),
             Texture::Bitmap(b) => b.eval_filtered(tc.uv, tc.duv_dx, tc.duv_dy, wl),
             Texture::Checkerboard(c) => c.eval(tc.uv, wl),
+            Texture::Grid(g) => g.eval(tc.uv, wl),
             Texture::Scaled(t) => t.0.eval_at(tc, wl) * t.1,
+            Texture::SpectralScale(t) => t.0.eval_at(tc, wl) * t.1.sample(wl),
+            Texture::VertexColors => Texel::from_rgb(tc.color, true).sample(wl),
         }
     }
 
@@ -80,7 +93,10 @@ impl Texture {
             Texture::Constant(s) => constant_max(s),
             Texture::Bitmap(b) => b.mipmap.max_rgb,
             Texture::Checkerboard(c) => constant_max(&c.color0).max(constant_max(&c.color1)),
+            Texture::Grid(g) => constant_max(&g.color0).max(constant_max(&g.color1)),
             Texture::Scaled(t) => t.0.max_value() * t.1,
+            Texture::SpectralScale(t) => t.0.max_value() * constant_max(&t.1),
+            Texture::VertexColors => 1.0,
         }
     }
 
@@ -95,7 +111,16 @@ impl Texture {
                 let y = |s: &Spectrum| plt_spectrum::cie::integrate_xyz(s)[1];
                 0.5 * (y(&c.color0) + y(&c.color1))
             }
+            Texture::Grid(g) => {
+                let y = |s: &Spectrum| plt_spectrum::cie::integrate_xyz(s)[1];
+                let f = g.line_fraction();
+                f * y(&g.color1) + (1.0 - f) * y(&g.color0)
+            }
             Texture::Scaled(t) => t.0.mean_luminance() * t.1,
+            Texture::SpectralScale(t) => {
+                t.0.mean_luminance() * plt_spectrum::cie::integrate_xyz(&t.1)[1]
+            }
+            Texture::VertexColors => 0.5,
         }
     }
 
@@ -206,6 +231,9 @@ pub type TextureConstructor = fn(&Object, &mut BuildCache) -> Result<Texture>;
 pub const TEXTURE_PLUGINS: &[(&str, TextureConstructor)] = &[
     ("bitmap", bitmap::build),
     ("checkerboard", checkerboard::build),
+    ("gridtexture", gridtexture::build),
+    ("scale", scale::build),
+    ("vertexcolors", vertexcolors::build),
 ];
 
 /// True when plt implements `<texture type="...">`.

@@ -161,6 +161,9 @@ pub fn li<L: LightState<N>, const N: usize>(
         if scene.bsdf_uses_tangents[hit.shape as usize] {
             ctx = ctx.with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
         }
+        if scene.vertex_colors {
+            ctx = ctx.with_color(geom.vertex_color(hit.shape, hit.prim, hit.p));
+        }
         let footprint = diff.as_ref().map(|d| d.footprint(&hit));
         if let Some(fp) = &footprint {
             ctx = ctx.with_footprint(fp.duv_dx, fp.duv_dy);

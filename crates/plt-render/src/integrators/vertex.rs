@@ -42,6 +42,8 @@ pub struct Vertex<const N: usize> {
     pub dpdu: Vec3,
     pub dpdv: Vec3,
     pub shape: u32,
+    /// Triangle index within a mesh (for vertex colours).
+    pub prim: u32,
     /// The emitter of a light vertex, or the area light of an emitting surface.
     pub light: Option<u32>,
     /// A vertex of an infinite light (environment, sun, directional): a direction, not a point.
@@ -73,6 +75,7 @@ impl<const N: usize> Vertex<N> {
             uv: Vec2::ZERO,
             dpdu: Vec3::X,
             dpdv: Vec3::Y,
+            prim: 0,
             shape: u32::MAX,
             light: None,
             infinite: false,
@@ -132,6 +135,7 @@ impl<const N: usize> Vertex<N> {
         v.dpdu = hit.dpdu;
         v.dpdv = hit.dpdv;
         v.shape = hit.shape;
+        v.prim = hit.prim;
         v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
@@ -167,6 +171,9 @@ impl<const N: usize> Vertex<N> {
         mode: TransportMode,
     ) -> BsdfContext<'w, N> {
         let mut ctx = BsdfContext::new(self.uv, wl).with_mode(mode);
+        if scene.vertex_colors {
+            ctx = ctx.with_color(scene.geometry.vertex_color(self.shape, self.prim, self.p));
+        }
         if scene.bsdf_uses_tangents[self.shape as usize] {
             ctx = ctx.with_tangents(
                 self.frame.to_local(self.dpdu),

@@ -74,6 +74,7 @@ fn square_geometry(h: f32) -> Geometry {
         ],
         normals: None,
         uvs: None,
+        colors: None,
         // clockwise seen from below ⇒ normals (e1 × e2) point down
         indices: vec![[0, 2, 1], [0, 3, 2], [0, 4, 3]],
         warnings: vec![],
