@@ -200,7 +200,8 @@ impl<'o> Expander<'o> {
         let first_new = out.len();
         let result = (|| {
             let text = decode_utf8(&bytes, &file)?;
-            let root = parse_document(&text, &file, &mut self.warnings)?;
+            let mut root = parse_document(&text, &file, &mut self.warnings)?;
+            self.warnings.extend(crate::upgrade::upgrade(&mut root));
             self.stack.push(key);
             // Mitsuba 0.6 gives an included file a copy of the parameters.
             let mut local = params.clone();

@@ -40,6 +40,7 @@ mod raw;
 mod subst;
 mod transform;
 mod tree;
+mod upgrade;
 mod values;
 
 pub use error::{Error, Result};
@@ -95,7 +96,8 @@ pub fn load_str(xml: &str, virtual_path: &Path, options: &LoadOptions) -> Result
 
 fn load_text(text: &str, file: Arc<PathBuf>, options: &LoadOptions) -> Result<SceneTree> {
     let mut warnings = Vec::new();
-    let root = raw::parse_document(text, &file, &mut warnings)?;
+    let mut root = raw::parse_document(text, &file, &mut warnings)?;
+    warnings.extend(upgrade::upgrade(&mut root));
     let mut expander = expand::Expander::new(options, &file);
     let root = expander.expand_scene(root)?;
     warnings.append(&mut expander.warnings);
