@@ -130,3 +130,53 @@ fn ewa_removes_aliasing_at_grazing_angles() {
     assert!(e_ewa < 0.15, "EWA aliasing bound exceeded: {e_ewa}");
     assert!(e_tri < e_n, "trilinear {e_tri} vs nearest {e_n}");
 }
+
+/// A medium referenced by a shape or a sensor is refused with a located error naming it (a
+/// `<ref>` already by the loader, an inline `<medium>` by the scene check, naming its user);
+/// one that nothing references is only a warning.
+#[test]
+fn referenced_media_are_located_errors_naming_the_medium() {
+    let scene = |shape_extra: &str, sensor_extra: &str| {
+        format!(
+            r#"<scene version="0.6.0">
+            <medium type="homogeneous" id="fog"><rgb name="sigmaS" value="1"/></medium>
+            <sensor type="perspective">{sensor_extra}
+                <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+            </sensor>
+            <shape type="sphere">{shape_extra}</shape>
+            </scene>"#
+        )
+    };
+    let build = |xml: &str| -> Result<Scene, String> {
+        let tree = plt_xml::load_str(xml, Path::new("m.xml"), &Default::default())
+            .map_err(|e| e.to_string())?;
+        Scene::build(&tree).map_err(|e| e.to_string())
+    };
+    let ok = build(&scene("", "")).unwrap();
+    assert!(
+        ok.warnings.iter().any(|w| w.contains("medium")),
+        "{:?}",
+        ok.warnings
+    );
+    for (shape, sensor, expect) in [
+        (
+            r#"<ref name="interior" id="fog"/>"#,
+            "",
+            [
+                "m.xml:6",
+                "\"fog\" (type \"homogeneous\", declared at m.xml:2",
+            ],
+        ),
+        (
+            "",
+            r#"<medium type="heterogeneous" id="smoke" name="exterior"/>"#,
+            [
+                "m.xml:3",
+                "\"smoke\" (type \"heterogeneous\") inside <sensor>",
+            ],
+        ),
+    ] {
+        let e = build(&scene(shape, sensor)).err().expect("refused");
+        assert!(expect.iter().all(|x| e.contains(x)), "{e}");
+    }
+}

@@ -170,7 +170,11 @@ impl Builder {
                 return Err(Error::at(
                     &el.location,
                     format!(
-                        "media are not supported yet (a <medium> inside <{}>)",
+                        "participating media are not supported: medium {}(type \"{}\") inside <{}>",
+                        el.attr("id")
+                            .map(|i| format!("\"{i}\" "))
+                            .unwrap_or_default(),
+                        el.attr("type").unwrap_or(""),
                         parent_kind.tag()
                     ),
                 ));
@@ -192,7 +196,11 @@ impl Builder {
                     if o.kind == ObjectKind::Medium {
                         return Err(Error::at(
                             &el.location,
-                            format!("media are not supported yet (reference to medium \"{id}\")"),
+                            format!(
+                                "participating media are not supported: reference to medium \"{id}\" \
+                                 (type \"{}\", declared at {})",
+                                o.plugin_type, o.location
+                            ),
                         ));
                     }
                     let name = el.attr("name").unwrap_or("");

@@ -122,11 +122,11 @@ fn references_forward_unknown_and_cyclic() {
 #[test]
 fn media_are_not_supported_when_used() {
     let m = error(&scene("<medium type=\"homogeneous\" id=\"fog\"/>\n<shape type=\"cube\">\n<ref name=\"interior\" id=\"fog\"/>\n</shape>"));
-    assert_error(&m, 4, &["media are not supported yet", "\"fog\""]);
+    assert_error(&m, 4, &["participating media are not supported", "\"fog\""]);
     let m = error(&scene(
         "<sensor type=\"perspective\">\n<medium type=\"homogeneous\"/>\n</sensor>",
     ));
-    assert_error(&m, 3, &["media are not supported yet"]);
+    assert_error(&m, 3, &["participating media are not supported"]);
 }
 
 #[test]
