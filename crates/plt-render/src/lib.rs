@@ -40,6 +40,8 @@ pub mod scene;
 pub mod sensors;
 #[doc(hidden)]
 pub mod test_scenes;
+#[cfg(test)]
+mod texture_tests;
 pub mod tiles;
 
 pub use accumulation::{Accumulation, SampleRange};

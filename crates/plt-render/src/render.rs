@@ -354,6 +354,8 @@ fn render_with<I: Integrator<N>, const N: usize>(
     };
     let (seed, block) = (range.seed, range.block);
     let crop_origin = Vec2::new(crop.x as f32, crop.y as f32);
+    // Ray differentials shrink with the requested sample count, as Mitsuba 0.6 scales them (1/√spp).
+    let diff_scale = 1.0 / (requested.max(1) as f32).sqrt();
 
     let render_tile = |t: &Tile, samples: std::ops::Range<u32>| -> TileOutput {
         let mut block_img =
@@ -381,6 +383,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
                         },
                         lens: cr.o,
                         wl: SampledWavelengths::<N>::sample_visible(u_lambda),
+                        diff_scale,
                     };
                     pixel.iter_mut().for_each(|p| *p = [0.0; 3]);
                     let mut sink = SampleSink::new(&cs.wl, &mut pixel, &mut splats, crop_origin);
