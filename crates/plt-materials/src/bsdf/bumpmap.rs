@@ -43,7 +43,7 @@ pub struct BumpMap {
 impl BumpMap {
     /// The perturbed frame at the context's point (`None`: degenerate, use the BSDF as is).
     #[inline]
-    fn frame<const N: usize>(&self, ctx: &BsdfContext<N>) -> Option<Perturbed> {
+    pub(crate) fn frame<const N: usize>(&self, ctx: &BsdfContext<N>) -> Option<Perturbed> {
         let (_, g) = self.height.eval_gradient(ctx.uv);
         let lum = |c: [f32; 3]| c[0] * LUMINANCE[0] + c[1] * LUMINANCE[1] + c[2] * LUMINANCE[2];
         let (du, dv) = (self.scale * lum(g[0]), self.scale * lum(g[1]));
@@ -60,7 +60,7 @@ impl BumpMap {
 impl BsdfModel for BumpMap {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         match self.frame(ctx) {
-            Some(p) => p.eval(&self.nested, wi, wo, ctx),
+            Some(p) => p.eval(&*self.nested, wi, wo, ctx),
             None => self.nested.eval(wi, wo, ctx),
         }
     }
@@ -73,14 +73,14 @@ impl BsdfModel for BumpMap {
         ctx: &BsdfContext<N>,
     ) -> Option<BsdfSample<N>> {
         match self.frame(ctx) {
-            Some(p) => p.sample(&self.nested, wi, u, u2, ctx),
+            Some(p) => p.sample(&*self.nested, wi, u, u2, ctx),
             None => self.nested.sample(wi, u, u2, ctx),
         }
     }
 
     fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         match self.frame(ctx) {
-            Some(p) => p.pdf(&self.nested, wi, wo, ctx),
+            Some(p) => p.pdf(&*self.nested, wi, wo, ctx),
             None => self.nested.pdf(wi, wo, ctx),
         }
     }

@@ -49,7 +49,7 @@ pub mod mixturebsdf;
 pub mod normalmap;
 pub mod null;
 pub mod params;
-mod perturbed;
+pub(crate) mod perturbed;
 pub mod phong;
 pub mod plastic;
 pub mod rough_transmittance;

@@ -38,7 +38,7 @@ pub struct NormalMap {
 
 impl NormalMap {
     #[inline]
-    fn frame<const N: usize>(&self, ctx: &BsdfContext<N>) -> Option<Perturbed> {
+    pub(crate) fn frame<const N: usize>(&self, ctx: &BsdfContext<N>) -> Option<Perturbed> {
         let c = self.normals.eval(ctx.uv);
         let n = Vec3::new(2.0 * c[0] - 1.0, 2.0 * c[1] - 1.0, 2.0 * c[2] - 1.0);
         Perturbed::new(n, ctx.dpdu)
@@ -48,7 +48,7 @@ impl NormalMap {
 impl BsdfModel for NormalMap {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         match self.frame(ctx) {
-            Some(p) => p.eval(&self.nested, wi, wo, ctx),
+            Some(p) => p.eval(&*self.nested, wi, wo, ctx),
             None => self.nested.eval(wi, wo, ctx),
         }
     }
@@ -61,14 +61,14 @@ impl BsdfModel for NormalMap {
         ctx: &BsdfContext<N>,
     ) -> Option<BsdfSample<N>> {
         match self.frame(ctx) {
-            Some(p) => p.sample(&self.nested, wi, u, u2, ctx),
+            Some(p) => p.sample(&*self.nested, wi, u, u2, ctx),
             None => self.nested.sample(wi, u, u2, ctx),
         }
     }
 
     fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         match self.frame(ctx) {
-            Some(p) => p.pdf(&self.nested, wi, wo, ctx),
+            Some(p) => p.pdf(&*self.nested, wi, wo, ctx),
             None => self.nested.pdf(wi, wo, ctx),
         }
     }

@@ -6,7 +6,7 @@
 //! `|cos θo′| / |cos θo|` — what Mitsuba 0.6 does implicitly by returning the nested `f·cos θo′`.
 //! Directions whose side differs between the two frames are dropped (0.6's light-leak guard).
 
-use super::{Bsdf, BsdfContext, BsdfSample};
+use super::{BsdfContext, BsdfSample, ScalarBsdf};
 use glam::{Vec2, Vec3};
 use plt_spectrum::SampledSpectrum;
 
@@ -30,6 +30,11 @@ impl Perturbed {
         })
     }
 
+    /// The perturbed frame as plt-beam's f64 frame (in the original local frame's coordinates).
+    pub(crate) fn to_beam(self) -> plt_beam::Frame {
+        plt_beam::Frame::from_z_x(self.n.as_dvec3(), self.s.as_dvec3())
+    }
+
     #[inline]
     fn to_local(self, v: Vec3) -> Vec3 {
         Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
@@ -42,7 +47,10 @@ impl Perturbed {
 
     /// The context for the nested BSDF: tangents re-expressed in the perturbed frame.
     #[inline]
-    fn context<'a, const N: usize>(&self, ctx: &BsdfContext<'a, N>) -> BsdfContext<'a, N> {
+    pub(crate) fn context<'a, const N: usize>(
+        &self,
+        ctx: &BsdfContext<'a, N>,
+    ) -> BsdfContext<'a, N> {
         let mut c = *ctx;
         c.dpdu = self.to_local(ctx.dpdu);
         c.dpdv = self.to_local(ctx.dpdv);
@@ -51,7 +59,7 @@ impl Perturbed {
 
     pub(crate) fn eval<const N: usize>(
         &self,
-        nested: &Bsdf,
+        nested: &(impl ScalarBsdf + ?Sized),
         wi: Vec3,
         wo: Vec3,
         ctx: &BsdfContext<N>,
@@ -65,7 +73,7 @@ impl Perturbed {
 
     pub(crate) fn pdf<const N: usize>(
         &self,
-        nested: &Bsdf,
+        nested: &(impl ScalarBsdf + ?Sized),
         wi: Vec3,
         wo: Vec3,
         ctx: &BsdfContext<N>,
@@ -79,7 +87,7 @@ impl Perturbed {
 
     pub(crate) fn sample<const N: usize>(
         &self,
-        nested: &Bsdf,
+        nested: &(impl ScalarBsdf + ?Sized),
         wi: Vec3,
         u: f32,
         u2: Vec2,

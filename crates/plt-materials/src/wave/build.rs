@@ -7,9 +7,9 @@
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `null` | invisible |
-//! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf` | the same wrapper of the wave children |
+//! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `coating` | the classical lobes, with the coat's mirror polarising by its Fresnel matrix ([`super::incoherent`]) |
-//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughplastic`, `roughcoating`, bump and normal maps, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
+//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughplastic`, `roughcoating`, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
 //!
 //! **Rough microfacet plugins.** σs is chosen so that the lobe width 1/(k σs) at 550 nm equals the
 //! microfacet width α/√2 (α the mean of `alphaU`/`alphaV`, the largest texel of a textured α), and q so
@@ -18,7 +18,7 @@
 //! dispersion the microfacet model lacks: at 400 nm it is 0.73×, at 700 nm 1.27× the microfacet width.
 
 use super::gaussian::{GaussianInterface, Interface, ReflectanceTable};
-use super::wrappers::{MixWeights, Wrapper};
+use super::wrappers::{MixWeights, PerturbMap, Wrapper};
 use super::{depolariser::Depolariser, incoherent::Incoherent, WaveBsdf};
 use crate::bsdf::conductor::ConductorIndex;
 use crate::bsdf::params::ior_param;
@@ -276,6 +276,22 @@ pub fn build_wave_bsdf(
                 weights: MixWeights::Blend(b.weight),
             }))
         }
+        Bsdf::BumpMap(b) => {
+            line("bump-mapped frame over its wave child".into());
+            let nested = build_wave_bsdf(child(&children, obj)?, cache, settings, log)?;
+            WaveBsdf::Wrapper(Box::new(Wrapper::Perturbed {
+                map: PerturbMap::Bump(b),
+                nested,
+            }))
+        }
+        Bsdf::NormalMap(n) => {
+            line("normal-mapped frame over its wave child".into());
+            let nested = build_wave_bsdf(child(&children, obj)?, cache, settings, log)?;
+            WaveBsdf::Wrapper(Box::new(Wrapper::Perturbed {
+                map: PerturbMap::Normal(n),
+                nested,
+            }))
+        }
         Bsdf::Plastic(p) => {
             let eta = p.eta as f64;
             line(format!(
@@ -302,9 +318,7 @@ pub fn build_wave_bsdf(
         | Bsdf::RoughPlastic(_)
         | Bsdf::RoughCoating(_)
         | Bsdf::Phong(_)
-        | Bsdf::Ward(_)
-        | Bsdf::BumpMap(_)
-        | Bsdf::NormalMap(_)) => {
+        | Bsdf::Ward(_)) => {
             line("classical lobe, unpolarised and incoherent".into());
             WaveBsdf::Incoherent(Incoherent {
                 bsdf: other,
@@ -313,6 +327,16 @@ pub fn build_wave_bsdf(
         }
     };
     Ok(wave)
+}
+
+/// The one nested `<bsdf>` of a wrapper (the classical build has already checked it exists).
+fn child<'a>(children: &'a [&'a Arc<Object>], obj: &Object) -> Result<&'a Object> {
+    children.first().map(|c| c.as_ref()).ok_or_else(|| {
+        Error::at(
+            &obj.location,
+            format!("{} needs a nested bsdf", obj.plugin_type),
+        )
+    })
 }
 
 fn describe_gaussian(b: &WaveBsdf) -> String {

@@ -513,3 +513,60 @@ fn no_nan_or_inf_at_the_extremes() {
     }
     let _ = PI;
 }
+
+#[test]
+fn a_normal_map_shows_its_child_the_tilted_frame() {
+    use super::wrappers::{PerturbMap, Wrapper};
+    use crate::bsdf::normalmap::NormalMap;
+    use crate::texture::RgbTexture;
+    let mirror = wave("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/></bsdf>");
+    // A constant normal tilted by 20° toward +x (the texture stores n/2 + ½).
+    let t = 20f32.to_radians();
+    let n = glam::Vec3::new(t.sin(), 0.0, t.cos());
+    let classical = crate::build_bsdf(
+        plt_xml::load_str(
+            "<scene version=\"0.6.0\"><bsdf type=\"dielectric\"/></scene>",
+            Path::new("n.xml"),
+            &LoadOptions::default(),
+        )
+        .unwrap()
+        .root
+        .props
+        .objects(ObjectKind::Bsdf)[0],
+        &mut BuildCache::new(),
+    )
+    .unwrap();
+    let map = PerturbMap::Normal(NormalMap {
+        normals: RgbTexture::Constant([0.5 * n.x + 0.5, 0.5 * n.y + 0.5, 0.5 * n.z + 0.5]),
+        nested: Box::new(classical),
+    });
+    let b = WaveBsdf::Wrapper(Box::new(Wrapper::Perturbed {
+        map,
+        nested: mirror.clone(),
+    }));
+    let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+    let ctx = BsdfContext::new(Vec2::ZERO, &wl);
+    // The envelope's mirror direction is the reflection about the tilted normal.
+    let wi = glam::Vec3::Z;
+    let smp = (0..16)
+        .filter_map(|i| b.sample(wi, i as f32 / 16.0, Vec2::splat(0.5), &ctx))
+        .find(|s| s.wo.z > 0.0)
+        .unwrap();
+    let want = 2.0 * wi.dot(n) * n - wi;
+    assert!((smp.wo - want).length() < 1e-5, "{} vs {want}", smp.wo);
+    // The full evaluation is the child's in the tilted frame, with the light-side cosine rescaled.
+    let (s, r) = (want.as_dvec3(), DVec3::Z);
+    let f = Frame::from_z_x(n.as_dvec3(), DVec3::X);
+    let wl1 = one_wl(550.0);
+    let wctx = WaveContext::new(Vec2::ZERO, &wl1);
+    let mut got = [beam(550.0, s)];
+    b.scatter_beams(&mut got, s, r, true, &wctx);
+    let mut child = [beam(550.0, s)];
+    child[0].frame = super::state::frame_to_local(&f, &child[0].frame);
+    mirror.scatter_beams(&mut child, f.to_local(s), f.to_local(r), true, &wctx);
+    let k = f.to_local(s).z / s.z;
+    let (g, c) = (got[0].radiance(), child[0].radiance() * k);
+    // The texture stores the normal in f32: agreement to f32 rounding.
+    assert!(g > 0.0 && (g - c).abs() < 1e-5 * g, "{g} vs {c}");
+    assert!((got[0].degree_of_polarisation() - child[0].degree_of_polarisation()).abs() < 1e-5);
+}

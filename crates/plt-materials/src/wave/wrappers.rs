@@ -5,12 +5,16 @@
 //!   handedness and `theta` conventions survive (the classical plugin mirrors z, fine for scalars).
 //! - `mask`: the opacity scales the child, the rest passes straight through (a delta of weight
 //!   1 − opacity, beams unchanged).
+//! - `bumpmap`, `normalmap`: the child sees directions and beams in the perturbed frame (a proper
+//!   rotation of the shading frame), with the classical plugins' cosine rescaling and light-leak guard.
 //! - mixtures: f = Σ wᵢ fᵢ. Beams scattered by the parts are added incoherently (Property 3.2): the
 //!   Stokes vectors sum exactly; a beam has one pair of shape matrices, so the sum takes those of the
 //!   part carrying the most power (an approximation, exact when one part dominates or the parts agree).
 
 use super::apply::turn;
+use super::state::{frame_to_local, frame_to_world};
 use super::{darken, pass_through_scalar, scale_beam, WaveBsdf, WaveContext};
+use crate::bsdf::perturbed::Perturbed;
 use crate::sampling::ONE_MINUS_EPSILON;
 use crate::texture::{FloatTexture, Texture};
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
@@ -39,6 +43,27 @@ pub enum Wrapper {
         parts: Vec<WaveBsdf>,
         weights: MixWeights,
     },
+    /// `bumpmap`, `normalmap`: the child sees the perturbed shading frame.
+    Perturbed {
+        map: PerturbMap,
+        nested: WaveBsdf,
+    },
+}
+
+/// Where a perturbed frame comes from (the classical plugin computes it).
+#[derive(Clone, Debug)]
+pub enum PerturbMap {
+    Bump(crate::bsdf::bumpmap::BumpMap),
+    Normal(crate::bsdf::normalmap::NormalMap),
+}
+
+impl PerturbMap {
+    fn frame<const N: usize>(&self, ctx: &BsdfContext<N>) -> Option<Perturbed> {
+        match self {
+            PerturbMap::Bump(b) => b.frame(ctx),
+            PerturbMap::Normal(n) => n.frame(ctx),
+        }
+    }
 }
 
 #[inline]
@@ -88,6 +113,10 @@ impl Wrapper {
                 }
                 f
             }
+            Wrapper::Perturbed { map, nested } => match map.frame(ctx) {
+                Some(p) => p.eval(nested, wi, wo, ctx),
+                None => nested.eval(wi, wo, ctx),
+            },
         }
     }
 
@@ -167,6 +196,10 @@ impl Wrapper {
                 }
                 None
             }
+            Wrapper::Perturbed { map, nested } => match map.frame(ctx) {
+                Some(p) => p.sample(nested, wi, u, u2, ctx),
+                None => nested.sample(wi, u, u2, ctx),
+            },
         }
     }
 
@@ -188,6 +221,10 @@ impl Wrapper {
                 .enumerate()
                 .map(|(i, b)| weights.at(i, ctx.uv).1 * b.pdf(wi, wo, ctx))
                 .sum(),
+            Wrapper::Perturbed { map, nested } => match map.frame(ctx) {
+                Some(p) => p.pdf(nested, wi, wo, ctx),
+                None => nested.pdf(wi, wo, ctx),
+            },
         }
     }
 
@@ -198,6 +235,7 @@ impl Wrapper {
                 nested.flags() | BsdfFlags::NULL | BsdfFlags::TRANSMISSION | BsdfFlags::DELTA
             }
             Wrapper::Mix { parts, .. } => parts.iter().fold(BsdfFlags::NONE, |f, b| f | b.flags()),
+            Wrapper::Perturbed { nested, .. } => nested.flags(),
         }
     }
 
@@ -231,6 +269,19 @@ impl Wrapper {
                     }
                 }
                 f
+            }
+            Wrapper::Perturbed { map, nested } => {
+                let Some(p) = map.frame(&ctx.bsdf()) else {
+                    return nested.eval_scalar(s, r, delta, ctx);
+                };
+                let f = p.to_beam();
+                let (ps, pr) = (f.to_local(s.as_dvec3()), f.to_local(r.as_dvec3()));
+                if ps.z * s.z as f64 <= 0.0 || pr.z * r.z as f64 <= 0.0 || s.z == 0.0 {
+                    return SampledSpectrum::zero();
+                }
+                // The integrator's cosine at the light side is the original frame's (as classically).
+                nested.eval_scalar(ps.as_vec3(), pr.as_vec3(), delta, ctx)
+                    * (ps.z.abs() / s.z.abs() as f64) as f32
             }
         }
     }
@@ -269,6 +320,26 @@ impl Wrapper {
                     for (i, b) in beams.iter_mut().enumerate() {
                         scale_beam(b, a[i] as f64);
                     }
+                }
+            }
+            Wrapper::Perturbed { map, nested } => {
+                let Some(p) = map.frame(&ctx.bsdf()) else {
+                    return nested.scatter_beams(beams, s, r, delta, ctx);
+                };
+                let f = p.to_beam();
+                let (ps, pr) = (f.to_local(s), f.to_local(r));
+                if ps.z * s.z <= 0.0 || pr.z * r.z <= 0.0 || s.z == 0.0 {
+                    beams.iter_mut().for_each(darken);
+                    return;
+                }
+                for b in beams.iter_mut() {
+                    b.frame = frame_to_local(&f, &b.frame);
+                }
+                nested.scatter_beams(beams, ps, pr, delta, ctx);
+                let k = ps.z.abs() / s.z.abs();
+                for b in beams.iter_mut() {
+                    b.frame = frame_to_world(&f, &b.frame);
+                    scale_beam(b, k);
                 }
             }
             Wrapper::Mix { parts, weights } => {
@@ -317,6 +388,7 @@ impl Wrapper {
 
     pub fn model_name(&self) -> &'static str {
         match self {
+            Wrapper::Perturbed { .. } => "perturbed frame",
             Wrapper::TwoSided { .. } => "two-sided",
             Wrapper::Mask { .. } => "mask",
             Wrapper::Mix { .. } => "incoherent mixture",
