@@ -38,12 +38,8 @@ impl Depolariser {
         self.lambert.sample(wi, u, u2, ctx)
     }
 
-    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
-        if wi.z <= 0.0 || wo.z <= 0.0 {
-            0.0
-        } else {
-            crate::sampling::cosine_hemisphere_pdf(wo.z)
-        }
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        self.lambert.pdf(wi, wo, ctx)
     }
 
     /// ρ/π for ŝ and r̂ both above the surface.

@@ -142,7 +142,7 @@ impl WaveBsdf {
     /// Density of the non-delta part of [`WaveBsdf::sample`].
     pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         match self {
-            WaveBsdf::Depolariser(b) => b.pdf(wi, wo),
+            WaveBsdf::Depolariser(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Gaussian(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),

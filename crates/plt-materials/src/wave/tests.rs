@@ -11,7 +11,7 @@ use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
 use plt_beam::{Beam, Frame};
 use plt_spectrum::SampledWavelengths;
 use plt_xml::{LoadOptions, ObjectKind};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::path::Path;
 
 fn wave(xml: &str) -> WaveBsdf {
@@ -511,7 +511,6 @@ fn no_nan_or_inf_at_the_extremes() {
             }
         }
     }
-    let _ = PI;
 }
 
 #[test]
