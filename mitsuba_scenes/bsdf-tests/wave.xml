@@ -10,6 +10,8 @@
     <bsdf type="dielectric"><float name="intIOR" value="1.5"/><float name="q" value="0.05"/><float name="sigma2" value="1"/></bsdf>
     <bsdf type="dielectric"><float name="intIOR" value="2.4"/><float name="q" value="0.2"/><float name="sigma2" value="0.01"/></bsdf>
     <bsdf type="dielectric"/>
+    <bsdf type="conductor"><string name="material" value="Ag"/><float name="q" value="0.05"/><string name="psd" value="kcorrelation"/><float name="B" value="1"/><float name="C" value="2"/></bsdf>
+    <bsdf type="dielectric"><float name="intIOR" value="1.5"/><float name="q" value="0.1"/><string name="psd" value="kcorrelation"/><float name="B" value="0.3"/><float name="C" value="1.5"/></bsdf>
     <bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf>
     <bsdf type="roughdielectric"><float name="alpha" value="0.2"/></bsdf>
     <bsdf type="polarizer"><float name="theta" value="30"/></bsdf>

@@ -211,12 +211,34 @@ impl GaussianSurface {
                 self.lobe_density(s, geom, r_perp)
             }
         };
-        let (dx, dy) = (lobe(Component::X), lobe(Component::Y));
-        let dh = clamp_half(lobe(Component::Half), dx, dy);
-        let c = (beam.lx * beam.ly).max(0.0).sqrt() * dh;
-        let (a, b) = (beam.lx * dx, beam.ly * dy);
-        Stokes::new(a + b, a - b, 2.0 * beam.chi * c, 2.0 * beam.varsigma * c)
+        bracket_stokes(beam, lobe)
     }
+}
+
+/// Lx·D{Ξx}·S_LHP + Ly·D{Ξy}·S_LVP + √(LxLy)·D{Ξ½}·S_c with the D½ clamp (Eq. 16), `lobe` evaluated
+/// once per *distinct* shape matrix: until a diattenuating interaction θx = θy = θ½, and the one value
+/// is reused (bit-identical to evaluating it three times).
+pub fn bracket_stokes(
+    beam: &crate::beam::Beam,
+    lobe: impl Fn(crate::beam::Component) -> f64,
+) -> crate::stokes::Stokes {
+    use crate::beam::Component;
+    use crate::stokes::Stokes;
+    let dx = lobe(Component::X);
+    let dy = if beam.theta_y == beam.theta_x {
+        dx
+    } else {
+        lobe(Component::Y)
+    };
+    let half = if beam.theta(Component::Half) == beam.theta_x {
+        dx
+    } else {
+        lobe(Component::Half)
+    };
+    let dh = clamp_half(half, dx, dy);
+    let c = (beam.lx * beam.ly).max(0.0).sqrt() * dh;
+    let (a, b) = (beam.lx * dx, beam.ly * dy);
+    Stokes::new(a + b, a - b, 2.0 * beam.chi * c, 2.0 * beam.varsigma * c)
 }
 
 /// |S|^(−½)/(2π) exp(−½ hᵀS⁻¹h): the unit-mass Gaussian of covariance S, finite for any input.

@@ -39,6 +39,9 @@ pub fn gauss_legendre(a: f64, b: f64, n: usize, mut f: impl FnMut(f64) -> f64) -
 /// Largest number of trapezoid nodes [`DiskGaussian::disk_mass`] uses (doubling from 16).
 pub const DISK_MASS_MAX_NODES: usize = 2048;
 
+/// Smallest variance (on the narrow axis) at which [`DiskGaussian::disk_mass`] treats a lobe as flat.
+const WIDE_VARIANCE: f64 = 100.0;
+
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiskGaussian {
@@ -76,7 +79,25 @@ impl DiskGaussian {
     /// ∫_{|r|≤1} density d²r by the ψ-rule of the module doc: trapezoid nodes doubled from 16 until
     /// two successive estimates agree to 1e−10 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is reached.
     /// Smooth cases stop at 32–128 nodes; a lobe centred on the rim or outside the disk runs to the cap.
+    ///
+    /// Two closed-form limits skip the quadrature: a lobe whose 8σ ellipse lies inside the disk has
+    /// mass 1 (to e^(−32) ≈ 1e−14), and a lobe at least 10 wide on its narrow axis is flat over the
+    /// disk to second order: mass = |Σ|^(−½)/2 · exp(−½(μᵀΣ⁻¹μ + tr Σ⁻¹/4)) (the mean of the exponent
+    /// over the disk; the neglected variance term is ≤ |Σ⁻¹μ|²/8 ≤ 1.3e−5 relative).
     pub fn disk_mass(&self) -> f64 {
+        let (l1, l2, _) = crate::shape_matrix::eigen_sym(self.cov);
+        let m = self.mean.length();
+        if m + 8.0 * l1.max(0.0).sqrt() <= 1.0 {
+            return 1.0;
+        }
+        if l2 >= WIDE_VARIANCE {
+            let p = crate::shape_matrix::inverse_spd(self.cov);
+            let e = self.mean.dot(p * self.mean) + 0.25 * (p.x_axis.x + p.y_axis.y);
+            let v = (-0.5 * e).exp() / (2.0 * (l1 * l2).sqrt());
+            if v.is_finite() {
+                return v.clamp(0.0, 1.0);
+            }
+        }
         self.disk_mass_with_nodes().0
     }
 
@@ -202,6 +223,28 @@ mod tests {
             1.0
         );
         let rim = DiskGaussian::new(DVec2::new(1.0, 0.0), DMat2::IDENTITY * 1e-8).disk_mass();
+        // The closed-form limits agree with the quadrature at the edges of their ranges.
+        let rot = |a: f64, b: f64, t: f64| {
+            let (sn, c) = t.sin_cos();
+            let r = DMat2::from_cols(DVec2::new(c, sn), DVec2::new(-sn, c));
+            r * DMat2::from_diagonal(DVec2::new(a, b)) * r.transpose()
+        };
+        for (mean, cov) in [
+            (DVec2::new(0.9, 0.3), rot(100.0, 100.0, 0.0)),
+            (DVec2::new(0.0, 0.95), rot(1e4, 100.0, 0.7)),
+            (DVec2::new(-0.6, 0.1), rot(3e3, 150.0, 2.0)),
+            (
+                DVec2::new(0.5, 0.0),
+                rot(0.0625f64.powi(2), 0.01f64.powi(2), 0.3),
+            ),
+        ] {
+            let g = DiskGaussian::new(mean, cov);
+            let (fast, exact) = (g.disk_mass(), g.disk_mass_with_nodes().0);
+            assert!(
+                (fast - exact).abs() <= 2e-5 * exact,
+                "{mean} {cov}: {fast} vs {exact}"
+            );
+        }
         assert!((rim - 0.5).abs() < 5e-3, "{rim}");
     }
 }

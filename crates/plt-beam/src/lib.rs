@@ -16,6 +16,7 @@
 //! - [`beam`]: the generalised radiance with Gaussian coherence (Definition 3.1, Eqs. 11–12, 25, App. A);
 //! - [`shape_matrix`]: scattered coherence shape matrices (Eqs. 18–20, spec §5);
 //! - [`psd`]: surface power spectral densities (Gaussian Eq. 27; K-correlation/ABC);
+//! - [`rough_surface`]: any PSD as Gaussian components (the K-correlation as a gamma scale mixture);
 //! - [`diffraction`]: the Gaussian-surface diffraction operator (Eq. 28 with spec §4), lobe, α (Davies),
 //!   the maximally-incoherent envelope (Eq. 31), grating efficiencies;
 //! - [`sampling`]: the envelope truncated to the propagating disk and its pdf in solid angle;
@@ -37,6 +38,7 @@ pub mod fresnel_real;
 pub mod jones;
 pub mod mueller;
 pub mod psd;
+pub mod rough_surface;
 pub mod sampling;
 pub mod shape_matrix;
 pub mod special;
@@ -49,6 +51,7 @@ pub use frame::Frame;
 pub use fresnel::Fresnel;
 pub use jones::Jones;
 pub use mueller::{Decomposition, Mueller};
+pub use rough_surface::{PsdKind, RoughSurface};
 pub use sampling::{DirectionSample, EnvelopeSampler, NormalisedEnvelope};
 pub use shape_matrix::{scatter_from_pbsdf, ScatteredShapes};
 pub use stokes::{FramedStokes, Stokes};

@@ -4,7 +4,7 @@
 //! - Gaussian (Eq. 27): autocorrelation q² g_{σs²}(d), p(ζ) = q² σs² g_{σs⁻²}(ζ) = q² σs² exp(−½ σs² |ζ|²).
 //! - K-correlation / ABC (Church & Takacs), a "fractal" model with a long tail (welcome in issue 4):
 //!   p(ζ) = A / (1 + B²|ζ|²)^((C+1)/2), C > 1, with A = q² B² (C − 1) so that ∫ p d²ζ = 2π q².
-//!   Only the PSD is provided; its diffraction operator (p ∗ g) needs a numerical convolution (not done).
+//!   Its diffraction operator is [`crate::rough_surface::RoughSurface::k_correlation`].
 
 use glam::DVec2;
 use std::f64::consts::TAU;

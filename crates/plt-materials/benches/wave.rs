@@ -24,6 +24,14 @@ const MATERIALS: &[(&str, &str)] = &[
     ),
     ("smooth dielectric", r#"<bsdf type="dielectric"/>"#),
     (
+        "k-correlation conductor",
+        r#"<bsdf type="conductor"><float name="q" value="0.05"/><string name="psd" value="kcorrelation"/><float name="B" value="1"/><float name="C" value="2"/></bsdf>"#,
+    ),
+    (
+        "k-correlation dielectric",
+        r#"<bsdf type="dielectric"><float name="q" value="0.05"/><string name="psd" value="kcorrelation"/><float name="B" value="1"/><float name="C" value="2"/></bsdf>"#,
+    ),
+    (
         "polarizer",
         r#"<bsdf type="polarizer"><float name="theta" value="30"/></bsdf>"#,
     ),

@@ -3,7 +3,7 @@
 //! | XML type | wave model |
 //! |---|---|
 //! | `diffuse` | ideal depolariser (Lambertian) |
-//! | `conductor`, `dielectric` | Gaussian rough surface with `q`, `sigma2` (smooth for q = 0) |
+//! | `conductor`, `dielectric` | rough surface with `q` and `psd`: Gaussian (`sigma2`) or K-correlation (`B`, `C`); smooth for q = 0 |
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `null` | invisible |
@@ -24,7 +24,8 @@ use crate::bsdf::conductor::ConductorIndex;
 use crate::bsdf::params::ior_param;
 use crate::texture::Texture;
 use crate::{build_bsdf, Bsdf, BuildCache};
-use plt_beam::GaussianSurface;
+use plt_beam::psd::KCorrelationPsd;
+use plt_beam::{GaussianSurface, PsdKind, RoughSurface};
 use plt_xml::{Error, Object, ObjectKind, Result};
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -61,10 +62,25 @@ pub fn gaussian_for_microfacet(alpha: f64) -> GaussianSurface {
     }
 }
 
-fn surface_params(obj: &Object) -> Result<GaussianSurface> {
+/// The largest wavenumber k0·η a surface between media of indices `etas` sees (360 nm).
+fn k_max(etas: &[f64]) -> f64 {
+    let n = etas.iter().copied().fold(1.0, f64::max);
+    TAU / 360e-9 * n
+}
+
+/// The absolute indices on the two sides of an interface (the exterior only for a conductor).
+fn indices(i: &Interface) -> [f64; 2] {
+    match i {
+        Interface::Conductor { ext_eta, .. } => [*ext_eta, 1.0],
+        Interface::Dielectric {
+            int_ior, ext_ior, ..
+        } => [*int_ior, *ext_ior],
+    }
+}
+
+fn surface_params(obj: &Object, etas: &[f64]) -> Result<RoughSurface> {
     let props = &obj.props;
     let q = props.float("q", 0.0)?;
-    let sigma2 = props.float("sigma2", 1.0)?;
     let psd = props.string("psd", "gaussian")?;
     let loc = |n: &str| {
         props
@@ -72,24 +88,41 @@ fn surface_params(obj: &Object) -> Result<GaussianSurface> {
             .map(|p| p.location.clone())
             .unwrap_or(obj.location.clone())
     };
+    let positive = |name: &str, v: f64, unit: &str, min: f64| {
+        if v > min && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(Error::at(
+                &loc(name),
+                format!("{}: {name} must be > {min}{unit}, got {v}", obj.plugin_type),
+            ))
+        }
+    };
     if !(q >= 0.0) || !q.is_finite() {
         return Err(Error::at(
             &loc("q"),
             format!("{}: q must be ≥ 0 µm, got {q}", obj.plugin_type),
         ));
     }
-    if !(sigma2 > 0.0) || !sigma2.is_finite() {
-        return Err(Error::at(
-            &loc("sigma2"),
-            format!("{}: sigma2 must be > 0 µm², got {sigma2}", obj.plugin_type),
-        ));
-    }
     match psd.as_str() {
-        "gaussian" => Ok(GaussianSurface::from_um(q, sigma2)),
+        "gaussian" => {
+            let sigma2 = positive("sigma2", props.float("sigma2", 1.0)?, " µm²", 0.0)?;
+            Ok(GaussianSurface::from_um(q, sigma2).into())
+        }
+        "kcorrelation" => {
+            let b = positive("B", props.float("B", 1.0)?, " µm", 0.0)?;
+            let c = positive("C", props.float("C", 2.0)?, "", 1.0)?;
+            let psd = KCorrelationPsd {
+                q_m: q * 1e-6,
+                b_m: b * 1e-6,
+                c,
+            };
+            Ok(RoughSurface::k_correlation(psd, k_max(etas)))
+        }
         other => Err(Error::at(
             &loc("psd"),
             format!(
-                "{}: psd \"{other}\" is not supported yet; expected \"gaussian\"",
+                "{}: unknown psd \"{other}\"; expected \"gaussian\" or \"kcorrelation\"",
                 obj.plugin_type
             ),
         )),
@@ -132,7 +165,7 @@ fn conductor_interface(obj: &Object, index: &ConductorIndex) -> Result<Interface
 
 fn gaussian(
     interface: Interface,
-    surface: GaussianSurface,
+    surface: impl Into<RoughSurface>,
     settings: &WaveSettings,
     spec_r: Texture,
     spec_t: Texture,
@@ -141,7 +174,7 @@ fn gaussian(
     super::disk_table::isotropic_disk_mass(0.3, 1.0);
     WaveBsdf::Gaussian(Box::new(GaussianInterface {
         interface,
-        surface,
+        surface: surface.into(),
         sigma2_min_m2: settings.sigma2_min_m2,
         specular_reflectance: spec_r,
         specular_transmittance: spec_t,
@@ -170,15 +203,15 @@ pub fn build_wave_bsdf(
             WaveBsdf::Depolariser(Depolariser { lambert: d })
         }
         Bsdf::Conductor(c) => {
-            let surface = surface_params(obj)?;
             let interface = conductor_interface(obj, &c.index)?;
+            let surface = surface_params(obj, &indices(&interface))?;
             let b = gaussian(interface, surface, settings, c.specular_reflectance, one());
             line(describe_gaussian(&b));
             b
         }
         Bsdf::Dielectric(d) => {
-            let surface = surface_params(obj)?;
             let interface = dielectric_interface(obj, cache)?;
+            let surface = surface_params(obj, &indices(&interface))?;
             let b = gaussian(
                 interface,
                 surface,
@@ -344,15 +377,26 @@ fn describe_gaussian(b: &WaveBsdf) -> String {
         return b.model_name().to_string();
     };
     let s = &g.surface;
-    if s.q_m <= 0.0 {
+    if s.q_m() <= 0.0 {
         return g.model_name().to_string();
     }
-    format!(
-        "{}, q = {:.4} µm, σs² = {:.4e} µm²",
-        g.model_name(),
-        s.q_m * 1e6,
-        s.sigma_s2_m2 * 1e12
-    )
+    match (s.kind(), s.as_gaussian()) {
+        (PsdKind::KCorrelation { b_m, c }, _) => format!(
+            "{}, q = {:.4} µm, B = {:.4} µm, C = {:.4} ({} Gaussian components)",
+            g.model_name(),
+            s.q_m() * 1e6,
+            b_m * 1e6,
+            c,
+            s.components().len()
+        ),
+        (_, Some(gs)) => format!(
+            "{}, q = {:.4} µm, σs² = {:.4e} µm²",
+            g.model_name(),
+            gs.q_m * 1e6,
+            gs.sigma_s2_m2 * 1e12
+        ),
+        _ => g.model_name().to_string(),
+    }
 }
 
 /// The mapping lines of every `<bsdf>` directly in `objs` (see [`build_wave_bsdf`]).

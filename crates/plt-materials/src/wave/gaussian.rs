@@ -20,19 +20,26 @@
 //!   (finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
 //!
 //! The envelope (Eq. 31) replaces the incident coherence by σ²_min I: an isotropic Gaussian of variance
-//! w = 1/σ²_min + 1/σs² per h component, i.e. standard deviation √w/k_out in r̂⊥. It is sampled with
-//! plt-beam's square-truncated sampler on the hero wavelength (the first), so `pdf` is that sampler's
-//! (sub-probability) density times the lobe choice; all wavelengths are evaluated.
+//! w = 1/σ²_min + 1/σs² per h component, i.e. standard deviation √w/k_out in r̂⊥ (for `kcorrelation`, a
+//! mixture of them, [`super::envelope`]). It is sampled with plt-beam's square-truncated sampler on the
+//! hero wavelength (the first), so `pdf` is that sampler's (sub-probability) density times the lobe
+//! choice; all wavelengths are evaluated.
+//!
+//! `psd = kcorrelation` (Church–Takacs ABC, [`plt_beam::RoughSurface::k_correlation`]) is evaluated as a
+//! gamma-weighted sum of Gaussian surfaces (exact closed forms per component), so everything above holds
+//! per component; ρ_R is the components' mass-weighted mean.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `q` | float | 0 | rms height (µm); 0: smooth |
 //! | `sigma2` | float | 1 | σs², squared correlation length (µm²) |
-//! | `psd` | string | `gaussian` | surface spectrum (`gaussian`; `kcorrelation` is refused for now) |
+//! | `psd` | string | `gaussian` | surface spectrum: `gaussian` (Eq. 27) or `kcorrelation` (ABC) |
+//! | `B` | float | 1 | `kcorrelation`: the knee length B (µm), p(ζ) ∝ (1 + B²ζ²)^(−(C+1)/2) |
+//! | `C` | float | 2 | `kcorrelation`: the fall-off exponent C > 1 |
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
 use super::apply::{turn, Event};
-use super::disk_table::isotropic_disk_mass;
+use super::envelope::{mixture_reflectance, Envelope};
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
 use crate::bsdf::dielectric::refraction_scale;
@@ -47,7 +54,7 @@ use plt_beam::disk::gauss_legendre;
 use plt_beam::fresnel::{radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
 use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf};
-use plt_beam::{Beam, EnvelopeSampler, Frame, GaussianSurface, Mueller};
+use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -71,7 +78,7 @@ pub enum Interface {
 #[derive(Clone, Debug)]
 pub struct GaussianInterface {
     pub interface: Interface,
-    pub surface: GaussianSurface,
+    pub surface: RoughSurface,
     /// σ²_min (m²) of the envelope.
     pub sigma2_min_m2: f64,
     pub specular_reflectance: Texture,
@@ -140,11 +147,27 @@ impl GaussianInterface {
     }
 
     fn alpha(&self, o: &Optics, cos: f64) -> f64 {
-        alpha_direct(o.k0 * o.n_s, self.surface.q_m, cos)
+        alpha_direct(o.k0 * o.n_s, self.surface.q_m(), cos)
     }
 
-    fn w(&self) -> f64 {
-        self.surface.envelope_w(self.sigma2_min_m2)
+    fn envelope(&self, k_out: f64, centre: DVec2) -> Envelope<'_> {
+        Envelope {
+            surface: &self.surface,
+            sigma2_min_m2: self.sigma2_min_m2,
+            k_out,
+            centre,
+        }
+    }
+
+    /// The envelope of the scattered reflection for light from ŝ (tangent part `s_perp`).
+    fn reflection_envelope(&self, o: &Optics, s_perp: DVec2) -> Envelope<'_> {
+        self.envelope(o.k0 * o.n_s, -s_perp)
+    }
+
+    /// The envelope of the scattered transmission, centred on the refracted direction.
+    fn transmission_envelope(&self, o: &Optics, s_perp: DVec2) -> Envelope<'_> {
+        let n_r = o.n_s * o.eta.re;
+        self.envelope(o.k0 * n_r, -s_perp * (o.n_s / n_r))
     }
 
     /// Unpolarised Fresnel reflectance at `cos` for these optics.
@@ -166,34 +189,24 @@ impl GaussianInterface {
     /// The smooth (scattered) envelope value for light from `s` to `r`, both local with s.z > 0 after
     /// the side flip, without the specular factors.
     fn lobe_scalar(&self, s: DVec3, r: DVec3, o: &Optics, above: bool) -> f64 {
-        if self.surface.q_m <= 0.0 || s.z <= 0.0 || r.z == 0.0 {
+        if self.surface.q_m() <= 0.0 || s.z <= 0.0 || r.z == 0.0 {
             return 0.0;
         }
-        let w = self.w();
         let a = 1.0 - self.alpha(o, s.z);
         let s_perp = s.truncate();
         if r.z > 0.0 {
-            let std = w.sqrt() / (o.k0 * o.n_s);
-            let mass = isotropic_disk_mass(s_perp.length(), std);
-            if !(mass > 0.0) {
-                return 0.0;
-            }
-            let g = gaussian_2d(r.truncate() + s_perp, std) / mass;
+            let g = self.reflection_envelope(o, s_perp).density(r.truncate());
             let h = (s + r).normalize_or_zero();
             a * g * self.fresnel(o, s.dot(h).abs())
         } else {
             let Some(table) = self.rho_table(above) else {
                 return 0.0;
             };
-            let n_r = o.n_s * o.eta.re;
-            let std = w.sqrt() / (o.k0 * n_r);
-            let c = -s_perp * (o.n_s / n_r);
-            let mass = isotropic_disk_mass(c.length(), std);
-            if !(mass > 0.0) {
+            let g = self.transmission_envelope(o, s_perp).density(r.truncate());
+            if !(g > 0.0) {
                 return 0.0;
             }
-            let g = gaussian_2d(r.truncate() - c, std) / mass;
-            let rho = table.lookup(s.z, w.sqrt() / (o.k0 * o.n_s));
+            let rho = self.reflection_envelope(o, s_perp).reflectance(table, s.z);
             a * (1.0 - rho) * g
         }
     }
@@ -252,29 +265,27 @@ impl GaussianInterface {
         wl: &SampledWavelengths<N>,
     ) -> (f64, f64, [Optics; N]) {
         let opt = self.optics(wl, above);
-        let p_direct = if self.surface.q_m <= 0.0 {
+        let p_direct = if self.surface.q_m() <= 0.0 {
             1.0
         } else {
             opt.iter().map(|o| self.alpha(o, wi.z)).sum::<f64>() / N as f64
         };
         let p_refl = match self.rho_table(above) {
-            Some(t) => t
-                .lookup(wi.z, self.w().sqrt() / (opt[0].k0 * opt[0].n_s))
+            Some(t) => self
+                .reflection_envelope(&opt[0], wi.truncate())
+                .reflectance(t, wi.z)
                 .clamp(0.05, 0.95),
             None => 1.0,
         };
         (p_direct, p_refl, opt)
     }
 
-    /// The envelope sampler of the scattered lobe on the chosen side, for the hero wavelength.
-    fn sampler(&self, wi: DVec3, o: &Optics, reflect: bool) -> EnvelopeSampler {
-        let w = self.w();
+    /// The envelope of the scattered lobe on the chosen side, for the hero wavelength.
+    fn sampler(&self, wi: DVec3, o: &Optics, reflect: bool) -> Envelope<'_> {
         if reflect {
-            let g = LobeGeometry::reflection(o.k0 * o.n_s, wi.truncate());
-            EnvelopeSampler::from_envelope(w, &g, false)
+            self.reflection_envelope(o, wi.truncate())
         } else {
-            let g = LobeGeometry::transmission(o.k0, o.n_s, o.n_s * o.eta.re, wi.truncate());
-            EnvelopeSampler::from_envelope(w, &g, true)
+            self.transmission_envelope(o, wi.truncate())
         }
     }
 
@@ -347,7 +358,14 @@ impl GaussianInterface {
         }
         let us = (u - p_direct) / (1.0 - p_direct);
         let reflect = us < p_refl;
-        let ds = self.sampler(w_up, &opt[0], reflect).sample(u2.as_dvec2())?;
+        let u_pick = if reflect {
+            us / p_refl
+        } else {
+            (us - p_refl) / (1.0 - p_refl)
+        };
+        let ds = self
+            .sampler(w_up, &opt[0], reflect)
+            .sample(u_pick, u2.as_dvec2(), !reflect)?;
         let wo = back(ds.dir);
         let f = self.eval(wi, wo, ctx);
         let pdf = self.pdf(wi, wo, ctx);
@@ -364,7 +382,7 @@ impl GaussianInterface {
 
     pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         let diel = self.is_dielectric();
-        if wi.z == 0.0 || (!diel && (wi.z < 0.0 || wo.z <= 0.0)) || self.surface.q_m <= 0.0 {
+        if wi.z == 0.0 || (!diel && (wi.z < 0.0 || wo.z <= 0.0)) || self.surface.q_m() <= 0.0 {
             return 0.0;
         }
         let above = wi.z > 0.0;
@@ -376,7 +394,8 @@ impl GaussianInterface {
         let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
         let reflect = o_up.z > 0.0;
         let p_side = if reflect { p_refl } else { 1.0 - p_refl };
-        let p = (1.0 - p_direct) * p_side * self.sampler(w_up, &opt[0], reflect).pdf(o_up);
+        let p =
+            (1.0 - p_direct) * p_side * self.sampler(w_up, &opt[0], reflect).pdf(o_up, !reflect);
         if p.is_finite() {
             p as f32
         } else {
@@ -389,7 +408,7 @@ impl GaussianInterface {
         if self.is_dielectric() {
             f = f | BsdfFlags::TRANSMISSION;
         }
-        if self.surface.q_m > 0.0 {
+        if self.surface.q_m() > 0.0 {
             f = f | BsdfFlags::GLOSSY;
         }
         f
@@ -511,7 +530,7 @@ impl GaussianInterface {
         reflect: bool,
         above: bool,
     ) -> bool {
-        if self.surface.q_m <= 0.0 {
+        if self.surface.q_m() <= 0.0 {
             return false;
         }
         let n_r = if reflect { o.n_s } else { o.n_s * o.eta.re };
@@ -534,9 +553,16 @@ impl GaussianInterface {
                 &b.frame,
                 &Frame::IDENTITY,
             );
-            let sm = self.surface.s_matrix(&xi);
-            let std = sm.determinant().max(0.0).sqrt().sqrt() / (o.k0 * o.n_s);
-            let rho = self.rho_table(above).map_or(0.0, |t| t.lookup(s.z, std));
+            // ρ_R of the reflection lobes of this coherence (isotropic equivalents, std = |S|^¼/k).
+            let k_in = o.k0 * o.n_s;
+            let parts = self.surface.weighted().map(|(w, g)| {
+                let sm = g.s_matrix(&xi);
+                (w, sm.determinant().max(0.0).sqrt().sqrt() / k_in)
+            });
+            let m = s.truncate().length();
+            let rho = self
+                .rho_table(above)
+                .map_or(0.0, |t| mixture_reflectance(t, s.z, m, parts));
             let t = m_h.m(0, 0);
             if !(t > 0.0) {
                 return false;
@@ -561,11 +587,14 @@ impl GaussianInterface {
     }
 
     pub fn model_name(&self) -> &'static str {
-        match (&self.interface, self.surface.q_m > 0.0) {
-            (Interface::Conductor { .. }, true) => "gaussian conductor",
-            (Interface::Conductor { .. }, false) => "smooth conductor",
-            (Interface::Dielectric { .. }, true) => "gaussian dielectric",
-            (Interface::Dielectric { .. }, false) => "smooth dielectric",
+        let kc = matches!(self.surface.kind(), PsdKind::KCorrelation { .. });
+        match (&self.interface, self.surface.q_m() > 0.0, kc) {
+            (Interface::Conductor { .. }, true, false) => "gaussian conductor",
+            (Interface::Conductor { .. }, true, true) => "k-correlation conductor",
+            (Interface::Conductor { .. }, false, _) => "smooth conductor",
+            (Interface::Dielectric { .. }, true, false) => "gaussian dielectric",
+            (Interface::Dielectric { .. }, true, true) => "k-correlation dielectric",
+            (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
         }
     }
 }

@@ -46,6 +46,7 @@ pub mod apply;
 pub mod build;
 pub mod depolariser;
 pub mod disk_table;
+pub mod envelope;
 pub mod gaussian;
 pub mod incoherent;
 pub mod sheet;
@@ -54,6 +55,8 @@ pub mod wrappers;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_kcorrelation;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Radiometric, WaveVertex};

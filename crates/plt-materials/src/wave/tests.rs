@@ -14,7 +14,7 @@ use plt_xml::{LoadOptions, ObjectKind};
 use std::f64::consts::TAU;
 use std::path::Path;
 
-fn wave(xml: &str) -> WaveBsdf {
+pub(super) fn wave(xml: &str) -> WaveBsdf {
     let doc = format!("<scene version=\"0.6.0\">\n{xml}\n</scene>");
     let t = plt_xml::load_str(&doc, Path::new("wave.xml"), &LoadOptions::default()).unwrap();
     let objs = t.root.props.objects(ObjectKind::Bsdf);
@@ -31,18 +31,18 @@ fn wave(xml: &str) -> WaveBsdf {
     b
 }
 
-fn one_wl(lambda_nm: f32) -> SampledWavelengths<1> {
+pub(super) fn one_wl(lambda_nm: f32) -> SampledWavelengths<1> {
     SampledWavelengths::from_parts([lambda_nm], [1.0])
 }
 
 /// ŝ at polar angle `deg` in the xz plane.
-fn toward(deg: f64) -> DVec3 {
+pub(super) fn toward(deg: f64) -> DVec3 {
     let t = deg.to_radians();
     DVec3::new(t.sin(), 0.0, t.cos())
 }
 
 /// An unpolarised emitted beam (default A, Ω) of unit radiance that has travelled 1 m along −ŝ.
-fn beam(lambda_nm: f32, s: DVec3) -> Beam {
+pub(super) fn beam(lambda_nm: f32, s: DVec3) -> Beam {
     let mut b = Beam::emitted(lambda_nm as f64 * 1e-9, 1.0, Frame::from_z(-s), 0.0, 0.0);
     b.propagate(1.0, 1.0);
     b
@@ -50,7 +50,7 @@ fn beam(lambda_nm: f32, s: DVec3) -> Beam {
 
 /// ∫ f(r⊥) d²r⊥ over the unit disk, by Gauss–Legendre × trapezoid in polar coordinates about
 /// `centre` (radius `radius`, points outside the disk skipped).
-fn disk_integral(centre: DVec2, radius: f64, f: impl Fn(DVec2) -> f64) -> f64 {
+pub(super) fn disk_integral(centre: DVec2, radius: f64, f: impl Fn(DVec2) -> f64) -> f64 {
     const ANGLES: usize = 256;
     gauss_legendre(0.0, radius, 256, |rad| {
         let mut sum = 0.0;
@@ -65,12 +65,12 @@ fn disk_integral(centre: DVec2, radius: f64, f: impl Fn(DVec2) -> f64) -> f64 {
     })
 }
 
-fn up(p: DVec2) -> DVec3 {
+pub(super) fn up(p: DVec2) -> DVec3 {
     DVec3::new(p.x, p.y, (1.0 - p.length_squared()).max(0.0).sqrt())
 }
 
 /// S0 leaving toward `r` (flux per unit projected solid angle) for the unpolarised unit beam.
-fn scattered_s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f64 {
+pub(super) fn scattered_s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f64 {
     let wl = one_wl(lambda);
     let ctx = WaveContext::new(Vec2::ZERO, &wl);
     let mut beams = [beam(lambda, s)];
@@ -82,7 +82,7 @@ fn scattered_s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f
 /// The oracle of the Gaussian-surface reflectance: α F(ϑi) + (1 − α) ∫ lobe F(ĥ), the lobe the
 /// coherence Gaussian of the beam of [`beam`] (θ = (2πΩ/A) I, r = 1 m, σzz = 1 mm) computed from its
 /// definition: S = σs⁻² I + tangent block of Ξ⁻¹, Ξ⁻¹ = Q diag(k²A/(2πΩr²), k²A/(2πΩr²), σzz⁻²) Qᵀ.
-fn oracle_reflectance(
+pub(super) fn oracle_reflectance(
     q_m: f64,
     sigma_s2: f64,
     lambda_nm: f64,
@@ -114,7 +114,7 @@ fn oracle_reflectance(
     alpha * fresnel(t.cos()) + (1.0 - alpha) * lobe / mass
 }
 
-fn model_reflectance(b: &WaveBsdf, lambda: f32, deg: f64, lobe_radius: f64) -> f64 {
+pub(super) fn model_reflectance(b: &WaveBsdf, lambda: f32, deg: f64, lobe_radius: f64) -> f64 {
     let s = toward(deg);
     let mirror = DVec3::new(-s.x, -s.y, s.z);
     let direct = scattered_s0(b, lambda, s, mirror, true) * mirror.z;
@@ -455,6 +455,8 @@ fn no_nan_or_inf_at_the_extremes() {
         wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.1\"/><float name=\"sigma2\" value=\"1e-12\"/></bsdf>"),
         wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.1\"/><float name=\"sigma2\" value=\"1e12\"/></bsdf>"),
         wave("<bsdf type=\"dielectric\"/>"),
+        wave("<bsdf type=\"dielectric\"><float name=\"q\" value=\"0.1\"/><string name=\"psd\" value=\"kcorrelation\"/><float name=\"B\" value=\"1e-4\"/><float name=\"C\" value=\"1.0001\"/></bsdf>"),
+        wave("<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/><string name=\"psd\" value=\"kcorrelation\"/><float name=\"B\" value=\"1e4\"/><float name=\"C\" value=\"40\"/></bsdf>"),
         wave("<bsdf type=\"roughdielectric\"><float name=\"alpha\" value=\"0.001\"/></bsdf>"),
         wave("<bsdf type=\"twosided\"><bsdf type=\"roughconductor\"/></bsdf>"),
         wave("<bsdf type=\"mask\"><float name=\"opacity\" value=\"0.3\"/><bsdf type=\"diffuse\"/></bsdf>"),
