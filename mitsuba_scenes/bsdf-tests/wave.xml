@@ -22,4 +22,6 @@
     <bsdf type="blendbsdf"><float name="weight" value="0.25"/><bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf>
     <bsdf type="phong"/>
     <bsdf type="roughplastic"/>
+    <bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.4"/><rgb name="diffuseReflectance" value="0.8, 0.2, 0.1"/></bsdf>
+    <bsdf type="plastic"><float name="intIOR" value="1.6"/></bsdf>
 </scene>

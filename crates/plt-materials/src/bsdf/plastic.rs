@@ -83,6 +83,14 @@ pub(crate) fn lobe_weight(specular: &Texture, diffuse: &Texture) -> f32 {
     }
 }
 
+impl Plastic {
+    /// ρ/(1 − F_dr,int)/(π η²) (or the `nonlinear` form): the diffuse term without (1 − F)(1 − F).
+    pub fn base_albedo<const N: usize>(&self, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        let rho = self.diffuse_reflectance.lookup(ctx);
+        internal_scattering(rho, self.fdr_int, self.nonlinear) * (FRAC_1_PI / (self.eta * self.eta))
+    }
+}
+
 impl BsdfModel for Plastic {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
@@ -90,9 +98,7 @@ impl BsdfModel for Plastic {
         }
         let fi = fresnel_dielectric(wi.z, self.eta).0;
         let fo = fresnel_dielectric(wo.z, self.eta).0;
-        let rho = self.diffuse_reflectance.lookup(ctx);
-        internal_scattering(rho, self.fdr_int, self.nonlinear)
-            * ((1.0 - fi) * (1.0 - fo) * FRAC_1_PI / (self.eta * self.eta))
+        self.base_albedo(ctx) * ((1.0 - fi) * (1.0 - fo))
     }
 
     fn sample<const N: usize>(

@@ -63,13 +63,36 @@ impl RoughPlastic {
     }
 }
 
+impl RoughPlastic {
+    /// The diffuse base's part of f (through the rough coat twice): ρ/(1 − F_dr) T(θi) T(θo)/(π η²),
+    /// for `wi`, `wo` above the surface.
+    pub fn base_term<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        let alpha = self.distribution.at(ctx.uv).alpha_u;
+        let t12 = self.external.eval(wi.z, alpha);
+        let t21 = self.external.eval(wo.z, alpha);
+        self.base_albedo(ctx) * (t12 * t21)
+    }
+
+    /// ρ/(1 − F_dr)/(π η²) (or the `nonlinear` form): the base term without the two transmittances.
+    pub fn base_albedo<const N: usize>(&self, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        let alpha = self.distribution.at(ctx.uv).alpha_u;
+        let fdr = 1.0 - self.internal.eval_diffuse(alpha);
+        let rho = self.diffuse_reflectance.lookup(ctx);
+        internal_scattering(rho, fdr, self.nonlinear) * (FRAC_1_PI / (self.eta * self.eta))
+    }
+}
+
 impl BsdfModel for RoughPlastic {
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
         let d = self.distribution.at(ctx.uv);
-        let alpha = d.alpha_u;
         let h = (wi + wo).normalize();
         let dv = d.d(h);
         let mut f = SampledSpectrum::zero();
@@ -78,12 +101,7 @@ impl BsdfModel for RoughPlastic {
             let spec = fr * dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
             f = self.specular_reflectance.lookup(ctx) * spec;
         }
-        let t12 = self.external.eval(wi.z, alpha);
-        let t21 = self.external.eval(wo.z, alpha);
-        let fdr = 1.0 - self.internal.eval_diffuse(alpha);
-        let rho = self.diffuse_reflectance.lookup(ctx);
-        f + internal_scattering(rho, fdr, self.nonlinear)
-            * (t12 * t21 * FRAC_1_PI / (self.eta * self.eta))
+        f + self.base_term(wi, wo, ctx)
     }
 
     fn sample<const N: usize>(

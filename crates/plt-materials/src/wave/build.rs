@@ -8,8 +8,9 @@
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
-//! | `plastic`, `coating` | the classical lobes, with the coat's mirror polarising by its Fresnel matrix ([`super::incoherent`]) |
-//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughplastic`, `roughcoating`, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
+//! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
+//! | `coating` | the classical lobes, with the coat's mirror polarising by its Fresnel matrix ([`super::incoherent`]) |
+//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughcoating`, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
 //!
 //! **Rough microfacet plugins.** σs is chosen so that the lobe width 1/(k σs) at 550 nm equals the
 //! microfacet width α/√2 (α the mean of `alphaU`/`alphaV`, the largest texel of a textured α), and q so
@@ -17,6 +18,7 @@
 //! wavelength), so nearly everything is scattered. The wave lobe then narrows ∝ λ (1/(kσs)), a physical
 //! dispersion the microfacet model lacks: at 400 nm it is 0.73×, at 700 nm 1.27× the microfacet width.
 
+use super::coated::{Base, Coated};
 use super::gaussian::{GaussianInterface, Interface, ReflectanceTable};
 use super::wrappers::{MixWeights, PerturbMap, Wrapper};
 use super::{depolariser::Depolariser, incoherent::Incoherent, WaveBsdf};
@@ -178,6 +180,7 @@ fn gaussian(
         sigma2_min_m2: settings.sigma2_min_m2,
         specular_reflectance: spec_r,
         specular_transmittance: spec_t,
+        reflect_only: false,
     }))
 }
 
@@ -326,14 +329,35 @@ pub fn build_wave_bsdf(
             }))
         }
         Bsdf::Plastic(p) => {
-            let eta = p.eta as f64;
+            let coat = coat_interface(obj, cache, None, settings, &p.specular_reflectance)?;
+            let b = WaveBsdf::Coated(Box::new(Coated {
+                coat,
+                base: Base::Smooth(p),
+            }));
             line(format!(
-                "smooth dielectric coat (η = {eta:.4}) over an ideal depolariser, incoherent"
+                "{} (η = {:.4}), incoherent base",
+                b.model_name(),
+                coat_eta(&b)
             ));
-            WaveBsdf::Incoherent(Incoherent {
-                bsdf: Bsdf::Plastic(p),
-                coat_eta: Some(eta),
-            })
+            b
+        }
+        Bsdf::RoughPlastic(p) => {
+            let alpha = p.distribution.alpha_range().1 as f64;
+            let surface = gaussian_for_microfacet(alpha);
+            let coat =
+                coat_interface(obj, cache, Some(surface), settings, &p.specular_reflectance)?;
+            let b = WaveBsdf::Coated(Box::new(Coated {
+                coat,
+                base: Base::Rough(p),
+            }));
+            line(format!(
+                "{} (η = {:.4}, q = {:.4} µm, σs² = {:.4e} µm², microfacet α = {alpha:.4}), incoherent base",
+                b.model_name(),
+                coat_eta(&b),
+                surface.q_m * 1e6,
+                surface.sigma_s2_m2 * 1e12
+            ));
+            b
         }
         Bsdf::Coating(c) => {
             let eta = c.eta as f64;
@@ -348,7 +372,6 @@ pub fn build_wave_bsdf(
         other @ (Bsdf::RoughDiffuse(_)
         | Bsdf::DiffTrans(_)
         | Bsdf::ThinDielectric(_)
-        | Bsdf::RoughPlastic(_)
         | Bsdf::RoughCoating(_)
         | Bsdf::Phong(_)
         | Bsdf::Ward(_)) => {
@@ -360,6 +383,45 @@ pub fn build_wave_bsdf(
         }
     };
     Ok(wave)
+}
+
+/// The reflecting coat of a plastic: its dielectric interface (`intIOR`/`extIOR` as the classical
+/// plugin reads them), smooth or the given rough surface.
+fn coat_interface(
+    obj: &Object,
+    cache: &mut BuildCache,
+    surface: Option<GaussianSurface>,
+    settings: &WaveSettings,
+    spec_r: &Texture,
+) -> Result<GaussianInterface> {
+    let int_ior = ior_param(&obj.props, "intIOR", "polypropylene")? as f64;
+    let ext_ior = ior_param(&obj.props, "extIOR", "air")? as f64;
+    let interface = Interface::Dielectric {
+        int_ior,
+        ext_ior,
+        rho: reflectance_tables(int_ior, ext_ior, cache),
+    };
+    let surface = surface.unwrap_or(GaussianSurface::from_um(0.0, 1.0));
+    let WaveBsdf::Gaussian(g) = gaussian(interface, surface, settings, spec_r.clone(), one())
+    else {
+        unreachable!("gaussian() builds a Gaussian interface")
+    };
+    Ok(GaussianInterface {
+        reflect_only: true,
+        ..*g
+    })
+}
+
+fn coat_eta(b: &WaveBsdf) -> f64 {
+    match b {
+        WaveBsdf::Coated(c) => match &c.coat.interface {
+            Interface::Dielectric {
+                int_ior, ext_ior, ..
+            } => int_ior / ext_ior,
+            Interface::Conductor { .. } => f64::NAN,
+        },
+        _ => f64::NAN,
+    }
 }
 
 /// The one nested `<bsdf>` of a wrapper (the classical build has already checked it exists).

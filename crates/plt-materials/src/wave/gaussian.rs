@@ -83,6 +83,9 @@ pub struct GaussianInterface {
     pub sigma2_min_m2: f64,
     pub specular_reflectance: Texture,
     pub specular_transmittance: Texture,
+    /// A coat over a base ([`super::coated`]): only the interface's reflection (direct and scattered)
+    /// belongs to this lobe; what it transmits is the base's business.
+    pub reflect_only: bool,
 }
 
 /// Per-wavelength optics of one interaction, the light on the side of index `n_s`.
@@ -199,7 +202,7 @@ impl GaussianInterface {
             let h = (s + r).normalize_or_zero();
             a * g * self.fresnel(o, s.dot(h).abs())
         } else {
-            let Some(table) = self.rho_table(above) else {
+            let Some(table) = self.rho_table(above).filter(|_| !self.reflect_only) else {
                 return 0.0;
             };
             let g = self.transmission_envelope(o, s_perp).density(r.truncate());
@@ -270,7 +273,7 @@ impl GaussianInterface {
         } else {
             opt.iter().map(|o| self.alpha(o, wi.z)).sum::<f64>() / N as f64
         };
-        let p_refl = match self.rho_table(above) {
+        let p_refl = match self.rho_table(above).filter(|_| !self.reflect_only) {
             Some(t) => self
                 .reflection_envelope(&opt[0], wi.truncate())
                 .reflectance(t, wi.z)
@@ -329,6 +332,16 @@ impl GaussianInterface {
             }
             let eta = opt[0].eta.re;
             let (f, cos_t) = dielectric_reflectance(cos, eta);
+            if self.reflect_only {
+                // Only the mirror: its Fresnel factor is in the weight, not in the choice.
+                let mut wt = SampledSpectrum::zero();
+                for (i, o) in opt.iter().enumerate() {
+                    wt[i] = (self.alpha(o, cos) * self.fresnel(o, cos) / p_direct) as f32;
+                }
+                let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
+                let pdf = p_direct as f32;
+                return BsdfSample::delta(mirror(wi), wt, pdf, BsdfFlags::REFLECTION, 1.0);
+            }
             if ud < f {
                 let mut wt = SampledSpectrum::zero();
                 for (i, o) in opt.iter().enumerate() {
@@ -393,6 +406,9 @@ impl GaussianInterface {
         };
         let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
         let reflect = o_up.z > 0.0;
+        if self.reflect_only && !reflect {
+            return 0.0;
+        }
         let p_side = if reflect { p_refl } else { 1.0 - p_refl };
         let p =
             (1.0 - p_direct) * p_side * self.sampler(w_up, &opt[0], reflect).pdf(o_up, !reflect);
@@ -405,7 +421,7 @@ impl GaussianInterface {
 
     pub fn flags(&self) -> BsdfFlags {
         let mut f = BsdfFlags::REFLECTION | BsdfFlags::DELTA;
-        if self.is_dielectric() {
+        if self.is_dielectric() && !self.reflect_only {
             f = f | BsdfFlags::TRANSMISSION;
         }
         if self.surface.q_m() > 0.0 {
@@ -423,7 +439,7 @@ impl GaussianInterface {
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
         let (s, r, above) = self.physical(to_sensor, to_light, TransportMode::Radiance);
-        if s.z <= 0.0 || r.z == 0.0 || (r.z < 0.0 && !self.is_dielectric()) {
+        if s.z <= 0.0 || r.z == 0.0 || (r.z < 0.0 && (!self.is_dielectric() || self.reflect_only)) {
             return SampledSpectrum::zero();
         }
         let opt = self.optics(ctx.wl, above);
@@ -469,6 +485,10 @@ impl GaussianInterface {
         let t = |v: DVec3| if above { v } else { turn(v) };
         let (s, r) = (t(s), t(r));
         let reflect = r.z > 0.0;
+        if self.reflect_only && !reflect {
+            beams.iter_mut().for_each(darken);
+            return;
+        }
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         for (i, b) in beams.iter_mut().enumerate() {
@@ -584,6 +604,66 @@ impl GaussianInterface {
         );
         ev.finish(b, out, sh.u_x, sh.u_y);
         b.radiance().is_finite()
+    }
+
+    /// 1 − the hemispherical reflectance from above at `cos` (direct α F + scattered (1 − α) ρ_R,
+    /// without `specularReflectance`) for scattered lobes of the given (weight, width in r̂⊥).
+    fn transmittance(&self, o: &Optics, cos: f64, parts: &[(f64, f64)]) -> f64 {
+        let cos = cos.abs().min(1.0);
+        let a = self.alpha(o, cos);
+        let scattered = match &self.interface {
+            Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 => {
+                let m = (1.0 - cos * cos).sqrt();
+                mixture_reflectance(&rho[0], cos, m, parts.iter().copied())
+            }
+            _ => 0.0,
+        };
+        (1.0 - a * self.fresnel(o, cos) - (1.0 - a) * scattered).max(0.0)
+    }
+
+    /// What a coat passes to its base, per wavelength: (T(ϑi), T(ϑo), ∫T cos dω/π), T = 1 − the
+    /// hemispherical reflectance from above. The lobe widths are the envelope's (`beams` = None:
+    /// maximally incoherent light) or each beam's (|S|^¼/k of its ½ component, beams in the local
+    /// frame; the same width at every angle).
+    pub fn coat_transmittance<const N: usize>(
+        &self,
+        beams: Option<&[Beam; N]>,
+        cos_i: f64,
+        cos_o: f64,
+        wl: &SampledWavelengths<N>,
+    ) -> [[f64; 3]; N] {
+        let opt = self.optics(wl, true);
+        std::array::from_fn(|i| {
+            let o = &opt[i];
+            let k_in = o.k0 * o.n_s;
+            let mut parts = [(0.0, 0.0); plt_beam::rough_surface::MAX_COMPONENTS];
+            let mut n = 0;
+            let xi = beams.map(|b| {
+                xi_inverse_in_matter(
+                    &b[i].shape_matrix_inverse(Component::Half),
+                    &b[i].frame,
+                    &Frame::IDENTITY,
+                )
+            });
+            for (w, g) in self.surface.weighted().take(parts.len()) {
+                let std = match &xi {
+                    Some(xi) => g.s_matrix(xi).determinant().max(0.0).sqrt().sqrt() / k_in,
+                    None => g.envelope_w(self.sigma2_min_m2).sqrt() / k_in,
+                };
+                parts[n] = (w, std);
+                n += 1;
+            }
+            let parts = &parts[..n];
+            // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ).
+            let mean = gauss_legendre(0.0, 1.0, 16, |mu| {
+                2.0 * mu * self.transmittance(o, mu, parts)
+            });
+            [
+                self.transmittance(o, cos_i, parts),
+                self.transmittance(o, cos_o, parts),
+                mean,
+            ]
+        })
     }
 
     pub fn model_name(&self) -> &'static str {

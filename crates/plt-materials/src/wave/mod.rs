@@ -44,6 +44,7 @@
 
 pub mod apply;
 pub mod build;
+pub mod coated;
 pub mod depolariser;
 pub mod disk_table;
 pub mod envelope;
@@ -55,6 +56,8 @@ pub mod wrappers;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_coated;
 #[cfg(test)]
 mod tests_kcorrelation;
 
@@ -97,7 +100,9 @@ pub enum WaveBsdf {
     Null,
     /// A classical lobe scattering unpolarised, incoherent light (phong, ward, roughdiffuse, ...).
     Incoherent(incoherent::Incoherent),
-    /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, plastics: wrappers of wave children.
+    /// `plastic`, `roughplastic`: a dielectric coat over an ideal depolariser.
+    Coated(Box<coated::Coated>),
+    /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),
 }
 
@@ -114,6 +119,7 @@ impl WaveBsdf {
             WaveBsdf::Gaussian(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Sheet(_) | WaveBsdf::Null => SampledSpectrum::zero(),
             WaveBsdf::Incoherent(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Coated(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
         }
     }
@@ -138,6 +144,7 @@ impl WaveBsdf {
                 1.0,
             ),
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
     }
@@ -149,6 +156,7 @@ impl WaveBsdf {
             WaveBsdf::Gaussian(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
     }
@@ -162,6 +170,7 @@ impl WaveBsdf {
                 BsdfFlags::NULL | BsdfFlags::TRANSMISSION | BsdfFlags::DELTA
             }
             WaveBsdf::Incoherent(b) => b.bsdf.flags(),
+            WaveBsdf::Coated(b) => b.flags(),
             WaveBsdf::Wrapper(b) => b.flags(),
         }
     }
@@ -188,6 +197,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(b) => b.eval_scalar(to_light, to_sensor, delta),
             WaveBsdf::Null => pass_through_scalar(to_light, to_sensor, delta),
             WaveBsdf::Incoherent(b) => b.eval_forward(to_light, to_sensor, delta, ctx),
+            WaveBsdf::Coated(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
         }
     }
@@ -215,6 +225,7 @@ impl WaveBsdf {
                 }
             }
             WaveBsdf::Incoherent(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Coated(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
         }
     }
@@ -227,6 +238,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(b) => b.model_name(),
             WaveBsdf::Null => "null",
             WaveBsdf::Incoherent(_) => "incoherent classical lobe",
+            WaveBsdf::Coated(b) => b.model_name(),
             WaveBsdf::Wrapper(b) => b.model_name(),
         }
     }

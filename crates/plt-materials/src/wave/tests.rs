@@ -462,6 +462,9 @@ fn no_nan_or_inf_at_the_extremes() {
         wave("<bsdf type=\"mask\"><float name=\"opacity\" value=\"0.3\"/><bsdf type=\"diffuse\"/></bsdf>"),
         wave("<bsdf type=\"mixturebsdf\"><string name=\"weights\" value=\"0.4, 0.6\"/><bsdf type=\"diffuse\"/><bsdf type=\"conductor\"><float name=\"q\" value=\"0.02\"/></bsdf></bsdf>"),
         wave("<bsdf type=\"phong\"/>"),
+        wave("<bsdf type=\"plastic\"/>"),
+        wave("<bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0.001\"/></bsdf>"),
+        wave("<bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"1\"/></bsdf>"),
         sheet("polarizer", 30.0),
     ];
     let dirs = [

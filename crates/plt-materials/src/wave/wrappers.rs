@@ -344,8 +344,7 @@ impl Wrapper {
             }
             Wrapper::Mix { parts, weights } => {
                 let incident = *beams;
-                let mut sum = [Stokes::default(); N];
-                let mut best = [0.0f64; N];
+                let mut acc = BeamSum::new();
                 for (k, p) in parts.iter().enumerate() {
                     let w = weights.at(k, ctx.uv).0 as f64;
                     if !(w > 0.0) {
@@ -353,35 +352,9 @@ impl Wrapper {
                     }
                     let mut tmp = incident;
                     p.scatter_beams(&mut tmp, s, r, delta, ctx);
-                    for i in 0..N {
-                        let st = tmp[i].stokes();
-                        let power = w * st.0.x;
-                        if !(power > 0.0) {
-                            continue;
-                        }
-                        // Stokes vectors add in a common frame: the outgoing one of the first lit part.
-                        if best[i] == 0.0 {
-                            beams[i] = tmp[i];
-                            sum[i] = Stokes(st.0 * w);
-                            best[i] = power;
-                            continue;
-                        }
-                        let phi = tmp[i].frame.rotation_angle_to(&beams[i].frame);
-                        sum[i] = Stokes(sum[i].0 + st.rotated(phi).0 * w);
-                        if power > best[i] {
-                            let frame = beams[i].frame;
-                            beams[i] = tmp[i].to_frame(&frame);
-                            best[i] = power;
-                        }
-                    }
+                    acc.add(beams, &tmp, w);
                 }
-                for i in 0..N {
-                    if best[i] > 0.0 {
-                        beams[i].set_stokes(sum[i]);
-                    } else {
-                        darken(&mut beams[i]);
-                    }
-                }
+                acc.finish(beams);
             }
         }
     }
@@ -392,6 +365,57 @@ impl Wrapper {
             Wrapper::TwoSided { .. } => "two-sided",
             Wrapper::Mask { .. } => "mask",
             Wrapper::Mix { .. } => "incoherent mixture",
+        }
+    }
+}
+
+/// An incoherent sum of scattered beams (mixtures, coat + base): Stokes vectors add in a common frame
+/// (the outgoing frame of the first lit part); the shape matrices are those of the brightest part.
+pub(super) struct BeamSum<const N: usize> {
+    sum: [Stokes; N],
+    best: [f64; N],
+}
+
+impl<const N: usize> BeamSum<N> {
+    pub(super) fn new() -> Self {
+        BeamSum {
+            sum: [Stokes::default(); N],
+            best: [0.0; N],
+        }
+    }
+
+    /// Adds `w` × the scattered beams `tmp`; `beams` holds the running result's beams.
+    pub(super) fn add(&mut self, beams: &mut [Beam; N], tmp: &[Beam; N], w: f64) {
+        for i in 0..N {
+            let st = tmp[i].stokes();
+            let power = w * st.0.x;
+            if !(power > 0.0) {
+                continue;
+            }
+            if self.best[i] == 0.0 {
+                beams[i] = tmp[i];
+                self.sum[i] = Stokes(st.0 * w);
+                self.best[i] = power;
+                continue;
+            }
+            let phi = tmp[i].frame.rotation_angle_to(&beams[i].frame);
+            self.sum[i] = Stokes(self.sum[i].0 + st.rotated(phi).0 * w);
+            if power > self.best[i] {
+                let frame = beams[i].frame;
+                beams[i] = tmp[i].to_frame(&frame);
+                self.best[i] = power;
+            }
+        }
+    }
+
+    /// Writes the sums into `beams` (dark where no part was lit).
+    pub(super) fn finish(self, beams: &mut [Beam; N]) {
+        for ((b, best), sum) in beams.iter_mut().zip(self.best).zip(self.sum) {
+            if best > 0.0 {
+                b.set_stokes(sum);
+            } else {
+                darken(b);
+            }
         }
     }
 }

@@ -1,0 +1,134 @@
+//! `plastic`/`roughplastic` as a dielectric coat over an ideal depolariser: the base is the classical
+//! plugin's diffuse term exactly, a black base leaves the coat's Fresnel reflection (s-polarised at
+//! Brewster's angle, total within 1 % of the Gaussian-surface oracle), and a white base conserves
+//! energy.
+
+use super::tests::{
+    beam, model_reflectance, one_wl, oracle_reflectance, scattered_s0, toward, up, wave,
+};
+use super::*;
+use glam::{DVec2, DVec3};
+use plt_beam::disk::gauss_legendre;
+use plt_beam::fresnel_real::dielectric_reflectance;
+use std::f64::consts::TAU;
+
+fn rough_plastic(alpha: f64, rho: f64) -> WaveBsdf {
+    wave(&format!(
+        "<bsdf type=\"roughplastic\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/>\
+         <float name=\"alpha\" value=\"{alpha}\"/><spectrum name=\"diffuseReflectance\" value=\"{rho}\"/></bsdf>"
+    ))
+}
+
+/// ∫ f d²r⊥ over the disk (48 Gauss–Legendre radii × 96 angles): smooth integrands only.
+fn disk(f: impl Fn(DVec2) -> f64) -> f64 {
+    gauss_legendre(0.0, 1.0, 48, |rad| {
+        let ring: f64 = (0..96)
+            .map(|a| {
+                let (sn, cs) = (TAU * (a as f64 + 0.5) / 96.0).sin_cos();
+                f(DVec2::new(cs, sn) * rad)
+            })
+            .sum();
+        ring * rad * TAU / 96.0
+    })
+}
+
+#[test]
+fn the_base_is_the_classical_diffuse_term() {
+    // The smooth coat has no smooth lobe: the wave envelope is the base alone, and equals the classical
+    // term to 2e−4 (ours takes F_dr from the Stokes relation with ∫(1 − F) cos/π by quadrature, the
+    // classical plugin from Mitsuba's fitted F_dr,int; the two differ by ≈ 7e−5).
+    let classical = |xml: &str| {
+        let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
+        let t =
+            plt_xml::load_str(&doc, std::path::Path::new("p.xml"), &Default::default()).unwrap();
+        crate::build_bsdf(
+            t.root.props.objects(plt_xml::ObjectKind::Bsdf)[0],
+            &mut crate::BuildCache::new(),
+        )
+        .unwrap()
+    };
+    let xml = "<bsdf type=\"plastic\"><spectrum name=\"diffuseReflectance\" value=\"0.7\"/></bsdf>";
+    let (w, c) = (wave(xml), classical(xml));
+    let wl = SampledWavelengths::<4>::sample_uniform(0.4);
+    let ctx = BsdfContext::new(Vec2::ZERO, &wl);
+    for (a, b) in [(0.0, 10.0), (40.0, -70.0), (85.0, 30.0)] {
+        let (wi, wo) = (toward(a).as_vec3(), toward(b).as_vec3());
+        let (x, y) = (w.eval(wi, wo, &ctx), c.eval(wi, wo, &ctx));
+        for i in 0..4 {
+            assert!((x[i] - y[i]).abs() <= 2e-4 * y[i], "{x:?} {y:?}");
+        }
+    }
+}
+
+#[test]
+fn a_black_rough_plastic_reflects_like_its_gaussian_coat() {
+    // Black base: the reflectance is the coat's, α F(ϑi) + (1 − α)∫ lobe F(ĥ) (the Gaussian-surface
+    // oracle with the microfacet-matched q, σs of the mapping).
+    let alpha = 0.2;
+    let b = rough_plastic(alpha, 0.0);
+    let g = build::gaussian_for_microfacet(alpha);
+    for lambda in [400.0f32, 700.0] {
+        let k = TAU / (lambda as f64 * 1e-9);
+        let width = (1.0 / g.sigma_s2_m2 + k * k / TAU).sqrt() / k;
+        for deg in [0.0, 45.0, 70.0] {
+            let want = oracle_reflectance(g.q_m, g.sigma_s2_m2, lambda as f64, deg, |c| {
+                dielectric_reflectance(c, 1.5).0
+            });
+            let got = model_reflectance(&b, lambda, deg, 8.0 * width);
+            assert!(
+                (got - want).abs() <= 0.01 * want,
+                "{lambda} nm {deg}°: {got} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_black_rough_plastic_polarises_at_brewster() {
+    let b = rough_plastic(0.05, 0.0);
+    let s = toward(1.5f64.atan().to_degrees());
+    let wl = one_wl(550.0);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    let mut beams = [beam(550.0, s)];
+    b.scatter_beams(&mut beams, s, DVec3::new(-s.x, 0.0, s.z), false, &ctx);
+    let st = beams[0].stokes().0;
+    assert!(st.x > 0.0 && st.y / st.x > 0.9, "mostly s-polarised: {st}");
+}
+
+#[test]
+fn a_white_rough_plastic_conserves_energy() {
+    // Under maximally incoherent light (the envelope, `eval_scalar`) and under the test beam (the full
+    // evaluation): coat + base = 1 within 2 % (the base's internal diffuse reflectance is the
+    // classical plugin's, tabulated for the microfacet interface, not for this coat).
+    for alpha in [0.01, 0.3, 1.0] {
+        let (white, black) = (rough_plastic(alpha, 1.0), rough_plastic(alpha, 0.0));
+        let g = build::gaussian_for_microfacet(alpha);
+        let wl = one_wl(550.0);
+        let ctx = WaveContext::new(Vec2::ZERO, &wl);
+        let k = TAU / 550e-9;
+        let width = (1.0 / g.sigma_s2_m2 + k * k / TAU).sqrt() / k;
+        for deg in [0.0, 60.0, 85.0] {
+            let s = toward(deg);
+            let sf = s.as_vec3();
+            let mirror = Vec3::new(-sf.x, -sf.y, sf.z);
+            let envelope = |b: &WaveBsdf| {
+                b.eval_scalar(sf, mirror, true, &ctx)[0] as f64 * s.z
+                    + disk(|p| b.eval_scalar(sf, up(p).as_vec3(), false, &ctx)[0] as f64)
+            };
+            let incoherent = envelope(&white);
+            // The coat (possibly a narrow lobe) on its own fine grid; the base (smooth) as the
+            // difference of the two, in which the coat cancels point by point.
+            let coat = model_reflectance(&black, 550.0, deg, 8.0 * width);
+            let base = disk(|p| {
+                scattered_s0(&white, 550.0, s, up(p), false)
+                    - scattered_s0(&black, 550.0, s, up(p), false)
+            });
+            for (what, total) in [("envelope", incoherent), ("full", coat + base)] {
+                assert!(
+                    (total - 1.0).abs() < 0.02,
+                    "α {alpha} {deg}° {what}: {total} (coat {coat}, base {base})"
+                );
+            }
+        }
+    }
+}
