@@ -1,7 +1,8 @@
 //! Raw OpenEXR channels with text attributes: what plt's accumulation files (checkpoints, mergeable
-//! renders) are made of. [`write_exr_channels`] writes every named `f32` plane and every
-//! `(name, text)` header attribute atomically (temporary file + rename, as the image writers do);
-//! [`read_exr_channels`] reads them back, checking that every plane has `width·height` samples.
+//! renders) are made of. [`write_exr_channels`] writes every named plane (as `f32`, or as `f16`
+//! for the names listed in [`ExrChannels::half`]) and every `(name, text)` header attribute
+//! atomically (temporary file + rename, as the image writers do); [`read_exr_channels`] reads them
+//! back as `f32`, checking that every plane has `width·height` samples.
 
 use anyhow::{bail, Context, Result};
 use std::path::Path;
@@ -15,6 +16,9 @@ pub struct ExrChannels {
     pub channels: Vec<(String, Vec<f32>)>,
     /// `(attribute name, text)`: ASCII only (the writer escapes anything else as `\u{…}`).
     pub attributes: Vec<(String, String)>,
+    /// Names of the channels stored as 16-bit floats (the rest are 32-bit); on reading, the
+    /// channels the file stores as `f16`.
+    pub half: Vec<String>,
 }
 
 impl ExrChannels {
@@ -69,10 +73,12 @@ pub fn write_exr_channels(path: impl AsRef<Path>, img: &ExrChannels) -> Result<(
         if name.is_empty() || !name.is_ascii() || !seen.insert(name) {
             bail!("{}: bad or repeated channel name {name:?}", path.display());
         }
-        list.push(AnyChannel::new(
-            Text::from(name.as_str()),
-            FlatSamples::F32(plane.clone()),
-        ));
+        let samples = if img.half.contains(name) {
+            FlatSamples::F16(plane.iter().map(|v| f16::from_f32(*v)).collect())
+        } else {
+            FlatSamples::F32(plane.clone())
+        };
+        list.push(AnyChannel::new(Text::from(name.as_str()), samples));
     }
     if list.is_empty() {
         bail!("{}: no channels to write", path.display());
@@ -108,6 +114,7 @@ pub fn read_exr_channels(path: impl AsRef<Path>) -> Result<ExrChannels> {
     let layer = &img.layer_data;
     let (width, height) = (layer.size.width(), layer.size.height());
     let mut channels = Vec::new();
+    let mut half = Vec::new();
     for c in layer.channel_data.list.iter() {
         if c.sampling != Vec2(1, 1) {
             bail!(
@@ -125,6 +132,9 @@ pub fn read_exr_channels(path: impl AsRef<Path>) -> Result<ExrChannels> {
                 v.len(),
                 width * height
             );
+        }
+        if matches!(c.sample_data, FlatSamples::F16(_)) {
+            half.push(c.name.to_string());
         }
         channels.push((c.name.to_string(), v));
     }
@@ -144,6 +154,7 @@ pub fn read_exr_channels(path: impl AsRef<Path>) -> Result<ExrChannels> {
         height,
         channels,
         attributes,
+        half,
     })
 }
 
@@ -166,6 +177,7 @@ mod tests {
                 ("plt.k".into(), "x=1\ny=2".into()),
                 ("plt.n".into(), "héllo".into()),
             ],
+            half: vec![],
         };
         write_exr_channels(&p, &img).unwrap();
         let back = read_exr_channels(&p).unwrap();
@@ -182,5 +194,33 @@ mod tests {
         let q = dir.path().join("bad.exr");
         assert!(write_exr_channels(&q, &bad).is_err());
         assert!(!q.exists());
+    }
+
+    /// A channel listed in `half` is stored as f16 and reads back within f16 rounding (relative
+    /// error ≤ 2⁻¹¹ for normal values, half an ulp); the f32 channel beside it is exact.
+    #[test]
+    fn half_channels_round_trip_within_f16_rounding() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("h.exr");
+        let values = vec![0.1f32, 1.0 / 3.0, 2.5e-3, 1234.567, -7.0, 0.0];
+        let img = ExrChannels {
+            width: 3,
+            height: 2,
+            channels: vec![
+                ("Y".into(), values.clone()),
+                ("plt.weight".into(), values.clone()),
+            ],
+            attributes: vec![],
+            half: vec!["Y".into()],
+        };
+        write_exr_channels(&p, &img).unwrap();
+        let back = read_exr_channels(&p).unwrap();
+        assert_eq!(back.half, vec!["Y".to_string()]);
+        assert_eq!(back.channel("plt.weight").unwrap(), values.as_slice());
+        let y = back.channel("Y").unwrap();
+        for (a, b) in y.iter().zip(&values) {
+            assert!((a - b).abs() <= b.abs() * 2f32.powi(-11), "{a} vs {b}");
+        }
+        assert_ne!(y, values.as_slice(), "the values were rounded to f16");
     }
 }

@@ -63,8 +63,8 @@ impl Accumulation {
         self.splats.width > 0
     }
 
-    /// Image `layer` (0 = main) developed to linear sRGB: Σ w·v / Σ w plus the splat sums / spp.
-    pub fn develop(&self, layer: usize) -> Image {
+    /// Image `layer` (0 = main) developed to XYZ: Σ w·v / Σ w plus the splat sums / spp.
+    pub fn develop_xyz(&self, layer: usize) -> Vec<[f32; 3]> {
         let mut pix = self.film.develop(layer);
         if self.splatting() {
             let scale = 1.0 / self.spp().max(1) as f32;
@@ -74,6 +74,12 @@ impl Accumulation {
                 a[2] += b[2];
             }
         }
+        pix
+    }
+
+    /// Image `layer` (0 = main) developed to linear sRGB: Σ w·v / Σ w plus the splat sums / spp.
+    pub fn develop(&self, layer: usize) -> Image {
+        let pix = self.develop_xyz(layer);
         let mut data = Vec::with_capacity(pix.len() * 3);
         for a in &pix {
             data.extend_from_slice(&xyz_to_linear_srgb(*a));
@@ -84,6 +90,11 @@ impl Accumulation {
             channels: 3,
             data,
         }
+    }
+
+    /// The developed alpha (pixel coverage), row-major.
+    pub fn develop_alpha(&self) -> Vec<f32> {
+        self.film.develop_alpha()
     }
 
     /// The main image and every named layer, developed.
@@ -173,7 +184,7 @@ mod tests {
         let mut a = Accumulation::empty(6, 5, vec![], true, &f, range);
         for k in 0..30 {
             let p = Vec2::new((k % 6) as f32 + 0.4, (k / 6) as f32 + 0.6);
-            a.film.splat(&f, p, &[[value; 3]]);
+            a.film.splat(&f, p, &[[value; 3]], 1.0);
         }
         a.splats.apply(
             &f,

@@ -5,24 +5,28 @@
 //!
 //! | channels | what |
 //! |---|---|
-//! | `R`, `G`, `B`; `name.R`, … | the developed image and layers (linear sRGB) |
+//! | `R`, `G`, `B` (or what the film's `pixelFormat` names: `A`, `Y`, `X`, `prefix.R`, …) | the developed image in the film's `componentFormat` (see [`crate::films::output`]) |
+//! | `name.R`, … | the integrator's layers (linear sRGB), in the same component format |
 //! | `plt.weight` | Σ w, the filter weights per pixel |
+//! | `plt.alpha` | Σ w·α, the weighted coverage |
 //! | `plt.sum.X/Y/Z`, `plt.sum.name.X/…` | Σ w·v (XYZ), unnormalised |
 //! | `plt.splat.X/Y/Z`, `plt.splat.name.X/…` | the splat film's sums (bdpt's light image), unnormalised |
 //!
 //! | header attribute | what |
 //! |---|---|
-//! | `plt.format` | `plt-accumulation 1` |
+//! | `plt.format` | `plt-accumulation 2` |
+//! | `plt.output` | the film's output format (`formats;names;component`), which `plt merge` writes again |
 //! | `plt.samples` | `seed:block:start-end`, one per merged render, `;`-separated |
 //! | `plt.layers` | the layer names, space-separated |
 //! | `plt.settings` | `key=value` lines: scene content hash, integrator, film, wavelengths, … |
 //! | `plt.settings_hash` | FNV-1a 64 of `plt.settings`, hex |
 //!
-//! A file is read back only when all of this is present and consistent; anything else is an error
+//! Every sum is float32 whatever the component format, so merging and continuing stay exact. A
+//! file is read back only when all of this is present and consistent; anything else is an error
 //! naming the file and what was wrong.
 
 use crate::accumulation::{Accumulation, SampleRange};
-use crate::films::{ImageBlock, SplatFilm};
+use crate::films::{block, ComponentFormat, ImageBlock, OutputFormat, SplatFilm};
 use crate::render::RenderOptions;
 use crate::scene::Scene;
 use anyhow::{bail, Context, Result};
@@ -31,7 +35,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The value of `plt.format`.
-pub const FORMAT: &str = "plt-accumulation 1";
+pub const FORMAT: &str = "plt-accumulation 2";
 
 /// What a render's result depends on besides its samples: compared key by key when a render is
 /// continued or merged.
@@ -145,29 +149,33 @@ impl Settings {
     }
 }
 
-/// The channels of `acc` with the developed image, as [`write`] stores them.
-pub fn to_channels(acc: &Accumulation, settings: &Settings) -> ExrChannels {
+/// The channels of `acc` with the developed image in `output`'s format, as [`write`] stores them.
+pub fn to_channels(acc: &Accumulation, settings: &Settings, output: &OutputFormat) -> ExrChannels {
     let (w, h) = (acc.width() as usize, acc.height() as usize);
     let n = w * h;
-    let mut ch: Vec<(String, Vec<f32>)> = Vec::new();
-    let (image, layers) = acc.develop_all();
-    let mut push_rgb = |prefix: &str, img: &plt_image::Image| {
-        for (c, name) in ["R", "G", "B"].iter().enumerate() {
+    let mut ch: Vec<(String, Vec<f32>)> = output.planes(&acc.develop_xyz(0), &acc.develop_alpha());
+    for (i, name) in acc.names.iter().enumerate() {
+        let img = acc.develop(1 + i);
+        for (c, rgb) in ["R", "G", "B"].iter().enumerate() {
             ch.push((
-                format!("{prefix}{name}"),
+                format!("{name}.{rgb}"),
                 img.data.chunks_exact(3).map(|p| p[c]).collect(),
             ));
         }
-    };
-    push_rgb("", &image);
-    for (name, img) in &layers {
-        push_rgb(&format!("{name}."), img);
     }
-    let stride = 1 + 3 * (1 + acc.names.len());
+    let half = match output.component {
+        ComponentFormat::Float16 => ch.iter().map(|(n, _)| n.clone()).collect(),
+        ComponentFormat::Float32 => Vec::new(),
+    };
+    let stride = block::stride(acc.names.len());
     let data = acc.film.data();
     ch.push((
         "plt.weight".into(),
         data.chunks_exact(stride).map(|p| p[0]).collect(),
+    ));
+    ch.push((
+        "plt.alpha".into(),
+        data.chunks_exact(stride).map(|p| p[1]).collect(),
     ));
     let image_names: Vec<String> = std::iter::once(String::new())
         .chain(acc.names.iter().map(|n| format!("{n}.")))
@@ -177,7 +185,7 @@ pub fn to_channels(acc: &Accumulation, settings: &Settings) -> ExrChannels {
             ch.push((
                 format!("plt.sum.{prefix}{xyz}"),
                 data.chunks_exact(stride)
-                    .map(|p| p[1 + 3 * i + c])
+                    .map(|p| p[2 + 3 * i + c])
                     .collect(),
             ));
         }
@@ -205,8 +213,10 @@ pub fn to_channels(acc: &Accumulation, settings: &Settings) -> ExrChannels {
         width: w,
         height: h,
         channels: ch,
+        half,
         attributes: vec![
             ("plt.format".into(), FORMAT.into()),
+            ("plt.output".into(), output.to_text()),
             ("plt.samples".into(), samples.join(";")),
             ("plt.layers".into(), acc.names.join(" ")),
             (
@@ -219,14 +229,33 @@ pub fn to_channels(acc: &Accumulation, settings: &Settings) -> ExrChannels {
 }
 
 /// Writes `acc` and its settings to `path` atomically (temporary file, then rename): a reader, or
-/// a render killed while writing, never sees a partial file.
-pub fn write(path: &Path, acc: &Accumulation, settings: &Settings) -> Result<()> {
-    plt_image::write_exr_channels(path, &to_channels(acc, settings))
+/// a render killed while writing, never sees a partial file. The developed image is written in
+/// `output`'s format.
+pub fn write(
+    path: &Path,
+    acc: &Accumulation,
+    settings: &Settings,
+    output: &OutputFormat,
+) -> Result<()> {
+    plt_image::write_exr_channels(path, &to_channels(acc, settings, output))
+}
+
+/// What an accumulation file holds.
+pub struct Stored {
+    pub acc: Accumulation,
+    pub settings: Settings,
+    /// The output format its image was written in.
+    pub output: OutputFormat,
 }
 
 /// Reads an accumulation file; `filter` is the reconstruction filter of the scene it will be used
 /// with (the splat film needs its integral; the settings comparison checks it is the same filter).
 pub fn read(path: &Path, filter: &crate::rfilters::RFilter) -> Result<(Accumulation, Settings)> {
+    read_stored(path, filter).map(|s| (s.acc, s.settings))
+}
+
+/// [`read`], with the file's output format.
+pub fn read_stored(path: &Path, filter: &crate::rfilters::RFilter) -> Result<Stored> {
     let c = plt_image::read_exr_channels(path)?;
     from_channels(&c, filter).with_context(|| {
         format!(
@@ -251,10 +280,7 @@ fn parse_range(s: &str) -> Option<SampleRange> {
     })
 }
 
-fn from_channels(
-    c: &ExrChannels,
-    filter: &crate::rfilters::RFilter,
-) -> Result<(Accumulation, Settings)> {
+fn from_channels(c: &ExrChannels, filter: &crate::rfilters::RFilter) -> Result<Stored> {
     let attr = |k: &str| {
         c.attribute(k)
             .with_context(|| format!("the header has no {k}"))
@@ -268,6 +294,9 @@ fn from_channels(
     if hash != format!("{:016x}", fnv1a(text.as_bytes())) {
         bail!("plt.settings_hash {hash} does not match plt.settings (the header was altered)");
     }
+    let out_text = attr("plt.output")?;
+    let output = OutputFormat::from_text(out_text)
+        .with_context(|| format!("bad plt.output {out_text:?}"))?;
     let samples = attr("plt.samples")?;
     let ranges: Vec<SampleRange> = samples
         .split(';')
@@ -289,6 +318,7 @@ fn from_channels(
         .chain(names.iter().map(|n| format!("{n}.")))
         .collect();
     let weight = plane("plt.weight")?;
+    let alpha = plane("plt.alpha")?;
     let mut sums = Vec::new();
     for p in &prefixes {
         for xyz in ["X", "Y", "Z"] {
@@ -296,9 +326,10 @@ fn from_channels(
         }
     }
     let npix = c.width * c.height;
-    let mut data = Vec::with_capacity(npix * (1 + sums.len()));
+    let mut data = Vec::with_capacity(npix * (2 + sums.len()));
     for i in 0..npix {
         data.push(weight[i]);
+        data.push(alpha[i]);
         data.extend(sums.iter().map(|s| s[i]));
     }
     if !data.iter().all(|v| v.is_finite()) {
@@ -323,13 +354,14 @@ fn from_channels(
     } else {
         SplatFilm::new(0, 0, names.len(), filter)
     };
-    Ok((
-        Accumulation {
+    Ok(Stored {
+        acc: Accumulation {
             film,
             splats,
             names,
             ranges,
         },
-        Settings::from_text(text),
-    ))
+        settings: Settings::from_text(text),
+        output,
+    })
 }

@@ -30,6 +30,8 @@ pub mod accumulation;
 pub mod check;
 pub mod checkpoint;
 pub mod emitters;
+#[cfg(test)]
+mod film_tests;
 pub mod films;
 pub mod integrators;
 pub mod memory;

@@ -1,8 +1,8 @@
 //! The memory a render will need, estimated before anything is allocated, and the check against
 //! what the machine has (`MemAvailable` of `/proc/meminfo`; where that is unknown, no check).
 //!
-//! The big items scale with the crop window: the film's sums and weights (1 + 3 per image
-//! floats per pixel), the splat film (3 per image), and at the end the developed images and the
+//! The big items scale with the crop window: the film's sums and weights (2 + 3 per image
+//! floats per pixel: Σ w, Σ w·α and Σ w·XYZ), the splat film (3 per image), and at the end the developed images and the
 //! EXR planes written from them. Per-tile blocks and splat lists are bounded by the tile chunk.
 
 use anyhow::{bail, Result};
@@ -44,17 +44,17 @@ pub fn estimate(
     let px = width as u64 * height as u64;
     let images = 1 + layers as u64;
     let f = 4u64;
-    let film = px * (1 + 3 * images) * f;
+    let film = px * (2 + 3 * images) * f;
     let splat_film = if splatting { px * 3 * images * f } else { 0 };
     let padded = (tile as u64 + 2 * border as u64).pow(2);
     let tiles_total = px.div_ceil((tile as u64).pow(2).max(1));
     let in_flight = tiles_in_flight.min(tiles_total.max(1));
     let tiles = in_flight
-        * (padded * (1 + 3 * images) * f
+        * (padded * (2 + 3 * images) * f
             + splats_per_tile * std::mem::size_of::<crate::films::Splat>() as u64);
-    // develop: XYZ and RGB per image; writing: one plane per channel of the file (RGB per image,
-    // the sums, the splat sums and the weight).
-    let output = px * images * 3 * f * 2 + px * (3 * images * 3 + 1) * f;
+    // develop: XYZ and RGB per image and the alpha; writing: one plane per channel of the file
+    // (RGBA per image, the sums, the splat sums, the weight and the alpha sum).
+    let output = px * (images * 3 * 2 + 1) * f + px * (4 * images + 3 * images * 2 + 2) * f;
     MemoryEstimate {
         film,
         splat_film,
@@ -100,12 +100,12 @@ pub fn check(est: &MemoryEstimate, width: u32, height: u32, available: Option<u6
 mod tests {
     use super::*;
 
-    /// The film of the example (60000² pixels, no layers) alone is 60000² × 4 floats ×
-    /// 4 bytes = 57.6 GB, and the check refuses it on a 24 GiB machine naming the sizes.
+    /// The film of the example (60000² pixels, no layers) alone is 60000² × 5 floats ×
+    /// 4 bytes = 72 GB, and the check refuses it on a 24 GiB machine naming the sizes.
     #[test]
     fn a_huge_film_is_refused_with_its_size() {
         let e = estimate(60000, 60000, 0, false, 16, 2, 64, 0);
-        assert_eq!(e.film, 60000u64 * 60000 * 16);
+        assert_eq!(e.film, 60000u64 * 60000 * 20);
         assert!(e.total() > e.film + e.output / 2);
         let msg = check(&e, 60000, 60000, Some(24 << 30))
             .unwrap_err()

@@ -389,8 +389,9 @@ fn render_with<I: Integrator<N>, const N: usize>(
                     let mut sink = SampleSink::new(&cs.wl, &mut pixel, &mut splats, crop_origin);
                     integrator.sample(scene, &cs, &mut s, &mut scratch, &mut sink, &mut c);
                     c.nonfinite += sink.nonfinite;
+                    let alpha = sink.alpha;
                     c.samples += 1;
-                    if !block_img.splat(filter, film_pos - crop_origin, &pixel) {
+                    if !block_img.splat(filter, film_pos - crop_origin, &pixel, alpha) {
                         c.nonfinite += 1;
                     }
                 }

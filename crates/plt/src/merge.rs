@@ -33,7 +33,11 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     // Merging only adds splat sums; the filter matters only to splatting, so any filter will do.
     let filter = RFilter::Box(BoxFilter { radius: 0.5 });
     let (first, rest) = args.inputs.split_first().expect("clap requires 2 inputs");
-    let (mut acc, settings) = checkpoint::read(first, &filter)?;
+    let checkpoint::Stored {
+        mut acc,
+        settings,
+        output,
+    } = checkpoint::read_stored(first, &filter)?;
     for file in rest {
         let (other, s) = checkpoint::read(file, &filter)?;
         let diff = settings.differences(&s);
@@ -48,7 +52,8 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
         acc.merge(&other)
             .with_context(|| format!("cannot merge {} into {}", file.display(), first.display()))?;
     }
-    checkpoint::write(&args.output, &acc, &settings)
+    // The image is written as the first input's film wrote it.
+    checkpoint::write(&args.output, &acc, &settings, &output)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     let seeds: Vec<String> = acc.ranges.iter().map(|r| r.seed.to_string()).collect();
     eprintln!(

@@ -214,10 +214,11 @@ pub fn render_prepared(
     let bar = Bar::new(args.quiet);
     let mut last_write = Instant::now();
     let settings = &p.settings;
+    let output = &p.scene.film.output;
     let mut after_pass = |acc: &Accumulation, _: &plt_render::PassInfo| -> anyhow::Result<()> {
         if let Some((interval, file)) = &checkpoint {
             if last_write.elapsed().as_secs_f64() >= *interval {
-                checkpoint::write(file, acc, settings)
+                checkpoint::write(file, acc, settings, output)
                     .with_context(|| format!("cannot write the checkpoint {}", file.display()))?;
                 last_write = Instant::now();
             }
@@ -234,7 +235,7 @@ pub fn render_prepared(
     bar.finish();
     let result = result?;
     if let Some((_, file)) = &checkpoint {
-        checkpoint::write(file, &result.accumulation, settings)
+        checkpoint::write(file, &result.accumulation, settings, output)
             .with_context(|| format!("cannot write the checkpoint {}", file.display()))?;
     }
     Ok(result)
@@ -249,17 +250,48 @@ pub fn write_output(
     result: &RenderResult,
 ) -> anyhow::Result<()> {
     match format {
-        Format::Exr => checkpoint::write(out, &result.accumulation, &p.settings),
+        Format::Exr => {
+            checkpoint::write(out, &result.accumulation, &p.settings, &p.scene.film.output)
+        }
         Format::Png => {
-            let mut image = result.image.clone();
-            if let FilmKind::Ldr(ldr) = p.scene.film.kind {
-                let channels = image.channels;
-                ldr.apply(&mut image.data, channels);
-            }
+            let image = png_image(p, result);
             plt_image::write_png(out, &image)
         }
     }
     .with_context(|| format!("cannot write {}", out.display()))
+}
+
+/// The image a PNG gets: tonemapped by an ldrfilm; grey for the luminance formats; with the
+/// coverage as a fourth channel for the alpha formats (of an ldrfilm or the first of an hdrfilm).
+fn png_image(p: &Prepared, result: &RenderResult) -> plt_image::Image {
+    use plt_render::films::PixelFormat;
+    let mut image = result.image.clone();
+    let format = p.scene.film.output.formats[0].0;
+    if matches!(format, PixelFormat::Luminance | PixelFormat::LuminanceAlpha) {
+        let xyz = result.accumulation.develop_xyz(0);
+        for (px, v) in image.data.chunks_exact_mut(3).zip(&xyz) {
+            px.fill(v[1]);
+        }
+    }
+    if let FilmKind::Ldr(ldr) = p.scene.film.kind {
+        let channels = image.channels;
+        ldr.apply(&mut image.data, channels);
+    }
+    if format.has_alpha() {
+        let alpha = result.accumulation.develop_alpha();
+        let data = image
+            .data
+            .chunks_exact(3)
+            .zip(&alpha)
+            .flat_map(|(px, a)| [px[0], px[1], px[2], *a])
+            .collect();
+        image = plt_image::Image {
+            channels: 4,
+            data,
+            ..image
+        };
+    }
+    image
 }
 
 /// `OUT: WxH, N spp (P passes), T threads, S s, X Msamples/s, Y Mrays/s`.

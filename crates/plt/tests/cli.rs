@@ -350,17 +350,23 @@ fn strategies_write_layers_for_bdpt_only() {
     assert!(o.status.success(), "{}", stderr(&o));
     let main = plt_image::read_image(&out).unwrap();
     let mut sum = vec![0.0f64; main.data.len()];
+    let mut abs_sum = vec![0.0f64; main.data.len()];
     for name in ["s0t2", "s0t3", "s1t2", "s2t1"] {
         let l = plt_image::read_exr_layer(&out, name).unwrap();
         let u = plt_image::read_exr_layer(&out, &format!("{name}.unweighted")).unwrap();
         assert!(l.data.iter().chain(&u.data).all(|v| v.is_finite()));
-        sum.iter_mut()
-            .zip(&l.data)
-            .for_each(|(a, b)| *a += *b as f64);
+        for (i, b) in l.data.iter().enumerate() {
+            sum[i] += *b as f64;
+            abs_sum[i] += b.abs() as f64;
+        }
     }
-    for (a, b) in sum.iter().zip(&main.data) {
+    // The film's default componentFormat is float16: every layer value and the main value are
+    // rounded to f16 (relative error ≤ 2⁻¹¹ each), on top of f32 summation (1e-4).
+    let half_ulp = 2f64.powi(-11);
+    for ((a, b), s) in sum.iter().zip(&main.data).zip(&abs_sum) {
+        let b = *b as f64;
         assert!(
-            (a - *b as f64).abs() <= 1e-4 * (1.0 + b.abs() as f64),
+            (a - b).abs() <= half_ulp * (s + b.abs()) + 1e-4 * (1.0 + b.abs()),
             "{a} vs {b}"
         );
     }

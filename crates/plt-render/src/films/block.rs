@@ -1,8 +1,9 @@
 //! An image block: a rectangle of pixels accumulating filter-weighted sample values (Mitsuba 0.6's
 //! `ImageBlock`).
 //!
-//! Each pixel holds Σ wᵢ and, for the main image and each extra layer, Σ wᵢ·vᵢ of an XYZ value;
-//! the developed value is their ratio. A sample at film position p (pixels) contributes to every
+//! Each pixel holds Σ wᵢ, Σ wᵢ·αᵢ (αᵢ = 1 when the sample's camera ray hit geometry, else 0:
+//! the coverage that `pixelFormat` `rgba` writes as alpha) and, for the main image and each extra
+//! layer, Σ wᵢ·vᵢ of an XYZ value; the developed value is their ratio. A sample at film position p (pixels) contributes to every
 //! pixel whose centre c = (i + ½, j + ½) satisfies |c − p| < radius on both axes, with weight
 //! `filter.eval(c − p)`. Layers (bdpt's per-strategy images) share the main image's weights: a
 //! camera sample adds its value to every layer, 0 where it has nothing.
@@ -22,13 +23,18 @@ pub struct ImageBlock {
     pub height: u32,
     /// Extra layers besides the main image.
     pub layers: usize,
-    /// Per pixel: the weight, then 3 values per image (main first).
+    /// Per pixel: the weight, the weighted alpha, then 3 values per image (main first).
     data: Vec<f32>,
+}
+
+/// Floats per pixel of a block with `layers` extra layers: Σ w, Σ w·α, then 3 per image.
+pub const fn stride(layers: usize) -> usize {
+    2 + 3 * (1 + layers)
 }
 
 impl ImageBlock {
     pub fn new(x0: i32, y0: i32, width: u32, height: u32, layers: usize) -> Self {
-        let stride = 1 + 3 * (1 + layers);
+        let stride = stride(layers);
         ImageBlock {
             x0,
             y0,
@@ -41,7 +47,7 @@ impl ImageBlock {
 
     #[inline]
     fn stride(&self) -> usize {
-        1 + 3 * (1 + self.layers)
+        stride(self.layers)
     }
 
     /// The block that receives every splat of samples taken inside the pixel rectangle
@@ -64,10 +70,10 @@ impl ImageBlock {
         )
     }
 
-    /// Adds the sample `values` (main image first, then one per layer) taken at `pos`
-    /// (crop-window pixel coordinates) with the filter's weights. Samples with a non-finite
+    /// Adds the sample `values` (main image first, then one per layer) and its `alpha` taken at
+    /// `pos` (crop-window pixel coordinates) with the filter's weights. Samples with a non-finite
     /// component are dropped (and reported as `false`).
-    pub fn splat(&mut self, filter: &RFilter, pos: Vec2, values: &[[f32; 3]]) -> bool {
+    pub fn splat(&mut self, filter: &RFilter, pos: Vec2, values: &[[f32; 3]], alpha: f32) -> bool {
         debug_assert_eq!(values.len(), 1 + self.layers);
         if !values.iter().flatten().all(|v| v.is_finite()) || !pos.is_finite() {
             return false;
@@ -89,7 +95,8 @@ impl ImageBlock {
                 let base = (row + x_lo + i) * stride;
                 let px = &mut self.data[base..base + stride];
                 px[0] += w;
-                for (dst, v) in px[1..].chunks_exact_mut(3).zip(values) {
+                px[1] += w * alpha;
+                for (dst, v) in px[2..].chunks_exact_mut(3).zip(values) {
                     dst[0] += w * v[0];
                     dst[1] += w * v[1];
                     dst[2] += w * v[2];
@@ -121,8 +128,8 @@ impl ImageBlock {
         (y - self.y0) as usize * self.width as usize + (x - self.x0) as usize
     }
 
-    /// The raw accumulation, per pixel row-major: Σ w, then Σ w·v (XYZ) of the main image and of
-    /// each layer (what checkpoints store).
+    /// The raw accumulation, per pixel row-major: Σ w, Σ w·α, then Σ w·v (XYZ) of the main image
+    /// and of each layer (what checkpoints store; [`stride`] floats per pixel).
     pub fn data(&self) -> &[f32] {
         &self.data
     }
@@ -141,21 +148,29 @@ impl ImageBlock {
         (b.data.len() == width as usize * height as usize * b.stride()).then_some(b)
     }
 
-    /// Σ w and Σ w·v (main image) of pixel (x, y) (block coordinates: 0 ≤ x < width).
+    /// Σ w·v (main image) and Σ w of pixel (x, y) (block coordinates: 0 ≤ x < width).
     pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
         let b = (y * self.width + x) as usize * self.stride();
         [
-            self.data[b + 1],
             self.data[b + 2],
             self.data[b + 3],
+            self.data[b + 4],
             self.data[b],
         ]
+    }
+
+    /// The developed alpha (Σ w·α / Σ w, 0 where no weight), row-major.
+    pub fn develop_alpha(&self) -> Vec<f32> {
+        self.data
+            .chunks_exact(self.stride())
+            .map(|p| if p[0] != 0.0 { p[1] / p[0] } else { 0.0 })
+            .collect()
     }
 
     /// The developed pixel values of image `layer` (0 = main; Σ w·v / Σ w, 0 where no weight),
     /// row-major.
     pub fn develop(&self, layer: usize) -> Vec<[f32; 3]> {
-        let o = 1 + 3 * layer;
+        let o = 2 + 3 * layer;
         self.data
             .chunks_exact(self.stride())
             .map(|p| {
@@ -202,7 +217,7 @@ mod tests {
     fn box_filter_hits_one_pixel() {
         let f = RFilter::Box(BoxFilter { radius: 0.5 });
         let mut b = ImageBlock::new(0, 0, 4, 4, 0);
-        assert!(b.splat(&f, Vec2::new(2.3, 1.7), &[[1.0, 2.0, 3.0]]));
+        assert!(b.splat(&f, Vec2::new(2.3, 1.7), &[[1.0, 2.0, 3.0]], 1.0));
         for y in 0..4 {
             for x in 0..4 {
                 let expect = if (x, y) == (2, 1) {
@@ -227,11 +242,11 @@ mod tests {
         for k in 0..256 {
             let p = Vec2::new((k % 16) as f32 * 0.5 + 0.13, (k / 16) as f32 * 0.5 + 0.29);
             let v = [[0.5, 0.5, 0.5], [0.25, 0.0, 1.0]];
-            whole.splat(&f, p, &v);
+            whole.splat(&f, p, &v, 1.0);
             if p.x < 4.0 {
-                left.splat(&f, p, &v);
+                left.splat(&f, p, &v, 1.0);
             } else {
-                right.splat(&f, p, &v);
+                right.splat(&f, p, &v, 1.0);
             }
         }
         let mut merged = ImageBlock::new(0, 0, 8, 8, 1);
@@ -243,6 +258,9 @@ mod tests {
         for v in whole.develop(0) {
             assert!((v[0] - 0.5).abs() < 1e-6);
         }
+        for a in whole.develop_alpha() {
+            assert!((a - 1.0).abs() < 1e-6);
+        }
         for v in whole.develop(1) {
             assert!((v[0] - 0.25).abs() < 1e-6 && (v[2] - 1.0).abs() < 1e-6 && v[1] == 0.0);
         }
@@ -253,11 +271,26 @@ mod tests {
         let f = RFilter::Tent(Tent);
         let mut b = ImageBlock::new(0, 0, 3, 1, 0);
         // A sample at x = 1.25: pixel centres 0.5, 1.5, 2.5 are 0.75, 0.25, 1.25 away.
-        b.splat(&f, Vec2::new(1.25, 0.5), &[[1.0, 1.0, 1.0]]);
+        b.splat(&f, Vec2::new(1.25, 0.5), &[[1.0, 1.0, 1.0]], 1.0);
         assert!((b.pixel(0, 0)[3] - 0.25).abs() < 1e-6);
         assert!((b.pixel(1, 0)[3] - 0.75).abs() < 1e-6);
         assert_eq!(b.pixel(2, 0)[3], 0.0);
-        assert!(!b.splat(&f, Vec2::new(1.0, 0.5), &[[f32::NAN, 0.0, 0.0]]));
+        assert!(!b.splat(&f, Vec2::new(1.0, 0.5), &[[f32::NAN, 0.0, 0.0]], 1.0));
         assert!((b.pixel(1, 0)[3] - 0.75).abs() < 1e-6);
+    }
+
+    /// Alpha develops to the filter-weighted fraction of samples that hit: with the tent filter a
+    /// hit at x = 1.25 and a miss at x = 1.75 both reach pixel 1 with weights 0.75, so alpha there
+    /// is ½; pixel 0 sees only the hit (alpha 1), pixel 2 only the miss (alpha 0).
+    #[test]
+    fn alpha_is_the_weighted_fraction_of_hits() {
+        let f = RFilter::Tent(Tent);
+        let mut b = ImageBlock::new(0, 0, 3, 1, 0);
+        b.splat(&f, Vec2::new(1.25, 0.5), &[[1.0; 3]], 1.0);
+        b.splat(&f, Vec2::new(1.75, 0.5), &[[1.0; 3]], 0.0);
+        let a = b.develop_alpha();
+        assert!((a[0] - 1.0).abs() < 1e-6, "{a:?}");
+        assert!((a[1] - 0.5).abs() < 1e-6, "{a:?}");
+        assert!(a[2].abs() < 1e-6, "{a:?}");
     }
 }

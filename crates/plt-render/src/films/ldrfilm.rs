@@ -11,6 +11,7 @@
 //! | `exposure` | float | 0 | exposure in f-stops (`gamma` method): values are scaled by 2^exposure |
 //! | `key` | float | 0.18 | `reinhard`: the log-average luminance is mapped to `key` |
 //! | `burn` | float | 0 | `reinhard`: 0 = no burn-out, 1 = the brightest pixel burns out |
+//! | `pixelFormat` | string | `rgb` | `rgb`, `rgba` (alpha = coverage), `luminance` (grey), `luminanceAlpha` |
 //!
 //! ```xml
 //! <film type="ldrfilm">
@@ -21,7 +22,7 @@
 //! </film>
 //! ```
 
-use super::{common, Film, FilmKind};
+use super::{common, Film, FilmKind, PixelFormat};
 use plt_xml::{Error, Object, Result};
 
 /// How an ldrfilm maps linear values to display values.
@@ -63,7 +64,20 @@ pub fn build(obj: &Object) -> Result<Film> {
         gamma: p.float("gamma", -1.0)? as f32,
         exposure: p.float("exposure", 0.0)? as f32,
     };
-    common(obj, FilmKind::Ldr(settings), "png")
+    let formats = [
+        PixelFormat::Luminance,
+        PixelFormat::LuminanceAlpha,
+        PixelFormat::Rgb,
+        PixelFormat::Rgba,
+    ];
+    let film = common(obj, FilmKind::Ldr(settings), "png", &formats, false)?;
+    if film.output.formats.len() > 1 {
+        return Err(Error::at(
+            &obj.location,
+            "ldrfilm: pixelFormat takes a single format (lists are for hdrfilm's OpenEXR output)",
+        ));
+    }
+    Ok(film)
 }
 
 impl LdrSettings {

@@ -7,10 +7,12 @@
 pub mod block;
 pub mod hdrfilm;
 pub mod ldrfilm;
+pub mod output;
 pub mod splat;
 
 pub use block::ImageBlock;
 pub use ldrfilm::{LdrSettings, Tonemap};
+pub use output::{ComponentFormat, OutputFormat, PixelFormat};
 pub use splat::{Splat, SplatFilm};
 
 use crate::rfilters::RFilter;
@@ -45,8 +47,8 @@ pub struct Film {
     pub filter: RFilter,
     /// `fileFormat` as written (`openexr`, `png`, ...), lower case.
     pub file_format: String,
-    /// `pixelFormat` as written (`rgb`, `rgba`, ...), lower case.
-    pub pixel_format: String,
+    /// `pixelFormat`, `channelNames` and `componentFormat`: the channels written.
+    pub output: OutputFormat,
 }
 
 type Constructor = fn(&Object) -> Result<Film>;
@@ -75,13 +77,24 @@ impl Film {
             },
             filter: RFilter::default(),
             file_format: "openexr".into(),
-            pixel_format: "rgb".into(),
+            output: OutputFormat {
+                component: ComponentFormat::Float16,
+                ..OutputFormat::default()
+            },
         }
     }
 }
 
-/// Reads width, height, crop window and rfilter: the part shared by both films.
-pub(crate) fn common(obj: &Object, kind: FilmKind, default_format: &str) -> Result<Film> {
+/// Reads width, height, crop window, rfilter and the output format: the part shared by both
+/// films. `formats` are the pixel formats the film writes; `components` whether it reads
+/// `componentFormat` (else its output is float32 until it is quantised).
+pub(crate) fn common(
+    obj: &Object,
+    kind: FilmKind,
+    default_format: &str,
+    formats: &[PixelFormat],
+    components: bool,
+) -> Result<Film> {
     let p = &obj.props;
     let width = positive(p, "width", 768)?;
     let height = positive(p, "height", 576)?;
@@ -109,9 +122,22 @@ pub(crate) fn common(obj: &Object, kind: FilmKind, default_format: &str) -> Resu
         }
     };
     // Output decorations without effect on the pixel values.
-    for ignored in ["banner", "highQualityEdges", "attachLog", "componentFormat"] {
+    for ignored in ["banner", "highQualityEdges", "attachLog"] {
         let _ = p.get(ignored);
     }
+    let component = if components {
+        p.string("componentFormat", "float16")?
+    } else {
+        let _ = p.get("componentFormat");
+        "float32".into()
+    };
+    let output = OutputFormat::parse(
+        &p.string("pixelFormat", "rgb")?,
+        &p.string("channelNames", "")?,
+        &component,
+        formats,
+    )
+    .map_err(|e| Error::at(&obj.location, format!("{}: {e}", p.plugin)))?;
     Ok(Film {
         kind,
         width,
@@ -124,7 +150,7 @@ pub(crate) fn common(obj: &Object, kind: FilmKind, default_format: &str) -> Resu
         },
         filter,
         file_format: p.string("fileFormat", default_format)?.to_ascii_lowercase(),
-        pixel_format: p.string("pixelFormat", "rgb")?.to_ascii_lowercase(),
+        output,
     })
 }
 

@@ -114,6 +114,8 @@ pub struct SampleSink<'a, const N: usize> {
     crop_origin: Vec2,
     /// Splats dropped for a non-finite value.
     pub nonfinite: u64,
+    /// 1 when the camera ray hit geometry (the sample's coverage, `pixelFormat` `rgba`), else 0.
+    pub alpha: f32,
 }
 
 impl<'a, const N: usize> SampleSink<'a, N> {
@@ -129,7 +131,15 @@ impl<'a, const N: usize> SampleSink<'a, N> {
             splats,
             crop_origin,
             nonfinite: 0,
+            alpha: 0.0,
         }
+    }
+
+    /// Records that the camera ray hit geometry (Mitsuba 0.6: any valid first intersection,
+    /// pass-through surfaces and hidden emitters included).
+    #[inline]
+    pub fn set_hit(&mut self) {
+        self.alpha = 1.0;
     }
 
     /// Adds radiance `l` to image `layer` (0 = main) at the camera sample's position.

@@ -66,7 +66,7 @@ impl<const N: usize> Integrator<N> for PathIntegrator {
         let diff = scene
             .texture_footprints
             .then(|| scene.camera.differential(cs.film, cs.lens, cs.diff_scale));
-        let l = li::<N>(
+        let (l, hit) = li::<N>(
             scene,
             &self.settings,
             cs.ray,
@@ -76,12 +76,16 @@ impl<const N: usize> Integrator<N> for PathIntegrator {
             counters,
         );
         sink.add(0, &l);
+        if hit {
+            sink.set_hit();
+        }
     }
 }
 
 /// The radiance arriving at the camera along `ray` (sampled at the wavelengths `wl`), estimated
-/// by one path; `diff`, the camera ray's differentials, gives textures their footprint (see
-/// [`plt_geometry::differential`]). Sample dimensions are drawn from `s` in a fixed order per vertex.
+/// by one path, and whether `ray` hit geometry (the sample's alpha); `diff`, the camera ray's
+/// differentials, gives textures their footprint (see [`plt_geometry::differential`]). Sample
+/// dimensions are drawn from `s` in a fixed order per vertex.
 pub fn li<const N: usize>(
     scene: &Scene,
     settings: &PathSettings,
@@ -90,7 +94,7 @@ pub fn li<const N: usize>(
     wl: &SampledWavelengths<N>,
     s: &mut PixelSampler,
     counters: &mut Counters,
-) -> SampledSpectrum<N> {
+) -> (SampledSpectrum<N>, bool) {
     let geom = &scene.geometry;
     let emitters: &Emitters = &scene.emitters;
     let mut l = SampledSpectrum::<N>::zero();
@@ -100,6 +104,7 @@ pub fn li<const N: usize>(
     let mut scattered = false;
     // The previous scattering vertex (position, BSDF pdf of the sampled direction, delta lobe).
     let mut prev: Option<PrevVertex> = None;
+    let mut first_hit = false;
     loop {
         counters.rays += 1;
         // Mitsuba 0.6: `hideEmitters` hides emitters until the path has scattered off something
@@ -125,6 +130,7 @@ pub fn li<const N: usize>(
             }
             break;
         };
+        first_hit |= depth == 1;
         let wi = -ray.d.normalize();
         if visible {
             if let Some(light) = emitters.area_light(hit.shape) {
@@ -236,7 +242,7 @@ pub fn li<const N: usize>(
         }
         depth += 1;
     }
-    l
+    (l, first_hit)
 }
 
 /// How a sampled direction carries ray differentials: through a pass-through unchanged, through a

@@ -50,7 +50,7 @@ fn continued_render_equals_uninterrupted_bit_for_bit() {
         let saved = saved.unwrap();
         assert_eq!(saved.spp(), 4);
         let file = dir.path().join("ck.exr");
-        checkpoint::write(&file, &saved, &Settings::default()).unwrap();
+        checkpoint::write(&file, &saved, &Settings::default(), &s.film.output).unwrap();
         let (stored, _) = checkpoint::read(&file, &s.film.filter).unwrap();
         assert_eq!(stored, saved, "the file keeps the sums exactly");
         let one_thread = RenderOptions {

@@ -29,7 +29,7 @@ mod connect;
 mod mis;
 mod subpath;
 
-use super::vertex::Vertex;
+use super::vertex::{Vertex, VertexKind};
 use super::{BdptSettings, CameraSample, Counters, Integrator, SampleSink};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
@@ -144,6 +144,9 @@ impl<const N: usize> Integrator<N> for Bdpt {
             camera,
             counters,
         );
+        if camera.get(1).is_some_and(|v| v.kind == VertexKind::Surface) {
+            sink.set_hit();
+        }
         walk.light_subpath(self.light_vertices, sampler, light, counters);
         let max_depth = self.settings.max_depth;
         for t in 1..=camera.len() {
