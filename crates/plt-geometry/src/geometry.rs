@@ -1,5 +1,7 @@
 //! All shapes of a scene and one BVH over all their primitives (triangles and analytic shapes):
-//! closest-hit and shadow queries, and uniform area sampling of a shape.
+//! closest-hit and shadow queries, and uniform area sampling of a shape. With instancing
+//! ([`crate::instance`]) each shape group has a BVH of its own and the top-level BVH holds the
+//! instances as primitives beside the other shapes' (a two-level structure).
 //!
 //! The BVH is obvhs's compressed wide BVH (CWBVH, Ylitie et al. 2017) built with PLOC; obvhs only
 //! sees boxes. Triangles are tested with our watertight intersector ([`crate::triangle`]) inside the
@@ -7,6 +9,7 @@
 //! recomputed afterwards (obvhs 0.4's own `Triangle::intersect` is not watertight and its
 //! `compute_barycentric` is wrong).
 
+use crate::instance::Instance;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
 use crate::triangle::WatertightRay;
@@ -20,22 +23,29 @@ use obvhs::ray::RayHit;
 enum Prim {
     Triangle { v: [Vec3; 3], shape: u32, tri: u32 },
     Analytic { shape: u32 },
+    Instance { instance: u32 },
 }
 
-/// What the traversal closure records about the closest hit so far.
+/// What the traversal closure records about the closest hit so far (in the space of the shape).
 #[derive(Clone, Copy)]
-enum Candidate {
-    None,
-    Triangle { prim: u32, b: [f32; 3] },
+enum Found {
+    Triangle { shape: u32, tri: u32, b: [f32; 3] },
     Analytic { shape: u32 },
 }
 
-/// All shapes + one BVH. Immutable after [`Geometry::build`]; `Send + Sync`.
-pub struct Geometry {
-    shapes: Vec<ShapeGeometry>,
+/// One BVH with its primitives in leaf order: the top level, or a shape group.
+struct Level {
     bvh: Option<CwBvh>,
     prims: Vec<Prim>,
     bounds: (Vec3, Vec3),
+}
+
+/// All shapes + BVHs. Immutable after [`Geometry::build`]; `Send + Sync`.
+pub struct Geometry {
+    shapes: Vec<ShapeGeometry>,
+    top: Level,
+    groups: Vec<Level>,
+    instances: Vec<Instance>,
     areas: Vec<f32>,
     /// Per mesh shape: cumulative triangle areas, normalised to end at 1.
     cdfs: Vec<Vec<f32>>,
@@ -46,81 +56,86 @@ impl Geometry {
     /// Builds the BVH. Shape `i` of `shapes` is `Hit::shape == i`. Load-time warnings of the shapes
     /// (dropped degenerate triangles, ...) are collected in [`Geometry::warnings`].
     pub fn build(shapes: Vec<ShapeGeometry>) -> Geometry {
-        let mut prims = Vec::new();
-        let mut boxes = Vec::new();
+        Geometry::build_instanced(shapes, &[], &[])
+    }
+
+    /// Builds a two-level structure: `groups` lists the shape indices of each shape group (in
+    /// group space; they get a BVH each and are not part of the top level), `instances` place
+    /// groups in the world. Every other shape is in the top-level BVH.
+    pub fn build_instanced(
+        shapes: Vec<ShapeGeometry>,
+        groups: &[Vec<u32>],
+        instances: &[Instance],
+    ) -> Geometry {
         let mut warnings = Vec::new();
         let mut areas = Vec::with_capacity(shapes.len());
         let mut cdfs = Vec::with_capacity(shapes.len());
-        for (si, s) in shapes.iter().enumerate() {
+        for s in &shapes {
             warnings.extend(s.warnings().iter().cloned());
-            let si = si as u32;
-            let mut cdf = Vec::new();
-            match s {
-                ShapeGeometry::Mesh(m) => {
-                    let mut acc = 0.0f64;
-                    for t in 0..m.num_triangles() {
-                        let v = m.vertices(t);
-                        prims.push(Prim::Triangle {
-                            v,
-                            shape: si,
-                            tri: t as u32,
-                        });
-                        boxes.push(aabb(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
-                        acc += m.triangle_area(t) as f64;
-                        cdf.push(acc);
-                    }
-                    areas.push(acc as f32);
-                    let cdf = if acc > 0.0 {
-                        cdf.iter().map(|c| (c / acc) as f32).collect()
-                    } else {
-                        Vec::new()
-                    };
-                    cdfs.push(cdf);
-                    continue;
+            let (area, cdf) = area_cdf(s);
+            areas.push(area);
+            cdfs.push(cdf);
+        }
+        let mut in_group = vec![false; shapes.len()];
+        let groups: Vec<Level> = groups
+            .iter()
+            .map(|members| {
+                let mut prims = Vec::new();
+                let mut boxes = Vec::new();
+                for &si in members {
+                    in_group[si as usize] = true;
+                    shape_prims(&shapes[si as usize], si, &mut prims, &mut boxes);
                 }
-                ShapeGeometry::Sphere(sp) => {
-                    let (lo, hi) = sp.bounds();
-                    boxes.push(padded(lo, hi));
-                }
-                ShapeGeometry::Disk(d) => {
-                    let (lo, hi) = d.bounds();
-                    boxes.push(padded(lo, hi));
-                }
-                ShapeGeometry::Cylinder(c) => {
-                    let (lo, hi) = c.bounds();
-                    boxes.push(padded(lo, hi));
-                }
+                Level::build(prims, boxes)
+            })
+            .collect();
+        let mut prims = Vec::new();
+        let mut boxes = Vec::new();
+        for (si, s) in shapes.iter().enumerate() {
+            if !in_group[si] {
+                shape_prims(s, si as u32, &mut prims, &mut boxes);
             }
-            prims.push(Prim::Analytic { shape: si });
-            areas.push(s.area());
-            cdfs.push(Vec::new());
         }
-        let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for b in &boxes {
-            bounds.0 = bounds.0.min(b.min.into());
-            bounds.1 = bounds.1.max(b.max.into());
+        for (i, inst) in instances.iter().enumerate() {
+            let (lo, hi) = groups[inst.group as usize].bounds;
+            if lo.cmple(hi).all() {
+                let (lo, hi) = inst.world_bounds(lo, hi);
+                prims.push(Prim::Instance { instance: i as u32 });
+                boxes.push(aabb(lo, hi));
+            }
         }
-        let (bvh, prims) = if prims.is_empty() {
-            (None, prims)
-        } else {
-            let bvh = crate::bvh::build(boxes);
-            // Reorder so that the traversal's primitive id indexes `prims` directly.
-            let ordered = bvh
-                .primitive_indices
-                .iter()
-                .map(|&i| prims[i as usize])
-                .collect();
-            (Some(bvh), ordered)
-        };
         Geometry {
             shapes,
-            bvh,
-            prims,
-            bounds,
+            top: Level::build(prims, boxes),
+            groups,
+            instances: instances.to_vec(),
             areas,
             cdfs,
             warnings,
         }
+    }
+
+    /// Bytes held by the geometry: mesh data, primitives, BVH nodes, instances, sampling tables.
+    pub fn memory_bytes(&self) -> u64 {
+        use std::mem::size_of;
+        let shapes: u64 = self
+            .shapes
+            .iter()
+            .map(|s| match s {
+                ShapeGeometry::Mesh(m) => m.memory_bytes(),
+                _ => size_of::<ShapeGeometry>() as u64,
+            })
+            .sum();
+        let levels: u64 = std::iter::once(&self.top)
+            .chain(&self.groups)
+            .map(Level::memory_bytes)
+            .sum();
+        let cdfs: u64 = self.cdfs.iter().map(|c| c.len() as u64 * 4).sum();
+        shapes
+            + levels
+            + cdfs
+            + (self.instances.len() * size_of::<Instance>()) as u64
+            + (self.areas.len() * 4) as u64
     }
 
     pub fn num_shapes(&self) -> usize {
@@ -162,7 +177,7 @@ impl Geometry {
 
     /// World bounds of all shapes (min, max); inverted (+∞, −∞) for an empty scene.
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.bounds
+        self.top.bounds
     }
 
     /// Surface area of shape `i`, world units².
@@ -213,65 +228,98 @@ impl Geometry {
 
     /// The closest hit in (0, `ray.t_max`).
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let bvh = self.bvh.as_ref()?;
+        let (t, found, instance) = self.closest(&self.top, ray)?;
+        Some(match instance {
+            None => self.found_hit(ray, t, found),
+            Some(i) => {
+                let inst = &self.instances[i as usize];
+                inst.hit_to_world(self.found_hit(&inst.to_local_ray(ray, ray.t_max), t, found))
+            }
+        })
+    }
+
+    /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
+    /// through which instance.
+    fn closest(&self, level: &Level, ray: &Ray) -> Option<(f32, Found, Option<u32>)> {
+        let bvh = level.bvh.as_ref()?;
         let oray = Self::obvhs_ray(ray)?;
         let wray = WatertightRay::new(ray.o, ray.d);
-        let mut best = Candidate::None;
+        let mut best = None;
         let mut rh = RayHit::none();
-        bvh.ray_traverse(oray, &mut rh, |r, id| match self.prims[id] {
-            Prim::Triangle { v, .. } => match wray.intersect(v[0], v[1], v[2], r.tmax) {
+        bvh.ray_traverse(oray, &mut rh, |r, id| match level.prims[id] {
+            Prim::Triangle { v, shape, tri } => match wray.intersect(v[0], v[1], v[2], r.tmax) {
                 Some(h) => {
-                    best = Candidate::Triangle {
-                        prim: id as u32,
-                        b: h.b,
-                    };
+                    best = Some((Found::Triangle { shape, tri, b: h.b }, None));
                     h.t
                 }
                 None => f32::INFINITY,
             },
             Prim::Analytic { shape } => match self.analytic_intersect(shape, ray, r.tmax) {
                 Some(t) => {
-                    best = Candidate::Analytic { shape };
+                    best = Some((Found::Analytic { shape }, None));
                     t
                 }
                 None => f32::INFINITY,
             },
-        });
-        let t = rh.t;
-        match best {
-            Candidate::None => None,
-            Candidate::Triangle { prim, b } => {
-                let Prim::Triangle { shape, tri, .. } = self.prims[prim as usize] else {
-                    return None;
-                };
-                Some(self.triangle_hit(shape, tri, b, t))
+            Prim::Instance { instance } => {
+                let inst = &self.instances[instance as usize];
+                let local = inst.to_local_ray(ray, r.tmax);
+                match self.closest(&self.groups[inst.group as usize], &local) {
+                    Some((t, found, _)) if t < r.tmax => {
+                        best = Some((found, Some(instance)));
+                        t
+                    }
+                    _ => f32::INFINITY,
+                }
             }
-            Candidate::Analytic { shape } => {
+        });
+        best.map(|(found, instance)| (rh.t, found, instance))
+    }
+
+    /// The surface record of `found` at `t` along `ray` (both in the shape's space).
+    fn found_hit(&self, ray: &Ray, t: f32, found: Found) -> Hit {
+        match found {
+            Found::Triangle { shape, tri, b } => self.triangle_hit(shape, tri, b, t),
+            Found::Analytic { shape } => {
                 let mut h = match &self.shapes[shape as usize] {
                     ShapeGeometry::Sphere(s) => s.hit(ray, t),
                     ShapeGeometry::Disk(d) => d.hit(ray, t),
                     ShapeGeometry::Cylinder(c) => c.hit(ray, t),
-                    ShapeGeometry::Mesh(_) => return None,
+                    ShapeGeometry::Mesh(_) => unreachable!("analytic primitive of a mesh"),
                 };
                 h.shape = shape;
-                Some(h)
+                h
             }
         }
     }
 
     /// Whether anything lies in (0, `ray.t_max`) (any hit, early exit).
     pub fn occluded(&self, ray: &Ray) -> bool {
-        let (Some(bvh), Some(oray)) = (self.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+        self.occluded_in(&self.top, ray)
+    }
+
+    fn occluded_in(&self, level: &Level, ray: &Ray) -> bool {
+        let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
             return false;
         };
         let wray = WatertightRay::new(ray.o, ray.d);
-        !bvh.ray_traverse_miss(oray, |r, id| match self.prims[id] {
+        !bvh.ray_traverse_miss(oray, |r, id| match level.prims[id] {
             Prim::Triangle { v, .. } => wray
                 .intersect(v[0], v[1], v[2], r.tmax)
                 .map_or(f32::INFINITY, |h| h.t),
             Prim::Analytic { shape } => self
                 .analytic_intersect(shape, ray, r.tmax)
                 .unwrap_or(f32::INFINITY),
+            Prim::Instance { instance } => {
+                let inst = &self.instances[instance as usize];
+                let local = inst.to_local_ray(ray, r.tmax);
+                if self.occluded_in(&self.groups[inst.group as usize], &local) {
+                    // any t inside the interval ends the traversal as a hit
+                    0.5 * r.tmax.min(f32::MAX)
+                } else {
+                    f32::INFINITY
+                }
+            }
         })
     }
 
@@ -377,6 +425,86 @@ impl Geometry {
     }
 }
 
+impl Level {
+    fn build(prims: Vec<Prim>, boxes: Vec<Aabb>) -> Level {
+        let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for b in &boxes {
+            bounds.0 = bounds.0.min(b.min.into());
+            bounds.1 = bounds.1.max(b.max.into());
+        }
+        if prims.is_empty() {
+            return Level {
+                bvh: None,
+                prims,
+                bounds,
+            };
+        }
+        let bvh = crate::bvh::build(boxes);
+        // Reorder so that the traversal's primitive id indexes `prims` directly.
+        let prims = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| prims[i as usize])
+            .collect();
+        Level {
+            bvh: Some(bvh),
+            prims,
+            bounds,
+        }
+    }
+
+    fn memory_bytes(&self) -> u64 {
+        use std::mem::size_of;
+        let bvh = self.bvh.as_ref().map_or(0, |b| {
+            b.nodes.len() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
+                + b.primitive_indices.len() * 4
+        });
+        (bvh + self.prims.len() * size_of::<Prim>()) as u64
+    }
+}
+
+/// The primitives and boxes of shape `si`.
+fn shape_prims(s: &ShapeGeometry, si: u32, prims: &mut Vec<Prim>, boxes: &mut Vec<Aabb>) {
+    let (lo, hi) = match s {
+        ShapeGeometry::Mesh(m) => {
+            for t in 0..m.num_triangles() {
+                let v = m.vertices(t);
+                prims.push(Prim::Triangle {
+                    v,
+                    shape: si,
+                    tri: t as u32,
+                });
+                boxes.push(aabb(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
+            }
+            return;
+        }
+        ShapeGeometry::Sphere(sp) => sp.bounds(),
+        ShapeGeometry::Disk(d) => d.bounds(),
+        ShapeGeometry::Cylinder(c) => c.bounds(),
+    };
+    prims.push(Prim::Analytic { shape: si });
+    boxes.push(padded(lo, hi));
+}
+
+/// A shape's area and, for meshes, the cumulative triangle areas normalised to end at 1.
+fn area_cdf(s: &ShapeGeometry) -> (f32, Vec<f32>) {
+    let ShapeGeometry::Mesh(m) = s else {
+        return (s.area(), Vec::new());
+    };
+    let mut acc = 0.0f64;
+    let mut cdf = Vec::with_capacity(m.num_triangles());
+    for t in 0..m.num_triangles() {
+        acc += m.triangle_area(t) as f64;
+        cdf.push(acc);
+    }
+    let cdf = if acc > 0.0 {
+        cdf.iter().map(|c| (c / acc) as f32).collect()
+    } else {
+        Vec::new()
+    };
+    (acc as f32, cdf)
+}
+
 fn aabb(lo: Vec3, hi: Vec3) -> Aabb {
     Aabb::new(lo.into(), hi.into())
 }
@@ -394,7 +522,7 @@ impl Geometry {
         let wray = WatertightRay::new(ray.o, ray.d);
         let mut best: Option<Hit> = None;
         let mut t_max = ray.t_max;
-        for p in &self.prims {
+        for p in &self.top.prims {
             match *p {
                 Prim::Triangle { v, shape, tri } => {
                     if let Some(h) = wray.intersect(v[0], v[1], v[2], t_max) {
@@ -415,6 +543,7 @@ impl Geometry {
                         best = Some(h);
                     }
                 }
+                Prim::Instance { .. } => unreachable!("the brute-force reference has no instances"),
             }
         }
         best

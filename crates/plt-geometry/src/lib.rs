@@ -29,6 +29,7 @@
 pub mod bvh;
 pub mod differential;
 pub mod geometry;
+pub mod instance;
 pub mod mesh;
 pub mod ray;
 pub mod shape;
@@ -37,6 +38,7 @@ pub mod triangle;
 
 pub use differential::{Footprint, RayDifferential, Scatter};
 pub use geometry::Geometry;
+pub use instance::{Instance, INSTANCING_TYPES};
 pub use mesh::{MeshOptions, RawMesh, TriangleMesh};
 pub use ray::{offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, SHADOW_EPSILON};
 pub use shape::{load_shape, Cylinder, Disk, ShapeGeometry, Sphere, SHAPE_TYPES};

@@ -48,6 +48,16 @@ impl TriangleMesh {
         ]
     }
 
+    /// Bytes of its vertex and index data.
+    pub fn memory_bytes(&self) -> u64 {
+        let v3 = std::mem::size_of::<Vec3>();
+        (self.positions.len() * v3
+            + self.normals.as_ref().map_or(0, |n| n.len() * v3)
+            + self.uvs.as_ref().map_or(0, |u| u.len() * 8)
+            + self.colors.as_ref().map_or(0, |c| c.len() * 12)
+            + self.indices.len() * 12) as u64
+    }
+
     pub fn triangle_area(&self, tri: usize) -> f32 {
         let [p0, p1, p2] = self.vertices(tri);
         0.5 * (p1 - p0).cross(p2 - p0).length()

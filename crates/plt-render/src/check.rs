@@ -20,7 +20,10 @@ pub fn is_known_plugin(kind: ObjectKind, plugin_type: &str) -> bool {
         ObjectKind::Film => is_registered(FILMS, plugin_type),
         ObjectKind::Sampler => SAMPLER_TYPES.contains(&plugin_type),
         ObjectKind::RFilter => is_registered(RFILTERS, plugin_type),
-        ObjectKind::Shape => is_registered(plt_geometry::SHAPE_TYPES, plugin_type),
+        ObjectKind::Shape => {
+            is_registered(plt_geometry::SHAPE_TYPES, plugin_type)
+                || plt_geometry::INSTANCING_TYPES.contains(&plugin_type)
+        }
         ObjectKind::Bsdf => plt_materials::is_known_bsdf(plugin_type),
         ObjectKind::Texture => plt_materials::is_known_texture(plugin_type),
         ObjectKind::Emitter => crate::emitters::is_known_emitter(plugin_type),

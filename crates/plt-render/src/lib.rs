@@ -33,12 +33,15 @@ pub mod emitters;
 #[cfg(test)]
 mod film_tests;
 pub mod films;
+#[cfg(test)]
+mod instancing_tests;
 pub mod integrators;
 pub mod memory;
 pub mod render;
 pub mod rfilters;
 pub mod sampler;
 pub mod scene;
+pub mod scene_shapes;
 pub mod sensors;
 #[doc(hidden)]
 pub mod test_scenes;

@@ -18,6 +18,9 @@ pub struct MemoryEstimate {
     pub tiles: u64,
     /// Developed images and the EXR planes written from them.
     pub output: u64,
+    /// The scene's geometry (meshes, BVHs, instances): already allocated when the estimate is
+    /// made, so reported but not counted in [`MemoryEstimate::total`] against the memory left.
+    pub geometry: u64,
 }
 
 impl MemoryEstimate {
@@ -60,6 +63,7 @@ pub fn estimate(
         splat_film,
         tiles,
         output,
+        geometry: 0,
     }
 }
 
@@ -83,14 +87,16 @@ pub fn check(est: &MemoryEstimate, width: u32, height: u32, available: Option<u6
     if est.total() > avail {
         bail!(
             "a {width}x{height} render needs about {:.1} GiB (film sums {:.1}, splat film {:.1}, \
-             tiles in flight {:.1}, output {:.1}) but this machine has {:.1} GiB available: \
+             tiles in flight {:.1}, output {:.1}) but this machine has {:.1} GiB available \
+             (the loaded geometry holds {:.1} GiB more): \
              use a smaller film or crop window, or fewer --strategies layers",
             gib(est.total()),
             gib(est.film),
             gib(est.splat_film),
             gib(est.tiles),
             gib(est.output),
-            gib(avail)
+            gib(avail),
+            gib(est.geometry)
         );
     }
     Ok(())

@@ -328,7 +328,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
         .unwrap_or(if splatting { SPLAT_PASS_SPP } else { target })
         .clamp(1, target.max(1));
     let border = filter.radius().ceil() as u32 + 1;
-    let est = crate::memory::estimate(
+    let mut est = crate::memory::estimate(
         crop.width,
         crop.height,
         nl,
@@ -342,6 +342,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
             0
         },
     );
+    est.geometry = scene.geometry.memory_bytes();
     crate::memory::check(
         &est,
         crop.width,

@@ -8,8 +8,8 @@
 //! in the whole tree is reported in one error; after building, every property no plugin read becomes
 //! a warning with its file:line.
 //!
-//! Mitsuba 0.6 rules applied here: a shape without a BSDF gets `diffuse` with reflectance 0.5; the
-//! first `<sensor>` is used; a scene without `<integrator>` uses `path`; a sensor without
+//! Mitsuba 0.6 rules applied here: a shape without a BSDF gets `diffuse` with reflectance 0.5
+//! (shapes and instancing: [`crate::scene_shapes`]); the first `<sensor>` is used; a scene without `<integrator>` uses `path`; a sensor without
 //! `<film>`/`<sampler>` gets a 768×576 `hdrfilm` with a gaussian filter and `independent` with 4 spp.
 
 use crate::check::{unsupported_plugins, unused_properties};
@@ -20,8 +20,8 @@ use crate::sampler::SamplerSettings;
 use crate::sensors::{Camera, Importance};
 use glam::Vec2;
 use plt_geometry::Geometry;
-use plt_materials::{build_bsdf, Bsdf, BuildCache};
-use plt_xml::{Error, Object, ObjectKind, Properties, Result, SceneTree};
+use plt_materials::{Bsdf, BuildCache};
+use plt_xml::{Error, Object, ObjectKind, Result, SceneTree};
 
 /// A scene ready to render. Immutable and `Sync`: shared by all render threads.
 pub struct Scene {
@@ -100,23 +100,11 @@ impl Scene {
         let camera = Camera::from_object(sensor, Vec2::new(film.width as f32, film.height as f32))?;
 
         let mut cache = BuildCache::new();
-        let shape_objs = props.objects(ObjectKind::Shape);
-        let mut shapes = Vec::with_capacity(shape_objs.len());
-        let mut bsdfs = Vec::with_capacity(shape_objs.len());
-        for obj in &shape_objs {
-            shapes.push(plt_geometry::load_shape(obj)?);
-            bsdfs.push(match obj.props.objects(ObjectKind::Bsdf).as_slice() {
-                [] => default_bsdf(obj, &mut cache)?,
-                [b] => build_bsdf(b, &mut cache)?,
-                [_, second, ..] => {
-                    return Err(Error::at(
-                        &second.location,
-                        "a shape takes at most one bsdf",
-                    ))
-                }
-            });
-        }
-        let geometry = Geometry::build(shapes);
+        let top_shapes = props.objects(ObjectKind::Shape);
+        let loaded = crate::scene_shapes::SceneShapes::load(&top_shapes, &mut cache)?;
+        let shape_objs: Vec<&std::sync::Arc<Object>> = loaded.objects.iter().collect();
+        let bsdfs = loaded.bsdfs;
+        let geometry = Geometry::build_instanced(loaded.shapes, &loaded.groups, &loaded.instances);
         warnings.extend(geometry.warnings().iter().cloned());
 
         let emitters =
@@ -151,16 +139,4 @@ impl Scene {
             warnings,
         })
     }
-}
-
-/// Mitsuba 0.6 gives a shape without a BSDF a diffuse one with reflectance 0.5.
-fn default_bsdf(shape: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
-    let obj = Object {
-        kind: ObjectKind::Bsdf,
-        plugin_type: "diffuse".into(),
-        id: None,
-        props: Properties::new("diffuse", shape.location.clone()),
-        location: shape.location.clone(),
-    };
-    build_bsdf(&obj, cache)
 }
