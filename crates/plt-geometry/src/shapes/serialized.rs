@@ -9,6 +9,9 @@
 //! | `flipNormals` | boolean | false | reverse the normals |
 //! | `maxSmoothAngle` | float | — | regenerate normals, splitting creases sharper than this (degrees) |
 //!
+//! Vertex colours (flag 0x8) are read as linear RGB, as Mitsuba's `TriMesh` stores them, and feed
+//! the `vertexcolors` texture.
+//!
 //! Format (little endian; Mitsuba 0.6 `serialized.cpp` and `TriMesh::loadCompressed`): per mesh, an
 //! uncompressed `u16 0x041C`, `u16 version`, then one zlib stream: `u32 flags` (0x1 normals, 0x2
 //! uvs, 0x8 colours, 0x10 face normals, 0x1000 single, 0x2000 double precision), in version 4 a
@@ -236,7 +239,12 @@ pub fn parse(b: &[u8], index: usize) -> std::result::Result<(RawMesh, bool), Str
         );
     }
     if flags & FLAG_COLORS != 0 {
-        r.floats(3 * nv, double, "the vertex colours")?;
+        let c = r.floats(3 * nv, double, "the vertex colours")?;
+        raw.colors = Some(
+            c.chunks_exact(3)
+                .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32])
+                .collect(),
+        );
     }
     let mut idx = Vec::new();
     let want = nt * 12;
@@ -268,11 +276,22 @@ pub type SerializedMesh = (
 /// Writes meshes in the serialized format (for tests and tools): `(positions, normals, uvs,
 /// triangles)` per mesh, single or double precision, version 3 or 4.
 pub fn write(meshes: &[SerializedMesh], version: u16, double: bool) -> Vec<u8> {
+    write_with_colors(meshes, &[], version, double)
+}
+
+/// [`write`] with vertex colours: `colors[i]` (when present) for mesh `i`.
+pub fn write_with_colors(
+    meshes: &[SerializedMesh],
+    colors: &[Option<Vec<[f32; 3]>>],
+    version: u16,
+    double: bool,
+) -> Vec<u8> {
     use flate2::write::ZlibEncoder;
     use std::io::Write;
     let mut out = Vec::new();
     let mut offsets = Vec::new();
     for (i, (p, n, uv, tri)) in meshes.iter().enumerate() {
+        let color = colors.get(i).and_then(Option::as_ref);
         offsets.push(out.len() as u64);
         out.extend_from_slice(&HEADER.to_le_bytes());
         out.extend_from_slice(&version.to_le_bytes());
@@ -283,6 +302,9 @@ pub fn write(meshes: &[SerializedMesh], version: u16, double: bool) -> Vec<u8> {
         }
         if uv.is_some() {
             flags |= FLAG_TEXCOORDS;
+        }
+        if color.is_some() {
+            flags |= FLAG_COLORS;
         }
         let mut body = Vec::new();
         body.extend_from_slice(&flags.to_le_bytes());
@@ -307,6 +329,9 @@ pub fn write(meshes: &[SerializedMesh], version: u16, double: bool) -> Vec<u8> {
         }
         if let Some(uv) = uv {
             put(uv.as_flattened());
+        }
+        if let Some(c) = color {
+            put(c.as_flattened());
         }
         for t in tri {
             for &i in t {

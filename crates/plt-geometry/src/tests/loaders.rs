@@ -429,3 +429,35 @@ fn ply_vertex_colours_are_read_decoded_and_interpolated() {
     );
     assert!((lin.colors.unwrap()[0][0] - 128.0 / 255.0).abs() < 1e-6);
 }
+
+/// Serialized meshes with colour data (flag 0x8) feed `vertexcolors` like PLY colours: the
+/// colours are read (linear, as Mitsuba's TriMesh stores them) in single and double precision,
+/// and interpolate barycentrically; the mesh after them is still found by shapeIndex.
+#[test]
+fn serialized_vertex_colours_are_read_and_interpolated() {
+    let d = Dir::new();
+    let colors = vec![
+        Some(vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.5]]),
+        None,
+    ];
+    for double in [false, true] {
+        let name = format!("c{double}.serialized");
+        d.write(
+            &name,
+            &serialized::write_with_colors(&ser_meshes(), &colors, 4, double),
+        );
+        let m = mesh(d.load("serialized", &name, vec![]).unwrap());
+        assert_eq!(m.colors.as_ref().expect("colours read")[2], [0.0, 0.0, 0.5]);
+        let g = crate::Geometry::build(vec![ShapeGeometry::Mesh(m)]);
+        let c = g.vertex_color(0, 0, Vec3::new(0.5, 0.25, 0.0));
+        let expect = [0.25, 0.5, 0.125];
+        for (v, e) in c.iter().zip(expect) {
+            assert!((v - e).abs() < 1e-5, "{c:?}");
+        }
+        let b = mesh(
+            d.load("serialized", &name, vec![("shapeIndex", Value::Integer(1))])
+                .unwrap(),
+        );
+        assert!(b.colors.is_none() && b.indices.len() == 2);
+    }
+}
