@@ -180,3 +180,32 @@ fn referenced_media_are_located_errors_naming_the_medium() {
         assert!(expect.iter().all(|x| e.contains(x)), "{e}");
     }
 }
+
+/// bdpt gives its camera-subpath vertices the footprints `path` gives the same hits, so a
+/// minified bitmap filters the same under both. On the grazing checkerboard with the light image
+/// off (maxDepth 2 then leaves bdpt the single strategy s = 1, t = 2: the camera vertex on the
+/// plane connected to the directional light, exactly path's next-event estimate) and the same
+/// seed (so the same camera rays), both images agree up to float rounding: the bound 0.01 RMS
+/// over the far rows is ~40× below the 0.4 an unfiltered (level-0) lookup on either side gives
+/// against the filtered one (measured: nearest@1 vs its reference ≈ 0.46 RMS, above).
+#[test]
+fn bdpt_filters_textures_like_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = checker_png(dir.path());
+    let path_xml = grazing_xml(&png, "ewa");
+    let bdpt_xml = path_xml.replace(
+        r#"<integrator type="path"><integer name="maxDepth" value="2"/></integrator>"#,
+        r#"<integrator type="bdpt"><integer name="maxDepth" value="2"/><boolean name="lightImage" value="false"/></integrator>"#,
+    );
+    assert_ne!(path_xml, bdpt_xml);
+    let p = render_y(&path_xml, 1, 5);
+    let b = render_y(&bdpt_xml, 1, 5);
+    let unfiltered = render_y(&grazing_xml(&png, "nearest"), 1, 5);
+    let (e, e_unfiltered) = (rms_rows(&b, &p, FAR), rms_rows(&unfiltered, &p, FAR));
+    eprintln!("far rows, RMS vs path: bdpt {e:.4}, unfiltered path {e_unfiltered:.4}");
+    assert!(
+        e_unfiltered > 0.2,
+        "the scene must alias without filtering ({e_unfiltered})"
+    );
+    assert!(e < 0.01, "bdpt and path filter differently: {e}");
+}

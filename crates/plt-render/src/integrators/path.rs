@@ -248,7 +248,7 @@ pub fn li<const N: usize>(
 /// How a sampled direction carries ray differentials: through a pass-through unchanged, through a
 /// specular lobe mirrored or refracted, after a diffuse or glossy lobe as a wide cone.
 #[inline]
-fn scatter_kind<const N: usize>(bs: &BsdfSample<N>) -> Scatter {
+pub(crate) fn scatter_kind<const N: usize>(bs: &BsdfSample<N>) -> Scatter {
     if bs.flags.contains(BsdfFlags::NULL) {
         Scatter::Pass
     } else if !bs.delta {

@@ -62,6 +62,9 @@ pub struct Vertex<const N: usize> {
     pub pdf_dir: f32,
     /// Unit direction towards the predecessor on this vertex's own subpath.
     pub wi: Vec3,
+    /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
+    /// camera ray differentials as `path` follows them; `None` elsewhere (level-0 lookups).
+    pub duv: Option<(Vec2, Vec2)>,
 }
 
 impl<const N: usize> Vertex<N> {
@@ -86,6 +89,7 @@ impl<const N: usize> Vertex<N> {
             pdf_rev: 0.0,
             pdf_dir: 0.0,
             wi: Vec3::ZERO,
+            duv: None,
         }
     }
 
@@ -179,6 +183,9 @@ impl<const N: usize> Vertex<N> {
                 self.frame.to_local(self.dpdu),
                 self.frame.to_local(self.dpdv),
             );
+        }
+        if let Some((dx, dy)) = self.duv {
+            ctx = ctx.with_footprint(dx, dy);
         }
         ctx
     }

@@ -136,8 +136,14 @@ impl<const N: usize> Integrator<N> for Bdpt {
             rr_depth: self.settings.rr_depth,
         };
         let Scratch { camera, light } = scratch;
+        // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
+        // textures over the same footprints.
+        let diff = scene
+            .texture_footprints
+            .then(|| scene.camera.differential(cs.film, cs.lens, cs.diff_scale));
         walk.camera_subpath(
             cs.ray,
+            diff,
             cs.lens,
             self.camera_vertices,
             sampler,

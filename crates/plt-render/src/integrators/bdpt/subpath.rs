@@ -8,13 +8,14 @@
 //! endpoint, 0.95), dividing the throughput by q. MIS weights ignore the roulette (any consistent
 //! choice of densities keeps the weights summing to one).
 
+use super::super::path::scatter_kind;
 use super::super::vertex::{convert_density, shading_correction, Vertex};
 use super::super::Counters;
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use crate::sensors::Importance;
 use glam::Vec3;
-use plt_geometry::Ray;
+use plt_geometry::{Ray, RayDifferential};
 use plt_materials::TransportMode;
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
@@ -28,10 +29,13 @@ pub(super) struct Walk<'a, const N: usize> {
 
 impl<const N: usize> Walk<'_, N> {
     /// The camera subpath of the camera ray `ray` leaving lens point `lens`, at most
-    /// `max_vertices` long (the camera included).
+    /// `max_vertices` long (the camera included). With `diff`, the camera ray's differentials,
+    /// its surface vertices get the texture footprints `path` gives the same hits.
+    #[allow(clippy::too_many_arguments)]
     pub fn camera_subpath(
         &self,
         ray: Ray,
+        diff: Option<RayDifferential>,
         lens: Vec3,
         max_vertices: usize,
         sampler: &mut PixelSampler,
@@ -47,6 +51,7 @@ impl<const N: usize> Walk<'_, N> {
         if max_vertices > 1 {
             self.random_walk(
                 ray,
+                diff,
                 beta,
                 pdf_dir,
                 max_vertices,
@@ -105,6 +110,7 @@ impl<const N: usize> Walk<'_, N> {
         if max_vertices > 1 {
             self.random_walk(
                 es.ray,
+                None,
                 beta,
                 es.pdf_dir,
                 max_vertices,
@@ -129,11 +135,13 @@ impl<const N: usize> Walk<'_, N> {
     }
 
     /// Extends `path` (holding at least its endpoint) along `ray`, whose direction was sampled
-    /// with solid-angle density `pdf_dir`; `beta` is the throughput entering the first hit.
+    /// with solid-angle density `pdf_dir`; `beta` is the throughput entering the first hit;
+    /// `diff`, the ray's differentials, is followed through the walk as `path` follows it.
     #[allow(clippy::too_many_arguments)]
     fn random_walk(
         &self,
         mut ray: Ray,
+        mut diff: Option<RayDifferential>,
         mut beta: SampledSpectrum<N>,
         pdf_dir: f32,
         max_vertices: usize,
@@ -158,6 +166,8 @@ impl<const N: usize> Walk<'_, N> {
             };
             let prev = *path.last().expect("walks start at an endpoint");
             let mut v = Vertex::surface(scene, &hit, -dir, beta, 0.0);
+            let footprint = diff.as_ref().map(|d| d.footprint(&hit));
+            v.duv = footprint.map(|f| (f.duv_dx, f.duv_dy));
             v.pdf_fwd = convert_density(pdf_fwd_dir, &prev, &v);
             path.push(v);
             if path.len() >= max_vertices {
@@ -195,6 +205,9 @@ impl<const N: usize> Walk<'_, N> {
             path[n - 2].pdf_rev = rev_area;
             pdf_fwd_dir = fwd;
             ray = hit.spawn_ray(wo);
+            if let (Some(d), Some(fp)) = (&diff, &footprint) {
+                diff = Some(fp.spawn(&hit, d, v.wi, wo, scatter_kind(&bs)));
+            }
             scatterings += 1;
             if scatterings >= self.rr_depth {
                 let q = rr_weight.max_component().min(0.95);
