@@ -188,6 +188,7 @@ mod tests {
             dpdv: Vec3::Y * 2.0,
             shape: 0,
             prim: 0,
+            instance: crate::ray::NO_INSTANCE,
         }
     }
 

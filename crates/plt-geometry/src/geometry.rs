@@ -146,11 +146,16 @@ impl Geometry {
         &self.shapes[i]
     }
 
-    /// The vertex colour (linear RGB) of triangle `prim` of mesh `shape` at `p`, interpolated
-    /// barycentrically; black for shapes without colours.
-    pub fn vertex_color(&self, shape: u32, prim: u32, p: Vec3) -> [f32; 3] {
+    /// The vertex colour (linear RGB) of triangle `prim` of mesh `shape` at the world point `p`
+    /// (reached through `instance`, see [`Hit::instance`]), interpolated barycentrically; black
+    /// for shapes without colours.
+    pub fn vertex_color(&self, shape: u32, prim: u32, p: Vec3, instance: u32) -> [f32; 3] {
         let ShapeGeometry::Mesh(m) = &self.shapes[shape as usize] else {
             return [0.0; 3];
+        };
+        let p = match self.instances.get(instance as usize) {
+            Some(inst) => inst.to_local_point(p),
+            None => p,
         };
         let (Some(cs), Some(idx)) = (&m.colors, m.indices.get(prim as usize)) else {
             return [0.0; 3];
@@ -233,7 +238,11 @@ impl Geometry {
             None => self.found_hit(ray, t, found),
             Some(i) => {
                 let inst = &self.instances[i as usize];
-                inst.hit_to_world(self.found_hit(&inst.to_local_ray(ray, ray.t_max), t, found))
+                let local = self.found_hit(&inst.to_local_ray(ray, ray.t_max), t, found);
+                Hit {
+                    instance: i,
+                    ..inst.hit_to_world(local)
+                }
             }
         })
     }
@@ -379,6 +388,7 @@ impl Geometry {
             dpdv,
             shape,
             prim: tri,
+            instance: crate::ray::NO_INSTANCE,
         }
     }
 

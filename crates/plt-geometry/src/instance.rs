@@ -60,6 +60,12 @@ impl Instance {
         }
     }
 
+    /// A world point in group space.
+    #[inline]
+    pub fn to_local_point(&self, p: Vec3) -> Vec3 {
+        self.to_local.transform_point3(p)
+    }
+
     /// World bounds of a group-space box.
     pub fn world_bounds(&self, lo: Vec3, hi: Vec3) -> (Vec3, Vec3) {
         let mut out = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));

@@ -40,7 +40,9 @@ pub use differential::{Footprint, RayDifferential, Scatter};
 pub use geometry::Geometry;
 pub use instance::{Instance, INSTANCING_TYPES};
 pub use mesh::{MeshOptions, RawMesh, TriangleMesh};
-pub use ray::{offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, SHADOW_EPSILON};
+pub use ray::{
+    offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, NO_INSTANCE, SHADOW_EPSILON,
+};
 pub use shape::{load_shape, Cylinder, Disk, ShapeGeometry, Sphere, SHAPE_TYPES};
 
 #[cfg(test)]

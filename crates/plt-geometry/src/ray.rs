@@ -59,7 +59,13 @@ pub struct Hit {
     pub shape: u32,
     /// Triangle index within a mesh; 0 for analytic shapes.
     pub prim: u32,
+    /// The instance the hit came through ([`NO_INSTANCE`] for a shape placed in the world): with
+    /// it, `p` maps back into the group space the shape's data is in.
+    pub instance: u32,
 }
+
+/// [`Hit::instance`] of a shape that is not instanced.
+pub const NO_INSTANCE: u32 = u32::MAX;
 
 impl Hit {
     /// A ray leaving the surface in direction `d`, its origin offset to the side `d` points to.

@@ -195,6 +195,7 @@ impl Cylinder {
             dpdv,
             shape: 0,
             prim: 0,
+            instance: crate::ray::NO_INSTANCE,
         }
     }
 

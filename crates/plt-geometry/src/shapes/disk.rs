@@ -123,6 +123,7 @@ impl Disk {
             dpdv,
             shape: 0,
             prim: 0,
+            instance: crate::ray::NO_INSTANCE,
         }
     }
 

@@ -165,6 +165,7 @@ impl Sphere {
             dpdv,
             shape: 0,
             prim: 0,
+            instance: crate::ray::NO_INSTANCE,
         }
     }
 

@@ -414,7 +414,12 @@ fn ply_vertex_colours_are_read_decoded_and_interpolated() {
     assert_eq!(cs[2], [0.0, 0.0, 1.0]);
     let g = crate::Geometry::build(vec![ShapeGeometry::Mesh(m)]);
     // at the centroid every vertex weighs 1/3
-    let c = g.vertex_color(0, 0, Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0));
+    let c = g.vertex_color(
+        0,
+        0,
+        Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0),
+        crate::NO_INSTANCE,
+    );
     for v in c {
         assert!((v - 1.0 / 3.0).abs() < 1e-5, "{c:?}");
     }
@@ -449,7 +454,7 @@ fn serialized_vertex_colours_are_read_and_interpolated() {
         let m = mesh(d.load("serialized", &name, vec![]).unwrap());
         assert_eq!(m.colors.as_ref().expect("colours read")[2], [0.0, 0.0, 0.5]);
         let g = crate::Geometry::build(vec![ShapeGeometry::Mesh(m)]);
-        let c = g.vertex_color(0, 0, Vec3::new(0.5, 0.25, 0.0));
+        let c = g.vertex_color(0, 0, Vec3::new(0.5, 0.25, 0.0), crate::NO_INSTANCE);
         let expect = [0.25, 0.5, 0.125];
         for (v, e) in c.iter().zip(expect) {
             assert!((v - e).abs() < 1e-5, "{c:?}");

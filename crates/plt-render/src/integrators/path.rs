@@ -163,7 +163,7 @@ pub fn li<const N: usize>(
             ctx = ctx.with_tangents(frame.to_local(hit.dpdu), frame.to_local(hit.dpdv));
         }
         if scene.vertex_colors {
-            ctx = ctx.with_color(geom.vertex_color(hit.shape, hit.prim, hit.p));
+            ctx = ctx.with_color(geom.vertex_color(hit.shape, hit.prim, hit.p, hit.instance));
         }
         let footprint = diff.as_ref().map(|d| d.footprint(&hit));
         if let Some(fp) = &footprint {

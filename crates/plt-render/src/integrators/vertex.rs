@@ -44,6 +44,8 @@ pub struct Vertex<const N: usize> {
     pub shape: u32,
     /// Triangle index within a mesh (for vertex colours).
     pub prim: u32,
+    /// The instance a surface vertex was hit through ([`plt_geometry::NO_INSTANCE`]: none).
+    pub instance: u32,
     /// The emitter of a light vertex, or the area light of an emitting surface.
     pub light: Option<u32>,
     /// A vertex of an infinite light (environment, sun, directional): a direction, not a point.
@@ -79,6 +81,7 @@ impl<const N: usize> Vertex<N> {
             dpdu: Vec3::X,
             dpdv: Vec3::Y,
             prim: 0,
+            instance: plt_geometry::NO_INSTANCE,
             shape: u32::MAX,
             light: None,
             infinite: false,
@@ -140,6 +143,7 @@ impl<const N: usize> Vertex<N> {
         v.dpdv = hit.dpdv;
         v.shape = hit.shape;
         v.prim = hit.prim;
+        v.instance = hit.instance;
         v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
@@ -176,7 +180,12 @@ impl<const N: usize> Vertex<N> {
     ) -> BsdfContext<'w, N> {
         let mut ctx = BsdfContext::new(self.uv, wl).with_mode(mode);
         if scene.vertex_colors {
-            ctx = ctx.with_color(scene.geometry.vertex_color(self.shape, self.prim, self.p));
+            ctx = ctx.with_color(scene.geometry.vertex_color(
+                self.shape,
+                self.prim,
+                self.p,
+                self.instance,
+            ));
         }
         if scene.bsdf_uses_tangents[self.shape as usize] {
             ctx = ctx.with_tangents(
