@@ -273,3 +273,57 @@ fn bad_checkpoints_are_refused_and_nothing_is_overwritten() {
         assert_eq!(std::fs::read(&out).unwrap(), b"previous output");
     }
 }
+
+/// A film's output format survives the command line: `rgba` + `float16` writes R, G, B, A in f16
+/// (A = 1 everywhere inside the closed box) beside the f32 sums, `plt merge` writes the merged
+/// image in the same format with exactly the summed alpha sums, and an `rgba` ldrfilm's PNG gets
+/// an alpha channel.
+#[test]
+fn output_format_is_kept_by_render_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let rgba = SCENE.replace(
+        r#"<rfilter type="gaussian"/>"#,
+        r#"<rfilter type="gaussian"/><string name="pixelFormat" value="rgba"/>"#,
+    );
+    let sc = dir.path().join("rgba.xml");
+    std::fs::write(&sc, &rgba).unwrap();
+    let parts: Vec<PathBuf> = ["1", "2"]
+        .iter()
+        .map(|seed| {
+            let p = dir.path().join(format!("rgba{seed}.exr"));
+            let o = render(&sc, &p, &["--spp", "2", "--seed", seed]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            p
+        })
+        .collect();
+    let merged = dir.path().join("merged.exr");
+    let o = plt(&["merge", s(&parts[0]), s(&parts[1]), "-o", s(&merged)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a = plt_image::read_exr_channels(&parts[0]).unwrap();
+    let b = plt_image::read_exr_channels(&parts[1]).unwrap();
+    let m = plt_image::read_exr_channels(&merged).unwrap();
+    for c in [&a, &m] {
+        let mut half = c.half.clone();
+        half.sort();
+        assert_eq!(half, ["A", "B", "G", "R"]);
+        assert!(c.channel("A").unwrap().iter().all(|v| *v == 1.0));
+    }
+    let sum: Vec<f32> = a
+        .channel("plt.alpha")
+        .unwrap()
+        .iter()
+        .zip(b.channel("plt.alpha").unwrap())
+        .map(|(x, y)| x + y)
+        .collect();
+    assert_eq!(m.channel("plt.alpha").unwrap(), sum.as_slice());
+
+    let ldr = rgba.replace("hdrfilm", "ldrfilm");
+    let lsc = dir.path().join("ldr.xml");
+    std::fs::write(&lsc, ldr).unwrap();
+    let png = dir.path().join("ldr.png");
+    let o = render(&lsc, &png, &["--spp", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = plt_image::read_image(&png).unwrap();
+    assert_eq!(img.channels, 4);
+    assert!(img.data.chunks_exact(4).all(|p| p[3] == 1.0));
+}
