@@ -158,8 +158,8 @@ fn exr_channels_follow_pixel_and_component_format() {
     assert_eq!(c.channel("Y").unwrap(), y.as_slice());
 }
 
-/// Unknown pixel or component formats and mismatched channel names are errors at the film's
-/// line naming what was expected.
+/// Unknown pixel or component formats and mismatched channel names are errors at the
+/// parameter's line (line 9 of the scene: the film's extra parameters) naming what was expected.
 #[test]
 fn bad_formats_are_located_errors() {
     let cases = [
@@ -180,7 +180,7 @@ fn bad_formats_are_located_errors() {
         let xml = half_covered_xml("path", extra);
         let tree = plt_xml::load_str(&xml, Path::new("test.xml"), &Default::default()).unwrap();
         let e = Scene::build(&tree).err().expect("refused").to_string();
-        assert!(e.contains("test.xml:6:") && e.contains(expect), "{e}");
+        assert!(e.contains("test.xml:9:") && e.contains(expect), "{e}");
     }
     let ldr = half_covered_xml("path", "").replace("hdrfilm", "ldrfilm");
     let ldr = ldr.replace(
@@ -190,7 +190,7 @@ fn bad_formats_are_located_errors() {
     let tree = plt_xml::load_str(&ldr, Path::new("test.xml"), &Default::default()).unwrap();
     let e = Scene::build(&tree).err().expect("refused").to_string();
     assert!(
-        e.contains("test.xml:6:") && e.contains("expected one of luminance"),
+        e.contains("test.xml:8:") && e.contains("expected one of luminance"),
         "{e}"
     );
 }

@@ -137,7 +137,19 @@ pub(crate) fn common(
         &component,
         formats,
     )
-    .map_err(|e| Error::at(&obj.location, format!("{}: {e}", p.plugin)))?;
+    .map_err(|e| {
+        // at the parameter the message is about (the film's line when it was not written)
+        let name = if e.starts_with("componentFormat") {
+            "componentFormat"
+        } else {
+            "pixelFormat"
+        };
+        let loc = p
+            .iter()
+            .find(|q| q.name == name)
+            .map_or(&obj.location, |q| &q.location);
+        Error::at(loc, format!("{}: {e}", p.plugin))
+    })?;
     Ok(Film {
         kind,
         width,
