@@ -328,7 +328,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
         .unwrap_or(if splatting { SPLAT_PASS_SPP } else { target })
         .clamp(1, target.max(1));
     let border = filter.radius().ceil() as u32 + 1;
-    let est = crate::memory::estimate(
+    let mut est = crate::memory::estimate(
         crop.width,
         crop.height,
         nl,
@@ -342,6 +342,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
             0
         },
     );
+    est.geometry = scene.geometry.memory_bytes();
     crate::memory::check(
         &est,
         crop.width,
@@ -389,8 +390,9 @@ fn render_with<I: Integrator<N>, const N: usize>(
                     let mut sink = SampleSink::new(&cs.wl, &mut pixel, &mut splats, crop_origin);
                     integrator.sample(scene, &cs, &mut s, &mut scratch, &mut sink, &mut c);
                     c.nonfinite += sink.nonfinite;
+                    let alpha = sink.alpha;
                     c.samples += 1;
-                    if !block_img.splat(filter, film_pos - crop_origin, &pixel) {
+                    if !block_img.splat(filter, film_pos - crop_origin, &pixel, alpha) {
                         c.nonfinite += 1;
                     }
                 }

@@ -44,6 +44,8 @@ pub struct Vertex<const N: usize> {
     pub shape: u32,
     /// Triangle index within a mesh (for vertex colours).
     pub prim: u32,
+    /// The instance a surface vertex was hit through ([`plt_geometry::NO_INSTANCE`]: none).
+    pub instance: u32,
     /// The emitter of a light vertex, or the area light of an emitting surface.
     pub light: Option<u32>,
     /// A vertex of an infinite light (environment, sun, directional): a direction, not a point.
@@ -62,6 +64,9 @@ pub struct Vertex<const N: usize> {
     pub pdf_dir: f32,
     /// Unit direction towards the predecessor on this vertex's own subpath.
     pub wi: Vec3,
+    /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
+    /// camera ray differentials as `path` follows them; `None` elsewhere (level-0 lookups).
+    pub duv: Option<(Vec2, Vec2)>,
 }
 
 impl<const N: usize> Vertex<N> {
@@ -76,6 +81,7 @@ impl<const N: usize> Vertex<N> {
             dpdu: Vec3::X,
             dpdv: Vec3::Y,
             prim: 0,
+            instance: plt_geometry::NO_INSTANCE,
             shape: u32::MAX,
             light: None,
             infinite: false,
@@ -86,6 +92,7 @@ impl<const N: usize> Vertex<N> {
             pdf_rev: 0.0,
             pdf_dir: 0.0,
             wi: Vec3::ZERO,
+            duv: None,
         }
     }
 
@@ -136,6 +143,7 @@ impl<const N: usize> Vertex<N> {
         v.dpdv = hit.dpdv;
         v.shape = hit.shape;
         v.prim = hit.prim;
+        v.instance = hit.instance;
         v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
@@ -172,13 +180,21 @@ impl<const N: usize> Vertex<N> {
     ) -> BsdfContext<'w, N> {
         let mut ctx = BsdfContext::new(self.uv, wl).with_mode(mode);
         if scene.vertex_colors {
-            ctx = ctx.with_color(scene.geometry.vertex_color(self.shape, self.prim, self.p));
+            ctx = ctx.with_color(scene.geometry.vertex_color(
+                self.shape,
+                self.prim,
+                self.p,
+                self.instance,
+            ));
         }
         if scene.bsdf_uses_tangents[self.shape as usize] {
             ctx = ctx.with_tangents(
                 self.frame.to_local(self.dpdu),
                 self.frame.to_local(self.dpdv),
             );
+        }
+        if let Some((dx, dy)) = self.duv {
+            ctx = ctx.with_footprint(dx, dy);
         }
         ctx
     }

@@ -29,7 +29,7 @@ mod connect;
 mod mis;
 mod subpath;
 
-use super::vertex::Vertex;
+use super::vertex::{Vertex, VertexKind};
 use super::{BdptSettings, CameraSample, Counters, Integrator, SampleSink};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
@@ -136,14 +136,23 @@ impl<const N: usize> Integrator<N> for Bdpt {
             rr_depth: self.settings.rr_depth,
         };
         let Scratch { camera, light } = scratch;
+        // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
+        // textures over the same footprints.
+        let diff = scene
+            .texture_footprints
+            .then(|| scene.camera.differential(cs.film, cs.lens, cs.diff_scale));
         walk.camera_subpath(
             cs.ray,
+            diff,
             cs.lens,
             self.camera_vertices,
             sampler,
             camera,
             counters,
         );
+        if camera.get(1).is_some_and(|v| v.kind == VertexKind::Surface) {
+            sink.set_hit();
+        }
         walk.light_subpath(self.light_vertices, sampler, light, counters);
         let max_depth = self.settings.max_depth;
         for t in 1..=camera.len() {
