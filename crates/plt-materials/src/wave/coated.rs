@@ -72,12 +72,12 @@ pub struct Coated {
 
 impl Coated {
     /// The base's part of f for light between `wi` and `wo` (both above), the coat's transmittances
-    /// for `beams`' coherence (None: maximally incoherent light, the envelope's).
+    /// for `beams`' coherence and the light's ŝ⊥ (None: maximally incoherent light, the envelope's).
     fn base_term<const N: usize>(
         &self,
         wi: Vec3,
         wo: Vec3,
-        beams: Option<&[Beam; N]>,
+        beams: Option<(&[Beam; N], glam::DVec2)>,
         ctx: &BsdfContext<N>,
     ) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
@@ -206,7 +206,12 @@ impl Coated {
         self.coat.scatter_beams(&mut coat, s, r, false, ctx);
         acc.add(beams, &coat, 1.0);
         // The base under this light's coherence: the coat's transmittances for these beams.
-        let f = self.base_term(r.as_vec3(), s.as_vec3(), Some(&incident), &ctx.bsdf());
+        let f = self.base_term(
+            r.as_vec3(),
+            s.as_vec3(),
+            Some((&incident, s.truncate())),
+            &ctx.bsdf(),
+        );
         let mut base = incident;
         scatter_unpolarised(&mut base, &f, s, r);
         acc.add(beams, &base, 1.0);

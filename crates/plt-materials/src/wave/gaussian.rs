@@ -573,12 +573,12 @@ impl GaussianInterface {
                 &b.frame,
                 &Frame::IDENTITY,
             );
-            // ρ_R of the reflection lobes of this coherence (isotropic equivalents, std = |S|^¼/k).
+            // ρ_R of the reflection lobes of this coherence (isotropic equivalents).
             let k_in = o.k0 * o.n_s;
-            let parts = self.surface.weighted().map(|(w, g)| {
-                let sm = g.s_matrix(&xi);
-                (w, sm.determinant().max(0.0).sqrt().sqrt() / k_in)
-            });
+            let parts = self
+                .surface
+                .weighted()
+                .map(|(w, g)| (w, equivalent_std(g.s_matrix(&xi), s.truncate(), k_in)));
             let m = s.truncate().length();
             let rho = self
                 .rho_table(above)
@@ -623,11 +623,11 @@ impl GaussianInterface {
 
     /// What a coat passes to its base, per wavelength: (T(ϑi), T(ϑo), ∫T cos dω/π), T = 1 − the
     /// hemispherical reflectance from above. The lobe widths are the envelope's (`beams` = None:
-    /// maximally incoherent light) or each beam's (|S|^¼/k of its ½ component, beams in the local
-    /// frame; the same width at every angle).
+    /// maximally incoherent light) or each beam's (its ½ component's, beams in the local frame, with
+    /// ŝ⊥ of the light; the same width at every angle).
     pub fn coat_transmittance<const N: usize>(
         &self,
-        beams: Option<&[Beam; N]>,
+        beams: Option<(&[Beam; N], DVec2)>,
         cos_i: f64,
         cos_o: f64,
         wl: &SampledWavelengths<N>,
@@ -638,16 +638,17 @@ impl GaussianInterface {
             let k_in = o.k0 * o.n_s;
             let mut parts = [(0.0, 0.0); plt_beam::rough_surface::MAX_COMPONENTS];
             let mut n = 0;
-            let xi = beams.map(|b| {
-                xi_inverse_in_matter(
+            let xi = beams.map(|(b, s_perp)| {
+                let xi = xi_inverse_in_matter(
                     &b[i].shape_matrix_inverse(Component::Half),
                     &b[i].frame,
                     &Frame::IDENTITY,
-                )
+                );
+                (xi, s_perp)
             });
             for (w, g) in self.surface.weighted().take(parts.len()) {
                 let std = match &xi {
-                    Some(xi) => g.s_matrix(xi).determinant().max(0.0).sqrt().sqrt() / k_in,
+                    Some((xi, s_perp)) => equivalent_std(g.s_matrix(xi), *s_perp, k_in),
                     None => g.envelope_w(self.sigma2_min_m2).sqrt() / k_in,
                 };
                 parts[n] = (w, std);
@@ -676,6 +677,21 @@ impl GaussianInterface {
             (Interface::Dielectric { .. }, true, true) => "k-correlation dielectric",
             (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
         }
+    }
+}
+
+/// The isotropic lobe width (in r̂⊥) standing in for the lobe of covariance `sm` (in h⊥) where only
+/// an isotropic ρ_R is tabulated: its standard deviation along the plane of incidence (the direction
+/// of ŝ⊥), across which the Fresnel factor and the disk's rim vary fastest; |S|^¼/k at normal
+/// incidence. (The geometric mean over-weights the wide axis: with it, R + T of the projected,
+/// cos²ϑ-anisotropic coherence of oblique light was off by 3 % at 75°.)
+fn equivalent_std(sm: glam::DMat2, s_perp: DVec2, k: f64) -> f64 {
+    let m = s_perp.length();
+    if m > 1e-9 {
+        let e = s_perp / m;
+        e.dot(sm * e).max(0.0).sqrt() / k
+    } else {
+        sm.determinant().max(0.0).sqrt().sqrt() / k
     }
 }
 

@@ -59,6 +59,8 @@ mod tests;
 #[cfg(test)]
 mod tests_coated;
 #[cfg(test)]
+mod tests_full_energy;
+#[cfg(test)]
 mod tests_kcorrelation;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};

@@ -1,0 +1,80 @@
+//! Energy of the **full evaluation** of rough dielectrics (Gaussian and K-correlation) for a real
+//! incident beam, whose coherence on the surface is anisotropic at oblique incidence (the transverse
+//! coherence projected onto the surface, cos² ϑ narrower across the plane of incidence): direct and
+//! scattered reflection plus transmission sum to 1 within 1 %, from either side, up to 75°.
+
+use super::tests::{beam, one_wl, toward, up, wave};
+use super::*;
+use glam::{DVec2, DVec3};
+use plt_beam::disk::gauss_legendre;
+use plt_beam::fresnel_real::dielectric_reflectance;
+use std::f64::consts::TAU;
+
+/// ∫ f d²r⊥ over the disk, 64 Gauss–Legendre radii × 128 angles (lobes here are ≥ 0.1 wide).
+fn disk(f: impl Fn(DVec2) -> f64) -> f64 {
+    gauss_legendre(0.0, 1.0, 64, |rad| {
+        let ring: f64 = (0..128)
+            .map(|a| {
+                let (sn, cs) = (TAU * (a as f64 + 0.5) / 128.0).sin_cos();
+                f(DVec2::new(cs, sn) * rad)
+            })
+            .sum();
+        ring * rad * TAU / 128.0
+    })
+}
+
+fn s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f64 {
+    let wl = one_wl(lambda);
+    let ctx = WaveContext::new(Vec2::ZERO, &wl);
+    let mut beams = [beam(lambda, s)];
+    b.scatter_beams(&mut beams, s, r, delta, &ctx);
+    assert!(beams[0].is_valid(), "{beams:?}");
+    beams[0].radiance()
+}
+
+#[test]
+fn full_evaluation_of_rough_dielectrics_conserves_energy() {
+    let rough = "<float name=\"q\" value=\"0.2\"/><float name=\"sigma2\" value=\"1\"/>";
+    let fractal = "<float name=\"q\" value=\"0.2\"/><string name=\"psd\" value=\"kcorrelation\"/>\
+                   <float name=\"B\" value=\"1\"/><float name=\"C\" value=\"2\"/>";
+    for surface in [rough, fractal] {
+        let b = wave(&format!(
+            "<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/>{surface}</bsdf>"
+        ));
+        for lambda in [400.0f32, 700.0] {
+            for (deg, n_s, n_t) in [
+                (0.0, 1.0, 1.5),
+                (45.0, 1.0, 1.5),
+                (75.0, 1.0, 1.5),
+                (30.0, 1.5, 1.0),
+            ] {
+                let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
+                let sgn = s.z.signum();
+                let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
+                let mirror = DVec3::new(-s.x, -s.y, s.z);
+                let direct_r = s0(&b, lambda, s, mirror, true) * s.z.abs();
+                let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
+                let direct_t = if f < 1.0 {
+                    s0(&b, lambda, s, refr, true) * refr.z.abs() * (n_s / n_t).powi(2)
+                } else {
+                    0.0
+                };
+                let side = |p: DVec2, below: bool| {
+                    let mut r = up(p);
+                    if below == (sgn > 0.0) {
+                        r.z = -r.z;
+                    }
+                    s0(&b, lambda, s, r, false)
+                };
+                let refl = disk(|p| side(p, false));
+                let tran = disk(|p| side(p, true));
+                let total = direct_r + direct_t + refl + tran;
+                assert!(
+                    (total - 1.0).abs() < 0.01,
+                    "{} {lambda} nm {deg}° from n={n_s}: R {direct_r}+{refl} T {direct_t}+{tran} = {total}",
+                    b.model_name()
+                );
+            }
+        }
+    }
+}
