@@ -24,4 +24,7 @@
     <bsdf type="roughplastic"/>
     <bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.4"/><rgb name="diffuseReflectance" value="0.8, 0.2, 0.1"/></bsdf>
     <bsdf type="plastic"><float name="intIOR" value="1.6"/></bsdf>
+    <bsdf type="coating"><float name="intIOR" value="1.7"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
+    <bsdf type="ward"/>
+    <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
 </scene>

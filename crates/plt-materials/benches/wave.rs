@@ -39,6 +39,9 @@ const MATERIALS: &[(&str, &str)] = &[
         "roughconductor (mapped)",
         r#"<bsdf type="roughconductor"/>"#,
     ),
+    ("roughplastic (coated)", r#"<bsdf type="roughplastic"/>"#),
+    ("plastic (coated)", r#"<bsdf type="plastic"/>"#),
+    ("phong (incoherent)", r#"<bsdf type="phong"/>"#),
 ];
 
 fn build(xml: &str) -> WaveBsdf {
@@ -93,7 +96,7 @@ fn wave(c: &mut Criterion) {
         g.bench_function("envelope eval (4 λ)", |b| {
             b.iter(|| m.eval(black_box(wi), black_box(wo), &ctx))
         });
-        let delta = matches!(name, &"smooth dielectric" | &"polarizer");
+        let delta = matches!(name, &"smooth dielectric" | &"polarizer" | &"plastic (coated)");
         let rr = if *name == "polarizer" {
             -s
         } else if delta {
