@@ -96,7 +96,10 @@ fn wave(c: &mut Criterion) {
         g.bench_function("envelope eval (4 λ)", |b| {
             b.iter(|| m.eval(black_box(wi), black_box(wo), &ctx))
         });
-        let delta = matches!(name, &"smooth dielectric" | &"polarizer" | &"plastic (coated)");
+        let delta = matches!(
+            name,
+            &"smooth dielectric" | &"polarizer" | &"plastic (coated)"
+        );
         let rr = if *name == "polarizer" {
             -s
         } else if delta {
