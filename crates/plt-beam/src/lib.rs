@@ -21,6 +21,7 @@
 //!   the maximally-incoherent envelope (Eq. 31), grating efficiencies;
 //! - [`sampling`]: the envelope truncated to the propagating disk and its pdf in solid angle;
 //! - [`disk`]: Gaussian masses over the propagating disk, Gauss–Legendre quadrature;
+//! - [`thin_film`]: a film on a substrate, all internal reflections, partially coherent (Airy at γ = 1);
 //! - [`special`]: thin wrappers over crate special functions (libm erf/erfc, puruspe erf⁻¹, J_n).
 //!
 //! Hot-path functions allocate nothing. No function panics on finite input; non-finite results are
@@ -43,6 +44,7 @@ pub mod sampling;
 pub mod shape_matrix;
 pub mod special;
 pub mod stokes;
+pub mod thin_film;
 
 pub use beam::{Beam, Component};
 pub use diffraction::{GaussianSurface, LobeGeometry};
