@@ -169,6 +169,9 @@
     <!--  -->
     <bsdf type="phong"><float name="exponent" value="1"/></bsdf>
 
+    <!-- thinfilm: Airy reflectance of a film on a conductor -->
+    <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
+
     <!-- ward: the three variants, anisotropic -->
     <bsdf type="ward"/>
 

@@ -26,5 +26,6 @@
     <bsdf type="plastic"><float name="intIOR" value="1.6"/></bsdf>
     <bsdf type="coating"><float name="intIOR" value="1.7"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
     <bsdf type="ward"/>
+    <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
     <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
 </scene>

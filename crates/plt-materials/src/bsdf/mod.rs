@@ -60,6 +60,7 @@ pub mod roughdiffuse;
 pub mod roughplastic;
 pub mod sheet;
 pub mod thindielectric;
+pub mod thinfilm;
 pub mod twosided;
 pub mod ward;
 
@@ -361,6 +362,7 @@ bsdf_plugins! {
     BumpMap(bumpmap::BumpMap) = "bumpmap" => bumpmap::build;
     NormalMap(normalmap::NormalMap) = "normalmap" => normalmap::build;
     Sheet(sheet::Sheet) = "polarizer" | "retarder" => sheet::build;
+    ThinFilm(thinfilm::ThinFilm) = "thinfilm" => thinfilm::build;
 }
 
 impl Bsdf {
@@ -388,7 +390,8 @@ impl Bsdf {
             | Bsdf::RoughPlastic(_)
             | Bsdf::Phong(_)
             | Bsdf::Ward(_)
-            | Bsdf::Sheet(_) => false,
+            | Bsdf::Sheet(_)
+            | Bsdf::ThinFilm(_) => false,
         }
     }
 

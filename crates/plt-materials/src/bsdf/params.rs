@@ -268,5 +268,7 @@ pub fn read_wave_roughness(obj: &Object) -> Result<()> {
     obj.props.float("q", 0.0)?;
     obj.props.float("sigma2", 1.0)?;
     obj.props.string("psd", "gaussian")?;
+    obj.props.float("B", 1.0)?;
+    obj.props.float("C", 2.0)?;
     Ok(())
 }

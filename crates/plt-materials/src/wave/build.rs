@@ -6,6 +6,7 @@
 //! | `conductor`, `dielectric` | rough surface with `q` and `psd`: Gaussian (`sigma2`) or K-correlation (`B`, `C`); smooth for q = 0 |
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
+//! | `thinfilm` | a film on a conductor, all internal reflections weighted by the light's coherence |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
@@ -255,6 +256,11 @@ pub fn build_wave_bsdf(
                 "{} (microfacet α = {alpha:.4})",
                 describe_gaussian(&b)
             ));
+            b
+        }
+        Bsdf::ThinFilm(f) => {
+            let b = WaveBsdf::ThinFilm(Box::new(super::thinfilm::WaveThinFilm { film: f }));
+            line(b.model_name().into());
             b
         }
         Bsdf::Null(_) => {

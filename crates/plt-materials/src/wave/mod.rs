@@ -52,6 +52,7 @@ pub mod gaussian;
 pub mod incoherent;
 pub mod sheet;
 pub mod state;
+pub mod thinfilm;
 pub mod wrappers;
 
 #[cfg(test)]
@@ -62,6 +63,8 @@ mod tests_coated;
 mod tests_full_energy;
 #[cfg(test)]
 mod tests_kcorrelation;
+#[cfg(test)]
+mod tests_thinfilm;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Radiometric, WaveVertex};
@@ -104,6 +107,8 @@ pub enum WaveBsdf {
     Incoherent(incoherent::Incoherent),
     /// `plastic`, `roughplastic`: a dielectric coat over an ideal depolariser.
     Coated(Box<coated::Coated>),
+    /// `thinfilm`: a film on a conductor, all internal reflections with the light's coherence.
+    ThinFilm(Box<thinfilm::WaveThinFilm>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),
 }
@@ -122,6 +127,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => SampledSpectrum::zero(),
             WaveBsdf::Incoherent(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::ThinFilm(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
         }
     }
@@ -147,6 +153,7 @@ impl WaveBsdf {
             ),
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::ThinFilm(b) => b.sample(wi, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
     }
@@ -159,6 +166,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::ThinFilm(b) => b.pdf(wi, wo),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
     }
@@ -173,6 +181,7 @@ impl WaveBsdf {
             }
             WaveBsdf::Incoherent(b) => b.bsdf.flags(),
             WaveBsdf::Coated(b) => b.flags(),
+            WaveBsdf::ThinFilm(b) => b.flags(),
             WaveBsdf::Wrapper(b) => b.flags(),
         }
     }
@@ -200,6 +209,7 @@ impl WaveBsdf {
             WaveBsdf::Null => pass_through_scalar(to_light, to_sensor, delta),
             WaveBsdf::Incoherent(b) => b.eval_forward(to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+            WaveBsdf::ThinFilm(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
         }
     }
@@ -228,6 +238,7 @@ impl WaveBsdf {
             }
             WaveBsdf::Incoherent(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::ThinFilm(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
         }
     }
@@ -241,6 +252,7 @@ impl WaveBsdf {
             WaveBsdf::Null => "null",
             WaveBsdf::Incoherent(_) => "incoherent classical lobe",
             WaveBsdf::Coated(b) => b.model_name(),
+            WaveBsdf::ThinFilm(b) => b.model_name(),
             WaveBsdf::Wrapper(b) => b.model_name(),
         }
     }

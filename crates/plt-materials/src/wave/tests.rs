@@ -463,6 +463,8 @@ fn no_nan_or_inf_at_the_extremes() {
         wave("<bsdf type=\"mixturebsdf\"><string name=\"weights\" value=\"0.4, 0.6\"/><bsdf type=\"diffuse\"/><bsdf type=\"conductor\"><float name=\"q\" value=\"0.02\"/></bsdf></bsdf>"),
         wave("<bsdf type=\"phong\"/>"),
         wave("<bsdf type=\"plastic\"/>"),
+        wave("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"1e6\"/><bsdf type=\"conductor\"><spectrum name=\"k\" value=\"1e9\"/></bsdf></bsdf>"),
+        wave("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"0\"/><bsdf type=\"conductor\"/></bsdf>"),
         wave("<bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0.001\"/></bsdf>"),
         wave("<bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"1\"/></bsdf>"),
         sheet("polarizer", 30.0),
