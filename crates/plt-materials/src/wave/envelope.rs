@@ -123,8 +123,14 @@ pub fn mixture_reflectance(
     m: f64,
     parts: impl Iterator<Item = (f64, f64)>,
 ) -> f64 {
+    let mut parts = parts.peekable();
+    let first = parts.next();
+    if parts.peek().is_none() {
+        // One lobe: its own disk mass cancels (and is costly for narrow lobes near the rim).
+        return first.map_or(table.lookup(cos, 1e-3), |(_, s)| table.lookup(cos, s));
+    }
     let (mut num, mut den) = (0.0, 0.0);
-    for (w, s) in parts {
+    for (w, s) in first.into_iter().chain(parts) {
         let wm = w * isotropic_disk_mass(m, s);
         num += wm * table.lookup(cos, s);
         den += wm;
