@@ -152,6 +152,48 @@ fn gaussian_conductor_reflectance_equals_the_oracle_over_six_decades_of_sigma() 
     }
 }
 
+/// Direct + scattered reflection + transmission of a dielectric for light from ŝ at `deg` on the side
+/// of index `n_s` (`n_t` beyond), where `value(ŝ, r̂, delta)` is the scattered flux per unit projected
+/// solid angle (`eval_scalar` or a beam's S0) and `disk` integrates over r̂⊥. The delta transmission's
+/// radiance factor (n_t/n_s)² is removed to count flux.
+pub(super) fn dielectric_total(
+    deg: f64,
+    n_s: f64,
+    n_t: f64,
+    value: impl Fn(DVec3, DVec3, bool) -> f64,
+    disk: impl Fn(&dyn Fn(DVec2) -> f64) -> f64,
+) -> f64 {
+    let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
+    let sgn = s.z.signum();
+    let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
+    let direct_r = value(s, DVec3::new(-s.x, -s.y, s.z), true) * s.z.abs();
+    let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
+    let direct_t = if f < 1.0 {
+        value(s, refr, true) * refr.z.abs() * (n_s / n_t).powi(2)
+    } else {
+        0.0
+    };
+    let side = |p: DVec2, below: bool| {
+        let mut r = up(p);
+        if below == (sgn > 0.0) {
+            r.z = -r.z;
+        }
+        value(s, r, false)
+    };
+    let refl = disk(&|p| side(p, false));
+    let tran = disk(&|p| side(p, true));
+    direct_r + direct_t + refl + tran
+}
+
+/// The envelope's value (`eval_scalar`) as [`dielectric_total`] takes it.
+pub(super) fn envelope_value(b: &WaveBsdf, lambda: f32) -> impl Fn(DVec3, DVec3, bool) -> f64 + '_ {
+    move |s, r, delta| {
+        let wl = one_wl(lambda);
+        let ctx = WaveContext::new(Vec2::ZERO, &wl);
+        b.eval_scalar(s.as_vec3(), r.as_vec3(), delta, &ctx)[0] as f64
+    }
+}
+
 #[test]
 fn gaussian_dielectric_conserves_energy() {
     for (q, sigma2) in [(0.05, 1e-4), (0.05, 0.01), (0.2, 1.0), (0.02, 100.0)] {
@@ -160,8 +202,6 @@ fn gaussian_dielectric_conserves_energy() {
              <float name=\"q\" value=\"{q}\"/><float name=\"sigma2\" value=\"{sigma2}\"/></bsdf>"
         ));
         for lambda in [360.0f32, 550.0, 830.0] {
-            let wl = one_wl(lambda);
-            let ctx = WaveContext::new(Vec2::ZERO, &wl);
             // Light from outside and from inside (total internal reflection beyond 41.8°).
             for (deg, n_s, n_t) in [
                 (0.0, 1.0, 1.5),
@@ -170,35 +210,12 @@ fn gaussian_dielectric_conserves_energy() {
                 (30.0, 1.5, 1.0),
                 (60.0, 1.5, 1.0),
             ] {
-                let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
-                let sgn = s.z.signum();
-                let sf = s.as_vec3();
-                // Envelope, scalar forward value (flux: the delta transmission's (ηt/ηs)² removed).
-                let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
-                let direct_r = b.eval_scalar(sf, Vec3::new(-sf.x, -sf.y, sf.z), true, &ctx)[0]
-                    as f64
-                    * s.z.abs();
-                let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
-                let direct_t = if f < 1.0 {
-                    b.eval_scalar(sf, refr.as_vec3(), true, &ctx)[0] as f64
-                        * refr.z.abs()
-                        * (n_s / n_t).powi(2)
-                } else {
-                    0.0
-                };
-                let side = |p: DVec2, below: bool| {
-                    let mut r = up(p);
-                    if below == (sgn > 0.0) {
-                        r.z = -r.z;
-                    }
-                    b.eval_scalar(sf, r.as_vec3(), false, &ctx)[0] as f64
-                };
-                let refl = disk_integral(DVec2::ZERO, 1.0, |p| side(p, false));
-                let tran = disk_integral(DVec2::ZERO, 1.0, |p| side(p, true));
-                let total = direct_r + direct_t + refl + tran;
+                let total = dielectric_total(deg, n_s, n_t, envelope_value(&b, lambda), |f| {
+                    disk_integral(DVec2::ZERO, 1.0, f)
+                });
                 assert!(
                     (total - 1.0).abs() < 0.01,
-                    "q {q} σ² {sigma2} {lambda} nm {deg}° from n={n_s}: R {direct_r}+{refl} T {direct_t}+{tran} = {total}"
+                    "q {q} σ² {sigma2} {lambda} nm {deg}° from n={n_s}: {total}"
                 );
             }
         }

@@ -3,11 +3,10 @@
 //! coherence projected onto the surface, cos² ϑ narrower across the plane of incidence): direct and
 //! scattered reflection plus transmission sum to 1 within 1 %, from either side, up to 75°.
 
-use super::tests::{beam, one_wl, toward, up, wave};
+use super::tests::{beam, dielectric_total, one_wl, wave};
 use super::*;
 use glam::{DVec2, DVec3};
 use plt_beam::disk::gauss_legendre;
-use plt_beam::fresnel_real::dielectric_reflectance;
 use std::f64::consts::TAU;
 
 /// ∫ f d²r⊥ over the disk, 64 Gauss–Legendre radii × 128 angles (lobes here are ≥ 0.1 wide).
@@ -48,30 +47,11 @@ fn full_evaluation_of_rough_dielectrics_conserves_energy() {
                 (75.0, 1.0, 1.5),
                 (30.0, 1.5, 1.0),
             ] {
-                let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
-                let sgn = s.z.signum();
-                let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
-                let mirror = DVec3::new(-s.x, -s.y, s.z);
-                let direct_r = s0(&b, lambda, s, mirror, true) * s.z.abs();
-                let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
-                let direct_t = if f < 1.0 {
-                    s0(&b, lambda, s, refr, true) * refr.z.abs() * (n_s / n_t).powi(2)
-                } else {
-                    0.0
-                };
-                let side = |p: DVec2, below: bool| {
-                    let mut r = up(p);
-                    if below == (sgn > 0.0) {
-                        r.z = -r.z;
-                    }
-                    s0(&b, lambda, s, r, false)
-                };
-                let refl = disk(|p| side(p, false));
-                let tran = disk(|p| side(p, true));
-                let total = direct_r + direct_t + refl + tran;
+                let value = |s: DVec3, r: DVec3, delta: bool| s0(&b, lambda, s, r, delta);
+                let total = dielectric_total(deg, n_s, n_t, value, |f| disk(f));
                 assert!(
                     (total - 1.0).abs() < 0.01,
-                    "{} {lambda} nm {deg}° from n={n_s}: R {direct_r}+{refl} T {direct_t}+{tran} = {total}",
+                    "{} {lambda} nm {deg}° from n={n_s}: {total}",
                     b.model_name()
                 );
             }

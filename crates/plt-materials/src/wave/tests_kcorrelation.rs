@@ -2,10 +2,12 @@
 //! from the closed-form ABC PSD and the beam's coherence, not from the mixture under test), energy
 //! conservation of the dielectric, the `plt check` line and located parameter errors.
 
-use super::tests::{one_wl, oracle_reflectance, toward, up, wave};
+use super::tests::{
+    dielectric_total, envelope_value, one_wl, oracle_reflectance, toward, up, wave,
+};
 use super::*;
 use glam::{DVec2, DVec3};
-use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
+use plt_beam::fresnel_real::conductor_reflectance;
 use plt_beam::{Beam, Frame};
 use std::f64::consts::TAU;
 
@@ -107,39 +109,14 @@ fn k_correlation_dielectric_conserves_energy() {
              <float name=\"B\" value=\"{b_um}\"/><float name=\"C\" value=\"{c}\"/></bsdf>"
         ));
         for lambda in [360.0f32, 830.0] {
-            let wl = one_wl(lambda);
-            let ctx = WaveContext::new(Vec2::ZERO, &wl);
             for (deg, n_s, n_t) in [
                 (0.0, 1.0, 1.5),
                 (60.0, 1.0, 1.5),
                 (30.0, 1.5, 1.0),
                 (60.0, 1.5, 1.0),
             ] {
-                let s = if n_s > 1.0 { -toward(deg) } else { toward(deg) };
-                let sgn = s.z.signum();
-                let sf = s.as_vec3();
-                let (f, ct) = dielectric_reflectance(s.z.abs(), n_t / n_s);
-                let direct_r = b.eval_scalar(sf, Vec3::new(-sf.x, -sf.y, sf.z), true, &ctx)[0]
-                    as f64
-                    * s.z.abs();
-                let refr = DVec3::new(-s.x * n_s / n_t, -s.y * n_s / n_t, -sgn * ct.abs());
-                let direct_t = if f < 1.0 {
-                    b.eval_scalar(sf, refr.as_vec3(), true, &ctx)[0] as f64
-                        * refr.z.abs()
-                        * (n_s / n_t).powi(2)
-                } else {
-                    0.0
-                };
-                let side = |p: DVec2, below: bool| {
-                    let mut r = up(p);
-                    if below == (sgn > 0.0) {
-                        r.z = -r.z;
-                    }
-                    b.eval_scalar(sf, r.as_vec3(), false, &ctx)[0] as f64
-                };
-                let refl = disk_quad(|p| side(p, false));
-                let tran = disk_quad(|p| side(p, true));
-                let total = direct_r + direct_t + refl + tran;
+                let total =
+                    dielectric_total(deg, n_s, n_t, envelope_value(&b, lambda), |f| disk_quad(f));
                 assert!(
                     (total - 1.0).abs() < 0.01,
                     "q {q} B {b_um} C {c} {lambda} nm {deg}° from n={n_s}: {total}"
