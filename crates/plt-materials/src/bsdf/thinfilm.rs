@@ -59,19 +59,22 @@ impl ThinFilm {
         }
     }
 
-    /// The coherent Airy reflectance (s/p averaged) at `cos_i`, per wavelength.
-    pub fn airy<const N: usize>(
+    /// The reflectance (s/p averaged) at `cos_i`, per wavelength, for coherence widths `sigma_m`
+    /// (transverse and longitudinal): `f64::INFINITY` is the coherent Airy reflectance, 0 the
+    /// incoherent multiple-reflection sum.
+    pub fn reflectance<const N: usize>(
         &self,
         cos_i: f32,
         uv: Vec2,
         wl: &SampledWavelengths<N>,
+        sigma_m: f64,
     ) -> SampledSpectrum<N> {
         let mut r = SampledSpectrum::zero();
         for i in 0..N {
             let lambda = wl.lambda(i) as f64 * 1e-9;
             let (rs, rp) = self
                 .film(uv, wl, i)
-                .reflection(cos_i as f64, lambda, f64::INFINITY, f64::INFINITY)
+                .reflection(cos_i as f64, lambda, sigma_m, sigma_m)
                 .reflectance();
             r[i] = (0.5 * (rs + rp)) as f32;
         }
@@ -94,7 +97,8 @@ impl BsdfModel for ThinFilm {
         if wi.z <= 0.0 {
             return None;
         }
-        let r = self.airy(wi.z, ctx.uv, ctx.wl) * self.specular_reflectance.lookup(ctx);
+        let r = self.reflectance(wi.z, ctx.uv, ctx.wl, f64::INFINITY)
+            * self.specular_reflectance.lookup(ctx);
         BsdfSample::delta(mirror(wi), r, 1.0, self.flags(), 1.0)
     }
 

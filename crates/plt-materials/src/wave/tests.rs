@@ -65,6 +65,20 @@ pub(super) fn disk_integral(centre: DVec2, radius: f64, f: impl Fn(DVec2) -> f64
     })
 }
 
+/// ∫ f d²r⊥ over the unit disk on a coarse polar grid (`radii` Gauss–Legendre radii × `angles`
+/// midpoint angles about the origin): for lobes smooth on the scale of the grid.
+pub(super) fn disk_quad(radii: usize, angles: usize, f: impl Fn(DVec2) -> f64) -> f64 {
+    gauss_legendre(0.0, 1.0, radii, |rad| {
+        let ring: f64 = (0..angles)
+            .map(|a| {
+                let (sn, cs) = (TAU * (a as f64 + 0.5) / angles as f64).sin_cos();
+                f(DVec2::new(cs, sn) * rad)
+            })
+            .sum();
+        ring * rad * TAU / angles as f64
+    })
+}
+
 pub(super) fn up(p: DVec2) -> DVec3 {
     DVec3::new(p.x, p.y, (1.0 - p.length_squared()).max(0.0).sqrt())
 }

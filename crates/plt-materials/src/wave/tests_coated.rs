@@ -8,7 +8,6 @@ use super::tests::{
 };
 use super::*;
 use glam::{DVec2, DVec3};
-use plt_beam::disk::gauss_legendre;
 use plt_beam::fresnel_real::dielectric_reflectance;
 use std::f64::consts::TAU;
 
@@ -19,17 +18,9 @@ fn rough_plastic(alpha: f64, rho: f64) -> WaveBsdf {
     ))
 }
 
-/// ∫ f d²r⊥ over the disk (48 Gauss–Legendre radii × 96 angles): smooth integrands only.
+/// The coarse disk quadrature (48 radii × 96 angles): smooth integrands only.
 fn disk(f: impl Fn(DVec2) -> f64) -> f64 {
-    gauss_legendre(0.0, 1.0, 48, |rad| {
-        let ring: f64 = (0..96)
-            .map(|a| {
-                let (sn, cs) = (TAU * (a as f64 + 0.5) / 96.0).sin_cos();
-                f(DVec2::new(cs, sn) * rad)
-            })
-            .sum();
-        ring * rad * TAU / 96.0
-    })
+    super::tests::disk_quad(48, 96, f)
 }
 
 #[test]

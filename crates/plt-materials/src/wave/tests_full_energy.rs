@@ -6,20 +6,10 @@
 use super::tests::{beam, dielectric_total, one_wl, wave};
 use super::*;
 use glam::{DVec2, DVec3};
-use plt_beam::disk::gauss_legendre;
-use std::f64::consts::TAU;
 
-/// ∫ f d²r⊥ over the disk, 64 Gauss–Legendre radii × 128 angles (lobes here are ≥ 0.1 wide).
+/// The coarse disk quadrature (64 radii × 128 angles): the lobes here are ≥ 0.1 wide.
 fn disk(f: impl Fn(DVec2) -> f64) -> f64 {
-    gauss_legendre(0.0, 1.0, 64, |rad| {
-        let ring: f64 = (0..128)
-            .map(|a| {
-                let (sn, cs) = (TAU * (a as f64 + 0.5) / 128.0).sin_cos();
-                f(DVec2::new(cs, sn) * rad)
-            })
-            .sum();
-        ring * rad * TAU / 128.0
-    })
+    super::tests::disk_quad(64, 128, f)
 }
 
 fn s0(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3, delta: bool) -> f64 {

@@ -36,19 +36,10 @@ fn s0(b: &WaveBsdf, beam: Beam, s: DVec3, r: DVec3, delta: bool) -> f64 {
     beams[0].radiance()
 }
 
-/// ∫ f d²r⊥ over the unit disk on a coarse polar grid (48 Gauss–Legendre radii × 64 angles): the lobes
-/// of these tests are smooth on the scale of the disk (widths ≥ 0.4), where it is accurate to < 1e−4.
+/// The coarse disk quadrature (48 radii × 64 angles): the lobes of these tests are smooth on the
+/// scale of the disk (widths ≥ 0.4), where it is accurate to < 1e−4.
 fn disk_quad(f: impl Fn(DVec2) -> f64) -> f64 {
-    const ANGLES: usize = 64;
-    plt_beam::disk::gauss_legendre(0.0, 1.0, 48, |rad| {
-        let ring: f64 = (0..ANGLES)
-            .map(|a| {
-                let (sn, cs) = (TAU * (a as f64 + 0.5) / ANGLES as f64).sin_cos();
-                f(DVec2::new(cs, sn) * rad)
-            })
-            .sum();
-        ring * rad * TAU / ANGLES as f64
-    })
+    super::tests::disk_quad(48, 64, f)
 }
 
 /// Direct + scattered hemispherical reflectance of the model for a beam that has travelled `r_m`.

@@ -24,17 +24,7 @@ pub struct WaveThinFilm {
 impl WaveThinFilm {
     /// The incoherent (σ → 0) reflectance, s/p averaged, per wavelength.
     fn incoherent<const N: usize>(&self, cos: f32, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
-        let mut r = SampledSpectrum::zero();
-        for i in 0..N {
-            let lambda = ctx.wl.lambda(i) as f64 * 1e-9;
-            let (rs, rp) = self
-                .film
-                .film(ctx.uv, ctx.wl, i)
-                .reflection(cos as f64, lambda, 0.0, 0.0)
-                .reflectance();
-            r[i] = (0.5 * (rs + rp)) as f32;
-        }
-        r * self.film.specular_reflectance.lookup(ctx)
+        self.film.reflectance(cos, ctx.uv, ctx.wl, 0.0) * self.film.specular_reflectance.lookup(ctx)
     }
 
     pub fn sample<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Option<BsdfSample<N>> {
