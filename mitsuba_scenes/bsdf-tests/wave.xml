@@ -27,5 +27,9 @@
     <bsdf type="coating"><float name="intIOR" value="1.7"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
     <bsdf type="ward"/>
     <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
+    <bsdf type="thinfilm"><float name="thickness" value="400"/><float name="filmIOR" value="1.33"/><bsdf type="dielectric"><float name="intIOR" value="1.5"/></bsdf></bsdf>
+    <bsdf type="thinfilm"><float name="thickness" value="600"/><bsdf type="roughconductor"><string name="material" value="Al"/><float name="alpha" value="0.2"/></bsdf></bsdf>
+    <bsdf type="thinfilm"><float name="thickness" value="350"/><float name="filmIOR" value="2.0"/><bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf></bsdf>
+    <bsdf type="steinberg2021coating"><float name="thickness" value="0.5"/><float name="sigma" value="0.15"/><string name="material" value="Au"/></bsdf>
     <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
 </scene>

@@ -242,6 +242,7 @@ mod tests {
         // rest reaches the mirror and leaves with (1 − R21); single-bounce model, so the
         // albedo is R12 + (1 − R12)(1 − R21) with R21 = R12 by symmetry of the refraction.
         let mirror = Bsdf::Conductor(super::super::conductor::Conductor {
+            film: None,
             index: super::super::conductor::ConductorIndex {
                 eta: plt_spectrum::Spectrum::constant(0.0),
                 k: plt_spectrum::Spectrum::constant(1.0),

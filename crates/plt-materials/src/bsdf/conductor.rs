@@ -90,6 +90,8 @@ impl ConductorIndex {
 pub struct Conductor {
     pub index: ConductorIndex,
     pub specular_reflectance: Texture,
+    /// A thin film on the metal (`thinfilm`): replaces the Fresnel reflectance.
+    pub film: Option<std::sync::Arc<super::film_coat::FilmCoat>>,
 }
 
 impl BsdfModel for Conductor {
@@ -107,7 +109,11 @@ impl BsdfModel for Conductor {
         if wi.z <= 0.0 {
             return None;
         }
-        let r = self.index.fresnel(wi.z, ctx.wl) * self.specular_reflectance.lookup(ctx);
+        let f = match &self.film {
+            Some(film) => film.reflectance(wi.z, ctx.uv, ctx.wl),
+            None => self.index.fresnel(wi.z, ctx.wl),
+        };
+        let r = f * self.specular_reflectance.lookup(ctx);
         BsdfSample::delta(mirror(wi), r, 1.0, self.flags(), 1.0)
     }
 
@@ -130,6 +136,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     Ok(Bsdf::Conductor(Conductor {
         index,
         specular_reflectance,
+        film: None,
     }))
 }
 
@@ -151,6 +158,7 @@ mod tests {
         Bsdf::Conductor(Conductor {
             index,
             specular_reflectance: constant(1.0),
+            film: None,
         })
     }
 

@@ -36,6 +36,8 @@ pub struct Dielectric {
     pub eta: f32,
     pub specular_reflectance: Texture,
     pub specular_transmittance: Texture,
+    /// A thin film on the exterior face (`thinfilm`): replaces the Fresnel reflectance.
+    pub film: Option<std::sync::Arc<super::film_coat::FilmCoat>>,
 }
 
 /// The radiance scale 1/η² of refraction into a medium of relative index `eta_t` (the η of
@@ -69,8 +71,17 @@ impl BsdfModel for Dielectric {
             return None;
         }
         let (r, cos_t) = fresnel_dielectric(wi.z, self.eta);
+        // Under a film the reflectance is spectral: choose by its mean, weigh per wavelength.
+        let film_r = self
+            .film
+            .as_ref()
+            .map(|f| f.reflectance(wi.z, ctx.uv, ctx.wl));
+        let r = film_r.map_or(r, |f| f.average());
         if u < r {
-            let w = self.specular_reflectance.lookup(ctx);
+            let mut w = self.specular_reflectance.lookup(ctx);
+            if let Some(f) = film_r {
+                w = w * f * (1.0 / r);
+            }
             BsdfSample::delta(mirror(wi), w, r, BsdfFlags::REFLECTION, 1.0)
         } else {
             // Snell: the tangential components scale by 1/η_t (η_t = the index ratio along wo).
@@ -80,7 +91,10 @@ impl BsdfModel for Dielectric {
                 1.0 / self.eta
             };
             let wo = Vec3::new(-wi.x / eta_t, -wi.y / eta_t, cos_t);
-            let w = self.specular_transmittance.lookup(ctx) * refraction_scale(ctx.mode, eta_t);
+            let mut w = self.specular_transmittance.lookup(ctx) * refraction_scale(ctx.mode, eta_t);
+            if let Some(f) = film_r {
+                w = w * (SampledSpectrum::splat(1.0) - f) * (1.0 / (1.0 - r));
+            }
             BsdfSample::delta(wo, w, 1.0 - r, BsdfFlags::TRANSMISSION, eta_t)
         }
     }
@@ -109,6 +123,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         eta,
         specular_reflectance: ec.check(sr, "specularReflectance", 1.0, cache),
         specular_transmittance: ec.check(st, "specularTransmittance", 1.0, cache),
+        film: None,
     }))
 }
 
@@ -123,6 +138,7 @@ mod tests {
             eta,
             specular_reflectance: constant(1.0),
             specular_transmittance: constant(1.0),
+            film: None,
         })
     }
 

@@ -43,6 +43,7 @@ pub mod conductor;
 pub mod dielectric;
 pub mod difftrans;
 pub mod diffuse;
+pub mod film_coat;
 pub mod mask;
 mod mix;
 pub mod mixturebsdf;
@@ -362,7 +363,7 @@ bsdf_plugins! {
     BumpMap(bumpmap::BumpMap) = "bumpmap" => bumpmap::build;
     NormalMap(normalmap::NormalMap) = "normalmap" => normalmap::build;
     Sheet(sheet::Sheet) = "polarizer" | "retarder" => sheet::build;
-    ThinFilm(thinfilm::ThinFilm) = "thinfilm" => thinfilm::build;
+    ThinFilm(thinfilm::ThinFilm) = "thinfilm" | "steinberg2021coating" => thinfilm::build;
 }
 
 impl Bsdf {

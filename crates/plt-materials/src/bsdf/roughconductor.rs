@@ -41,6 +41,8 @@ pub struct RoughConductor {
     pub index: ConductorIndex,
     pub distribution: MicrofacetParams,
     pub specular_reflectance: Texture,
+    /// A conformal thin film on every facet (`thinfilm`): replaces the facet's Fresnel term.
+    pub film: Option<std::sync::Arc<super::film_coat::FilmCoat>>,
 }
 
 impl RoughConductor {
@@ -59,7 +61,10 @@ impl RoughConductor {
             return SampledSpectrum::zero();
         }
         let g = d.g(wi, wo, h);
-        let f = self.index.fresnel(wi.dot(h), ctx.wl) * self.specular_reflectance.lookup(ctx);
+        let f = match &self.film {
+            Some(film) => film.reflectance(wi.dot(h), ctx.uv, ctx.wl),
+            None => self.index.fresnel(wi.dot(h), ctx.wl),
+        } * self.specular_reflectance.lookup(ctx);
         f * (dv * g / (4.0 * wi.z * wo.z))
     }
 }
@@ -131,6 +136,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         index,
         distribution,
         specular_reflectance,
+        film: None,
     }))
 }
 
@@ -155,6 +161,7 @@ pub(crate) mod tests {
             },
             distribution: p,
             specular_reflectance: constant(1.0),
+            film: None,
         })
     }
 

@@ -44,6 +44,8 @@ pub struct RoughDielectric {
     pub distribution: MicrofacetParams,
     pub specular_reflectance: Texture,
     pub specular_transmittance: Texture,
+    /// A conformal thin film on every facet (`thinfilm`): replaces the facet's Fresnel term.
+    pub film: Option<std::sync::Arc<super::film_coat::FilmCoat>>,
 }
 
 /// The half vector of a direction pair (on the exterior side, `h.z ≥ 0`), whether it is a
@@ -74,6 +76,15 @@ fn half_vector(wi: Vec3, wo: Vec3, eta: f32) -> Option<(Vec3, bool, f32)> {
 }
 
 impl RoughDielectric {
+    /// The probability of reflecting off facet `m`: the Fresnel reflectance `f`, or the film's mean.
+    #[inline]
+    fn selection<const N: usize>(&self, f: f32, wi: Vec3, m: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        match &self.film {
+            Some(film) => film.reflectance(wi.dot(m), ctx.uv, ctx.wl).average(),
+            None => f,
+        }
+    }
+
     /// The distribution used for sampling (widened without visible-normal sampling).
     #[inline]
     fn sampling_distribution(&self, d: Microfacet, cos_i: f32) -> Microfacet {
@@ -98,17 +109,24 @@ impl BsdfModel for RoughDielectric {
         if dv == 0.0 {
             return SampledSpectrum::zero();
         }
-        let (f, _) = fresnel_dielectric(wi.dot(h), self.eta);
         let g = d.g(wi, wo, h);
         let cos = (wi.z * wo.z).abs();
+        // Without a film the Fresnel term stays scalar (the plain plugin's arithmetic, unchanged).
+        let (f, film) = match &self.film {
+            None => (fresnel_dielectric(wi.dot(h), self.eta).0, None),
+            Some(film) => (1.0, Some(film.reflectance(wi.dot(h), ctx.uv, ctx.wl))),
+        };
         if is_reflection {
-            self.specular_reflectance.lookup(ctx) * (f * dv * g / (4.0 * cos))
+            let v = self.specular_reflectance.lookup(ctx) * (f * dv * g / (4.0 * cos));
+            film.map_or(v, |r| v * r)
         } else {
             let e = if wi.z > 0.0 { self.eta } else { 1.0 / self.eta };
             let denom = wi.dot(h) + e * wo.dot(h);
-            let value =
-                (1.0 - f) * dv * g * e * e * (wi.dot(h) * wo.dot(h)).abs() / (cos * denom * denom);
-            self.specular_transmittance.lookup(ctx) * (value * refraction_scale(ctx.mode, e))
+            let t = if film.is_some() { 1.0 } else { 1.0 - f };
+            let value = t * dv * g * e * e * (wi.dot(h) * wo.dot(h)).abs() / (cos * denom * denom);
+            let v =
+                self.specular_transmittance.lookup(ctx) * (value * refraction_scale(ctx.mode, e));
+            film.map_or(v, |r| v * (SampledSpectrum::splat(1.0) - r))
         }
     }
 
@@ -133,6 +151,7 @@ impl BsdfModel for RoughDielectric {
             return None;
         }
         let (f, cos_t) = fresnel_dielectric(wi.dot(m), self.eta);
+        let f = self.selection(f, wi, m, ctx);
         let (wo, eta, flags) = if u < f {
             let wo = reflect(wi, m);
             if wi.z * wo.z <= 0.0 {
@@ -168,6 +187,7 @@ impl BsdfModel for RoughDielectric {
         let sd = self.sampling_distribution(self.distribution.at(ctx.uv), wi.z);
         let prob = sd.pdf(wi * wi.z.signum(), h);
         let (f, _) = fresnel_dielectric(wi.dot(h), self.eta);
+        let f = self.selection(f, wi, h, ctx);
         let p = prob * if is_reflection { f } else { 1.0 - f } * jac;
         if p.is_finite() {
             p
@@ -193,6 +213,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         distribution,
         specular_reflectance: ec.check(sr, "specularReflectance", 1.0, cache),
         specular_transmittance: ec.check(st, "specularTransmittance", 1.0, cache),
+        film: None,
     }))
 }
 
@@ -210,6 +231,7 @@ mod tests {
             distribution: MicrofacetParams::constant(kind, alpha, vis),
             specular_reflectance: constant(1.0),
             specular_transmittance: constant(1.0),
+            film: None,
         })
     }
 

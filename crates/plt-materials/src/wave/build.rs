@@ -6,7 +6,7 @@
 //! | `conductor`, `dielectric` | rough surface with `q` and `psd`: Gaussian (`sigma2`) or K-correlation (`B`, `C`); smooth for q = 0 |
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
-//! | `thinfilm` | a film on a conductor, all internal reflections weighted by the light's coherence |
+//! | `thinfilm`, `steinberg2021coating` | a film on a smooth or rough conductor or dielectric, all internal reflections weighted by the light's coherence ([`super::thinfilm`]) |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
@@ -259,7 +259,10 @@ pub fn build_wave_bsdf(
             b
         }
         Bsdf::ThinFilm(f) => {
-            let b = WaveBsdf::ThinFilm(Box::new(super::thinfilm::WaveThinFilm { film: f }));
+            let b = WaveBsdf::ThinFilm(Box::new(super::thinfilm::WaveThinFilm::new(
+                &f.substrate,
+                &f.coat,
+            )));
             line(b.model_name().into());
             b
         }

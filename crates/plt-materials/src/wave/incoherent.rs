@@ -62,11 +62,13 @@ impl Incoherent {
         if !delta {
             return self.bsdf.eval(to_sensor, to_light, &bctx);
         }
-        // Probe the lobe choices of the classical sampler for the delta that maps r̂ to ŝ.
+        // Probe the lobe choices of the classical sampler for the delta that maps r̂ to ŝ. Its f is
+        // w·pdf/|cos ŝ| (the classical sample weight w over the cosine of the sampled direction);
+        // the forward delta value is w·pdf/|cos r̂| (module doc of `wave`): they differ for refraction.
         for u in [0.0, 0.25, 0.5, 0.75, 0.999_999] {
             if let Some(s) = self.bsdf.sample(to_sensor, u, Vec2::splat(0.5), &bctx) {
                 if s.delta && (s.wo - to_light).length_squared() < 1e-6 {
-                    return s.f;
+                    return s.f * (to_light.z.abs() / to_sensor.z.abs());
                 }
             }
         }

@@ -107,7 +107,7 @@ pub enum WaveBsdf {
     Incoherent(incoherent::Incoherent),
     /// `plastic`, `roughplastic`: a dielectric coat over an ideal depolariser.
     Coated(Box<coated::Coated>),
-    /// `thinfilm`: a film on a conductor, all internal reflections with the light's coherence.
+    /// `thinfilm`: a film on a conductor or dielectric, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),
@@ -153,7 +153,7 @@ impl WaveBsdf {
             ),
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
-            WaveBsdf::ThinFilm(b) => b.sample(wi, ctx),
+            WaveBsdf::ThinFilm(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
     }
@@ -166,7 +166,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
-            WaveBsdf::ThinFilm(b) => b.pdf(wi, wo),
+            WaveBsdf::ThinFilm(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
     }

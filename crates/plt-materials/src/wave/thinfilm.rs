@@ -1,45 +1,104 @@
-//! `thinfilm` under `bdpt_plt`: the film's mirror reflection with the incident beam's own coherence
-//! between the internally reflected beams ([`plt_beam::thin_film`]).
+//! `thinfilm` under `bdpt_plt`: the film's reflection and transmission with the incident beam's own
+//! coherence between the internally reflected beams ([`plt_beam::thin_film`]).
 //!
-//! Per beam: σ⊥ = the beam's transverse coherence width along the p axis (in the plane of incidence,
-//! across the beam; the conditional width 1/√(p̂ᵀ Θ½⁻¹ p̂) of its ½ component), σzz its longitudinal
-//! width; the reflection's Mueller matrix in the s/p frames (x̂ = s) scales the incident Stokes vector,
-//! shapes are re-expressed (U = I, a specular lobe). The envelope (maximally incoherent light) is the
-//! incoherent multiple-reflection sum, s/p averaged.
+//! The envelope (maximally incoherent light) is the classical substrate with the film's incoherent
+//! multiple-reflection sum in place of its Fresnel term ([`crate::bsdf::film_coat`] at σ = 0): the
+//! same lobes — mirror and refraction for smooth substrates, the microfacet lobes for rough ones —
+//! sampled and evaluated as the classical plugin does. The full evaluation scales a beam by that
+//! value times the film's Mueller matrix for the beam's own coherence, normalised by the incoherent
+//! film's unpolarised value at the same angle: unpolarised, weakly coherent light gets the envelope
+//! back, coherent light the Airy fringes, and every beam the film's s/p polarisation.
+//!
+//! Per beam: σ⊥ = its transverse coherence width along the p axis of the incident s/p frame (in the
+//! plane of incidence, across the beam; the conditional width 1/√(p̂ᵀ Θ½⁻¹ p̂) of its ½ component),
+//! σzz its longitudinal width; the film is evaluated at the angle to the (generalised) half vector, the
+//! surface normal for smooth substrates. On a rough substrate the facet's plane of incidence is taken
+//! to be the macro-surface's (the s/p frames of the event; exact for smooth substrates and at the
+//! lobe's centre) — the approximation of the Gaussian surfaces' half-vector Mueller matrix. Shapes are
+//! re-expressed only (U = I).
 
 use super::apply::Event;
-use super::{darken, scale_beam, WaveContext};
-use crate::bsdf::thinfilm::ThinFilm;
-use crate::math::mirror;
-use crate::{BsdfContext, BsdfFlags, BsdfSample};
-use glam::{DMat2, DVec3, Vec3};
-use plt_beam::{Beam, Component};
+use super::incoherent::Incoherent;
+use super::{darken, WaveContext};
+use crate::bsdf::film_coat::FilmCoat;
+use crate::{Bsdf, BsdfContext, BsdfFlags, BsdfSample};
+use glam::{DMat2, DVec3, Vec2, Vec3};
+use plt_beam::{Beam, Component, Stokes};
 use plt_spectrum::SampledSpectrum;
+use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub struct WaveThinFilm {
-    pub film: ThinFilm,
+    /// The classical substrate with the incoherent film (σ = 0): the envelope.
+    pub envelope: Incoherent,
+    /// The film.
+    pub coat: Arc<FilmCoat>,
+    /// A rough substrate (microfacet lobes) rather than a smooth one (delta lobes).
+    pub rough: bool,
 }
 
 impl WaveThinFilm {
-    /// The incoherent (σ → 0) reflectance, s/p averaged, per wavelength.
-    fn incoherent<const N: usize>(&self, cos: f32, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
-        self.film.reflectance(cos, ctx.uv, ctx.wl, 0.0) * self.film.specular_reflectance.lookup(ctx)
+    /// The wave form of a classical `thinfilm` (its substrate carries `coat`).
+    pub fn new(substrate: &Bsdf, coat: &Arc<FilmCoat>) -> WaveThinFilm {
+        let incoherent = Arc::new(coat.with_sigma(0.0));
+        let mut envelope = substrate.clone();
+        let rough = match &mut envelope {
+            Bsdf::Conductor(c) => {
+                c.film = Some(incoherent);
+                false
+            }
+            Bsdf::Dielectric(d) => {
+                d.film = Some(incoherent);
+                false
+            }
+            Bsdf::RoughConductor(c) => {
+                c.film = Some(incoherent);
+                true
+            }
+            Bsdf::RoughDielectric(d) => {
+                d.film = Some(incoherent);
+                true
+            }
+            _ => unreachable!("thinfilm substrates are checked when built"),
+        };
+        WaveThinFilm {
+            envelope: Incoherent {
+                bsdf: envelope,
+                coat_eta: None,
+            },
+            coat: coat.clone(),
+            rough,
+        }
     }
 
-    pub fn sample<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Option<BsdfSample<N>> {
-        if wi.z <= 0.0 {
-            return None;
-        }
-        let r = self.incoherent(wi.z, ctx);
-        BsdfSample::delta(mirror(wi), r, 1.0, self.flags(), 1.0)
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        self.envelope.eval(wi, wo, ctx)
+    }
+
+    pub fn sample<const N: usize>(
+        &self,
+        wi: Vec3,
+        u: f32,
+        u2: Vec2,
+        ctx: &BsdfContext<N>,
+    ) -> Option<BsdfSample<N>> {
+        self.envelope.sample(wi, u, u2, ctx)
+    }
+
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        self.envelope.pdf(wi, wo, ctx)
     }
 
     pub fn flags(&self) -> BsdfFlags {
-        BsdfFlags::DELTA | BsdfFlags::REFLECTION
+        self.envelope.bsdf.flags()
     }
 
-    /// The physical scalar value (maximally incoherent light): R/|cos θo| on the mirror direction.
+    /// The physical scalar value (maximally incoherent light): the envelope's.
     pub fn eval_scalar<const N: usize>(
         &self,
         to_light: Vec3,
@@ -47,10 +106,28 @@ impl WaveThinFilm {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
-        if !delta || to_light.z <= 0.0 || to_sensor.z <= 0.0 {
+        if delta == self.rough {
             return SampledSpectrum::zero();
         }
-        self.incoherent(to_light.z, &ctx.bsdf()) * (1.0 / to_sensor.z)
+        self.envelope.eval_forward(to_light, to_sensor, delta, ctx)
+    }
+
+    /// The film's incidence for light from `s` into `r`: the signed cosine to the (generalised) half
+    /// vector, seen from `s`'s side, and whether `r` is reflected.
+    fn incidence(&self, s: DVec3, r: DVec3) -> (f64, bool) {
+        let reflect = s.z * r.z > 0.0;
+        let h = if !self.rough {
+            DVec3::Z
+        } else if reflect {
+            (s + r).normalize_or_zero()
+        } else {
+            // n_s ŝ + n_r r̂ is along −ĥ for refraction (indices relative to the exterior).
+            let eta = self.coat.relative_eta() as f64;
+            let (ns, nr) = if s.z > 0.0 { (1.0, eta) } else { (eta, 1.0) };
+            -(s * ns + r * nr).normalize_or_zero()
+        };
+        let h = if h.z < 0.0 { -h } else { h };
+        (s.dot(h).abs().copysign(s.z), reflect)
     }
 
     pub fn scatter_beams<const N: usize>(
@@ -61,12 +138,13 @@ impl WaveThinFilm {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
-        if !delta || s.z <= 0.0 || r.z <= 0.0 {
-            beams.iter_mut().for_each(darken);
-            return;
-        }
-        let spec = self.film.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
+        let (cos, reflect) = self.incidence(s, r);
         for (i, b) in beams.iter_mut().enumerate() {
+            if !(f[i] > 0.0) || cos == 0.0 {
+                darken(b);
+                continue;
+            }
             let ev = Event::new(b, s, r);
             // The p axis of the incident s/p frame, in the beam's transverse coordinates.
             let p = DVec3::new(ev.fi.y.dot(b.frame.x), ev.fi.y.dot(b.frame.y), 0.0);
@@ -77,31 +155,42 @@ impl WaveThinFilm {
             } else {
                 f64::INFINITY
             };
-            let m = self
-                .film
-                .film(ctx.uv, ctx.wl, i)
-                .reflection(s.z, b.lambda_m, sigma_perp, b.sigma_zz)
-                .mueller();
-            let out = m.scale(1.0 / r.z).apply(ev.incident_stokes(b));
-            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
-            if b.radiance().is_finite() {
-                scale_beam(b, spec[i] as f64);
+            let film = self.coat.film(cos as f32, ctx.uv, ctx.wl, i);
+            let (lambda, c) = (b.lambda_m, cos.abs());
+            let (m, plain) = if reflect {
+                (
+                    film.reflection(c, lambda, sigma_perp, b.sigma_zz).mueller(),
+                    film.reflection(c, lambda, 0.0, 0.0).unpolarised(),
+                )
             } else {
+                (
+                    film.transmission(c, lambda, sigma_perp, b.sigma_zz)
+                        .mueller(),
+                    film.transmission(c, lambda, 0.0, 0.0).unpolarised(),
+                )
+            };
+            if !(plain > 0.0) {
+                darken(b);
+                continue;
+            }
+            let out = m.scale(f[i] as f64 / plain).apply(ev.incident_stokes(b));
+            ev.finish(b, Stokes(out.0), DMat2::IDENTITY, DMat2::IDENTITY);
+            if !b.radiance().is_finite() {
                 darken(b);
             }
         }
     }
 
-    /// Unused by the envelope (a pure delta): kept for the uniform interface.
-    pub fn eval<const N: usize>(&self, _: Vec3, _: Vec3, _: &BsdfContext<N>) -> SampledSpectrum<N> {
-        SampledSpectrum::zero()
-    }
-
-    pub fn pdf(&self, _: Vec3, _: Vec3) -> f32 {
-        0.0
-    }
-
     pub fn model_name(&self) -> &'static str {
-        "thin film on a conductor (Airy, partially coherent)"
+        match (&self.envelope.bsdf, self.rough) {
+            (Bsdf::Conductor(_) | Bsdf::RoughConductor(_), false) => {
+                "thin film on a conductor (Airy, partially coherent)"
+            }
+            (Bsdf::Conductor(_) | Bsdf::RoughConductor(_), true) => {
+                "thin film on a rough conductor (conformal, partially coherent)"
+            }
+            (_, false) => "thin film on a dielectric (Airy, partially coherent)",
+            (_, true) => "thin film on a rough dielectric (conformal, partially coherent)",
+        }
     }
 }

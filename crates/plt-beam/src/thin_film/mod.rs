@@ -1,0 +1,233 @@
+//! A thin film between two media (plt-spec §6, issue 12): all internal reflections (Airy), s and p
+//! separately, in reflection and in transmission, with the partial coherence of the incident light
+//! between the beams.
+//!
+//! Light from a transparent medium n0 meets a film of real index n_f and thickness d over a substrate
+//! η_s (complex: a conductor, or a dielectric the light may enter). The reflected field is the sum of
+//! beam 0 (r01, off the top) and the beams m ≥ 1 that made m round trips in the film:
+//!   a_m = t01 t10 r12 (r10 r12)^(m−1) e^(imδ),  δ = 2 k0 n_f d cos ϑ_f,
+//! whose coherent sum is Airy's r = r01 + t01 t10 r12 e^(iδ)/(1 − r10 r12 e^(iδ))
+//! (= (r01 + r12 e^(iδ))/(1 + r01 r12 e^(iδ)) by the Stokes relations); the transmitted beams are
+//!   b_m = t01 t12 e^(iδ/2) (r10 r12 e^(iδ))^m,
+//! with the power factor Re(η_s cos ϑ_s)/(n0 cos ϑ0). The coefficients are those of
+//! [`crate::fresnel::Fresnel`] (one sign convention for the whole crate), written with the products
+//! N_j = η_j cos ϑ_j = √(η_j² − n0² sin²ϑ0) (branch Im ≥ 0) so that every angle may be complex: light
+//! from the denser side can meet total internal reflection at either face, and an evanescent wave in
+//! the film still couples into the substrate (frustrated TIR).
+//!
+//! **Partial coherence.** Beam m leaves displaced from beam 0 by m·2d tan ϑ_f along the surface in the
+//! plane of incidence, i.e. m·2d tan ϑ_f cos ϑ0 across the incident beam (the shear: the two beams
+//! come from incident points that far apart), and delayed by the extra optical path m·2 n_f d cos ϑ_f.
+//! With a Gaussian coherence function of transverse width σ⊥ (in the plane of incidence) and
+//! longitudinal width σzz, beams m and n are mutually coherent by
+//!   γ(m − n) = exp(−½ (m − n)² [(2d tan ϑ_f cos ϑ0)²/σ⊥² + (2 n_f d cos ϑ_f)²/σzz²]),
+//! the same for the reflected and the transmitted series, and the coherency is
+//! C_out = Σ_{m,n} γ(m − n) J_m C J_n† with diagonal Jones matrices J_m = diag(a_s,m, a_p,m) (x̂ = s)
+//! ([`FilmSeries::mueller`]). γ ≡ 1 is Airy; γ(Δ ≠ 0) = 0 the incoherent multiple-reflection sum (not
+//! "no film"). At normal incidence the shear is 0: the result does not depend on the transverse
+//! coherence. When the wave in the film is evanescent no beam propagates, nothing is sheared and γ ≡ 1.
+
+mod series;
+pub use series::{FilmSeries, MAX_BEAMS};
+
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+type C = Complex64;
+
+/// A film of index `n_f` (real) and thickness `d_m` under a medium `n0`, over a substrate `eta_s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThinFilm {
+    pub n0: f64,
+    pub n_f: f64,
+    pub d_m: f64,
+    pub eta_s: C,
+}
+
+/// The amplitude coefficients (s, p) across one face, from the side with N_a = η_a cos ϑ_a.
+#[derive(Clone, Copy, Debug)]
+struct Face {
+    r: [C; 2],
+    t: [C; 2],
+}
+
+impl Face {
+    /// r_s = (Na − Nb)/(Na + Nb), t_s = 2Na/(Na + Nb); r_p = (ηb² Na − ηa² Nb)/(ηb² Na + ηa² Nb),
+    /// t_p = 2 ηa ηb Na/(ηb² Na + ηa² Nb): [`crate::fresnel::Fresnel`]'s forms multiplied through.
+    /// Index-matched grazing (0/0) gives r = 0, t = 1.
+    fn new(eta_a: C, n_a: C, eta_b: C, n_b: C) -> Face {
+        let div = |num: C, den: C, fallback: f64| {
+            let q = num / den;
+            if q.is_finite() {
+                q
+            } else {
+                C::new(fallback, 0.0)
+            }
+        };
+        let (ea2, eb2) = (eta_a * eta_a, eta_b * eta_b);
+        let den_s = n_a + n_b;
+        let den_p = eb2 * n_a + ea2 * n_b;
+        Face {
+            r: [
+                div(n_a - n_b, den_s, 0.0),
+                div(eb2 * n_a - ea2 * n_b, den_p, 0.0),
+            ],
+            t: [
+                div(2.0 * n_a, den_s, 1.0),
+                div(2.0 * eta_a * eta_b * n_a, den_p, 1.0),
+            ],
+        }
+    }
+}
+
+/// What both series share at one angle and wavelength.
+struct Layers {
+    top: Face,
+    up: Face,
+    bottom: Face,
+    /// e^(iδ), δ = 2 k0 d N_f.
+    round_trip: C,
+    /// e^(iδ/2).
+    single_pass: C,
+    /// N0 = n0 cos ϑ0 and N_s = η_s cos ϑ_s.
+    n_0: f64,
+    n_s: C,
+    g: f64,
+    /// cos ϑ_f (real part; 0 for an evanescent wave).
+    cos_f: f64,
+}
+
+impl ThinFilm {
+    /// N = η cos ϑ in a medium of index `eta` for the incident invariant, on the decaying branch;
+    /// (η² − n0²) + n0² cos²ϑ0 is exact for index-matched media and accurate at grazing incidence.
+    fn normal_product(&self, eta: C, cos0: f64) -> C {
+        let n0 = self.n0;
+        let mut n = ((eta * eta - n0 * n0) + n0 * n0 * cos0 * cos0).sqrt();
+        if n.im < 0.0 || (n.im == 0.0 && n.re < 0.0) {
+            n = -n;
+        }
+        n
+    }
+
+    fn layers(&self, cos0: f64, lambda_m: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> Layers {
+        let cos0 = if cos0.is_nan() {
+            0.0
+        } else {
+            cos0.clamp(0.0, 1.0)
+        };
+        let (e0, ef) = (C::new(self.n0, 0.0), C::new(self.n_f, 0.0));
+        let n_0 = C::new(self.n0 * cos0, 0.0);
+        let n_f = self.normal_product(ef, cos0);
+        let n_s = self.normal_product(self.eta_s, cos0);
+        let d = self.d_m.max(0.0);
+        let k0 = TAU / lambda_m;
+        let delta = 2.0 * k0 * d * n_f;
+        let i = C::new(0.0, 1.0);
+        // An evanescent wave in the film (N_f imaginary): no propagating beams, so no shear or delay.
+        let propagating = n_f.im <= 1e-12 * n_f.norm();
+        let cos_f = if propagating {
+            (n_f.re / self.n_f).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let g = if propagating {
+            let sin_f = (1.0 - cos_f * cos_f).max(0.0).sqrt();
+            let shear = if cos_f > 0.0 {
+                2.0 * d * sin_f / cos_f * cos0
+            } else {
+                f64::INFINITY
+            };
+            let path = 2.0 * self.n_f * d * cos_f;
+            let q = |x: f64, sigma: f64| {
+                if x == 0.0 {
+                    0.0
+                } else if !(sigma > 0.0) {
+                    f64::INFINITY
+                } else {
+                    (x / sigma).powi(2)
+                }
+            };
+            (-0.5 * (q(shear, sigma_perp_m) + q(path, sigma_zz_m))).exp()
+        } else {
+            1.0
+        };
+        Layers {
+            top: Face::new(e0, n_0, ef, n_f),
+            up: Face::new(ef, n_f, e0, n_0),
+            bottom: Face::new(ef, n_f, self.eta_s, n_s),
+            round_trip: (i * delta).exp(),
+            single_pass: (i * 0.5 * delta).exp(),
+            n_0: n_0.re,
+            n_s,
+            g,
+            cos_f,
+        }
+    }
+
+    /// The reflection of light at `cos0` (incident side), vacuum wavelength `lambda_m`, with
+    /// transverse coherence width `sigma_perp_m` in the plane of incidence and longitudinal `sigma_zz_m`
+    /// (`f64::INFINITY` for both: fully coherent, Airy).
+    pub fn reflection(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+    ) -> FilmSeries {
+        let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let c = |j: usize| {
+            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
+            (
+                l.top.r[j],
+                l.top.t[j] * l.up.t[j] * l.bottom.r[j] * l.round_trip,
+                ratio,
+            )
+        };
+        let ((s0, s1, sr), (p0, p1, pr)) = (c(0), c(1));
+        FilmSeries {
+            a0: [s0, p0],
+            a1: [s1, p1],
+            ratio: [sr, pr],
+            g: l.g,
+            power: 1.0,
+            cos_f: l.cos_f,
+        }
+        .collapsed()
+    }
+
+    /// The transmission into the substrate (as [`ThinFilm::reflection`]); its power factor
+    /// Re(η_s cos ϑ_s)/(n0 cos ϑ0) makes R + T = 1 for a lossless film on a transparent substrate.
+    /// Meaningful for a transparent substrate only (light entering a conductor is absorbed).
+    pub fn transmission(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+    ) -> FilmSeries {
+        let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let c = |j: usize| {
+            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
+            let b0 = l.top.t[j] * l.bottom.t[j] * l.single_pass;
+            (b0, b0 * ratio, ratio)
+        };
+        let ((s0, s1, sr), (p0, p1, pr)) = (c(0), c(1));
+        let power = if l.n_0 > 0.0 {
+            (l.n_s.re / l.n_0).max(0.0)
+        } else {
+            0.0
+        };
+        FilmSeries {
+            a0: [s0, p0],
+            a1: [s1, p1],
+            ratio: [sr, pr],
+            g: l.g,
+            power,
+            cos_f: l.cos_f,
+        }
+        .collapsed()
+    }
+}
+
+#[cfg(test)]
+mod tests;
