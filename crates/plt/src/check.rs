@@ -26,6 +26,24 @@ pub fn load_with_tree(args: &SceneArgs) -> anyhow::Result<(plt_render::Scene, pl
     Ok((scene, tree))
 }
 
+/// True when the scene file itself asks for `bdpt_plt` (or `plt`) and no other integrator is forced.
+fn scene_names_wave_integrator(args: &SceneArgs) -> bool {
+    if args.integrator.is_some() {
+        return false;
+    }
+    let options = plt_xml::LoadOptions {
+        defines: args.defines.clone(),
+        integrator_override: None,
+    };
+    plt_xml::load_file(&args.scene, &options).is_ok_and(|t| {
+        t.root
+            .props
+            .objects(plt_xml::ObjectKind::Integrator)
+            .first()
+            .is_some_and(|i| is_wave_integrator(Some(i.plugin_type.as_str())))
+    })
+}
+
 /// True for the names of the coherence-aware integrator (`plt` is the paper's renderer's name).
 fn is_wave_integrator(name: Option<&str>) -> bool {
     matches!(name, Some("bdpt_plt") | Some("plt"))
@@ -53,6 +71,32 @@ fn materials(
     }
 }
 
+/// The facts besides the materials that decide `model = auto`: the integrator's `maxDepth`, a
+/// polarised sky, a sensor analyser.
+fn scene_facts(root: &plt_xml::Object) -> plt_materials::wave::model::SceneFacts {
+    use plt_xml::ObjectKind;
+    let max_depth = root
+        .props
+        .objects(ObjectKind::Integrator)
+        .first()
+        .and_then(|i| i.props.float("maxDepth", -1.0).ok())
+        .unwrap_or(-1.0) as i32;
+    let polarised_emitter = root.props.objects(ObjectKind::Emitter).iter().any(|e| {
+        matches!(e.plugin_type.as_str(), "sky" | "sunsky")
+            && e.props.float("polarization", 1.0).unwrap_or(1.0) != 0.0
+    });
+    let analyser = root
+        .props
+        .objects(ObjectKind::Sensor)
+        .iter()
+        .any(|s| s.props.has("polarizer") && s.props.bool("isPolarizer", true).unwrap_or(true));
+    plt_materials::wave::model::SceneFacts {
+        max_depth,
+        polarised_emitter,
+        analyser,
+    }
+}
+
 /// `plt check --integrator bdpt_plt`: the scene is checked as it is, then every material's wave BSDF
 /// is built and one line per mapped plugin printed (`scene.xml:12:5 roughconductor → gaussian
 /// conductor, q = …`).
@@ -74,6 +118,8 @@ fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
     for line in plt_materials::wave::describe(&refs, &settings)? {
         println!("{line}");
     }
+    let choice = plt_materials::wave::model::choose(&refs, scene_facts(&tree.root));
+    println!("model (auto) {choice}");
     println!(
         "{}: ok under bdpt_plt's materials — {} materials (σ²_min = {:.3e} m²)",
         args.scene.display(),
@@ -84,7 +130,7 @@ fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
 }
 
 pub fn run(args: &SceneArgs) -> anyhow::Result<ExitCode> {
-    if is_wave_integrator(args.integrator.as_deref()) {
+    if is_wave_integrator(args.integrator.as_deref()) || scene_names_wave_integrator(args) {
         return run_wave(args);
     }
     let scene = load(args)?;

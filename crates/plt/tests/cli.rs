@@ -245,6 +245,15 @@ fn check_for_bdpt_plt_prints_one_mapping_line_per_material() {
         line.contains("q = ") && line.contains("α = 0.1000"),
         "{line}"
     );
+    // A mapped rough BSDF depends on the coherence: the chosen model says so and where.
+    let model = out
+        .lines()
+        .find(|l| l.starts_with("model (auto) "))
+        .unwrap_or_else(|| panic!("no model line: {out}"));
+    assert!(
+        model.contains("coherent: roughconductor at") && model.contains("box.xml:"),
+        "{model}"
+    );
 }
 
 #[test]

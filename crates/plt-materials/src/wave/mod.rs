@@ -50,6 +50,7 @@ pub mod disk_table;
 pub mod envelope;
 pub mod gaussian;
 pub mod incoherent;
+pub mod model;
 pub mod sheet;
 pub mod state;
 pub mod thinfilm;
