@@ -21,6 +21,7 @@
 //!   the maximally-incoherent envelope (Eq. 31), grating efficiencies;
 //! - [`sampling`]: the envelope truncated to the propagating disk and its pdf in solid angle;
 //! - [`disk`]: Gaussian masses over the propagating disk, Gauss–Legendre quadrature;
+//! - [`birefringent_slab`]: a uniaxial thin slab, o/e routes, retardance, walk-off, partial coherence;
 //! - [`thin_film`]: a film on a substrate, all internal reflections, partially coherent (Airy at γ = 1);
 //! - [`special`]: thin wrappers over crate special functions (libm erf/erfc, puruspe erf⁻¹, J_n).
 //!
@@ -31,6 +32,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod beam;
+pub mod birefringent_slab;
 pub mod diffraction;
 pub mod disk;
 pub mod frame;

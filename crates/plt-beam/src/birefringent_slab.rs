@@ -1,0 +1,376 @@
+//! A thin uniaxial birefringent slab (plt-spec §6 "Birefringent thin slab", issue 12): the o and e
+//! routes through the slab, their retardance and walk-off, the partially coherent recombination
+//! C_out = J_o C J_o† + J_e C J_e† + γ (J_o C J_e† + J_e C J_o†), and all internal reflections.
+//!
+//! **Geometry.** The slab (thickness d, smooth parallel faces, ẑ = the normal of the local frame) lies
+//! in a medium of index n₁ on both sides; its ordinary index is n_o, its extraordinary n_e = n_o + Δn,
+//! its optic axis â a unit vector of the local frame. Light travelling along d̂ (from either side)
+//! has the tangential wave vector t = n₁ d̂⊥ (units of k₀), which every wave inside keeps; transmitted
+//! light leaves parallel to d̂ (as Mitsuba's `thindielectric`). One pass through the bulk
+//! ([`BulkPass`]):
+//! - o: k_o = t + k_zo ẑ, |k_o| = n_o, the ray along k_o, the polarisation ∥ k̂_o × â;
+//! - e: k_e = t + k_ze ẑ on the index surface (|k|² − (k·â)²)/n_e² + (k·â)²/n_o² = 1, solved for
+//!   k_ze − k_zo without cancellation (exactly 0 for Δn = 0); the ray (Poynting vector) along the
+//!   surface normal k/n_e² + (1/n_o² − 1/n_e²)(k·â) â, which walks off k_e when â is tilted;
+//! - retardance δ = k₀ d (k_ze − k_zo) (signed along the propagation; at normal incidence with â in
+//!   the slab plane exactly 2πΔn d/λ), optical path difference δ/k₀, and the walk-off w = the
+//!   separation of the two routes' exit points, projected on the incident beam's transverse plane
+//!   (0 at normal incidence with â in the plane or along the normal).
+//!
+//! **Coherence.** The light leaving a point by the two routes entered w apart: the cross terms carry
+//! the incident coherence there, γ = exp(−½[(|w|/σ⊥)² + (OPD/σzz)²]) ([`BulkPass::gamma`]; σ⊥ the
+//! incident beam's transverse coherence width along ŵ, σzz its longitudinal one, as
+//! [`crate::thin_film`] does for its shear and extra path). A pass whose routes do not split
+//! (Δn = 0 or d = 0) has γ = 1 whatever is passed.
+//!
+//! **Internal reflections** are summed incoherently (the orders are sheared by 2d tan ϑ and delayed
+//! by 2n d cos ϑ, ≫ the usual coherence, and a millimetre slab's fringes are 0.1 nm apart), with
+//! every pass through the bulk a two-route pass: with the face matrices T_in (entry), T_out (leaving
+//! through either face), R_b, R_t (inner faces), R_0 (outer top face) and the passes B↓, B↑ (the
+//! reflected wave has its own o/e split, retardance and walk-off), X = R_t B↑ R_b B↓ and
+//!   M_T = T_out B↓ (I − X)⁻¹ T_in,   M_R = R_0 + T_out B↑ R_b B↓ (I − X)⁻¹ T_in,
+//! Mueller matrices in the s/p frames. Each face conserves intensity and each pass conserves it, so
+//! M_T + M_R has the first row (1, 0, 0, 0): a lossless slab. Neglected: the coherence between the
+//! orders and, within an order, between routes of different passes (each pass recombines its own two
+//! routes with its own γ).
+//!
+//! **Approximations.**
+//! - *Isotropic faces*: both faces refract and reflect with the isotropic Fresnel coefficients of n_o
+//!   at the o refraction angle (s/p, power-normalised); the faces' own anisotropy (the e mode meeting
+//!   n_e,eff, O(Δn/n) in amplitude: 1.7 % in power for calcite at normal incidence, 0.03 % for
+//!   quartz) is neglected, so that Δn = 0 **or d = 0** is exactly the plain sheet.
+//! - *Orthogonal modes*: inside, the field (in the o wave's refracted s/p basis) is split on the
+//!   orthonormal pair û_o ∥ k̂_o × â (exact) and û_e ⊥ û_o (the projection of â; the true e
+//!   polarisation is ⊥ k̂_e, an O(Δn) tilt away). The split conserves energy; along the axis
+//!   (k̂_o ∥ â) δ = 0 and the split is immaterial.
+//! - An e wave that cannot propagate (n₁ > n_e,eff at steep angles) carries nothing: its share is
+//!   lost, not reflected (the only case where energy is not conserved).
+//!
+//! **Frames.** Light along d̂ is described in the slab frame (s, d̂ × s, d̂), s = normalize(ẑ × d̂)
+//! (⊥ the plane of incidence, the s axis of [`crate::Frame::sp_frames`]) or the projection of x̂ at
+//! normal incidence ([`slab_frame`]); the transmitted light shares the incident frame, the reflected
+//! light has the slab frame of the mirrored direction.
+
+use crate::frame::Frame;
+use crate::fresnel::Fresnel;
+use crate::jones::Jones;
+use crate::mueller::Mueller;
+use crate::stokes::{Coherency, Stokes};
+use glam::{DMat4, DVec3, DVec4};
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+type C = Complex64;
+
+const ZERO_JONES: Jones = Jones([[C::new(0.0, 0.0); 2]; 2]);
+
+/// A uniaxial slab in a medium `n_ext`: ordinary index `n_o`, birefringence `delta_n` = n_e − n_o,
+/// thickness `d_m`, optic axis `axis` (local frame, ẑ = the normal; normalised on use, x̂ if zero).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BirefringentSlab {
+    pub n_ext: f64,
+    pub n_o: f64,
+    pub delta_n: f64,
+    pub d_m: f64,
+    pub axis: DVec3,
+}
+
+/// One pass through the bulk along a direction, in that direction's slab frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BulkPass {
+    /// The o route: the projector on û_o (no phase: the o route is the reference).
+    pub o: Jones,
+    /// The e route: the projector on û_e times e^(iδ) (zero if the e wave cannot propagate).
+    pub e: Jones,
+    /// Retardance δ = φ_e − φ_o (rad).
+    pub delta: f64,
+    /// Angle of the o polarisation from the frame's x̂, about the propagation direction (rad).
+    pub o_angle: f64,
+    /// e exit point minus o exit point, projected on the incident beam's transverse plane (m, local).
+    pub walk_off: DVec3,
+    /// Optical path difference δ/k₀ (m).
+    pub opd_m: f64,
+    /// The routes differ (Δn ≠ 0 and d > 0); otherwise γ is irrelevant and taken as 1.
+    pub split: bool,
+}
+
+/// The slab at one direction and wavelength: the passes, the direct routes and the faces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlabOptics {
+    /// Slab frame of the incident (and transmitted) light.
+    pub frame: Frame,
+    /// Slab frame of the reflected light (the mirrored direction).
+    pub frame_reflected: Frame,
+    /// The first pass (along the incident direction) and the reflected one.
+    pub down: BulkPass,
+    pub up: BulkPass,
+    /// The direct routes with both faces (power-normalised Jones matrices, frame → frame): the
+    /// J_o, J_e of plt-spec §6.
+    pub j_o: Jones,
+    pub j_e: Jones,
+    entry: Fresnel,
+    inner: Fresnel,
+    transmits: bool,
+}
+
+/// The slab frame for light travelling along `d` (unit).
+pub fn slab_frame(d: DVec3) -> Frame {
+    let s = DVec3::Z.cross(d);
+    if s.length_squared() > 1e-24 {
+        let s = s.normalize();
+        Frame {
+            x: s,
+            y: d.cross(s),
+            z: d,
+        }
+    } else {
+        Frame::from_z_x(d, DVec3::X)
+    }
+}
+
+/// u uᵀ as a real Jones matrix.
+fn projector(u: [f64; 2]) -> Jones {
+    let c = |v: f64| C::new(v, 0.0);
+    Jones([
+        [c(u[0] * u[0]), c(u[0] * u[1])],
+        [c(u[1] * u[0]), c(u[1] * u[1])],
+    ])
+}
+
+impl BirefringentSlab {
+    /// n_e = n_o + Δn.
+    pub fn n_e(&self) -> f64 {
+        self.n_o + self.delta_n
+    }
+
+    /// The pass of the light that travels along `d_pass` outside (unit), |k_zo| = `kzo` inside;
+    /// `d_in` is the incident direction (the walk-off is projected on its transverse plane).
+    fn pass(&self, d_pass: DVec3, kzo: f64, d_in: DVec3, lambda_m: f64) -> BulkPass {
+        let (n_o, n_e) = (self.n_o, self.n_e());
+        let fwd = if d_pass.z > 0.0 { 1.0 } else { -1.0 };
+        let t = DVec3::new(d_pass.x, d_pass.y, 0.0) * self.n_ext;
+        let k_o = t + DVec3::Z * (fwd * kzo);
+        let ko_hat = k_o / n_o;
+        let frame = slab_frame(d_pass);
+        let (s, p_t) = (frame.x, ko_hat.cross(frame.x));
+        let a = self.axis.try_normalize().unwrap_or(DVec3::X);
+        let po = ko_hat.cross(a);
+        let po = if po.length_squared() > 1e-24 {
+            po.normalize()
+        } else {
+            s // along the axis: both waves see n_o, any split
+        };
+        let (al_s, al_p) = (po.dot(s), po.dot(p_t));
+        let norm = (al_s * al_s + al_p * al_p).sqrt();
+        let u_o = [al_s / norm, al_p / norm];
+        let u_e = [-u_o[1], u_o[0]];
+        let mut pass = BulkPass {
+            o: projector(u_o),
+            e: projector(u_e),
+            delta: 0.0,
+            o_angle: u_o[1].atan2(u_o[0]),
+            walk_off: DVec3::ZERO,
+            opd_m: 0.0,
+            split: false,
+        };
+        // F(k_z) = (|t|² + k_z²)/n_e² + ε (t·â + â_z k_z)² − 1 = 0, ε = 1/n_o² − 1/n_e², expanded
+        // about k_zo: A Δ² + F′ Δ + F₀ = 0 with F₀ = −ε |k_o × â|².
+        let eps = self.delta_n * (n_o + n_e) / (n_o * n_o * n_e * n_e);
+        if eps == 0.0 || !(self.d_m > 0.0) {
+            return pass;
+        }
+        pass.split = true;
+        let aa = 1.0 / (n_e * n_e) + eps * a.z * a.z;
+        let fp = 2.0 * aa * k_o.z + 2.0 * eps * t.dot(a) * a.z;
+        let f0 = -eps * k_o.cross(a).length_squared();
+        let disc = fp * fp - 4.0 * aa * f0;
+        // The forward root (its ray, 2A k_z + B = ±√D, runs along the propagation).
+        let sq = fwd * disc.max(0.0).sqrt();
+        let dk = if fp * fwd > 0.0 {
+            -2.0 * f0 / (fp + sq)
+        } else {
+            (sq - fp) / (2.0 * aa)
+        };
+        let k_e = t + DVec3::Z * (k_o.z + dk);
+        let ray = k_e / (n_e * n_e) + a * (eps * k_e.dot(a));
+        if !(disc >= 0.0) || !(ray.z * fwd > 0.0) || !dk.is_finite() {
+            pass.e = ZERO_JONES; // the e wave is evanescent: it carries nothing
+            return pass;
+        }
+        pass.opd_m = self.d_m * fwd * dk;
+        pass.delta = TAU / lambda_m * pass.opd_m;
+        pass.e = pass.e.scale(C::from_polar(1.0, pass.delta));
+        let lateral = |v: DVec3| DVec3::new(v.x, v.y, 0.0) * (self.d_m / v.z.abs());
+        let dx = lateral(ray) - lateral(k_o);
+        pass.walk_off = dx - d_in * dx.dot(d_in);
+        pass
+    }
+
+    /// The slab seen by light travelling along `dir` (local frame, either side) at vacuum wavelength
+    /// `lambda_m`. Grazing light, total internal reflection at the entrance or bad input transmit
+    /// nothing.
+    pub fn optics(&self, dir: DVec3, lambda_m: f64) -> SlabOptics {
+        let d = dir.try_normalize().unwrap_or(-DVec3::Z);
+        let d_r = DVec3::new(d.x, d.y, -d.z);
+        let (n1, n_o) = (self.n_ext, self.n_o);
+        let cos_i = if d.z.is_finite() { d.z.abs() } else { 0.0 };
+        let entry = Fresnel::new(cos_i, n1, C::new(n_o, 0.0));
+        let kzo = entry.eta_t_cos_t.re; // |k_zo| = n_o cos ϑ_o
+        let inner = Fresnel::new(kzo / n_o, n_o, C::new(n1, 0.0));
+        let unsplit = BulkPass {
+            o: Jones::IDENTITY,
+            e: ZERO_JONES,
+            delta: 0.0,
+            o_angle: 0.0,
+            walk_off: DVec3::ZERO,
+            opd_m: 0.0,
+            split: false,
+        };
+        let mut out = SlabOptics {
+            frame: slab_frame(d),
+            frame_reflected: slab_frame(d_r),
+            down: unsplit,
+            up: unsplit,
+            j_o: ZERO_JONES,
+            j_e: ZERO_JONES,
+            entry,
+            inner,
+            transmits: false,
+        };
+        let valid = n1 > 0.0 && n_o > 0.0 && self.n_e() > 0.0 && lambda_m > 0.0;
+        if !valid || !d.is_finite() || !(kzo > 0.0) || !(entry.transmittance().0 > 0.0) {
+            return out;
+        }
+        out.down = self.pass(d, kzo, d, lambda_m);
+        out.up = self.pass(d_r, kzo, d, lambda_m);
+        let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
+        out.j_o = tx.mul(&out.down.o).mul(&te);
+        out.j_e = tx.mul(&out.down.e).mul(&te);
+        out.transmits = true;
+        out
+    }
+}
+
+/// J C K†.
+fn sandwich(j: &Jones, c: &Coherency, k: &Jones) -> [[C; 2]; 2] {
+    j.mul(&Jones(c.0)).mul(&k.adjoint()).0
+}
+
+/// The Mueller matrix of the two-route rule C ↦ A C A† + B C B† + γ(A C B† + B C A†)
+/// (column j = S(map(C(e_j))), Eq. 8).
+pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
+    let g = if gamma.is_nan() {
+        0.0
+    } else {
+        gamma.clamp(0.0, 1.0)
+    };
+    let mut cols = [DVec4::ZERO; 4];
+    for (j, col) in cols.iter_mut().enumerate() {
+        let mut e = [0.0; 4];
+        e[j] = 1.0;
+        let c = Coherency::from_stokes(Stokes(DVec4::from_array(e)));
+        let (aa, bb, ab, ba) = (
+            sandwich(a, &c, a),
+            sandwich(b, &c, b),
+            sandwich(a, &c, b),
+            sandwich(b, &c, a),
+        );
+        let mut m = [[C::new(0.0, 0.0); 2]; 2];
+        for i in 0..2 {
+            for k in 0..2 {
+                m[i][k] = aa[i][k] + bb[i][k] + (ab[i][k] + ba[i][k]) * g;
+            }
+        }
+        *col = Coherency(m).to_stokes().0;
+    }
+    Mueller(DMat4::from_cols(cols[0], cols[1], cols[2], cols[3]))
+}
+
+impl BulkPass {
+    /// γ = exp(−½[(|w|/σ⊥)² + (OPD/σzz)²]) for the incident beam's transverse coherence width
+    /// `sigma_perp_m` along the walk-off and longitudinal `sigma_zz_m` (`f64::INFINITY`: coherent);
+    /// 1 when the routes do not split.
+    pub fn gamma(&self, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
+        let q = |x: f64, sigma: f64| {
+            if x == 0.0 {
+                0.0
+            } else if !(sigma > 0.0) {
+                f64::INFINITY
+            } else {
+                (x / sigma).powi(2)
+            }
+        };
+        let e = 0.5 * (q(self.walk_off.length(), sigma_perp_m) + q(self.opd_m, sigma_zz_m));
+        if e.is_nan() {
+            0.0
+        } else {
+            (-e).exp()
+        }
+    }
+
+    /// The pass's Mueller matrix (no faces) for cross coherence `gamma` (1 if the routes do not split).
+    pub fn mueller(&self, gamma: f64) -> Mueller {
+        two_route_mueller(&self.o, &self.e, if self.split { gamma } else { 1.0 })
+    }
+}
+
+impl SlabOptics {
+    /// The direct routes' Mueller matrix (no internal reflections) for cross coherence `gamma`: the
+    /// C_out rule of plt-spec §6 with J_o, J_e.
+    pub fn direct_mueller(&self, gamma: f64) -> Mueller {
+        two_route_mueller(
+            &self.j_o,
+            &self.j_e,
+            if self.down.split { gamma } else { 1.0 },
+        )
+    }
+
+    /// (B↓, S = (I − X)⁻¹ T_in): what every order shares.
+    fn orders(&self, g: [f64; 2]) -> Option<(Mueller, Mueller, Mueller)> {
+        if !self.transmits {
+            return None;
+        }
+        let (bd, bu) = (self.down.mueller(g[0]), self.up.mueller(g[1]));
+        let rb = self.inner.reflection_mueller();
+        let x = rb.mul(&bu).mul(&rb).mul(&bd);
+        let inv = (DMat4::IDENTITY - x.0).inverse();
+        if !inv.is_finite() {
+            return None;
+        }
+        let s = Mueller(inv).mul(&self.entry.transmission_mueller());
+        Some((bd, bu, s))
+    }
+
+    /// The transmission's Mueller matrix, incident slab frame → the same frame, with cross
+    /// coherences `g` = [γ of the first pass, γ of the reflected pass] (all internal reflections).
+    pub fn transmission_mueller(&self, g: [f64; 2]) -> Mueller {
+        match self.orders(g) {
+            Some((bd, _, s)) => self.inner.transmission_mueller().mul(&bd).mul(&s),
+            None => Mueller::ZERO,
+        }
+    }
+
+    /// The reflection's Mueller matrix, incident slab frame → reflected slab frame (the s/p frames of
+    /// [`crate::Frame::sp_frames`] away from normal incidence), with cross coherences `g`.
+    pub fn reflection_mueller(&self, g: [f64; 2]) -> Mueller {
+        let top = self.entry.reflection_mueller();
+        match self.orders(g) {
+            Some((bd, bu, s)) => {
+                let rb = self.inner.reflection_mueller();
+                let through = self
+                    .inner
+                    .transmission_mueller()
+                    .mul(&bu)
+                    .mul(&rb)
+                    .mul(&bd)
+                    .mul(&s);
+                Mueller(top.0 + through.0)
+            }
+            None => top,
+        }
+    }
+}
+
+#[cfg(test)]
+#[path = "birefringent_slab_tests.rs"]
+mod tests;
