@@ -6,33 +6,110 @@
 //! Fresnel reflectance `R` (Airy's incoherent sum — interference is the wave BSDFs' business).
 //! Transmitted light leaves in the incident direction (`wo = −wi`, no lateral shift). Two-sided.
 //!
+//! **Birefringence** (plt-spec §6, §8; the paper's renderer's parameters): the sheet may be a uniaxial
+//! slab of ordinary index `intIOR` and extraordinary index `intIOR` + Δn, Δn = `birefringence` ×
+//! `birefringenceScale`, thickness `thickness` × `thicknessScale` (metres), optic axis `opticAxis` in
+//! the shading frame (x̂ = the normalised ∂p/∂u, ẑ = the shading normal, see [`crate::wave`]). Under
+//! `bdpt_plt` it retards, splits and recombines the light with its coherence
+//! ([`crate::wave::birefringent`], [`plt_beam::birefringent_slab`]); the classical integrators carry
+//! unpolarised light, so they render it as the plain sheet above, and the loader warns once per
+//! material with Δn ≠ 0 that the full model needs `bdpt_plt`.
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
-//! | `intIOR`, `extIOR` | float or string | `bk7`, `air` | indices of the sheet and its surroundings |
+//! | `intIOR`, `extIOR` | float or string | `bk7`, `air` | indices of the sheet (n_o) and its surroundings |
 //! | `specularReflectance`, `specularTransmittance` | spectrum or texture | 1 | factors |
+//! | `birefringence` | float or texture | 0 | Δn = n_e − n_o (0: the plain sheet) |
+//! | `birefringenceScale` | float | 1 | factor on Δn |
+//! | `opticAxis` | vector | (1, 0, 0) | optic axis in the shading frame (any length ≠ 0); in the slab plane along x̂ by default (the paper's renderer defaults to (0, 0, 1), which is no birefringence at normal incidence) |
+//! | `thickness` | float | 0.001 | slab thickness d (m) |
+//! | `thicknessScale` | float | 1 | factor on d |
+//! | `q`, `sigma2` | float | 0, 1 | Gaussian roughness of the faces (µm, µm²); rough faces are not modelled yet: q > 0 warns and renders smooth |
+//! | `birefringenceIntensityScale` | float | 1 | accepted for the paper's scenes; no effect (that renderer's intensity heuristic) |
 //!
 //! ```xml
 //! <bsdf type="thindielectric">
 //!     <string name="intIOR" value="bk7"/>
 //! </bsdf>
+//! <!-- a quartz quarter-wave plate at 550 nm: Δn d = 137.5 nm -->
+//! <bsdf type="thindielectric">
+//!     <float name="intIOR" value="1.544"/>
+//!     <float name="birefringence" value="0.009"/>
+//!     <float name="thickness" value="1.528e-5"/>
+//!     <vector name="opticAxis" x="1" y="1" z="0"/>
+//! </bsdf>
 //! ```
 
 use super::dielectric::is_one;
-use super::params::{relative_ior, EnergyConservation};
+use super::params::{ior_param, relative_ior, EnergyConservation};
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::fresnel::fresnel_dielectric;
 use crate::math::mirror;
-use crate::texture::{texture_param, Texture};
+use crate::texture::{float_texture_param, texture_param, FloatTexture, Texture};
 use crate::BuildCache;
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
+use plt_beam::birefringent_slab::BirefringentSlab;
 use plt_spectrum::SampledSpectrum;
-use plt_xml::{Object, Result};
+use plt_xml::{Error, Object, Result};
 
 #[derive(Clone, Debug)]
 pub struct ThinDielectric {
     pub eta: f32,
     pub specular_reflectance: Texture,
     pub specular_transmittance: Texture,
+    /// The slab's wave-optics parameters (only `bdpt_plt` reads them).
+    pub slab: SlabParams,
+}
+
+/// The birefringent slab as written (see the module doc).
+#[derive(Clone, Debug)]
+pub struct SlabParams {
+    /// Absolute indices n_o (`intIOR`) and of the surroundings (`extIOR`).
+    pub int_ior: f64,
+    pub ext_ior: f64,
+    /// Δn before `birefringenceScale`.
+    pub birefringence: FloatTexture,
+    pub birefringence_scale: f64,
+    /// Unit optic axis, shading frame.
+    pub axis: DVec3,
+    /// d = `thickness` × `thicknessScale` (m).
+    pub thickness_m: f64,
+}
+
+impl SlabParams {
+    /// A plain sheet (Δn = 0) of indices `int_ior` in `ext_ior`.
+    pub fn plain(int_ior: f64, ext_ior: f64) -> Self {
+        SlabParams {
+            int_ior,
+            ext_ior,
+            birefringence: FloatTexture::constant(0.0),
+            birefringence_scale: 1.0,
+            axis: DVec3::X,
+            thickness_m: 1e-3,
+        }
+    }
+
+    /// Δn at texture coordinates `uv`.
+    pub fn delta_n(&self, uv: Vec2) -> f64 {
+        self.birefringence.eval(uv) as f64 * self.birefringence_scale
+    }
+
+    /// The slab at `uv`.
+    pub fn at(&self, uv: Vec2) -> BirefringentSlab {
+        BirefringentSlab {
+            n_ext: self.ext_ior,
+            n_o: self.int_ior,
+            delta_n: self.delta_n(uv),
+            d_m: self.thickness_m,
+            axis: self.axis,
+        }
+    }
+
+    /// True when Δn is 0 everywhere.
+    pub fn is_plain(&self) -> bool {
+        let (lo, hi) = self.birefringence.range();
+        (lo == 0.0 && hi == 0.0) || self.birefringence_scale == 0.0
+    }
 }
 
 /// The sheet's total reflectance from the single-interface reflectance `r`.
@@ -84,16 +161,92 @@ impl BsdfModel for ThinDielectric {
     }
 }
 
+/// Reads the slab parameters; bad values are errors at the property's location.
+fn slab_params(obj: &Object, cache: &mut BuildCache) -> Result<SlabParams> {
+    let props = &obj.props;
+    let loc = |n: &str| {
+        props
+            .get(n)
+            .map(|p| p.location.clone())
+            .unwrap_or(obj.location.clone())
+    };
+    let bad = |n: &str, what: String| Err(Error::at(&loc(n), format!("thindielectric: {what}")));
+    let int_ior = ior_param(props, "intIOR", "bk7")? as f64;
+    let ext_ior = ior_param(props, "extIOR", "air")? as f64;
+    let birefringence = float_texture_param(props, "birefringence", 0.0, cache)?;
+    let birefringence_scale = props.float("birefringenceScale", 1.0)?;
+    if !birefringence_scale.is_finite() {
+        return bad(
+            "birefringenceScale",
+            format!("birefringenceScale must be finite, got {birefringence_scale}"),
+        );
+    }
+    let (lo, hi) = birefringence.range();
+    let n_e_min = int_ior + (lo as f64 * birefringence_scale).min(hi as f64 * birefringence_scale);
+    if !(n_e_min > 0.0) || !lo.is_finite() || !hi.is_finite() {
+        return bad(
+            "birefringence",
+            format!("the extraordinary index intIOR + birefringence × birefringenceScale must be positive, got {n_e_min}"),
+        );
+    }
+    let axis = props.vector("opticAxis", DVec3::X)?;
+    let Some(axis) = axis.try_normalize() else {
+        return bad(
+            "opticAxis",
+            format!("opticAxis must be a non-zero finite vector, got {axis}"),
+        );
+    };
+    let thickness = props.float("thickness", 1e-3)?;
+    let scale = props.float("thicknessScale", 1.0)?;
+    for (n, v) in [("thickness", thickness), ("thicknessScale", scale)] {
+        if !(v >= 0.0) || !v.is_finite() {
+            return bad(n, format!("{n} must be ≥ 0 (thickness in metres), got {v}"));
+        }
+    }
+    let q = props.float("q", 0.0)?;
+    let sigma2 = props.float("sigma2", 1.0)?;
+    if !(q >= 0.0) || !q.is_finite() {
+        return bad("q", format!("q must be ≥ 0 µm, got {q}"));
+    }
+    if !(sigma2 > 0.0) || !sigma2.is_finite() {
+        return bad("sigma2", format!("sigma2 must be > 0 µm², got {sigma2}"));
+    }
+    if q > 0.0 {
+        cache.warn(format!(
+            "{}: thindielectric: rough faces (q = {q} µm) are not modelled yet; the faces are smooth",
+            obj.location
+        ));
+    }
+    let _ = props.float("birefringenceIntensityScale", 1.0)?;
+    let p = SlabParams {
+        int_ior,
+        ext_ior,
+        birefringence,
+        birefringence_scale,
+        axis,
+        thickness_m: thickness * scale,
+    };
+    if !p.is_plain() {
+        cache.warn(format!(
+            "{}: thindielectric with birefringence renders as a plain thin dielectric classically; the birefringent slab needs --integrator bdpt_plt",
+            obj.location
+        ));
+    }
+    Ok(p)
+}
+
 /// Builds a `thindielectric` BSDF.
 pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     let eta = relative_ior(obj, "bk7", "air", false)?;
     let ec = EnergyConservation::new(obj)?;
     let sr = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
     let st = texture_param(&obj.props, "specularTransmittance", 1.0, cache)?;
+    let slab = slab_params(obj, cache)?;
     Ok(Bsdf::ThinDielectric(ThinDielectric {
         eta,
         specular_reflectance: ec.check(sr, "specularReflectance", 1.0, cache),
         specular_transmittance: ec.check(st, "specularTransmittance", 1.0, cache),
+        slab,
     }))
 }
 
@@ -114,6 +267,7 @@ mod tests {
             eta: 1.5,
             specular_reflectance: constant(1.0),
             specular_transmittance: constant(1.0),
+            slab: SlabParams::plain(1.5, 1.0),
         });
         assert!(b.is_lossless());
         let w = wl();
@@ -132,5 +286,76 @@ mod tests {
             assert!((albedo(&b, wi) - 1.0).abs() < 1e-5);
         }
         no_nan_at_grazing(&b);
+    }
+
+    fn load(xml: &str) -> (Result<Bsdf>, Vec<String>, Vec<String>) {
+        let doc = format!("<scene version=\"0.6.0\">\n{xml}</scene>");
+        let t =
+            plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
+        let mut cache = BuildCache::new();
+        let b = crate::build_bsdf(
+            t.root.props.objects(plt_xml::ObjectKind::Bsdf)[0],
+            &mut cache,
+        );
+        (b, cache.take_warnings(), t.unused_warnings())
+    }
+
+    #[test]
+    fn birefringent_sheet_is_the_plain_sheet_classically_and_warns_once() {
+        let (b, warnings, unused) = load(
+            "<bsdf type=\"thindielectric\"><float name=\"intIOR\" value=\"1.544\"/>\
+             <float name=\"birefringence\" value=\"0.009\"/><float name=\"birefringenceScale\" value=\"2\"/>\
+             <vector name=\"opticAxis\" x=\"0\" y=\"2\" z=\"0\"/><float name=\"thickness\" value=\"0.002\"/>\
+             <float name=\"thicknessScale\" value=\"0.5\"/><float name=\"q\" value=\"0\"/>\
+             <float name=\"sigma2\" value=\"0.5\"/><float name=\"birefringenceIntensityScale\" value=\"1\"/></bsdf>",
+        );
+        assert!(unused.is_empty(), "{unused:?}");
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("bdpt_plt"), "{warnings:?}");
+        let Ok(Bsdf::ThinDielectric(t)) = b else {
+            panic!("not a thindielectric")
+        };
+        assert_eq!(t.slab.axis, DVec3::Y);
+        assert!((t.slab.thickness_m - 1e-3).abs() < 1e-15);
+        assert!((t.slab.delta_n(Vec2::ZERO) - 0.018).abs() < 1e-7);
+        // Classically the plain sheet of intIOR.
+        let w = wl();
+        let ctx = BsdfContext::new(Vec2::ZERO, &w);
+        let wi = Vec3::new(0.6, 0.0, 0.8);
+        let s = t.sample(wi, 0.0, Vec2::ZERO, &ctx).unwrap();
+        let r = sheet_reflectance(fresnel_dielectric(0.8, t.eta).0);
+        assert!((t.eta - 1.544).abs() < 1e-3);
+        assert!((s.pdf - r).abs() < 1e-6);
+        // No birefringence: no warning.
+        let (_, warnings, _) = load("<bsdf type=\"thindielectric\"/>");
+        assert!(warnings.is_empty(), "{warnings:?}");
+    }
+
+    #[test]
+    fn bad_slab_values_are_located_errors() {
+        for (xml, want) in [
+            (
+                "<float name=\"thickness\" value=\"-1\"/>",
+                "thickness must be ≥ 0",
+            ),
+            (
+                "<float name=\"thicknessScale\" value=\"-1\"/>",
+                "thicknessScale must be ≥ 0",
+            ),
+            (
+                "<vector name=\"opticAxis\" x=\"0\" y=\"0\" z=\"0\"/>",
+                "opticAxis must be a non-zero",
+            ),
+            (
+                "<float name=\"birefringence\" value=\"-3\"/>",
+                "extraordinary index",
+            ),
+            ("<float name=\"q\" value=\"-1\"/>", "q must be ≥ 0"),
+            ("<float name=\"sigma2\" value=\"0\"/>", "sigma2 must be > 0"),
+        ] {
+            let (b, _, _) = load(&format!("<bsdf type=\"thindielectric\">\n{xml}</bsdf>"));
+            let e = b.unwrap_err().to_string();
+            assert!(e.contains("f.xml:3") && e.contains(want), "{xml}: {e}");
+        }
     }
 }
