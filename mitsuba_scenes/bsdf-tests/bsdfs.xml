@@ -112,6 +112,9 @@
     <!--  -->
     <bsdf type="thindielectric"><float name="intIOR" value="3"/><spectrum name="specularTransmittance" value="0.5"/></bsdf>
 
+    <!-- thindielectric with birefringence: classically the plain sheet (warns that the slab needs bdpt_plt) -->
+    <bsdf type="thindielectric"><float name="intIOR" value="1.544"/><float name="birefringence" value="0.009"/><vector name="opticAxis" x="0" y="1" z="1"/><float name="thickness" value="2e-3"/></bsdf>
+
     <!-- plastic: default, dense, nonlinear -->
     <bsdf type="plastic"/>
 

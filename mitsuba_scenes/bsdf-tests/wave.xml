@@ -27,5 +27,7 @@
     <bsdf type="coating"><float name="intIOR" value="1.7"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
     <bsdf type="ward"/>
     <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
+    <bsdf type="thindielectric"/>
+    <bsdf type="thindielectric"><float name="intIOR" value="1.658"/><float name="birefringence" value="-0.172"/><float name="thickness" value="1e-4"/><vector name="opticAxis" x="1" y="0.5" z="0.7"/><spectrum name="specularTransmittance" value="0.8"/></bsdf>
     <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
 </scene>

@@ -6,12 +6,13 @@
 //! | `conductor`, `dielectric` | rough surface with `q` and `psd`: Gaussian (`sigma2`) or K-correlation (`B`, `C`); smooth for q = 0 |
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
+//! | `thindielectric` | a thin slab with all internal reflections, polarising; with `birefringence` a uniaxial retarder with the light's coherence ([`super::birefringent`]) |
 //! | `thinfilm` | a film on a conductor, all internal reflections weighted by the light's coherence |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
 //! | `coating` | the classical lobes, with the coat's mirror polarising by its Fresnel matrix ([`super::incoherent`]) |
-//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughcoating`, `thindielectric`) | its classical lobe as an unpolarised, incoherent scatterer |
+//! | every other plugin (`phong`, `ward`, `roughdiffuse`, `difftrans`, `roughcoating`) | its classical lobe as an unpolarised, incoherent scatterer |
 //!
 //! **Rough microfacet plugins.** σs is chosen so that the lobe width 1/(k σs) at 550 nm equals the
 //! microfacet width α/√2 (α the mean of `alphaU`/`alphaV`, the largest texel of a textured α), and q so
@@ -258,6 +259,11 @@ pub fn build_wave_bsdf(
             ));
             b
         }
+        Bsdf::ThinDielectric(sheet) => {
+            let b = super::birefringent::WaveThinDielectric { sheet };
+            line(b.describe());
+            WaveBsdf::ThinDielectric(Box::new(b))
+        }
         Bsdf::ThinFilm(f) => {
             let b = WaveBsdf::ThinFilm(Box::new(super::thinfilm::WaveThinFilm { film: f }));
             line(b.model_name().into());
@@ -377,7 +383,6 @@ pub fn build_wave_bsdf(
         }
         other @ (Bsdf::RoughDiffuse(_)
         | Bsdf::DiffTrans(_)
-        | Bsdf::ThinDielectric(_)
         | Bsdf::RoughCoating(_)
         | Bsdf::Phong(_)
         | Bsdf::Ward(_)) => {

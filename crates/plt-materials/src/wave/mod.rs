@@ -38,11 +38,13 @@
 //! See [`build_wave_bsdf`] and [`describe`]: `conductor`/`dielectric` (with `q`, `sigma2`) are
 //! Gaussian rough surfaces ([`gaussian`]); rough conductors and dielectrics map to Gaussian surfaces
 //! whose lobe matches the microfacet width at 550 nm; `diffuse` is the ideal depolariser
-//! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); wrappers wrap their wave
+//! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); `thindielectric` is a thin
+//! slab, birefringent or not ([`birefringent`]); wrappers wrap their wave
 //! children ([`wrappers`]); the other classical lobes scatter as unpolarised, incoherent light
 //! ([`incoherent`]).
 
 pub mod apply;
+pub mod birefringent;
 pub mod build;
 pub mod coated;
 pub mod depolariser;
@@ -57,6 +59,8 @@ pub mod wrappers;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_birefringent;
 #[cfg(test)]
 mod tests_coated;
 #[cfg(test)]
@@ -107,6 +111,8 @@ pub enum WaveBsdf {
     Incoherent(incoherent::Incoherent),
     /// `plastic`, `roughplastic`: a dielectric coat over an ideal depolariser.
     Coated(Box<coated::Coated>),
+    /// `thindielectric`: a thin slab, birefringent or not, all internal reflections.
+    ThinDielectric(Box<birefringent::WaveThinDielectric>),
     /// `thinfilm`: a film on a conductor, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
@@ -127,6 +133,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => SampledSpectrum::zero(),
             WaveBsdf::Incoherent(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::ThinDielectric(b) => b.eval(wi, wo, ctx),
             WaveBsdf::ThinFilm(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
         }
@@ -153,6 +160,7 @@ impl WaveBsdf {
             ),
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::ThinDielectric(b) => b.sample(wi, u, ctx),
             WaveBsdf::ThinFilm(b) => b.sample(wi, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
@@ -166,6 +174,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::ThinDielectric(b) => b.pdf(wi, wo),
             WaveBsdf::ThinFilm(b) => b.pdf(wi, wo),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
@@ -181,6 +190,7 @@ impl WaveBsdf {
             }
             WaveBsdf::Incoherent(b) => b.bsdf.flags(),
             WaveBsdf::Coated(b) => b.flags(),
+            WaveBsdf::ThinDielectric(b) => b.flags(),
             WaveBsdf::ThinFilm(b) => b.flags(),
             WaveBsdf::Wrapper(b) => b.flags(),
         }
@@ -209,6 +219,7 @@ impl WaveBsdf {
             WaveBsdf::Null => pass_through_scalar(to_light, to_sensor, delta),
             WaveBsdf::Incoherent(b) => b.eval_forward(to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+            WaveBsdf::ThinDielectric(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
         }
@@ -238,6 +249,7 @@ impl WaveBsdf {
             }
             WaveBsdf::Incoherent(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::ThinDielectric(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
         }
@@ -252,6 +264,7 @@ impl WaveBsdf {
             WaveBsdf::Null => "null",
             WaveBsdf::Incoherent(_) => "incoherent classical lobe",
             WaveBsdf::Coated(b) => b.model_name(),
+            WaveBsdf::ThinDielectric(b) => b.model_name(),
             WaveBsdf::ThinFilm(b) => b.model_name(),
             WaveBsdf::Wrapper(b) => b.model_name(),
         }
