@@ -172,6 +172,12 @@
     <!-- thinfilm: Airy reflectance of a film on a conductor -->
     <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
 
+    <!-- grating: classically its base surface (its own Cu mirror, or the nested bsdf) -->
+    <bsdf type="grating"><float name="pitch" value="1.2"/><float name="height" value="0.15"/></bsdf>
+
+    <!--  -->
+    <bsdf type="grating"><string name="lobes" value="0.5, 0.3"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
+
     <!-- ward: the three variants, anisotropic -->
     <bsdf type="ward"/>
 

@@ -28,4 +28,8 @@
     <bsdf type="ward"/>
     <bsdf type="thinfilm"><float name="thickness" value="800"/><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>
     <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
+    <bsdf type="grating"><float name="pitch" value="1.2"/><float name="height" value="0.15"/></bsdf>
+    <bsdf type="grating"><float name="pitch" value="0.8"/><string name="lobes" value="0.6, 0.3, 0.1"/><float name="q" value="0.3"/><float name="lobesSamplingWeight" value="0.5"/><bsdf type="conductor"><string name="material" value="Ag"/></bsdf></bsdf>
+    <bsdf type="grating"><float name="pitch" value="0.6"/><float name="height" value="0.2"/><string name="gratingType" value="radial"/><string name="material" value="Au"/></bsdf>
+    <bsdf type="grating"><float name="pitch" value="2"/><float name="height" value="0.3"/><boolean name="gratingInDirectionU" value="false"/><integer name="lobeCount" value="5"/><bsdf type="dielectric"><float name="intIOR" value="1.5"/></bsdf></bsdf>
 </scene>

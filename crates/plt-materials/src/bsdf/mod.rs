@@ -35,6 +35,8 @@
 //! | `twosided`, `mixturebsdf`, `blendbsdf`, `mask` | [`twosided`], [`mixturebsdf`], [`blendbsdf`], [`mask`] | wrappers |
 //! | `bumpmap`, `normalmap` | [`bumpmap`], [`normalmap`] | perturbed shading frames |
 //! | `polarizer`, `retarder` | [`sheet`] | ideal thin sheets (plt's; polarising under `bdpt_plt`) |
+//! | `thinfilm` | [`thinfilm`] | a thin film on a conductor (Airy; coherence-aware under `bdpt_plt`) |
+//! | `grating` | [`grating`] | its base surface (diffraction orders under `bdpt_plt`) |
 
 pub mod blendbsdf;
 pub mod bumpmap;
@@ -43,6 +45,7 @@ pub mod conductor;
 pub mod dielectric;
 pub mod difftrans;
 pub mod diffuse;
+pub mod grating;
 pub mod mask;
 mod mix;
 pub mod mixturebsdf;
@@ -363,6 +366,7 @@ bsdf_plugins! {
     NormalMap(normalmap::NormalMap) = "normalmap" => normalmap::build;
     Sheet(sheet::Sheet) = "polarizer" | "retarder" => sheet::build;
     ThinFilm(thinfilm::ThinFilm) = "thinfilm" => thinfilm::build;
+    Grating(grating::Grating) = "grating" => grating::build;
 }
 
 impl Bsdf {
@@ -375,6 +379,7 @@ impl Bsdf {
             Bsdf::Mixture(b) => b.parts.iter().any(Bsdf::uses_tangents),
             Bsdf::Blend(b) => b.parts.iter().any(Bsdf::uses_tangents),
             Bsdf::Mask(b) => b.nested.uses_tangents(),
+            Bsdf::Grating(b) => b.base.uses_tangents(),
             Bsdf::Coating(b) => b.nested.uses_tangents(),
             Bsdf::RoughCoating(b) => b.nested.uses_tangents(),
             Bsdf::Diffuse(_)

@@ -7,6 +7,7 @@
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `thinfilm` | a film on a conductor, all internal reflections weighted by the light's coherence |
+//! | `grating` | diffraction orders −N…N on its smooth base (its own conductor, or a nested smooth `conductor`/`dielectric`), each broadened by the light's coherence ([`super::grating`]); other bases are refused |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
@@ -21,6 +22,7 @@
 
 use super::coated::{Base, Coated};
 use super::gaussian::{GaussianInterface, Interface, ReflectanceTable};
+use super::grating::WaveGrating;
 use super::wrappers::{MixWeights, PerturbMap, Wrapper};
 use super::{depolariser::Depolariser, incoherent::Incoherent, WaveBsdf};
 use crate::bsdf::conductor::ConductorIndex;
@@ -263,6 +265,19 @@ pub fn build_wave_bsdf(
             line(b.model_name().into());
             b
         }
+        Bsdf::Grating(g) => {
+            // This element's line goes before its base's.
+            let at = log.len();
+            let base = grating_base(obj, &g, &children, cache, settings, log)?;
+            let b = WaveBsdf::Grating(Box::new(WaveGrating {
+                base,
+                params: g.params,
+                sigma2_min_m2: settings.sigma2_min_m2,
+            }));
+            let what = describe_grating(&b);
+            log.insert(at, format!("{} {} → {what}", obj.location, obj.plugin_type));
+            b
+        }
         Bsdf::Null(_) => {
             line("invisible".into());
             WaveBsdf::Null
@@ -428,6 +443,74 @@ fn coat_eta(b: &WaveBsdf) -> f64 {
         },
         _ => f64::NAN,
     }
+}
+
+/// The smooth base of a grating: its own conductor, or its nested bsdf's wave model if that is a
+/// smooth conductor or dielectric (whose Fresnel matrix at every order's direction is known).
+fn grating_base(
+    obj: &Object,
+    g: &crate::bsdf::grating::Grating,
+    children: &[&Arc<Object>],
+    cache: &mut BuildCache,
+    settings: &WaveSettings,
+    log: &mut Vec<String>,
+) -> Result<GaussianInterface> {
+    let wave = match (g.own_base, children.first(), g.base.as_ref()) {
+        (true, _, Bsdf::Conductor(c)) => {
+            let interface = conductor_interface(obj, &c.index)?;
+            let smooth = GaussianSurface::from_um(0.0, 1.0);
+            gaussian(
+                interface,
+                smooth,
+                settings,
+                c.specular_reflectance.clone(),
+                one(),
+            )
+        }
+        (false, Some(child), _) => {
+            let w = build_wave_bsdf(child, cache, settings, log)?;
+            match w {
+                WaveBsdf::Gaussian(gi) if gi.surface.q_m() <= 0.0 => WaveBsdf::Gaussian(gi),
+                other => {
+                    return Err(Error::at(
+                        &child.location,
+                        format!(
+                            "grating: under bdpt_plt the base must be a smooth conductor or dielectric (q = 0), got {} ({})",
+                            child.plugin_type,
+                            other.model_name()
+                        ),
+                    ))
+                }
+            }
+        }
+        _ => unreachable!("the classical grating has its own conductor or one nested base"),
+    };
+    let WaveBsdf::Gaussian(gi) = wave else {
+        unreachable!("the base is a Gaussian interface")
+    };
+    Ok(*gi)
+}
+
+fn describe_grating(b: &WaveBsdf) -> String {
+    let WaveBsdf::Grating(g) = b else {
+        return b.model_name().to_string();
+    };
+    let p = &g.params;
+    let eff = match &p.efficiencies {
+        crate::bsdf::grating::Efficiencies::Height { b_m } => format!("b = {:.4} µm", b_m * 1e6),
+        crate::bsdf::grating::Efficiencies::Fixed { q, .. } => format!("q = {q:.4}, fixed lobes"),
+    };
+    let kind = match p.kind {
+        crate::bsdf::grating::GratingType::Uv { along_u: true } => "ĝ = ŷ (grooves along ∂p/∂u)",
+        crate::bsdf::grating::GratingType::Uv { along_u: false } => "ĝ = x̂ (grooves along ∂p/∂v)",
+        crate::bsdf::grating::GratingType::Radial => "radial about uv (0.5, 0.5)",
+    };
+    format!(
+        "{}, Λ = {:.4} µm, {eff}, orders ±{}, {kind}",
+        g.model_name(),
+        p.pitch_m * 1e6,
+        p.lobe_count
+    )
 }
 
 /// The one nested `<bsdf>` of a wrapper (the classical build has already checked it exists).

@@ -25,7 +25,8 @@ pub struct Envelope<'a> {
     pub centre: DVec2,
 }
 
-fn gaussian_2d(d: DVec2, std: f64) -> f64 {
+/// The isotropic 2D normal density of standard deviation `std` at offset `d`.
+pub(super) fn gaussian_2d(d: DVec2, std: f64) -> f64 {
     let v = std * std;
     (-0.5 * d.length_squared() / v).exp() / (TAU * v)
 }

@@ -90,12 +90,12 @@ pub struct GaussianInterface {
 
 /// Per-wavelength optics of one interaction, the light on the side of index `n_s`.
 #[derive(Clone, Copy, Debug)]
-struct Optics {
-    k0: f64,
+pub(super) struct Optics {
+    pub k0: f64,
     /// Absolute index on the light's side.
-    n_s: f64,
+    pub n_s: f64,
     /// Index of the other side relative to `n_s` (complex for conductors).
-    eta: Complex64,
+    pub eta: Complex64,
 }
 
 fn k0(lambda_nm: f32) -> f64 {
@@ -133,7 +133,11 @@ impl GaussianInterface {
         }
     }
 
-    fn optics<const N: usize>(&self, wl: &SampledWavelengths<N>, above: bool) -> [Optics; N] {
+    pub(super) fn optics<const N: usize>(
+        &self,
+        wl: &SampledWavelengths<N>,
+        above: bool,
+    ) -> [Optics; N] {
         let (n_s, n_o) = self.sides(above);
         let ck = match &self.interface {
             Interface::Conductor { index, .. } => Some(index.at(wl)),
@@ -174,7 +178,7 @@ impl GaussianInterface {
     }
 
     /// Unpolarised Fresnel reflectance at `cos` for these optics.
-    fn fresnel(&self, o: &Optics, cos: f64) -> f64 {
+    pub(super) fn fresnel(&self, o: &Optics, cos: f64) -> f64 {
         if o.eta.im != 0.0 || !self.is_dielectric() {
             conductor_reflectance(cos, o.eta.re, o.eta.im)
         } else {
@@ -529,7 +533,7 @@ impl GaussianInterface {
 
     /// The Fresnel Mueller matrix about the wave half-vector for light from `s` into `r` (s/p frames),
     /// unnormalised (reflection or transmission).
-    fn half_vector_mueller(&self, s: DVec3, r: DVec3, o: &Optics) -> Mueller {
+    pub(super) fn half_vector_mueller(&self, s: DVec3, r: DVec3, o: &Optics) -> Mueller {
         if r.z > 0.0 {
             let h = (s + r).normalize_or_zero();
             self.fresnel_at(o, s.dot(h).abs()).reflection_mueller()

@@ -38,7 +38,9 @@
 //! See [`build_wave_bsdf`] and [`describe`]: `conductor`/`dielectric` (with `q`, `sigma2`) are
 //! Gaussian rough surfaces ([`gaussian`]); rough conductors and dielectrics map to Gaussian surfaces
 //! whose lobe matches the microfacet width at 550 nm; `diffuse` is the ideal depolariser
-//! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); wrappers wrap their wave
+//! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); `thinfilm` sums a film's
+//! internal reflections with the light's coherence ([`thinfilm`]); `grating` diffracts into orders
+//! broadened by the light's coherence ([`grating`]); wrappers wrap their wave
 //! children ([`wrappers`]); the other classical lobes scatter as unpolarised, incoherent light
 //! ([`incoherent`]).
 
@@ -49,6 +51,8 @@ pub mod depolariser;
 pub mod disk_table;
 pub mod envelope;
 pub mod gaussian;
+pub mod grating;
+pub mod grating_orders;
 pub mod incoherent;
 pub mod sheet;
 pub mod state;
@@ -61,6 +65,8 @@ mod tests;
 mod tests_coated;
 #[cfg(test)]
 mod tests_full_energy;
+#[cfg(test)]
+mod tests_grating;
 #[cfg(test)]
 mod tests_kcorrelation;
 #[cfg(test)]
@@ -109,6 +115,8 @@ pub enum WaveBsdf {
     Coated(Box<coated::Coated>),
     /// `thinfilm`: a film on a conductor, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
+    /// `grating`: diffraction orders on a smooth base, each broadened by the light's coherence.
+    Grating(Box<grating::WaveGrating>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),
 }
@@ -128,6 +136,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.eval(wi, wo, ctx),
             WaveBsdf::ThinFilm(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Grating(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
         }
     }
@@ -154,6 +163,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::ThinFilm(b) => b.sample(wi, ctx),
+            WaveBsdf::Grating(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
     }
@@ -167,6 +177,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::ThinFilm(b) => b.pdf(wi, wo),
+            WaveBsdf::Grating(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
     }
@@ -182,6 +193,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.bsdf.flags(),
             WaveBsdf::Coated(b) => b.flags(),
             WaveBsdf::ThinFilm(b) => b.flags(),
+            WaveBsdf::Grating(b) => b.flags(),
             WaveBsdf::Wrapper(b) => b.flags(),
         }
     }
@@ -210,6 +222,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.eval_forward(to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+            WaveBsdf::Grating(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
         }
     }
@@ -239,6 +252,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Coated(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Grating(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
         }
     }
@@ -253,6 +267,7 @@ impl WaveBsdf {
             WaveBsdf::Incoherent(_) => "incoherent classical lobe",
             WaveBsdf::Coated(b) => b.model_name(),
             WaveBsdf::ThinFilm(b) => b.model_name(),
+            WaveBsdf::Grating(b) => b.model_name(),
             WaveBsdf::Wrapper(b) => b.model_name(),
         }
     }
