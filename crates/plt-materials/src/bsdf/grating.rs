@@ -30,7 +30,7 @@
 //! | `height` | float | 0.1 | peak-to-peak height b (µm), ≥ 0 |
 //! | `lobes` | string | — | paper-renderer compatibility: efficiencies of orders 1, 2, … (separated by spaces, `,` or `;`), ≥ 0 |
 //! | `q` | float | 0.5 | with `lobes`: efficiency of order 0, in [0, 1] |
-//! | `lobeCount` | integer | 3 | N: orders −N…N are rendered (with `lobes`: their count) |
+//! | `lobeCount` | integer | 3 | N: orders −N…N are rendered, ≤ 32 (with `lobes`, N is their count and `lobeCount` is unused) |
 //! | `lobesSamplingWeight` | float | 0.9 | in [0, 1]: the share of order choices made by efficiency (the rest uniform) |
 //! | `gratingType` | string | `uv` | `uv` or `radial` |
 //! | `gratingInDirectionU` | boolean | true | `uv`: grooves along ∂p/∂u (true) or ∂p/∂v (false) |

@@ -381,3 +381,44 @@ fn finite_at_grazing_angles_the_evanescent_boundary_and_the_spectrum_ends() {
         .iter()
         .all(|o| o.centre.length() <= 1.0 && o.n.abs() <= 2));
 }
+
+#[test]
+fn bases_without_a_known_fresnel_matrix_are_refused_under_bdpt_plt() {
+    let err = |base: &str| {
+        let doc =
+            format!("<scene version=\"0.6.0\">\n<bsdf type=\"grating\">\n{base}</bsdf></scene>");
+        let t =
+            plt_xml::load_str(&doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
+        let objs = t.root.props.objects(plt_xml::ObjectKind::Bsdf);
+        let mut log = Vec::new();
+        let mut cache = crate::BuildCache::new();
+        match build_wave_bsdf(objs[0], &mut cache, &WaveSettings::default(), &mut log) {
+            Ok(b) => panic!("{base}: built {}", b.model_name()),
+            Err(e) => e.to_string(),
+        }
+    };
+    for base in [
+        "<bsdf type=\"roughconductor\"/>",
+        "<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/></bsdf>",
+        "<bsdf type=\"diffuse\"/>",
+    ] {
+        let e = err(base);
+        assert!(
+            e.contains("g.xml:3") && e.contains("smooth conductor or dielectric"),
+            "{e}"
+        );
+    }
+    // The accepted ones map to a grating, with its line before its base's.
+    let doc =
+        "<scene version=\"0.6.0\"><bsdf type=\"grating\"><bsdf type=\"conductor\"/></bsdf></scene>";
+    let t = plt_xml::load_str(doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
+    let log = describe(
+        &[t.root.props.objects(plt_xml::ObjectKind::Bsdf)[0]],
+        &WaveSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        log.len() == 2 && log[0].contains("grating → sinusoidal phase grating"),
+        "{log:?}"
+    );
+}
