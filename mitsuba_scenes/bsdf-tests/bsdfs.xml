@@ -179,6 +179,12 @@
     <bsdf type="thinfilm"><float name="thickness" value="350"/><float name="filmIOR" value="2.0"/><bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf></bsdf>
     <bsdf type="steinberg2021coating"><float name="thickness" value="0.5"/><float name="sigma" value="0.15"/><string name="material" value="Au"/></bsdf>
 
+    <!-- grating: classically its base surface (its own Cu mirror, or the nested bsdf) -->
+    <bsdf type="grating"><float name="pitch" value="1.2"/><float name="height" value="0.15"/></bsdf>
+
+    <!--  -->
+    <bsdf type="grating"><string name="lobes" value="0.5, 0.3"/><bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf></bsdf>
+
     <!-- ward: the three variants, anisotropic -->
     <bsdf type="ward"/>
 

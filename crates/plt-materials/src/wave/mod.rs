@@ -39,7 +39,9 @@
 //! Gaussian rough surfaces ([`gaussian`]); rough conductors and dielectrics map to Gaussian surfaces
 //! whose lobe matches the microfacet width at 550 nm; `diffuse` is the ideal depolariser
 //! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); `thindielectric` is a thin
-//! slab, birefringent or not ([`birefringent`]); wrappers wrap their wave
+//! slab, birefringent or not ([`birefringent`]); `thinfilm` sums a film's internal reflections with
+//! the light's coherence ([`thinfilm`]); `grating` diffracts into orders broadened by the light's
+//! coherence ([`grating`]); wrappers wrap their wave
 //! children ([`wrappers`]); the other classical lobes scatter as unpolarised, incoherent light
 //! ([`incoherent`]).
 
@@ -51,6 +53,8 @@ pub mod depolariser;
 pub mod disk_table;
 pub mod envelope;
 pub mod gaussian;
+pub mod grating;
+pub mod grating_orders;
 pub mod incoherent;
 pub mod model;
 pub mod sheet;
@@ -66,6 +70,8 @@ mod tests_birefringent;
 mod tests_coated;
 #[cfg(test)]
 mod tests_full_energy;
+#[cfg(test)]
+mod tests_grating;
 #[cfg(test)]
 mod tests_kcorrelation;
 #[cfg(test)]
@@ -116,6 +122,8 @@ pub enum WaveBsdf {
     ThinDielectric(Box<birefringent::WaveThinDielectric>),
     /// `thinfilm`: a film on a conductor or dielectric, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
+    /// `grating`: diffraction orders on a smooth base, each broadened by the light's coherence.
+    Grating(Box<grating::WaveGrating>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),
 }
@@ -136,6 +144,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.eval(wi, wo, ctx),
             WaveBsdf::ThinDielectric(b) => b.eval(wi, wo, ctx),
             WaveBsdf::ThinFilm(b) => b.eval(wi, wo, ctx),
+            WaveBsdf::Grating(b) => b.eval(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.eval(wi, wo, ctx),
         }
     }
@@ -163,6 +172,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::ThinDielectric(b) => b.sample(wi, u, ctx),
             WaveBsdf::ThinFilm(b) => b.sample(wi, u, u2, ctx),
+            WaveBsdf::Grating(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
         }
     }
@@ -177,6 +187,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::ThinDielectric(b) => b.pdf(wi, wo),
             WaveBsdf::ThinFilm(b) => b.pdf(wi, wo, ctx),
+            WaveBsdf::Grating(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),
         }
     }
@@ -193,6 +204,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.flags(),
             WaveBsdf::ThinDielectric(b) => b.flags(),
             WaveBsdf::ThinFilm(b) => b.flags(),
+            WaveBsdf::Grating(b) => b.flags(),
             WaveBsdf::Wrapper(b) => b.flags(),
         }
     }
@@ -222,6 +234,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinDielectric(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
+            WaveBsdf::Grating(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.eval_scalar(to_light, to_sensor, delta, ctx),
         }
     }
@@ -252,6 +265,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinDielectric(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::ThinFilm(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Grating(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
         }
     }
@@ -267,6 +281,7 @@ impl WaveBsdf {
             WaveBsdf::Coated(b) => b.model_name(),
             WaveBsdf::ThinDielectric(b) => b.model_name(),
             WaveBsdf::ThinFilm(b) => b.model_name(),
+            WaveBsdf::Grating(b) => b.model_name(),
             WaveBsdf::Wrapper(b) => b.model_name(),
         }
     }
