@@ -118,6 +118,53 @@ pub fn compare(a: &Image, b: &Image) -> Result<CompareStats> {
     })
 }
 
+/// A false-colour image of the signed relative difference of `a` against the reference `b`, per
+/// pixel `r = (ā − b̄) / √(b̄² + 10⁻²)` with ā, b̄ the means of R, G, B (the square root of
+/// relmse's per-value term, with its sign). `r / scale` clamped to [−1, 1] is mapped on a
+/// blue–grey–red diverging scale: blue where `a` is darker, red where it is brighter, grey where
+/// they agree; pixels with a non-finite value are black. The colours are linear (as [`Image`]
+/// is), so [`write_png`](crate::write_png) stores the scale's sRGB colours.
+pub fn false_colour_difference(a: &Image, b: &Image, scale: f64) -> Result<Image> {
+    a.validate()?;
+    b.validate()?;
+    if (a.width, a.height) != (b.width, b.height) {
+        bail!(
+            "size mismatch: {}x{} vs reference {}x{}",
+            a.width,
+            a.height,
+            b.width,
+            b.height
+        );
+    }
+    if !(scale.is_finite() && scale > 0.0) {
+        bail!("the difference scale must be a positive number, got {scale}");
+    }
+    // sRGB end points and middle of the scale (Moreland's cool–warm), decoded to linear.
+    const COOL: [f32; 3] = [0.230, 0.299, 0.754];
+    const MID: [f32; 3] = [0.865, 0.865, 0.865];
+    const WARM: [f32; 3] = [0.706, 0.016, 0.150];
+    let mut out = Image::new(a.width, a.height, 3);
+    for ((pa, pb), po) in a
+        .data
+        .chunks_exact(a.channels)
+        .zip(b.data.chunks_exact(b.channels))
+        .zip(out.data.chunks_exact_mut(3))
+    {
+        let ma = (pa[0] as f64 + pa[1] as f64 + pa[2] as f64) / 3.0;
+        let mb = (pb[0] as f64 + pb[1] as f64 + pb[2] as f64) / 3.0;
+        let r = (ma - mb) / (mb * mb + 1e-2).sqrt();
+        if !r.is_finite() {
+            continue;
+        }
+        let t = (r / scale).clamp(-1.0, 1.0) as f32;
+        let (end, u) = if t < 0.0 { (COOL, -t) } else { (WARM, t) };
+        for c in 0..3 {
+            po[c] = crate::srgb_to_linear(MID[c] + (end[c] - MID[c]) * u);
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,5 +250,21 @@ mod tests {
         let b = img(3, vec![1.0, 1.0, 1.0, 0.0, 0.0, 2.0]);
         let line = compare(&a, &b).unwrap().to_string();
         assert!(line.starts_with("rmse=1.224745 relmse=") && line.contains("mean_ratio=1.200000"));
+    }
+
+    #[test]
+    fn false_colour_difference_is_grey_where_equal_and_signed_elsewhere() {
+        let b = Image::from_data(3, 1, 3, vec![1.0; 9]).unwrap();
+        // equal, brighter (r = 1/√1.01 ≈ 0.995, saturates at scale 0.5), darker
+        let a =
+            Image::from_data(3, 1, 3, vec![1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 0.0, 0.0, 0.0]).unwrap();
+        let d = false_colour_difference(&a, &b, 0.5).unwrap();
+        let srgb: Vec<f32> = d.data.iter().map(|&v| crate::linear_to_srgb(v)).collect();
+        let close = |p: &[f32], q: [f32; 3]| p.iter().zip(q).all(|(x, y)| (x - y).abs() < 1e-3);
+        assert!(close(&srgb[0..3], [0.865, 0.865, 0.865]), "{srgb:?}");
+        assert!(close(&srgb[3..6], [0.706, 0.016, 0.150]), "{srgb:?}");
+        assert!(close(&srgb[6..9], [0.230, 0.299, 0.754]), "{srgb:?}");
+        assert!(false_colour_difference(&a, &b, 0.0).is_err());
+        assert!(false_colour_difference(&a, &Image::new(1, 1, 3), 1.0).is_err());
     }
 }

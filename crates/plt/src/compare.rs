@@ -1,4 +1,5 @@
-//! `plt compare A.exr REF.exr`: the statistics of `../shared/tools/exrdiff.py`, one line.
+//! `plt compare A.exr REF.exr`: the statistics of `../shared/tools/exrdiff.py`, one line; with
+//! `--diff OUT.png`, a false-colour image of where and how the two differ.
 
 use anyhow::Context;
 use std::path::PathBuf;
@@ -13,6 +14,13 @@ pub struct CompareArgs {
     /// Exit with status 1 when relmse exceeds this value.
     #[arg(long, value_name = "X")]
     pub max_relmse: Option<f64>,
+    /// Also write a false-colour PNG of the signed relative difference (ā − b̄)/√(b̄² + 0.01)
+    /// of the RGB means: blue where the image is darker than the reference, red where brighter.
+    #[arg(long, value_name = "OUT.png")]
+    pub diff: Option<PathBuf>,
+    /// The relative difference that saturates the --diff colours.
+    #[arg(long, value_name = "S", default_value_t = 0.5)]
+    pub diff_scale: f64,
 }
 
 pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
@@ -21,6 +29,11 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
     let b = plt_image::read_image(&args.reference)
         .with_context(|| format!("cannot read {}", args.reference.display()))?;
     let s = plt_image::compare(&a, &b)?;
+    if let Some(out) = &args.diff {
+        crate::render::check_parent(out)?;
+        let d = plt_image::false_colour_difference(&a, &b, args.diff_scale)?;
+        plt_image::write_png(out, &d).with_context(|| format!("cannot write {}", out.display()))?;
+    }
     println!(
         "rmse={:.6} relmse={:.6} max_abs={:.6} mean_ratio={:.6}",
         s.rmse, s.relmse, s.max_abs, s.mean_ratio

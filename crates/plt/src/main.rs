@@ -3,10 +3,12 @@
 //! ```text
 //! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
 //!                      [--time S] [--checkpoint S [--checkpoint-file F]] [--resume F] [--quiet]
-//! plt merge A.exr B.exr... -o OUT.exr
+//! plt merge A.exr B.exr... -o OUT.exr [--expect-spp N]
+//! plt info FILE.exr
+//! plt convert IN -o OUT.png|OUT.exr [--exposure EV]
 //! plt converge SCENE.xml [--reference REF.exr] [--set key=v1,v2]... [--budgets 5,10,20,40]
 //! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
-//! plt compare A.exr REF.exr [--max-relmse X]
+//! plt compare A.exr REF.exr [--max-relmse X] [--diff OUT.png [--diff-scale S]]
 //! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [--wave] [-v]
 //! ```
 //! Every error is printed as one message naming the file, line and what was expected, and the process
@@ -16,6 +18,8 @@ mod check;
 mod chi2;
 mod compare;
 mod converge;
+mod convert;
+mod info;
 mod merge;
 mod plot;
 mod progress;
@@ -62,6 +66,10 @@ enum Command {
     Merge(merge::MergeArgs),
     /// RMSE against a reference versus render time, per setting: a CSV, a log-log plot, summaries.
     Converge(converge::ConvergeArgs),
+    /// Print what a render or checkpoint holds: spp, seeds, size, settings hash (one line).
+    Info(info::InfoArgs),
+    /// Convert an image (EXR, PNG, JPEG) to a PNG (sRGB) or EXR, with an optional exposure.
+    Convert(convert::ConvertArgs),
 }
 
 fn parse_define(s: &str) -> Result<(String, String), String> {
@@ -80,6 +88,8 @@ fn main() -> ExitCode {
         Command::Chi2(args) => chi2::run(&args),
         Command::Merge(args) => merge::run(&args),
         Command::Converge(args) => converge::run(&args),
+        Command::Info(args) => info::run(&args),
+        Command::Convert(args) => convert::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -1,6 +1,7 @@
 //! `plt merge A.exr B.exr … -o OUT.exr`: adds independent renders or checkpoints of the same scene
 //! and settings (distinct seeds) by their sums and weights, so the result is what one render with
-//! all their samples gives; refuses other sizes, scenes or settings, and repeated seeds.
+//! all their samples gives; refuses other sizes, scenes or settings, and repeated seeds (and, with
+//! `--expect-spp N`, any input that does not hold exactly N spp).
 
 use anyhow::{bail, Context};
 use plt_render::checkpoint;
@@ -16,6 +17,10 @@ pub struct MergeArgs {
     /// The merged render (EXR; it can be merged again).
     #[arg(short = 'o', long = "output", value_name = "OUT.exr")]
     pub output: PathBuf,
+    /// Refuse unless every input holds exactly N samples per pixel: a batch's merge step names
+    /// the unfinished task (a checkpoint) or the stray file instead of merging it.
+    #[arg(long, value_name = "N")]
+    pub expect_spp: Option<u64>,
 }
 
 pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
@@ -32,14 +37,25 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     crate::render::check_parent(&args.output)?;
     // Merging only adds splat sums; the filter matters only to splatting, so any filter will do.
     let filter = RFilter::Box(BoxFilter { radius: 0.5 });
+    let expect = |file: &std::path::Path, spp: u64| -> anyhow::Result<()> {
+        match args.expect_spp {
+            Some(n) if spp != n => bail!(
+                "{} holds {spp} spp, not the {n} of --expect-spp (an unfinished render or checkpoint, or another batch's)",
+                file.display()
+            ),
+            _ => Ok(()),
+        }
+    };
     let (first, rest) = args.inputs.split_first().expect("clap requires 2 inputs");
     let checkpoint::Stored {
         mut acc,
         settings,
         output,
     } = checkpoint::read_stored(first, &filter)?;
+    expect(first, acc.spp())?;
     for file in rest {
         let (other, s) = checkpoint::read(file, &filter)?;
+        expect(file, other.spp())?;
         let diff = settings.differences(&s);
         if !diff.is_empty() {
             bail!(
