@@ -327,3 +327,46 @@ fn output_format_is_kept_by_render_and_merge() {
     assert_eq!(img.channels, 4);
     assert!(img.data.chunks_exact(4).all(|p| p[3] == 1.0));
 }
+
+/// What batch tasks rely on: `plt info` names a file's spp and seeds; `plt merge --expect-spp`
+/// refuses, naming it, an input of another sample count (an unfinished task) and writes nothing;
+/// `plt compare --diff` and `plt convert` write PNGs of the render's size.
+#[test]
+fn info_expect_spp_diff_and_convert() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scene(dir.path());
+    let a = dir.path().join("a.exr");
+    let b = dir.path().join("b.exr");
+    render(&sc, &a, &["--spp", "4", "--seed", "3"]);
+    render(&sc, &b, &["--spp", "2", "--seed", "4"]);
+    let o = plt(&["info", s(&a)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        line.starts_with("spp=4 seeds=3 size=16x16 settings="),
+        "{line}"
+    );
+    let m = dir.path().join("m.exr");
+    let o = plt(&["merge", "--expect-spp", "4", s(&a), s(&b), "-o", s(&m)]);
+    assert!(!o.status.success(), "merged an input of 2 spp");
+    assert!(
+        stderr(&o).contains("b.exr holds 2 spp, not the 4"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!m.exists());
+    let o = plt(&["merge", "--expect-spp", "4", s(&a), s(&a), "-o", s(&m)]);
+    assert!(!o.status.success() && stderr(&o).contains("seed 3"));
+    let o = plt(&["info", s(&sc)]);
+    assert!(!o.status.success(), "info read an XML file");
+    let d = dir.path().join("d.png");
+    let o = plt(&["compare", s(&b), s(&a), "--diff", s(&d)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = dir.path().join("a.png");
+    let o = plt(&["convert", s(&a), "-o", s(&p), "--exposure", "-1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for png in [&d, &p] {
+        let img = plt_image::read_image(png).unwrap();
+        assert_eq!((img.width, img.height), (16, 16));
+    }
+}
