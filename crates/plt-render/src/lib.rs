@@ -42,6 +42,7 @@ pub mod rfilters;
 pub mod sampler;
 pub mod scene;
 pub mod scene_shapes;
+pub mod scene_wave;
 pub mod sensors;
 #[doc(hidden)]
 pub mod test_scenes;

@@ -240,6 +240,10 @@ fn render_n<const N: usize>(
             b.strategy_layers = job.opts.strategy_layers as i32;
             render_with::<Bdpt, N>(&Bdpt::new(b), job, resume, after_pass)
         }
+        IntegratorSettings::BdptPlt(mut p) => {
+            p.bdpt.strategy_layers = job.opts.strategy_layers as i32;
+            render_with::<Bdpt, N>(&Bdpt::new_plt(p, job.scene), job, resume, after_pass)
+        }
     }
 }
 

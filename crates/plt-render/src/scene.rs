@@ -42,6 +42,8 @@ pub struct Scene {
     pub film: Film,
     pub sampler: SamplerSettings,
     pub integrator: IntegratorSettings,
+    /// `bdpt_plt`: the light model rendered and why (`coherent: grating at scene.xml:12:5`).
+    pub wave_model: Option<plt_materials::wave::model::Choice>,
     /// Loader warnings, dropped-geometry warnings, ignored declarations and unused properties.
     pub warnings: Vec<String>,
 }
@@ -103,7 +105,19 @@ impl Scene {
         let top_shapes = props.objects(ObjectKind::Shape);
         let loaded = crate::scene_shapes::SceneShapes::load(&top_shapes, &mut cache)?;
         let shape_objs: Vec<&std::sync::Arc<Object>> = loaded.objects.iter().collect();
-        let bsdfs = loaded.bsdfs;
+        let (bsdfs, wave_model) = match &integrator {
+            IntegratorSettings::BdptPlt(p) => {
+                let (b, choice) = crate::scene_wave::materials(
+                    root,
+                    &loaded.objects,
+                    loaded.bsdfs,
+                    p,
+                    &mut cache,
+                )?;
+                (b, Some(choice))
+            }
+            _ => (loaded.bsdfs, None),
+        };
         let geometry = Geometry::build_instanced(loaded.shapes, &loaded.groups, &loaded.instances);
         warnings.extend(geometry.warnings().iter().cloned());
 
@@ -136,6 +150,7 @@ impl Scene {
             film,
             sampler,
             integrator,
+            wave_model,
             warnings,
         })
     }

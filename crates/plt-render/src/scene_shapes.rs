@@ -150,23 +150,25 @@ fn refuse_own(obj: &Object, kind: ObjectKind, why: &str) -> Result<()> {
     }
 }
 
-/// A shape's BSDF; Mitsuba 0.6 gives a shape without one a diffuse BSDF with reflectance 0.5.
-fn shape_bsdf(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
+/// A shape's `<bsdf>` element; Mitsuba 0.6 gives a shape without one a diffuse BSDF with
+/// reflectance 0.5.
+pub fn shape_bsdf_object(obj: &Object) -> Result<Arc<Object>> {
     match obj.props.objects(ObjectKind::Bsdf).as_slice() {
-        [] => {
-            let d = Object {
-                kind: ObjectKind::Bsdf,
-                plugin_type: "diffuse".into(),
-                id: None,
-                props: Properties::new("diffuse", obj.location.clone()),
-                location: obj.location.clone(),
-            };
-            build_bsdf(&d, cache)
-        }
-        [b] => build_bsdf(b, cache),
+        [] => Ok(Arc::new(Object {
+            kind: ObjectKind::Bsdf,
+            plugin_type: "diffuse".into(),
+            id: None,
+            props: Properties::new("diffuse", obj.location.clone()),
+            location: obj.location.clone(),
+        })),
+        [b] => Ok((*b).clone()),
         [_, second, ..] => Err(Error::at(
             &second.location,
             "a shape takes at most one bsdf",
         )),
     }
+}
+
+fn shape_bsdf(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
+    build_bsdf(&*shape_bsdf_object(obj)?, cache)
 }

@@ -71,30 +71,15 @@ fn materials(
     }
 }
 
-/// The facts besides the materials that decide `model = auto`: the integrator's `maxDepth`, a
-/// polarised sky, a sensor analyser.
+/// The facts besides the materials that decide `model = auto` (as the render takes them).
 fn scene_facts(root: &plt_xml::Object) -> plt_materials::wave::model::SceneFacts {
-    use plt_xml::ObjectKind;
     let max_depth = root
         .props
-        .objects(ObjectKind::Integrator)
+        .objects(plt_xml::ObjectKind::Integrator)
         .first()
-        .and_then(|i| i.props.float("maxDepth", -1.0).ok())
-        .unwrap_or(-1.0) as i32;
-    let polarised_emitter = root.props.objects(ObjectKind::Emitter).iter().any(|e| {
-        matches!(e.plugin_type.as_str(), "sky" | "sunsky")
-            && e.props.float("polarization", 1.0).unwrap_or(1.0) != 0.0
-    });
-    let analyser = root
-        .props
-        .objects(ObjectKind::Sensor)
-        .iter()
-        .any(|s| s.props.has("polarizer") && s.props.bool("isPolarizer", true).unwrap_or(true));
-    plt_materials::wave::model::SceneFacts {
-        max_depth,
-        polarised_emitter,
-        analyser,
-    }
+        .and_then(|i| i.props.int("maxDepth", -1).ok())
+        .unwrap_or(-1) as i32;
+    plt_render::scene_wave::scene_facts(root, max_depth)
 }
 
 /// `plt check --integrator bdpt_plt`: the scene is checked as it is, then every material's wave BSDF

@@ -137,6 +137,7 @@ fn build(args: &ConvergeArgs, setting: &Setting) -> anyhow::Result<(Scene, Rende
         let (max, rr) = match &mut scene.integrator {
             IntegratorSettings::Path(p) => (&mut p.max_depth, &mut p.rr_depth),
             IntegratorSettings::Bdpt(b) => (&mut b.max_depth, &mut b.rr_depth),
+            IntegratorSettings::BdptPlt(p) => (&mut p.bdpt.max_depth, &mut p.bdpt.rr_depth),
         };
         *(if k == "maxDepth" { max } else { rr }) = d;
     }

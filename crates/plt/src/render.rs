@@ -121,6 +121,14 @@ pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
         );
     }
     let (scene, tree) = crate::check::load_with_tree(&args.scene)?;
+    if let IntegratorSettings::BdptPlt(p) = &scene.integrator {
+        if p.spectral_samples != args.wavelengths as i64 {
+            eprintln!(
+                "warning: the integrator's spectralSamples = {} is not applied: rendering {} wavelengths per path (--wavelengths {} selects it)",
+                p.spectral_samples, args.wavelengths, p.spectral_samples
+            );
+        }
+    }
     if args.strategies > 0 {
         if !matches!(scene.integrator, IntegratorSettings::Bdpt(_)) {
             bail!("--strategies: the scene's integrator is not bdpt (only bdpt has strategies)");
@@ -201,6 +209,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let result = render_prepared(&p, args, args.checkpoint.map(|s| (s, checkpoint_file)))?;
     write_output(&out, format, &p, &result)?;
     eprintln!("{}", summary(&out, &result));
+    if let Some(choice) = &p.scene.wave_model {
+        eprintln!("bdpt_plt model {choice}");
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -278,11 +278,14 @@ pub trait BsdfModel {
 
 /// Generates [`Bsdf`] (one variant per plugin), its forwarding methods and [`BSDF_PLUGINS`].
 macro_rules! bsdf_plugins {
-    ($($variant:ident($ty:ty) = $($name:literal)|+ => $build:path;)*) => {
-        /// A render-time BSDF, one variant per plugin. Cheap to clone (textures share data).
+    (plugins { $($variant:ident($ty:ty) = $($name:literal)|+ => $build:path;)* }
+     internal { $($ivariant:ident($ity:ty) = $iname:literal;)* }) => {
+        /// A render-time BSDF, one variant per plugin (and the internal ones no XML names).
+        /// Cheap to clone (textures share data).
         #[derive(Clone, Debug)]
         pub enum Bsdf {
             $($variant($ty),)*
+            $($ivariant($ity),)*
         }
 
         impl Bsdf {
@@ -294,7 +297,7 @@ macro_rules! bsdf_plugins {
                 wo: Vec3,
                 ctx: &BsdfContext<N>,
             ) -> SampledSpectrum<N> {
-                match self { $(Bsdf::$variant(b) => b.eval(wi, wo, ctx),)* }
+                match self { $(Bsdf::$variant(b) => b.eval(wi, wo, ctx),)* $(Bsdf::$ivariant(b) => b.eval(wi, wo, ctx),)* }
             }
 
             /// Samples `wo` given `wi`: `u` picks a lobe, `u2` the direction within it. `None`
@@ -307,19 +310,19 @@ macro_rules! bsdf_plugins {
                 u2: Vec2,
                 ctx: &BsdfContext<N>,
             ) -> Option<BsdfSample<N>> {
-                match self { $(Bsdf::$variant(b) => b.sample(wi, u, u2, ctx),)* }
+                match self { $(Bsdf::$variant(b) => b.sample(wi, u, u2, ctx),)* $(Bsdf::$ivariant(b) => b.sample(wi, u, u2, ctx),)* }
             }
 
             /// Solid-angle density with which [`Bsdf::sample`] returns `wo` (non-delta part).
             #[inline]
             pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
-                match self { $(Bsdf::$variant(b) => b.pdf(wi, wo, ctx),)* }
+                match self { $(Bsdf::$variant(b) => b.pdf(wi, wo, ctx),)* $(Bsdf::$ivariant(b) => b.pdf(wi, wo, ctx),)* }
             }
 
             /// The union of the lobes' flags.
             #[inline]
             pub fn flags(&self) -> BsdfFlags {
-                match self { $(Bsdf::$variant(b) => b.flags(),)* }
+                match self { $(Bsdf::$variant(b) => b.flags(),)* $(Bsdf::$ivariant(b) => b.flags(),)* }
             }
 
             /// True when the BSDF scatters all incident energy at every angle (albedo exactly
@@ -327,12 +330,12 @@ macro_rules! bsdf_plugins {
             /// and `specularTransmittance`, `null`, and wrappers of lossless BSDFs only. `plt
             /// chi2` checks that these have albedo 1 and all others albedo ≤ 1.
             pub fn is_lossless(&self) -> bool {
-                match self { $(Bsdf::$variant(b) => b.is_lossless(),)* }
+                match self { $(Bsdf::$variant(b) => b.is_lossless(),)* $(Bsdf::$ivariant(b) => b.is_lossless(),)* }
             }
 
             /// The XML `type` of this BSDF (its first name in the plugin table).
             pub fn type_name(&self) -> &'static str {
-                match self { $(Bsdf::$variant(_) => [$($name),+][0],)* }
+                match self { $(Bsdf::$variant(_) => [$($name),+][0],)* $(Bsdf::$ivariant(_) => $iname,)* }
             }
         }
 
@@ -344,6 +347,7 @@ macro_rules! bsdf_plugins {
 }
 
 bsdf_plugins! {
+    plugins {
     Diffuse(diffuse::Diffuse) = "diffuse" => diffuse::build;
     RoughDiffuse(roughdiffuse::RoughDiffuse) = "roughdiffuse" => roughdiffuse::build;
     DiffTrans(difftrans::DiffTrans) = "difftrans" => difftrans::build;
@@ -368,6 +372,11 @@ bsdf_plugins! {
     Sheet(sheet::Sheet) = "polarizer" | "retarder" => sheet::build;
     ThinFilm(thinfilm::ThinFilm) = "thinfilm" | "steinberg2021coating" => thinfilm::build;
     Grating(grating::Grating) = "grating" => grating::build;
+    }
+    internal {
+        // `bdpt_plt`'s scene materials: a wave BSDF, sampled and evaluated through its envelope.
+        Wave(Box<crate::wave::WaveBsdf>) = "wave envelope";
+    }
 }
 
 impl Bsdf {
@@ -398,6 +407,8 @@ impl Bsdf {
             | Bsdf::Ward(_)
             | Bsdf::Sheet(_)
             | Bsdf::ThinFilm(_) => false,
+            // A wave BSDF's bump/normal-map wrappers read them.
+            Bsdf::Wave(_) => true,
         }
     }
 

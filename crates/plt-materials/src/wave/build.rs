@@ -287,6 +287,8 @@ pub fn build_wave_bsdf(
             log.insert(at, format!("{} {} → {what}", obj.location, obj.plugin_type));
             b
         }
+        // build_bsdf never returns the internal variant.
+        Bsdf::Wave(w) => *w,
         Bsdf::Null(_) => {
             line("invisible".into());
             WaveBsdf::Null

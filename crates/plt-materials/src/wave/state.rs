@@ -81,6 +81,10 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// Free propagation over `distance_m` metres in a medium of index `eta` (radiance is constant).
     fn propagate(&mut self, distance_m: f64, eta: f64);
 
+    /// Sets the longitudinal coherence σzz (m) of freshly emitted light (states without one ignore
+    /// it).
+    fn set_sigma_zz(&mut self, _sigma_zz_m: f64) {}
+
     /// Scatters through `bsdf` at `v`: the state becomes f·(state), f without the cosine (the
     /// integrator applies cosines, pdfs and MIS through [`LightState::scale`]).
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
@@ -184,6 +188,12 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     fn propagate(&mut self, distance_m: f64, eta: f64) {
         for b in &mut self.beams {
             b.propagate(distance_m, eta);
+        }
+    }
+
+    fn set_sigma_zz(&mut self, sigma_zz_m: f64) {
+        for b in &mut self.beams {
+            b.sigma_zz = sigma_zz_m;
         }
     }
 

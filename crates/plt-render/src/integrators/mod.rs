@@ -6,6 +6,7 @@
 //! | [`path`] | unidirectional path tracing with next-event estimation and MIS |
 //! | `direct` | Mitsuba 0.6's direct-illumination integrator, rendered as `path` with `maxDepth` = 2 (the same expectation: emission + direct lighting) |
 //! | [`bdpt`] | bidirectional path tracing, every (s, t) strategy combined by the power heuristic |
+//! | `bdpt_plt`, `plt` | `bdpt` sampled with the wave materials' envelopes, every strategy solved forwards with the coherence-aware wave BSDFs ([`crate::scene_wave`], `bdpt::solve`) |
 //!
 //! An integrator implements [`Integrator`]: for one camera sample it writes the estimate at the
 //! sample's film position and, optionally, splats anywhere on the film and values of extra layers,
@@ -18,7 +19,7 @@ pub mod path;
 pub mod settings;
 pub mod vertex;
 
-pub use settings::{BdptSettings, PathSettings};
+pub use settings::{BdptSettings, PathSettings, PltSettings};
 
 use crate::films::Splat;
 use crate::sampler::PixelSampler;
@@ -33,6 +34,8 @@ use plt_xml::{Object, Result};
 pub enum IntegratorSettings {
     Path(PathSettings),
     Bdpt(BdptSettings),
+    /// `bdpt_plt`/`plt`: bdpt whose strategies are solved with the coherence-aware wave BSDFs.
+    BdptPlt(PltSettings),
 }
 
 impl Default for IntegratorSettings {
@@ -55,6 +58,12 @@ pub const INTEGRATORS: &[(&str, Constructor)] = &[
     }),
     ("bdpt", |o| {
         Ok(IntegratorSettings::Bdpt(BdptSettings::from_object(o)?))
+    }),
+    ("bdpt_plt", |o| {
+        Ok(IntegratorSettings::BdptPlt(PltSettings::from_object(o)?))
+    }),
+    ("plt", |o| {
+        Ok(IntegratorSettings::BdptPlt(PltSettings::from_object(o)?))
     }),
 ];
 

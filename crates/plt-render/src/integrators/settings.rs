@@ -117,3 +117,67 @@ impl BdptSettings {
         })
     }
 }
+
+/// The settings of `bdpt_plt` (alias `plt`, the paper's renderer's name): `bdpt`'s, plus the
+/// coherence-aware solve's (issue 13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PltSettings {
+    pub bdpt: BdptSettings,
+    /// The beams' initial longitudinal coherence σzz (m).
+    pub sigma_zz_m: f64,
+    /// σ²_min (µm²) of the envelopes; `None`: the default of [`plt_materials::wave::WaveSettings`].
+    pub sigma2_min_um2: Option<f64>,
+    /// Wavelengths per path the scene asks for (`spectralSamples`).
+    pub spectral_samples: i64,
+    /// Metres per scene unit.
+    pub scene_unit_m: f64,
+    /// `model`: `None` is `auto`.
+    pub model: Option<plt_materials::wave::model::Model>,
+}
+
+impl PltSettings {
+    pub fn from_object(obj: &Object) -> Result<Self> {
+        let p = &obj.props;
+        let positive = |name: &str, default: f64| -> Result<f64> {
+            let v = p.float(name, default)?;
+            if v > 0.0 && v.is_finite() {
+                Ok(v)
+            } else {
+                let loc = p.get(name).map(|q| q.location.clone());
+                Err(Error::at(
+                    loc.as_ref().unwrap_or(&obj.location),
+                    format!("{}: {name} must be positive, got {v}", obj.plugin_type),
+                ))
+            }
+        };
+        let model_name = p.string("model", "auto")?;
+        let model = plt_materials::wave::model::Model::parse(&model_name).ok_or_else(|| {
+            let loc = p.get("model").map(|q| q.location.clone());
+            Error::at(
+                loc.as_ref().unwrap_or(&obj.location),
+                format!(
+                    "{}: unknown model \"{model_name}\"; expected auto, radiometric, polarimetric or coherent",
+                    obj.plugin_type
+                ),
+            )
+        })?;
+        let spectral_samples = p.int("spectralSamples", 16)?;
+        if spectral_samples < 1 {
+            return Err(Error::at(
+                &obj.location,
+                format!("{}: spectralSamples must be positive", obj.plugin_type),
+            ));
+        }
+        Ok(PltSettings {
+            bdpt: BdptSettings::from_object(obj)?,
+            sigma_zz_m: positive("sigma_zz", 1e-3)?,
+            sigma2_min_um2: match p.get("sigma2_min_um") {
+                Some(_) => Some(positive("sigma2_min_um", 1.0)?),
+                None => None,
+            },
+            spectral_samples,
+            scene_unit_m: positive("sceneUnit", 1.0)?,
+            model,
+        })
+    }
+}

@@ -29,6 +29,9 @@ pub(super) struct Contribution<const N: usize> {
     pub l: SampledSpectrum<N>,
     pub weight: f32,
     pub raster: Option<Vec2>,
+    /// The endpoint sampled anew by the strategy (s = 1: the light vertex; t = 1: the lens
+    /// vertex), which the subpaths do not hold.
+    pub sampled: Option<Vertex<N>>,
 }
 
 /// Whether the segment between vertex `a` and point `b` is unoccluded (`b` at infinity along
@@ -161,6 +164,7 @@ pub(super) fn connect<const N: usize>(
                 l,
                 weight,
                 raster: None,
+                sampled: None,
             });
         }
         let emitters = &scene.emitters;
@@ -222,5 +226,10 @@ pub(super) fn connect<const N: usize>(
         },
     };
     let weight = mis_weight(w, settings, light, camera, s, t, ends);
-    Some(Contribution { l, weight, raster })
+    Some(Contribution {
+        l,
+        weight,
+        raster,
+        sampled,
+    })
 }

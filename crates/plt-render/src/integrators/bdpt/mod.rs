@@ -27,12 +27,15 @@
 
 mod connect;
 mod mis;
+mod solve;
 mod subpath;
 
 use super::vertex::{Vertex, VertexKind};
-use super::{BdptSettings, CameraSample, Counters, Integrator, SampleSink};
+use super::{BdptSettings, CameraSample, Counters, Integrator, PltSettings, SampleSink};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
+use plt_materials::wave::model::Model;
+use plt_materials::wave::{Coherent, LightState};
 use subpath::Walk;
 
 /// Subpath length when `maxDepth` is unlimited (Russian roulette ends paths long before).
@@ -47,12 +50,15 @@ pub struct Bdpt {
     light_vertices: usize,
     /// The strategies with debug layers, in layer order.
     layer_table: Vec<(usize, usize)>,
+    /// `bdpt_plt` with a non-radiometric model: solve every strategy with the wave BSDFs.
+    solve: Option<solve::Solve>,
 }
 
-/// Per-thread memory: the two subpaths.
+/// Per-thread memory: the two subpaths (and `bdpt_plt`'s beams and path).
 pub struct Scratch<const N: usize> {
     camera: Vec<Vertex<N>>,
     light: Vec<Vertex<N>>,
+    beams: Option<Box<Coherent<N>>>,
 }
 
 impl Bdpt {
@@ -68,7 +74,25 @@ impl Bdpt {
             camera_vertices,
             light_vertices,
             layer_table: Self::layer_strategies(settings.strategy_layers),
+            solve: None,
         }
+    }
+
+    /// `bdpt_plt`: `bdpt` on the scene's materials (the wave envelopes unless the scene's model is
+    /// radiometric), each strategy solved with the wave BSDFs ([`solve`]).
+    pub fn new_plt(settings: PltSettings, scene: &Scene) -> Self {
+        let mut b = Bdpt::new(settings.bdpt);
+        let radiometric = scene
+            .wave_model
+            .as_ref()
+            .is_none_or(|c| c.model == Model::Radiometric);
+        if !radiometric {
+            b.solve = Some(solve::Solve {
+                scene_unit_m: settings.scene_unit_m,
+                sigma_zz_m: settings.sigma_zz_m,
+            });
+        }
+        b
     }
 
     /// The strategies that get debug layers (every (s, t) of at most `k` segments), in order.
@@ -106,6 +130,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         Scratch {
             camera: Vec::with_capacity(self.camera_vertices.min(64)),
             light: Vec::with_capacity(self.light_vertices.min(64)),
+            beams: None,
         }
     }
 
@@ -135,7 +160,11 @@ impl<const N: usize> Integrator<N> for Bdpt {
             wl: &cs.wl,
             rr_depth: self.settings.rr_depth,
         };
-        let Scratch { camera, light } = scratch;
+        let Scratch {
+            camera,
+            light,
+            beams,
+        } = scratch;
         // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
         // textures over the same footprints.
         let diff = scene
@@ -176,6 +205,13 @@ impl<const N: usize> Integrator<N> for Bdpt {
                 ) else {
                     continue;
                 };
+                let mut c = c;
+                if let Some(sv) = &self.solve {
+                    let state = beams.get_or_insert_with(|| Box::new(Coherent::new(&cs.wl)));
+                    let mut path = Vec::with_capacity(s + t);
+                    let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
+                    c.l *= solve::ratio(state.as_mut(), scene, &cs.wl, &path, conn, sv);
+                }
                 let weighted = c.l * c.weight;
                 let layer = self.layer_of(s, t);
                 match c.raster {

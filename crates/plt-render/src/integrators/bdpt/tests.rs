@@ -524,3 +524,6 @@ fn bdpt_images_are_identical_for_any_thread_count() {
     assert_eq!(bits(&runs[0]), bits(&runs[1]));
     assert_eq!(bits(&runs[0]), bits(&runs[2]));
 }
+
+#[path = "tests_plt.rs"]
+mod plt;

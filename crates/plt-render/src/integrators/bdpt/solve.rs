@@ -1,0 +1,172 @@
+//! `bdpt_plt`'s solve (plt-spec §7, issue 13): once a strategy (s, t) has connected its subpaths, the
+//! path is walked forwards, from the emitter through every vertex to the sensor, with a
+//! [`LightState`] — the full, coherence-aware wave BSDFs for [`Coherent`] — per wavelength.
+//!
+//! The strategy's classical contribution `l` (the envelopes' values, geometry, pdfs, roulette) is
+//! kept and re-weighted by D_model/D_radiometric, the ratio of the forward walks with the model's
+//! state and with the radiometric one over the same vertices: the radiometric walk multiplies the
+//! wave BSDFs' scalar, maximally incoherent values — the envelopes `l` was built from — so the ratio
+//! swaps exactly the envelopes for the full evaluation and leaves everything else as `bdpt` computed
+//! it. MIS weights stay the scalar ones.
+//!
+//! Distances are scene units × `sceneUnit` (metres). Every segment is taken in a medium of index 1
+//! (the beams' coherence grows as in air also inside glass: a limitation of this version).
+
+use super::super::vertex::{Vertex, VertexKind};
+use crate::emitters::Source;
+use crate::scene::Scene;
+use plt_materials::wave::{Coherence, LightState, Radiometric, WaveContext, WaveVertex};
+use plt_materials::Bsdf;
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// The solve's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solve {
+    pub scene_unit_m: f64,
+    pub sigma_zz_m: f64,
+}
+
+/// The coherence an emitter gives its light.
+fn coherence(source: Source) -> Coherence {
+    match source {
+        Source::Local {
+            area_m2,
+            solid_angle_sr,
+        } => Coherence::Radiator {
+            area_m2,
+            omega_sr: solid_angle_sr,
+        },
+        Source::Distant {
+            distance_m,
+            source_area_m2,
+        } => Coherence::Distant {
+            distance_m,
+            source_area_m2,
+        },
+        // An ideal collimated beam: a point source at the sun's distance is coherent over metres.
+        Source::Beam => Coherence::Distant {
+            distance_m: crate::emitters::source::SUN_DISTANCE_M,
+            source_area_m2: 1e-6,
+        },
+    }
+}
+
+/// The coherence of the light at the path's first vertex.
+fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence {
+    let source = match v.light {
+        Some(i) => scene.emitters.get(i as usize).source(),
+        // An escaped camera ray: the environment (the first infinite emitter's source).
+        None => scene
+            .emitters
+            .infinite()
+            .next()
+            .map_or(Source::DISTANT_DEFAULT, |(_, e)| e.source()),
+    };
+    coherence(source)
+}
+
+/// Walks `path` (light → sensor: emitter, scattering vertices, lens) with `state` and returns what
+/// the sensor records per wavelength, for unit emission. `connection` is the index of the light-side
+/// endpoint of the connecting segment (its lobe and its successor's are not the sampled ones).
+fn walk<S: LightState<N>, const N: usize>(
+    state: &mut S,
+    scene: &Scene,
+    wl: &SampledWavelengths<N>,
+    path: &[&Vertex<N>],
+    connection: Option<usize>,
+    solve: &Solve,
+    sigma_zz: bool,
+) -> SampledSpectrum<N> {
+    let n = path.len();
+    let dir = (path[1].p - path[0].p).normalize().as_dvec3();
+    state.emit(
+        wl,
+        &SampledSpectrum::splat(1.0),
+        dir,
+        emitter_coherence(scene, path[0]),
+    );
+    if sigma_zz {
+        state.set_sigma_zz(solve.sigma_zz_m);
+    }
+    for i in 1..n {
+        let (prev, v) = (path[i - 1], path[i]);
+        if !(i == 1 && prev.infinite) {
+            let d = (v.p - prev.p).length() as f64 * solve.scene_unit_m;
+            state.propagate(d, 1.0);
+        }
+        if i == n - 1 || v.kind != VertexKind::Surface {
+            break;
+        }
+        let Bsdf::Wave(bsdf) = &scene.bsdfs[v.shape as usize] else {
+            continue;
+        };
+        let next = path[i + 1];
+        let at_connection = connection.is_some_and(|c| i == c || i == c + 1);
+        let wv = WaveVertex {
+            frame: v.frame.to_beam(),
+            to_light: (prev.p - v.p).normalize().as_dvec3(),
+            to_sensor: (next.p - v.p).normalize().as_dvec3(),
+            delta: v.delta && !at_connection,
+        };
+        state.scatter(bsdf, &wv, &WaveContext::new(v.uv, wl));
+    }
+    state.detect(None)
+}
+
+/// D_model/D_radiometric for the strategy's path (see the module doc); 0 where the radiometric walk
+/// is dark.
+pub fn ratio<S: LightState<N>, const N: usize>(
+    state: &mut S,
+    scene: &Scene,
+    wl: &SampledWavelengths<N>,
+    path: &[&Vertex<N>],
+    connection: Option<usize>,
+    solve: &Solve,
+) -> SampledSpectrum<N> {
+    if path.len() < 2 {
+        return SampledSpectrum::zero();
+    }
+    let full = walk(state, scene, wl, path, connection, solve, true);
+    let mut rad = Radiometric::new(wl);
+    let scalar = walk(&mut rad, scene, wl, path, connection, solve, false);
+    let mut out = SampledSpectrum::zero();
+    for i in 0..N {
+        let r = full[i] / scalar[i];
+        out[i] = if scalar[i] > 0.0 && r.is_finite() {
+            r
+        } else {
+            0.0
+        };
+    }
+    out
+}
+
+/// The path of strategy (s, t), light → sensor, with the index of the connection's light-side
+/// endpoint; `sampled` is the endpoint the strategy sampled anew.
+pub fn path<'a, const N: usize>(
+    light: &'a [Vertex<N>],
+    camera: &'a [Vertex<N>],
+    s: usize,
+    t: usize,
+    sampled: Option<&'a Vertex<N>>,
+    out: &mut Vec<&'a Vertex<N>>,
+) -> Option<usize> {
+    out.clear();
+    if s == 0 {
+        out.extend(camera[..t].iter().rev());
+        return None;
+    }
+    match (s, sampled) {
+        (1, Some(lv)) => out.push(lv),
+        _ => out.extend(&light[..s]),
+    }
+    if t == 1 {
+        match sampled {
+            Some(cam) if s != 1 => out.push(cam),
+            _ => out.push(&camera[0]),
+        }
+    } else {
+        out.extend(camera[..t].iter().rev());
+    }
+    Some(s - 1)
+}
