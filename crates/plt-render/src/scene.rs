@@ -100,6 +100,12 @@ impl Scene {
             }
         };
         let camera = Camera::from_object(sensor, Vec2::new(film.width as f32, film.height as f32))?;
+        if camera.analyser.is_some() && !matches!(integrator, IntegratorSettings::BdptPlt(_)) {
+            warnings.push(format!(
+                "{}: the sensor's polarizer (analyser) is applied by bdpt_plt only; this integrator ignores it",
+                sensor.location
+            ));
+        }
 
         let mut cache = BuildCache::new();
         let top_shapes = props.objects(ObjectKind::Shape);

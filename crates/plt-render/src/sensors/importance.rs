@@ -188,6 +188,7 @@ mod tests {
             near_clip: 0.01,
             far_clip: 1e4,
             lens,
+            analyser: None,
         }
     }
 

@@ -54,6 +54,42 @@ pub struct Camera {
     pub near_clip: f32,
     pub far_clip: f32,
     pub lens: Lens,
+    /// The analyser in front of the sensor (`polarizer`), used by `bdpt_plt`.
+    pub analyser: Option<Analyser>,
+}
+
+/// An analyser in front of any sensor (the paper renderer's `polarizer`, `isPolarizer`,
+/// `polarizerIntensity`): M = (1 − w)·I + w·M_P(θ) with the ideal linear polariser M_P at angle θ in
+/// the image frame ([`Camera::image_frame`]). Classical light is unpolarised: it passes 1 − w/2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Analyser {
+    pub theta_rad: f64,
+    /// w ∈ [0, 1].
+    pub intensity: f64,
+}
+
+impl Analyser {
+    /// Reads `polarizer` (degrees; its presence enables it), `isPolarizer` (default true) and
+    /// `polarizerIntensity` (default 1) of a `<sensor>`.
+    pub fn from_object(obj: &Object) -> Result<Option<Analyser>> {
+        let p = &obj.props;
+        let enabled = p.bool("isPolarizer", true)?;
+        let w = p.float("polarizerIntensity", 1.0)?;
+        let Some(theta) = p.float_opt("polarizer")? else {
+            return Ok(None);
+        };
+        if !(0.0..=1.0).contains(&w) {
+            let loc = p.get("polarizerIntensity").map(|q| q.location.clone());
+            return Err(plt_xml::Error::at(
+                loc.as_ref().unwrap_or(&obj.location),
+                format!("polarizerIntensity must be in [0, 1], got {w}"),
+            ));
+        }
+        Ok(enabled.then_some(Analyser {
+            theta_rad: theta.to_radians(),
+            intensity: w,
+        }))
+    }
 }
 
 type Constructor = fn(&Object, Vec2) -> Result<Camera>;
@@ -68,6 +104,26 @@ impl Camera {
     /// Builds the camera of a `<sensor>` for a film of `resolution` (full width, height) pixels.
     pub fn from_object(obj: &Object, resolution: Vec2) -> Result<Self> {
         plt_xml::plugins::constructor(SENSORS, obj)?(obj, resolution)
+    }
+
+    /// The image frame of light arriving along `travel` (world, unit, toward the sensor): x̂ = image
+    /// right (the camera's −x), ŷ = image up (camera +y), projected onto the transverse plane of the
+    /// ray, ẑ = `travel` (right-handed: angles from x̂ toward ŷ turn counter-clockwise as the viewer
+    /// sees the image).
+    pub fn image_frame(&self, travel: glam::DVec3) -> plt_beam::Frame {
+        let right = (-self.to_world.x_axis.truncate()).as_dvec3();
+        let z = travel.normalize();
+        let x = (right - z * right.dot(z)).normalize();
+        let x = if x.is_finite() {
+            x
+        } else {
+            z.any_orthonormal_vector()
+        };
+        plt_beam::Frame {
+            x,
+            y: z.cross(x),
+            z,
+        }
     }
 
     /// The point on the z = 1 plane of camera space seen through film position `film` (pixels).
@@ -192,6 +248,7 @@ mod tests {
             near_clip: 0.01,
             far_clip: 1e4,
             lens: Lens::Pinhole,
+            analyser: None,
         }
     }
 

@@ -130,6 +130,7 @@ pub(super) fn common(obj: &Object, resolution: Vec2, lens: Lens) -> Result<Camer
         near_clip: near_clip as f32,
         far_clip: far_clip as f32,
         lens,
+        analyser: super::Analyser::from_object(obj)?,
     })
 }
 

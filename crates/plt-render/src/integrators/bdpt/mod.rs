@@ -52,6 +52,8 @@ pub struct Bdpt {
     layer_table: Vec<(usize, usize)>,
     /// `bdpt_plt` with a non-radiometric model: solve every strategy with the wave BSDFs.
     solve: Option<solve::Solve>,
+    /// `bdpt_plt`'s radiometric model: the sensor analyser's transmission of unpolarised light.
+    unpolarised_analyser: f32,
 }
 
 /// Per-thread memory: the two subpaths (and `bdpt_plt`'s beams and path).
@@ -75,6 +77,7 @@ impl Bdpt {
             light_vertices,
             layer_table: Self::layer_strategies(settings.strategy_layers),
             solve: None,
+            unpolarised_analyser: 1.0,
         }
     }
 
@@ -91,6 +94,8 @@ impl Bdpt {
                 scene_unit_m: settings.scene_unit_m,
                 sigma_zz_m: settings.sigma_zz_m,
             });
+        } else if let Some(a) = scene.camera.analyser {
+            b.unpolarised_analyser = (1.0 - 0.5 * a.intensity) as f32;
         }
         b
     }
@@ -211,6 +216,9 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     let mut path = Vec::with_capacity(s + t);
                     let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
                     c.l *= solve::ratio(state.as_mut(), scene, &cs.wl, &path, conn, sv);
+                }
+                if self.unpolarised_analyser != 1.0 {
+                    c.l *= self.unpolarised_analyser;
                 }
                 let weighted = c.l * c.weight;
                 let layer = self.layer_of(s, t);

@@ -66,7 +66,8 @@ fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence 
 }
 
 /// Walks `path` (light → sensor: emitter, scattering vertices, lens) with `state` and returns what
-/// the sensor records per wavelength, for unit emission. `connection` is the index of the light-side
+/// the sensor records per wavelength, for unit emission: through the sensor's analyser for the
+/// `full` walk (the classical contribution, which the radiometric walk stands for, has none). `connection` is the index of the light-side
 /// endpoint of the connecting segment (its lobe and its successor's are not the sampled ones).
 fn walk<S: LightState<N>, const N: usize>(
     state: &mut S,
@@ -75,7 +76,7 @@ fn walk<S: LightState<N>, const N: usize>(
     path: &[&Vertex<N>],
     connection: Option<usize>,
     solve: &Solve,
-    sigma_zz: bool,
+    full: bool,
 ) -> SampledSpectrum<N> {
     let n = path.len();
     let dir = (path[1].p - path[0].p).normalize().as_dvec3();
@@ -85,7 +86,7 @@ fn walk<S: LightState<N>, const N: usize>(
         dir,
         emitter_coherence(scene, path[0]),
     );
-    if sigma_zz {
+    if full {
         state.set_sigma_zz(solve.sigma_zz_m);
     }
     for i in 1..n {
@@ -110,7 +111,16 @@ fn walk<S: LightState<N>, const N: usize>(
         };
         state.scatter(bsdf, &wv, &WaveContext::new(v.uv, wl));
     }
-    state.detect(None)
+    match scene.camera.analyser {
+        Some(a) if full => {
+            let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
+            let frame = scene.camera.image_frame(travel);
+            let through = state.detect(Some((a.theta_rad, &frame)));
+            let w = a.intensity as f32;
+            state.detect(None) * (1.0 - w) + through * w
+        }
+        _ => state.detect(None),
+    }
 }
 
 /// D_model/D_radiometric for the strategy's path (see the module doc); 0 where the radiometric walk

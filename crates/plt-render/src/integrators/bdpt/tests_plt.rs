@@ -137,3 +137,125 @@ fn coherent_renders_are_finite_and_the_same_for_any_thread_count() {
         );
     }
 }
+
+/// Smooth glass (n = 1.5 in vacuum) seen at Brewster's angle reflecting an area light, through the
+/// sensor analyser `analyser` (XML properties of the sensor).
+fn brewster_xml(analyser: &str) -> String {
+    let tb = 1.5f64.atan();
+    let (c, s) = (5.0 * tb.cos(), 5.0 * tb.sin());
+    format!(
+        r#"<scene version="0.6.0">
+        <integrator type="bdpt_plt"><integer name="maxDepth" value="3"/><string name="model" value="coherent"/></integrator>
+        <sensor type="perspective">
+            <float name="fov" value="2"/>{analyser}
+            <transform name="toWorld"><lookat origin="0, {c}, {s}" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <sampler type="independent"><integer name="sampleCount" value="4"/></sampler>
+            <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
+        </sensor>
+        <shape type="rectangle">
+            <transform name="toWorld"><scale value="10"/><rotate x="1" angle="-90"/></transform>
+            <bsdf type="dielectric"><float name="intIOR" value="1.5"/><float name="extIOR" value="1"/></bsdf>
+        </shape>
+        <shape type="rectangle">
+            <transform name="toWorld"><lookat origin="0, {c}, -{s}" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <emitter type="area"><rgb name="radiance" value="1, 1, 1"/></emitter>
+        </shape>
+        </scene>"#
+    )
+}
+
+#[test]
+fn a_brewster_reflection_is_s_polarised_in_the_image_frame() {
+    // The plane of incidence is the image's vertical plane, so s is along the image's x̂ (0°): the
+    // analyser at 0° passes all of the reflection, at 90° none, at 45° half; a half-strength
+    // analyser at 90° passes (1 − ½)·1 + ½·0.
+    let sum = |analyser: &str| -> f64 {
+        let r = run(&scene(&brewster_xml(analyser)), 4, 9, 2, 0);
+        r.image.data.iter().map(|v| *v as f64).sum()
+    };
+    let open = sum("");
+    assert!(open > 0.0, "the reflection is seen");
+    // The view spans ±1° about Brewster's angle, where R_p/R_s stays below 2e−4 (tolerance 1e−3);
+    // across it the s axis turns by up to ±1° about x̂, so S2/S0 varies by ±0.035 and, sampled by
+    // 256 jittered rays, averages to 0 within ~1.5e−3 (tolerance 5e−3 for the 45° analyser).
+    for (xml, want, tol) in [
+        (r#"<float name="polarizer" value="0"/>"#, 1.0, 1e-3),
+        (r#"<float name="polarizer" value="90"/>"#, 0.0, 1e-3),
+        (r#"<float name="polarizer" value="45"/>"#, 0.5, 5e-3),
+        (
+            r#"<float name="polarizer" value="90"/><float name="polarizerIntensity" value="0.5"/>"#,
+            0.5,
+            1e-3,
+        ),
+        (
+            r#"<float name="polarizer" value="90"/><boolean name="isPolarizer" value="false"/>"#,
+            1.0,
+            1e-9,
+        ),
+    ] {
+        let r = sum(xml) / open;
+        assert!((r - want).abs() < tol, "{xml}: {r} vs {want}");
+    }
+}
+
+/// A 300 nm film of n = 1.5 on η = 0.2 + 3i (the spec's scarab materials, thin enough for one broad
+/// fringe across the visible, so that its colour survives the RGB average) seen at `deg` from its normal in the mirror
+/// reflection of an area light whose radiators have area `a` (m²) and solid angle `omega` (sr).
+fn film_xml(integrator: &str, deg: f64, a: f64, omega: f64) -> String {
+    let t = deg.to_radians();
+    let (c, s) = (5.0 * t.cos(), 5.0 * t.sin());
+    let up = if deg == 0.0 { "0, 0, 1" } else { "0, 1, 0" };
+    format!(
+        r#"<scene version="0.6.0">
+        {integrator}
+        <sensor type="perspective">
+            <float name="fov" value="1"/>
+            <transform name="toWorld"><lookat origin="0, {c}, {s}" target="0, 0, 0" up="{up}"/></transform>
+            <sampler type="independent"><integer name="sampleCount" value="4"/></sampler>
+            <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/><rfilter type="box"/></film>
+        </sensor>
+        <shape type="rectangle">
+            <transform name="toWorld"><scale value="10"/><rotate x="1" angle="-90"/></transform>
+            <bsdf type="thinfilm"><float name="thickness" value="300"/><float name="filmIOR" value="1.5"/>
+                <string name="extIOR" value="vacuum"/>
+                <bsdf type="conductor"><spectrum name="eta" value="0.2"/><spectrum name="k" value="3"/><string name="extEta" value="vacuum"/></bsdf>
+            </bsdf>
+        </shape>
+        <shape type="{light_shape}">
+            <transform name="toWorld"><lookat origin="0, {c}, -{s}" target="0, 0, 0" up="{up}"/></transform>
+            <emitter type="area"><rgb name="radiance" value="1, 1, 1"/>
+                <float name="A" value="{a}"/><float name="Omega" value="{omega}"/></emitter>
+        </shape>
+        </scene>"#,
+        light_shape = "rectangle",
+    )
+}
+
+#[test]
+fn a_thin_film_shows_its_fringes_only_to_coherent_light_at_oblique_incidence() {
+    let plt = r#"<integrator type="bdpt_plt"><integer name="maxDepth" value="3"/><string name="model" value="coherent"/></integrator>"#;
+    let bdpt = r#"<integrator type="bdpt"><integer name="maxDepth" value="3"/></integrator>"#;
+    let mean = |xml: &str| -> f64 {
+        let r = run(&scene(xml), 4, 11, 1, 0);
+        r.image.data.iter().map(|v| *v as f64).sum()
+    };
+    // σ² = r²λ²Ω/(2πA) at r = 5 m: Ω/A = 1e6 gives σ ≈ 1 mm ≫ the film's 0.23 µm shear at 45°;
+    // Ω/A = 1e−12 gives σ ≈ 1 nm ≪ it.
+    let (coherent, weak) = ((1e-12, 1e-6), (1.0, 1e-12));
+    let airy = mean(&film_xml(bdpt, 45.0, 1e-6, 1e-6));
+    let c45 = mean(&film_xml(plt, 45.0, coherent.0, coherent.1));
+    let w45 = mean(&film_xml(plt, 45.0, weak.0, weak.1));
+    // Coherent light: the classical (Airy) film along the same paths (σzz = 1 mm: a 1e−4 effect).
+    assert!((c45 / airy - 1.0).abs() < 1e-3, "{c45} vs Airy {airy}");
+    // Weakly coherent light: the incoherent sum, visibly another colour.
+    assert!((w45 / airy - 1.0).abs() > 1e-2, "{w45} vs Airy {airy}");
+    // In between (Ω/A = 1e−2: σ ≈ 0.1 µm, under half the shear, γ ≈ 0.07) the film is partially
+    // coherent: closer to the incoherent sum than to Airy, but not equal to it.
+    let m45 = mean(&film_xml(plt, 45.0, 1e-4, 1e-6));
+    assert!(
+        (m45 - w45).abs() < (m45 - airy).abs() && (m45 - w45).abs() > 1e-4 * w45,
+        "{m45}: Airy {airy}, incoherent {w45}"
+    );
+    // (At normal incidence the film does not depend on the transverse coherence: the beam-level
+    // tests of plt-materials show it; a render's rays are never exactly normal.)
+}
