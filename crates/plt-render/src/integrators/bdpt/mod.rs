@@ -128,6 +128,33 @@ impl Bdpt {
     }
 }
 
+impl Bdpt {
+    /// `bdpt_plt`: the strategy's contribution solved with the wave BSDFs, or (radiometric model)
+    /// through the analyser. Kept out of line so that plain `bdpt`'s loop stays as it was.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn plt_reweight<const N: usize>(
+        &self,
+        c: &mut connect::Contribution<N>,
+        scene: &Scene,
+        wl: &plt_spectrum::SampledWavelengths<N>,
+        light: &[Vertex<N>],
+        camera: &[Vertex<N>],
+        (s, t): (usize, usize),
+        beams: &mut Option<Box<Coherent<N>>>,
+    ) {
+        if let Some(sv) = &self.solve {
+            let state = beams.get_or_insert_with(|| Box::new(Coherent::new(wl)));
+            let mut path = Vec::with_capacity(s + t);
+            let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
+            c.l *= solve::ratio(state.as_mut(), scene, wl, &path, conn, sv);
+        }
+        if self.unpolarised_analyser != 1.0 {
+            c.l *= self.unpolarised_analyser;
+        }
+    }
+}
+
 impl<const N: usize> Integrator<N> for Bdpt {
     type Scratch = Scratch<N>;
 
@@ -198,7 +225,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
                 if t == 1 && !self.settings.light_image {
                     continue;
                 }
-                let Some(c) = connect::connect(
+                let Some(mut c) = connect::connect(
                     &walk,
                     &self.settings,
                     light,
@@ -210,15 +237,8 @@ impl<const N: usize> Integrator<N> for Bdpt {
                 ) else {
                     continue;
                 };
-                let mut c = c;
-                if let Some(sv) = &self.solve {
-                    let state = beams.get_or_insert_with(|| Box::new(Coherent::new(&cs.wl)));
-                    let mut path = Vec::with_capacity(s + t);
-                    let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
-                    c.l *= solve::ratio(state.as_mut(), scene, &cs.wl, &path, conn, sv);
-                }
-                if self.unpolarised_analyser != 1.0 {
-                    c.l *= self.unpolarised_analyser;
+                if self.solve.is_some() || self.unpolarised_analyser != 1.0 {
+                    self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), beams);
                 }
                 let weighted = c.l * c.weight;
                 let layer = self.layer_of(s, t);
