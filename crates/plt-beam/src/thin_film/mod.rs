@@ -97,6 +97,21 @@ struct Layers {
     cos_f: f64,
 }
 
+impl Layers {
+    /// The series of beams (beam 0, beam 1, ratio) for s and p, with power factor `power`.
+    fn series(&self, s: (C, C, C), p: (C, C, C), power: f64) -> FilmSeries {
+        FilmSeries {
+            a0: [s.0, p.0],
+            a1: [s.1, p.1],
+            ratio: [s.2, p.2],
+            g: self.g,
+            power,
+            cos_f: self.cos_f,
+        }
+        .collapsed()
+    }
+}
+
 impl ThinFilm {
     /// N = η cos ϑ in a medium of index `eta` for the incident invariant, on the decaying branch;
     /// (η² − n0²) + n0² cos²ϑ0 is exact for index-matched media and accurate at grazing incidence.
@@ -183,16 +198,7 @@ impl ThinFilm {
                 ratio,
             )
         };
-        let ((s0, s1, sr), (p0, p1, pr)) = (c(0), c(1));
-        FilmSeries {
-            a0: [s0, p0],
-            a1: [s1, p1],
-            ratio: [sr, pr],
-            g: l.g,
-            power: 1.0,
-            cos_f: l.cos_f,
-        }
-        .collapsed()
+        l.series(c(0), c(1), 1.0)
     }
 
     /// The transmission into the substrate (as [`ThinFilm::reflection`]); its power factor
@@ -211,21 +217,12 @@ impl ThinFilm {
             let b0 = l.top.t[j] * l.bottom.t[j] * l.single_pass;
             (b0, b0 * ratio, ratio)
         };
-        let ((s0, s1, sr), (p0, p1, pr)) = (c(0), c(1));
         let power = if l.n_0 > 0.0 {
             (l.n_s.re / l.n_0).max(0.0)
         } else {
             0.0
         };
-        FilmSeries {
-            a0: [s0, p0],
-            a1: [s1, p1],
-            ratio: [sr, pr],
-            g: l.g,
-            power,
-            cos_f: l.cos_f,
-        }
-        .collapsed()
+        l.series(c(0), c(1), power)
     }
 }
 

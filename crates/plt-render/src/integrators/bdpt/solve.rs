@@ -67,8 +67,9 @@ fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence 
 
 /// Walks `path` (light → sensor: emitter, scattering vertices, lens) with `state` and returns what
 /// the sensor records per wavelength, for unit emission: through the sensor's analyser for the
-/// `full` walk (the classical contribution, which the radiometric walk stands for, has none). `connection` is the index of the light-side
-/// endpoint of the connecting segment (its lobe and its successor's are not the sampled ones).
+/// `full` walk (the classical contribution, which the radiometric walk stands for, has none).
+/// `connection` is the index of the light-side endpoint of the connecting segment (its lobe and its
+/// successor's are not the sampled ones).
 fn walk<S: LightState<N>, const N: usize>(
     state: &mut S,
     scene: &Scene,

@@ -4,24 +4,27 @@
 use super::{run, scene};
 use crate::test_scenes::cornell_xml;
 
-/// `xml` with its integrator replaced by `bdpt_plt` of the given `model` (and `maxDepth`).
-fn with_plt(xml: &str, model: &str, max_depth: i32) -> String {
+/// `xml` with its `<integrator>` element replaced by `element`.
+fn with_integrator(xml: &str, element: &str) -> String {
     let start = xml.find("<integrator").unwrap();
     let end = xml.find("</integrator>").unwrap() + "</integrator>".len();
-    format!(
-        "{}<integrator type=\"bdpt_plt\"><integer name=\"maxDepth\" value=\"{max_depth}\"/><string name=\"model\" value=\"{model}\"/></integrator>{}",
-        &xml[..start],
-        &xml[end..]
+    format!("{}{element}{}", &xml[..start], &xml[end..])
+}
+
+/// `xml` with its integrator replaced by `bdpt_plt` of the given `model` (and `maxDepth`).
+fn with_plt(xml: &str, model: &str, max_depth: i32) -> String {
+    with_integrator(
+        xml,
+        &format!(
+            "<integrator type=\"bdpt_plt\"><integer name=\"maxDepth\" value=\"{max_depth}\"/><string name=\"model\" value=\"{model}\"/></integrator>"
+        ),
     )
 }
 
 fn with_bdpt(xml: &str, max_depth: i32) -> String {
-    let start = xml.find("<integrator").unwrap();
-    let end = xml.find("</integrator>").unwrap() + "</integrator>".len();
-    format!(
-        "{}<integrator type=\"bdpt\"><integer name=\"maxDepth\" value=\"{max_depth}\"/></integrator>{}",
-        &xml[..start],
-        &xml[end..]
+    with_integrator(
+        xml,
+        &format!("<integrator type=\"bdpt\"><integer name=\"maxDepth\" value=\"{max_depth}\"/></integrator>"),
     )
 }
 
