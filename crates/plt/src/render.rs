@@ -37,6 +37,11 @@ pub struct RenderArgs {
     /// strategy (s light and t camera vertices) of paths of at most K segments.
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub strategies: u32,
+    /// bdpt_plt only: also write the image-frame Stokes vector as EXR layers `S0`…`S3` (x̂ = image
+    /// right, ŷ = image up; S1 = I(0°) − I(90°), S2 = I(45°) − I(135°), S3 > 0 turning from x̂ to ŷ),
+    /// after the sensor's analyser.
+    #[arg(long)]
+    pub stokes: bool,
     /// Render whole passes of 1 spp until SECONDS are spent (at most --spp when given); prints the
     /// spp reached.
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
@@ -120,7 +125,15 @@ pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
             plt_render::SUPPORTED_WAVELENGTHS
         );
     }
-    let (scene, tree) = crate::check::load_with_tree(&args.scene)?;
+    let (mut scene, tree) = crate::check::load_with_tree(&args.scene)?;
+    if args.stokes {
+        match &mut scene.integrator {
+            IntegratorSettings::BdptPlt(p) => p.stokes = true,
+            _ => bail!(
+                "--stokes: the scene's integrator is not bdpt_plt (only it carries polarisation)"
+            ),
+        }
+    }
     if let IntegratorSettings::BdptPlt(p) = &scene.integrator {
         if p.spectral_samples != args.wavelengths as i64 {
             eprintln!(
@@ -193,6 +206,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let p = prepare(args)?;
     let (out, format) = output_path(args, &p.scene)?;
     check_parent(&out)?;
+    if args.stokes && format == Format::Png {
+        bail!(
+            "--stokes: the Stokes layers need an EXR output, not {}",
+            out.display()
+        );
+    }
     if args.strategies > 0 && format == Format::Png {
         bail!(
             "--strategies: the strategy layers need an EXR output, not {}",

@@ -405,3 +405,57 @@ fn strategies_write_layers_for_bdpt_only() {
     assert!(stderr(&o).contains("EXR"), "{}", stderr(&o));
     assert!(!refused.exists() && !png.exists());
 }
+
+#[test]
+fn stokes_needs_bdpt_plt_and_an_exr() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let out = dir.path().join("out.exr");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--stokes",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("not bdpt_plt"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let png = dir.path().join("out.png");
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "bdpt_plt",
+        "--stokes",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("EXR"),
+        "{}",
+        stderr(&o)
+    );
+    // An EXR gets the four layers.
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "bdpt_plt",
+        "--stokes",
+        "--spp",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for layer in ["S0", "S1", "S2", "S3"] {
+        assert!(
+            plt_image::read_exr_layer(&out, layer).is_ok(),
+            "no layer {layer}"
+        );
+    }
+}

@@ -95,6 +95,13 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// What the sensor records: S₀ per wavelength after an optional ideal linear analyser at angle
     /// `analyser` (radians, in the frame `sensor_frame` whose ẑ is the arriving direction).
     fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N>;
+
+    /// The arriving Stokes vector per wavelength in `frame` (ẑ = the arriving direction): S0…S3.
+    /// A state without polarisation holds unpolarised light, (S0, 0, 0, 0).
+    fn detect_stokes(&self, _frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
+        let z = SampledSpectrum::zero();
+        [self.detect(None), z, z, z]
+    }
 }
 
 /// Classical spectral radiance: one value per wavelength; scattering multiplies by the wave BSDF's
@@ -215,6 +222,19 @@ impl<const N: usize> LightState<N> for Coherent<N> {
             let s = b.stokes();
             b.set_stokes(Stokes(s.0 * k[i] as f64));
         }
+    }
+
+    fn detect_stokes(&self, frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
+        let mut out = [SampledSpectrum::zero(); 4];
+        for (i, b) in self.beams.iter().enumerate() {
+            let s = b.stokes().rotated(b.frame.rotation_angle_to(frame)).0;
+            if s.is_finite() {
+                for (k, v) in [s.x, s.y, s.z, s.w].into_iter().enumerate() {
+                    out[k][i] = v as f32;
+                }
+            }
+        }
+        out
     }
 
     fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {

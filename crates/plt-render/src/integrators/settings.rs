@@ -133,6 +133,8 @@ pub struct PltSettings {
     pub scene_unit_m: f64,
     /// `model`: `None` is `auto`.
     pub model: Option<plt_materials::wave::model::Model>,
+    /// Write the image-frame Stokes layers `S0`…`S3` (`plt render --stokes`).
+    pub stokes: bool,
 }
 
 impl PltSettings {
@@ -178,6 +180,7 @@ impl PltSettings {
             spectral_samples,
             scene_unit_m: positive("sceneUnit", 1.0)?,
             model,
+            stokes: false,
         })
     }
 }

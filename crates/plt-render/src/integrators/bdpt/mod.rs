@@ -36,6 +36,7 @@ use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use plt_materials::wave::model::Model;
 use plt_materials::wave::{Coherent, LightState};
+use plt_spectrum::SampledSpectrum;
 use subpath::Walk;
 
 /// Subpath length when `maxDepth` is unlimited (Russian roulette ends paths long before).
@@ -54,6 +55,8 @@ pub struct Bdpt {
     solve: Option<solve::Solve>,
     /// `bdpt_plt`'s radiometric model: the sensor analyser's transmission of unpolarised light.
     unpolarised_analyser: f32,
+    /// `bdpt_plt --stokes`: the index of layer `S0` (S1…S3 follow).
+    stokes_layer: Option<usize>,
 }
 
 /// Per-thread memory: the two subpaths (and `bdpt_plt`'s beams and path).
@@ -78,6 +81,7 @@ impl Bdpt {
             layer_table: Self::layer_strategies(settings.strategy_layers),
             solve: None,
             unpolarised_analyser: 1.0,
+            stokes_layer: None,
         }
     }
 
@@ -96,6 +100,9 @@ impl Bdpt {
             });
         } else if let Some(a) = scene.camera.analyser {
             b.unpolarised_analyser = (1.0 - 0.5 * a.intensity) as f32;
+        }
+        if settings.stokes {
+            b.stokes_layer = Some(1 + 2 * b.layer_table.len());
         }
         b
     }
@@ -142,16 +149,22 @@ impl Bdpt {
         camera: &[Vertex<N>],
         (s, t): (usize, usize),
         beams: &mut Option<Box<Coherent<N>>>,
-    ) {
-        if let Some(sv) = &self.solve {
+    ) -> Option<[SampledSpectrum<N>; 4]> {
+        let stokes = self.stokes_layer.is_some();
+        let factors = if let Some(sv) = &self.solve {
             let state = beams.get_or_insert_with(|| Box::new(Coherent::new(wl)));
             let mut path = Vec::with_capacity(s + t);
             let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
-            c.l *= solve::ratio(state.as_mut(), scene, wl, &path, conn, sv);
-        }
-        if self.unpolarised_analyser != 1.0 {
-            c.l *= self.unpolarised_analyser;
-        }
+            solve::ratios(state.as_mut(), scene, wl, &path, conn, sv, stokes)
+        } else {
+            // Unpolarised light through the analyser (the radiometric model).
+            let one = SampledSpectrum::splat(1.0);
+            let z = SampledSpectrum::zero();
+            solve::analysed(scene, [one, z, z, z])
+        };
+        let unweighted = c.l;
+        c.l *= factors[0];
+        stokes.then(|| factors.map(|f| unweighted * f * c.weight))
     }
 }
 
@@ -167,10 +180,15 @@ impl<const N: usize> Integrator<N> for Bdpt {
     }
 
     fn layers(&self) -> Vec<String> {
-        self.layer_table
+        let mut names: Vec<String> = self
+            .layer_table
             .iter()
             .flat_map(|(s, t)| [format!("s{s}t{t}"), format!("s{s}t{t}.unweighted")])
-            .collect()
+            .collect();
+        if self.stokes_layer.is_some() {
+            names.extend(["S0", "S1", "S2", "S3"].map(String::from));
+        }
+        names
     }
 
     fn splats(&self) -> bool {
@@ -237,8 +255,20 @@ impl<const N: usize> Integrator<N> for Bdpt {
                 ) else {
                     continue;
                 };
-                if self.solve.is_some() || self.unpolarised_analyser != 1.0 {
-                    self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), beams);
+                let mut stokes = None;
+                if self.solve.is_some()
+                    || self.unpolarised_analyser != 1.0
+                    || self.stokes_layer.is_some()
+                {
+                    stokes = self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), beams);
+                }
+                if let (Some(first), Some(sk)) = (self.stokes_layer, &stokes) {
+                    for (k, v) in sk.iter().enumerate() {
+                        match c.raster {
+                            Some(film) => sink.splat(first + k, film, v),
+                            None => sink.add(first + k, v),
+                        }
+                    }
                 }
                 let weighted = c.l * c.weight;
                 let layer = self.layer_of(s, t);

@@ -15,6 +15,8 @@
 use super::super::vertex::{Vertex, VertexKind};
 use crate::emitters::Source;
 use crate::scene::Scene;
+use glam::DVec4;
+use plt_beam::{Mueller, Stokes};
 use plt_materials::wave::{Coherence, LightState, Radiometric, WaveContext, WaveVertex};
 use plt_materials::Bsdf;
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
@@ -69,7 +71,9 @@ fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence 
 /// the sensor records per wavelength, for unit emission: through the sensor's analyser for the
 /// `full` walk (the classical contribution, which the radiometric walk stands for, has none).
 /// `connection` is the index of the light-side endpoint of the connecting segment (its lobe and its
-/// successor's are not the sampled ones).
+/// successor's are not the sampled ones). With `stokes`, the image-frame Stokes vector after the
+/// analyser; else S0 (through the analyser when `full`) and zeros.
+#[allow(clippy::too_many_arguments)]
 fn walk<S: LightState<N>, const N: usize>(
     state: &mut S,
     scene: &Scene,
@@ -78,7 +82,8 @@ fn walk<S: LightState<N>, const N: usize>(
     connection: Option<usize>,
     solve: &Solve,
     full: bool,
-) -> SampledSpectrum<N> {
+    stokes: bool,
+) -> [SampledSpectrum<N>; 4] {
     let n = path.len();
     let dir = (path[1].p - path[0].p).normalize().as_dvec3();
     state.emit(
@@ -112,7 +117,15 @@ fn walk<S: LightState<N>, const N: usize>(
         };
         state.scatter(bsdf, &wv, &WaveContext::new(v.uv, wl));
     }
-    match scene.camera.analyser {
+    if stokes {
+        let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
+        return analysed(
+            scene,
+            state.detect_stokes(&scene.camera.image_frame(travel)),
+        );
+    }
+    let mut out = [SampledSpectrum::zero(); 4];
+    out[0] = match scene.camera.analyser {
         Some(a) if full => {
             let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
             let frame = scene.camera.image_frame(travel);
@@ -121,33 +134,62 @@ fn walk<S: LightState<N>, const N: usize>(
             state.detect(None) * (1.0 - w) + through * w
         }
         _ => state.detect(None),
-    }
+    };
+    out
 }
 
-/// D_model/D_radiometric for the strategy's path (see the module doc); 0 where the radiometric walk
-/// is dark.
-pub fn ratio<S: LightState<N>, const N: usize>(
+/// The sensor's analyser, M = (1 − w)·I + w·M_P(θ), applied to image-frame Stokes spectra.
+pub fn analysed<const N: usize>(
+    scene: &Scene,
+    s: [SampledSpectrum<N>; 4],
+) -> [SampledSpectrum<N>; 4] {
+    let Some(a) = scene.camera.analyser else {
+        return s;
+    };
+    let m = Mueller::linear_polariser(a.theta_rad);
+    let w = a.intensity;
+    let mut out = [SampledSpectrum::zero(); 4];
+    for i in 0..N {
+        let v = Stokes(DVec4::new(
+            s[0][i] as f64,
+            s[1][i] as f64,
+            s[2][i] as f64,
+            s[3][i] as f64,
+        ));
+        let o = v.0 * (1.0 - w) + m.apply(v).0 * w;
+        for (k, c) in [o.x, o.y, o.z, o.w].into_iter().enumerate() {
+            out[k][i] = c as f32;
+        }
+    }
+    out
+}
+
+/// D_model/D_radiometric for the strategy's path (see the module doc), 0 where the radiometric walk is
+/// dark: S0 through the analyser, and with `stokes` the image-frame Stokes vector S0…S3 after it
+/// (else zeros after S0).
+pub fn ratios<S: LightState<N>, const N: usize>(
     state: &mut S,
     scene: &Scene,
     wl: &SampledWavelengths<N>,
     path: &[&Vertex<N>],
     connection: Option<usize>,
     solve: &Solve,
-) -> SampledSpectrum<N> {
+    stokes: bool,
+) -> [SampledSpectrum<N>; 4] {
+    let mut out = [SampledSpectrum::zero(); 4];
     if path.len() < 2 {
-        return SampledSpectrum::zero();
+        return out;
     }
-    let full = walk(state, scene, wl, path, connection, solve, true);
+    let full = walk(state, scene, wl, path, connection, solve, true, stokes);
     let mut rad = Radiometric::new(wl);
-    let scalar = walk(&mut rad, scene, wl, path, connection, solve, false);
-    let mut out = SampledSpectrum::zero();
+    let scalar = walk(&mut rad, scene, wl, path, connection, solve, false, false)[0];
     for i in 0..N {
-        let r = full[i] / scalar[i];
-        out[i] = if scalar[i] > 0.0 && r.is_finite() {
-            r
-        } else {
-            0.0
-        };
+        if scalar[i] > 0.0 {
+            for k in 0..4 {
+                let r = full[k][i] / scalar[i];
+                out[k][i] = if r.is_finite() { r } else { 0.0 };
+            }
+        }
     }
     out
 }

@@ -262,3 +262,50 @@ fn a_thin_film_shows_its_fringes_only_to_coherent_light_at_oblique_incidence() {
     // (At normal incidence the film does not depend on the transverse coherence: the beam-level
     // tests of plt-materials show it; a render's rays are never exactly normal.)
 }
+
+/// The sums of the Stokes layers S0…S3 of a `bdpt_plt` render of `xml`.
+fn stokes_sums(xml: &str, spp: u32) -> [f64; 4] {
+    let mut s = scene(xml);
+    match &mut s.integrator {
+        crate::integrators::IntegratorSettings::BdptPlt(p) => p.stokes = true,
+        _ => panic!("not bdpt_plt"),
+    }
+    let r = run(&s, spp, 4, 2, 0);
+    let layer = |name: &str| -> f64 {
+        let (_, img) = r.layers.iter().find(|(n, _)| n == name).expect(name);
+        img.data.iter().map(|v| *v as f64).sum()
+    };
+    let out = [layer("S0"), layer("S1"), layer("S2"), layer("S3")];
+    let beauty: f64 = r.image.data.iter().map(|v| *v as f64).sum();
+    assert!(
+        (out[0] / beauty - 1.0).abs() < 1e-5,
+        "S0 is the image: {} vs {beauty}",
+        out[0]
+    );
+    out
+}
+
+#[test]
+fn stokes_layers_are_in_the_image_frame() {
+    // Light crosses the sheet at 40° (z = −2), then the one at 10° (z = −1, next to the camera); their
+    // x̂ is the world +x, the image's right, and both frames have ẑ toward the camera: linear
+    // polarisation at 10°, S1/S0 = cos 20°, S2/S0 = +sin 20° (turning from x̂ toward ŷ), S3 = 0.
+    let s = stokes_sums(&with_plt(&malus_xml(10.0, 40.0), "coherent", 4), 2);
+    let (c, n) = (20f64.to_radians().cos(), 20f64.to_radians().sin());
+    assert!(
+        (s[1] / s[0] - c).abs() < 1e-3
+            && (s[2] / s[0] - n).abs() < 1e-3
+            && (s[3] / s[0]).abs() < 1e-6,
+        "{s:?}"
+    );
+    // Brewster: s-polarised along the image x̂ (the 1e−3 spread of S2 averages out).
+    let s = stokes_sums(&brewster_xml(""), 4);
+    assert!(
+        (s[1] / s[0] - 1.0).abs() < 1e-3 && (s[2] / s[0]).abs() < 5e-3,
+        "{s:?}"
+    );
+    // …and after an analyser at 90° nothing is left.
+    let s = stokes_sums(&brewster_xml(r#"<float name="polarizer" value="90"/>"#), 4);
+    let open = stokes_sums(&brewster_xml(""), 4)[0];
+    assert!(s.iter().all(|v| v.abs() < 1e-3 * open), "{s:?}");
+}
