@@ -36,13 +36,12 @@ check "the report is written" env FAKE_EXR="$tmp/fake06.exr" FAKE_LOG="$tmp/m06"
 page=$tmp/report/index.html
 check "the page names path, bdpt and Mitsuba 0.6 bdpt, with their differences" \
   grep -q 'plt-path.png.*' "$page"
-for f in plt-path.png plt-bdpt.png plt-bdpt-diff.png mitsuba06-bdpt.png mitsuba06-bdpt-diff.png converge/converge.png; do
+for f in plt-path.png plt-bdpt.png plt-bdpt-diff.png plt-bdpt_plt.png plt-bdpt_plt-diff.png mitsuba06-bdpt.png mitsuba06-bdpt-diff.png converge/converge.png; do
   check "... and shows $f" grep -q "src=\"$f\"" "$page"
 done
-check "the table has a row per renderer (path is the reference)" \
-  test "$(grep -c '^<tr><td>' "$page")" = 3
+check "the table has a row per renderer (path is the reference; bdpt, bdpt_plt, Mitsuba 0.6)" \
+  test "$(grep -c '^<tr><td>' "$page")" = 4
 check "missing renderers are listed as skipped" grep -q 'Mitsuba 3: not asked for' "$page"
-check "bdpt_plt is skipped while plt lacks it" grep -q 'plt bdpt_plt: this plt does not implement' "$page"
 check "Mitsuba 0.6 was given a copy with a bdpt integrator keeping maxDepth" \
   grep -q '<integrator type="bdpt"><integer name="maxDepth" value="65"' "$tmp/m06.xml"
 check "... the sample count" grep -q 'name="sampleCount" value="4"' "$tmp/m06.xml"
