@@ -104,7 +104,18 @@ fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
         println!("{line}");
     }
     let choice = plt_materials::wave::model::choose(&refs, scene_facts(&tree.root));
-    println!("model (auto) {choice}");
+    let forced = tree
+        .root
+        .props
+        .objects(plt_xml::ObjectKind::Integrator)
+        .first()
+        .filter(|i| is_wave_integrator(Some(i.plugin_type.as_str())))
+        .and_then(|i| i.props.string("model", "auto").ok())
+        .filter(|m| m != "auto");
+    match forced {
+        Some(m) => println!("model {m} (forced by the integrator; auto would choose {choice})"),
+        None => println!("model (auto) {choice}"),
+    }
     println!(
         "{}: ok under bdpt_plt's materials — {} materials (σ²_min = {:.3e} m²)",
         args.scene.display(),

@@ -143,8 +143,11 @@ pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
         }
     }
     if args.strategies > 0 {
-        if !matches!(scene.integrator, IntegratorSettings::Bdpt(_)) {
-            bail!("--strategies: the scene's integrator is not bdpt (only bdpt has strategies)");
+        if !matches!(
+            scene.integrator,
+            IntegratorSettings::Bdpt(_) | IntegratorSettings::BdptPlt(_)
+        ) {
+            bail!("--strategies: the scene's integrator is not bdpt or bdpt_plt (only they have strategies)");
         }
         if args.strategies > MAX_STRATEGY_DEPTH {
             bail!(
