@@ -231,6 +231,23 @@ impl Beam {
         )
     }
 
+    /// The transverse coherence width of the ½ component measured along direction `w` (in the
+    /// coordinates the beam's frame is given in): 1/√(pᵀ Θ½⁻¹ p) with p the transverse part of ŵ, so
+    /// a displacement along ŵ keeps coherence exp(−½ (d/width)²). Infinite for a zero direction or a
+    /// degenerate shape.
+    pub fn coherence_width_along(&self, w: DVec3) -> f64 {
+        let Some(w) = w.try_normalize() else {
+            return f64::INFINITY;
+        };
+        let p = DVec3::new(w.dot(self.frame.x), w.dot(self.frame.y), 0.0);
+        let q = p.dot(self.shape_matrix_inverse(Component::Half) * p);
+        if q > 0.0 {
+            1.0 / q.sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// g_Θc(ξ) = exp(−½ ξᵀ Θc⁻¹ ξ) for a displacement ξ in the beam frame (Eq. 1).
     pub fn coherence_gaussian(&self, c: Component, xi: DVec3) -> f64 {
         let t = DVec2::new(xi.x, xi.y);

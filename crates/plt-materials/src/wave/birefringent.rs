@@ -30,7 +30,7 @@ use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec3};
 use num_complex::Complex64;
 use plt_beam::birefringent_slab::BulkPass;
-use plt_beam::{Beam, Component, Fresnel, Stokes};
+use plt_beam::{Beam, Fresnel, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -55,22 +55,8 @@ fn lobe(s: Vec3, r: Vec3) -> Option<Lobe> {
     }
 }
 
-/// The beam's transverse coherence width along the local direction `w` (⊥ its propagation).
-fn sigma_along(b: &Beam, w: DVec3) -> f64 {
-    let Some(w) = w.try_normalize() else {
-        return f64::INFINITY;
-    };
-    let p = DVec3::new(w.dot(b.frame.x), w.dot(b.frame.y), 0.0);
-    let q = p.dot(b.shape_matrix_inverse(Component::Half) * p);
-    if q > 0.0 {
-        1.0 / q.sqrt()
-    } else {
-        f64::INFINITY
-    }
-}
-
 fn gamma(b: &Beam, p: &BulkPass) -> f64 {
-    p.gamma(sigma_along(b, p.walk_off), b.sigma_zz)
+    p.gamma(b.coherence_width_along(p.walk_off), b.sigma_zz)
 }
 
 impl WaveThinDielectric {

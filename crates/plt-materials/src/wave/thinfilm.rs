@@ -23,7 +23,7 @@ use super::{darken, WaveContext};
 use crate::bsdf::film_coat::FilmCoat;
 use crate::{Bsdf, BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Component, Stokes};
+use plt_beam::{Beam, Stokes};
 use plt_spectrum::SampledSpectrum;
 use std::sync::Arc;
 
@@ -146,15 +146,8 @@ impl WaveThinFilm {
                 continue;
             }
             let ev = Event::new(b, s, r);
-            // The p axis of the incident s/p frame, in the beam's transverse coordinates.
-            let p = DVec3::new(ev.fi.y.dot(b.frame.x), ev.fi.y.dot(b.frame.y), 0.0);
-            let ti = b.shape_matrix_inverse(Component::Half);
-            let q = p.dot(ti * p);
-            let sigma_perp = if q > 0.0 {
-                1.0 / q.sqrt()
-            } else {
-                f64::INFINITY
-            };
+            // Across the beam in the plane of incidence: along the incident s/p frame's p axis.
+            let sigma_perp = b.coherence_width_along(ev.fi.y);
             let film = self.coat.film(cos as f32, ctx.uv, ctx.wl, i);
             let (lambda, c) = (b.lambda_m, cos.abs());
             let (m, plain) = if reflect {

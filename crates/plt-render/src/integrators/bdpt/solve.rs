@@ -67,34 +67,32 @@ fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence 
     coherence(source)
 }
 
-/// Walks `path` (light → sensor: emitter, scattering vertices, lens) with `state` and returns what
-/// the sensor records per wavelength, for unit emission: through the sensor's analyser for the
-/// `full` walk (the classical contribution, which the radiometric walk stands for, has none).
-/// `connection` is the index of the light-side endpoint of the connecting segment (its lobe and its
-/// successor's are not the sampled ones). With `stokes`, the image-frame Stokes vector after the
-/// analyser; else S0 (through the analyser when `full`) and zeros.
+/// Walks `path` (light → sensor: emitter, scattering vertices, lens) once with the model's `state`
+/// and the radiometric `rad` side by side, for unit emission, and returns what the sensor records per
+/// wavelength: the model's through the sensor's analyser — with `stokes` its image-frame Stokes
+/// vector after the analyser, else S0 and zeros — and the radiometric S0 without it (the classical
+/// contribution `rad` stands for has none). `connection` is the index of the light-side endpoint of
+/// the connecting segment (its lobe and its successor's are not the sampled ones).
 #[allow(clippy::too_many_arguments)]
 fn walk<S: LightState<N>, const N: usize>(
     state: &mut S,
+    rad: &mut Radiometric<N>,
     scene: &Scene,
     wl: &SampledWavelengths<N>,
     path: &[&Vertex<N>],
     connection: Option<usize>,
     solve: &Solve,
-    full: bool,
     stokes: bool,
-) -> [SampledSpectrum<N>; 4] {
+) -> ([SampledSpectrum<N>; 4], SampledSpectrum<N>) {
     let n = path.len();
     let dir = (path[1].p - path[0].p).normalize().as_dvec3();
-    state.emit(
-        wl,
-        &SampledSpectrum::splat(1.0),
-        dir,
+    let (one, coherence) = (
+        SampledSpectrum::splat(1.0),
         emitter_coherence(scene, path[0]),
     );
-    if full {
-        state.set_sigma_zz(solve.sigma_zz_m);
-    }
+    state.emit(wl, &one, dir, coherence);
+    rad.emit(wl, &one, dir, coherence);
+    state.set_sigma_zz(solve.sigma_zz_m);
     for i in 1..n {
         let (prev, v) = (path[i - 1], path[i]);
         if !(i == 1 && prev.infinite) {
@@ -115,27 +113,27 @@ fn walk<S: LightState<N>, const N: usize>(
             to_sensor: (next.p - v.p).normalize().as_dvec3(),
             delta: v.delta && !at_connection,
         };
-        state.scatter(bsdf, &wv, &WaveContext::new(v.uv, wl));
+        let ctx = WaveContext::new(v.uv, wl);
+        state.scatter(bsdf, &wv, &ctx);
+        rad.scatter(bsdf, &wv, &ctx);
     }
+    let scalar = rad.detect(None);
+    let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
     if stokes {
-        let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
-        return analysed(
-            scene,
-            state.detect_stokes(&scene.camera.image_frame(travel)),
-        );
+        let s = state.detect_stokes(&scene.camera.image_frame(travel));
+        return (analysed(scene, s), scalar);
     }
     let mut out = [SampledSpectrum::zero(); 4];
     out[0] = match scene.camera.analyser {
-        Some(a) if full => {
-            let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
+        Some(a) => {
             let frame = scene.camera.image_frame(travel);
             let through = state.detect(Some((a.theta_rad, &frame)));
             let w = a.intensity as f32;
             state.detect(None) * (1.0 - w) + through * w
         }
-        _ => state.detect(None),
+        None => state.detect(None),
     };
-    out
+    (out, scalar)
 }
 
 /// The sensor's analyser, M = (1 − w)·I + w·M_P(θ), applied to image-frame Stokes spectra.
@@ -180,9 +178,8 @@ pub fn ratios<S: LightState<N>, const N: usize>(
     if path.len() < 2 {
         return out;
     }
-    let full = walk(state, scene, wl, path, connection, solve, true, stokes);
     let mut rad = Radiometric::new(wl);
-    let scalar = walk(&mut rad, scene, wl, path, connection, solve, false, false)[0];
+    let (full, scalar) = walk(state, &mut rad, scene, wl, path, connection, solve, stokes);
     for i in 0..N {
         if scalar[i] > 0.0 {
             for k in 0..4 {
