@@ -4,6 +4,24 @@
 /// (left in the image, as in Bitterli's box), green wall at x = +1, a 0.5 × 0.5 light facing down
 /// under the ceiling, and Bitterli's camera (at (0, 1, 6.8), looking down −z, fov 19.5°).
 pub fn cornell_xml(width: u32, height: u32, spp: u32, rfilter: &str) -> String {
+    cornell_with(width, height, spp, rfilter, "")
+}
+
+/// The box of [`cornell_xml`] with two spheres (radius 0.4, on the floor, left and right) of the
+/// given BSDF elements: a box whose paths meet non-diffuse, polarising or coherence-dependent
+/// surfaces.
+pub fn cornell_spheres_xml(width: u32, height: u32, spp: u32, left: &str, right: &str) -> String {
+    let sphere = |x: f32, bsdf: &str| {
+        format!(
+            r#"<shape type="sphere"><point name="center" x="{x}" y="0.4" z="0.1"/><float name="radius" value="0.4"/>{bsdf}</shape>"#
+        )
+    };
+    let extra = format!("{}{}", sphere(-0.45, left), sphere(0.45, right));
+    cornell_with(width, height, spp, "gaussian", &extra)
+}
+
+/// [`cornell_xml`] with `extra` shapes.
+fn cornell_with(width: u32, height: u32, spp: u32, rfilter: &str, extra: &str) -> String {
     let wall = |name: &str, matrix: &str, rgb: &str| {
         format!(
             r#"<shape type="rectangle" id="{name}">
@@ -25,7 +43,7 @@ pub fn cornell_xml(width: u32, height: u32, spp: u32, rfilter: &str) -> String {
                 <rfilter type="{rfilter}"/>
             </film>
         </sensor>
-        {floor}{ceiling}{back}{left}{right}
+        {floor}{ceiling}{back}{left}{right}{extra}
         <shape type="rectangle">
             <transform name="toWorld"><matrix value="0.25 0 0 0 0 0 -0.25 1.98 0 0.25 0 0 0 0 0 1"/></transform>
             <bsdf type="diffuse"><rgb name="reflectance" value="0, 0, 0"/></bsdf>
