@@ -23,17 +23,24 @@ const GL16: [(f64, f64); 8] = [
 
 /// ∫_a^b f by composite 16-point Gauss–Legendre with `n`/16 panels (n rounded up to a multiple of 16).
 pub fn gauss_legendre(a: f64, b: f64, n: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let mut sum = 0.0;
+    gauss_legendre_nodes(a, b, n, |x, w| sum += w * f(x));
+    sum
+}
+
+/// The nodes x and weights w of [`gauss_legendre`]'s rule, passed to `visit(x, w)` (for integrands
+/// that accumulate several integrals over the same nodes).
+pub fn gauss_legendre_nodes(a: f64, b: f64, n: usize, mut visit: impl FnMut(f64, f64)) {
     let panels = n.div_ceil(16).max(1);
     let h = (b - a) / panels as f64;
-    let mut sum = 0.0;
     for p in 0..panels {
         let mid = a + (p as f64 + 0.5) * h;
         let half = 0.5 * h;
         for &(x, w) in &GL16 {
-            sum += w * half * (f(mid - half * x) + f(mid + half * x));
+            visit(mid - half * x, w * half);
+            visit(mid + half * x, w * half);
         }
     }
-    sum
 }
 
 /// Largest number of trapezoid nodes [`DiskGaussian::disk_mass`] uses (doubling from 16).
@@ -41,6 +48,15 @@ pub const DISK_MASS_MAX_NODES: usize = 2048;
 
 /// Smallest variance (on the narrow axis) at which [`DiskGaussian::disk_mass`] treats a lobe as flat.
 const WIDE_VARIANCE: f64 = 100.0;
+
+/// (sin ψ, cos ψ) at ψ = 2πk/[`DISK_MASS_MAX_NODES`]: the nodes of every rule `psi_sum` uses.
+fn psi_nodes() -> &'static [(f64, f64); DISK_MASS_MAX_NODES] {
+    static NODES: std::sync::OnceLock<[(f64, f64); DISK_MASS_MAX_NODES]> =
+        std::sync::OnceLock::new();
+    NODES.get_or_init(|| {
+        std::array::from_fn(|k| (TAU * k as f64 / DISK_MASS_MAX_NODES as f64).sin_cos())
+    })
+}
 
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,17 +93,17 @@ impl DiskGaussian {
     }
 
     /// ∫_{|r|≤1} density d²r by the ψ-rule of the module doc: trapezoid nodes doubled from 16 until
-    /// two successive estimates agree to 1e−10 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is reached.
+    /// two successive estimates agree to 1e−8 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is reached.
     /// Smooth cases stop at 32–128 nodes; a lobe centred on the rim or outside the disk runs to the cap.
     ///
-    /// Two closed-form limits skip the quadrature: a lobe whose 8σ ellipse lies inside the disk has
-    /// mass 1 (to e^(−32) ≈ 1e−14), and a lobe at least 10 wide on its narrow axis is flat over the
+    /// Two closed-form limits skip the quadrature: a lobe whose 6σ ellipse lies inside the disk has
+    /// mass 1 (to e^(−18) ≈ 1.5e−8, the quadrature's own tolerance), and a lobe at least 10 wide on its narrow axis is flat over the
     /// disk to second order: mass = |Σ|^(−½)/2 · exp(−½(μᵀΣ⁻¹μ + tr Σ⁻¹/4)) (the mean of the exponent
     /// over the disk; the neglected variance term is ≤ |Σ⁻¹μ|²/8 ≤ 1.3e−5 relative).
     pub fn disk_mass(&self) -> f64 {
         let (l1, l2, _) = crate::shape_matrix::eigen_sym(self.cov);
         let m = self.mean.length();
-        if m + 8.0 * l1.max(0.0).sqrt() <= 1.0 {
+        if m + 6.0 * l1.max(0.0).sqrt() <= 1.0 {
             return 1.0;
         }
         if l2 >= WIDE_VARIANCE {
@@ -111,7 +127,7 @@ impl DiskGaussian {
             sum += self.psi_sum(n, 0.5);
             n *= 2;
             let new = sum / n as f64;
-            let done = (new - est).abs() <= 1e-10 * new;
+            let done = (new - est).abs() <= 1e-8 * new;
             est = new;
             if done {
                 break;
@@ -120,7 +136,9 @@ impl DiskGaussian {
         (est.clamp(0.0, 1.0), n)
     }
 
-    /// Σ_j f(2π(j + offset)/n), f the mass of the ray at angle ψ (module doc).
+    /// Σ_j f(2π(j + offset)/n), f the mass of the ray at angle ψ (module doc); `n` a power of two
+    /// from 16 to [`DISK_MASS_MAX_NODES`], `offset` 0 or ½ (n < the maximum): every node is one of
+    /// the finest rule's, whose sines and cosines are tabulated once.
     fn psi_sum(&self, n: usize, offset: f64) -> f64 {
         // Cholesky cov = L Lᵀ; r = μ + ρ L e(ψ).
         let c = self.cov;
@@ -129,9 +147,13 @@ impl DiskGaussian {
         let l22 = (c.y_axis.y - l21 * l21).max(0.0).sqrt();
         let mu = self.mean;
         let cc = mu.length_squared() - 1.0;
+        let nodes = psi_nodes();
+        debug_assert!(n.is_power_of_two() && (16..=DISK_MASS_MAX_NODES).contains(&n));
+        let stride = DISK_MASS_MAX_NODES / n;
+        let first = if offset == 0.0 { 0 } else { stride / 2 };
         let mut sum = 0.0;
         for j in 0..n {
-            let (s, co) = (TAU * (j as f64 + offset) / n as f64).sin_cos();
+            let (s, co) = nodes[first + j * stride];
             let le = DVec2::new(l11 * co, l21 * co + l22 * s);
             let a = le.length_squared();
             let b = mu.dot(le);

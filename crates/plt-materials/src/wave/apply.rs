@@ -37,12 +37,38 @@ impl Event {
     /// Replaces `beam` by the scattered beam: Stokes `out` (outgoing s/p frame), shapes by Eq. 20 with
     /// deformations `u_x`, `u_y` (identity for specular, diffuse and sheet lobes).
     #[inline]
+    /// A coherence-blind beam (zero shape matrices, the polarimetric state's) stays one.
     pub fn finish(&self, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
-        let (tx, ty) = scatter(beam.theta_x, beam.theta_y, self.phi, u_x, u_y);
-        beam.theta_x = tx;
-        beam.theta_y = ty;
+        if beam.theta_x != DMat2::ZERO || beam.theta_y != DMat2::ZERO {
+            let (tx, ty) = scatter(beam.theta_x, beam.theta_y, self.phi, u_x, u_y);
+            beam.theta_x = tx;
+            beam.theta_y = ty;
+        }
         beam.frame = self.fo;
         beam.set_stokes(out);
+    }
+}
+
+/// The events of the beams at one vertex. The beams of a walk all travel the same path, so they share
+/// their frame and with it the event's geometry (s/p frames, φ): it is computed for the first beam and
+/// reused, bit for bit, by every following beam with the same frame.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Events {
+    last: Option<(Frame, Event)>,
+}
+
+impl Events {
+    /// [`Event::new`] for `beam`, from the previous beam's when their frames are equal.
+    #[inline]
+    pub fn of(&mut self, beam: &Beam, s: DVec3, r: DVec3) -> Event {
+        match &self.last {
+            Some((f, e)) if *f == beam.frame => *e,
+            _ => {
+                let e = Event::new(beam, s, r);
+                self.last = Some((beam.frame, e));
+                e
+            }
+        }
     }
 }
 
@@ -61,12 +87,13 @@ pub fn scatter_unpolarised<const N: usize>(
     s: DVec3,
     r: DVec3,
 ) {
+    let mut events = Events::default();
     for (i, b) in beams.iter_mut().enumerate() {
         if !(f[i] > 0.0) {
             super::darken(b);
             continue;
         }
-        let ev = Event::new(b, s, r);
+        let ev = events.of(b, s, r);
         let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
         ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
     }

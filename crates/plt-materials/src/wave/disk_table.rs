@@ -10,6 +10,7 @@
 
 use glam::{DMat2, DVec2};
 use plt_beam::DiskGaussian;
+use rayon::prelude::*;
 use std::sync::OnceLock;
 
 const M_MAX: f64 = 4.0;
@@ -32,17 +33,18 @@ fn table() -> &'static Table {
     static T: OnceLock<Table> = OnceLock::new();
     T.get_or_init(|| {
         let n_std = ((LN_STD_MAX - LN_STD_MIN) / LN_STEP).ceil() as usize + 1;
-        let mut v = Vec::with_capacity(n_std * (M_STEPS + 1));
-        for j in 0..n_std {
-            let std = (LN_STD_MIN + j as f64 * LN_STEP).exp();
-            for i in 0..=M_STEPS {
-                v.push(
+        // Rows in parallel (the same values whatever the thread count).
+        let v = (0..n_std)
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                let std = (LN_STD_MIN + j as f64 * LN_STEP).exp();
+                (0..=M_STEPS).map(move |i| {
                     exact(i as f64 * M_MAX / M_STEPS as f64, std)
                         .max(1e-300)
-                        .ln(),
-                );
-            }
-        }
+                        .ln()
+                })
+            })
+            .collect();
         Table { n_std, v }
     })
 }

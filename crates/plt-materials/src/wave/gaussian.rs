@@ -38,7 +38,7 @@
 //! | `C` | float | 2 | `kcorrelation`: the fall-off exponent C > 1 |
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
-use super::apply::{turn, Event};
+use super::apply::{turn, Event, Events};
 use super::envelope::{mixture_reflectance, Envelope};
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
@@ -50,7 +50,7 @@ use glam::{DVec2, DVec3, Vec2, Vec3};
 use num_complex::Complex64;
 use plt_beam::beam::Component;
 use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
-use plt_beam::disk::gauss_legendre;
+use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
 use plt_beam::fresnel::{radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
 use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf};
@@ -495,12 +495,14 @@ impl GaussianInterface {
         }
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
+        let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
+            let ev = events.of(b, s, r);
             let ok = if delta {
-                self.scatter_direct(b, s, r, &opt[i], reflect)
+                self.scatter_direct(b, s, r, &opt[i], reflect, &ev)
             } else {
-                self.scatter_lobe(b, s, r, &opt[i], reflect, above)
+                self.scatter_lobe(b, s, r, &opt[i], above, &ev)
             };
             if ok {
                 super::scale_beam(b, spec[i] as f64);
@@ -516,7 +518,15 @@ impl GaussianInterface {
     }
 
     /// The delta lobes: α·M_F(ϑi) in the s/p frames, over |cos θo|.
-    fn scatter_direct(&self, b: &mut Beam, s: DVec3, r: DVec3, o: &Optics, reflect: bool) -> bool {
+    fn scatter_direct(
+        &self,
+        b: &mut Beam,
+        s: DVec3,
+        r: DVec3,
+        o: &Optics,
+        reflect: bool,
+        ev: &Event,
+    ) -> bool {
         let fr = self.fresnel_at(o, s.z);
         let m = if reflect {
             fr.reflection_mueller()
@@ -525,7 +535,6 @@ impl GaussianInterface {
                 .scale(radiance_scale(1.0, o.eta.re))
         };
         let k = self.alpha(o, s.z) / r.z.abs();
-        let ev = Event::new(b, s, r);
         let out = m.scale(k).apply(ev.incident_stokes(b));
         ev.finish(b, out, glam::DMat2::IDENTITY, glam::DMat2::IDENTITY);
         b.radiance().is_finite()
@@ -551,12 +560,13 @@ impl GaussianInterface {
         s: DVec3,
         r: DVec3,
         o: &Optics,
-        reflect: bool,
         above: bool,
+        ev: &Event,
     ) -> bool {
         if self.surface.q_m() <= 0.0 {
             return false;
         }
+        let reflect = r.z > 0.0;
         let n_r = if reflect { o.n_s } else { o.n_s * o.eta.re };
         let geom = if reflect {
             LobeGeometry::reflection(o.k0 * o.n_s, s.truncate())
@@ -566,7 +576,6 @@ impl GaussianInterface {
         let bracket =
             self.surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        let ev = Event::new(b, s, r);
         let m_h = self.half_vector_mueller(s, r, o);
         let m = if reflect {
             m_h
@@ -717,14 +726,18 @@ const RHO_STD: usize = 57; // to ln 1e3
 impl ReflectanceTable {
     /// Tabulates ρ_R for relative index `eta` (far side over light side).
     pub fn new(eta: f64) -> Self {
-        let mut v = Vec::with_capacity(RHO_COS * RHO_STD);
-        for j in 0..RHO_STD {
-            let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
-            for i in 0..RHO_COS {
-                let cos = i as f64 / (RHO_COS - 1) as f64;
-                v.push(Self::integrate(eta, cos, std));
-            }
-        }
+        use rayon::prelude::*;
+        // Rows in parallel (the same values whatever the thread count).
+        let v = (0..RHO_STD)
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
+                (0..RHO_COS).map(move |i| {
+                    let cos = i as f64 / (RHO_COS - 1) as f64;
+                    Self::integrate(eta, cos, std)
+                })
+            })
+            .collect();
         ReflectanceTable { eta, v }
     }
 
@@ -741,27 +754,23 @@ impl ReflectanceTable {
             (DVec2::ZERO, 1.0)
         };
         const ANGLES: usize = 64;
-        let ring = |rad: f64, with_f: bool| {
-            let mut sum = 0.0;
-            for a in 0..ANGLES {
-                let (sn, cs) = (TAU * (a as f64 + 0.5) / ANGLES as f64).sin_cos();
+        // One pass of the rule gives both integrals (Σ g·F and Σ g over the same nodes).
+        let (mut num, mut den) = (0.0, 0.0);
+        let angles: [(f64, f64); ANGLES] =
+            std::array::from_fn(|a| (TAU * (a as f64 + 0.5) / ANGLES as f64).sin_cos());
+        gauss_legendre_nodes(0.0, radius, 48, |rad, w| {
+            for &(sn, cs) in &angles {
                 let p = origin + DVec2::new(cs, sn) * rad;
                 if p.length_squared() >= 1.0 {
                     continue;
                 }
-                let g = gaussian_2d(p - c, std) * rad;
-                sum += if with_f {
-                    let r = DVec3::new(p.x, p.y, (1.0 - p.length_squared()).sqrt());
-                    let h = (s + r).normalize_or_zero();
-                    g * dielectric_reflectance(s.dot(h).abs(), eta).0
-                } else {
-                    g
-                };
+                let g = gaussian_2d(p - c, std) * rad * w;
+                let r = DVec3::new(p.x, p.y, (1.0 - p.length_squared()).sqrt());
+                let h = (s + r).normalize_or_zero();
+                num += g * dielectric_reflectance(s.dot(h).abs(), eta).0;
+                den += g;
             }
-            sum
-        };
-        let num = gauss_legendre(0.0, radius, 48, |rad| ring(rad, true));
-        let den = gauss_legendre(0.0, radius, 48, |rad| ring(rad, false));
+        });
         if den > 0.0 {
             (num / den).clamp(0.0, 1.0)
         } else {

@@ -20,7 +20,7 @@
 //! - No delta lobes: the orders are smooth at every wavelength, so a path through a grating keeps its
 //!   secondary wavelengths. One-sided (light from above; a dielectric base reflects only).
 
-use super::apply::Event;
+use super::apply::Events;
 use super::envelope::gaussian_2d;
 use super::gaussian::{GaussianInterface, Optics};
 use super::grating_orders::{grating_axis, Orders};
@@ -208,10 +208,11 @@ impl WaveGrating {
         let g = grating_axis(self.params.kind, ctx.uv);
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
             let o = &opt[i];
             let lobes = self.lobes_stokes(b, s, r, g, o);
-            let ev = Event::new(b, s, r);
+            let ev = events.of(b, s, r);
             let m = self.base.half_vector_mueller(s, r, o);
             let out = m.apply(lobes.rotated(ev.phi));
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);

@@ -11,7 +11,7 @@
 //! Brewster's angle). The light that crossed the coat scatters off the base and leaves unpolarised and
 //! incoherent, without interference in the coat.
 
-use super::apply::{scatter_unpolarised, Event};
+use super::apply::{scatter_unpolarised, Events};
 use super::{darken, WaveContext};
 use crate::{Bsdf, BsdfContext, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
@@ -95,12 +95,13 @@ impl Incoherent {
         let Some(m) = mirror else {
             return scatter_unpolarised(beams, &f, s, r);
         };
+        let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
             if !(f[i] > 0.0) {
                 darken(b);
                 continue;
             }
-            let ev = Event::new(b, s, r);
+            let ev = events.of(b, s, r);
             let out = Stokes(m.apply(ev.incident_stokes(b)).0 * f[i] as f64);
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
         }

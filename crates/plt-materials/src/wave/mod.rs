@@ -78,7 +78,7 @@ mod tests_kcorrelation;
 mod tests_thinfilm;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
-pub use state::{Coherence, Coherent, LightState, Radiometric, WaveVertex};
+pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};
 
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DVec3, Vec2, Vec3};
@@ -267,6 +267,25 @@ impl WaveBsdf {
             WaveBsdf::ThinFilm(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Grating(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
             WaveBsdf::Wrapper(b) => b.scatter_beams(beams, to_light, to_sensor, delta, ctx),
+        }
+    }
+
+    /// True where the full evaluation is the envelope's scalar value on unpolarised light, whatever
+    /// the incident state: the light leaves unpolarised with S₀ = [`WaveBsdf::eval_scalar`] × S₀ and
+    /// its coherence is not read (ideal depolarisers, incoherent classical lobes without a polarising
+    /// coat, two-sided pairs of these). A path whose every scattering vertex depolarises has the
+    /// radiometric value exactly (up to rounding), so `bdpt_plt` need not walk it.
+    pub fn depolarises(&self) -> bool {
+        match self {
+            WaveBsdf::Depolariser(_) => true,
+            WaveBsdf::Incoherent(b) => b.coat_eta.is_none(),
+            WaveBsdf::Wrapper(w) => match w.as_ref() {
+                wrappers::Wrapper::TwoSided { front, back } => {
+                    front.depolarises() && back.depolarises()
+                }
+                _ => false,
+            },
+            _ => false,
         }
     }
 

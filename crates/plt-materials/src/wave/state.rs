@@ -207,13 +207,9 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
         let s = v.frame.to_local(v.to_light);
         let r = v.frame.to_local(v.to_sensor);
-        for b in &mut self.beams {
-            b.frame = frame_to_local(&v.frame, &b.frame);
-        }
+        convert_frames(&mut self.beams, |f| frame_to_local(&v.frame, f));
         bsdf.scatter_beams(&mut self.beams, s, r, v.delta, ctx);
-        for b in &mut self.beams {
-            b.frame = frame_to_world(&v.frame, &b.frame);
-        }
+        convert_frames(&mut self.beams, |f| frame_to_world(&v.frame, f));
     }
 
     #[inline]
@@ -257,6 +253,80 @@ impl<const N: usize> LightState<N> for Coherent<N> {
             };
         }
         out
+    }
+}
+
+/// Replaces every beam's frame by `convert(frame)`, converting each distinct frame once: the beams
+/// of a walk share their frame (bit for bit the same result as converting each).
+#[inline]
+fn convert_frames<const N: usize>(
+    beams: &mut [Beam; N],
+    convert: impl Fn(&BeamFrame) -> BeamFrame,
+) {
+    let mut last: Option<(BeamFrame, BeamFrame)> = None;
+    for b in beams.iter_mut() {
+        let out = match last {
+            Some((from, to)) if from == b.frame => to,
+            _ => {
+                let to = convert(&b.frame);
+                last = Some((b.frame, to));
+                to
+            }
+        };
+        b.frame = out;
+    }
+}
+
+/// Polarised, coherence-blind light: [`Coherent`] beams with zero shape matrices, never propagated
+/// (the polarimetric model is chosen only where no material's evaluation depends on the incident
+/// coherence, `model.rs`; Eq. 20 maps zero shapes to zero, so scattering skips it). Scattering is the
+/// full Mueller evaluation, so intensity follows the polarisation along the path.
+#[derive(Clone, Debug)]
+pub struct Polarimetric<const N: usize>(pub Coherent<N>);
+
+impl<const N: usize> LightState<N> for Polarimetric<N> {
+    const NAME: &'static str = "polarimetric";
+
+    fn new(wl: &SampledWavelengths<N>) -> Self {
+        Polarimetric(Coherent::new(wl))
+    }
+
+    #[inline]
+    fn emit(
+        &mut self,
+        wl: &SampledWavelengths<N>,
+        le: &SampledSpectrum<N>,
+        dir: DVec3,
+        coherence: Coherence,
+    ) {
+        self.0.emit(wl, le, dir, coherence);
+        for b in &mut self.0.beams {
+            b.theta_x = glam::DMat2::ZERO;
+            b.theta_y = glam::DMat2::ZERO;
+        }
+    }
+
+    #[inline]
+    fn propagate(&mut self, _distance_m: f64, _eta: f64) {}
+
+    #[inline]
+    fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
+        self.0.scatter(bsdf, v, ctx);
+    }
+
+    #[inline]
+    fn scale(&mut self, k: &SampledSpectrum<N>) {
+        self.0.scale(k);
+    }
+
+    #[inline]
+    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+        self.0.detect(analyser)
+    }
+
+    #[inline]
+    fn detect_stokes(&self, frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
+        self.0.detect_stokes(frame)
     }
 }
 

@@ -17,7 +17,7 @@
 //! lobe's centre) — the approximation of the Gaussian surfaces' half-vector Mueller matrix. Shapes are
 //! re-expressed only (U = I).
 
-use super::apply::Event;
+use super::apply::Events;
 use super::incoherent::Incoherent;
 use super::{darken, WaveContext};
 use crate::bsdf::film_coat::FilmCoat;
@@ -140,12 +140,13 @@ impl WaveThinFilm {
     ) {
         let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
         let (cos, reflect) = self.incidence(s, r);
+        let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
             if !(f[i] > 0.0) || cos == 0.0 {
                 darken(b);
                 continue;
             }
-            let ev = Event::new(b, s, r);
+            let ev = events.of(b, s, r);
             // Across the beam in the plane of incidence: along the incident s/p frame's p axis.
             let sigma_perp = b.coherence_width_along(ev.fi.y);
             let film = self.coat.film(cos as f32, ctx.uv, ctx.wl, i);

@@ -29,13 +29,13 @@ mod connect;
 mod mis;
 mod solve;
 mod subpath;
+mod walker;
 
 use super::vertex::{Vertex, VertexKind};
 use super::{BdptSettings, CameraSample, Counters, Integrator, PltSettings, SampleSink};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use plt_materials::wave::model::Model;
-use plt_materials::wave::{Coherent, LightState};
 use plt_spectrum::SampledSpectrum;
 use subpath::Walk;
 
@@ -59,11 +59,11 @@ pub struct Bdpt {
     stokes_layer: Option<usize>,
 }
 
-/// Per-thread memory: the two subpaths (and `bdpt_plt`'s beams and path).
+/// Per-thread memory: the two subpaths (and `bdpt_plt`'s light states).
 pub struct Scratch<const N: usize> {
     camera: Vec<Vertex<N>>,
     light: Vec<Vertex<N>>,
-    beams: Option<Box<Coherent<N>>>,
+    walkers: solve::Walkers<N>,
 }
 
 impl Bdpt {
@@ -89,15 +89,17 @@ impl Bdpt {
     /// radiometric), each strategy solved with the wave BSDFs ([`solve`]).
     pub fn new_plt(settings: PltSettings, scene: &Scene) -> Self {
         let mut b = Bdpt::new(settings.bdpt);
-        let radiometric = scene
+        let model = scene
             .wave_model
             .as_ref()
-            .is_none_or(|c| c.model == Model::Radiometric);
-        if !radiometric {
-            b.solve = Some(solve::Solve {
-                scene_unit_m: settings.scene_unit_m,
-                sigma_zz_m: settings.sigma_zz_m,
-            });
+            .map_or(Model::Radiometric, |c| c.model);
+        if model != Model::Radiometric {
+            b.solve = Some(solve::Solve::new(
+                scene,
+                model,
+                settings.scene_unit_m,
+                settings.sigma_zz_m,
+            ));
         } else if let Some(a) = scene.camera.analyser {
             b.unpolarised_analyser = (1.0 - 0.5 * a.intensity) as f32;
         }
@@ -148,19 +150,21 @@ impl Bdpt {
         light: &[Vertex<N>],
         camera: &[Vertex<N>],
         (s, t): (usize, usize),
-        beams: &mut Option<Box<Coherent<N>>>,
+        walkers: &mut solve::Walkers<N>,
     ) -> Option<[SampledSpectrum<N>; 4]> {
         let stokes = self.stokes_layer.is_some();
         let factors = if let Some(sv) = &self.solve {
-            let state = beams.get_or_insert_with(|| Box::new(Coherent::new(wl)));
-            let mut path = Vec::with_capacity(s + t);
-            let conn = solve::path(light, camera, s, t, c.sampled.as_ref(), &mut path);
-            solve::ratios(state.as_mut(), scene, wl, &path, conn, sv, stokes)
+            let path = solve::StrategyPath {
+                light,
+                camera,
+                s,
+                t,
+                sampled: c.sampled.as_ref(),
+            };
+            walkers.ratios(sv, scene, wl, &path, stokes)
         } else {
             // Unpolarised light through the analyser (the radiometric model).
-            let one = SampledSpectrum::splat(1.0);
-            let z = SampledSpectrum::zero();
-            solve::analysed(scene, [one, z, z, z])
+            solve::unpolarised(scene, true)
         };
         let unweighted = c.l;
         c.l *= factors[0];
@@ -175,7 +179,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         Scratch {
             camera: Vec::with_capacity(self.camera_vertices.min(64)),
             light: Vec::with_capacity(self.light_vertices.min(64)),
-            beams: None,
+            walkers: solve::Walkers::Unset,
         }
     }
 
@@ -213,7 +217,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         let Scratch {
             camera,
             light,
-            beams,
+            walkers,
         } = scratch;
         // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
         // textures over the same footprints.
@@ -233,6 +237,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
             sink.set_hit();
         }
         walk.light_subpath(self.light_vertices, sampler, light, counters);
+        walkers.reset();
         let max_depth = self.settings.max_depth;
         for t in 1..=camera.len() {
             for s in 0..=light.len() {
@@ -260,7 +265,8 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     || self.unpolarised_analyser != 1.0
                     || self.stokes_layer.is_some()
                 {
-                    stokes = self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), beams);
+                    stokes =
+                        self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), walkers);
                 }
                 if let (Some(first), Some(sk)) = (self.stokes_layer, &stokes) {
                     for (k, v) in sk.iter().enumerate() {

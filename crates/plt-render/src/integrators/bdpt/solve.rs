@@ -1,6 +1,6 @@
 //! `bdpt_plt`'s solve (plt-spec §7, issue 13): once a strategy (s, t) has connected its subpaths, the
 //! path is walked forwards, from the emitter through every vertex to the sensor, with a
-//! [`LightState`] — the full, coherence-aware wave BSDFs for [`Coherent`] — per wavelength.
+//! [`LightState`] — the full, polarimetric or coherence-aware wave BSDFs — per wavelength.
 //!
 //! The strategy's classical contribution `l` (the envelopes' values, geometry, pdfs, roulette) is
 //! kept and re-weighted by D_model/D_radiometric, the ratio of the forward walks with the model's
@@ -9,131 +9,107 @@
 //! swaps exactly the envelopes for the full evaluation and leaves everything else as `bdpt` computed
 //! it. MIS weights stay the scalar ones.
 //!
+//! What it costs ([`walker`]): the light subpath's prefix is walked once per sample and cached per
+//! vertex, so a strategy walks only its connection and its camera suffix; a path whose every
+//! scattering vertex depolarises (diffuse, incoherent lobes) is not walked at all — its ratio is 1.
+//!
 //! Distances are scene units × `sceneUnit` (metres). Every segment is taken in a medium of index 1
 //! (the beams' coherence grows as in air also inside glass: a limitation of this version).
 
 use super::super::vertex::{Vertex, VertexKind};
-use crate::emitters::Source;
+use super::walker::Walker;
 use crate::scene::Scene;
 use glam::DVec4;
 use plt_beam::{Mueller, Stokes};
-use plt_materials::wave::{Coherence, LightState, Radiometric, WaveContext, WaveVertex};
+use plt_materials::wave::model::Model;
+use plt_materials::wave::{Coherent, Polarimetric};
 use plt_materials::Bsdf;
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
-/// The solve's settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The solve's settings, and what it knows of the scene's materials.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Solve {
     pub scene_unit_m: f64,
     pub sigma_zz_m: f64,
+    pub model: Model,
+    /// Per shape: its wave BSDF depolarises ([`plt_materials::wave::WaveBsdf::depolarises`]).
+    pub depolarising: Vec<bool>,
 }
 
-/// The coherence an emitter gives its light.
-fn coherence(source: Source) -> Coherence {
-    match source {
-        Source::Local {
-            area_m2,
-            solid_angle_sr,
-        } => Coherence::Radiator {
-            area_m2,
-            omega_sr: solid_angle_sr,
-        },
-        Source::Distant {
-            distance_m,
-            source_area_m2,
-        } => Coherence::Distant {
-            distance_m,
-            source_area_m2,
-        },
-        // An ideal collimated beam: a point source at the sun's distance is coherent over metres.
-        Source::Beam => Coherence::Distant {
-            distance_m: crate::emitters::source::SUN_DISTANCE_M,
-            source_area_m2: 1e-6,
-        },
+impl Solve {
+    pub fn new(scene: &Scene, model: Model, scene_unit_m: f64, sigma_zz_m: f64) -> Solve {
+        let depolarising = scene
+            .bsdfs
+            .iter()
+            .map(|b| matches!(b, Bsdf::Wave(w) if w.depolarises()))
+            .collect();
+        Solve {
+            scene_unit_m,
+            sigma_zz_m,
+            model,
+            depolarising,
+        }
+    }
+
+    /// True if every scattering vertex of `path` depolarises and the emitted light is unpolarised
+    /// (every emitter's is): the walk's ratio is exactly 1 — the analyser sees unpolarised light.
+    pub fn depolarised<const N: usize>(&self, path: &StrategyPath<N>) -> bool {
+        (1..path.len() - 1).all(|i| {
+            let v = path.get(i);
+            v.kind == VertexKind::Surface && self.depolarising[v.shape as usize]
+        })
     }
 }
 
-/// The coherence of the light at the path's first vertex.
-fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence {
-    let source = match v.light {
-        Some(i) => scene.emitters.get(i as usize).source(),
-        // An escaped camera ray: the environment (the first infinite emitter's source).
-        None => scene
-            .emitters
-            .infinite()
-            .next()
-            .map_or(Source::DISTANT_DEFAULT, |(_, e)| e.source()),
-    };
-    coherence(source)
+/// The vertices of strategy (s, t), light → sensor, without copying them: `s` light vertices (the
+/// first replaced by the emitter sample for s = 1), then the camera subpath's first `t` reversed (its
+/// lens replaced by the sensor sample for t = 1).
+#[derive(Clone, Copy)]
+pub struct StrategyPath<'a, const N: usize> {
+    pub light: &'a [Vertex<N>],
+    pub camera: &'a [Vertex<N>],
+    pub s: usize,
+    pub t: usize,
+    /// The endpoint the strategy sampled anew.
+    pub sampled: Option<&'a Vertex<N>>,
 }
 
-/// Walks `path` (light → sensor: emitter, scattering vertices, lens) once with the model's `state`
-/// and the radiometric `rad` side by side, for unit emission, and returns what the sensor records per
-/// wavelength: the model's through the sensor's analyser — with `stokes` its image-frame Stokes
-/// vector after the analyser, else S0 and zeros — and the radiometric S0 without it (the classical
-/// contribution `rad` stands for has none). `connection` is the index of the light-side endpoint of
-/// the connecting segment (its lobe and its successor's are not the sampled ones).
-#[allow(clippy::too_many_arguments)]
-fn walk<S: LightState<N>, const N: usize>(
-    state: &mut S,
-    rad: &mut Radiometric<N>,
-    scene: &Scene,
-    wl: &SampledWavelengths<N>,
-    path: &[&Vertex<N>],
-    connection: Option<usize>,
-    solve: &Solve,
-    stokes: bool,
-) -> ([SampledSpectrum<N>; 4], SampledSpectrum<N>) {
-    let n = path.len();
-    let dir = (path[1].p - path[0].p).normalize().as_dvec3();
-    let (one, coherence) = (
-        SampledSpectrum::splat(1.0),
-        emitter_coherence(scene, path[0]),
-    );
-    state.emit(wl, &one, dir, coherence);
-    rad.emit(wl, &one, dir, coherence);
-    state.set_sigma_zz(solve.sigma_zz_m);
-    for i in 1..n {
-        let (prev, v) = (path[i - 1], path[i]);
-        if !(i == 1 && prev.infinite) {
-            let d = (v.p - prev.p).length() as f64 * solve.scene_unit_m;
-            state.propagate(d, 1.0);
-        }
-        if i == n - 1 || v.kind != VertexKind::Surface {
-            break;
-        }
-        let Bsdf::Wave(bsdf) = &scene.bsdfs[v.shape as usize] else {
-            continue;
-        };
-        let next = path[i + 1];
-        let at_connection = connection.is_some_and(|c| i == c || i == c + 1);
-        let wv = WaveVertex {
-            frame: v.frame.to_beam(),
-            to_light: (prev.p - v.p).normalize().as_dvec3(),
-            to_sensor: (next.p - v.p).normalize().as_dvec3(),
-            delta: v.delta && !at_connection,
-        };
-        let ctx = WaveContext::new(v.uv, wl);
-        state.scatter(bsdf, &wv, &ctx);
-        rad.scatter(bsdf, &wv, &ctx);
+impl<'a, const N: usize> StrategyPath<'a, N> {
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.s + self.t
     }
-    let scalar = rad.detect(None);
-    let travel = (path[n - 1].p - path[n - 2].p).normalize().as_dvec3();
-    if stokes {
-        let s = state.detect_stokes(&scene.camera.image_frame(travel));
-        return (analysed(scene, s), scalar);
-    }
-    let mut out = [SampledSpectrum::zero(); 4];
-    out[0] = match scene.camera.analyser {
-        Some(a) => {
-            let frame = scene.camera.image_frame(travel);
-            let through = state.detect(Some((a.theta_rad, &frame)));
-            let w = a.intensity as f32;
-            state.detect(None) * (1.0 - w) + through * w
+
+    #[inline]
+    pub fn get(&self, i: usize) -> &'a Vertex<N> {
+        let (s, t) = (self.s, self.t);
+        if i < s {
+            return match self.sampled {
+                Some(lv) if s == 1 => lv,
+                _ => &self.light[i],
+            };
         }
-        None => state.detect(None),
-    };
-    (out, scalar)
+        if t == 1 {
+            return match self.sampled {
+                Some(cam) if s != 1 => cam,
+                _ => &self.camera[0],
+            };
+        }
+        &self.camera[t - 1 - (i - s)]
+    }
+
+    /// The index of the connecting segment's light-side endpoint (its lobe and its successor's are
+    /// not the sampled ones); none for s = 0.
+    #[inline]
+    pub fn connection(&self) -> Option<usize> {
+        self.s.checked_sub(1)
+    }
+
+    /// The path starts with the light subpath's own first two vertices, so its prefix is cached.
+    #[inline]
+    pub fn shares_light_prefix(&self) -> bool {
+        self.s >= 2
+    }
 }
 
 /// The sensor's analyser, M = (1 − w)·I + w·M_P(θ), applied to image-frame Stokes spectra.
@@ -162,61 +138,60 @@ pub fn analysed<const N: usize>(
     out
 }
 
-/// D_model/D_radiometric for the strategy's path (see the module doc), 0 where the radiometric walk is
-/// dark: S0 through the analyser, and with `stokes` the image-frame Stokes vector S0…S3 after it
-/// (else zeros after S0).
-pub fn ratios<S: LightState<N>, const N: usize>(
-    state: &mut S,
-    scene: &Scene,
-    wl: &SampledWavelengths<N>,
-    path: &[&Vertex<N>],
-    connection: Option<usize>,
-    solve: &Solve,
-    stokes: bool,
-) -> [SampledSpectrum<N>; 4] {
-    let mut out = [SampledSpectrum::zero(); 4];
-    if path.len() < 2 {
-        return out;
+/// The factors for unpolarised light arriving at the sensor: S0 = 1 through the analyser (its
+/// image-frame Stokes vector with `stokes`, else S0 and zeros).
+pub fn unpolarised<const N: usize>(scene: &Scene, stokes: bool) -> [SampledSpectrum<N>; 4] {
+    let (one, z) = (SampledSpectrum::splat(1.0), SampledSpectrum::zero());
+    let s = analysed(scene, [one, z, z, z]);
+    if stokes {
+        s
+    } else {
+        [s[0], z, z, z]
     }
-    let mut rad = Radiometric::new(wl);
-    let (full, scalar) = walk(state, &mut rad, scene, wl, path, connection, solve, stokes);
-    for i in 0..N {
-        if scalar[i] > 0.0 {
-            for k in 0..4 {
-                let r = full[k][i] / scalar[i];
-                out[k][i] = if r.is_finite() { r } else { 0.0 };
-            }
-        }
-    }
-    out
 }
 
-/// The path of strategy (s, t), light → sensor, with the index of the connection's light-side
-/// endpoint; `sampled` is the endpoint the strategy sampled anew.
-pub fn path<'a, const N: usize>(
-    light: &'a [Vertex<N>],
-    camera: &'a [Vertex<N>],
-    s: usize,
-    t: usize,
-    sampled: Option<&'a Vertex<N>>,
-    out: &mut Vec<&'a Vertex<N>>,
-) -> Option<usize> {
-    out.clear();
-    if s == 0 {
-        out.extend(camera[..t].iter().rev());
-        return None;
-    }
-    match (s, sampled) {
-        (1, Some(lv)) => out.push(lv),
-        _ => out.extend(&light[..s]),
-    }
-    if t == 1 {
-        match sampled {
-            Some(cam) if s != 1 => out.push(cam),
-            _ => out.push(&camera[0]),
+/// Declares the light states `bdpt_plt` instantiates, one per non-radiometric model: the
+/// per-thread [`Walkers`] and the one `match` that dispatches a strategy to the monomorphised walk
+/// of the scene's model (the radiometric model has no walk: it is `bdpt`).
+macro_rules! light_states {
+    ($($model:ident => $state:ident),* $(,)?) => {
+        /// The per-thread walk of the scene's model (created at the first strategy it solves).
+        pub enum Walkers<const N: usize> {
+            Unset,
+            $($model(Box<Walker<$state<N>, N>>),)*
         }
-    } else {
-        out.extend(camera[..t].iter().rev());
-    }
-    Some(s - 1)
+
+        impl<const N: usize> Walkers<N> {
+            /// Forgets the cached light prefix (a new light subpath was traced).
+            pub fn reset(&mut self) {
+                match self {
+                    Walkers::Unset => {}
+                    $(Walkers::$model(w) => w.reset(),)*
+                }
+            }
+
+            /// D_model/D_radiometric of `path` (see [`Walker::ratios`]).
+            pub fn ratios(
+                &mut self,
+                solve: &Solve,
+                scene: &Scene,
+                wl: &SampledWavelengths<N>,
+                path: &StrategyPath<N>,
+                stokes: bool,
+            ) -> [SampledSpectrum<N>; 4] {
+                if let Walkers::Unset = self {
+                    *self = match solve.model {
+                        $(Model::$model => Walkers::$model(Box::new(Walker::new(wl))),)*
+                        Model::Radiometric => unreachable!("the radiometric model does not walk"),
+                    };
+                }
+                match self {
+                    Walkers::Unset => unreachable!(),
+                    $(Walkers::$model(w) => w.ratios(solve, scene, wl, path, stokes),)*
+                }
+            }
+        }
+    };
 }
+
+light_states!(Polarimetric => Polarimetric, Coherent => Coherent);

@@ -527,3 +527,6 @@ fn bdpt_images_are_identical_for_any_thread_count() {
 
 #[path = "tests_plt.rs"]
 mod plt;
+
+#[path = "tests_models.rs"]
+mod models;
