@@ -57,5 +57,5 @@ pub use render::{
     render, render_resumable, AfterPass, PassInfo, RenderOptions, RenderResult, RenderStats,
     SUPPORTED_WAVELENGTHS,
 };
-pub use scene::Scene;
+pub use scene::{BuildOptions, Scene};
 pub use tiles::Progress;

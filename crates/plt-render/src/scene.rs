@@ -48,9 +48,24 @@ pub struct Scene {
     pub warnings: Vec<String>,
 }
 
+/// Render-time requests that [`Scene::build_with`] must know before it chooses `bdpt_plt`'s model.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BuildOptions {
+    /// Write the image-frame Stokes layers (`plt render --stokes`, `--dop`): `bdpt_plt` only. The
+    /// Stokes output counts as a diattenuating event for `model = auto`, as the analyser does, so
+    /// that a scene whose image alone needs the radiometric model still gets its polarisation.
+    pub stokes: bool,
+}
+
 impl Scene {
     /// Builds the scene of a loaded tree.
     pub fn build(tree: &SceneTree) -> Result<Scene> {
+        Scene::build_with(tree, BuildOptions::default())
+    }
+
+    /// Builds the scene of a loaded tree with render-time requests that change what the scene
+    /// needs (see [`BuildOptions`]).
+    pub fn build_with(tree: &SceneTree, options: BuildOptions) -> Result<Scene> {
         let root = &tree.root;
         let mut warnings = tree.warnings.clone();
 
@@ -76,6 +91,17 @@ impl Scene {
                 IntegratorSettings::from_object(first)?
             }
         };
+        let mut integrator = integrator;
+        if options.stokes {
+            match &mut integrator {
+                IntegratorSettings::BdptPlt(p) => p.stokes = true,
+                _ => {
+                    return Err(Error::new(
+                        "the Stokes layers (plt render --stokes, --dop): the scene's integrator is not bdpt_plt (only it carries polarisation)",
+                    ))
+                }
+            }
+        }
 
         let sensors = props.objects(ObjectKind::Sensor);
         let Some(sensor) = sensors.first() else {

@@ -55,7 +55,12 @@ pub fn materials(
         .collect::<Result<Vec<_>>>()?;
     let refs: Vec<&Object> = bsdf_objects.iter().map(|o| o.as_ref()).collect();
     let choice = match settings.model {
-        None => model::choose(&refs, scene_facts(root, settings.bdpt.max_depth)),
+        None => {
+            // The Stokes output, like the analyser, makes a single diattenuating event matter.
+            let mut facts = scene_facts(root, settings.bdpt.max_depth);
+            facts.analyser |= settings.stokes;
+            model::choose(&refs, facts)
+        }
         Some(m) => Choice {
             model: m,
             reason: "forced by the integrator's model".into(),

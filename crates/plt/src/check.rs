@@ -6,11 +6,14 @@ use std::process::ExitCode;
 /// Loads the scene tree and builds the render-time scene (files, meshes, plugins, properties),
 /// printing the loader's and builder's warnings to stderr.
 pub fn load(args: &SceneArgs) -> anyhow::Result<plt_render::Scene> {
-    Ok(load_with_tree(args)?.0)
+    Ok(load_with_tree(args, plt_render::BuildOptions::default())?.0)
 }
 
 /// [`load`], also returning the loaded tree (what a render's settings fingerprint hashes).
-pub fn load_with_tree(args: &SceneArgs) -> anyhow::Result<(plt_render::Scene, plt_xml::SceneTree)> {
+pub fn load_with_tree(
+    args: &SceneArgs,
+    build: plt_render::BuildOptions,
+) -> anyhow::Result<(plt_render::Scene, plt_xml::SceneTree)> {
     let options = plt_xml::LoadOptions {
         defines: args.defines.clone(),
         integrator_override: args.integrator.clone(),
@@ -19,7 +22,7 @@ pub fn load_with_tree(args: &SceneArgs) -> anyhow::Result<(plt_render::Scene, pl
     for w in &tree.warnings {
         eprintln!("warning: {w}");
     }
-    let scene = plt_render::Scene::build(&tree)?;
+    let scene = plt_render::Scene::build_with(&tree, build)?;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }

@@ -3,6 +3,7 @@
 //! ```text
 //! plt render SCENE.xml [-o OUT] [-D name=value]... [--spp N] [--threads N] [--seed N] [--integrator TYPE]
 //!                      [--time S] [--checkpoint S [--checkpoint-file F]] [--resume F] [--quiet]
+//!                      [--wavelengths N] [--stokes] [--dop DOP.png]
 //! plt merge A.exr B.exr... -o OUT.exr [--expect-spp N]
 //! plt info FILE.exr
 //! plt convert IN -o OUT.png|OUT.exr [--exposure EV]
@@ -19,6 +20,7 @@ mod chi2;
 mod compare;
 mod converge;
 mod convert;
+mod dop;
 mod info;
 mod merge;
 mod plot;

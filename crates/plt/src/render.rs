@@ -30,9 +30,10 @@ pub struct RenderArgs {
     /// Random seed (overrides the sampler's seed).
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
-    /// Hero wavelengths per camera sample.
-    #[arg(long, value_name = "N", default_value_t = plt_spectrum::DEFAULT_N)]
-    pub wavelengths: usize,
+    /// Hero wavelengths per camera sample, one of 1, 2, 4, 8, 16 (default: a bdpt_plt scene's
+    /// `spectralSamples`, else 4); given, it overrides `spectralSamples`.
+    #[arg(long, value_name = "N")]
+    pub wavelengths: Option<usize>,
     /// bdpt only: also write, as EXR layers `sStT` (MIS-weighted) and `sStT.unweighted`, every
     /// strategy (s light and t camera vertices) of paths of at most K segments.
     #[arg(long, value_name = "K", default_value_t = 0)]
@@ -42,6 +43,11 @@ pub struct RenderArgs {
     /// after the sensor's analyser.
     #[arg(long)]
     pub stokes: bool,
+    /// bdpt_plt only: also write a degree-of-polarisation preview PNG to FILE, grey level =
+    /// √(S1² + S2² + S3²)/S0 of the luminance of the Stokes layers (black: unpolarised or no light,
+    /// white: fully polarised). An EXR output then also holds the Stokes layers.
+    #[arg(long, value_name = "FILE")]
+    pub dop: Option<PathBuf>,
     /// Render whole passes of 1 spp until SECONDS are spent (at most --spp when given); prints the
     /// spp reached.
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
@@ -118,30 +124,25 @@ pub struct Prepared {
 
 /// Loads the scene and checks the options (and the checkpoint to resume) before anything renders.
 pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
-    if !plt_render::SUPPORTED_WAVELENGTHS.contains(&args.wavelengths) {
-        bail!(
-            "--wavelengths {}: expected one of {:?}",
-            args.wavelengths,
-            plt_render::SUPPORTED_WAVELENGTHS
-        );
+    if let Some(n) = args.wavelengths {
+        check_wavelengths(n, "--wavelengths")?;
     }
-    let (mut scene, tree) = crate::check::load_with_tree(&args.scene)?;
-    if args.stokes {
-        match &mut scene.integrator {
-            IntegratorSettings::BdptPlt(p) => p.stokes = true,
-            _ => bail!(
-                "--stokes: the scene's integrator is not bdpt_plt (only it carries polarisation)"
-            ),
-        }
-    }
-    if let IntegratorSettings::BdptPlt(p) = &scene.integrator {
-        if p.spectral_samples != args.wavelengths as i64 {
-            eprintln!(
-                "warning: the integrator's spectralSamples = {} is not applied: rendering {} wavelengths per path (--wavelengths {} selects it)",
-                p.spectral_samples, args.wavelengths, p.spectral_samples
+    if let Some(dop) = &args.dop {
+        if !dop
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+        {
+            bail!(
+                "--dop {}: expected a file name ending in .png",
+                dop.display()
             );
         }
+        check_parent(dop)?;
     }
+    let stokes = args.stokes || args.dop.is_some();
+    let (scene, tree) =
+        crate::check::load_with_tree(&args.scene, plt_render::BuildOptions { stokes })?;
+    let wavelengths = wavelengths_for(&scene, args.wavelengths)?;
     if args.strategies > 0 {
         if !matches!(
             scene.integrator,
@@ -165,7 +166,7 @@ pub fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
         spp_override: args.spp,
         seed: args.seed,
         threads: args.threads,
-        wavelengths: args.wavelengths,
+        wavelengths,
         strategy_layers: args.strategies,
         // Passes of 1 spp: a time budget is kept to within one of them, a checkpoint loses at
         // most one, and a resumed render has the same passes as an uninterrupted one.
@@ -230,6 +231,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let result = render_prepared(&p, args, args.checkpoint.map(|s| (s, checkpoint_file)))?;
     write_output(&out, format, &p, &result)?;
+    if let Some(dop) = &args.dop {
+        crate::dop::write(dop, &result)?;
+    }
     eprintln!("{}", summary(&out, &result));
     if let Some(choice) = &p.scene.wave_model {
         eprintln!("bdpt_plt model {choice}");
@@ -349,6 +353,48 @@ pub fn summary(out: &Path, result: &RenderResult) -> String {
             String::new()
         }
     )
+}
+
+fn check_wavelengths(n: usize, what: &str) -> anyhow::Result<()> {
+    if !plt_render::SUPPORTED_WAVELENGTHS.contains(&n) {
+        bail!(
+            "{what} {n}: expected one of {:?}",
+            plt_render::SUPPORTED_WAVELENGTHS
+        );
+    }
+    Ok(())
+}
+
+/// The wavelengths per path: `--wavelengths` if given (saying so when it differs from a bdpt_plt
+/// scene's `spectralSamples`), else the scene's `spectralSamples` for bdpt_plt (which must be
+/// supported), else the default.
+fn wavelengths_for(scene: &Scene, explicit: Option<usize>) -> anyhow::Result<usize> {
+    let spectral = match &scene.integrator {
+        IntegratorSettings::BdptPlt(p) => Some(p.spectral_samples),
+        _ => None,
+    };
+    match (explicit, spectral) {
+        (Some(n), Some(s)) => {
+            if s != n as i64 {
+                eprintln!(
+                    "note: --wavelengths {n} overrides the integrator's spectralSamples = {s}"
+                );
+            }
+            Ok(n)
+        }
+        (Some(n), None) => Ok(n),
+        (None, Some(s)) => {
+            let n = usize::try_from(s).unwrap_or(0);
+            if !plt_render::SUPPORTED_WAVELENGTHS.contains(&n) {
+                bail!(
+                    "the integrator's spectralSamples = {s} is not supported: expected one of {:?} (or override it with --wavelengths)",
+                    plt_render::SUPPORTED_WAVELENGTHS
+                );
+            }
+            Ok(n)
+        }
+        (None, None) => Ok(plt_spectrum::DEFAULT_N),
+    }
 }
 
 /// Fails before rendering when the output cannot be written (a missing directory), so a long render
