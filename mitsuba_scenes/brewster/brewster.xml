@@ -4,15 +4,17 @@
      and two diffuse balls; near the image centre the reflection is purely s-polarised, i.e. along the
      image's x (0°). With the analyser at 90° ($analyser, the default) the reflection vanishes there and
      the balls, seen directly (unpolarised), are halved; at 0° the reflection is passed whole.
-     Parameters: $res (256), $spp (16), $useAnalyser (true; false: no analyser, e.g. for the
+     Parameters: $res (256), $spp (16), $wavelengths per path (16), $useAnalyser (true; false: no analyser, e.g. for the
      degree-of-polarisation preview), $analyser angle (90). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
+    <default name="wavelengths" value="16"/>
     <default name="spp" value="16"/>
     <default name="analyser" value="90"/>
     <default name="useAnalyser" value="true"/>
 
     <integrator type="bdpt_plt">
+        <integer name="spectralSamples" value="$wavelengths"/>
         <integer name="maxDepth" value="4"/>
     </integrator>
 

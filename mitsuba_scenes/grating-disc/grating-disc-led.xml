@@ -1,18 +1,20 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- plt demo (bdpt_plt): grating-disc-sun.xml's brake-disc-like grating under a 1 mm² LED at 1 m
-     instead of the sun. There: a brake-disc-like grating (an aluminium annulus with circular grooves,
+     instead of the sun, at the same irradiance. There: a brake-disc-like grating (an aluminium annulus with circular grooves,
      Λ = 4 µm) under the sun: the sun's coherence (σ ≈ 60 µm ≫ Λ) keeps the diffraction orders
      sharp, so the disc shows the saturated rainbow streaks of a CD. grating-disc-led.xml is the same
      disc under a 1 mm² LED at 1 m with the same irradiance, whose weak coherence (σ ≈ 0.2 µm)
      smears the orders into a paler glow.
      One scene unit is 5 cm (sceneUnit 0.05): the disc is 10 cm across.
-     Parameters: $res (256), $spp (16), $elevation of the light (35°, coming from behind the disc). -->
+     Parameters: $res (256), $spp (4), $wavelengths per path (4), $elevation of the light (35°, coming from behind the disc). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
-    <default name="spp" value="16"/>
+    <default name="wavelengths" value="4"/>
+    <default name="spp" value="4"/>
     <default name="elevation" value="35"/>
 
     <integrator type="bdpt_plt">
+        <integer name="spectralSamples" value="$wavelengths"/>
         <integer name="maxDepth" value="2"/>
         <float name="sceneUnit" value="0.05"/>
     </integrator>
@@ -32,8 +34,11 @@
         </film>
     </sensor>
 
-    <!-- the LED: a 1 mm square (0.02 scene units) at 1 m (20 units), facing the disc, in the sun's
-         direction; radiance 1e6 × the sun's irradiance gives the same irradiance (E = L A / d²).
+    <!-- the LED: a 1 mm square (0.02 scene units) at 1 m (20 units), facing the disc from the sun's
+         direction. Its radiance, 1.2e4, gives the disc the sun's irradiance (the floor, diffuse, is
+         as bright as under the sun, within 10 %); the disc's highlight is then about 100 times
+         dimmer than the sun's streaks, since the LED's broad lobes spread the same light over the
+         whole disc (view it with plt convert and an exposure of about +6 EV).
          Its radiators have the paper's defaults A = 1 mm², Omega = 1e-6 sr. -->
     <shape type="rectangle">
         <transform name="toWorld">
@@ -42,7 +47,7 @@
             <rotate x="1" angle="$elevation"/>
         </transform>
         <emitter type="area">
-            <rgb name="radiance" value="1e7, 1e7, 1e7"/>
+            <rgb name="radiance" value="1.2e4, 1.2e4, 1.2e4"/>
             <float name="A" value="1e-6"/>
             <float name="Omega" value="1e-6"/>
         </emitter>

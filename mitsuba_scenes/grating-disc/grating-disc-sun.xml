@@ -5,13 +5,16 @@
      disc under a 1 mm² LED at 1 m with the same irradiance, whose weak coherence (σ ≈ 0.2 µm)
      smears the orders into a paler glow.
      One scene unit is 5 cm (sceneUnit 0.05): the disc is 10 cm across.
-     Parameters: $res (256), $spp (16), $elevation of the light (35°, coming from behind the disc). -->
+     Parameters: $res (256), $spp (16), $wavelengths per path (4), $sunY (0.7: the sun direction is (0, sunY, −1), 35° high behind the disc), $sunScale (0.01). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
+    <default name="wavelengths" value="4"/>
     <default name="spp" value="16"/>
-    <default name="elevation" value="35"/>
+    <default name="sunY" value="0.7"/>
+    <default name="sunScale" value="0.01"/>
 
     <integrator type="bdpt_plt">
+        <integer name="spectralSamples" value="$wavelengths"/>
         <integer name="maxDepth" value="2"/>
         <float name="sceneUnit" value="0.05"/>
     </integrator>
@@ -31,13 +34,13 @@
         </film>
     </sensor>
 
-    <!-- the sun: a distant light with the sun's coherence (the distance and source_area defaults),
-         travelling toward the camera's side -->
-    <emitter type="directional">
-        <transform name="toWorld">
-            <rotate x="1" angle="$elevation"/>
-        </transform>
-        <rgb name="irradiance" value="10, 10, 10"/>
+    <!-- the sun: Mitsuba's sun disk (0.27° in radius: its reflection in a diffraction order is about
+         a pixel wide at 64 × 64; a delta light would alias into fireflies) with the sun's coherence (the distance and source_area
+         defaults), behind the disc 35° high, shining toward the camera's side -->
+    <emitter type="sun">
+        <vector name="sunDirection" x="0" y="$sunY" z="-1"/>
+        <float name="sunRadiusScale" value="1"/>
+        <float name="scale" value="$sunScale"/>
     </emitter>
 
     <!-- a dark floor -->

@@ -7,17 +7,19 @@
      unpolarised light is halved first): the isochromatic fringes, coloured because δ = 2π Δn d / λ.
      Around the window the crossed polarisers are dark. Unpolarised light + a polariser sheet, so the
      scene means the same with the polarised sky.
-     Parameters: $res (256), $spp (16), $useAnalyser (true; false: no analyser, e.g. for the
+     Parameters: $res (256), $spp (16), $wavelengths per path (16), $useAnalyser (true; false: no analyser, e.g. for the
      degree-of-polarisation preview), $analyser angle (90: crossed; 0: parallel, the complementary
      colours), $stress (2e-3: Δn at grey level 1). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
+    <default name="wavelengths" value="16"/>
     <default name="spp" value="16"/>
     <default name="analyser" value="90"/>
     <default name="useAnalyser" value="true"/>
     <default name="stress" value="2e-3"/>
 
     <integrator type="bdpt_plt">
+        <integer name="spectralSamples" value="$wavelengths"/>
         <integer name="maxDepth" value="4"/>
     </integrator>
 

@@ -7,13 +7,16 @@
      left, small (A = 1e-10 m²: σ ≈ 30 µm ≫ the shear, the saturated Airy colours of the film); middle
      (A = 1e-6 m², the paper's default: σ ≈ 0.3 µm, about the shear, partly washed out); right, large
      (A = 1e-2 m²: σ ≈ 3 nm, the incoherent sum of the beams: the colours wash out).
-     Parameters: $res (256), $spp (16), $thickness of the film (400 nm). -->
+     Parameters: $res (256), $spp (16), $wavelengths per path (16), $thickness of the film (400 nm), $floor reflectance (0.6). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
+    <default name="wavelengths" value="16"/>
     <default name="spp" value="16"/>
     <default name="thickness" value="400"/>
+    <default name="floor" value="0.6"/>
 
     <integrator type="bdpt_plt">
+        <integer name="spectralSamples" value="$wavelengths"/>
         <integer name="maxDepth" value="3"/>
     </integrator>
 
@@ -125,7 +128,7 @@
             <rotate x="1" angle="-90"/>
         </transform>
         <bsdf type="diffuse">
-            <rgb name="reflectance" value="0.6, 0.6, 0.6"/>
+            <rgb name="reflectance" value="$floor, $floor, $floor"/>
         </bsdf>
     </shape>
 </scene>

@@ -2,4 +2,7 @@
 //! scene), and scene-specific checks.
 
 mod cornell_box;
+mod grating;
+mod scarab;
 mod scenes;
+mod wavelengths;

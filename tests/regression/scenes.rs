@@ -10,7 +10,7 @@
 //! image exceeds it) and 2× the worst mean deviation, at least 1 %.
 //! [`every_demo_scene_has_a_regression_test`] fails when a scene folder has no line here.
 
-use plt_regression::{load, reference_path, render};
+use plt_regression::{load, reference_path, render_full, scene_wavelengths};
 
 /// How far a regression render may be from its reference (see the module doc).
 pub struct Case {
@@ -48,11 +48,28 @@ scenes! {
     // bdpt's caustic fireflies: seeds 1–8 gave relMSE 0.009–0.018 but one 0.208, so the bound is
     // loose here; the mean (caustic energy) is still held to 2 × 4 %.
     caustic: "caustic/caustic.xml", 64, 0.207930, 0.040662;
+    // bdpt_plt's demos (references at 512, 128, 1024, 256 and 512 spp). The sun's narrow orders are
+    // found by light sampling only (the envelopes sample far wider lobes), so the sun disc's mean
+    // scatters by up to 24 % between seeds at 32 spp.
+    grating_disc_sun: "grating-disc/grating-disc-sun.xml", 32, 0.023870, 0.237386;
+    // (dim: the sun's irradiance spread over the whole disc, so relMSE, whose 10⁻² floor dominates,
+    // is small; the mean bound of ±1 % still holds it)
+    grating_disc_led: "grating-disc/grating-disc-led.xml", 4, 0.000050, 0.004971;
+    twin_scarab: "twin-scarab/twin-scarab.xml", 32, 0.000258, 0.002288;
+    stressed_window: "stressed-window/stressed-window.xml", 8, 0.001347, 0.00148;
+    brewster: "brewster/brewster.xml", 16, 0.000186, 0.000903;
 }
 
 fn check(c: &Case) {
     let scene = load(c.scene, &[("res", "64")], None).expect("bundled scene loads");
-    let image = render(&scene, c.spp, 1).expect("renders");
+    let result = render_full(&scene, c.spp, 1, scene_wavelengths(&scene)).expect("renders");
+    // No NaN/Inf may reach a pixel; the renderer drops non-finite samples, so count those too.
+    assert_eq!(
+        result.stats.nonfinite_samples, 0,
+        "{}: non-finite samples",
+        c.scene
+    );
+    let image = result.image;
     let name = std::path::Path::new(c.scene)
         .file_stem()
         .unwrap()

@@ -39,12 +39,49 @@ pub fn load(
     Ok(Scene::build(&tree)?)
 }
 
-/// Renders a built scene with the given spp and seed on all cores.
+/// The wavelengths per path `plt render` gives the scene without `--wavelengths`: a `bdpt_plt`
+/// scene's `spectralSamples`, else the default.
+pub fn scene_wavelengths(scene: &Scene) -> usize {
+    match &scene.integrator {
+        plt_render::integrators::IntegratorSettings::BdptPlt(p) => p.spectral_samples as usize,
+        _ => RenderOptions::default().wavelengths,
+    }
+}
+
+/// Builds a scene from XML text (relative file names resolve against `mitsuba_scenes/`).
+pub fn load_xml(xml: &str) -> anyhow::Result<Scene> {
+    let tree = plt_xml::load_str(
+        xml,
+        &root().join("mitsuba_scenes").join("inline.xml"),
+        &plt_xml::LoadOptions::default(),
+    )?;
+    Ok(Scene::build(&tree)?)
+}
+
+/// Rec. 709 luminance of linear RGB.
+pub fn luminance(px: &[f32]) -> f64 {
+    0.2126 * px[0] as f64 + 0.7152 * px[1] as f64 + 0.0722 * px[2] as f64
+}
+
+/// Renders a built scene with the given spp and seed on all cores, with the wavelengths per path
+/// `plt render` would use ([`scene_wavelengths`]).
 pub fn render(scene: &Scene, spp: u32, seed: u64) -> anyhow::Result<plt_image::Image> {
+    Ok(render_full(scene, spp, seed, scene_wavelengths(scene))?.image)
+}
+
+/// Renders a built scene with the given spp, seed and wavelengths per path on all cores: the image
+/// and its layers.
+pub fn render_full(
+    scene: &Scene,
+    spp: u32,
+    seed: u64,
+    wavelengths: usize,
+) -> anyhow::Result<plt_render::RenderResult> {
     let opts = RenderOptions {
         spp_override: Some(spp),
         seed: Some(seed),
+        wavelengths,
         ..RenderOptions::default()
     };
-    Ok(plt_render::render(scene, &opts, &|_| {})?.image)
+    Ok(plt_render::render(scene, &opts, &|_| {})?)
 }

@@ -459,3 +459,161 @@ fn stokes_needs_bdpt_plt_and_an_exr() {
         );
     }
 }
+
+/// An area light seen straight through `sheet` (XML of a shape between it and the camera, or
+/// nothing), with `integrator`: 8×8 pixels.
+fn sheet_scene(integrator: &str, sheet: &str) -> String {
+    format!(
+        r#"<?xml version="1.0"?>
+<scene version="0.6.0">
+    {integrator}
+    <sensor type="perspective">
+        <float name="fov" value="20"/>
+        <transform name="toWorld"><lookat origin="0, 0, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sampleCount" value="2"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
+    </sensor>
+    {sheet}
+    <shape type="rectangle">
+        <transform name="toWorld"><scale value="4"/><translate z="-1"/></transform>
+        <emitter type="area"><rgb name="radiance" value="1, 1, 1"/></emitter>
+    </shape>
+</scene>
+"#
+    )
+}
+
+const POLARIZER: &str = r#"<shape type="rectangle"><transform name="toWorld"><scale value="4"/></transform>
+        <bsdf type="polarizer"><float name="theta" value="30"/></bsdf></shape>"#;
+
+#[test]
+fn dop_writes_the_degree_of_polarisation_for_bdpt_plt_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let plt_integrator =
+        r#"<integrator type="bdpt_plt"><integer name="maxDepth" value="3"/></integrator>"#;
+    let dop_of = |name: &str, sheet: &str| -> Vec<f32> {
+        let scene = write_scene(dir.path(), name, &sheet_scene(plt_integrator, sheet));
+        let dop = dir.path().join(format!("{name}.png"));
+        let o = plt(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-q",
+            "-o",
+            dir.path().join(format!("{name}.exr")).to_str().unwrap(),
+            "--dop",
+            dop.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        plt_image::read_image(&dop).unwrap().data
+    };
+    // Light through an ideal polariser is fully polarised (DoP 1: white, 8-bit rounding aside); the
+    // bare unpolarised light has DoP 0 (black).
+    let polarised = dop_of("polarised", POLARIZER);
+    assert_eq!(polarised.len(), 8 * 8 * 3);
+    assert!(polarised.iter().all(|v| *v > 0.99), "{polarised:?}");
+    let bare = dop_of("bare", "");
+    assert!(bare.iter().all(|v| *v < 0.01), "{bare:?}");
+
+    // A classical integrator has no Stokes vector: a clear error, no files.
+    let scene = write_scene(
+        dir.path(),
+        "path.xml",
+        &sheet_scene(r#"<integrator type="path"/>"#, POLARIZER),
+    );
+    let (out, dop) = (dir.path().join("p.exr"), dir.path().join("p.png"));
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--dop",
+        dop.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("not bdpt_plt"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists() && !dop.exists());
+    // The preview is a PNG.
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "bdpt_plt",
+        "-o",
+        out.to_str().unwrap(),
+        "--dop",
+        dir.path().join("p.exr").to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains(".png"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The `wavelengths=` word of `plt info FILE`.
+fn info_wavelengths(file: &Path) -> String {
+    let o = plt(&["info", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = String::from_utf8_lossy(&o.stdout).into_owned();
+    line.split_whitespace()
+        .find_map(|w| w.strip_prefix("wavelengths="))
+        .unwrap_or_else(|| panic!("no wavelengths= in {line}"))
+        .to_string()
+}
+
+#[test]
+fn spectral_samples_set_the_wavelengths_unless_overridden() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.exr");
+    let render = |spectral: &str, extra: &[&str]| -> Output {
+        let integrator = format!(
+            r#"<integrator type="bdpt_plt"><integer name="spectralSamples" value="{spectral}"/></integrator>"#
+        );
+        let scene = write_scene(dir.path(), "s.xml", &sheet_scene(&integrator, ""));
+        let mut args = vec!["render", scene.to_str().unwrap(), "-q", "-o"];
+        args.push(out.to_str().unwrap());
+        args.extend_from_slice(extra);
+        plt(&args)
+    };
+    // The scene's spectralSamples is rendered, silently.
+    let o = render("8", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("spectralSamples"), "{}", stderr(&o));
+    assert_eq!(info_wavelengths(&out), "8");
+    // An explicit --wavelengths wins, and says so once.
+    let o = render("8", &["--wavelengths", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o).matches("overrides").count(), 1, "{}", stderr(&o));
+    assert_eq!(info_wavelengths(&out), "2");
+    // ...and says nothing when they agree.
+    let o = render("2", &["--wavelengths", "2"]);
+    assert!(!stderr(&o).contains("overrides"), "{}", stderr(&o));
+    // An unsupported count is an error listing the supported ones, unless overridden.
+    std::fs::remove_file(&out).unwrap();
+    let o = render("3", &[]);
+    assert!(
+        !o.status.success()
+            && stderr(&o).contains("spectralSamples = 3")
+            && stderr(&o).contains("[1, 2, 4, 8, 16]"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let o = render("3", &["--wavelengths", "16"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(info_wavelengths(&out), "16");
+    // Classical integrators have no spectralSamples: the default.
+    let scene = write_scene(dir.path(), "box.xml", SCENE);
+    let o = plt(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-q",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(info_wavelengths(&out), "4");
+}
