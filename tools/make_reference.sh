@@ -17,8 +17,17 @@
 #
 #   for s in cornell-box/cornell-box material-preview/material-preview sunsky/sunsky caustic/caustic; do
 #       tools/make_reference.sh mitsuba_scenes/$s.xml; done
+#
+# bdpt_plt's demos are slower per sample; their references use fewer samples (each about a minute
+# on two cores, the LED's four) and their tests the spp of tests/regression/scenes.rs:
+#
+#   tools/make_reference.sh mitsuba_scenes/grating-disc/grating-disc-sun.xml 512 32
+#   tools/make_reference.sh mitsuba_scenes/grating-disc/grating-disc-led.xml 128 4
+#   tools/make_reference.sh mitsuba_scenes/twin-scarab/twin-scarab.xml 1024 32
+#   tools/make_reference.sh mitsuba_scenes/stressed-window/stressed-window.xml 256 8
+#   tools/make_reference.sh mitsuba_scenes/brewster/brewster.xml 512 16
 set -euo pipefail
-[ $# -ge 1 ] || { sed -n '2,20p' "$0"; exit 2; }
+[ $# -ge 1 ] || { sed -n '2,30p' "$0"; exit 2; }
 cargo build --release -q -p plt
 plt=${PLT:-target/release/plt}
 scene=$1; ref_spp=${2:-8192}; test_spp=${3:-64}; seeds=${4:-8}

@@ -36,10 +36,10 @@ fn region_sets(guide: &plt_image::Image) -> Vec<Vec<(usize, usize)>> {
 /// The mean RGB of each region of one render.
 fn regions(img: &plt_image::Image, sets: &[Vec<(usize, usize)>]) -> [[f64; 3]; 4] {
     let mut out = [[0.0; 3]; 4];
-    for (r, set) in sets.iter().enumerate() {
+    for (o, set) in out.iter_mut().zip(sets) {
         for &(x, y) in set {
-            for c in 0..3 {
-                out[r][c] += img.pixel(x, y)[c] as f64 / set.len() as f64;
+            for (oc, v) in o.iter_mut().zip(img.pixel(x, y)) {
+                *oc += *v as f64 / set.len() as f64;
             }
         }
     }

@@ -83,5 +83,5 @@ pub fn render_full(
         wavelengths,
         ..RenderOptions::default()
     };
-    Ok(plt_render::render(scene, &opts, &|_| {})?)
+    plt_render::render(scene, &opts, &|_| {})
 }
