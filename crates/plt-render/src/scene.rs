@@ -155,7 +155,15 @@ impl Scene {
 
         let emitters =
             crate::emitters::build_scene_emitters(root, &shape_objs, &geometry, &mut cache)?;
-        warnings.extend(cache.take_warnings());
+        // The classical materials are built for every integrator; their notes that the full model
+        // needs bdpt_plt ("… needs --integrator bdpt_plt") do not apply when it is the integrator.
+        let wave = matches!(integrator, IntegratorSettings::BdptPlt(_));
+        warnings.extend(
+            cache
+                .take_warnings()
+                .into_iter()
+                .filter(|w| !(wave && w.ends_with("--integrator bdpt_plt"))),
+        );
         let texture_footprints = cache.uses_footprints();
 
         // Declarations at the top level (materials, textures referenced by id) count as used.

@@ -506,8 +506,9 @@ fn dop_writes_the_degree_of_polarisation_for_bdpt_plt_only() {
         assert!(o.status.success(), "{}", stderr(&o));
         plt_image::read_image(&dop).unwrap().data
     };
-    // Light through an ideal polariser is fully polarised (DoP 1: white, 8-bit rounding aside); the
-    // bare unpolarised light has DoP 0 (black).
+    // Light through an ideal polariser is fully polarised (DoP 1: white, 8-bit rounding aside) —
+    // one diattenuating event alone would let model = auto pick the radiometric model, but the
+    // Stokes output counts as a second; the bare unpolarised light has DoP 0 (black).
     let polarised = dop_of("polarised", POLARIZER);
     assert_eq!(polarised.len(), 8 * 8 * 3);
     assert!(polarised.iter().all(|v| *v > 0.99), "{polarised:?}");
@@ -616,4 +617,29 @@ fn spectral_samples_set_the_wavelengths_unless_overridden() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(info_wavelengths(&out), "4");
+}
+
+#[test]
+fn only_classical_renders_warn_that_wave_materials_need_bdpt_plt() {
+    let dir = tempfile::tempdir().unwrap();
+    let grating = r#"<shape type="rectangle"><bsdf type="grating"><float name="pitch" value="2"/></bsdf></shape>"#;
+    let integrator =
+        r#"<integrator type="bdpt_plt"><integer name="maxDepth" value="3"/></integrator>"#;
+    let scene = write_scene(dir.path(), "g.xml", &sheet_scene(integrator, grating));
+    let out = dir.path().join("g.exr");
+    let run = |extra: &[&str]| -> String {
+        let mut args = vec!["render", scene.to_str().unwrap(), "-q", "-o"];
+        args.push(out.to_str().unwrap());
+        args.extend_from_slice(extra);
+        let o = plt(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let wave = run(&[]);
+    assert!(!wave.contains("need --integrator bdpt_plt"), "{wave}");
+    let classical = run(&["--integrator", "bdpt"]);
+    assert!(
+        classical.contains("g.xml") && classical.contains("need --integrator bdpt_plt"),
+        "{classical}"
+    );
 }
