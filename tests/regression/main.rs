@@ -6,3 +6,4 @@ mod grating;
 mod scarab;
 mod scenes;
 mod wavelengths;
+mod window;
