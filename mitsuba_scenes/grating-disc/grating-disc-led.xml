@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- plt demo (bdpt_plt): grating-disc-sun.xml's brake-disc-like grating under a 1 mm² LED at 1 m
-     instead of the sun, at the same irradiance. There: a brake-disc-like grating (an aluminium annulus with circular grooves,
-     Λ = 4 µm) under the sun: the sun's coherence (σ ≈ 60 µm ≫ Λ) keeps the diffraction orders
-     sharp, so the disc shows the saturated rainbow streaks of a CD. grating-disc-led.xml is the same
-     disc under a 1 mm² LED at 1 m with the same irradiance, whose weak coherence (σ ≈ 0.2 µm)
-     smears the orders into a paler glow.
+<!-- plt demo (bdpt_plt): grating-disc-sun.xml's brake-disc-like grating (an aluminium annulus with
+     circular grooves, Λ = 4 µm) under a 1 mm² LED at 1 m instead of the sun, at the same irradiance.
+     The LED's radiators (A = 1 mm², Ω = 1e-6 sr, the paper's defaults) give σ ≈ 0.2 µm at 1 m, below
+     Λ: every diffraction order broadens far beyond the angle between colours, and the sun's
+     saturated rainbow streaks become a pale glow over the whole disc.
      One scene unit is 5 cm (sceneUnit 0.05): the disc is 10 cm across.
-     Parameters: $res (256), $spp (4), $wavelengths per path (4), $elevation of the light (35°, coming from behind the disc). -->
+     Parameters: $res (256), $spp (4), $wavelengths per path (4), $elevation of the light (35°,
+     behind the disc, as the sun's). -->
 <scene version="0.6.0">
     <default name="res" value="256"/>
     <default name="wavelengths" value="4"/>
