@@ -20,7 +20,7 @@ mod write;
 
 pub use channels::{ascii_escape, read_exr_channels, write_exr_channels, ExrChannels};
 pub use compare::{compare, false_colour_difference, CompareStats};
-pub use read::{read_exr_layer, read_image};
+pub use read::{read_exr_layer, read_image, read_image_bytes};
 pub use srgb::{linear_to_srgb, srgb_to_linear};
 pub use write::{write_exr, write_exr_layers, write_image, write_png};
 

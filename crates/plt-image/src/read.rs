@@ -150,6 +150,23 @@ fn read_ldr(path: &Path) -> Result<Image> {
                 path.display()
             )
         })?;
+    Ok(ldr_image(dynimg, true))
+}
+
+/// Decodes a PNG or JPEG image held in memory (a texture embedded in a glTF file), recognised by
+/// its content; `name` says what it is in errors. With `srgb` the colour is decoded from sRGB to
+/// linear as [`read_image`] does; without it the stored values are kept (data textures: roughness,
+/// metalness, thickness). Alpha is always kept as stored.
+pub fn read_image_bytes(bytes: &[u8], name: &str, srgb: bool) -> Result<Image> {
+    let dynimg = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .with_context(|| format!("{name}: cannot read image"))?
+        .decode()
+        .with_context(|| format!("{name}: cannot decode image (expected PNG or JPEG)"))?;
+    Ok(ldr_image(dynimg, srgb))
+}
+
+fn ldr_image(dynimg: image::DynamicImage, srgb: bool) -> Image {
     let (width, height) = (dynimg.width() as usize, dynimg.height() as usize);
     let has_alpha = dynimg.color().has_alpha();
     let (channels, mut data) = if has_alpha {
@@ -157,15 +174,17 @@ fn read_ldr(path: &Path) -> Result<Image> {
     } else {
         (3, dynimg.into_rgb32f().into_raw())
     };
-    for px in data.chunks_exact_mut(channels) {
-        for v in &mut px[..3] {
-            *v = srgb_to_linear(*v);
+    if srgb {
+        for px in data.chunks_exact_mut(channels) {
+            for v in &mut px[..3] {
+                *v = srgb_to_linear(*v);
+            }
         }
     }
-    Ok(Image {
+    Image {
         width,
         height,
         channels,
         data,
-    })
+    }
 }

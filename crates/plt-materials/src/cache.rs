@@ -8,7 +8,7 @@
 use crate::bsdf::rough_transmittance::RoughTransmittance;
 use crate::bsdf::Bsdf;
 use crate::microfacet::MicrofacetType;
-use crate::texture::bitmap::{load_image_linear, BitmapSettings, WrapMode};
+use crate::texture::bitmap::{apply_gamma, load_image_linear, BitmapSettings, WrapMode};
 use crate::texture::{MipMap, Texture};
 use plt_image::Image;
 use plt_xml::{Location, Result};
@@ -29,6 +29,9 @@ pub struct BuildCache {
     pub(crate) textures: HashMap<usize, Texture>,
     mipmaps: HashMap<MipKey, Arc<MipMap>>,
     rgb_images: HashMap<(PathBuf, u32), Arc<Image>>,
+    /// Images made in memory (textures embedded in, or derived from, a glTF file), by the path a
+    /// `bitmap`'s `filename` resolves to.
+    memory_images: HashMap<PathBuf, Arc<Image>>,
     rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
     /// Scattered-reflectance tables of wave dielectrics, by the bits of (interior, exterior) index.
@@ -66,7 +69,7 @@ impl BuildCache {
             return Ok(m.clone());
         }
         self.footprints |= pyramid;
-        let img = load_image_linear(&s.path, s.gamma, &s.location)?;
+        let img = self.load_linear(&s.path, s.gamma, &s.location)?;
         let m = Arc::new(MipMap::new(s.level0(&img)?, s.wrap_u, s.wrap_v, pyramid));
         self.mipmaps.insert(key(pyramid), m.clone());
         Ok(m)
@@ -95,9 +98,34 @@ impl BuildCache {
         if let Some(img) = self.rgb_images.get(&key) {
             return Ok(img.clone());
         }
-        let img = Arc::new(load_image_linear(path, gamma, loc)?);
+        let img = Arc::new(self.load_linear(path, gamma, loc)?);
         self.rgb_images.insert(key, img.clone());
         Ok(img)
+    }
+
+    /// Makes a linear image made in memory readable by any `bitmap` (or other image parameter) whose
+    /// filename resolves to `path`, in place of a file: how textures embedded in a glTF file, or
+    /// computed from its images, reach the texture plugins. Its values are linear, as an EXR's
+    /// (`gamma` overrides treat them so). Registering a path again replaces the image.
+    pub fn insert_memory_image(&mut self, path: PathBuf, image: Arc<Image>) {
+        self.memory_images.insert(path, image);
+    }
+
+    /// True when an image was registered under `path` by [`Self::insert_memory_image`].
+    pub fn has_memory_image(&self, path: &Path) -> bool {
+        self.memory_images.contains_key(path)
+    }
+
+    /// An image as linear RGB(A): a registered in-memory one, else the file.
+    fn load_linear(&self, path: &Path, gamma: f32, loc: &Location) -> Result<Image> {
+        match self.memory_images.get(path) {
+            Some(img) => {
+                let mut img = (**img).clone();
+                apply_gamma(&mut img, gamma, true);
+                Ok(img)
+            }
+            None => load_image_linear(path, gamma, loc),
+        }
     }
 
     /// The rough-interface transmittance table for (distribution, relative index, roughness

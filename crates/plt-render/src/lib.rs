@@ -33,6 +33,11 @@ pub mod emitters;
 #[cfg(test)]
 mod film_tests;
 pub mod films;
+pub mod gltf_bsdf;
+pub mod gltf_images;
+pub mod gltf_shapes;
+#[cfg(test)]
+mod gltf_tests;
 #[cfg(test)]
 mod instancing_tests;
 pub mod integrators;

@@ -115,7 +115,7 @@ impl Scene {
             IntegratorSettings::BdptPlt(p) => {
                 let (b, choice) = crate::scene_wave::materials(
                     root,
-                    &loaded.objects,
+                    &loaded.bsdf_objects,
                     loaded.bsdfs,
                     p,
                     &mut cache,

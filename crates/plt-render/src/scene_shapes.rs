@@ -21,6 +21,9 @@ pub struct SceneShapes {
     /// The `<shape>` of each shape (same index): what emitters are read from.
     pub objects: Vec<Arc<Object>>,
     pub bsdfs: Vec<Bsdf>,
+    /// The `<bsdf>` of each shape (same index): the shape's own, Mitsuba's default, or one built
+    /// from a glTF file's material ([`crate::gltf_bsdf`]). What `bdpt_plt`'s wave model reads.
+    pub bsdf_objects: Vec<Arc<Object>>,
     /// Shape indices of each group.
     pub groups: Vec<Vec<u32>>,
     pub instances: Vec<Instance>,
@@ -46,11 +49,28 @@ impl SceneShapes {
         Ok(s)
     }
 
+    /// Adds the shapes of `obj` (one; a glTF file without a `<bsdf>`: one per material) and
+    /// returns the index of the first; the others follow it.
     fn push(&mut self, obj: &Arc<Object>, cache: &mut BuildCache) -> Result<u32> {
-        self.shapes.push(plt_geometry::load_shape(obj)?);
-        self.bsdfs.push(shape_bsdf(obj, cache)?);
+        let first = self.shapes.len() as u32;
+        if obj.plugin_type == "gltf" && obj.props.objects(ObjectKind::Bsdf).is_empty() {
+            for (shape, o, bsdf) in crate::gltf_shapes::load(obj, cache)? {
+                self.add(obj, shape, o, bsdf);
+            }
+        } else {
+            let shape = plt_geometry::load_shape(obj)?;
+            let o = shape_bsdf_object(obj)?;
+            let bsdf = build_bsdf(&o, cache)?;
+            self.add(obj, shape, o, bsdf);
+        }
+        Ok(first)
+    }
+
+    fn add(&mut self, obj: &Arc<Object>, shape: ShapeGeometry, o: Arc<Object>, bsdf: Bsdf) {
+        self.shapes.push(shape);
+        self.bsdfs.push(bsdf);
+        self.bsdf_objects.push(o);
         self.objects.push(obj.clone());
-        Ok(self.shapes.len() as u32 - 1)
     }
 
     /// The index of group `obj`, loading its shapes the first time.
@@ -87,7 +107,8 @@ impl SceneShapes {
                      place the emitting shape outside the group",
                 ));
             }
-            members.push(self.push(child, cache)?);
+            let first = self.push(child, cache)?;
+            members.extend(first..self.shapes.len() as u32);
         }
         self.groups.push(members);
         let g = self.groups.len() as u32 - 1;
@@ -167,8 +188,4 @@ pub fn shape_bsdf_object(obj: &Object) -> Result<Arc<Object>> {
             "a shape takes at most one bsdf",
         )),
     }
-}
-
-fn shape_bsdf(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
-    build_bsdf(&*shape_bsdf_object(obj)?, cache)
 }

@@ -44,15 +44,11 @@ pub fn wave_settings(settings: &PltSettings) -> WaveSettings {
 /// model, else the wave BSDF of each shape's `<bsdf>` (one per element, shared by its shapes).
 pub fn materials(
     root: &Object,
-    shape_objects: &[Arc<Object>],
+    bsdf_objects: &[Arc<Object>],
     bsdfs: Vec<Bsdf>,
     settings: &PltSettings,
     cache: &mut BuildCache,
 ) -> Result<(Vec<Bsdf>, Choice)> {
-    let bsdf_objects = shape_objects
-        .iter()
-        .map(|o| crate::scene_shapes::shape_bsdf_object(o))
-        .collect::<Result<Vec<_>>>()?;
     let refs: Vec<&Object> = bsdf_objects.iter().map(|o| o.as_ref()).collect();
     let choice = match settings.model {
         None => model::choose(&refs, scene_facts(root, settings.bdpt.max_depth)),
@@ -68,7 +64,7 @@ pub fn materials(
     let mut built: HashMap<usize, Bsdf> = HashMap::new();
     let mut log = Vec::new();
     let mut out = Vec::with_capacity(bsdf_objects.len());
-    for o in &bsdf_objects {
+    for o in bsdf_objects {
         let key = Arc::as_ptr(o) as usize;
         let b = match built.get(&key) {
             Some(b) => b.clone(),

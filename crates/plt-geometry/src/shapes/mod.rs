@@ -4,6 +4,7 @@ pub mod cube;
 pub mod cylinder;
 pub mod disk;
 pub mod gltf;
+pub mod gltf_material;
 pub mod obj;
 pub mod ply;
 pub mod rectangle;

@@ -245,10 +245,18 @@ pub fn resolve_filename(obj: &Object, name: &str) -> Result<(PathBuf, Location)>
 pub fn load_image_linear(path: &Path, gamma: f32, loc: &Location) -> Result<Image> {
     let mut img = read_image(path)
         .map_err(|e| Error::at(loc, format!("cannot read image {}: {e:#}", path.display())))?;
+    let is_exr = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    apply_gamma(&mut img, gamma, is_exr);
+    Ok(img)
+}
+
+/// Mitsuba 0.6's `gamma` override on an image read as linear: the stored values (re-encoded to
+/// sRGB unless `stored_linear`, an EXR's) decoded with sRGB (`gamma = -1`) or `v^gamma`; 0 keeps it.
+pub fn apply_gamma(img: &mut Image, gamma: f32, stored_linear: bool) {
     if gamma != 0.0 {
-        let is_exr = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let is_exr = stored_linear;
         let c = img.channels;
         for (i, v) in img.data.iter_mut().enumerate() {
             if c == 4 && i % 4 == 3 {
@@ -262,7 +270,6 @@ pub fn load_image_linear(path: &Path, gamma: f32, loc: &Location) -> Result<Imag
             };
         }
     }
-    Ok(img)
 }
 
 /// What a `bitmap` element says besides its pixels: the file, and how it is looked up.

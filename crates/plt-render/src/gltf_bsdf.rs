@@ -1,0 +1,303 @@
+//! A glTF material ([`GltfMaterial`]) as a tree of plt's own BSDF plugins, built as if written in
+//! the XML (`plt_xml::Object`s at the shape's `filename`), so the classical BSDFs, `plt check` and
+//! `bdpt_plt`'s wave model all read it like any `<bsdf>`.
+//!
+//! | glTF | plt |
+//! |---|---|
+//! | dielectric part (metallic 0) | `roughplastic` (`ggx`, α = roughness², `intIOR` 1.5, `extIOR` 1, `diffuseReflectance` = base colour); `plastic` when roughness = 0 |
+//! | metal part (metallic 1) | `roughconductor` (`ggx`, α = roughness², `material` `none`: a 100 % mirror, `specularReflectance` = base colour); `conductor` when roughness = 0 |
+//! | 0 < metallic < 1, or a metallic texture | `blendbsdf` (`weight` = metallic) of the two |
+//! | base colour | `baseColorFactor` × `baseColorTexture` (linear RGB; alpha ignored) |
+//! | roughness, metallic | factor × the metallic-roughness texture's G, B |
+//! | `KHR_materials_iridescence` on the metal | `thinfilm` (`thickness` in nm, `filmIOR` = `iridescenceIor`, `extIOR` 1) over a `roughconductor`/`conductor` of real index n = (1 + √F0)/(1 − √F0), κ = 0, F0 = `baseColorFactor` (clamped to 0.9999), × the base colour texture |
+//! | thickness | `iridescenceThicknessMaximum`; with the thickness texture min + G (max − min) |
+//! | `iridescenceFactor` (× its texture's R) < 1 | `blendbsdf` (`weight` = factor) of the bare and the filmed metal |
+//! | `doubleSided` | `twosided` around the whole; else one-sided (black from behind) |
+//!
+//! Approximations: glTF's metal is a Schlick Fresnel towards white from F0 = base colour; here it is
+//! the base colour times a perfect mirror (exact at normal incidence, no grazing brightening). Its
+//! dielectric is a GGX specular layer with F0 = 0.04 over Lambert; `roughplastic` is that layer
+//! (η = 1.5 gives F0 = 0.04) with Mitsuba's energy-conserving internal reflections. Under the film
+//! the metal's index must be a spectrum: the film sits on a real-index reflector whose normal
+//! incidence reflectance is F0 (the glTF viewer's own choice), with the base colour texture as a
+//! factor. The film on the dielectric part (over the plastic's coat) has no plugin yet: that part
+//! stays bare, with a warning. Single-sided materials are one-sided BSDFs (glTF would cull the back
+//! faces); alpha, emission, normal, occlusion textures and other extensions are not imported (a
+//! warning says so for emission).
+
+use crate::gltf_images::GltfImages;
+use plt_geometry::shapes::gltf_material::{GltfIridescence, GltfMaterial};
+use plt_materials::BuildCache;
+use plt_xml::{Intent, Location, Object, ObjectKind, Result, SpectrumValue, Value};
+use std::sync::Arc;
+
+/// The `<bsdf>` object tree of material `m`.
+pub fn material_bsdf(
+    m: &GltfMaterial,
+    images: &mut GltfImages,
+    cache: &mut BuildCache,
+) -> Result<Arc<Object>> {
+    let b = Builder {
+        m,
+        what: &m.name,
+        location: images.location.clone(),
+    };
+    b.bsdf(images, cache)
+}
+
+struct Builder<'m> {
+    m: &'m GltfMaterial,
+    what: &'m str,
+    location: Location,
+}
+
+fn rgb(c: [f32; 3], intent: Intent) -> Value {
+    Value::Spectrum(SpectrumValue::Rgb {
+        rgb: c.map(|x| x as f64),
+        srgb: false,
+        intent,
+    })
+}
+
+fn fl(v: f32) -> Value {
+    Value::Float(v as f64)
+}
+
+fn s(v: &str) -> Value {
+    Value::String(v.into())
+}
+
+/// glTF roughness → the GGX α (its square), floored where roughconductor would clamp it.
+fn alpha_of(roughness: f32) -> f32 {
+    (roughness * roughness).clamp(1e-4, 1.0)
+}
+
+impl Builder<'_> {
+    fn node(&self, ty: &str, props: Vec<(&str, Value)>) -> Result<Arc<Object>> {
+        Object::build(ObjectKind::Bsdf, ty, self.location.clone(), props)
+    }
+
+    fn bsdf(&self, images: &mut GltfImages, cache: &mut BuildCache) -> Result<Arc<Object>> {
+        let m = self.m;
+        let base = self.base_colour(images, cache, m.base_color[..3].try_into().unwrap())?;
+        let smooth = m.roughness == 0.0;
+        let alpha = self.alpha(images, cache)?;
+        let k = m.metallic;
+        let metal_weight = match &m.metallic_roughness_texture {
+            _ if k <= 0.0 => None,
+            Some(t) => {
+                let f = images.bitmap(cache, t, &format!("metal({k})"), false, self.what, |p| {
+                    [(p[2] * k).clamp(0.0, 1.0); 3]
+                })?;
+                Some(Value::Object(f))
+            }
+            None => Some(fl(k.min(1.0))),
+        };
+        let plastic = || -> Result<Arc<Object>> {
+            let mut p = vec![
+                ("intIOR", fl(1.5)),
+                ("extIOR", fl(1.0)),
+                ("diffuseReflectance", base.clone()),
+            ];
+            if !smooth {
+                p.push(("distribution", s("ggx")));
+                p.push(("alpha", alpha.clone()));
+            }
+            self.node(if smooth { "plastic" } else { "roughplastic" }, p)
+        };
+        let whole = match metal_weight {
+            None => {
+                self.warn_film_on_dielectric(images, cache, true);
+                plastic()?
+            }
+            Some(Value::Float(w)) if w >= 1.0 => self.metal(images, cache, &base, &alpha)?,
+            Some(w) => {
+                self.warn_film_on_dielectric(images, cache, false);
+                let d = plastic()?;
+                let metal = self.metal(images, cache, &base, &alpha)?;
+                self.node(
+                    "blendbsdf",
+                    vec![
+                        ("weight", w),
+                        ("", Value::Object(d)),
+                        ("", Value::Object(metal)),
+                    ],
+                )?
+            }
+        };
+        if m.emissive.iter().any(|&c| c > 0.0) {
+            cache.warn(format!(
+                "{}: {}: {}: emission is not imported (give the shape an <emitter type=\"area\"/>)",
+                images.location,
+                images.parts.path.display(),
+                self.what
+            ));
+        }
+        if m.double_sided {
+            self.node("twosided", vec![("", Value::Object(whole))])
+        } else {
+            Ok(whole)
+        }
+    }
+
+    /// baseColorFactor × baseColorTexture, with `factor` in place of baseColorFactor.
+    fn base_colour(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        factor: [f32; 3],
+    ) -> Result<Value> {
+        let Some(t) = &self.m.base_color_texture else {
+            return Ok(rgb(factor, Intent::Reflectance));
+        };
+        let [r, g, b] = factor;
+        let f = images.bitmap(
+            cache,
+            t,
+            &format!("baseColor({r},{g},{b})"),
+            true,
+            self.what,
+            |p| [p[0] * r, p[1] * g, p[2] * b],
+        )?;
+        Ok(Value::Object(f))
+    }
+
+    fn alpha(&self, images: &mut GltfImages, cache: &mut BuildCache) -> Result<Value> {
+        let k = self.m.roughness;
+        match &self.m.metallic_roughness_texture {
+            Some(t) if k > 0.0 => {
+                let f = images.bitmap(cache, t, &format!("alpha({k})"), false, self.what, |p| {
+                    [alpha_of(p[1] * k); 3]
+                })?;
+                Ok(Value::Object(f))
+            }
+            _ => Ok(fl(alpha_of(k))),
+        }
+    }
+
+    /// The metal part: bare, filmed, or their blend by the iridescence factor.
+    fn metal(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        base: &Value,
+        alpha: &Value,
+    ) -> Result<Arc<Object>> {
+        let smooth = self.m.roughness == 0.0;
+        let conductor = |spec: Option<Value>, index: Vec<(&'static str, Value)>| {
+            let mut p = index;
+            p.extend(spec.map(|v| ("specularReflectance", v)));
+            if !smooth {
+                p.push(("distribution", s("ggx")));
+                p.push(("alpha", alpha.clone()));
+            }
+            self.node(
+                if smooth {
+                    "conductor"
+                } else {
+                    "roughconductor"
+                },
+                p,
+            )
+        };
+        let bare = conductor(Some(base.clone()), vec![("material", s("none"))])?;
+        let Some(ir) = self.m.iridescence.as_ref().filter(|ir| ir.factor > 0.0) else {
+            return Ok(bare);
+        };
+        let filmed = self.filmed(images, cache, ir, &conductor)?;
+        let weight = match &ir.texture {
+            Some(t) => {
+                let k = ir.factor;
+                let f = images.bitmap(
+                    cache,
+                    t,
+                    &format!("iridescence({k})"),
+                    false,
+                    self.what,
+                    |p| [(p[0] * k).clamp(0.0, 1.0); 3],
+                )?;
+                Value::Object(f)
+            }
+            None if ir.factor >= 1.0 => return Ok(filmed),
+            None => fl(ir.factor),
+        };
+        self.node(
+            "blendbsdf",
+            vec![
+                ("weight", weight),
+                ("", Value::Object(bare)),
+                ("", Value::Object(filmed)),
+            ],
+        )
+    }
+
+    /// `thinfilm` over a metal of real index with F0 = the base colour factor.
+    fn filmed(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        ir: &GltfIridescence,
+        conductor: &dyn Fn(Option<Value>, Vec<(&'static str, Value)>) -> Result<Arc<Object>>,
+    ) -> Result<Arc<Object>> {
+        let f0: [f32; 3] = self.m.base_color[..3].try_into().unwrap();
+        let n = f0.map(|f| {
+            let r = f.clamp(0.0, 0.9999).sqrt();
+            (1.0 + r) / (1.0 - r)
+        });
+        // the texture's colour as a factor (the factor is in the index)
+        let spec = match self.m.base_color_texture {
+            Some(_) => Some(self.base_colour(images, cache, [1.0; 3])?),
+            None => None,
+        };
+        let substrate = conductor(
+            spec,
+            vec![
+                ("eta", rgb(n, Intent::Unbounded)),
+                ("k", fl(0.0)),
+                ("extEta", fl(1.0)),
+            ],
+        )?;
+        let (lo, hi) = (ir.thickness_min_nm, ir.thickness_max_nm);
+        let thickness = match &ir.thickness_texture {
+            Some(t) => {
+                let f = images.bitmap(
+                    cache,
+                    t,
+                    &format!("thickness({lo},{hi})"),
+                    false,
+                    self.what,
+                    |p| [lo + p[1] * (hi - lo); 3],
+                )?;
+                Value::Object(f)
+            }
+            None => fl(hi),
+        };
+        self.node(
+            "thinfilm",
+            vec![
+                ("thickness", thickness),
+                ("filmIOR", fl(ir.ior)),
+                ("extIOR", fl(1.0)),
+                ("", Value::Object(substrate)),
+            ],
+        )
+    }
+
+    /// The film over a plastic has no plugin: warn when the dielectric part would carry one.
+    fn warn_film_on_dielectric(&self, images: &GltfImages, cache: &mut BuildCache, all: bool) {
+        if self
+            .m
+            .iridescence
+            .as_ref()
+            .is_some_and(|ir| ir.factor > 0.0)
+        {
+            cache.warn(format!(
+                "{}: {}: {}: KHR_materials_iridescence is imported on the metal only; the {} stays without the film",
+                images.location,
+                images.parts.path.display(),
+                self.what,
+                if all { "material (metallic = 0)" } else { "dielectric part (metallic < 1)" }
+            ));
+        }
+    }
+}
