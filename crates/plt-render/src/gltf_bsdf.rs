@@ -22,8 +22,8 @@
 //! incidence reflectance is F0 (the glTF viewer's own choice), with the base colour texture as a
 //! factor. The film on the dielectric part (over the plastic's coat) has no plugin yet: that part
 //! stays bare, with a warning. Single-sided materials are one-sided BSDFs (glTF would cull the back
-//! faces); alpha, emission, normal, occlusion textures and other extensions are not imported (a
-//! warning says so for emission).
+//! faces); alpha, normal and occlusion textures and other extensions are not imported. Emission is
+//! the shape's emitter ([`crate::gltf_shapes`]).
 
 use crate::gltf_images::GltfImages;
 use plt_geometry::shapes::gltf_material::{GltfIridescence, GltfMaterial};
@@ -125,14 +125,6 @@ impl Builder<'_> {
                 )?
             }
         };
-        if m.emissive.iter().any(|&c| c > 0.0) {
-            cache.warn(format!(
-                "{}: {}: {}: emission is not imported (give the shape an <emitter type=\"area\"/>)",
-                images.location,
-                images.parts.path.display(),
-                self.what
-            ));
-        }
         if m.double_sided {
             self.node("twosided", vec![("", Value::Object(whole))])
         } else {

@@ -386,20 +386,7 @@ fn bdpt_plt_renders_a_gltf_film_with_the_coherent_wave_model() {
         &[Some(0)],
         r#","extensionsUsed":["KHR_materials_iridescence"],"textures":[{"source":0}],"images":[{"uri":"mr.png"}]"#,
     );
-    std::fs::write(d.path().join("m.gltf"), json).unwrap();
-    let xml = r#"<scene version="0.6.0">
-        <integrator type="bdpt_plt"><integer name="maxDepth" value="3"/></integrator>
-        <sensor type="perspective">
-            <float name="fov" value="40"/>
-            <transform name="toWorld"><lookat origin="0.5, 0.5, 2" target="0.5, 0.5, 0" up="0, 1, 0"/></transform>
-            <sampler type="independent"><integer name="sampleCount" value="2"/></sampler>
-            <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
-        </sensor>
-        <shape type="gltf"><string name="filename" value="m.gltf"/></shape>
-        <emitter type="constant"><spectrum name="radiance" value="1"/></emitter>
-        </scene>"#;
-    let tree = plt_xml::load_str(xml, &d.path().join("scene.xml"), &Default::default()).unwrap();
-    let scene = crate::Scene::build(&tree).unwrap();
+    let scene = scene(d.path(), &json, "bdpt_plt", "");
     let choice = scene.wave_model.as_ref().unwrap();
     assert_eq!(
         choice.model,
@@ -416,4 +403,50 @@ fn bdpt_plt_renders_a_gltf_film_with_the_coherent_wave_model() {
     // the film reflects the sky: the centre pixels see the quad, lit
     let c = &r.image.data[(4 * 8 + 4) * r.image.channels..];
     assert!(c[0] > 0.0 && c[1] > 0.0 && c[2] > 0.0, "{:?}", &c[..3]);
+}
+
+/// A scene of the glTF file `json` (with `inner` in its shape) under `integrator`, seen from the
+/// front, under a constant sky.
+fn scene(dir: &Path, json: &str, integrator: &str, inner: &str) -> crate::Scene {
+    std::fs::write(dir.join("m.gltf"), json).unwrap();
+    let xml = format!(
+        r#"<scene version="0.6.0">
+        <integrator type="{integrator}"><integer name="maxDepth" value="3"/></integrator>
+        <sensor type="perspective">
+            <float name="fov" value="40"/>
+            <transform name="toWorld"><lookat origin="0.5, 0.5, 2" target="0.5, 0.5, 0" up="0, 1, 0"/></transform>
+            <sampler type="independent"><integer name="sampleCount" value="2"/></sampler>
+            <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
+        </sensor>
+        <shape type="gltf"><string name="filename" value="m.gltf"/>{inner}</shape>
+        <emitter type="constant"><spectrum name="radiance" value="1"/></emitter>
+        </scene>"#
+    );
+    let tree = plt_xml::load_str(&xml, &dir.join("scene.xml"), &Default::default()).unwrap();
+    crate::Scene::build(&tree).unwrap()
+}
+
+#[test]
+fn emissive_materials_are_area_emitters_of_their_radiance() {
+    let d = tempfile::tempdir().unwrap();
+    let emissive = gltf(
+        &format!(
+            r#"{GOLD},{{"emissiveFactor":[1,0.5,0.25],"extensions":{{"KHR_materials_emissive_strength":{{"emissiveStrength":2}}}}}}"#
+        ),
+        &[Some(0), Some(1)],
+        r#","extensionsUsed":["KHR_materials_emissive_strength"]"#,
+    );
+    let s = scene(d.path(), &emissive, "path", "");
+    // only the emissive material's shape (the second) emits
+    assert!(s.emitters.area_light(0).is_none());
+    let got = s.emitters.get(s.emitters.area_light(1).unwrap()).power();
+    // the same radiance given in the XML, on a file without emission (both parts emit then)
+    let plain = gltf(GOLD, &[Some(0)], "");
+    let xml = r#"<emitter type="area"><rgb name="radiance" value="2, 1, 0.5"/></emitter>"#;
+    let s = scene(d.path(), &plain, "path", xml);
+    let want = s.emitters.get(s.emitters.area_light(0).unwrap()).power();
+    assert!(
+        want > 0.0 && (got - want).abs() <= 1e-6 * want,
+        "{got} {want}"
+    );
 }

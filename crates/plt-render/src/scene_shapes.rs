@@ -42,7 +42,7 @@ impl SceneShapes {
                 }
                 "instance" => s.instance(obj, cache)?,
                 _ => {
-                    s.push(obj, cache)?;
+                    s.push(obj, false, cache)?;
                 }
             }
         }
@@ -51,11 +51,11 @@ impl SceneShapes {
 
     /// Adds the shapes of `obj` (one; a glTF file without a `<bsdf>`: one per material) and
     /// returns the index of the first; the others follow it.
-    fn push(&mut self, obj: &Arc<Object>, cache: &mut BuildCache) -> Result<u32> {
+    fn push(&mut self, obj: &Arc<Object>, in_group: bool, cache: &mut BuildCache) -> Result<u32> {
         let first = self.shapes.len() as u32;
         if obj.plugin_type == "gltf" && obj.props.objects(ObjectKind::Bsdf).is_empty() {
-            for (shape, o, bsdf) in crate::gltf_shapes::load(obj, cache)? {
-                self.add(obj, shape, o, bsdf);
+            for s in crate::gltf_shapes::load(obj, in_group, cache)? {
+                self.add(&s.shape_object, s.geometry, s.bsdf_object, s.bsdf);
             }
         } else {
             let shape = plt_geometry::load_shape(obj)?;
@@ -107,7 +107,7 @@ impl SceneShapes {
                      place the emitting shape outside the group",
                 ));
             }
-            let first = self.push(child, cache)?;
+            let first = self.push(child, true, cache)?;
             members.extend(first..self.shapes.len() as u32);
         }
         self.groups.push(members);

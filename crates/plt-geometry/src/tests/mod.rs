@@ -3,6 +3,7 @@
 
 mod bvh;
 mod conventions;
+mod gltf;
 mod instances;
 mod loaders;
 mod sampling;
