@@ -14,6 +14,10 @@
 //! | `iridescenceFactor` (× its texture's R) < 1 | `blendbsdf` (`weight` = factor) of the bare and the filmed metal |
 //! | `doubleSided` | `twosided` around the whole; else one-sided (black from behind) |
 //!
+//! glTF colours are at most 1; the generated plugins set `ensureEnergyConservation` false, as the
+//! RGB upsampling of a saturated colour overshoots 1 by ~1e-4, which Mitsuba's rule would answer
+//! with a warning and a 1 % darkening.
+//!
 //! Approximations: glTF's metal is a Schlick Fresnel towards white from F0 = base colour; here it is
 //! the base colour times a perfect mirror (exact at normal incidence, no grazing brightening). Its
 //! dielectric is a GGX specular layer with F0 = 0.04 over Lambert; `roughplastic` is that layer
@@ -95,6 +99,7 @@ impl Builder<'_> {
         };
         let plastic = || -> Result<Arc<Object>> {
             let mut p = vec![
+                ("ensureEnergyConservation", Value::Boolean(false)),
                 ("intIOR", fl(1.5)),
                 ("extIOR", fl(1.0)),
                 ("diffuseReflectance", base.clone()),
@@ -167,6 +172,30 @@ impl Builder<'_> {
         }
     }
 
+    /// A `conductor` (`roughconductor` of α `alpha` unless the material is smooth) of `index`.
+    fn conductor(
+        &self,
+        alpha: &Value,
+        spec: Option<Value>,
+        mut p: Vec<(&'static str, Value)>,
+    ) -> Result<Arc<Object>> {
+        let smooth = self.m.roughness == 0.0;
+        p.extend(spec.map(|v| ("specularReflectance", v)));
+        p.push(("ensureEnergyConservation", Value::Boolean(false)));
+        if !smooth {
+            p.push(("distribution", s("ggx")));
+            p.push(("alpha", alpha.clone()));
+        }
+        self.node(
+            if smooth {
+                "conductor"
+            } else {
+                "roughconductor"
+            },
+            p,
+        )
+    }
+
     /// The metal part: bare, filmed, or their blend by the iridescence factor.
     fn metal(
         &self,
@@ -175,28 +204,11 @@ impl Builder<'_> {
         base: &Value,
         alpha: &Value,
     ) -> Result<Arc<Object>> {
-        let smooth = self.m.roughness == 0.0;
-        let conductor = |spec: Option<Value>, index: Vec<(&'static str, Value)>| {
-            let mut p = index;
-            p.extend(spec.map(|v| ("specularReflectance", v)));
-            if !smooth {
-                p.push(("distribution", s("ggx")));
-                p.push(("alpha", alpha.clone()));
-            }
-            self.node(
-                if smooth {
-                    "conductor"
-                } else {
-                    "roughconductor"
-                },
-                p,
-            )
-        };
-        let bare = conductor(Some(base.clone()), vec![("material", s("none"))])?;
+        let bare = self.conductor(alpha, Some(base.clone()), vec![("material", s("none"))])?;
         let Some(ir) = self.m.iridescence.as_ref().filter(|ir| ir.factor > 0.0) else {
             return Ok(bare);
         };
-        let filmed = self.filmed(images, cache, ir, &conductor)?;
+        let filmed = self.filmed(images, cache, ir, alpha)?;
         let weight = match &ir.texture {
             Some(t) => {
                 let k = ir.factor;
@@ -229,7 +241,7 @@ impl Builder<'_> {
         images: &mut GltfImages,
         cache: &mut BuildCache,
         ir: &GltfIridescence,
-        conductor: &dyn Fn(Option<Value>, Vec<(&'static str, Value)>) -> Result<Arc<Object>>,
+        alpha: &Value,
     ) -> Result<Arc<Object>> {
         let f0: [f32; 3] = self.m.base_color[..3].try_into().unwrap();
         let n = f0.map(|f| {
@@ -241,7 +253,8 @@ impl Builder<'_> {
             Some(_) => Some(self.base_colour(images, cache, [1.0; 3])?),
             None => None,
         };
-        let substrate = conductor(
+        let substrate = self.conductor(
+            alpha,
             spec,
             vec![
                 ("eta", rgb(n, Intent::Unbounded)),

@@ -144,6 +144,18 @@ fn metallic_one_reflects_the_base_colour_at_normal_incidence() {
     // the base colour's own spectrum; f32 rounding of the Fresnel term of a perfect mirror
     let r = normal_reflectance(&s.bsdfs[0], Vec2::ZERO);
     assert!(close(r, albedo([0.9, 0.6, 0.2]), 1e-5), "{r:?}");
+    // a saturated colour is kept as it is (its upsampled spectrum overshoots 1 by ~1e-4, which
+    // Mitsuba's energy-conservation rule would scale by 0.99 with a warning)
+    let d = tempfile::tempdir().unwrap();
+    let json = gltf(
+        r#"{"pbrMetallicRoughness":{"baseColorFactor":[1,0.78,0.34,1],"roughnessFactor":0}}"#,
+        &[Some(0)],
+        "",
+    );
+    let (s, warnings) = load(d.path(), &json, "").unwrap();
+    let r = normal_reflectance(&s.bsdfs[0], Vec2::ZERO);
+    assert!(close(r, albedo([1.0, 0.78, 0.34]), 1e-5), "{r:?}");
+    assert!(warnings.is_empty(), "{warnings:?}");
 }
 
 #[test]
@@ -352,7 +364,7 @@ fn iridescence_factor_below_one_blends_bare_and_filmed_and_the_dielectric_warns(
         let s = s.bsdfs[1]
             .sample(Vec3::Z, (k as f32 + 0.5) / n as f32, Vec2::splat(0.5), &ctx)
             .unwrap();
-        mean = mean + s.f * (s.wo.z / s.pdf / n as f32);
+        mean += s.f * (s.wo.z / s.pdf / n as f32);
     }
     for i in 0..4 {
         let want = 0.5 * albedo([0.9; 3])[i] + 0.5 * filmed[i];
