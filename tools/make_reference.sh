@@ -15,7 +15,7 @@
 #
 # Regenerate every reference (run from the project root; builds plt as needed):
 #
-#   for s in cornell-box/cornell-box material-preview/material-preview sunsky/sunsky caustic/caustic; do
+#   for s in cornell-box/cornell-box material-preview/material-preview sunsky/sunsky caustic/caustic gltf/iridescent; do
 #       tools/make_reference.sh mitsuba_scenes/$s.xml; done
 set -euo pipefail
 [ $# -ge 1 ] || { sed -n '2,20p' "$0"; exit 2; }

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- plt's glTF demo: three tiles of tiles.gltf with the file's own materials (no <bsdf> in the
      shape): rough gold, a rough steel under a 420 nm KHR_materials_iridescence film (imported as
-     thinfilm), and a double-sided red plastic; tilted towards an area light above a grey floor,
+     thinfilm), and a double-sided red plastic; leaning towards the camera and an area light above a grey floor,
      under a constant sky. -D res=N -D spp=N -D integrator=bdpt_plt for the coherence-aware film. CC0. -->
 <scene version="0.6.0">
 	<default name="res" value="128"/>
@@ -11,9 +11,9 @@
 		<integer name="maxDepth" value="6"/>
 	</integrator>
 	<sensor type="perspective">
-		<float name="fov" value="40"/>
+		<float name="fov" value="50"/>
 		<transform name="toWorld">
-			<lookAt origin="0, -3.2, 2.2" target="0, 0, 0.2" up="0, 0, 1"/>
+			<lookAt origin="0, -2.6, 1.6" target="0, 0, 0.6" up="0, 0, 1"/>
 		</transform>
 		<sampler type="independent">
 			<integer name="sampleCount" value="$spp"/>
@@ -31,7 +31,7 @@
 		<transform name="toWorld">
 			<scale x="0.8" y="0.8"/>
 			<rotate x="1" angle="180"/>
-			<translate x="0" y="1.5" z="3"/>
+			<translate x="0" y="-1.2" z="3"/>
 		</transform>
 		<emitter type="area">
 			<spectrum name="radiance" value="8"/>
@@ -48,7 +48,7 @@
 	<shape type="gltf">
 		<string name="filename" value="tiles.gltf"/>
 		<transform name="toWorld">
-			<rotate x="1" angle="30"/>
+			<rotate x="1" angle="65"/>
 			<translate z="0.6"/>
 		</transform>
 	</shape>

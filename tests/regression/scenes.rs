@@ -48,6 +48,7 @@ scenes! {
     // bdpt's caustic fireflies: seeds 1–8 gave relMSE 0.009–0.018 but one 0.208, so the bound is
     // loose here; the mean (caustic energy) is still held to 2 × 4 %.
     caustic: "caustic/caustic.xml", 64, 0.207930, 0.040662;
+    gltf_iridescent: "gltf/iridescent.xml", 64, 0.000843, 0.001745;
 }
 
 fn check(c: &Case) {
