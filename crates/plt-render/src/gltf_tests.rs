@@ -1,6 +1,6 @@
 //! glTF materials through the scene's shapes: one shape per material with the mapped BSDF, the
-//! XML's `<bsdf>` overriding them, textures (files and data URIs) read at the right texel,
-//! `KHR_materials_iridescence` as the `thinfilm` plugin, and located errors for bad textures.
+//! XML's `<bsdf>` overriding them, textures (files and data URIs) read at the right texel, emission,
+//! and located errors for bad textures (`KHR_materials_iridescence`: [`super::gltf_film_tests`]).
 
 use crate::scene_shapes::SceneShapes;
 use glam::{Vec2, Vec3};
@@ -30,7 +30,7 @@ fn b64(data: &[u8]) -> String {
 
 /// A glTF file: a unit quad (uv = xy) as one primitive per entry of `prims` (its material index),
 /// the `materials` array, and `extra` top-level members (each starting with a comma).
-fn gltf(materials: &str, prims: &[Option<usize>], extra: &str) -> String {
+pub(crate) fn gltf(materials: &str, prims: &[Option<usize>], extra: &str) -> String {
     let mut bin = Vec::new();
     for f in [
         0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0,
@@ -65,7 +65,11 @@ fn gltf(materials: &str, prims: &[Option<usize>], extra: &str) -> String {
 }
 
 /// Loads `<shape type="gltf">` (with `inner` XML) naming `json` written to `m.gltf` in `dir`.
-fn load(dir: &Path, json: &str, inner: &str) -> Result<(SceneShapes, Vec<String>), String> {
+pub(crate) fn load(
+    dir: &Path,
+    json: &str,
+    inner: &str,
+) -> Result<(SceneShapes, Vec<String>), String> {
     std::fs::write(dir.join("m.gltf"), json).unwrap();
     let xml = format!(
         "<scene version=\"0.6.0\">\n<shape type=\"gltf\">\n<string name=\"filename\" value=\"m.gltf\"/>{inner}</shape></scene>"
@@ -77,14 +81,14 @@ fn load(dir: &Path, json: &str, inner: &str) -> Result<(SceneShapes, Vec<String>
     Ok((s, cache.take_warnings()))
 }
 
-fn shapes(json: &str) -> SceneShapes {
+pub(crate) fn shapes(json: &str) -> SceneShapes {
     load(tempfile::tempdir().unwrap().path(), json, "")
         .unwrap()
         .0
 }
 
 /// A `<bsdf>` written in XML, built.
-fn xml_bsdf(xml: &str) -> Bsdf {
+pub(crate) fn xml_bsdf(xml: &str) -> Bsdf {
     let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
     let t = plt_xml::load_str(&doc, Path::new("x.xml"), &Default::default()).unwrap();
     build_bsdf(
@@ -94,12 +98,12 @@ fn xml_bsdf(xml: &str) -> Bsdf {
     .unwrap()
 }
 
-fn wl() -> SampledWavelengths<4> {
+pub(crate) fn wl() -> SampledWavelengths<4> {
     SampledWavelengths::from_parts([430.0, 510.0, 590.0, 670.0], [1.0; 4])
 }
 
 /// Reflectance at normal incidence of a BSDF with a specular reflection at `uv`.
-fn normal_reflectance(b: &Bsdf, uv: Vec2) -> SampledSpectrum<4> {
+pub(crate) fn normal_reflectance(b: &Bsdf, uv: Vec2) -> SampledSpectrum<4> {
     let w = wl();
     let ctx = BsdfContext::new(uv, &w);
     let s = b
@@ -110,17 +114,17 @@ fn normal_reflectance(b: &Bsdf, uv: Vec2) -> SampledSpectrum<4> {
 }
 
 /// The albedo spectrum of linear RGB `c` at [`wl`].
-fn albedo(c: [f32; 3]) -> [f32; 4] {
+pub(crate) fn albedo(c: [f32; 3]) -> [f32; 4] {
     let s = rgb_upsampler().albedo(c);
     let w = wl();
     std::array::from_fn(|i| s.eval(w.lambda(i)))
 }
 
-fn close(a: SampledSpectrum<4>, b: [f32; 4], tol: f32) -> bool {
+pub(crate) fn close(a: SampledSpectrum<4>, b: [f32; 4], tol: f32) -> bool {
     (0..4).all(|i| (a[i] - b[i]).abs() <= tol)
 }
 
-const GOLD: &str = r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.6,0.2,1],"metallicFactor":1,"roughnessFactor":0}}"#;
+pub(crate) const GOLD: &str = r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.6,0.2,1],"metallicFactor":1,"roughnessFactor":0}}"#;
 const BLUE_PLASTIC: &str = r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.2,0.5,0.8,1],"metallicFactor":0,"roughnessFactor":0.5}}"#;
 
 #[test]
@@ -207,7 +211,7 @@ fn an_xml_bsdf_overrides_the_files_materials() {
 }
 
 /// A 2×2 image: black but the top-right texel `tr` (linear RGB; 0 and 1 are exact in 8-bit sRGB).
-fn png(dir: &Path, name: &str, tr: [f32; 3]) -> Vec<u8> {
+pub(crate) fn png(dir: &Path, name: &str, tr: [f32; 3]) -> Vec<u8> {
     let mut img = Image::new(2, 2, 3);
     img.pixel_mut(1, 0).copy_from_slice(&tr);
     let p = dir.join(name);
@@ -242,136 +246,6 @@ fn the_base_colour_texture_is_read_at_its_texel_from_a_file_or_a_data_uri() {
     }
 }
 
-fn thinfilm_xml(thickness: f32, n: [f32; 3]) -> Bsdf {
-    xml_bsdf(&format!(
-        r#"<bsdf type="thinfilm"><float name="thickness" value="{thickness}"/><float name="filmIOR" value="1.3"/>
-        <float name="extIOR" value="1"/><bsdf type="conductor"><rgb name="eta" value="{}, {}, {}" intent="unbounded"/>
-        <float name="k" value="0"/><float name="extEta" value="1"/></bsdf></bsdf>"#,
-        n[0], n[1], n[2]
-    ))
-}
-
-/// The real index with normal-incidence reflectance F0.
-fn index_of(f0: f32) -> f32 {
-    (1.0 + f0.sqrt()) / (1.0 - f0.sqrt())
-}
-
-fn iridescent(base: [f32; 3], ext: &str, extra: &str) -> String {
-    gltf(
-        &format!(
-            r#"{{"pbrMetallicRoughness":{{"baseColorFactor":[{},{},{},1],"metallicFactor":1,"roughnessFactor":0}},
-            "extensions":{{"KHR_materials_iridescence":{{"iridescenceFactor":1,"iridescenceIor":1.3{ext}}}}}}}"#,
-            base[0], base[1], base[2]
-        ),
-        &[Some(0)],
-        &format!(r#","extensionsUsed":["KHR_materials_iridescence"]{extra}"#),
-    )
-}
-
-#[test]
-fn iridescence_is_the_thinfilm_plugin_over_the_metal() {
-    let base = [0.9, 0.7, 0.4];
-    let s = shapes(&iridescent(
-        base,
-        r#","iridescenceThicknessMaximum":380"#,
-        "",
-    ));
-    assert_eq!(s.bsdfs[0].type_name(), "thinfilm");
-    let got = normal_reflectance(&s.bsdfs[0], Vec2::ZERO);
-    let want = normal_reflectance(&thinfilm_xml(380.0, base.map(index_of)), Vec2::ZERO);
-    assert!(
-        (0..4).all(|i| (got[i] - want[i]).abs() <= 1e-6),
-        "{got:?} {want:?}"
-    );
-    // a film this thick makes colours: the reflectance is not the bare metal's
-    let bare = normal_reflectance(&thinfilm_xml(0.0, base.map(index_of)), Vec2::ZERO);
-    assert!(
-        (0..4).any(|i| (got[i] - bare[i]).abs() > 0.02),
-        "{got:?} {bare:?}"
-    );
-    // without a film the substrate reflects F0 at normal incidence (grey: the index is a
-    // constant, so exactly ((n − 1)/(n + 1))² = 0.81 up to f32 rounding)
-    let s = shapes(&iridescent(
-        [0.81; 3],
-        r#","iridescenceThicknessMaximum":0"#,
-        "",
-    ));
-    let r = normal_reflectance(&s.bsdfs[0], Vec2::ZERO);
-    assert!(close(r, [0.81; 4], 1e-5), "{r:?}");
-}
-
-#[test]
-fn the_thickness_texture_maps_green_from_minimum_to_maximum() {
-    let d = tempfile::tempdir().unwrap();
-    png(d.path(), "thick.png", [0.0, 1.0, 0.0]);
-    let json = iridescent(
-        [0.9; 3],
-        r#","iridescenceThicknessMinimum":200,"iridescenceThicknessMaximum":600,"iridescenceThicknessTexture":{"index":0}"#,
-        r#","textures":[{"source":0,"sampler":0}],"samplers":[{"wrapS":33071,"wrapT":33071}],"images":[{"uri":"thick.png"}]"#,
-    );
-    let s = load(d.path(), &json, "").unwrap().0;
-    let n = [index_of(0.9); 3];
-    // texel centres: G = 1 → the maximum, G = 0 → the minimum; halfway between them the
-    // thickness (not the reflectance) is interpolated
-    for (uv, t) in [
-        ((0.75, 0.25), 600.0),
-        ((0.25, 0.25), 200.0),
-        ((0.5, 0.25), 400.0),
-    ] {
-        let got = normal_reflectance(&s.bsdfs[0], Vec2::new(uv.0, uv.1));
-        let want = normal_reflectance(&thinfilm_xml(t, n), Vec2::ZERO);
-        assert!(
-            (0..4).all(|i| (got[i] - want[i]).abs() <= 1e-5),
-            "{uv:?}: {got:?} {want:?}"
-        );
-    }
-}
-
-#[test]
-fn iridescence_factor_below_one_blends_bare_and_filmed_and_the_dielectric_warns() {
-    let d = tempfile::tempdir().unwrap();
-    let json = gltf(
-        r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.9,0.9,1],"metallicFactor":0,"roughnessFactor":0.3},
-           "extensions":{"KHR_materials_iridescence":{"iridescenceFactor":0.5}}},
-           {"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.9,0.9,1],"metallicFactor":1,"roughnessFactor":0},
-           "extensions":{"KHR_materials_iridescence":{"iridescenceFactor":0.5}}}"#,
-        &[Some(0), Some(1)],
-        r#","extensionsUsed":["KHR_materials_iridescence","KHR_materials_sheen"]"#,
-    );
-    let (s, warnings) = load(d.path(), &json, "").unwrap();
-    assert_eq!(s.bsdfs[0].type_name(), "roughplastic");
-    assert_eq!(s.bsdfs[1].type_name(), "blendbsdf");
-    assert!(
-        warnings
-            .iter()
-            .any(|w| w.contains("material 0") && w.contains("iridescence")),
-        "{warnings:?}"
-    );
-    assert!(
-        warnings
-            .iter()
-            .any(|w| w.contains("KHR_materials_sheen") && w.contains("m.gltf")),
-        "{warnings:?}"
-    );
-    // the blend weighs both halves: its reflectance at normal incidence lies between the bare
-    // mirror's (0.9) and the 400 nm film's, at their mean (a Dirac blend: expected value)
-    let w = wl();
-    let ctx = BsdfContext::new(Vec2::ZERO, &w);
-    let filmed = normal_reflectance(&thinfilm_xml(400.0, [index_of(0.9); 3]), Vec2::ZERO);
-    let mut mean = SampledSpectrum::<4>::zero();
-    let n = 64;
-    for k in 0..n {
-        let s = s.bsdfs[1]
-            .sample(Vec3::Z, (k as f32 + 0.5) / n as f32, Vec2::splat(0.5), &ctx)
-            .unwrap();
-        mean += s.f * (s.wo.z / s.pdf / n as f32);
-    }
-    for i in 0..4 {
-        let want = 0.5 * albedo([0.9; 3])[i] + 0.5 * filmed[i];
-        assert!((mean[i] - want).abs() < 1e-4, "{mean:?} {want}");
-    }
-}
-
 #[test]
 fn bad_textures_are_errors_naming_the_xml_line_and_the_files() {
     let d = tempfile::tempdir().unwrap();
@@ -387,39 +261,9 @@ fn bad_textures_are_errors_naming_the_xml_line_and_the_files() {
     }
 }
 
-#[test]
-fn bdpt_plt_renders_a_gltf_film_with_the_coherent_wave_model() {
-    let d = tempfile::tempdir().unwrap();
-    png(d.path(), "mr.png", [0.0, 1.0, 1.0]);
-    let json = gltf(
-        r#"{"doubleSided":true,"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.7,0.4,1],"metallicFactor":1,"roughnessFactor":0.4,
-            "metallicRoughnessTexture":{"index":0}},
-            "extensions":{"KHR_materials_iridescence":{"iridescenceFactor":1,"iridescenceThicknessTexture":{"index":0}}}}"#,
-        &[Some(0)],
-        r#","extensionsUsed":["KHR_materials_iridescence"],"textures":[{"source":0}],"images":[{"uri":"mr.png"}]"#,
-    );
-    let scene = scene(d.path(), &json, "bdpt_plt", "");
-    let choice = scene.wave_model.as_ref().unwrap();
-    assert_eq!(
-        choice.model,
-        plt_materials::wave::model::Model::Coherent,
-        "{choice}"
-    );
-    let opts = crate::render::RenderOptions {
-        threads: 1,
-        wavelengths: 4,
-        ..Default::default()
-    };
-    let r = crate::render::render(&scene, &opts, &|_| {}).unwrap();
-    assert_eq!(r.stats.nonfinite_samples, 0);
-    // the film reflects the sky: the centre pixels see the quad, lit
-    let c = &r.image.data[(4 * 8 + 4) * r.image.channels..];
-    assert!(c[0] > 0.0 && c[1] > 0.0 && c[2] > 0.0, "{:?}", &c[..3]);
-}
-
 /// A scene of the glTF file `json` (with `inner` in its shape) under `integrator`, seen from the
 /// front, under a constant sky.
-fn scene(dir: &Path, json: &str, integrator: &str, inner: &str) -> crate::Scene {
+pub(crate) fn scene(dir: &Path, json: &str, integrator: &str, inner: &str) -> crate::Scene {
     std::fs::write(dir.join("m.gltf"), json).unwrap();
     let xml = format!(
         r#"<scene version="0.6.0">
@@ -460,5 +304,35 @@ fn emissive_materials_are_area_emitters_of_their_radiance() {
     assert!(
         want > 0.0 && (got - want).abs() <= 1e-6 * want,
         "{got} {want}"
+    );
+}
+
+#[test]
+fn a_gltf_shape_in_a_shapegroup_gives_the_group_all_its_parts_without_their_emission() {
+    let d = tempfile::tempdir().unwrap();
+    let json = gltf(
+        &format!(r#"{GOLD},{{"emissiveFactor":[1,1,1]}}"#),
+        &[Some(0), Some(1)],
+        "",
+    );
+    std::fs::write(d.path().join("m.gltf"), json).unwrap();
+    let xml = r#"<scene version="0.6.0">
+        <shape type="shapegroup" id="g"><shape type="gltf"><string name="filename" value="m.gltf"/></shape></shape>
+        <shape type="instance"><ref id="g"/></shape></scene>"#;
+    let tree = plt_xml::load_str(xml, &d.path().join("scene.xml"), &Default::default()).unwrap();
+    let mut cache = BuildCache::new();
+    let s = SceneShapes::load(&tree.root.props.objects(ObjectKind::Shape), &mut cache).unwrap();
+    assert_eq!(s.groups, [vec![0, 1]]);
+    assert_eq!(s.instances.len(), 1);
+    // shapes inside a group may not emit (Mitsuba 0.6): the emission is dropped, with a warning
+    assert!(s
+        .objects
+        .iter()
+        .all(|o| o.props.objects(ObjectKind::Emitter).is_empty()));
+    let w = cache.take_warnings();
+    assert!(
+        w.iter()
+            .any(|w| w.contains("material 1") && w.contains("shapegroup")),
+        "{w:?}"
     );
 }

@@ -34,6 +34,8 @@ pub mod emitters;
 mod film_tests;
 pub mod films;
 pub mod gltf_bsdf;
+#[cfg(test)]
+mod gltf_film_tests;
 pub mod gltf_images;
 pub mod gltf_shapes;
 #[cfg(test)]

@@ -71,6 +71,25 @@ fn materials(
     }
 }
 
+/// The materials built from glTF files' own materials (they are not in the XML tree), each once.
+fn gltf_materials(
+    root: &plt_xml::Object,
+    seen: &mut Vec<usize>,
+    out: &mut Vec<std::sync::Arc<plt_xml::Object>>,
+) -> anyhow::Result<()> {
+    let top = root.props.objects(plt_xml::ObjectKind::Shape);
+    let mut cache = plt_materials::BuildCache::new();
+    let loaded = plt_render::scene_shapes::SceneShapes::load(&top, &mut cache)?;
+    for (shape, bsdf) in loaded.objects.iter().zip(&loaded.bsdf_objects) {
+        let key = std::sync::Arc::as_ptr(bsdf) as usize;
+        if shape.plugin_type == "gltf" && !seen.contains(&key) {
+            seen.push(key);
+            out.push(bsdf.clone());
+        }
+    }
+    Ok(())
+}
+
 /// The facts besides the materials that decide `model = auto` (as the render takes them).
 fn scene_facts(root: &plt_xml::Object) -> plt_materials::wave::model::SceneFacts {
     let max_depth = root
@@ -97,7 +116,9 @@ fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
     };
     let tree = plt_xml::load_file(&args.scene, &options)?;
     let mut found = Vec::new();
-    materials(&tree.root, &mut Vec::new(), &mut found);
+    let mut seen = Vec::new();
+    materials(&tree.root, &mut seen, &mut found);
+    gltf_materials(&tree.root, &mut seen, &mut found)?;
     let refs: Vec<&plt_xml::Object> = found.iter().map(|o| o.as_ref()).collect();
     let settings = plt_materials::wave::WaveSettings::default();
     for line in plt_materials::wave::describe(&refs, &settings)? {
