@@ -2,7 +2,7 @@
 //! `pbrMetallicRoughness` model, `doubleSided`, the emission, `KHR_materials_iridescence`, and where
 //! each texture's image is (a file beside the glTF file, a data URI, a `.glb` buffer view).
 //!
-//! Values are the glTF spec's, with its defaults: base colour (linear RGB; alpha is read but not
+//! Values are the glTF spec's, with its defaults, factors clamped to their range [0, 1]: base colour (linear RGB; alpha is read but not
 //! used), metallic and roughness factors, the metallic-roughness texture (B = metal, G = roughness),
 //! iridescence factor (default 0) with its texture (R), film index (1.3), thickness range in nm
 //! (100–400) with its texture (G interpolates minimum → maximum; without one the thickness is the
@@ -113,23 +113,38 @@ fn material(doc: &gltf::Document, m: &gltf::Material) -> Result<GltfMaterial, St
         None => None,
     };
     Ok(GltfMaterial {
-        base_color: pbr.base_color_factor(),
+        base_color: pbr.base_color_factor().map(unit),
         base_color_texture: pbr
             .base_color_texture()
             .map(|t| texture(&t.texture(), t.tex_coord())),
-        metallic: pbr.metallic_factor(),
-        roughness: pbr.roughness_factor(),
+        metallic: unit(pbr.metallic_factor()),
+        roughness: unit(pbr.roughness_factor()),
         metallic_roughness_texture: pbr
             .metallic_roughness_texture()
             .map(|t| texture(&t.texture(), t.tex_coord())),
         double_sided: m.double_sided(),
-        emissive: m.emissive_factor().map(|c| c * strength),
+        emissive: m.emissive_factor().map(|c| c * strength).map(|c| {
+            if c.is_finite() {
+                c.max(0.0)
+            } else {
+                0.0
+            }
+        }),
         emissive_texture: m
             .emissive_texture()
             .map(|t| texture(&t.texture(), t.tex_coord())),
         iridescence,
         name,
     })
+}
+
+/// A factor in the spec's range [0, 1] (NaN: 0): a file outside it cannot make a BSDF gain energy.
+fn unit(x: f32) -> f32 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(0.0, 1.0)
+    }
 }
 
 fn texture(t: &gltf::Texture, tex_coord: u32) -> GltfTexture {

@@ -70,7 +70,8 @@ fn material_values_and_the_specs_defaults() {
             "extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}},
             "pbrMetallicRoughness":{"baseColorFactor":[0.9,0.6,0.2,0.5],"metallicFactor":0.25,"roughnessFactor":0.75,
             "baseColorTexture":{"index":0},"metallicRoughnessTexture":{"index":1,"texCoord":1}}},
-           {"extensions":{"KHR_materials_iridescence":{"iridescenceFactor":1}}}"#,
+           {"extensions":{"KHR_materials_iridescence":{"iridescenceFactor":1}}},
+           {"pbrMetallicRoughness":{"baseColorFactor":[2,-1,0.5,1],"roughnessFactor":1.5}}"#,
         r#","extensionsUsed":["KHR_materials_iridescence","KHR_materials_emissive_strength","KHR_materials_sheen"],
             "samplers":[{"wrapS":33071,"wrapT":33648}],"textures":[{"source":0,"sampler":0},{"source":1}],
             "images":[{"bufferView":1,"mimeType":"image/png"},{"uri":"sub%20dir/mr.png"}]"#,
@@ -110,6 +111,9 @@ fn material_values_and_the_specs_defaults() {
         (1.0, 1.3, 100.0, 400.0)
     );
     assert!(ir.texture.is_none() && ir.thickness_texture.is_none());
+    // factors outside the spec's [0, 1] are clamped into it
+    assert_eq!(p.materials[2].base_color, [1.0, 0.0, 0.5, 1.0]);
+    assert_eq!(p.materials[2].roughness, 1.0);
     // the .glb's buffer view holds the embedded image; a URI is a file beside the glTF file
     match &p.images[0] {
         GltfImage::Embedded { bytes, what } => {
