@@ -15,7 +15,7 @@
 #
 # Regenerate every reference (run from the project root; builds plt as needed):
 #
-#   for s in cornell-box/cornell-box material-preview/material-preview sunsky/sunsky caustic/caustic; do
+#   for s in cornell-box/cornell-box material-preview/material-preview sunsky/sunsky caustic/caustic gltf/iridescent; do
 #       tools/make_reference.sh mitsuba_scenes/$s.xml; done
 #
 # bdpt_plt's demos are slower per sample; their references use fewer samples (each about a minute

@@ -58,6 +58,7 @@ scenes! {
     twin_scarab: "twin-scarab/twin-scarab.xml", 32, 0.000258, 0.002288;
     stressed_window: "stressed-window/stressed-window.xml", 8, 0.001347, 0.00148;
     brewster: "brewster/brewster.xml", 16, 0.000186, 0.000903;
+    gltf_iridescent: "gltf/iridescent.xml", 64, 0.000843, 0.001745;
 }
 
 fn check(c: &Case) {

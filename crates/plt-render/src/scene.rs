@@ -141,7 +141,7 @@ impl Scene {
             IntegratorSettings::BdptPlt(p) => {
                 let (b, choice) = crate::scene_wave::materials(
                     root,
-                    &loaded.objects,
+                    &loaded.bsdf_objects,
                     loaded.bsdfs,
                     p,
                     &mut cache,
