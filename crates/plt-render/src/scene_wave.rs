@@ -15,17 +15,21 @@ use plt_xml::{Object, ObjectKind, Result};
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// The facts besides the materials that decide the model: `maxDepth`, a polarised emitter (none yet:
-/// the sky is rendered unpolarised), a sensor analyser (`polarizer` on the sensor).
+/// The facts besides the materials that decide the model: `maxDepth`, a polarised emitter (a `sky`
+/// or `sunsky` whose `polarization` is not 0), a sensor analyser (`polarizer` on the sensor).
 pub fn scene_facts(root: &Object, max_depth: i32) -> SceneFacts {
     let analyser = root
         .props
         .objects(ObjectKind::Sensor)
         .iter()
         .any(|s| s.props.has("polarizer") && s.props.bool("isPolarizer", true).unwrap_or(true));
+    let polarised_emitter = root.props.objects(ObjectKind::Emitter).iter().any(|e| {
+        matches!(e.plugin_type.as_str(), "sky" | "sunsky")
+            && e.props.float("polarization", 1.0).unwrap_or(1.0) != 0.0
+    });
     SceneFacts {
         max_depth,
-        polarised_emitter: false,
+        polarised_emitter,
         analyser,
     }
 }

@@ -85,6 +85,11 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// it).
     fn set_sigma_zz(&mut self, _sigma_zz_m: f64) {}
 
+    /// Makes freshly emitted light partially linearly polarised: degree `degree` per wavelength,
+    /// electric field along `axis` (world, unit, transverse), S0 unchanged (states without
+    /// polarisation ignore it).
+    fn polarise(&mut self, _degree: &SampledSpectrum<N>, _axis: DVec3) {}
+
     /// Scatters through `bsdf` at `v`: the state becomes f·(state), f without the cosine (the
     /// integrator applies cosines, pdfs and MIS through [`LightState::scale`]).
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
@@ -204,6 +209,17 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         }
     }
 
+    fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
+        for (i, b) in self.beams.iter_mut().enumerate() {
+            // The axis at angle ψ from the beam's x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0).
+            let psi = axis.dot(b.frame.y).atan2(axis.dot(b.frame.x));
+            let p = (degree[i] as f64).clamp(0.0, 1.0);
+            let s0 = b.radiance();
+            let (sn, cs) = (2.0 * psi).sin_cos();
+            b.set_stokes(Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0));
+        }
+    }
+
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
         let s = v.frame.to_local(v.to_light);
         let r = v.frame.to_local(v.to_sensor);
@@ -308,6 +324,10 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
 
     #[inline]
     fn propagate(&mut self, _distance_m: f64, _eta: f64) {}
+
+    fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
+        self.0.polarise(degree, axis);
+    }
 
     #[inline]
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {

@@ -53,6 +53,7 @@ pub mod directional;
 pub mod envmap;
 pub mod point;
 pub mod sky;
+pub mod sky_polarisation;
 pub mod source;
 pub mod spot;
 pub mod sun;

@@ -29,6 +29,7 @@
 //! | `toWorld` | transform | identity | rotation of the sky frame |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
 //! | `distance`, `source_area` | float | the sun's | coherence (see [`source`](super::source)) |
+//! | `polarization` | float | 1 | in [0, 1]: the degree of the Rayleigh polarisation pattern under `bdpt_plt` ([`sky_polarisation`](super::sky_polarisation)); 0 is unpolarised |
 //!
 //! Mitsuba 0.6's documentation gives the albedo default as 0.15; its code uses 0.2, as plt
 //! does. A sun below the horizon is an error, as in Mitsuba 0.6.
@@ -84,6 +85,8 @@ pub struct SkyParams {
     pub extend: bool,
     pub resolution: usize,
     pub scale: f32,
+    /// The Rayleigh pattern's degree factor (`polarization`).
+    pub polarization: f32,
 }
 
 #[derive(Debug)]
@@ -109,6 +112,10 @@ pub struct SkyLight {
     pub radiance_integral: f32,
     pub sampling_weight: f32,
     pub source: Source,
+    /// Unit direction towards the (unstretched) sun, world frame.
+    pub sun_world: Vec3,
+    /// The Rayleigh pattern's degree factor (`polarization`, 0 = unpolarised).
+    pub polarization: f32,
 }
 
 /// The angle between two unit vectors, accurate also when it is tiny.
@@ -148,6 +155,8 @@ impl SkyLight {
             radiance_integral: 0.0,
             sampling_weight,
             source,
+            sun_world: (to_world * p.sun.direction().as_vec3()).normalize(),
+            polarization: p.polarization,
         };
         let (w, h) = (p.resolution, (p.resolution / 2).max(1));
         let mean = |uv: Vec2| -> f32 {
@@ -390,6 +399,7 @@ impl SkyParams {
             extend: props.bool("extend", false)?,
             resolution: daylight::resolution(props)?,
             scale: scale as f32,
+            polarization: super::sky_polarisation::factor(props)?,
         })
     }
 }

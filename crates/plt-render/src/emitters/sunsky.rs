@@ -22,6 +22,7 @@
 //! | `toWorld` | transform | identity | rotation of the daylight frame |
 //! | `samplingWeight` | float | 1 | relative light-selection weight |
 //! | `distance`, `source_area` | float | the sun's | coherence (see [`source`](super::source)) |
+//! | `polarization` | float | 1 | the sky's Rayleigh polarisation under `bdpt_plt`, as `sky` (the sun is unpolarised) |
 //!
 //! ```xml
 //! <emitter type="sunsky">

@@ -40,6 +40,7 @@ fn sky_params(sun: SunCoordinates) -> SkyParams {
         extend: false,
         resolution: 128,
         scale: 1.0,
+        polarization: 1.0,
     }
 }
 

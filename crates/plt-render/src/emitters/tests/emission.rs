@@ -227,6 +227,7 @@ fn infinite_lights_emit_their_power() {
         extend: false,
         resolution: 256,
         scale: 1.0,
+        polarization: 1.0,
     };
     let sky = SkyLight::new(&params, rot, sphere, 1.0, Source::DISTANT_DEFAULT);
     let sky_int = sphere_integral(|d| sky.le_escaped(d, &w)[0] as f64, 1024, 2048);

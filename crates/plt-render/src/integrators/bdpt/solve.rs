@@ -34,6 +34,8 @@ pub struct Solve {
     pub model: Model,
     /// Per shape: its wave BSDF depolarises ([`plt_materials::wave::WaveBsdf::depolarises`]).
     pub depolarising: Vec<bool>,
+    /// Some infinite emitter sends polarised light (the sky).
+    pub polarised_emitters: bool,
 }
 
 impl Solve {
@@ -48,13 +50,18 @@ impl Solve {
             sigma_zz_m,
             model,
             depolarising,
+            polarised_emitters: scene.emitters.infinite().any(|(_, e)| e.is_polarised()),
         }
     }
 
-    /// True if every scattering vertex of `path` depolarises and the emitted light is unpolarised
-    /// (every emitter's is): the walk's ratio is exactly 1 — the analyser sees unpolarised light.
+    /// True if every scattering vertex of `path` depolarises, and there is one or the emitted light
+    /// is unpolarised: the walk's ratio is exactly 1 — the analyser sees unpolarised light.
     pub fn depolarised<const N: usize>(&self, path: &StrategyPath<N>) -> bool {
-        (1..path.len() - 1).all(|i| {
+        let n = path.len();
+        if n == 2 && self.polarised_emitters && path.get(0).infinite {
+            return false;
+        }
+        (1..n - 1).all(|i| {
             let v = path.get(i);
             v.kind == VertexKind::Surface && self.depolarising[v.shape as usize]
         })

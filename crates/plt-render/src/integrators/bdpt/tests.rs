@@ -530,3 +530,6 @@ mod plt;
 
 #[path = "tests_models.rs"]
 mod models;
+
+#[path = "tests_sky.rs"]
+mod sky;

@@ -7,7 +7,7 @@
 
 use super::super::vertex::{Vertex, VertexKind};
 use super::solve::{analysed, unpolarised, Solve, StrategyPath};
-use crate::emitters::Source;
+use crate::emitters::{Emitter, Source};
 use crate::scene::Scene;
 use plt_materials::wave::{Coherence, LightState, Radiometric, WaveContext, WaveVertex};
 use plt_materials::Bsdf;
@@ -38,18 +38,18 @@ fn coherence(source: Source) -> Coherence {
     }
 }
 
+/// The emitter of the path's first vertex: its own, or for an escaped camera ray the environment
+/// (the first infinite emitter).
+fn emitter_of<'a, const N: usize>(scene: &'a Scene, v: &Vertex<N>) -> Option<&'a Emitter> {
+    match v.light {
+        Some(i) => Some(scene.emitters.get(i as usize)),
+        None => scene.emitters.infinite().next().map(|(_, e)| e),
+    }
+}
+
 /// The coherence of the light at the path's first vertex.
 fn emitter_coherence<const N: usize>(scene: &Scene, v: &Vertex<N>) -> Coherence {
-    let source = match v.light {
-        Some(i) => scene.emitters.get(i as usize).source(),
-        // An escaped camera ray: the environment (the first infinite emitter's source).
-        None => scene
-            .emitters
-            .infinite()
-            .next()
-            .map_or(Source::DISTANT_DEFAULT, |(_, e)| e.source()),
-    };
-    coherence(source)
+    coherence(emitter_of(scene, v).map_or(Source::DISTANT_DEFAULT, Emitter::source))
 }
 
 /// What every step needs.
@@ -76,6 +76,13 @@ impl<const N: usize> Step<'_, N> {
         state.emit(self.wl, &one, dir, coherence);
         rad.emit(self.wl, &one, dir, coherence);
         state.set_sigma_zz(self.solve.sigma_zz_m);
+        // The polarised sky (radiometric states ignore it: S0 is unchanged).
+        if emitter.infinite && self.solve.polarised_emitters {
+            let e = emitter_of(self.scene, emitter);
+            if let Some((degree, axis)) = e.and_then(|e| e.polarisation(-dir.as_vec3(), self.wl)) {
+                state.polarise(&degree, axis.as_dvec3());
+            }
+        }
         // Light from an infinite emitter arrives with its distance already in its coherence.
         if !emitter.infinite {
             state.propagate(self.distance(emitter, next), 1.0);
