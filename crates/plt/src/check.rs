@@ -123,7 +123,14 @@ fn run_wave(args: &SceneArgs) -> anyhow::Result<ExitCode> {
     materials(&tree.root, &mut seen, &mut found);
     gltf_materials(&tree.root, &mut seen, &mut found)?;
     let refs: Vec<&plt_xml::Object> = found.iter().map(|o| o.as_ref()).collect();
-    let settings = plt_materials::wave::WaveSettings::default();
+    let sigma2_min_um2 = tree
+        .root
+        .props
+        .objects(plt_xml::ObjectKind::Integrator)
+        .first()
+        .filter(|i| i.props.has("sigma2_min_um"))
+        .and_then(|i| i.props.float("sigma2_min_um", 0.0).ok());
+    let settings = plt_render::scene_wave::wave_settings(&tree.root, sigma2_min_um2);
     for line in plt_materials::wave::describe(&refs, &settings)? {
         println!("{line}");
     }

@@ -125,7 +125,7 @@ pub struct PltSettings {
     pub bdpt: BdptSettings,
     /// The beams' initial longitudinal coherence σzz (m).
     pub sigma_zz_m: f64,
-    /// σ²_min (µm²) of the envelopes; `None`: the default of [`plt_materials::wave::WaveSettings`].
+    /// σ²_min (µm²) of the envelopes; `None`: derived from the emitters ([`crate::scene_wave::sigma2_min_from_emitters`]).
     pub sigma2_min_um2: Option<f64>,
     /// Wavelengths per path the scene asks for (`spectralSamples`).
     pub spectral_samples: i64,
