@@ -289,6 +289,31 @@ impl WaveBsdf {
         }
     }
 
+    /// The absolute (interior, exterior) indices of a refracting interface between two media, for
+    /// the integrator's bookkeeping of the medium a segment lies in: Gaussian (smooth or rough)
+    /// dielectrics, and films on a dielectric substrate (whose index is relative: exterior 1).
+    /// Sheets (thin dielectrics, polarisers) leave the medium as it was: `None`.
+    pub fn interface_ior(&self) -> Option<(f64, f64)> {
+        match self {
+            WaveBsdf::Gaussian(g) => match &g.interface {
+                gaussian::Interface::Dielectric {
+                    int_ior, ext_ior, ..
+                } => Some((*int_ior, *ext_ior)),
+                gaussian::Interface::Conductor { .. } => None,
+            },
+            WaveBsdf::ThinFilm(f) => match &f.envelope.bsdf {
+                crate::Bsdf::Dielectric(d) => Some((d.eta as f64, 1.0)),
+                crate::Bsdf::RoughDielectric(d) => Some((d.eta as f64, 1.0)),
+                _ => None,
+            },
+            WaveBsdf::Wrapper(w) => match w.as_ref() {
+                wrappers::Wrapper::Perturbed { nested, .. } => nested.interface_ior(),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
     /// The XML `type` this wave BSDF models, for logs.
     pub fn model_name(&self) -> &'static str {
         match self {

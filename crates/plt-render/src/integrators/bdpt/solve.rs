@@ -13,8 +13,8 @@
 //! vertex, so a strategy walks only its connection and its camera suffix; a path whose every
 //! scattering vertex depolarises (diffuse, incoherent lobes) is not walked at all — its ratio is 1.
 //!
-//! Distances are scene units × `sceneUnit` (metres). Every segment is taken in a medium of index 1
-//! (the beams' coherence grows as in air also inside glass: a limitation of this version).
+//! Distances are scene units × `sceneUnit` (metres), each propagated in the index of its medium
+//! ([`walker`]'s doc).
 
 use super::super::vertex::{Vertex, VertexKind};
 use super::walker::Walker;

@@ -4,6 +4,12 @@
 //! it), and a strategy (s ≥ 2, t) resumes from the state arriving at its light endpoint, walking only
 //! the connection and its camera suffix. The cached and the direct walk take the same steps in the
 //! same order, so the result is the same bit for bit.
+//!
+//! Media: each segment is propagated in the index of the medium it lies in (r grows by d/η,
+//! plt-spec §2 with k = ηk₀), tracked along the walk from the emitter, which is taken to be in a
+//! medium of index 1: a transmission through a refracting interface
+//! ([`plt_materials::wave::WaveBsdf::interface_ior`]) enters its interior or returns to its exterior,
+//! by the side of the geometric normal the light arrives from. Sheets change nothing.
 
 use super::super::vertex::{Vertex, VertexKind};
 use super::solve::{analysed, unpolarised, Solve, StrategyPath};
@@ -60,14 +66,15 @@ struct Step<'a, const N: usize> {
 }
 
 impl<const N: usize> Step<'_, N> {
-    /// Emits unit light at `emitter` toward `next` and carries it there.
+    /// Emits unit light at `emitter` toward `next` and carries it there; returns the index of the
+    /// medium it travels in (1).
     fn start<S: LightState<N>>(
         &self,
         state: &mut S,
         rad: &mut Radiometric<N>,
         emitter: &Vertex<N>,
         next: &Vertex<N>,
-    ) {
+    ) -> f64 {
         let dir = (next.p - emitter.p).normalize().as_dvec3();
         let (one, coherence) = (
             SampledSpectrum::splat(1.0),
@@ -87,17 +94,21 @@ impl<const N: usize> Step<'_, N> {
         if !emitter.infinite {
             state.propagate(self.distance(emitter, next), 1.0);
         }
+        1.0
     }
 
-    /// Scatters the light arriving at surface vertex `v` from `prev` toward `next` (the lobe as
-    /// sampled when `delta`), and carries it there.
+    /// Scatters the light arriving at surface vertex `v` from `prev` (in a medium of index `eta`)
+    /// toward `next` (the lobe as sampled when `delta`), and carries it there; returns the index of
+    /// the medium it now travels in.
     fn scatter<S: LightState<N>>(
         &self,
         state: &mut S,
         rad: &mut Radiometric<N>,
         (prev, v, next): (&Vertex<N>, &Vertex<N>, &Vertex<N>),
         delta: bool,
-    ) {
+        eta: f64,
+    ) -> f64 {
+        let mut eta_out = eta;
         if let Bsdf::Wave(bsdf) = &self.scene.bsdfs[v.shape as usize] {
             let wv = WaveVertex {
                 frame: v.frame.to_beam(),
@@ -108,8 +119,15 @@ impl<const N: usize> Step<'_, N> {
             let ctx = WaveContext::new(v.uv, self.wl);
             state.scatter(bsdf, &wv, &ctx);
             rad.scatter(bsdf, &wv, &ctx);
+            if let Some((int_ior, ext_ior)) = bsdf.interface_ior() {
+                let (a, b) = (v.ng.dot(prev.p - v.p), v.ng.dot(next.p - v.p));
+                if a * b < 0.0 {
+                    eta_out = if a > 0.0 { int_ior } else { ext_ior };
+                }
+            }
         }
-        state.propagate(self.distance(v, next), 1.0);
+        state.propagate(self.distance(v, next), eta_out);
+        eta_out
     }
 
     fn distance(&self, a: &Vertex<N>, b: &Vertex<N>) -> f64 {
@@ -121,8 +139,11 @@ impl<const N: usize> Step<'_, N> {
 pub struct Walker<S, const N: usize> {
     state: S,
     rad: Radiometric<N>,
-    /// `prefix[j]`: the states arriving at light vertex j + 1; the first `valid` are this sample's.
-    prefix: Vec<(S, Radiometric<N>)>,
+    /// The index of the medium the light travels in.
+    eta: f64,
+    /// `prefix[j]`: the states arriving at light vertex j + 1 (and their medium's index); the first
+    /// `valid` are this sample's.
+    prefix: Vec<(S, Radiometric<N>, f64)>,
     valid: usize,
 }
 
@@ -131,6 +152,7 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
         Walker {
             state: S::new(wl),
             rad: Radiometric::new(wl),
+            eta: 1.0,
             prefix: Vec::new(),
             valid: 0,
         }
@@ -145,25 +167,26 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
         while self.valid < k {
             let j = self.valid;
             if j == 0 {
-                step.start(&mut self.state, &mut self.rad, &light[0], &light[1]);
+                self.eta = step.start(&mut self.state, &mut self.rad, &light[0], &light[1]);
             } else {
-                let (s, r) = &self.prefix[j - 1];
+                let (s, r, eta) = &self.prefix[j - 1];
                 self.state.clone_from(s);
                 self.rad = *r;
                 let v = &light[j];
-                let delta = v.delta;
-                step.scatter(
+                self.eta = step.scatter(
                     &mut self.state,
                     &mut self.rad,
                     (&light[j - 1], v, &light[j + 1]),
-                    delta,
+                    v.delta,
+                    *eta,
                 );
             }
             if self.prefix.len() <= j {
-                self.prefix.push((self.state.clone(), self.rad));
+                self.prefix.push((self.state.clone(), self.rad, self.eta));
             } else {
                 self.prefix[j].0.clone_from(&self.state);
                 self.prefix[j].1 = self.rad;
+                self.prefix[j].2 = self.eta;
             }
             self.valid += 1;
         }
@@ -191,12 +214,13 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
         let first = if path.shares_light_prefix() {
             let k = path.s - 1;
             self.extend_prefix(&step, path.light, k);
-            let (s, r) = &self.prefix[k - 1];
+            let (s, r, eta) = &self.prefix[k - 1];
             self.state.clone_from(s);
             self.rad = *r;
+            self.eta = *eta;
             k
         } else {
-            step.start(&mut self.state, &mut self.rad, path.get(0), path.get(1));
+            self.eta = step.start(&mut self.state, &mut self.rad, path.get(0), path.get(1));
             1
         };
         let conn = path.connection();
@@ -206,11 +230,12 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
                 break;
             }
             let at_connection = conn.is_some_and(|c| i == c || i == c + 1);
-            step.scatter(
+            self.eta = step.scatter(
                 &mut self.state,
                 &mut self.rad,
                 (path.get(i - 1), v, path.get(i + 1)),
                 v.delta && !at_connection,
+                self.eta,
             );
         }
         let (full, scalar) = self.detect(scene, path, stokes);
@@ -255,5 +280,80 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
             None => self.state.detect(None),
         };
         (out, scalar)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use plt_geometry::Ray;
+    use plt_materials::wave::model::Model;
+    use plt_materials::wave::Coherent;
+    use std::path::Path;
+
+    /// A glass sphere (radius 1, index `ior`, in vacuum: `extIOR` 1, not Mitsuba's default air) between
+    /// an area light at z = 3 and the camera side.
+    fn glass_scene(ior: f64) -> Scene {
+        let xml = format!(
+            r#"<scene version="0.6.0">
+            <integrator type="bdpt_plt"><string name="model" value="coherent"/></integrator>
+            <sensor type="perspective"><transform name="toWorld"><lookat origin="0,0,-3" target="0,0,0" up="0,1,0"/></transform>
+                <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor>
+            <shape type="sphere"><float name="radius" value="1"/><bsdf type="dielectric"><float name="intIOR" value="{ior}"/><float name="extIOR" value="1"/></bsdf></shape>
+            <shape type="rectangle"><transform name="toWorld"><rotate x="1" angle="180"/><translate z="3"/></transform>
+                <emitter type="area"><spectrum name="radiance" value="1"/></emitter></shape>
+            </scene>"#
+        );
+        let tree = plt_xml::load_str(&xml, Path::new("t.xml"), &Default::default()).unwrap();
+        Scene::build(&tree).unwrap()
+    }
+
+    #[test]
+    fn a_beam_inside_glass_travels_r_by_distance_over_the_index() {
+        // Light → sphere entry (z = 1) → exit (z = −1) → lens (z = −3) along the axis: r = 2 + 2/η + 2.
+        for ior in [1.5, 2.4, 1.0] {
+            let scene = glass_scene(ior);
+            let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+            let down = Vec3::new(0.0, 0.0, -1.0);
+            let hit = |z: f32| {
+                scene
+                    .geometry
+                    .intersect(&Ray::new(Vec3::new(0.0, 0.0, z), down))
+                    .expect("hit")
+            };
+            let one = SampledSpectrum::splat(1.0);
+            let light_index = scene.emitters.area_light(1).expect("the rectangle emits") as u32;
+            let light = [
+                Vertex::light(light_index, Vec3::new(0.0, 0.0, 3.0), down, one, 1.0),
+                Vertex::surface(&scene, &hit(2.0), -down, one, 1.0),
+                Vertex::surface(&scene, &hit(0.0), -down, one, 1.0),
+            ];
+            let mut light = light;
+            for v in &mut light[1..] {
+                v.delta = true;
+            }
+            let camera = [Vertex::camera(Vec3::new(0.0, 0.0, -3.0), -down, one)];
+            let path = StrategyPath {
+                light: &light,
+                camera: &camera,
+                s: 3,
+                t: 1,
+                sampled: None,
+            };
+            let solve = Solve::new(&scene, Model::Coherent, 1.0, 1e-3);
+            let mut w = Walker::<Coherent<4>, 4>::new(&wl);
+            let f = w.ratios(&solve, &scene, &wl, &path, false);
+            // (The f32 hit points lie within ~1e−4 of the axis points: measure their distances.)
+            let d = |a: &Vertex<4>, b: &Vertex<4>| (b.p - a.p).length() as f64;
+            let want =
+                d(&light[0], &light[1]) + d(&light[1], &light[2]) / ior + d(&light[2], &camera[0]);
+            assert!((want - (4.0 + 2.0 / ior)).abs() < 1e-3);
+            for b in &w.state.beams {
+                // (The index is read as f32: 1e−7 relative.)
+                assert!((b.r - want).abs() < 1e-6, "η {ior}: r {} vs {want}", b.r);
+            }
+            assert!(f[0].0.iter().all(|v| v.is_finite()), "{f:?}");
+        }
     }
 }
