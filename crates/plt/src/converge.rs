@@ -9,7 +9,10 @@
 //! Keys of `--set`: `integrator` (a plugin type), `wavelengths` (alias `spectralSamples`),
 //! `maxDepth`, `rrDepth`; any other key is a scene parameter (`-D key=value`). Without
 //! `--reference` the scene as given is rendered for `--reference-time` seconds first (default 4×
-//! the longest budget) and kept as `reference.exr` in the output folder.
+//! the longest budget) and kept as `reference.exr` in the output folder. With `--own-reference`
+//! every setting is measured against its own converged image (`reference-K.exr`, K the setting's
+//! index), rendered for `--reference-time` with that setting: the equal-RMSE time ratio of estimators
+//! whose limits differ (`bdpt_plt` against `bdpt` where coherence or polarisation changes the image).
 
 use crate::SceneArgs;
 use anyhow::{bail, Context};
@@ -37,6 +40,9 @@ pub struct ConvergeArgs {
     /// Seconds for the reference when none is given (default: 4× the longest budget).
     #[arg(long, value_name = "SECONDS")]
     pub reference_time: Option<f64>,
+    /// Measure each setting against its own converged image, rendered with that setting.
+    #[arg(long, conflicts_with = "reference")]
+    pub own_reference: bool,
     /// Output folder for converge.csv, converge.png (and reference.exr).
     #[arg(short = 'o', long = "output", value_name = "DIR")]
     pub output: Option<PathBuf>,
@@ -231,6 +237,26 @@ fn time_to_reach(target: f64, pts: &[Point]) -> Option<(f64, Reach)> {
     }
 }
 
+/// Renders the converged image of `scene` for `secs` seconds (seed 0: the budgets use 1, 2, …) and
+/// keeps it at `path`.
+fn render_reference(
+    scene: &Scene,
+    opts: &RenderOptions,
+    secs: f64,
+    path: &Path,
+) -> anyhow::Result<plt_image::Image> {
+    let opts = RenderOptions {
+        time_budget: Some(Duration::from_secs_f64(secs)),
+        seed: Some(0),
+        ..opts.clone()
+    };
+    eprintln!("reference: rendering for {secs} s");
+    let r = plt_render::render(scene, &opts, &|_| {})?;
+    plt_image::write_exr(path, &r.image)?;
+    eprintln!("reference: {} spp, {}", r.stats.spp, path.display());
+    Ok(r.image)
+}
+
 pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
     let dir = args.output.clone().unwrap_or_else(|| {
         let stem = args
@@ -249,25 +275,34 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|s| build(args, s).with_context(|| format!("setting {}", s.label())))
         .collect::<anyhow::Result<_>>()?;
-    let reference = match &args.reference {
-        Some(r) => plt_image::read_image(r)?,
-        None => {
-            let secs = args
-                .reference_time
-                .unwrap_or(4.0 * args.budgets.0.iter().cloned().fold(0.0, f64::max));
-            let (scene, mut opts) = build(args, &Setting(vec![]))?;
-            opts.time_budget = Some(Duration::from_secs_f64(secs));
-            opts.seed = Some(0); // the budgets use seeds 1, 2, …
-            eprintln!("reference: rendering the scene as given for {secs} s");
-            let r = plt_render::render(&scene, &opts, &|_| {})?;
-            let path = dir.join("reference.exr");
-            plt_image::write_exr(&path, &r.image)?;
-            eprintln!("reference: {} spp, {}", r.stats.spp, path.display());
-            r.image
+    let secs = args
+        .reference_time
+        .unwrap_or(4.0 * args.budgets.0.iter().cloned().fold(0.0, f64::max));
+    let shared = match (&args.reference, args.own_reference) {
+        (Some(r), _) => Some(plt_image::read_image(r)?),
+        (None, true) => None,
+        (None, false) => {
+            let (scene, opts) = build(args, &Setting(vec![]))?;
+            Some(render_reference(
+                &scene,
+                &opts,
+                secs,
+                &dir.join("reference.exr"),
+            )?)
         }
     };
     let mut results: Vec<Vec<Point>> = Vec::new();
     for (si, ((scene, opts), setting)) in built.iter().zip(&settings).enumerate() {
+        let own;
+        let reference = match &shared {
+            Some(r) => r,
+            None => {
+                eprintln!("{}: its own reference", setting.label());
+                own =
+                    render_reference(scene, opts, secs, &dir.join(format!("reference-{si}.exr")))?;
+                &own
+            }
+        };
         let mut points = Vec::new();
         for (bi, budget) in args.budgets.0.iter().enumerate() {
             let opts = RenderOptions {
@@ -276,7 +311,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
                 ..opts.clone()
             };
             let r = plt_render::render(scene, &opts, &|_| {})?;
-            let st = plt_image::compare(&r.image, &reference).with_context(|| {
+            let st = plt_image::compare(&r.image, reference).with_context(|| {
                 format!(
                     "setting {}: the reference does not fit the render",
                     setting.label()

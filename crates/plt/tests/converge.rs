@@ -1,0 +1,64 @@
+//! `plt converge --own-reference`: each setting is measured against its own converged image.
+
+use std::process::Command;
+
+const SCENE: &str = r#"<?xml version="1.0"?>
+<scene version="0.6.0">
+    <integrator type="bdpt"><integer name="maxDepth" value="3"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="60"/>
+        <transform name="toWorld"><lookat origin="0, 0, 1.5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sampleCount" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
+    </sensor>
+    <shape type="cube">
+        <transform name="toWorld"><scale value="2"/></transform>
+        <boolean name="flipNormals" value="true"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.4, 0.3"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <float name="radius" value="0.5"/>
+        <emitter type="area"><rgb name="radiance" value="4"/></emitter>
+    </shape>
+</scene>
+"#;
+
+#[test]
+fn own_reference_renders_one_reference_per_setting() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("box.xml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let out = dir.path().join("study");
+    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
+        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
+        .args(["--set", "integrator=bdpt,bdpt_plt", "--budgets", "0.1,0.2"])
+        .args(["--reference-time", "0.3", "--threads", "2", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    for f in [
+        "reference-0.exr",
+        "reference-1.exr",
+        "converge.csv",
+        "converge.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing: {err}");
+    }
+    assert!(!out.join("reference.exr").exists(), "no shared reference");
+    let csv = std::fs::read_to_string(out.join("converge.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
+    // A given reference and --own-reference contradict each other.
+    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
+        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
+        .args(["--reference", "r.exr"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--reference"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
