@@ -48,12 +48,19 @@ fn on_a_diffuse_scene_the_coherent_solve_is_bdpt() {
 fn the_radiometric_model_is_bdpt_exactly() {
     // A rough conductor would make `auto` choose the coherent model; forced radiometric keeps the
     // classical materials and no solve: bdpt's image, bit for bit.
-    let xml = cornell_xml(16, 16, 4, "box").replacen(
-        r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.725, 0.71, 0.68"/></bsdf>"#,
-        r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf>"#,
-        1,
-    );
-    assert!(xml.contains("roughconductor"));
+    // Gratings (ceiling and back wall) render as their base surface classically: also exact.
+    let xml = cornell_xml(16, 16, 4, "box")
+        .replacen(
+            r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.725, 0.71, 0.68"/></bsdf>"#,
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf>"#,
+            1,
+        )
+        .replacen(
+            r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.725, 0.71, 0.68"/></bsdf>"#,
+            r#"<bsdf type="grating"><float name="pitch" value="1.5"/><float name="height" value="0.3"/></bsdf>"#,
+            2,
+        );
+    assert!(xml.contains("roughconductor") && xml.contains("grating"));
     let s = scene(&with_plt(&xml, "radiometric", 5));
     assert_eq!(s.wave_model.as_ref().unwrap().model.name(), "radiometric");
     let auto = scene(&with_plt(&xml, "auto", 5));
@@ -308,4 +315,72 @@ fn stokes_layers_are_in_the_image_frame() {
     let s = stokes_sums(&brewster_xml(r#"<float name="polarizer" value="90"/>"#), 4);
     let open = stokes_sums(&brewster_xml(""), 4)[0];
     assert!(s.iter().all(|v| v.abs() < 1e-3 * open), "{s:?}");
+}
+
+/// [`film_xml`] (45°) with its light replaced by `light` (shapes: the emitter and any mirror).
+fn film_lit_by(integrator: &str, light: &str) -> String {
+    let xml = film_xml(integrator, 45.0, 1e-6, 1e-6);
+    let start = xml.rfind("<shape type=\"rectangle\">").unwrap();
+    let end = xml.rfind("</scene>").unwrap();
+    format!("{}{light}{}", &xml[..start], &xml[end..])
+}
+
+/// An area light of radiators A = 4e−6 m², Ω = 1e−6 sr (σ ≈ 0.5 µm at 5 m, 0.25 µm at 2.5 m,
+/// against the film's 0.23 µm shear) at `origin`, facing `target`.
+fn radiator(origin: &str, target: &str) -> String {
+    format!(
+        r#"<shape type="rectangle">
+            <transform name="toWorld"><lookat origin="{origin}" target="{target}" up="1, 0, 0"/></transform>
+            <emitter type="area"><rgb name="radiance" value="1, 1, 1"/>
+                <float name="A" value="4e-6"/><float name="Omega" value="1e-6"/></emitter>
+        </shape>"#
+    )
+}
+
+#[test]
+fn light_reaching_a_film_via_a_mirror_is_as_coherent_as_its_whole_path_is_long() {
+    // r is the total path since emission (plt-spec §2): the same light folded by a mirror 2.5 m before
+    // the film (2.5 + 2.5 m) shows the film as a light 5 m away does, with more fringe contrast (closer
+    // to the coherent Airy colour) than a light 2.5 m away.
+    let plt = r#"<integrator type="bdpt_plt"><integer name="maxDepth" value="4"/><string name="model" value="coherent"/></integrator>"#;
+    let bdpt = r#"<integrator type="bdpt"><integer name="maxDepth" value="4"/></integrator>"#;
+    let h = 2.5 * std::f64::consts::FRAC_1_SQRT_2;
+    let (far, near, mirror_at) = (
+        format!("0, {}, {}", 2.0 * h, -2.0 * h),
+        format!("0, {h}, {}", -h),
+        (h, -h),
+    );
+    // The mirror at 2.5 m on the film's incoming ray folds it by 90°: the plane z = −h facing +z,
+    // lit from (0, 2h, 0).
+    let folded = format!(
+        r#"<shape type="rectangle">
+            <transform name="toWorld"><scale value="0.5"/><translate x="0" y="{}" z="{}"/></transform>
+            <bsdf type="conductor"><string name="material" value="none"/></bsdf>
+        </shape>{}"#,
+        mirror_at.0,
+        mirror_at.1,
+        radiator(
+            &format!("0, {}, 0", 2.0 * h),
+            &format!("0, {}, {}", mirror_at.0, mirror_at.1)
+        )
+    );
+    let sum = |xml: &str| -> f64 {
+        let r = run(&scene(xml), 4, 5, 1, 0);
+        r.image.data.iter().map(|v| *v as f64).sum()
+    };
+    let airy = sum(&film_lit_by(bdpt, &radiator(&far, "0, 0, 0")));
+    let direct_far = sum(&film_lit_by(plt, &radiator(&far, "0, 0, 0")));
+    let direct_near = sum(&film_lit_by(plt, &radiator(&near, "0, 0, 0")));
+    let via_mirror = sum(&film_lit_by(plt, &folded));
+    eprintln!("Airy {airy}, 5 m {direct_far}, 2.5 m {direct_near}, 2.5 + 2.5 m {via_mirror}");
+    assert!(airy > 0.0 && via_mirror > 0.0);
+    assert!(
+        (via_mirror / direct_far - 1.0).abs() < 2e-3,
+        "via the mirror {via_mirror} vs direct at 5 m {direct_far}"
+    );
+    let (d_near, d_mirror) = ((direct_near - airy).abs(), (via_mirror - airy).abs());
+    assert!(
+        d_mirror < 0.5 * d_near,
+        "fringe contrast: |mirror − Airy| {d_mirror} vs |2.5 m − Airy| {d_near}"
+    );
 }
