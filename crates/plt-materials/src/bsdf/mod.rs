@@ -56,6 +56,7 @@ pub mod params;
 pub(crate) mod perturbed;
 pub mod phong;
 pub mod plastic;
+pub mod plastic_film;
 pub mod rough_transmittance;
 pub mod roughcoating;
 pub mod roughconductor;

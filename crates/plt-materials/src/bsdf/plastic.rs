@@ -45,6 +45,8 @@ pub struct Plastic {
     pub fdr_int: f32,
     /// Probability weight of the specular lobe (before the Fresnel steering).
     pub specular_weight: f32,
+    /// A thin film on the coat (`thinfilm` over `plastic`, [`super::plastic_film`]).
+    pub film: Option<super::plastic_film::PlasticFilm>,
 }
 
 /// ρ/(1 − F_dr) or, `nonlinear`, ρ/(1 − ρ F_dr): the base albedo after internal scattering.
@@ -59,6 +61,25 @@ pub(crate) fn internal_scattering<const N: usize>(
     } else {
         rho * (1.0 / (1.0 - fdr))
     }
+}
+
+/// [`internal_scattering`] with a spectral inner diffuse reflectance (under a film).
+#[inline]
+pub(crate) fn internal_scattering_spectral<const N: usize>(
+    rho: SampledSpectrum<N>,
+    fdr: SampledSpectrum<N>,
+    nonlinear: bool,
+) -> SampledSpectrum<N> {
+    let mut out = SampledSpectrum::zero();
+    for i in 0..N {
+        let d = if nonlinear {
+            1.0 - rho[i] * fdr[i]
+        } else {
+            1.0 - fdr[i]
+        };
+        out[i] = if d > 0.0 { rho[i] / d } else { 0.0 };
+    }
+    out
 }
 
 /// The probability of the specular lobe, `F w / (F w + (1 − F)(1 − w))`.
@@ -85,9 +106,54 @@ pub(crate) fn lobe_weight(specular: &Texture, diffuse: &Texture) -> f32 {
 
 impl Plastic {
     /// ρ/(1 − F_dr,int)/(π η²) (or the `nonlinear` form): the diffuse term without (1 − F)(1 − F).
+    /// Under a film, F_dr,int is the film's ([`super::plastic_film`]).
     pub fn base_albedo<const N: usize>(&self, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         let rho = self.diffuse_reflectance.lookup(ctx);
-        internal_scattering(rho, self.fdr_int, self.nonlinear) * (FRAC_1_PI / (self.eta * self.eta))
+        let scale = FRAC_1_PI / (self.eta * self.eta);
+        match &self.film {
+            None => internal_scattering(rho, self.fdr_int, self.nonlinear) * scale,
+            Some(film) => {
+                let fdr = film.inner_fdr(self.fdr_int, ctx.uv, ctx.wl);
+                internal_scattering_spectral(rho, fdr, self.nonlinear) * scale
+            }
+        }
+    }
+
+    /// The coat's reflectance at `cos` per wavelength (the film's under a film) and its mean, which
+    /// steers the lobe choice.
+    pub fn coat_reflectance<const N: usize>(
+        &self,
+        cos: f32,
+        ctx: &BsdfContext<N>,
+    ) -> (SampledSpectrum<N>, f32) {
+        match &self.film {
+            None => {
+                let f = fresnel_dielectric(cos, self.eta).0;
+                (SampledSpectrum::splat(f), f)
+            }
+            Some(film) => {
+                let r = film.reflectance(cos, ctx.uv, ctx.wl);
+                (r, r.average())
+            }
+        }
+    }
+
+    /// The diffuse lobe's f for `wi`, `wo` above the surface.
+    fn diffuse<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        if self.film.is_none() {
+            let fi = fresnel_dielectric(wi.z, self.eta).0;
+            let fo = fresnel_dielectric(wo.z, self.eta).0;
+            return self.base_albedo(ctx) * ((1.0 - fi) * (1.0 - fo));
+        }
+        let one = SampledSpectrum::splat(1.0);
+        let (ri, _) = self.coat_reflectance(wi.z, ctx);
+        let (ro, _) = self.coat_reflectance(wo.z, ctx);
+        self.base_albedo(ctx) * (one - ri) * (one - ro)
     }
 }
 
@@ -96,9 +162,7 @@ impl BsdfModel for Plastic {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        let fi = fresnel_dielectric(wi.z, self.eta).0;
-        let fo = fresnel_dielectric(wo.z, self.eta).0;
-        self.base_albedo(ctx) * ((1.0 - fi) * (1.0 - fo))
+        self.diffuse(wi, wo, ctx)
     }
 
     fn sample<const N: usize>(
@@ -111,10 +175,13 @@ impl BsdfModel for Plastic {
         if wi.z <= 0.0 {
             return None;
         }
-        let fi = fresnel_dielectric(wi.z, self.eta).0;
-        let p_spec = steer(fi, self.specular_weight);
+        let (fi, mean) = self.coat_reflectance(wi.z, ctx);
+        let p_spec = steer(mean, self.specular_weight);
         if u < p_spec {
-            let w = self.specular_reflectance.lookup(ctx) * (fi / p_spec);
+            let w = match self.film {
+                None => self.specular_reflectance.lookup(ctx) * (fi[0] / p_spec),
+                Some(_) => self.specular_reflectance.lookup(ctx) * fi * (1.0 / p_spec),
+            };
             return BsdfSample::delta(mirror(wi), w, p_spec, BsdfFlags::REFLECTION, 1.0);
         }
         let wo = square_to_cosine_hemisphere(u2);
@@ -130,12 +197,12 @@ impl BsdfModel for Plastic {
         })
     }
 
-    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, _ctx: &BsdfContext<N>) -> f32 {
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
-        let fi = fresnel_dielectric(wi.z, self.eta).0;
-        (1.0 - steer(fi, self.specular_weight)) * cosine_hemisphere_pdf(wo.z)
+        let (_, mean) = self.coat_reflectance(wi.z, ctx);
+        (1.0 - steer(mean, self.specular_weight)) * cosine_hemisphere_pdf(wo.z)
     }
 
     fn flags(&self) -> BsdfFlags {
@@ -158,6 +225,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         specular_reflectance,
         nonlinear: obj.props.bool("nonlinear", false)?,
         fdr_int: fresnel_diffuse_reflectance(1.0 / eta),
+        film: None,
     }))
 }
 
@@ -175,6 +243,7 @@ mod tests {
             nonlinear,
             fdr_int: fresnel_diffuse_reflectance(1.0 / eta),
             specular_weight: lobe_weight(&constant(1.0), &constant(rho)),
+            film: None,
         })
     }
 

@@ -27,7 +27,8 @@
 //! ```
 
 use super::params::{relative_ior, EnergyConservation, MicrofacetParams};
-use super::plastic::{internal_scattering, lobe_weight, steer};
+use super::plastic::{internal_scattering, internal_scattering_spectral, lobe_weight, steer};
+use super::plastic_film::PlasticFilm;
 use super::rough_transmittance::RoughTransmittance;
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::fresnel::fresnel_dielectric;
@@ -53,13 +54,53 @@ pub struct RoughPlastic {
     pub external: Arc<RoughTransmittance>,
     /// Transmittance leaving from inside (1/η), for the diffuse internal reflectance.
     pub internal: Arc<RoughTransmittance>,
+    /// A conformal thin film on the coat (`thinfilm` over `roughplastic`, [`super::plastic_film`]).
+    pub film: Option<PlasticFilm>,
 }
 
 impl RoughPlastic {
     /// Probability of the specular lobe at `wi` for roughness `alpha`.
     #[inline]
-    fn p_specular(&self, cos_i: f32, alpha: f32) -> f32 {
-        steer(1.0 - self.external.eval(cos_i, alpha), self.specular_weight)
+    fn p_specular<const N: usize>(&self, cos_i: f32, alpha: f32, ctx: &BsdfContext<N>) -> f32 {
+        let t = self.external.eval(cos_i, alpha);
+        let t = match &self.film {
+            None => t,
+            Some(film) => (film.transmittance_ratio(cos_i, ctx.uv, ctx.wl) * t)
+                .average()
+                .min(1.0),
+        };
+        steer(1.0 - t, self.specular_weight)
+    }
+
+    /// The coat's microfacet reflection (without the diffuse base) for `wi`, `wo` above.
+    pub fn specular_term<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return SampledSpectrum::zero();
+        }
+        let d = self.distribution.at(ctx.uv);
+        let h = (wi + wo).normalize();
+        let dv = d.d(h);
+        if !(dv > 0.0) {
+            return SampledSpectrum::zero();
+        }
+        match &self.film {
+            None => {
+                // The plain plugin's arithmetic, unchanged.
+                let fr = fresnel_dielectric(wi.dot(h), self.eta).0;
+                let spec = fr * dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
+                self.specular_reflectance.lookup(ctx) * spec
+            }
+            Some(film) => {
+                let g = dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
+                let fr = film.reflectance(wi.dot(h), ctx.uv, ctx.wl);
+                self.specular_reflectance.lookup(ctx) * fr * g
+            }
+        }
     }
 }
 
@@ -75,7 +116,14 @@ impl RoughPlastic {
         let alpha = self.distribution.at(ctx.uv).alpha_u;
         let t12 = self.external.eval(wi.z, alpha);
         let t21 = self.external.eval(wo.z, alpha);
-        self.base_albedo(ctx) * (t12 * t21)
+        match &self.film {
+            None => self.base_albedo(ctx) * (t12 * t21),
+            Some(film) => {
+                let ti = (film.transmittance_ratio(wi.z, ctx.uv, ctx.wl) * t12).map(|v| v.min(1.0));
+                let to = (film.transmittance_ratio(wo.z, ctx.uv, ctx.wl) * t21).map(|v| v.min(1.0));
+                self.base_albedo(ctx) * ti * to
+            }
+        }
     }
 
     /// ρ/(1 − F_dr)/(π η²) (or the `nonlinear` form): the base term without the two transmittances.
@@ -83,7 +131,14 @@ impl RoughPlastic {
         let alpha = self.distribution.at(ctx.uv).alpha_u;
         let fdr = 1.0 - self.internal.eval_diffuse(alpha);
         let rho = self.diffuse_reflectance.lookup(ctx);
-        internal_scattering(rho, fdr, self.nonlinear) * (FRAC_1_PI / (self.eta * self.eta))
+        let scale = FRAC_1_PI / (self.eta * self.eta);
+        match &self.film {
+            None => internal_scattering(rho, fdr, self.nonlinear) * scale,
+            Some(film) => {
+                let fdr = film.inner_fdr(fdr, ctx.uv, ctx.wl);
+                internal_scattering_spectral(rho, fdr, self.nonlinear) * scale
+            }
+        }
     }
 }
 
@@ -92,16 +147,7 @@ impl BsdfModel for RoughPlastic {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        let d = self.distribution.at(ctx.uv);
-        let h = (wi + wo).normalize();
-        let dv = d.d(h);
-        let mut f = SampledSpectrum::zero();
-        if dv > 0.0 {
-            let fr = fresnel_dielectric(wi.dot(h), self.eta).0;
-            let spec = fr * dv * d.g(wi, wo, h) / (4.0 * wi.z * wo.z);
-            f = self.specular_reflectance.lookup(ctx) * spec;
-        }
-        f + self.base_term(wi, wo, ctx)
+        self.specular_term(wi, wo, ctx) + self.base_term(wi, wo, ctx)
     }
 
     fn sample<const N: usize>(
@@ -115,7 +161,7 @@ impl BsdfModel for RoughPlastic {
             return None;
         }
         let d = self.distribution.at(ctx.uv);
-        let (wo, flags) = if u < self.p_specular(wi.z, d.alpha_u) {
+        let (wo, flags) = if u < self.p_specular(wi.z, d.alpha_u, ctx) {
             let (m, _) = d.sample(wi, u2)?;
             if wi.dot(m) <= 0.0 {
                 return None; // a back-facing normal (all-normal sampling): reflects nothing
@@ -140,7 +186,7 @@ impl BsdfModel for RoughPlastic {
             return 0.0;
         }
         let d = self.distribution.at(ctx.uv);
-        let p_spec = self.p_specular(wi.z, d.alpha_u);
+        let p_spec = self.p_specular(wi.z, d.alpha_u, ctx);
         let h = (wi + wo).normalize();
         let spec = d.pdf(wi, h) / (4.0 * wo.dot(h));
         p_spec * spec + (1.0 - p_spec) * cosine_hemisphere_pdf(wo.z)
@@ -174,6 +220,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
         diffuse_reflectance,
         specular_reflectance,
         nonlinear: obj.props.bool("nonlinear", false)?,
+        film: None,
     }))
 }
 
@@ -195,6 +242,7 @@ mod tests {
             specular_weight: lobe_weight(&constant(1.0), &constant(rho)),
             external: Arc::new(RoughTransmittance::new(kind, eta, alpha, alpha, true)),
             internal: Arc::new(RoughTransmittance::new(kind, 1.0 / eta, alpha, alpha, true)),
+            film: None,
         })
     }
 

@@ -37,6 +37,7 @@
 
 use super::conductor::ConductorIndex;
 use super::film_coat::{FilmCoat, SubstrateIndex};
+use super::plastic_film::PlasticFilm;
 use super::params::ior_param;
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::texture::{float_texture_param, texture_param, FloatTexture};
@@ -98,6 +99,18 @@ fn attach(substrate: &mut Bsdf, coat: &Arc<FilmCoat>, eta: f32) {
             d.eta = eta;
             d.film = Some(coat.clone());
         }
+        Bsdf::Plastic(p) => {
+            if p.eta != eta {
+                p.eta = eta;
+                p.fdr_int = crate::fresnel::fresnel_diffuse_reflectance(1.0 / eta);
+            }
+            p.film = Some(PlasticFilm::new(coat.clone()));
+        }
+        Bsdf::RoughPlastic(p) => {
+            // A different exterior than the plastic's own: build_film re-tabulated its transmittances.
+            p.eta = eta;
+            p.film = Some(PlasticFilm::new(coat.clone()));
+        }
         _ => unreachable!("the substrate type was checked"),
     }
 }
@@ -125,9 +138,13 @@ struct FilmParams {
 }
 
 /// The substrate's absolute index and exterior index from an element with `material`/`eta`/`k`/
-/// `extEta` (conductors) or `intIOR`/`extIOR` (dielectrics).
+/// `extEta` (conductors) or `intIOR`/`extIOR` (dielectrics; plastics default to polypropylene).
 fn substrate_index(substrate_obj: &Object, conductor: bool) -> Result<(SubstrateIndex, f64)> {
     let sp = &substrate_obj.props;
+    if matches!(substrate_obj.plugin_type.as_str(), "plastic" | "roughplastic") {
+        let int = ior_param(sp, "intIOR", "polypropylene")? as f64;
+        return Ok((SubstrateIndex::Dielectric(int), ior_param(sp, "extIOR", "air")? as f64));
+    }
     let sub_ext = ior_param(sp, if conductor { "extEta" } else { "extIOR" }, "air")? as f64;
     let index = if conductor {
         // The substrate's η, κ as absolute indices: undo ConductorIndex's division by its extEta.
@@ -173,6 +190,18 @@ fn build_film(
             d.specular_reflectance = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
         }
     }
+    if let Bsdf::RoughPlastic(p) = &mut substrate {
+        let eta = coat.relative_eta();
+        if p.eta != eta {
+            let (lo, hi) = p.distribution.alpha_range();
+            let (lo, hi) = (
+                lo.max(crate::microfacet::ALPHA_MIN),
+                hi.max(crate::microfacet::ALPHA_MIN),
+            );
+            p.external = cache.rough_transmittance(p.distribution.kind, eta, lo, hi);
+            p.internal = cache.rough_transmittance(p.distribution.kind, 1.0 / eta, lo, hi);
+        }
+    }
     attach(&mut substrate, &coat, coat.relative_eta());
     cache.warn(format!(
         "{}: {} renders its coherent Airy reflectance classically; the coherence-aware model needs --integrator bdpt_plt",
@@ -184,11 +213,13 @@ fn build_film(
     }))
 }
 
-const SUBSTRATES: [&str; 4] = [
+const SUBSTRATES: [&str; 6] = [
     "conductor",
     "dielectric",
     "roughconductor",
     "roughdielectric",
+    "plastic",
+    "roughplastic",
 ];
 
 /// Builds a `thinfilm` BSDF (or a `steinberg2021coating`).
@@ -204,7 +235,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
             return Err(Error::at(
                 &c.location,
                 format!(
-                    "thinfilm: the substrate must be a conductor, dielectric, roughconductor or roughdielectric, got {}",
+                    "thinfilm: the substrate must be a conductor, dielectric, roughconductor, roughdielectric, plastic or roughplastic, got {}",
                     c.plugin_type
                 ),
             ))
@@ -213,7 +244,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
             return Err(Error::at(
                 &obj.location,
                 format!(
-                    "thinfilm needs exactly one nested bsdf (the substrate: conductor, dielectric, roughconductor or roughdielectric), got {}",
+                    "thinfilm needs exactly one nested bsdf (the substrate: conductor, dielectric, roughconductor, roughdielectric, plastic or roughplastic), got {}",
                     children.len()
                 ),
             ))
@@ -275,222 +306,9 @@ pub fn build_steinberg2021(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf>
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use plt_spectrum::SampledWavelengths;
+#[path = "thinfilm_tests.rs"]
+mod tests;
 
-    fn film(xml: &str) -> ThinFilm {
-        let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
-        let t =
-            plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
-        let b = crate::build_bsdf(
-            t.root.props.objects(ObjectKind::Bsdf)[0],
-            &mut BuildCache::new(),
-        )
-        .unwrap();
-        assert!(t.unused_warnings().is_empty(), "{:?}", t.unused_warnings());
-        match b {
-            Bsdf::ThinFilm(f) => f,
-            other => panic!("{}", other.type_name()),
-        }
-    }
-
-    #[test]
-    fn classical_thin_film_reflects_the_airy_figures() {
-        // The spec's scarab: 3 µm, n = 1.5 on η = 0.2 + 3i, normal incidence.
-        let f = film(
-            "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"3000\"/><float name=\"filmIOR\" value=\"1.5\"/>\
-             <string name=\"extIOR\" value=\"vacuum\"/>\
-             <bsdf type=\"conductor\"><spectrum name=\"eta\" value=\"0.2\"/><spectrum name=\"k\" value=\"3\"/><string name=\"extEta\" value=\"vacuum\"/></bsdf></bsdf>",
-        );
-        let wl = SampledWavelengths::<2>::from_parts([550.0, 650.0], [1.0, 1.0]);
-        let ctx = BsdfContext::new(Vec2::ZERO, &wl);
-        let s = f.sample(Vec3::Z, 0.5, Vec2::splat(0.5), &ctx).unwrap();
-        let r = s.f * s.wo.z / s.pdf;
-        assert!(
-            (r[0] - 0.853).abs() < 5e-4 && (r[1] - 0.932).abs() < 5e-4,
-            "{r:?}"
-        );
-    }
-
-    #[test]
-    fn bad_substrates_and_thickness_are_located_errors() {
-        let err = |xml: &str| {
-            let doc = format!("<scene version=\"0.6.0\">\n{xml}</scene>");
-            let t = plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default())
-                .unwrap();
-            crate::build_bsdf(
-                t.root.props.objects(ObjectKind::Bsdf)[0],
-                &mut BuildCache::new(),
-            )
-            .unwrap_err()
-            .to_string()
-        };
-        let e = err("<bsdf type=\"thinfilm\"><bsdf type=\"diffuse\"/></bsdf>");
-        assert!(
-            e.contains("f.xml:2") && e.contains("must be a conductor, dielectric"),
-            "{e}"
-        );
-        let e = err("<bsdf type=\"thinfilm\"/>");
-        assert!(e.contains("exactly one nested bsdf"), "{e}");
-        let e = err("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"-3\"/><bsdf type=\"conductor\"/></bsdf>");
-        assert!(e.contains("thickness must be ≥ 0"), "{e}");
-    }
-
-    fn any(xml: &str) -> Bsdf {
-        let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
-        let t =
-            plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
-        let b = crate::build_bsdf(
-            t.root.props.objects(ObjectKind::Bsdf)[0],
-            &mut BuildCache::new(),
-        )
-        .unwrap();
-        assert!(t.unused_warnings().is_empty(), "{:?}", t.unused_warnings());
-        b
-    }
-
-    /// The mean sample weight per wavelength over stratified `u` (the albedo of a delta BSDF).
-    fn delta_albedo(b: &Bsdf, wi: Vec3, ctx: &BsdfContext<4>) -> [f32; 4] {
-        let n = 4000;
-        let mut sum = [0.0f64; 4];
-        for k in 0..n {
-            let u = (k as f32 + 0.5) / n as f32;
-            if let Some(s) = b.sample(wi, u, Vec2::splat(0.5), ctx) {
-                let w = s.weight();
-                for (i, v) in sum.iter_mut().enumerate() {
-                    *v += w[i] as f64;
-                }
-            }
-        }
-        sum.map(|v| (v / n as f64) as f32)
-    }
-
-    #[test]
-    fn a_film_on_glass_conserves_energy_from_both_sides() {
-        // Lossless film and substrate: R + T = 1 per wavelength from outside, from inside, and beyond
-        // the critical angle inside (importance mode: no radiance scaling).
-        let b = any("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"700\"/><float name=\"filmIOR\" value=\"1.33\"/>\
-             <bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/></bsdf></bsdf>");
-        let wl = SampledWavelengths::<4>::from_parts([400.0, 500.0, 600.0, 700.0], [1.0; 4]);
-        let ctx = BsdfContext::new(Vec2::ZERO, &wl).with_mode(crate::TransportMode::Importance);
-        for wi in [
-            Vec3::Z,
-            Vec3::new(0.7, 0.0, 0.714),
-            Vec3::new(0.3, 0.2, -0.93),
-            Vec3::new(0.9, 0.0, -0.436),
-        ] {
-            let a = delta_albedo(&b, wi.normalize(), &ctx);
-            for v in a {
-                // Stratified u: the branch choice is exact to 1/4000.
-                assert!((v - 1.0).abs() < 1e-3, "{wi}: {a:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn a_quarter_wave_coat_on_glass_reflects_nothing_at_its_design_wavelength() {
-        // n_f = √1.5, d = 550 nm/(4 n_f) on n = 1.5 glass, all in vacuum: the classic AR coat.
-        let d = 550.0 / (4.0 * 1.5f32.sqrt());
-        let b = any(&format!(
-            "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"{d}\"/><float name=\"filmIOR\" value=\"{}\"/>\
-             <bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><string name=\"extIOR\" value=\"vacuum\"/></bsdf></bsdf>",
-            1.5f32.sqrt()
-        ));
-        let wl = SampledWavelengths::<4>::from_parts([550.0, 400.0, 700.0, 830.0], [1.0; 4]);
-        let ctx = BsdfContext::new(Vec2::ZERO, &wl);
-        // The reflection branch's weight times its probability is the reflectance per wavelength.
-        let s = b.sample(Vec3::Z, 0.0, Vec2::splat(0.5), &ctx).unwrap();
-        let r = s.weight() * s.pdf;
-        // Uncoated glass reflects 4 %; the coat ≈ 0 at 550 nm and less than bare glass elsewhere.
-        assert!(r[0] < 1e-6, "{r:?}");
-        for i in 1..4 {
-            assert!(r[i] > 1e-3 && r[i] < 0.04, "{r:?}");
-        }
-    }
-
-    #[test]
-    fn a_film_on_a_nearly_smooth_rough_metal_reflects_like_the_smooth_film() {
-        let smooth = any(
-            "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"400\"/>\
-             <bsdf type=\"conductor\"><string name=\"material\" value=\"Al\"/></bsdf></bsdf>",
-        );
-        let rough = any("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"400\"/>\
-             <bsdf type=\"roughconductor\"><string name=\"material\" value=\"Al\"/><float name=\"alpha\" value=\"0.002\"/></bsdf></bsdf>");
-        let wl = SampledWavelengths::<4>::from_parts([420.0, 510.0, 590.0, 680.0], [1.0; 4]);
-        let ctx = BsdfContext::new(Vec2::ZERO, &wl);
-        let wi = Vec3::new(0.5, 0.0, 0.866);
-        let s = smooth.sample(wi, 0.5, Vec2::splat(0.5), &ctx).unwrap();
-        let want = s.weight();
-        let n = 400;
-        let mut sum = [0.0f32; 4];
-        for k in 0..n {
-            let u2 = Vec2::new(
-                (k % 20) as f32 / 20.0 + 0.025,
-                (k / 20) as f32 / 20.0 + 0.025,
-            );
-            if let Some(s) = rough.sample(wi, 0.5, u2, &ctx) {
-                let w = s.weight();
-                for (i, v) in sum.iter_mut().enumerate() {
-                    *v += w[i] / n as f32;
-                }
-            }
-        }
-        // α = 0.002: the facets tilt by ~0.1°, and masking is ~1e−5: the same reflectance to 1e−3.
-        for i in 0..4 {
-            assert!((sum[i] - want[i]).abs() < 1e-3, "{sum:?} vs {want:?}");
-        }
-        // …and the film makes a difference (the test could tell a missing film).
-        let al = plt_spectrum::ior::conductor("Al").unwrap();
-        let air = 1.0 / 1.000277;
-        let bare = crate::fresnel::fresnel_conductor_spectral(
-            wi.z,
-            &(al.eta.sample(&wl) * air),
-            &(al.k.sample(&wl) * air),
-        );
-        assert!(
-            (0..4).any(|i| (bare[i] - want[i]).abs() > 0.02),
-            "{bare:?} {want:?}"
-        );
-    }
-
-    #[test]
-    fn steinberg2021coating_is_a_film_in_micrometres_over_a_beckmann_metal() {
-        let a = any("<bsdf type=\"steinberg2021coating\"><float name=\"thickness\" value=\"0.5\"/>\
-             <float name=\"sigma\" value=\"0.1\"/><string name=\"material\" value=\"Au\"/><float name=\"coatingIOR\" value=\"1.4\"/></bsdf>");
-        let b = any(&format!(
-            "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"500\"/><float name=\"filmIOR\" value=\"1.4\"/>\
-             <string name=\"extIOR\" value=\"vacuum\"/><bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"beckmann\"/>\
-             <float name=\"alpha\" value=\"{}\"/><string name=\"material\" value=\"Au\"/></bsdf></bsdf>",
-            0.1f32 * std::f32::consts::SQRT_2
-        ));
-        let wl = SampledWavelengths::<4>::from_parts([420.0, 510.0, 590.0, 680.0], [1.0; 4]);
-        let ctx = BsdfContext::new(Vec2::ZERO, &wl);
-        let wi = Vec3::new(0.3, 0.1, 0.95).normalize();
-        for wo in [Vec3::new(-0.3, -0.1, 0.95), Vec3::new(-0.5, 0.2, 0.84)] {
-            let wo = wo.normalize();
-            let (fa, fb) = (a.eval(wi, wo, &ctx), b.eval(wi, wo, &ctx));
-            for i in 0..4 {
-                assert!(
-                    fa[i] > 0.0 && (fa[i] - fb[i]).abs() < 1e-5 * fb[i],
-                    "{fa:?} {fb:?}"
-                );
-            }
-        }
-        let err = {
-            let doc = "<scene version=\"0.6.0\">\n<bsdf type=\"steinberg2021coating\"/></scene>";
-            let t =
-                plt_xml::load_str(doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
-            crate::build_bsdf(
-                t.root.props.objects(ObjectKind::Bsdf)[0],
-                &mut BuildCache::new(),
-            )
-            .unwrap_err()
-            .to_string()
-        };
-        assert!(
-            err.contains("f.xml:2") && err.contains("thickness (µm) is required"),
-            "{err}"
-        );
-    }
-}
+#[cfg(test)]
+#[path = "thinfilm_plastic_tests.rs"]
+mod plastic_tests;
