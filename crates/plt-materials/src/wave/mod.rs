@@ -60,6 +60,7 @@ pub mod model;
 pub mod sheet;
 pub mod state;
 pub mod thinfilm;
+mod thinfilm_plastic;
 pub mod wrappers;
 
 #[cfg(test)]
@@ -76,6 +77,8 @@ mod tests_grating;
 mod tests_kcorrelation;
 #[cfg(test)]
 mod tests_thinfilm;
+#[cfg(test)]
+mod tests_thinfilm_plastic;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};

@@ -246,6 +246,7 @@ mod tests {
     fn coherence_dependent_materials_are_named_with_their_location() {
         for (xml, plugin) in [
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"thinfilm\"><bsdf type=\"conductor\"/></bsdf>", "thinfilm"),
+            ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"thinfilm\"><bsdf type=\"plastic\"/></bsdf>", "thinfilm"),
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"twosided\"><bsdf type=\"roughconductor\"/></bsdf>", "roughconductor"),
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/></bsdf>", "conductor"),
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"thindielectric\"><float name=\"birefringence\" value=\"0.01\"/></bsdf>", "thindielectric"),

@@ -21,6 +21,7 @@ use super::apply::Events;
 use super::incoherent::Incoherent;
 use super::{darken, WaveContext};
 use crate::bsdf::film_coat::FilmCoat;
+use crate::bsdf::plastic_film::PlasticFilm;
 use crate::{Bsdf, BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
 use plt_beam::{Beam, Stokes};
@@ -35,6 +36,8 @@ pub struct WaveThinFilm {
     pub coat: Arc<FilmCoat>,
     /// A rough substrate (microfacet lobes) rather than a smooth one (delta lobes).
     pub rough: bool,
+    /// A plastic substrate: the film on its coat, over the diffuse base ([`super::thinfilm_plastic`]).
+    pub plastic: bool,
 }
 
 impl WaveThinFilm {
@@ -59,8 +62,17 @@ impl WaveThinFilm {
                 d.film = Some(incoherent);
                 true
             }
+            Bsdf::Plastic(p) => {
+                p.film = Some(PlasticFilm::new(incoherent));
+                false
+            }
+            Bsdf::RoughPlastic(p) => {
+                p.film = Some(PlasticFilm::new(incoherent));
+                true
+            }
             _ => unreachable!("thinfilm substrates are checked when built"),
         };
+        let plastic = matches!(envelope, Bsdf::Plastic(_) | Bsdf::RoughPlastic(_));
         WaveThinFilm {
             envelope: Incoherent {
                 bsdf: envelope,
@@ -68,6 +80,7 @@ impl WaveThinFilm {
             },
             coat: coat.clone(),
             rough,
+            plastic,
         }
     }
 
@@ -106,7 +119,13 @@ impl WaveThinFilm {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
-        if delta == self.rough {
+        // A smooth plastic has a delta mirror and a diffuse lobe; the others one kind of lobe.
+        let none = if self.plastic {
+            delta && self.rough
+        } else {
+            delta == self.rough
+        };
+        if none {
             return SampledSpectrum::zero();
         }
         self.envelope.eval_forward(to_light, to_sensor, delta, ctx)
@@ -138,7 +157,23 @@ impl WaveThinFilm {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
+        if self.plastic {
+            return super::thinfilm_plastic::scatter(self, beams, s, r, delta, ctx);
+        }
         let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
+        self.apply_film(beams, s, r, &f, ctx);
+    }
+
+    /// Scales each beam by `f` times the film's Mueller matrix for its coherence, normalised by the
+    /// incoherent film's unpolarised value (reflection or transmission, as `r` lies).
+    pub(super) fn apply_film<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        f: &SampledSpectrum<N>,
+        ctx: &WaveContext<N>,
+    ) {
         let (cos, reflect) = self.incidence(s, r);
         let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
@@ -177,6 +212,12 @@ impl WaveThinFilm {
 
     pub fn model_name(&self) -> &'static str {
         match (&self.envelope.bsdf, self.rough) {
+            (Bsdf::Plastic(_), _) => {
+                "thin film on a plastic's coat (Airy mirror, partially coherent) over an ideal depolariser"
+            }
+            (Bsdf::RoughPlastic(_), _) => {
+                "thin film on a rough plastic's coat (conformal, partially coherent) over an ideal depolariser"
+            }
             (Bsdf::Conductor(_) | Bsdf::RoughConductor(_), false) => {
                 "thin film on a conductor (Airy, partially coherent)"
             }
