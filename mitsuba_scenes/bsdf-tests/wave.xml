@@ -30,6 +30,8 @@
     <bsdf type="thinfilm"><float name="thickness" value="400"/><float name="filmIOR" value="1.33"/><bsdf type="dielectric"><float name="intIOR" value="1.5"/></bsdf></bsdf>
     <bsdf type="thinfilm"><float name="thickness" value="600"/><bsdf type="roughconductor"><string name="material" value="Al"/><float name="alpha" value="0.2"/></bsdf></bsdf>
     <bsdf type="thinfilm"><float name="thickness" value="350"/><float name="filmIOR" value="2.0"/><bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf></bsdf>
+    <bsdf type="thinfilm"><float name="thickness" value="480"/><float name="filmIOR" value="2.2"/><bsdf type="plastic"><srgb name="diffuseReflectance" value="#6080c0"/></bsdf></bsdf>
+    <bsdf type="thinfilm"><float name="thickness" value="300"/><float name="filmIOR" value="1.8"/><bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.2"/><float name="diffuseReflectance" value="0.6"/></bsdf></bsdf>
     <bsdf type="steinberg2021coating"><float name="thickness" value="0.5"/><float name="sigma" value="0.15"/><string name="material" value="Au"/></bsdf>
     <bsdf type="thindielectric"/>
     <bsdf type="thindielectric"><float name="intIOR" value="1.658"/><float name="birefringence" value="-0.172"/><float name="thickness" value="1e-4"/><vector name="opticAxis" x="1" y="0.5" z="0.7"/><spectrum name="specularTransmittance" value="0.8"/></bsdf>

@@ -10,8 +10,9 @@
 //! | base colour | `baseColorFactor` × `baseColorTexture` (linear RGB; alpha ignored) |
 //! | roughness, metallic | factor × the metallic-roughness texture's G, B |
 //! | `KHR_materials_iridescence` on the metal | `thinfilm` (`thickness` in nm, `filmIOR` = `iridescenceIor`, `extIOR` 1) over a `roughconductor`/`conductor` of real index n = (1 + √F0)/(1 − √F0), κ = 0, F0 = `baseColorFactor` (clamped to 0.9999), × the base colour texture |
+//! | `KHR_materials_iridescence` on the dielectric | `thinfilm` (the same film) over the `roughplastic`/`plastic`: the film on the varnish coat |
 //! | thickness | `iridescenceThicknessMaximum`; with the thickness texture min + G (max − min) |
-//! | `iridescenceFactor` (× its texture's R) < 1 | `blendbsdf` (`weight` = factor) of the bare and the filmed metal |
+//! | `iridescenceFactor` (× its texture's R) < 1 | `blendbsdf` (`weight` = factor) of the bare and the filmed part (metal and dielectric alike) |
 //! | `doubleSided` | `twosided` around the whole; else one-sided (black from behind) |
 //!
 //! glTF colours are at most 1; the generated plugins set `ensureEnergyConservation` false, as the
@@ -24,8 +25,10 @@
 //! (η = 1.5 gives F0 = 0.04) with Mitsuba's energy-conserving internal reflections. Under the film
 //! the metal's index must be a spectrum: the film sits on a real-index reflector whose normal
 //! incidence reflectance is F0 (the glTF viewer's own choice), with the base colour texture as a
-//! factor. The film on the dielectric part (over the plastic's coat) has no plugin yet: that part
-//! stays bare, with a warning. Single-sided materials are one-sided BSDFs (glTF would cull the back
+//! factor. On the dielectric part the film replaces the coat's Fresnel term of the plastic
+//! ([`plt_materials::bsdf::plastic_film`]: its specular lobe, and the light entering the diffuse base
+//! reduced by what the film reflects), as glTF's own model puts the film on the specular layer over
+//! the diffuse base. Single-sided materials are one-sided BSDFs (glTF would cull the back
 //! faces); alpha, normal and occlusion textures and other extensions are not imported. Emission is
 //! the shape's emitter ([`crate::gltf_shapes`]).
 
@@ -111,14 +114,10 @@ impl Builder<'_> {
             self.node(if smooth { "plastic" } else { "roughplastic" }, p)
         };
         let whole = match metal_weight {
-            None => {
-                self.warn_film_on_dielectric(images, cache, true);
-                plastic()?
-            }
+            None => self.iridescent(images, cache, plastic()?)?,
             Some(Value::Float(w)) if w >= 1.0 => self.metal(images, cache, &base, &alpha)?,
             Some(w) => {
-                self.warn_film_on_dielectric(images, cache, false);
-                let d = plastic()?;
+                let d = self.iridescent(images, cache, plastic()?)?;
                 let metal = self.metal(images, cache, &base, &alpha)?;
                 self.node(
                     "blendbsdf",
@@ -208,7 +207,35 @@ impl Builder<'_> {
         let Some(ir) = self.m.iridescence.as_ref().filter(|ir| ir.factor > 0.0) else {
             return Ok(bare);
         };
-        let filmed = self.filmed(images, cache, ir, alpha)?;
+        let substrate = self.filmed_metal(images, cache, alpha)?;
+        let filmed = self.film(images, cache, ir, substrate)?;
+        self.blend_film(images, cache, ir, bare, filmed)
+    }
+
+    /// The dielectric part `plastic` (a `plastic` or `roughplastic`), with the film on its coat when
+    /// the material is iridescent: bare, filmed, or their blend by the iridescence factor.
+    fn iridescent(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        plastic: Arc<Object>,
+    ) -> Result<Arc<Object>> {
+        let Some(ir) = self.m.iridescence.as_ref().filter(|ir| ir.factor > 0.0) else {
+            return Ok(plastic);
+        };
+        let filmed = self.film(images, cache, ir, plastic.clone())?;
+        self.blend_film(images, cache, ir, plastic, filmed)
+    }
+
+    /// `filmed` where the iridescence factor (× its texture's R) is 1, else its blend with `bare`.
+    fn blend_film(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        ir: &GltfIridescence,
+        bare: Arc<Object>,
+        filmed: Arc<Object>,
+    ) -> Result<Arc<Object>> {
         let weight = match &ir.texture {
             Some(t) => {
                 let k = ir.factor;
@@ -235,12 +262,11 @@ impl Builder<'_> {
         )
     }
 
-    /// `thinfilm` over a metal of real index with F0 = the base colour factor.
-    fn filmed(
+    /// The metal under the film: a real index with F0 = the base colour factor.
+    fn filmed_metal(
         &self,
         images: &mut GltfImages,
         cache: &mut BuildCache,
-        ir: &GltfIridescence,
         alpha: &Value,
     ) -> Result<Arc<Object>> {
         let f0: [f32; 3] = self.m.base_color[..3].try_into().unwrap();
@@ -253,7 +279,7 @@ impl Builder<'_> {
             Some(_) => Some(self.base_colour(images, cache, [1.0; 3])?),
             None => None,
         };
-        let substrate = self.conductor(
+        self.conductor(
             alpha,
             spec,
             vec![
@@ -261,7 +287,17 @@ impl Builder<'_> {
                 ("k", fl(0.0)),
                 ("extEta", fl(1.0)),
             ],
-        )?;
+        )
+    }
+
+    /// `thinfilm` of the material's iridescence over `substrate`.
+    fn film(
+        &self,
+        images: &mut GltfImages,
+        cache: &mut BuildCache,
+        ir: &GltfIridescence,
+        substrate: Arc<Object>,
+    ) -> Result<Arc<Object>> {
         let (lo, hi) = (ir.thickness_min_nm, ir.thickness_max_nm);
         let thickness = match &ir.thickness_texture {
             Some(t) => {
@@ -286,23 +322,5 @@ impl Builder<'_> {
                 ("", Value::Object(substrate)),
             ],
         )
-    }
-
-    /// The film over a plastic has no plugin: warn when the dielectric part would carry one.
-    fn warn_film_on_dielectric(&self, images: &GltfImages, cache: &mut BuildCache, all: bool) {
-        if self
-            .m
-            .iridescence
-            .as_ref()
-            .is_some_and(|ir| ir.factor > 0.0)
-        {
-            cache.warn(format!(
-                "{}: {}: {}: KHR_materials_iridescence is imported on the metal only; the {} stays without the film",
-                images.location,
-                images.parts.path.display(),
-                self.what,
-                if all { "material (metallic = 0)" } else { "dielectric part (metallic < 1)" }
-            ));
-        }
     }
 }

@@ -1,6 +1,7 @@
 //! `KHR_materials_iridescence` imported as the `thinfilm` plugin: equal to the plugin written in
-//! XML, the thickness texture mapping G from minimum to maximum, a factor below 1 blending the bare
-//! and the filmed metal, and `bdpt_plt` choosing its coherent model for a glTF film.
+//! XML (over the metal and over the dielectric's plastic), the thickness texture mapping G from minimum
+//! to maximum, a factor below 1 blending the bare and the filmed parts, and `bdpt_plt` choosing its
+//! coherent model for a glTF film.
 
 use crate::gltf_tests::*;
 use glam::{Vec2, Vec3};
@@ -67,6 +68,98 @@ fn iridescence_is_the_thinfilm_plugin_over_the_metal() {
     assert!(close(r, [0.81; 4], 1e-5), "{r:?}");
 }
 
+/// f per wavelength of `a` and `b` at a few direction pairs (and the smooth mirror's sample weight)
+/// agree to `tol` relative.
+fn same_bsdf(a: &Bsdf, b: &Bsdf, tol: f32) {
+    let w = wl();
+    let ctx = BsdfContext::new(Vec2::new(0.3, 0.6), &w);
+    let dirs = [
+        Vec3::Z,
+        Vec3::new(0.4, 0.1, 0.91).normalize(),
+        Vec3::new(-0.7, 0.3, 0.65).normalize(),
+        Vec3::new(0.9, -0.2, 0.39).normalize(),
+    ];
+    let ok = |x: f32, y: f32| (x - y).abs() <= tol * y.abs().max(1e-3);
+    for wi in dirs {
+        for wo in dirs {
+            let (fa, fb) = (a.eval(wi, wo, &ctx), b.eval(wi, wo, &ctx));
+            assert!((0..4).all(|i| ok(fa[i], fb[i])), "{wi} {wo}: {fa:?} {fb:?}");
+            assert!(fa.max_component() > 0.0);
+        }
+        for u in [0.0, 0.7] {
+            match (
+                a.sample(wi, u, Vec2::splat(0.3), &ctx),
+                b.sample(wi, u, Vec2::splat(0.3), &ctx),
+            ) {
+                (Some(sa), Some(sb)) => {
+                    let (wa, wb) = (sa.weight(), sb.weight());
+                    assert!((0..4).all(|i| ok(wa[i], wb[i])), "{wi}: {wa:?} {wb:?}");
+                }
+                (None, None) => {}
+                (x, y) => panic!("{wi}: {x:?} vs {y:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn iridescence_on_the_dielectric_is_the_thinfilm_plugin_over_the_plastic() {
+    let base = [0.2, 0.5, 0.8];
+    for roughness in [0.0f32, 0.5] {
+        let json = gltf(
+            &format!(
+                r#"{{"pbrMetallicRoughness":{{"baseColorFactor":[{},{},{},1],"metallicFactor":0,"roughnessFactor":{roughness}}},
+                "extensions":{{"KHR_materials_iridescence":{{"iridescenceFactor":1,"iridescenceIor":1.8,"iridescenceThicknessMaximum":420}}}}}}"#,
+                base[0], base[1], base[2]
+            ),
+            &[Some(0)],
+            r#","extensionsUsed":["KHR_materials_iridescence"]"#,
+        );
+        let (s, warnings) = load(tempfile::tempdir().unwrap().path(), &json, "").unwrap();
+        // (thinfilm's own note that its full model needs bdpt_plt is the only one)
+        assert!(
+            !warnings.iter().any(|w| w.contains("iridescence")),
+            "{warnings:?}"
+        );
+        assert_eq!(s.bsdfs[0].type_name(), "thinfilm");
+        let rough = if roughness > 0.0 {
+            format!(
+                r#"<string name="distribution" value="ggx"/><float name="alpha" value="{}"/>"#,
+                roughness * roughness
+            )
+        } else {
+            String::new()
+        };
+        let plastic = format!(
+            r#"<bsdf type="{}"><boolean name="ensureEnergyConservation" value="false"/><float name="intIOR" value="1.5"/>
+            <float name="extIOR" value="1"/><rgb name="diffuseReflectance" value="{}, {}, {}"/>{rough}</bsdf>"#,
+            if roughness > 0.0 { "roughplastic" } else { "plastic" },
+            base[0], base[1], base[2]
+        );
+        let want = xml_bsdf(&format!(
+            r#"<bsdf type="thinfilm"><float name="thickness" value="420"/><float name="filmIOR" value="1.8"/>
+            <float name="extIOR" value="1"/>{plastic}</bsdf>"#
+        ));
+        // The same plugins with the same parameters: equal to f32 rounding.
+        same_bsdf(&s.bsdfs[0], &want, 1e-6);
+        // …and the film shows: the imported material is not the bare plastic.
+        let bare = xml_bsdf(&plastic);
+        let w = wl();
+        let ctx = BsdfContext::new(Vec2::ZERO, &w);
+        let wi = Vec3::new(0.4, 0.1, 0.91).normalize();
+        let (sf, sb) = (
+            s.bsdfs[0].sample(wi, 0.0, Vec2::splat(0.3), &ctx).unwrap(),
+            bare.sample(wi, 0.0, Vec2::splat(0.3), &ctx).unwrap(),
+        );
+        let (rf, rb) = (sf.weight() * sf.pdf, sb.weight() * sb.pdf);
+        if roughness == 0.0 {
+            assert!((0..4).any(|i| (rf[i] - rb[i]).abs() > 0.02), "{rf:?} {rb:?}");
+        }
+        let (ff, fb) = (s.bsdfs[0].eval(wi, Vec3::Z, &ctx), bare.eval(wi, Vec3::Z, &ctx));
+        assert!((0..4).any(|i| (ff[i] - fb[i]).abs() > 0.01 * fb[i]), "{ff:?} {fb:?}");
+    }
+}
+
 #[test]
 fn the_thickness_texture_maps_green_from_minimum_to_maximum() {
     let d = tempfile::tempdir().unwrap();
@@ -95,7 +188,7 @@ fn the_thickness_texture_maps_green_from_minimum_to_maximum() {
 }
 
 #[test]
-fn iridescence_factor_below_one_blends_bare_and_filmed_and_the_dielectric_warns() {
+fn iridescence_factor_below_one_blends_bare_and_filmed_on_both_parts() {
     let d = tempfile::tempdir().unwrap();
     let json = gltf(
         r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.9,0.9,1],"metallicFactor":0,"roughnessFactor":0.3},
@@ -106,12 +199,11 @@ fn iridescence_factor_below_one_blends_bare_and_filmed_and_the_dielectric_warns(
         r#","extensionsUsed":["KHR_materials_iridescence","KHR_materials_sheen"]"#,
     );
     let (s, warnings) = load(d.path(), &json, "").unwrap();
-    assert_eq!(s.bsdfs[0].type_name(), "roughplastic");
+    assert_eq!(s.bsdfs[0].type_name(), "blendbsdf");
     assert_eq!(s.bsdfs[1].type_name(), "blendbsdf");
+    // the film is imported on the dielectric too: no warning about it
     assert!(
-        warnings
-            .iter()
-            .any(|w| w.contains("material 0") && w.contains("iridescence")),
+        !warnings.iter().any(|w| w.contains("iridescence")),
         "{warnings:?}"
     );
     assert!(

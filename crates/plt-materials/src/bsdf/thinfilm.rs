@@ -1,25 +1,32 @@
 //! `thinfilm`: a thin dielectric film (soap, oxide, a beetle's cuticle, an anti-reflection coat)
-//! on a smooth or rough conductor or dielectric.
+//! on a smooth or rough conductor, dielectric or plastic.
 //!
-//! The film of index `filmIOR` and thickness `thickness` lies on the nested substrate — `conductor`,
-//! `dielectric`, `roughconductor` or `roughdielectric` with its own parameters — under an exterior
-//! of index `extIOR` (default: the substrate's `extEta`/`extIOR`). All internal reflections are
-//! summed, s and p separately ([`plt_beam::thin_film`], [`super::film_coat`]); the film replaces the
-//! substrate's Fresnel term: in reflection, and for dielectrics in transmission (T = 1 − R: the film
-//! and the substrate are lossless), from either side of a dielectric. On a rough substrate every
-//! microfacet carries the film at its own angle (a conformal film). Under the classical integrators the
-//! film is **coherent** (Airy), s/p averaged, per wavelength — the classical iridescence model;
-//! `bdpt_plt` weighs the internally reflected beams by the light's own coherence (the fringes fade for
-//! weakly coherent light at oblique incidence), and the loader warns once that the full model needs
-//! it. One-sided on conductors, as the substrate.
+//! The film of index `filmIOR` and thickness `thickness` lies on the nested substrate, with its own
+//! parameters, under an exterior of index `extIOR` (default: the substrate's `extEta`/`extIOR`). All
+//! internal reflections are summed, s and p separately ([`plt_beam::thin_film`], [`super::film_coat`]);
+//! the film replaces the substrate's Fresnel term:
+//!
+//! | substrate | where the film acts |
+//! |---|---|
+//! | `conductor`, `roughconductor` | the reflection (one-sided, as the substrate) |
+//! | `dielectric`, `roughdielectric` | reflection and transmission (T = 1 − R: film and substrate lossless), from either side |
+//! | `plastic`, `roughplastic` | on the varnish coat: the specular lobe (R_f), the light crossing to the diffuse base (1 − R_f; on `roughplastic` the rough transmittance × the smooth film's change), the coat's inner diffuse reflectance by the Stokes relation ([`super::plastic_film`]) |
+//!
+//! On a rough substrate every microfacet carries the film at its own angle (a conformal film). Under
+//! the classical integrators the film is **coherent** (Airy), s/p averaged, per wavelength — the
+//! classical iridescence model; `bdpt_plt` weighs the internally reflected beams by the light's own
+//! coherence (the fringes fade for weakly coherent light at oblique incidence; on a plastic the coat's
+//! reflection does, the diffuse base leaves unpolarised), and the loader warns once that the full model
+//! needs it. Any other nested plugin is an error at its line. An `extIOR` other than the substrate's
+//! own exterior changes the substrate's relative index to match the film's exterior.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `thickness` | float or texture | 500 | film thickness d (nm) |
 //! | `filmIOR` | float or string | 1.5 | film index n_f (real) |
 //! | `extIOR` | float or string | the substrate's exterior | exterior index |
-//! | `specularReflectance` | spectrum or texture | 1 | factor on the reflectance (smooth substrates; a rough one takes its own) |
-//! | (nested) | `conductor`, `dielectric`, `roughconductor`, `roughdielectric` | — | the substrate |
+//! | `specularReflectance` | spectrum or texture | 1 | factor on the reflectance (smooth conductors and dielectrics; rough ones and plastics take their own) |
+//! | (nested) | `conductor`, `dielectric`, `roughconductor`, `roughdielectric`, `plastic`, `roughplastic` | — | the substrate |
 //!
 //! ```xml
 //! <bsdf type="thinfilm">

@@ -7,7 +7,7 @@
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `thindielectric` | a thin slab with all internal reflections, polarising; with `birefringence` a uniaxial retarder with the light's coherence ([`super::birefringent`]) |
-//! | `thinfilm`, `steinberg2021coating` | a film on a smooth or rough conductor or dielectric, all internal reflections weighted by the light's coherence ([`super::thinfilm`]) |
+//! | `thinfilm`, `steinberg2021coating` | a film on a smooth or rough conductor or dielectric, all internal reflections weighted by the light's coherence ([`super::thinfilm`]); on a (rough) plastic's coat, the coat's reflection so, the diffuse base unpolarised ([`super::thinfilm_plastic`]) |
 //! | `grating` | diffraction orders −N…N on its smooth base (its own conductor, or a nested smooth `conductor`/`dielectric`), each broadened by the light's coherence ([`super::grating`]); other bases are refused |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |

@@ -60,7 +60,7 @@ pub mod model;
 pub mod sheet;
 pub mod state;
 pub mod thinfilm;
-mod thinfilm_plastic;
+pub mod thinfilm_plastic;
 pub mod wrappers;
 
 #[cfg(test)]
@@ -123,7 +123,7 @@ pub enum WaveBsdf {
     Coated(Box<coated::Coated>),
     /// `thindielectric`: a thin slab, birefringent or not, all internal reflections.
     ThinDielectric(Box<birefringent::WaveThinDielectric>),
-    /// `thinfilm`: a film on a conductor or dielectric, all internal reflections with the light's coherence.
+    /// `thinfilm`: a film on a conductor, dielectric or plastic, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
     /// `grating`: diffraction orders on a smooth base, each broadened by the light's coherence.
     Grating(Box<grating::WaveGrating>),

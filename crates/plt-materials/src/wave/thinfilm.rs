@@ -15,7 +15,8 @@
 //! surface normal for smooth substrates. On a rough substrate the facet's plane of incidence is taken
 //! to be the macro-surface's (the s/p frames of the event; exact for smooth substrates and at the
 //! lobe's centre) — the approximation of the Gaussian surfaces' half-vector Mueller matrix. Shapes are
-//! re-expressed only (U = I).
+//! re-expressed only (U = I). On a `plastic`/`roughplastic` the film is on the coat and only the coat's
+//! reflection is so treated; the diffuse base leaves unpolarised ([`super::thinfilm_plastic`]).
 
 use super::apply::Events;
 use super::incoherent::Incoherent;
