@@ -260,3 +260,48 @@ fn bdpt_plt_renders_a_gltf_film_with_the_coherent_wave_model() {
     let c = &r.image.data[(4 * 8 + 4) * r.image.channels..];
     assert!(c[0] > 0.0 && c[1] > 0.0 && c[2] > 0.0, "{:?}", &c[..3]);
 }
+
+#[test]
+fn a_thickness_texture_on_the_dielectric_gives_the_plastic_film_of_that_thickness() {
+    let d = tempfile::tempdir().unwrap();
+    png(d.path(), "thick.png", [0.0, 1.0, 0.0]);
+    let json = gltf(
+        r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.9,0.9,0.9,1],"metallicFactor":0,"roughnessFactor":0},
+        "extensions":{"KHR_materials_iridescence":{"iridescenceFactor":1,"iridescenceIor":1.3,"iridescenceThicknessMinimum":200,
+        "iridescenceThicknessMaximum":600,"iridescenceThicknessTexture":{"index":0}}}}"#,
+        &[Some(0)],
+        r#","extensionsUsed":["KHR_materials_iridescence"],"textures":[{"source":0,"sampler":0}],"samplers":[{"wrapS":33071,"wrapT":33071}],"images":[{"uri":"thick.png"}]"#,
+    );
+    let s = load(d.path(), &json, "").unwrap().0;
+    let w = wl();
+    // u = 0.6 between the texel centres 0.25 (G = 0) and 0.75 (G = 1): G = 0.7, 480 nm.
+    let (at, origin) = (
+        BsdfContext::new(Vec2::new(0.6, 0.25), &w),
+        BsdfContext::new(Vec2::ZERO, &w),
+    );
+    let want = xml_bsdf(
+        r#"<bsdf type="thinfilm"><float name="thickness" value="480"/><float name="filmIOR" value="1.3"/><float name="extIOR" value="1"/>
+        <bsdf type="plastic"><boolean name="ensureEnergyConservation" value="false"/><float name="intIOR" value="1.5"/>
+        <float name="extIOR" value="1"/><rgb name="diffuseReflectance" value="0.9, 0.9, 0.9"/></bsdf></bsdf>"#,
+    );
+    for wi in [Vec3::Z, Vec3::new(0.6, 0.0, 0.8)] {
+        // The diffuse lobe reads the inner diffuse reflectance from the table over the texture's
+        // thickness range (3.1 nm steps, linear): 1e−4 relative bounds its interpolation error.
+        let wo = Vec3::new(-0.3, 0.2, 0.93).normalize();
+        let (g, e) = (s.bsdfs[0].eval(wi, wo, &at), want.eval(wi, wo, &origin));
+        assert!(
+            (0..4).all(|i| (g[i] - e[i]).abs() <= 1e-4 * e[i]),
+            "{g:?} {e:?}"
+        );
+        // The mirror is the film's Airy reflectance at that thickness (no table): 1e−5.
+        let (sg, se) = (
+            s.bsdfs[0].sample(wi, 0.0, Vec2::splat(0.5), &at).unwrap(),
+            want.sample(wi, 0.0, Vec2::splat(0.5), &origin).unwrap(),
+        );
+        let (rg, re) = (sg.weight() * sg.pdf, se.weight() * se.pdf);
+        assert!(
+            (0..4).all(|i| (rg[i] - re[i]).abs() <= 1e-5),
+            "{rg:?} {re:?}"
+        );
+    }
+}

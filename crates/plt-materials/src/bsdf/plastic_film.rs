@@ -17,19 +17,20 @@
 //!   zero-thickness film is the bare plastic exactly and a white base under any film keeps all the
 //!   energy the bare plastic keeps (the white furnace).
 //!
-//! The ratio (1 − F_dr,ext,f)/(1 − F_dr,ext) is tabulated at build per wavelength (1 nm, 360–830 nm)
-//! and thickness (the texture's range, ≤ 129 steps), by 48-point Gauss–Legendre quadrature in μ².
+//! The ratio (1 − F_dr,ext,f)/(1 − F_dr,ext) is tabulated on first use per wavelength (2 nm, 360–830
+//! nm) and thickness (the texture's range, ≤ 129 steps), by 32-point Gauss–Legendre quadrature in μ²,
+//! and interpolated linearly in both.
 
 use super::film_coat::FilmCoat;
 use glam::Vec2;
 use plt_spectrum::{SampledSpectrum, SampledWavelengths, LAMBDA_MAX_NM, LAMBDA_MIN_NM};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// The film on a plastic's coat, with its hemispherical table.
 #[derive(Clone, Debug)]
 pub struct PlasticFilm {
     pub coat: Arc<FilmCoat>,
-    table: Arc<EscapeTable>,
+    table: Arc<OnceLock<EscapeTable>>,
 }
 
 /// (1 − F_dr,ext,f)/(1 − F_dr,ext) on a (thickness, λ) grid, λ fastest.
@@ -41,7 +42,9 @@ struct EscapeTable {
     values: Vec<f32>,
 }
 
-const NL: usize = (LAMBDA_MAX_NM - LAMBDA_MIN_NM) as usize + 1;
+/// The wavelength grid's step (nm) and size.
+const DL: f32 = 2.0;
+const NL: usize = ((LAMBDA_MAX_NM - LAMBDA_MIN_NM) / DL) as usize + 1;
 
 /// 4-point Gauss–Legendre nodes and weights on [−1, 1].
 const GL4: [(f64, f64); 4] = [
@@ -51,9 +54,9 @@ const GL4: [(f64, f64); 4] = [
     (0.861_136_311_594_052_6, 0.347_854_845_137_453_8),
 ];
 
-/// ∫₀¹ g(x) dx by 12 panels of 4-point Gauss–Legendre.
+/// ∫₀¹ g(x) dx by 8 panels of 4-point Gauss–Legendre.
 fn quadrature(g: impl Fn(f64) -> f64) -> f64 {
-    let panels = 12;
+    let panels = 8;
     let h = 1.0 / panels as f64;
     let mut sum = 0.0;
     for p in 0..panels {
@@ -67,6 +70,19 @@ fn quadrature(g: impl Fn(f64) -> f64) -> f64 {
 
 impl PlasticFilm {
     pub fn new(coat: Arc<FilmCoat>) -> PlasticFilm {
+        PlasticFilm {
+            coat,
+            table: Arc::new(OnceLock::new()),
+        }
+    }
+
+    fn table(&self) -> &EscapeTable {
+        self.table.get_or_init(|| EscapeTable::new(&self.coat))
+    }
+}
+
+impl EscapeTable {
+    fn new(coat: &FilmCoat) -> EscapeTable {
         let (lo, hi) = coat.thickness.range();
         let (lo, hi) = (lo.max(0.0), hi.max(0.0));
         let nd = if hi > lo {
@@ -81,7 +97,7 @@ impl PlasticFilm {
         };
         let mut values = vec![1.0f32; nd * NL];
         for k in 0..NL {
-            let lambda_nm = LAMBDA_MIN_NM + k as f32;
+            let lambda_nm = LAMBDA_MIN_NM + k as f32 * DL;
             let wl = SampledWavelengths::<1>::from_parts([lambda_nm], [1.0]);
             // The film at normal incidence gives the indices; the angle enters reflection().
             let mut film = coat.film(1.0, Vec2::ZERO, &wl, 0);
@@ -100,17 +116,16 @@ impl PlasticFilm {
                 values[j * NL + k] = if r.is_finite() { r.max(0.0) as f32 } else { 1.0 };
             }
         }
-        PlasticFilm {
-            coat,
-            table: Arc::new(EscapeTable {
-                d_lo: lo,
-                d_step,
-                nd,
-                values,
-            }),
+        EscapeTable {
+            d_lo: lo,
+            d_step,
+            nd,
+            values,
         }
     }
+}
 
+impl PlasticFilm {
     /// The film's reflectance (s/p averaged) per wavelength at `cos` (> 0) on the coat.
     pub fn reflectance<const N: usize>(
         &self,
@@ -154,7 +169,7 @@ impl PlasticFilm {
         uv: Vec2,
         wl: &SampledWavelengths<N>,
     ) -> SampledSpectrum<N> {
-        let t = &self.table;
+        let t = self.table();
         let d = self.coat.thickness.eval(uv).max(0.0);
         let fj = if t.nd > 1 {
             ((d - t.d_lo) / t.d_step).clamp(0.0, (t.nd - 1) as f32)
@@ -166,7 +181,7 @@ impl PlasticFilm {
         let wj = fj - j0 as f32;
         let mut out = SampledSpectrum::zero();
         for i in 0..N {
-            let fk = (wl.lambda(i) - LAMBDA_MIN_NM).clamp(0.0, (NL - 1) as f32);
+            let fk = ((wl.lambda(i) - LAMBDA_MIN_NM) / DL).clamp(0.0, (NL - 1) as f32);
             let k0 = (fk as usize).min(NL - 1);
             let k1 = (k0 + 1).min(NL - 1);
             let wk = fk - k0 as f32;
