@@ -133,8 +133,14 @@ fn iridescence_on_the_dielectric_is_the_thinfilm_plugin_over_the_plastic() {
         let plastic = format!(
             r#"<bsdf type="{}"><boolean name="ensureEnergyConservation" value="false"/><float name="intIOR" value="1.5"/>
             <float name="extIOR" value="1"/><rgb name="diffuseReflectance" value="{}, {}, {}"/>{rough}</bsdf>"#,
-            if roughness > 0.0 { "roughplastic" } else { "plastic" },
-            base[0], base[1], base[2]
+            if roughness > 0.0 {
+                "roughplastic"
+            } else {
+                "plastic"
+            },
+            base[0],
+            base[1],
+            base[2]
         );
         let want = xml_bsdf(&format!(
             r#"<bsdf type="thinfilm"><float name="thickness" value="420"/><float name="filmIOR" value="1.8"/>
@@ -153,10 +159,19 @@ fn iridescence_on_the_dielectric_is_the_thinfilm_plugin_over_the_plastic() {
         );
         let (rf, rb) = (sf.weight() * sf.pdf, sb.weight() * sb.pdf);
         if roughness == 0.0 {
-            assert!((0..4).any(|i| (rf[i] - rb[i]).abs() > 0.02), "{rf:?} {rb:?}");
+            assert!(
+                (0..4).any(|i| (rf[i] - rb[i]).abs() > 0.02),
+                "{rf:?} {rb:?}"
+            );
         }
-        let (ff, fb) = (s.bsdfs[0].eval(wi, Vec3::Z, &ctx), bare.eval(wi, Vec3::Z, &ctx));
-        assert!((0..4).any(|i| (ff[i] - fb[i]).abs() > 0.01 * fb[i]), "{ff:?} {fb:?}");
+        let (ff, fb) = (
+            s.bsdfs[0].eval(wi, Vec3::Z, &ctx),
+            bare.eval(wi, Vec3::Z, &ctx),
+        );
+        assert!(
+            (0..4).any(|i| (ff[i] - fb[i]).abs() > 0.01 * fb[i]),
+            "{ff:?} {fb:?}"
+        );
     }
 }
 

@@ -113,7 +113,11 @@ impl EscapeTable {
             for j in 0..nd {
                 let d = (lo + j as f32 * d_step) as f64 * coat.thickness_unit_m;
                 let r = (1.0 - hemispherical(d)) / bare;
-                values[j * NL + k] = if r.is_finite() { r.max(0.0) as f32 } else { 1.0 };
+                values[j * NL + k] = if r.is_finite() {
+                    r.max(0.0) as f32
+                } else {
+                    1.0
+                };
             }
         }
         EscapeTable {

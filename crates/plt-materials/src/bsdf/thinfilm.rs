@@ -44,8 +44,8 @@
 
 use super::conductor::ConductorIndex;
 use super::film_coat::{FilmCoat, SubstrateIndex};
-use super::plastic_film::PlasticFilm;
 use super::params::ior_param;
+use super::plastic_film::PlasticFilm;
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::texture::{float_texture_param, texture_param, FloatTexture};
 use crate::{build_bsdf, BuildCache};
@@ -148,9 +148,15 @@ struct FilmParams {
 /// `extEta` (conductors) or `intIOR`/`extIOR` (dielectrics; plastics default to polypropylene).
 fn substrate_index(substrate_obj: &Object, conductor: bool) -> Result<(SubstrateIndex, f64)> {
     let sp = &substrate_obj.props;
-    if matches!(substrate_obj.plugin_type.as_str(), "plastic" | "roughplastic") {
+    if matches!(
+        substrate_obj.plugin_type.as_str(),
+        "plastic" | "roughplastic"
+    ) {
         let int = ior_param(sp, "intIOR", "polypropylene")? as f64;
-        return Ok((SubstrateIndex::Dielectric(int), ior_param(sp, "extIOR", "air")? as f64));
+        return Ok((
+            SubstrateIndex::Dielectric(int),
+            ior_param(sp, "extIOR", "air")? as f64,
+        ));
     }
     let sub_ext = ior_param(sp, if conductor { "extEta" } else { "extIOR" }, "air")? as f64;
     let index = if conductor {

@@ -27,7 +27,8 @@ fn film_over(thickness: f32, film_ior: f32, substrate: &str) -> Bsdf {
     ))
 }
 
-const WHITE: &str = "<bsdf type=\"plastic\"><spectrum name=\"diffuseReflectance\" value=\"1\"/></bsdf>";
+const WHITE: &str =
+    "<bsdf type=\"plastic\"><spectrum name=\"diffuseReflectance\" value=\"1\"/></bsdf>";
 
 fn wl4() -> SampledWavelengths<4> {
     SampledWavelengths::from_parts([400.0, 480.0, 560.0, 690.0], [1.0; 4])
@@ -97,7 +98,10 @@ fn a_film_on_white_plastic_conserves_energy() {
             // White furnace: the grid's error on the smooth cosine-weighted integrand is ~1e−5,
             // the table's interpolation in λ ~1e−5; 1e−3 leaves room for neither to hide a bug
             // (a bare-interface inner reflectance is off by several per cent here).
-            assert!((a[i] - 1.0).abs() < 1e-3, "{deg}°: grid {a:?} (bare {a0:?})");
+            assert!(
+                (a[i] - 1.0).abs() < 1e-3,
+                "{deg}°: grid {a:?} (bare {a0:?})"
+            );
             assert!((s[i] - 1.0).abs() < 1e-3, "{deg}°: sampled {s:?}");
         }
     }
@@ -108,7 +112,10 @@ fn a_film_on_white_plastic_conserves_energy() {
         "<bsdf type=\"plastic\"><float name=\"diffuseReflectance\" value=\"0.7\"/><boolean name=\"nonlinear\" value=\"true\"/></bsdf>",
     );
     let wi = Vec3::new(0.5, 0.0, 0.866);
-    let (a, s) = (albedo_grid(&grey, wi, &ctx), albedo_sampled(&grey, wi, &ctx));
+    let (a, s) = (
+        albedo_grid(&grey, wi, &ctx),
+        albedo_sampled(&grey, wi, &ctx),
+    );
     for i in 0..4 {
         assert!(a[i] < 1.0 && (a[i] - s[i]).abs() < 1e-3, "{a:?} {s:?}");
     }
@@ -121,11 +128,15 @@ fn the_film_changes_the_plastic() {
     let b = film_over(480.0, 2.2, WHITE);
     let wl = wl4();
     let ctx = BsdfContext::new(Vec2::ZERO, &wl);
-    let wi = Vec3::new(0.7071, 0.0, 0.7071);
+    let c = std::f32::consts::FRAC_1_SQRT_2;
+    let wi = Vec3::new(c, 0.0, c);
     let s = b.sample(wi, 0.0, Vec2::splat(0.5), &ctx).unwrap();
     let r = s.weight() * s.pdf;
-    let bare = crate::fresnel::fresnel_dielectric(0.7071, 1.49 / 1.000277).0;
-    assert!((0..4).any(|i| (r[i] - bare).abs() > 0.05), "{r:?} vs {bare}");
+    let bare = crate::fresnel::fresnel_dielectric(c, 1.49 / 1.000277).0;
+    assert!(
+        (0..4).any(|i| (r[i] - bare).abs() > 0.05),
+        "{r:?} vs {bare}"
+    );
 }
 
 #[test]
@@ -168,7 +179,10 @@ fn assert_same(a: &Bsdf, b: &Bsdf, what: &str) {
         for wo in dirs {
             let (fa, fb) = (a.eval(wi, wo, &ctx), b.eval(wi, wo, &ctx));
             for i in 0..4 {
-                assert!(close(fa[i], fb[i]), "{what} eval {wi} {wo}: {fa:?} vs {fb:?}");
+                assert!(
+                    close(fa[i], fb[i]),
+                    "{what} eval {wi} {wo}: {fa:?} vs {fb:?}"
+                );
             }
             let (pa, pb) = (a.pdf(wi, wo, &ctx), b.pdf(wi, wo, &ctx));
             assert!(close(pa, pb), "{what} pdf {pa} vs {pb}");
@@ -178,10 +192,16 @@ fn assert_same(a: &Bsdf, b: &Bsdf, what: &str) {
             let (sa, sb) = (a.sample(wi, u, u2, &ctx), b.sample(wi, u, u2, &ctx));
             match (sa, sb) {
                 (Some(sa), Some(sb)) => {
-                    assert!(sa.delta == sb.delta && (sa.wo - sb.wo).length() < 1e-6, "{what}");
+                    assert!(
+                        sa.delta == sb.delta && (sa.wo - sb.wo).length() < 1e-6,
+                        "{what}"
+                    );
                     let (wa, wb) = (sa.weight(), sb.weight());
                     for i in 0..4 {
-                        assert!(close(wa[i], wb[i]), "{what} sample {wi} {u}: {wa:?} vs {wb:?}");
+                        assert!(
+                            close(wa[i], wb[i]),
+                            "{what} sample {wi} {u}: {wa:?} vs {wb:?}"
+                        );
                     }
                 }
                 (None, None) => {}
@@ -207,7 +227,11 @@ fn a_zero_thickness_film_is_the_bare_plastic() {
 
 #[test]
 fn films_on_plastics_sample_their_own_pdf() {
-    let smooth = film_over(350.0, 1.8, "<bsdf type=\"plastic\"><float name=\"diffuseReflectance\" value=\"0.6\"/></bsdf>");
+    let smooth = film_over(
+        350.0,
+        1.8,
+        "<bsdf type=\"plastic\"><float name=\"diffuseReflectance\" value=\"0.6\"/></bsdf>",
+    );
     for kind in ["beckmann", "ggx"] {
         let rough = film_over(
             350.0,
@@ -274,5 +298,8 @@ fn thinfilm_over_an_unsupported_plastic_like_child_names_it() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("f.xml:3") && e.contains("got roughcoating"), "{e}");
+    assert!(
+        e.contains("f.xml:3") && e.contains("got roughcoating"),
+        "{e}"
+    );
 }

@@ -5,8 +5,7 @@ use plt_spectrum::SampledWavelengths;
 
 fn film(xml: &str) -> ThinFilm {
     let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
-    let t =
-        plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
+    let t = plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
     let b = crate::build_bsdf(
         t.root.props.objects(ObjectKind::Bsdf)[0],
         &mut BuildCache::new(),
@@ -41,8 +40,8 @@ fn classical_thin_film_reflects_the_airy_figures() {
 fn bad_substrates_and_thickness_are_located_errors() {
     let err = |xml: &str| {
         let doc = format!("<scene version=\"0.6.0\">\n{xml}</scene>");
-        let t = plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default())
-            .unwrap();
+        let t =
+            plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
         crate::build_bsdf(
             t.root.props.objects(ObjectKind::Bsdf)[0],
             &mut BuildCache::new(),
@@ -63,8 +62,7 @@ fn bad_substrates_and_thickness_are_located_errors() {
 
 fn any(xml: &str) -> Bsdf {
     let doc = format!("<scene version=\"0.6.0\">{xml}</scene>");
-    let t =
-        plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
+    let t = plt_xml::load_str(&doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
     let b = crate::build_bsdf(
         t.root.props.objects(ObjectKind::Bsdf)[0],
         &mut BuildCache::new(),
@@ -203,8 +201,7 @@ fn steinberg2021coating_is_a_film_in_micrometres_over_a_beckmann_metal() {
     }
     let err = {
         let doc = "<scene version=\"0.6.0\">\n<bsdf type=\"steinberg2021coating\"/></scene>";
-        let t =
-            plt_xml::load_str(doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
+        let t = plt_xml::load_str(doc, std::path::Path::new("f.xml"), &Default::default()).unwrap();
         crate::build_bsdf(
             t.root.props.objects(ObjectKind::Bsdf)[0],
             &mut BuildCache::new(),

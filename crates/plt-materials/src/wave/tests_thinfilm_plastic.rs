@@ -5,10 +5,10 @@
 
 use super::tests::{one_wl, toward, wave};
 use super::*;
+use crate::{Bsdf, BuildCache};
 use glam::DVec3;
 use num_complex::Complex64;
 use plt_beam::thin_film::ThinFilm as Film;
-use crate::{Bsdf, BuildCache};
 use plt_beam::{Beam, Frame};
 use plt_xml::ObjectKind;
 
@@ -71,14 +71,28 @@ fn the_coat_s_mirror_follows_the_coherence_of_the_light() {
             // up to the beam's finite σzz.
             let weak = scatter(&b, lambda, s, mirror, 1.0, true).radiance() * mirror.z;
             let inc = FILM.reflection(s.z, l, 0.0, 0.0).unpolarised();
-            let airy = FILM.reflection(s.z, l, f64::INFINITY, f64::INFINITY).unpolarised();
+            let airy = FILM
+                .reflection(s.z, l, f64::INFINITY, f64::INFINITY)
+                .unpolarised();
             if deg > 0.0 {
-                assert!((weak - inc).abs() < 1e-3, "{lambda}: {weak} vs incoherent {inc}");
-                assert!((airy - inc).abs() > 0.01, "the test must tell them apart: {airy} {inc}");
+                assert!(
+                    (weak - inc).abs() < 1e-3,
+                    "{lambda}: {weak} vs incoherent {inc}"
+                );
+                assert!(
+                    (airy - inc).abs() > 0.01,
+                    "the test must tell them apart: {airy} {inc}"
+                );
             } else {
-                assert!((weak - coherent).abs() < 1e-3, "{lambda}: {weak} vs {coherent}");
+                assert!(
+                    (weak - coherent).abs() < 1e-3,
+                    "{lambda}: {weak} vs {coherent}"
+                );
             }
-            assert!((airy - airy_classical).abs() < 1e-5, "{airy} {airy_classical}");
+            assert!(
+                (airy - airy_classical).abs() < 1e-5,
+                "{airy} {airy_classical}"
+            );
         }
     }
 }
@@ -100,18 +114,30 @@ fn the_base_leaves_unpolarised_with_what_the_beam_s_film_let_in() {
         }
         // Weakly coherent light: the envelope. Coherent: scaled by (1 − R_Airy)/(1 − R_inc) at 45°.
         let (rw, rc) = (weak.radiance() * r.z, coherent.radiance() * r.z);
-        assert!((rw - envelope).abs() < 1e-4 * envelope, "{rw} vs {envelope}");
-        let k = (1.0 - FILM.reflection(s.z, l, f64::INFINITY, f64::INFINITY).unpolarised())
+        assert!(
+            (rw - envelope).abs() < 1e-4 * envelope,
+            "{rw} vs {envelope}"
+        );
+        let k = (1.0
+            - FILM
+                .reflection(s.z, l, f64::INFINITY, f64::INFINITY)
+                .unpolarised())
             / (1.0 - FILM.reflection(s.z, l, 0.0, 0.0).unpolarised());
-        assert!((rc - envelope * k).abs() < 2e-3 * envelope, "{rc} vs {}", envelope * k);
+        assert!(
+            (rc - envelope * k).abs() < 2e-3 * envelope,
+            "{rc} vs {}",
+            envelope * k
+        );
         assert!((k - 1.0).abs() > 0.01, "the test must tell them apart: {k}");
     }
 }
 
 #[test]
 fn a_rough_plastic_film_is_its_envelope_for_weakly_coherent_light() {
-    let b = wave("<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"1500\"/>\
-        <bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0.2\"/></bsdf></bsdf>");
+    let b = wave(
+        "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"1500\"/>\
+        <bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0.2\"/></bsdf></bsdf>",
+    );
     let s = toward(40.0);
     let r = DVec3::new(-0.4, 0.1, 0.91).normalize();
     for lambda in [450.0f32, 600.0] {
@@ -121,9 +147,15 @@ fn a_rough_plastic_film_is_its_envelope_for_weakly_coherent_light() {
         assert!(scalar > 0.0);
         let weak = scatter(&b, lambda, s, r, 1.0, false).radiance() * r.z;
         // The glossy lobe and the base are summed incoherently; 1e−4: f32 envelope values.
-        assert!((weak - scalar).abs() < 1e-4 * scalar, "{lambda}: {weak} vs {scalar}");
+        assert!(
+            (weak - scalar).abs() < 1e-4 * scalar,
+            "{lambda}: {weak} vs {scalar}"
+        );
         let coherent = scatter(&b, lambda, s, r, 1e4, false).radiance() * r.z;
-        assert!((coherent - scalar).abs() > 1e-3 * scalar, "{lambda}: {coherent} vs {scalar}");
+        assert!(
+            (coherent - scalar).abs() > 1e-3 * scalar,
+            "{lambda}: {coherent} vs {scalar}"
+        );
         assert_eq!(b.eval_scalar(s.as_vec3(), r.as_vec3(), true, &ctx)[0], 0.0);
     }
 }

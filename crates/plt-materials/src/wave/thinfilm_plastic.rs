@@ -62,7 +62,9 @@ pub(super) fn scatter<const N: usize>(
         let ev = events.of(b, s, r);
         let film = tf.coat.film(c as f32, ctx.uv, ctx.wl, i);
         let sigma_perp = b.coherence_width_along(ev.fi.y);
-        let m = film.reflection(c, b.lambda_m, sigma_perp, b.sigma_zz).mueller();
+        let m = film
+            .reflection(c, b.lambda_m, sigma_perp, b.sigma_zz)
+            .mueller();
         let inc = ev.incident_stokes(b);
         let r_beam = if inc.0.x > 0.0 {
             m.apply(inc).0.x / inc.0.x
@@ -90,4 +92,3 @@ pub(super) fn scatter<const N: usize>(
     acc.add(beams, &diffuse, 1.0);
     acc.finish(beams);
 }
-
