@@ -226,6 +226,22 @@ fn a_zero_thickness_film_is_the_bare_plastic() {
 }
 
 #[test]
+fn the_film_s_exterior_sets_the_plastic_s_relative_index() {
+    // Under water (thinfilm extIOR 1.33) a zero-thickness film is the plastic written with that
+    // exterior: the coat's relative index (and the rough coat's tables) follow the film's exterior.
+    for ty in ["plastic", "roughplastic"] {
+        let filmed = any(&format!(
+            "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"0\"/><float name=\"extIOR\" value=\"1.33\"/>\
+             <bsdf type=\"{ty}\"><float name=\"intIOR\" value=\"1.6\"/></bsdf></bsdf>"
+        ));
+        let wet = any(&format!(
+            "<bsdf type=\"{ty}\"><float name=\"intIOR\" value=\"1.6\"/><float name=\"extIOR\" value=\"1.33\"/></bsdf>"
+        ));
+        assert_same(&filmed, &wet, ty);
+    }
+}
+
+#[test]
 fn films_on_plastics_sample_their_own_pdf() {
     let smooth = film_over(
         350.0,
