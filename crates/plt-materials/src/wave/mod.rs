@@ -60,6 +60,7 @@ pub mod model;
 pub mod sheet;
 pub mod state;
 pub mod thinfilm;
+pub mod thinfilm_plastic;
 pub mod wrappers;
 
 #[cfg(test)]
@@ -76,6 +77,8 @@ mod tests_grating;
 mod tests_kcorrelation;
 #[cfg(test)]
 mod tests_thinfilm;
+#[cfg(test)]
+mod tests_thinfilm_plastic;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};
@@ -120,7 +123,7 @@ pub enum WaveBsdf {
     Coated(Box<coated::Coated>),
     /// `thindielectric`: a thin slab, birefringent or not, all internal reflections.
     ThinDielectric(Box<birefringent::WaveThinDielectric>),
-    /// `thinfilm`: a film on a conductor or dielectric, all internal reflections with the light's coherence.
+    /// `thinfilm`: a film on a conductor, dielectric or plastic, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
     /// `grating`: diffraction orders on a smooth base, each broadened by the light's coherence.
     Grating(Box<grating::WaveGrating>),
