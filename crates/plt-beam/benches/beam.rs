@@ -41,6 +41,29 @@ fn disk_mass(c: &mut Criterion) {
             b.iter(|| DiskGaussian::new(black_box(DVec2::new(0.3, 0.1)), cov).disk_mass())
         });
     }
+    // A weakly coherent grating order (std ≈ 0.4, cos² projected), a lobe near the rim and a TIR
+    // lobe centred outside the disk.
+    for (name, mean, cov) in [
+        (
+            "disk_mass LED grating order",
+            DVec2::new(0.45, -0.2),
+            DMat2::from_cols(DVec2::new(0.16, 0.03), DVec2::new(0.03, 0.11)),
+        ),
+        (
+            "disk_mass near rim",
+            DVec2::new(0.9, 0.2),
+            DMat2::from_diagonal(DVec2::new(0.01, 0.004)),
+        ),
+        (
+            "disk_mass outside (TIR)",
+            DVec2::new(1.2, 0.1),
+            DMat2::IDENTITY * 0.09,
+        ),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| DiskGaussian::new(black_box(mean), black_box(cov)).disk_mass())
+        });
+    }
 }
 
 fn fresnel(c: &mut Criterion) {

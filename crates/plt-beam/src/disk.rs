@@ -5,6 +5,11 @@
 //! (1/2π)∫ (e^(−ρ1²/2) − e^(−ρ2²/2)) dψ over the rays that cross the disk image (an ellipse), ρ1,2 the
 //! crossing radii; a smooth periodic integrand, so the trapezoid rule converges exponentially (except for
 //! a lobe centred exactly on the rim, where it is O(1/N)).
+//!
+//! Cost: for a centre inside the disk (the common case) each node is one 1 − e^(−ρ²/2); that loop runs
+//! branch-free over contiguous node arrays, four nodes at a time with AVX2/FMA where the CPU has them
+//! (detected at run time), its exponential a Cody–Waite/Taylor evaluation ([`one_minus_exp_neg`],
+//! within 1e−15 relative of libm's `expm1`, tested). Centres on or outside the rim keep the scalar loop.
 
 use glam::{DMat2, DVec2};
 use std::f64::consts::TAU;
@@ -56,6 +61,124 @@ fn psi_nodes() -> &'static [(f64, f64); DISK_MASS_MAX_NODES] {
     NODES.get_or_init(|| {
         std::array::from_fn(|k| (TAU * k as f64 / DISK_MASS_MAX_NODES as f64).sin_cos())
     })
+}
+
+/// (cos ψ, sin ψ) of the ψ-rule's nodes in doubling order, as two arrays: [0, 16) are the 16-node
+/// rule's, and for n ≥ 16, [n, 2n) are the nodes that the 2n-node rule adds (offset ½ at n).
+struct DoublingNodes {
+    cos: [f64; DISK_MASS_MAX_NODES],
+    sin: [f64; DISK_MASS_MAX_NODES],
+}
+
+fn doubling_nodes() -> &'static DoublingNodes {
+    static NODES: std::sync::OnceLock<Box<DoublingNodes>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| {
+        let mut d = Box::new(DoublingNodes {
+            cos: [0.0; DISK_MASS_MAX_NODES],
+            sin: [0.0; DISK_MASS_MAX_NODES],
+        });
+        let fine = psi_nodes();
+        let mut put = |slot: usize, k: usize| {
+            d.sin[slot] = fine[k].0;
+            d.cos[slot] = fine[k].1;
+        };
+        let stride0 = DISK_MASS_MAX_NODES / 16;
+        for j in 0..16 {
+            put(j, j * stride0);
+        }
+        let mut n = 16;
+        while n < DISK_MASS_MAX_NODES {
+            let stride = DISK_MASS_MAX_NODES / n;
+            for j in 0..n {
+                put(n + j, stride / 2 + j * stride);
+            }
+            n *= 2;
+        }
+        d
+    })
+}
+
+/// 1 − e^(−x) for x ≥ 0 (x > 700 gives 1; NaN gives NaN), within 1e−15 relative of
+/// `-(-x).exp_m1()` (tested): x = k ln 2 + r, |r| ≤ ln2/2, e^(−r) − 1 by its degree-13 Taylor
+/// polynomial (remainder < 5e−18), 1 − e^(−x) = (1 − 2^(−k)) − 2^(−k)(e^(−r) − 1), exact in the k = 0
+/// case where the cancellation would be. Branch-free; k by the 1.5·2^52 rounding trick.
+#[inline(always)]
+pub fn one_minus_exp_neg(x: f64) -> f64 {
+    const LN2_HI: f64 = 0.693_147_180_369_123_8;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    const C: [f64; 13] = [
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+        1.0 / 362880.0,
+        1.0 / 3628800.0,
+        1.0 / 39916800.0,
+        1.0 / 479001600.0,
+        1.0 / 6227020800.0,
+    ];
+    let x = x.clamp(0.0, 700.0);
+    let shifted = x * std::f64::consts::LOG2_E + ROUND;
+    let k = shifted - ROUND;
+    let t = -((x - k * LN2_HI) - k * LN2_LO); // −r
+    let mut p = C[12];
+    for c in C[..12].iter().rev() {
+        p = p * t + c;
+    }
+    let em1 = t * p; // e^(−r) − 1
+    let ki = shifted.to_bits() & 0xffff_ffff; // k, 0 ≤ k ≤ 1010
+    let scale = f64::from_bits((1023 - ki) << 52); // 2^(−k)
+    (1.0 - scale) - scale * em1
+}
+
+/// Σ over `cos`/`sin` nodes of 1 − e^(−ρ²/2), ρ where the ray μ + ρ(l11 cos, l21 cos + l22 sin)
+/// leaves the unit disk (centre inside: cc = |μ|² − 1 < 0). The two forms of the root are the same
+/// number, each cancellation-free for its sign of b. Branch-free over chunks, so it vectorises.
+#[inline(always)]
+fn inside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    const CHUNK: usize = 16;
+    let [l11, l21, l22] = l;
+    let mut total = 0.0;
+    for (cc_, ss_) in cos.chunks(CHUNK).zip(sin.chunks(CHUNK)) {
+        let mut v = [0.0; CHUNK];
+        for ((out, &co), &s) in v.iter_mut().zip(cc_).zip(ss_) {
+            let (lx, ly) = (l11 * co, l21 * co + l22 * s);
+            let a = lx * lx + ly * ly;
+            let b = mu.x * lx + mu.y * ly;
+            let sq = (b * b - a * cc).sqrt();
+            let rmax = if b >= 0.0 {
+                -cc / (b + sq)
+            } else {
+                (sq - b) / a
+            };
+            *out = one_minus_exp_neg(0.5 * rmax * rmax);
+        }
+        total += v.iter().sum::<f64>();
+    }
+    total
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn inside_sum_avx2(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    inside_sum(cos, sin, l, mu, cc)
+}
+
+fn inside_sum_dispatch(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has the features the function is compiled for.
+            return unsafe { inside_sum_avx2(cos, sin, l, mu, cc) };
+        }
+    }
+    inside_sum(cos, sin, l, mu, cc)
 }
 
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
@@ -147,6 +270,18 @@ impl DiskGaussian {
         let l22 = (c.y_axis.y - l21 * l21).max(0.0).sqrt();
         let mu = self.mean;
         let cc = mu.length_squared() - 1.0;
+        debug_assert!(n.is_power_of_two() && (16..=DISK_MASS_MAX_NODES).contains(&n));
+        if cc < 0.0 {
+            let d = doubling_nodes();
+            let range = if offset == 0.0 { 0..n } else { n..2 * n };
+            return inside_sum_dispatch(
+                &d.cos[range.clone()],
+                &d.sin[range],
+                [l11, l21, l22],
+                mu,
+                cc,
+            );
+        }
         let nodes = psi_nodes();
         debug_assert!(n.is_power_of_two() && (16..=DISK_MASS_MAX_NODES).contains(&n));
         let stride = DISK_MASS_MAX_NODES / n;
@@ -162,14 +297,8 @@ impl DiskGaussian {
                 continue;
             }
             let sq = disc.sqrt();
-            let contrib = if cc < 0.0 {
-                let rmax = if b >= 0.0 {
-                    -cc / (b + sq)
-                } else {
-                    (-b + sq) / a
-                };
-                -(-0.5 * rmax * rmax).exp_m1()
-            } else if b < 0.0 {
+            // Centre on or outside the rim: the rays with b < 0 cross the image between ρ1 and ρ2.
+            let contrib = if b < 0.0 {
                 let r2 = (-b + sq) / a;
                 let r1 = cc / (a * r2);
                 (-0.5 * r1 * r1).exp() * -(-0.5 * (r2 * r2 - r1 * r1)).exp_m1()
@@ -187,6 +316,85 @@ mod tests {
     use super::*;
     use crate::special::erf_diff;
     use std::f64::consts::SQRT_2;
+
+    #[test]
+    fn one_minus_exp_neg_matches_libm() {
+        let mut worst = 0.0f64;
+        let mut x = 1e-300;
+        while x < 800.0 {
+            for f in [1.0, 1.37, 2.9, 5.3] {
+                let y = x * f;
+                let (got, want) = (one_minus_exp_neg(y), -(-y).exp_m1());
+                worst = worst.max((got - want).abs() / want);
+            }
+            x *= 1.09;
+        }
+        // Around the range-reduction switch points (k + ½) ln 2.
+        for k in 0..40 {
+            for d in [-1e-12, 0.0, 1e-12] {
+                let y = (k as f64 + 0.5) * std::f64::consts::LN_2 + d;
+                let (got, want) = (one_minus_exp_neg(y), -(-y).exp_m1());
+                worst = worst.max((got - want).abs() / want);
+            }
+        }
+        assert!(worst < 1e-15, "{worst}");
+        assert_eq!(one_minus_exp_neg(0.0), 0.0);
+        assert_eq!(one_minus_exp_neg(f64::INFINITY), 1.0);
+    }
+
+    /// The vectorised inside loop (and the dispatch) against the plain libm evaluation of the same
+    /// ψ-rule, over a sweep of centres inside the disk (to 1e−3 from the rim) and covariances.
+    #[test]
+    fn inside_loop_matches_the_libm_psi_rule() {
+        let reference = |g: &DiskGaussian, n: usize| {
+            let c = g.cov;
+            let l11 = c.x_axis.x.sqrt();
+            let l21 = c.x_axis.y / l11;
+            let l22 = (c.y_axis.y - l21 * l21).max(0.0).sqrt();
+            let (mu, cc) = (g.mean, g.mean.length_squared() - 1.0);
+            (0..n)
+                .map(|j| {
+                    let (s, co) = (TAU * j as f64 / n as f64).sin_cos();
+                    let le = DVec2::new(l11 * co, l21 * co + l22 * s);
+                    let (a, b) = (le.length_squared(), mu.dot(le));
+                    let sq = (b * b - a * cc).sqrt();
+                    let rmax = if b >= 0.0 {
+                        -cc / (b + sq)
+                    } else {
+                        (-b + sq) / a
+                    };
+                    -(-0.5 * rmax * rmax).exp_m1()
+                })
+                .sum::<f64>()
+        };
+        let mut worst = 0.0f64;
+        for m in [0.0, 0.3, 0.7, 0.95, 0.999] {
+            for ang in [0.0, 1.0, 2.5, 4.0] {
+                let mean = DVec2::new(m * f64::cos(ang), m * f64::sin(ang));
+                for l1 in [1e-4, 1e-2, 0.16, 1.0, 30.0] {
+                    for (ratio, rot) in [(1.0, 0.0), (0.3, 0.5), (0.01, 2.0)] {
+                        let (sn, c) = f64::sin_cos(rot);
+                        let r = DMat2::from_cols(DVec2::new(c, sn), DVec2::new(-sn, c));
+                        let cov =
+                            r * DMat2::from_diagonal(DVec2::new(l1, l1 * ratio)) * r.transpose();
+                        let g = DiskGaussian::new(mean, cov);
+                        for n in [16, 128, 2048] {
+                            // The rule at n nodes = the 16-node sum plus each doubling's new nodes.
+                            let mut got = g.psi_sum(16, 0.0);
+                            let mut k = 16;
+                            while k < n {
+                                got += g.psi_sum(k, 0.5);
+                                k *= 2;
+                            }
+                            let want = reference(&g, n);
+                            worst = worst.max((got - want).abs() / want);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-13, "{worst}");
+    }
 
     #[test]
     fn gauss_legendre_is_exact_for_degree_31() {
