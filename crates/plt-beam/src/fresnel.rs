@@ -81,6 +81,31 @@ impl Fresnel {
         }
     }
 
+    /// (m00 + m10, m00 − m10) of [`Self::reflection_mueller`] scaled by `k` (reflection) or of
+    /// [`Self::transmission_mueller`] scaled by `k` (`transmit`), computed by the same operations as
+    /// those matrices' entries (so bit-identical to reading them off `.scale(k)`), without building them.
+    pub fn sp_sum_diff(&self, transmit: bool, k: f64) -> (f64, f64) {
+        let (fs, fp, f) = if transmit {
+            let nic = self.eta_i * self.cos_i;
+            let f = if nic > 0.0 {
+                (self.eta_t_cos_t.re / nic).max(0.0)
+            } else {
+                0.0
+            };
+            (self.ts, self.tp, Some(f))
+        } else {
+            (self.rs, self.rp, None)
+        };
+        let (a, b) = (fs.norm_sqr(), fp.norm_sqr());
+        let (mut m00, mut m01) = (0.5 * (a + b), 0.5 * (a - b));
+        if let Some(f) = f {
+            m00 *= f;
+            m01 *= f;
+        }
+        let (m00, m10) = (m00 * k, m01 * k);
+        (m00 + m10, m00 - m10)
+    }
+
     /// Power reflectances (R_s, R_p) = (|r_s|², |r_p|²).
     pub fn reflectance(&self) -> (f64, f64) {
         (self.rs.norm_sqr(), self.rp.norm_sqr())
@@ -177,6 +202,23 @@ pub fn radiance_scale(eta_i: f64, eta_t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `sp_sum_diff` is bit-identical to reading (m00 ± m10) off the scaled Mueller matrices.
+    #[test]
+    fn sp_sum_diff_is_the_scaled_mueller_entries() {
+        for eta in [C::new(1.5, 0.0), C::new(0.2, 3.0), C::new(1.0 / 1.5, 0.0)] {
+            for cos in [0.0, 0.1, 0.5, 0.77, 1.0] {
+                let f = Fresnel::new(cos, 1.0, eta);
+                for k in [1.0, 0.3] {
+                    let r = f.reflection_mueller().scale(k);
+                    let t = f.transmission_mueller().scale(k);
+                    let pick = |m: &Mueller| (m.m(0, 0) + m.m(1, 0), m.m(0, 0) - m.m(1, 0));
+                    assert_eq!(f.sp_sum_diff(false, k), pick(&r));
+                    assert_eq!(f.sp_sum_diff(true, k), pick(&t));
+                }
+            }
+        }
+    }
     use crate::stokes::Stokes;
 
     fn c(re: f64) -> C {

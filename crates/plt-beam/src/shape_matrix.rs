@@ -197,7 +197,31 @@ pub fn scatter_from_pbsdf(
     theta_y: DMat2,
     m: &crate::mueller::Mueller,
     frame_angle: Option<f64>,
-    pbsdf: impl FnMut(DVec2) -> crate::mueller::Mueller,
+    mut pbsdf: impl FnMut(DVec2) -> crate::mueller::Mueller,
+    h: f64,
+) -> ScatteredShapes {
+    scatter_from_pbsdf_sp(
+        theta_x,
+        theta_y,
+        m,
+        frame_angle,
+        |rho| {
+            let mm = pbsdf(rho);
+            (mm.m(0, 0) + mm.m(1, 0), mm.m(0, 0) - mm.m(1, 0))
+        },
+        h,
+    )
+}
+
+/// [`scatter_from_pbsdf`] with `pbsdf_sp(ρ)` returning only the two entries the Hessians use,
+/// (m00 + m10, m00 − m10) of cos ϑo · M at the offset direction (for Fresnel, cos ϑo |f_ss|² and
+/// cos ϑo |f_pp|²): callers that can compute them without the whole Mueller matrix save its cost.
+pub fn scatter_from_pbsdf_sp(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    m: &crate::mueller::Mueller,
+    frame_angle: Option<f64>,
+    pbsdf_sp: impl FnMut(DVec2) -> (f64, f64),
     h: f64,
 ) -> ScatteredShapes {
     let dec = m.decompose();
@@ -208,14 +232,7 @@ pub fn scatter_from_pbsdf(
     };
     let deform = h > 0.0 && dec.is_some_and(|d| !d.polariser);
     let (u_x, u_y) = if deform {
-        let mut pbsdf = pbsdf;
-        let (hx, hy) = hessian_fd_pair(
-            |rho| {
-                let mm = pbsdf(rho);
-                (mm.m(0, 0) + mm.m(1, 0), mm.m(0, 0) - mm.m(1, 0))
-            },
-            h,
-        );
+        let (hx, hy) = hessian_fd_pair(pbsdf_sp, h);
         (deformation(hx), deformation(hy))
     } else {
         (DMat2::IDENTITY, DMat2::IDENTITY)

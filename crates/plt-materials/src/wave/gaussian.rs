@@ -53,7 +53,7 @@ use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
 use plt_beam::fresnel::{radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf};
+use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
@@ -553,6 +553,19 @@ impl GaussianInterface {
         }
     }
 
+    /// (m00 + m10, m00 − m10) of `half_vector_mueller(s, r, o).scale(k)`, bit for bit, without
+    /// building the matrix (the six evaluations of the Eq. 19 Hessians need only these).
+    fn half_vector_sp(&self, s: DVec3, r: DVec3, o: &Optics, k: f64) -> (f64, f64) {
+        if r.z > 0.0 {
+            let h = (s + r).normalize_or_zero();
+            self.fresnel_at(o, s.dot(h).abs()).sp_sum_diff(false, k)
+        } else {
+            let h = -(s + r * o.eta.re);
+            let h = if h.z < 0.0 { -h } else { h }.normalize_or_zero();
+            self.fresnel_at(o, s.dot(h).abs()).sp_sum_diff(true, k)
+        }
+    }
+
     /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
     fn scatter_lobe(
         &self,
@@ -604,14 +617,14 @@ impl GaussianInterface {
         };
         let a = 1.0 - self.alpha(o, s.z);
         let out = m.scale(a).apply(bracket.rotated(ev.phi));
-        let sh = scatter_from_pbsdf(
+        let sh = scatter_from_pbsdf_sp(
             b.theta_x,
             b.theta_y,
             &m_h,
             Some(ev.phi),
             |rho| {
                 let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
-                self.half_vector_mueller(s, rr, o).scale(rr.z.abs())
+                self.half_vector_sp(s, rr, o, rr.z.abs())
             },
             HESSIAN_STEP,
         );
