@@ -6,10 +6,11 @@
 //! crossing radii; a smooth periodic integrand, so the trapezoid rule converges exponentially (except for
 //! a lobe centred exactly on the rim, where it is O(1/N)).
 //!
-//! Cost: for a centre inside the disk (the common case) each node is one 1 − e^(−ρ²/2); that loop runs
-//! branch-free over contiguous node arrays, four nodes at a time with AVX2/FMA where the CPU has them
-//! (detected at run time), its exponential a Cody–Waite/Taylor evaluation ([`one_minus_exp_neg`],
-//! within 1e−15 relative of libm's `expm1`, tested). Centres on or outside the rim keep the scalar loop.
+//! Cost: each node is one 1 − e^(−ρ²/2) (centre inside the disk, the common case) or one e^(−ρ1²/2) and
+//! one 1 − e^(−Δ) (on or outside the rim); the loops run branch-free over contiguous node arrays, four
+//! nodes at a time with AVX2/FMA where the CPU has them (detected at run time), their exponentials a
+//! Cody–Waite/Taylor evaluation ([`exp_neg_parts`], within 1e−15 relative of libm's `exp`/`expm1`,
+//! tested; the sums within 1e−13 of the libm rule's, tested).
 
 use glam::{DMat2, DVec2};
 use std::f64::consts::TAU;
@@ -104,6 +105,13 @@ fn doubling_nodes() -> &'static DoublingNodes {
 /// case where the cancellation would be. Branch-free; k by the 1.5·2^52 rounding trick.
 #[inline(always)]
 pub fn one_minus_exp_neg(x: f64) -> f64 {
+    exp_neg_parts(x).1
+}
+
+/// (e^(−x), 1 − e^(−x)) for x ≥ 0 by the evaluation of [`one_minus_exp_neg`]; e^(−x) is 0 for x ≥ 700
+/// (within 1e−15 relative of libm's `exp` below, tested).
+#[inline(always)]
+pub fn exp_neg_parts(x: f64) -> (f64, f64) {
     const LN2_HI: f64 = 0.693_147_180_369_123_8;
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
@@ -122,6 +130,7 @@ pub fn one_minus_exp_neg(x: f64) -> f64 {
         1.0 / 479001600.0,
         1.0 / 6227020800.0,
     ];
+    let big = x >= 700.0;
     let x = x.clamp(0.0, 700.0);
     let shifted = x * std::f64::consts::LOG2_E + ROUND;
     let k = shifted - ROUND;
@@ -133,7 +142,8 @@ pub fn one_minus_exp_neg(x: f64) -> f64 {
     let em1 = t * p; // e^(−r) − 1
     let ki = shifted.to_bits() & 0xffff_ffff; // k, 0 ≤ k ≤ 1010
     let scale = f64::from_bits((1023 - ki) << 52); // 2^(−k)
-    (1.0 - scale) - scale * em1
+    let e = if big { 0.0 } else { scale + scale * em1 };
+    (e, (1.0 - scale) - scale * em1)
 }
 
 /// Σ over `cos`/`sin` nodes of 1 − e^(−ρ²/2), ρ where the ray μ + ρ(l11 cos, l21 cos + l22 sin)
@@ -163,22 +173,60 @@ fn inside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 
     total
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn inside_sum_avx2(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
-    inside_sum(cos, sin, l, mu, cc)
+/// The outside counterpart of [`inside_sum`] (cc = |μ|² − 1 ≥ 0): the rays with b < 0 that cross the
+/// disk image do so between ρ1 and ρ2, each adding e^(−ρ1²/2)(1 − e^(−(ρ2² − ρ1²)/2)); the others 0.
+#[inline(always)]
+fn outside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    const CHUNK: usize = 16;
+    let [l11, l21, l22] = l;
+    let mut total = 0.0;
+    for (cc_, ss_) in cos.chunks(CHUNK).zip(sin.chunks(CHUNK)) {
+        let mut v = [0.0; CHUNK];
+        for ((out, &co), &s) in v.iter_mut().zip(cc_).zip(ss_) {
+            let (lx, ly) = (l11 * co, l21 * co + l22 * s);
+            let a = lx * lx + ly * ly;
+            let b = mu.x * lx + mu.y * ly;
+            let disc = b * b - a * cc;
+            let crosses = disc >= 0.0 && b < 0.0 && a > 0.0;
+            let sq = disc.max(0.0).sqrt();
+            let r2 = (sq - b) / a;
+            let r1 = cc / (a * r2);
+            let (e1, _) = exp_neg_parts(0.5 * r1 * r1);
+            let (_, d) = exp_neg_parts(0.5 * (r2 * r2 - r1 * r1));
+            let val = e1 * d;
+            *out = if crosses { val } else { 0.0 };
+        }
+        total += v.iter().sum::<f64>();
+    }
+    total
 }
 
-fn inside_sum_dispatch(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+#[inline(always)]
+fn rule_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    if cc < 0.0 {
+        inside_sum(cos, sin, l, mu, cc)
+    } else {
+        outside_sum(cos, sin, l, mu, cc)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn rule_sum_avx2(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
+    rule_sum(cos, sin, l, mu, cc)
+}
+
+/// [`rule_sum`], with AVX2/FMA where the CPU has them.
+fn rule_sum_dispatch(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU has the features the function is compiled for.
-            return unsafe { inside_sum_avx2(cos, sin, l, mu, cc) };
+            return unsafe { rule_sum_avx2(cos, sin, l, mu, cc) };
         }
     }
-    inside_sum(cos, sin, l, mu, cc)
+    rule_sum(cos, sin, l, mu, cc)
 }
 
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
@@ -271,43 +319,15 @@ impl DiskGaussian {
         let mu = self.mean;
         let cc = mu.length_squared() - 1.0;
         debug_assert!(n.is_power_of_two() && (16..=DISK_MASS_MAX_NODES).contains(&n));
-        if cc < 0.0 {
-            let d = doubling_nodes();
-            let range = if offset == 0.0 { 0..n } else { n..2 * n };
-            return inside_sum_dispatch(
-                &d.cos[range.clone()],
-                &d.sin[range],
-                [l11, l21, l22],
-                mu,
-                cc,
-            );
-        }
-        let nodes = psi_nodes();
-        debug_assert!(n.is_power_of_two() && (16..=DISK_MASS_MAX_NODES).contains(&n));
-        let stride = DISK_MASS_MAX_NODES / n;
-        let first = if offset == 0.0 { 0 } else { stride / 2 };
-        let mut sum = 0.0;
-        for j in 0..n {
-            let (s, co) = nodes[first + j * stride];
-            let le = DVec2::new(l11 * co, l21 * co + l22 * s);
-            let a = le.length_squared();
-            let b = mu.dot(le);
-            let disc = b * b - a * cc;
-            if !(disc >= 0.0) || a == 0.0 {
-                continue;
-            }
-            let sq = disc.sqrt();
-            // Centre on or outside the rim: the rays with b < 0 cross the image between ρ1 and ρ2.
-            let contrib = if b < 0.0 {
-                let r2 = (-b + sq) / a;
-                let r1 = cc / (a * r2);
-                (-0.5 * r1 * r1).exp() * -(-0.5 * (r2 * r2 - r1 * r1)).exp_m1()
-            } else {
-                0.0
-            };
-            sum += contrib;
-        }
-        sum
+        let d = doubling_nodes();
+        let range = if offset == 0.0 { 0..n } else { n..2 * n };
+        rule_sum_dispatch(
+            &d.cos[range.clone()],
+            &d.sin[range],
+            [l11, l21, l22],
+            mu,
+            cc,
+        )
     }
 }
 
@@ -338,14 +358,24 @@ mod tests {
             }
         }
         assert!(worst < 1e-15, "{worst}");
+        let mut worst_e = 0.0f64;
+        let mut x = 1e-300;
+        while x < 699.0 {
+            let (got, want) = (exp_neg_parts(x).0, (-x).exp());
+            worst_e = worst_e.max((got - want).abs() / want);
+            x *= 1.07;
+        }
+        assert!(worst_e < 1e-15, "{worst_e}");
+        assert_eq!(exp_neg_parts(800.0).0, 0.0);
         assert_eq!(one_minus_exp_neg(0.0), 0.0);
         assert_eq!(one_minus_exp_neg(f64::INFINITY), 1.0);
     }
 
-    /// The vectorised inside loop (and the dispatch) against the plain libm evaluation of the same
-    /// ψ-rule, over a sweep of centres inside the disk (to 1e−3 from the rim) and covariances.
+    /// The vectorised loops (and the dispatch) against the plain libm evaluation of the same ψ-rule,
+    /// over a sweep of centres inside the disk (to 1e−3 from the rim), on it and outside, and
+    /// covariances from needle-thin to wide, anisotropic and rotated.
     #[test]
-    fn inside_loop_matches_the_libm_psi_rule() {
+    fn vectorised_loops_match_the_libm_psi_rule() {
         let reference = |g: &DiskGaussian, n: usize| {
             let c = g.cov;
             let l11 = c.x_axis.x.sqrt();
@@ -357,18 +387,30 @@ mod tests {
                     let (s, co) = (TAU * j as f64 / n as f64).sin_cos();
                     let le = DVec2::new(l11 * co, l21 * co + l22 * s);
                     let (a, b) = (le.length_squared(), mu.dot(le));
-                    let sq = (b * b - a * cc).sqrt();
-                    let rmax = if b >= 0.0 {
-                        -cc / (b + sq)
+                    let disc = b * b - a * cc;
+                    if !(disc >= 0.0) || a == 0.0 {
+                        return 0.0;
+                    }
+                    let sq = disc.sqrt();
+                    if cc < 0.0 {
+                        let rmax = if b >= 0.0 {
+                            -cc / (b + sq)
+                        } else {
+                            (-b + sq) / a
+                        };
+                        -(-0.5 * rmax * rmax).exp_m1()
+                    } else if b < 0.0 {
+                        let r2 = (-b + sq) / a;
+                        let r1 = cc / (a * r2);
+                        (-0.5 * r1 * r1).exp() * -(-0.5 * (r2 * r2 - r1 * r1)).exp_m1()
                     } else {
-                        (-b + sq) / a
-                    };
-                    -(-0.5 * rmax * rmax).exp_m1()
+                        0.0
+                    }
                 })
                 .sum::<f64>()
         };
         let mut worst = 0.0f64;
-        for m in [0.0, 0.3, 0.7, 0.95, 0.999] {
+        for m in [0.0, 0.3, 0.7, 0.95, 0.999, 1.0, 1.001, 1.05, 1.3, 2.0] {
             for ang in [0.0, 1.0, 2.5, 4.0] {
                 let mean = DVec2::new(m * f64::cos(ang), m * f64::sin(ang));
                 for l1 in [1e-4, 1e-2, 0.16, 1.0, 30.0] {
@@ -387,7 +429,11 @@ mod tests {
                                 k *= 2;
                             }
                             let want = reference(&g, n);
-                            worst = worst.max((got - want).abs() / want);
+                            if want > 1e-250 {
+                                worst = worst.max((got - want).abs() / want);
+                            } else {
+                                assert!(got <= 1e-250, "{mean} {cov} {n}: {got} {want}");
+                            }
                         }
                     }
                 }
