@@ -1,6 +1,9 @@
 //! Per-call cost of the wave BSDFs (`cargo bench -p plt-materials --bench wave`): the envelope's
 //! sample and pdf (4 hero wavelengths, as the subpath sampling of `bdpt_plt` calls them) and the full
-//! evaluation of 16 beams (the forward walk, `spectralSamples` = 16), per material.
+//! evaluation of 16 beams (the forward walk, `spectralSamples` = 16), per material; for the rough
+//! conductor and the grating also with the weakly coherent light of an LED (A = 1 mm², Ω = 1e−6 sr at
+//! 1 m, `grating-disc-led.xml`), whose broad lobes take the disk-mass quadrature instead of its
+//! narrow-lobe shortcut.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{DVec3, Vec2, Vec3};
@@ -42,6 +45,10 @@ const MATERIALS: &[(&str, &str)] = &[
     ("roughplastic (coated)", r#"<bsdf type="roughplastic"/>"#),
     ("plastic (coated)", r#"<bsdf type="plastic"/>"#),
     ("phong (incoherent)", r#"<bsdf type="phong"/>"#),
+    (
+        "grating (Al, 4 µm)",
+        r#"<bsdf type="grating"><float name="pitch" value="4"/><float name="height" value="0.25"/><string name="material" value="Al"/></bsdf>"#,
+    ),
 ];
 
 fn build(xml: &str) -> WaveBsdf {
@@ -114,6 +121,26 @@ fn wave(c: &mut Criterion) {
                 bs
             })
         });
+        if matches!(name, &"gaussian conductor" | &"grating (Al, 4 µm)") {
+            let led: [Beam; 16] = std::array::from_fn(|i| {
+                let mut b = Beam::emitted(
+                    wl16.lambda(i) as f64 * 1e-9,
+                    1.0,
+                    Frame::from_z(-s),
+                    1e-6,
+                    1e-6,
+                );
+                b.propagate(1.0, 1.0);
+                b
+            });
+            g.bench_function("full evaluation (16 beams, LED coherence)", |b| {
+                b.iter(|| {
+                    let mut bs = led;
+                    m.scatter_beams(&mut bs, black_box(s), black_box(rr), delta, &wctx);
+                    bs
+                })
+            });
+        }
         g.finish();
     }
 }
