@@ -20,7 +20,9 @@
 //!   renderer, wherever ∂p/∂u ⊥ ∂p/∂v); false swaps u and v: ĝ = x̂.
 //! - `radial`: circular grooves about uv (0.5, 0.5): ĝ = (u − ½, v − ½) normalised, read as
 //!   components along (x̂, ŷ) (exact for orthogonal uv axes of equal scale, e.g. a `rectangle` or a
-//!   `disk`); at the centre itself ĝ = ŷ. `gratingInDirectionU` is ignored.
+//!   mesh with planar-mapped uv; not a `disk`, whose uv is polar, (r, φ/2π), so its grooves are
+//!   circular with `uv` and `gratingInDirectionU` = false instead); at the centre itself ĝ = ŷ.
+//!   `gratingInDirectionU` is ignored.
 //!
 //! The sign of ĝ never matters: orders ±n are both present with equal efficiencies.
 //!
