@@ -2,18 +2,9 @@
 //! scene does not need it, and the polarimetric rule of `model=auto` is needed (light through a glass
 //! sphere is brighter at the rim than the radiometric model says).
 
+use super::plt::with_plt;
 use super::{run, scene};
 use crate::test_scenes::cornell_spheres_xml;
-
-fn with_plt(xml: &str, model: &str) -> String {
-    let start = xml.find("<integrator").unwrap();
-    let end = xml.find("</integrator>").unwrap() + "</integrator>".len();
-    format!(
-        "{}<integrator type=\"bdpt_plt\"><integer name=\"maxDepth\" value=\"6\"/><string name=\"model\" value=\"{model}\"/></integrator>{}",
-        &xml[..start],
-        &xml[end..]
-    )
-}
 
 #[test]
 fn the_polarimetric_state_gives_the_coherent_image_where_nothing_reads_coherence() {
@@ -26,13 +17,13 @@ fn the_polarimetric_state_gives_the_coherent_image_where_nothing_reads_coherence
         r#"<bsdf type="conductor"><string name="material" value="Ag"/></bsdf>"#,
         r#"<bsdf type="dielectric"/>"#,
     );
-    let auto = scene(&with_plt(&xml, "auto"));
+    let auto = scene(&with_plt(&xml, "auto", 6));
     assert_eq!(
         auto.wave_model.as_ref().unwrap().model.name(),
         "polarimetric"
     );
     let pol = run(&auto, 4, 5, 2, 0);
-    let coh = run(&scene(&with_plt(&xml, "coherent")), 4, 5, 2, 0);
+    let coh = run(&scene(&with_plt(&xml, "coherent", 6)), 4, 5, 2, 0);
     let (mut sa, mut sb) = (0.0f64, 0.0f64);
     for (a, b) in pol.image.data.iter().zip(&coh.image.data) {
         assert!((a - b).abs() <= 1e-5 * b.abs().max(1e-2), "{a} vs {b}");

@@ -12,7 +12,7 @@ fn with_integrator(xml: &str, element: &str) -> String {
 }
 
 /// `xml` with its integrator replaced by `bdpt_plt` of the given `model` (and `maxDepth`).
-fn with_plt(xml: &str, model: &str, max_depth: i32) -> String {
+pub(super) fn with_plt(xml: &str, model: &str, max_depth: i32) -> String {
     with_integrator(
         xml,
         &format!(
@@ -271,7 +271,7 @@ fn a_thin_film_shows_its_fringes_only_to_coherent_light_at_oblique_incidence() {
 }
 
 /// The sums of the Stokes layers S0…S3 of a `bdpt_plt` render of `xml`.
-fn stokes_sums(xml: &str, spp: u32) -> [f64; 4] {
+pub(super) fn stokes_sums(xml: &str, spp: u32) -> [f64; 4] {
     let mut s = scene(xml);
     match &mut s.integrator {
         crate::integrators::IntegratorSettings::BdptPlt(p) => p.stokes = true,

@@ -2,7 +2,8 @@
 //! the sun, the electric field perpendicular to the plane through the sun and the view, in the image
 //! frame of the Stokes layers.
 
-use super::{run, scene};
+use super::plt::stokes_sums;
+use super::scene;
 
 /// Open sky, the sun at the zenith, a narrow camera looking `elevation` degrees above the horizon.
 fn sky_xml(model: &str, polarization: f64, elevation: f64) -> String {
@@ -25,21 +26,6 @@ fn sky_xml(model: &str, polarization: f64, elevation: f64) -> String {
     )
 }
 
-/// S0…S3 summed over the image.
-fn stokes(xml: &str) -> [f64; 4] {
-    let mut s = scene(xml);
-    match &mut s.integrator {
-        crate::integrators::IntegratorSettings::BdptPlt(p) => p.stokes = true,
-        _ => panic!("not bdpt_plt"),
-    }
-    let r = run(&s, 2, 9, 2, 0);
-    let layer = |name: &str| -> f64 {
-        let (_, img) = r.layers.iter().find(|(n, _)| n == name).expect(name);
-        img.data.iter().map(|v| *v as f64).sum()
-    };
-    [layer("S0"), layer("S1"), layer("S2"), layer("S3")]
-}
-
 #[test]
 fn the_sky_is_polarised_perpendicular_to_the_sun_with_the_rayleigh_degree() {
     // Sun at the zenith: every scattering plane through it is vertical, so the field is horizontal,
@@ -49,7 +35,7 @@ fn the_sky_is_polarised_perpendicular_to_the_sun_with_the_rayleigh_degree() {
         let g = (90.0 - elevation).to_radians();
         let want = k * g.sin().powi(2) / (1.0 + g.cos().powi(2));
         for model in ["polarimetric", "coherent"] {
-            let s = stokes(&sky_xml(model, k, elevation));
+            let s = stokes_sums(&sky_xml(model, k, elevation), 2);
             assert!(s[0] > 0.0, "the sky is dark: {s:?}");
             let (p1, p2, p3) = (s[1] / s[0], s[2] / s[0], s[3] / s[0]);
             assert!(
@@ -59,7 +45,7 @@ fn the_sky_is_polarised_perpendicular_to_the_sun_with_the_rayleigh_degree() {
         }
     }
     // polarization = 0: unpolarised; auto then needs no polarisation at all for an empty scene.
-    let s = stokes(&sky_xml("polarimetric", 0.0, 10.0));
+    let s = stokes_sums(&sky_xml("polarimetric", 0.0, 10.0), 2);
     assert!(s[0] > 0.0 && (s[1] / s[0]).abs() < 1e-6, "{s:?}");
 }
 
