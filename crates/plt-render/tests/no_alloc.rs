@@ -1,0 +1,119 @@
+//! No allocation per sample (issue 14): a counting global allocator measures the allocations of a
+//! render at two sample counts with everything else equal (image, tiles, one pass, one thread). Work
+//! per tile, per pass or per render may allocate; a per-sample allocation on any integrator's hot
+//! path makes the 256× render allocate more, and this test names the integrator and the counts.
+//!
+//! This file is its own test binary, so the counting allocator sees only these renders; the tests run
+//! one at a time under a lock, since the counter is global.
+
+use plt_render::test_scenes::{cornell_spheres_xml, cornell_xml};
+use plt_render::{render, RenderOptions, Scene};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+const BOX_INTEGRATOR: &str =
+    r#"<integrator type="path"><integer name="maxDepth" value="8"/></integrator>"#;
+
+fn build(xml: &str, integrator: &str) -> Scene {
+    let text = xml.replace(BOX_INTEGRATOR, integrator);
+    assert!(
+        text.contains(integrator),
+        "the box's integrator line changed"
+    );
+    let tree = plt_xml::load_str(&text, Path::new("alloc.xml"), &Default::default()).expect("load");
+    Scene::build(&tree).expect("build")
+}
+
+/// Allocations made by one render of `scene` at `spp`, in one pass on one thread.
+fn allocations(scene: &Scene, spp: u32) -> usize {
+    let opts = RenderOptions {
+        spp_override: Some(spp),
+        pass_spp: Some(spp),
+        threads: 1,
+        seed: Some(7),
+        ..Default::default()
+    };
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let image = render(scene, &opts, &|_| {}).expect("render");
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    drop(image);
+    after - before
+}
+
+/// Slack for allocations that do not come from samples: the count of identical renders jitters by ±2
+/// (the worker's start-up), and a tile's splat list grows by doubling its capacity within a pass (one
+/// allocation per doubling: +8 from 1 to 256 spp). One allocation per thousand samples would add 65.
+const SLACK: usize = 24;
+
+/// The render at 256 spp allocates at most [`SLACK`] more than the one at 1 spp (16×16 pixels: 65 280
+/// more samples).
+fn assert_no_allocation_per_sample(name: &str, integrator: &str, xml: &str) {
+    let _guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let scene = build(xml, integrator);
+    // A first render warms lazily built tables (wave-material disk tables, the thread pool).
+    allocations(&scene, 1);
+    let few = allocations(&scene, 1).min(allocations(&scene, 1));
+    let many = allocations(&scene, 256);
+    assert!(
+        many <= few + SLACK,
+        "{name}: {few} allocations at 1 spp but {many} at 256 spp: something allocates per sample"
+    );
+}
+
+const BDPT: &str = r#"<integrator type="bdpt"><integer name="maxDepth" value="8"/></integrator>"#;
+const GLASS: &str = r#"<bsdf type="dielectric"/>"#;
+const ROUGH_GOLD: &str = r#"<bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.1"/></bsdf>"#;
+const SILVER: &str = r#"<bsdf type="conductor"><string name="material" value="Ag"/></bsdf>"#;
+
+fn plt(model: &str) -> String {
+    format!(
+        r#"<integrator type="bdpt_plt"><integer name="maxDepth" value="8"/><string name="model" value="{model}"/></integrator>"#
+    )
+}
+
+#[test]
+fn path_allocates_nothing_per_sample() {
+    let scene = cornell_spheres_xml(16, 16, 1, ROUGH_GOLD, GLASS);
+    assert_no_allocation_per_sample("path", BOX_INTEGRATOR, &scene);
+}
+
+#[test]
+fn bdpt_allocates_nothing_per_sample() {
+    let scene = cornell_spheres_xml(16, 16, 1, ROUGH_GOLD, GLASS);
+    assert_no_allocation_per_sample("bdpt", BDPT, &scene);
+}
+
+#[test]
+fn bdpt_plt_allocates_nothing_per_sample_with_every_model() {
+    let diffuse = cornell_xml(16, 16, 1, "gaussian");
+    assert_no_allocation_per_sample("bdpt_plt radiometric", &plt("radiometric"), &diffuse);
+    let mirror_glass = cornell_spheres_xml(16, 16, 1, SILVER, GLASS);
+    assert_no_allocation_per_sample("bdpt_plt polarimetric", &plt("auto"), &mirror_glass);
+    let metal_glass = cornell_spheres_xml(16, 16, 1, ROUGH_GOLD, GLASS);
+    assert_no_allocation_per_sample("bdpt_plt coherent", &plt("auto"), &metal_glass);
+}
