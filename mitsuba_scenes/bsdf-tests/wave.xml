@@ -40,4 +40,7 @@
     <bsdf type="grating"><float name="pitch" value="0.8"/><string name="lobes" value="0.6, 0.3, 0.1"/><float name="q" value="0.3"/><float name="lobesSamplingWeight" value="0.5"/><bsdf type="conductor"><string name="material" value="Ag"/></bsdf></bsdf>
     <bsdf type="grating"><float name="pitch" value="0.6"/><float name="height" value="0.2"/><string name="gratingType" value="radial"/><string name="material" value="Au"/></bsdf>
     <bsdf type="grating"><float name="pitch" value="2"/><float name="height" value="0.3"/><boolean name="gratingInDirectionU" value="false"/><integer name="lobeCount" value="5"/><bsdf type="dielectric"><float name="intIOR" value="1.5"/></bsdf></bsdf>
+    <bsdf type="grating"><float name="pitch" value="1.5"/><float name="height" value="0.2"/><bsdf type="roughconductor"><string name="material" value="Al"/><float name="alpha" value="0.2"/></bsdf></bsdf>
+    <bsdf type="grating"><float name="pitch" value="2.5"/><float name="height" value="0.15"/><integer name="lobeCount" value="4"/><bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf></bsdf>
+    <bsdf type="grating"><float name="pitch" value="0.9"/><float name="height" value="0.25"/><string name="gratingType" value="radial"/><float name="lobesSamplingWeight" value="0.6"/><bsdf type="conductor"><string name="material" value="Au"/><float name="q" value="0.03"/><float name="sigma2" value="0.05"/></bsdf></bsdf>
 </scene>

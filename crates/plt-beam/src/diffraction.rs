@@ -90,6 +90,16 @@ impl LobeGeometry {
         }
     }
 
+    /// The same geometry with h⊥ replaced by h⊥ − `dh` (rad/m): the lobe of a surface whose angular
+    /// spectrum is shifted by `dh`, e.g. a grating's order n, dh = n (2π/Λ) ĝ (spec §6), centred on
+    /// the order's direction. Only the effective ŝ⊥ changes: ŝ⊥ − dh/k_in.
+    pub fn shifted(self, dh: DVec2) -> Self {
+        Self {
+            s_perp: self.s_perp - dh / self.k_in,
+            ..self
+        }
+    }
+
     /// h⊥ for a projected outgoing direction.
     #[inline]
     pub fn h(&self, r_perp: DVec2) -> DVec2 {
@@ -361,6 +371,26 @@ mod tests {
         let s = surf.s_matrix(&xi_inv);
         for h in [DVec2::ZERO, DVec2::new(5e7, 2e7)] {
             assert!((surf.envelope_d(s2min, h) / surf.d(s, h) - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_shifted_geometry_subtracts_the_shift_from_h_and_moves_the_centre() {
+        // Oracle: h⊥ − dh written out from the definition h⊥ = k_in ŝ⊥ + k_out r̂⊥, and the centre
+        // where it vanishes, for reflection and transmission.
+        let s_perp = DVec2::new(0.3, -0.2);
+        let dh = DVec2::new(2.0e6, -0.5e6);
+        for g in [
+            LobeGeometry::reflection(1.1e7, s_perp),
+            LobeGeometry::transmission(1.1e7, 1.0, 1.5, s_perp),
+        ] {
+            let sh = g.shifted(dh);
+            for r in [DVec2::ZERO, DVec2::new(0.4, 0.1), DVec2::new(-0.7, 0.6)] {
+                let want = s_perp * g.k_in + r * g.k_out - dh;
+                assert!((sh.h(r) - want).length() <= 1e-9 * want.length().max(1.0));
+            }
+            let c = (dh - s_perp * g.k_in) / g.k_out;
+            assert!((sh.centre() - c).length() < 1e-15, "{} {c}", sh.centre());
         }
     }
 

@@ -620,6 +620,52 @@ fn spectral_samples_set_the_wavelengths_unless_overridden() {
 }
 
 #[test]
+fn bdpt_plt_loads_a_grating_over_a_rough_base_and_refuses_one_over_plastic() {
+    let dir = tempfile::tempdir().unwrap();
+    let integrator = r#"<integrator type="bdpt_plt"/>"#;
+    let grating = |base: &str| {
+        format!(
+            "<shape type=\"rectangle\"><bsdf type=\"grating\"><float name=\"pitch\" value=\"2\"/>\n{base}</bsdf></shape>"
+        )
+    };
+    let rough = write_scene(
+        dir.path(),
+        "rough.xml",
+        &sheet_scene(
+            integrator,
+            &grating(r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf>"#),
+        ),
+    );
+    let o = plt(&["check", rough.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("grating → sinusoidal phase grating on a rough conductor")
+            && out.contains("roughconductor → gaussian conductor"),
+        "{out}"
+    );
+    let text = sheet_scene(integrator, &grating(r#"<bsdf type="plastic"/>"#));
+    // The line of the nested plastic, 1-based.
+    let line = text
+        .lines()
+        .position(|l| l.contains(r#"<bsdf type="plastic"/>"#))
+        .unwrap()
+        + 1;
+    let plastic = write_scene(dir.path(), "plastic.xml", &text);
+    let o = plt(&["check", plastic.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("plastic.xml:{line}"))
+            && err.contains("conductor or dielectric")
+            && err.contains("roughconductor, roughdielectric")
+            && err.contains("diffuse")
+            && err.contains("got plastic"),
+        "{err}"
+    );
+}
+
+#[test]
 fn only_classical_renders_warn_that_wave_materials_need_bdpt_plt() {
     let dir = tempfile::tempdir().unwrap();
     let grating = r#"<shape type="rectangle"><bsdf type="grating"><float name="pitch" value="2"/></bsdf></shape>"#;

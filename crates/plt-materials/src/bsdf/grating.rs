@@ -5,7 +5,9 @@
 //! conductor (`material`, `eta`, `k`, `extEta`, `specularReflectance`, read as `conductor` reads them).
 //! Under the classical integrators the grating renders **as its base surface** (the orders are a wave
 //! effect) and the loader warns once per element that the full model needs `bdpt_plt`; under
-//! `bdpt_plt` every order n, |n| ≤ N, is a coherence-broadened lobe ([`crate::wave::grating`]).
+//! `bdpt_plt` every order n, |n| ≤ N, is a coherence-broadened lobe ([`crate::wave::grating`]), over a
+//! smooth or rough `conductor`/`dielectric` or a `roughconductor`/`roughdielectric` base (on a `diffuse`
+//! base the orders are invisible: it renders as the base, with a warning; other bases are refused).
 //!
 //! Efficiencies come from the peak-to-peak `height` b (physical: J_n(υ)², υ = k (b/2)(cos ϑi + cos ϑo),
 //! the thin phase grating) or, for the paper's scenes, from `lobes` (relative efficiencies of the orders

@@ -8,7 +8,7 @@
 //! | `polarizer`, `retarder` | thin sheets |
 //! | `thindielectric` | a thin slab with all internal reflections, polarising; with `birefringence` a uniaxial retarder with the light's coherence ([`super::birefringent`]) |
 //! | `thinfilm`, `steinberg2021coating` | a film on a smooth or rough conductor or dielectric, all internal reflections weighted by the light's coherence ([`super::thinfilm`]); on a (rough) plastic's coat, the coat's reflection so, the diffuse base unpolarised ([`super::thinfilm_plastic`]) |
-//! | `grating` | diffraction orders −N…N on its smooth base (its own conductor, or a nested smooth `conductor`/`dielectric`), each broadened by the light's coherence ([`super::grating`]); other bases are refused |
+//! | `grating` | diffraction orders −N…N on its base, each broadened by the light's coherence ([`super::grating`]): its own conductor, or a nested `conductor`/`dielectric` (smooth or rough) or `roughconductor`/`roughdielectric`, whose rough lobe is shifted onto every order; on a nested `diffuse` the base alone (no visible orders; warned); other bases are refused |
 //! | `null` | invisible |
 //! | `twosided`, `mask`, `mixturebsdf`, `blendbsdf`, `bumpmap`, `normalmap` | the same wrapper of the wave children |
 //! | `plastic`, `roughplastic` | a dielectric coat (smooth, or the Gaussian surface matching the microfacet lobe) over an ideal depolariser ([`super::coated`]) |
@@ -277,15 +277,29 @@ pub fn build_wave_bsdf(
         Bsdf::Grating(g) => {
             // This element's line goes before its base's.
             let at = log.len();
-            let base = grating_base(obj, &g, &children, cache, settings, log)?;
-            let b = WaveBsdf::Grating(Box::new(WaveGrating {
-                base,
-                params: g.params,
-                sigma2_min_m2: settings.sigma2_min_m2,
-            }));
-            let what = describe_grating(&b);
-            log.insert(at, format!("{} {} → {what}", obj.location, obj.plugin_type));
-            b
+            let line = |what: String| format!("{} {} → {what}", obj.location, obj.plugin_type);
+            match grating_base(obj, &g, &children, cache, settings, log)? {
+                GratingBase::Surface(base) => {
+                    let b = WaveBsdf::Grating(Box::new(WaveGrating {
+                        base,
+                        params: g.params,
+                        sigma2_min_m2: settings.sigma2_min_m2,
+                    }));
+                    log.insert(at, line(describe_grating(&b)));
+                    b
+                }
+                GratingBase::Diffuse(b) => {
+                    cache.warn(format!(
+                        "{}: grating: the diffraction orders of a grating on a diffuse base are not visible (a Lambertian lobe convolved with the orders is Lambertian); bdpt_plt renders the base alone",
+                        obj.location
+                    ));
+                    log.insert(
+                        at,
+                        line("its diffuse base alone (no visible orders)".into()),
+                    );
+                    b
+                }
+            }
         }
         // build_bsdf never returns the internal variant.
         Bsdf::Wave(w) => *w,
@@ -455,8 +469,17 @@ fn coat_eta(b: &WaveBsdf) -> f64 {
     }
 }
 
-/// The smooth base of a grating: its own conductor, or its nested bsdf's wave model if that is a
-/// smooth conductor or dielectric (whose Fresnel matrix at every order's direction is known).
+/// The base of a grating under `bdpt_plt` (see [`super::grating`]).
+enum GratingBase {
+    /// A smooth or Gaussian-rough conductor or dielectric: the orders are its lobes shifted.
+    Surface(GaussianInterface),
+    /// An ideal depolariser, rendered as itself (the orders convolved with a Lambertian vanish).
+    Diffuse(WaveBsdf),
+}
+
+/// The base of a grating: its own (smooth) conductor, or its nested bsdf's wave model if that is a
+/// conductor or dielectric, smooth or Gaussian-rough (the rough microfacet plugins included), whose
+/// Fresnel matrix and lobe about every order's direction are known, or an ideal depolariser.
 fn grating_base(
     obj: &Object,
     g: &crate::bsdf::grating::Grating,
@@ -464,7 +487,7 @@ fn grating_base(
     cache: &mut BuildCache,
     settings: &WaveSettings,
     log: &mut Vec<String>,
-) -> Result<GaussianInterface> {
+) -> Result<GratingBase> {
     let wave = match (g.own_base, children.first(), g.base.as_ref()) {
         (true, _, Bsdf::Conductor(c)) => {
             let interface = conductor_interface(obj, &c.index)?;
@@ -477,28 +500,25 @@ fn grating_base(
                 one(),
             )
         }
-        (false, Some(child), _) => {
-            let w = build_wave_bsdf(child, cache, settings, log)?;
-            match w {
-                WaveBsdf::Gaussian(gi) if gi.surface.q_m() <= 0.0 => WaveBsdf::Gaussian(gi),
-                other => {
-                    return Err(Error::at(
-                        &child.location,
-                        format!(
-                            "grating: under bdpt_plt the base must be a smooth conductor or dielectric (q = 0), got {} ({})",
-                            child.plugin_type,
-                            other.model_name()
-                        ),
-                    ))
-                }
+        (false, Some(child), _) => match build_wave_bsdf(child, cache, settings, log)? {
+            w @ (WaveBsdf::Gaussian(_) | WaveBsdf::Depolariser(_)) => w,
+            other => {
+                return Err(Error::at(
+                    &child.location,
+                    format!(
+                        "grating: under bdpt_plt the base must be a conductor or dielectric (smooth, or rough: q > 0, roughconductor, roughdielectric), a diffuse surface, or the grating's own conductor parameters; got {} ({})",
+                        child.plugin_type,
+                        other.model_name()
+                    ),
+                ))
             }
-        }
+        },
         _ => unreachable!("the classical grating has its own conductor or one nested base"),
     };
-    let WaveBsdf::Gaussian(gi) = wave else {
-        unreachable!("the base is a Gaussian interface")
-    };
-    Ok(*gi)
+    Ok(match wave {
+        WaveBsdf::Gaussian(gi) => GratingBase::Surface(*gi),
+        other => GratingBase::Diffuse(other),
+    })
 }
 
 fn describe_grating(b: &WaveBsdf) -> String {

@@ -153,11 +153,14 @@ impl GaussianInterface {
         })
     }
 
-    fn alpha(&self, o: &Optics, cos: f64) -> f64 {
+    /// Davies' direct fraction α = exp(−(2 k q cos ϑi)²) for light on the side of `o` (1 when smooth).
+    pub(super) fn alpha(&self, o: &Optics, cos: f64) -> f64 {
         alpha_direct(o.k0 * o.n_s, self.surface.q_m(), cos)
     }
 
-    fn envelope(&self, k_out: f64, centre: DVec2) -> Envelope<'_> {
+    /// The scattered lobe's envelope (Eq. 31) for outgoing wavenumber `k_out` about `centre` (r̂⊥):
+    /// the mirror or Snell direction here, a grating order's direction in [`super::grating`].
+    pub(super) fn envelope(&self, k_out: f64, centre: DVec2) -> Envelope<'_> {
         Envelope {
             surface: &self.surface,
             sigma2_min_m2: self.sigma2_min_m2,

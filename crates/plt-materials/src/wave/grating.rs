@@ -1,24 +1,43 @@
 //! `grating` under `bdpt_plt` (plt-spec §6): every propagating order n, |n| ≤ N, of a sinusoidal phase
-//! grating on a smooth base, as a lobe broadened by the incident coherence (Eq. 15 with the grating's
-//! PSD, a comb of deltas at h⊥ = n (2π/Λ) ĝ: the coherence Gaussian centred on each order). Directions
+//! grating on a smooth or Gaussian-rough base, as lobes broadened by the incident coherence. Directions
 //! and efficiencies: [`super::grating_orders`].
 //!
-//! - Full evaluation ([`WaveGrating::scatter_beams`]): per beam and order, the lobe of covariance
-//!   S = [Ξ⁻¹]_tangent (the beam's own coherence, §4; no roughness term) in h⊥ = k(ŝ⊥ + r̂⊥) − n(2π/Λ)ĝ,
-//!   a density over r̂⊥ renormalised over the propagating disk, in the bracket of Eq. 16 (each shape
-//!   component, the D½ clamp; [`plt_beam::diffraction::bracket_stokes`]), times the order's efficiency;
-//!   the orders summed, then the base's Fresnel Mueller matrix about the wave half-vector ĥ ∝ ŝ + r̂ in
-//!   the s/p frames (x̂ = s), as for a Gaussian surface's scattered lobe. Shapes: U = I (§5).
-//! - Envelope (maximally incoherent, S = I/σ²_min): Σ_n efficiency_n × N(r̂⊥ − c_n; s²)/mass_n × F(ĥ),
-//!   s = 1/(k σ_min) (≈ 4–9: the lobes overlap into one broad lobe), F the base's unpolarised Fresnel
-//!   reflectance at ĥ, times `specularReflectance`. Sampled on the hero wavelength: an order n with
-//!   probability w·η_n/Σ η + (1 − w)/M (w = `lobesSamplingWeight`, M the propagating orders), then
-//!   plt-beam's square-truncated sampler of its σ²_min Gaussian; the pdf sums every order's
-//!   (sub-probability) density with its selection probability, since the lobes overlap. The centres
-//!   are computed with `wi` as ŝ in both transport modes: the set {−ŝ⊥ + nΔĝ} is the same from either
-//!   end, since the orders ±n come in pairs.
+//! **Rough base** (Kirchhoff thin phase screen): the surface's phase is the sum of the periodic grating
+//! phase and the random roughness, so its angular spectrum is the grating's comb of orders, deltas at
+//! h⊥ = n (2π/Λ) ĝ, convolved with the rough surface's own spectrum (a δ of weight α at h⊥ = 0 and
+//! the scattered Gaussian of weight 1 − α, plt-spec §4). Each order n therefore carries
+//! J_n(υ)² × [α × its coherence lobe (the smooth grating's) + (1 − α) × the base's scattered lobe
+//! centred on the order, i.e. with h⊥ − n(2π/Λ)ĝ for h⊥ ([`LobeGeometry::shifted`])], α = exp(−(2 k q
+//! cos ϑi)²) the base's direct fraction; a smooth base is α = 1, exactly the smooth grating. The base
+//! is the grating's own conductor, or a nested `conductor`/`dielectric` (any `q`, `psd`) or
+//! `roughconductor`/`roughdielectric` (the Gaussian surface matching the microfacet lobe,
+//! [`super::build`]). A nested `diffuse` base is rendered as itself: a Lambertian convolved with the
+//! comb is Lambertian (the loader warns that the grating has no visible effect there).
+//!
+//! - Full evaluation ([`WaveGrating::scatter_beams`]): per beam and order, the smooth lobe of
+//!   covariance S = [Ξ⁻¹]_tangent (the beam's own coherence, §4) and the base's scattered lobe,
+//!   S = σs⁻² I + [Ξ⁻¹]_tangent (the base's own code,
+//!   [`plt_beam::RoughSurface::scattered_lobe_stokes`]), both in the order's shifted h⊥, each a density
+//!   over r̂⊥ renormalised over the propagating disk, in the bracket of Eq. 16 (each shape component,
+//!   the D½ clamp; [`plt_beam::diffraction::bracket_stokes`]), weighted α and 1 − α, times the order's
+//!   efficiency; the orders summed, then the base's Fresnel Mueller matrix about the wave half-vector
+//!   ĥ ∝ ŝ + r̂ in the s/p frames (x̂ = s), as for a Gaussian surface's scattered lobe. Shapes: U = I
+//!   (§5, grating lobes).
+//! - Envelope (maximally incoherent, S = I/σ²_min): Σ_n efficiency_n × [α N(r̂⊥ − c_n; s²)/mass_n +
+//!   (1 − α) E_n(r̂⊥)] × F(ĥ), s = 1/(k σ_min) (≈ 4–9: the lobes overlap into one broad lobe), E_n the
+//!   base's scattered envelope (Eq. 31, [`super::envelope`]) centred on c_n, F the base's unpolarised
+//!   Fresnel reflectance at ĥ, times `specularReflectance`. Sampled on the hero wavelength: an order n
+//!   with probability w·η_n/Σ η + (1 − w)/M (w = `lobesSamplingWeight`, M the propagating orders),
+//!   then its direct lobe with probability P_d = the mean α over the wavelengths (plt-beam's
+//!   square-truncated sampler of its σ²_min Gaussian) or else the base's scattered envelope about
+//!   c_n (its own sampler); the pdf sums every order's two (sub-probability) densities with their
+//!   selection probabilities, since the lobes overlap. The centres are computed with `wi` as ŝ in both
+//!   transport modes: the set {−ŝ⊥ + nΔĝ} is the same from either end, since the orders ±n come in
+//!   pairs.
 //! - No delta lobes: the orders are smooth at every wavelength, so a path through a grating keeps its
-//!   secondary wavelengths. One-sided (light from above; a dielectric base reflects only).
+//!   secondary wavelengths. One-sided (light from above; a dielectric base reflects only, smooth or
+//!   rough: what it transmits is dropped).
+//! - The classical integrators render a grating as its base ([`crate::bsdf::grating`]).
 
 use super::apply::Events;
 use super::envelope::gaussian_2d;
@@ -32,10 +51,11 @@ use plt_beam::diffraction::{bracket_stokes, unit_gaussian, xi_inverse_in_matter,
 use plt_beam::shape_matrix::symmetrise;
 use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
+use std::f64::consts::TAU;
 
 #[derive(Clone, Debug)]
 pub struct WaveGrating {
-    /// The smooth base: its optics, Fresnel matrices and `specularReflectance`.
+    /// The base, smooth or rough: its surface, optics, Fresnel matrices and `specularReflectance`.
     pub base: GaussianInterface,
     pub params: GratingParams,
     /// σ²_min (m²) of the envelope.
@@ -43,12 +63,28 @@ pub struct WaveGrating {
 }
 
 fn lambda_m(o: &Optics) -> f64 {
-    std::f64::consts::TAU / o.k0
+    TAU / o.k0
+}
+
+/// What sampling needs from the hero wavelength: the orders seen from `wi`, the direct lobes' envelope
+/// width, the wavenumber, and the probability of the direct lobe.
+struct Hero {
+    orders: Orders,
+    std: f64,
+    k: f64,
+    p_direct: f64,
 }
 
 impl WaveGrating {
     fn orders(&self, s: DVec3, g: DVec2, o: &Optics) -> Orders {
         Orders::new(&self.params, s, g, lambda_m(o), o.n_s)
+    }
+
+    /// Order n's lobe geometry: the reflection's h⊥ = k(ŝ⊥ + r̂⊥) shifted by n (2π/Λ) ĝ, centred on
+    /// the order's direction.
+    fn order_geometry(&self, k: f64, s_perp: DVec2, g: DVec2, n: i32) -> LobeGeometry {
+        let dh = g * (n as f64 * TAU / self.params.pitch_m);
+        LobeGeometry::reflection(k, s_perp).shifted(dh)
     }
 
     /// The envelope lobes' standard deviation in r̂⊥: 1/(k σ_min).
@@ -62,6 +98,8 @@ impl WaveGrating {
             return 0.0;
         }
         let std = self.envelope_std(o);
+        let a = self.base.alpha(o, s.z);
+        let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         let lobes: f64 = self
             .orders(s, g, o)
@@ -69,12 +107,17 @@ impl WaveGrating {
             .iter()
             .filter(|ord| ord.efficiency > 0.0)
             .map(|ord| {
-                let mass = isotropic_disk_mass(ord.centre.length(), std);
-                if mass > 0.0 {
-                    ord.efficiency * gaussian_2d(r_perp - ord.centre, std) / mass
-                } else {
-                    0.0
+                let mut v = 0.0;
+                if a > 0.0 {
+                    let mass = isotropic_disk_mass(ord.centre.length(), std);
+                    if mass > 0.0 {
+                        v += a * gaussian_2d(r_perp - ord.centre, std) / mass;
+                    }
                 }
+                if a < 1.0 {
+                    v += (1.0 - a) * self.base.envelope(k, ord.centre).density(r_perp);
+                }
+                ord.efficiency * v
             })
             .sum();
         let h = (s + r).normalize_or_zero();
@@ -118,11 +161,24 @@ impl WaveGrating {
         self.envelope_spectrum(s.as_dvec3(), r.as_dvec3(), ctx.uv, ctx.wl)
     }
 
-    /// The orders seen from `wi` on the hero wavelength, and its envelope width.
-    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> (Orders, f64) {
+    /// The sampling state seen from `wi` (see [`Hero`]); P_d is the mean α over the wavelengths, as
+    /// the Gaussian surface chooses its direct lobe.
+    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Hero {
         let g = grating_axis(self.params.kind, ctx.uv);
-        let o = self.base.optics(ctx.wl, true)[0];
-        (self.orders(wi.as_dvec3(), g, &o), self.envelope_std(&o))
+        let opt = self.base.optics(ctx.wl, true);
+        let o = &opt[0];
+        let cos = wi.z as f64;
+        let p_direct = opt.iter().map(|o| self.base.alpha(o, cos)).sum::<f64>() / N as f64;
+        Hero {
+            orders: self.orders(wi.as_dvec3(), g, o),
+            std: self.envelope_std(o),
+            k: o.k0 * o.n_s,
+            p_direct: if p_direct.is_finite() {
+                p_direct.clamp(0.0, 1.0)
+            } else {
+                1.0
+            },
+        }
     }
 
     pub fn sample<const N: usize>(
@@ -135,19 +191,36 @@ impl WaveGrating {
         if !(wi.z > 0.0) {
             return None;
         }
-        let (orders, std) = self.hero(wi, ctx);
+        let hero = self.hero(wi, ctx);
         let u = u as f64;
         let mut acc = 0.0;
         let mut chosen = None;
-        for (ord, p) in orders.selection(self.params.sampling_weight) {
-            chosen = Some(ord.centre);
+        for (ord, p) in hero.orders.selection(self.params.sampling_weight) {
+            chosen = Some((ord.centre, acc, p));
             acc += p;
             if u < acc {
                 break;
             }
         }
-        let ds = EnvelopeSampler::new(chosen?, std, false).sample(u2.as_dvec2())?;
-        let wo = ds.dir.as_vec3();
+        let (centre, lo, p) = chosen?;
+        if !(p > 0.0) {
+            return None;
+        }
+        // The rest of `u` within the order's share picks its direct or scattered lobe.
+        let u = ((u - lo) / p).clamp(0.0, 1.0 - f64::EPSILON);
+        let u2 = u2.as_dvec2();
+        let dir = if u < hero.p_direct {
+            EnvelopeSampler::new(centre, hero.std, false)
+                .sample(u2)?
+                .dir
+        } else {
+            let u_pick = (u - hero.p_direct) / (1.0 - hero.p_direct);
+            self.base
+                .envelope(hero.k, centre)
+                .sample(u_pick, u2, false)?
+                .dir
+        };
+        let wo = dir.as_vec3();
         if !(wo.z > 0.0) {
             return None;
         }
@@ -161,11 +234,22 @@ impl WaveGrating {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        let (orders, std) = self.hero(wi, ctx);
+        let hero = self.hero(wi, ctx);
         let dir = wo.as_dvec3();
-        let p: f64 = orders
+        let pd = hero.p_direct;
+        let p: f64 = hero
+            .orders
             .selection(self.params.sampling_weight)
-            .map(|(ord, p)| p * EnvelopeSampler::new(ord.centre, std, false).pdf(dir))
+            .map(|(ord, p)| {
+                let mut v = 0.0;
+                if pd > 0.0 {
+                    v += pd * EnvelopeSampler::new(ord.centre, hero.std, false).pdf(dir);
+                }
+                if pd < 1.0 {
+                    v += (1.0 - pd) * self.base.envelope(hero.k, ord.centre).pdf(dir, false);
+                }
+                p * v
+            })
             .sum();
         if p.is_finite() {
             p as f32
@@ -224,19 +308,22 @@ impl WaveGrating {
         }
     }
 
-    /// Σ_n efficiency_n × the Eq. 16 bracket of order n's coherence lobe at r̂, in the incident
-    /// beam frame.
+    /// Σ_n efficiency_n × [α × the Eq. 16 bracket of order n's coherence lobe + (1 − α) × the base's
+    /// scattered bracket about order n] at r̂, in the incident beam frame.
     fn lobes_stokes(&self, b: &Beam, s: DVec3, r: DVec3, g: DVec2, o: &Optics) -> Stokes {
-        // S = [Ξ⁻¹]_tangent per shape component (matter frame = the local frame).
+        let a = self.base.alpha(o, s.z);
+        // S = [Ξ⁻¹]_tangent per shape component (matter frame = the local frame), for the direct part.
         let tangent = |c: Component| {
             let xi = xi_inverse_in_matter(&b.shape_matrix_inverse(c), &b.frame, &Frame::IDENTITY);
             symmetrise(DMat2::from_cols(xi.x_axis.truncate(), xi.y_axis.truncate()))
         };
-        let sm = [
-            tangent(Component::X),
-            tangent(Component::Y),
-            tangent(Component::Half),
-        ];
+        let sm = (a > 0.0).then(|| {
+            [
+                tangent(Component::X),
+                tangent(Component::Y),
+                tangent(Component::Half),
+            ]
+        });
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         let mut acc = glam::DVec4::ZERO;
@@ -244,39 +331,49 @@ impl WaveGrating {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
-            // h⊥ = k(r̂⊥ − c_n): the reflection geometry of a light direction with ŝ⊥ = −c_n.
-            let geom = LobeGeometry::reflection(k, -ord.centre);
-            let br = bracket_stokes(b, |c| {
-                let m = match c {
-                    Component::X => sm[0],
-                    Component::Y => sm[1],
-                    Component::Half => sm[2],
-                };
-                disk_lobe(m, &geom, r_perp)
-            });
-            acc += br.0 * ord.efficiency;
+            let geom = self.order_geometry(k, s.truncate(), g, ord.n);
+            let mut lobe = glam::DVec4::ZERO;
+            if let Some(sm) = &sm {
+                let br = bracket_stokes(b, |c| {
+                    let m = match c {
+                        Component::X => sm[0],
+                        Component::Y => sm[1],
+                        Component::Half => sm[2],
+                    };
+                    disk_lobe(m, &geom, r_perp)
+                });
+                lobe += br.0 * a;
+            }
+            if a < 1.0 {
+                let br = self.base.surface.scattered_lobe_stokes(
+                    b,
+                    &Frame::IDENTITY,
+                    &geom,
+                    r_perp,
+                    true,
+                );
+                lobe += br.0 * (1.0 - a);
+            }
+            acc += lobe * ord.efficiency;
         }
         Stokes(acc)
     }
 
+    /// "… grating on a <the base's model>", e.g. "sinusoidal phase grating on a gaussian conductor".
     pub fn model_name(&self) -> &'static str {
-        let diel = matches!(
-            self.base.interface,
-            super::gaussian::Interface::Dielectric { .. }
-        );
-        match (&self.params.efficiencies, diel) {
-            (Efficiencies::Height { .. }, false) => {
-                "sinusoidal phase grating on a smooth conductor"
-            }
-            (Efficiencies::Height { .. }, true) => {
-                "sinusoidal phase grating on a smooth dielectric"
-            }
-            (Efficiencies::Fixed { .. }, false) => {
-                "grating of fixed efficiencies on a smooth conductor"
-            }
-            (Efficiencies::Fixed { .. }, true) => {
-                "grating of fixed efficiencies on a smooth dielectric"
-            }
+        use super::gaussian::Interface;
+        let diel = matches!(self.base.interface, Interface::Dielectric { .. });
+        let rough = self.base.surface.q_m() > 0.0;
+        let height = matches!(self.params.efficiencies, Efficiencies::Height { .. });
+        match (height, rough, diel) {
+            (true, false, false) => "sinusoidal phase grating on a smooth conductor",
+            (true, false, true) => "sinusoidal phase grating on a smooth dielectric",
+            (true, true, false) => "sinusoidal phase grating on a rough conductor",
+            (true, true, true) => "sinusoidal phase grating on a rough dielectric",
+            (false, false, false) => "grating of fixed efficiencies on a smooth conductor",
+            (false, false, true) => "grating of fixed efficiencies on a smooth dielectric",
+            (false, true, false) => "grating of fixed efficiencies on a rough conductor",
+            (false, true, true) => "grating of fixed efficiencies on a rough dielectric",
         }
     }
 }

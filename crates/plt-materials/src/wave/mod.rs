@@ -74,6 +74,8 @@ mod tests_full_energy;
 #[cfg(test)]
 mod tests_grating;
 #[cfg(test)]
+mod tests_grating_rough;
+#[cfg(test)]
 mod tests_kcorrelation;
 #[cfg(test)]
 mod tests_thinfilm;
@@ -125,7 +127,7 @@ pub enum WaveBsdf {
     ThinDielectric(Box<birefringent::WaveThinDielectric>),
     /// `thinfilm`: a film on a conductor, dielectric or plastic, all internal reflections with the light's coherence.
     ThinFilm(Box<thinfilm::WaveThinFilm>),
-    /// `grating`: diffraction orders on a smooth base, each broadened by the light's coherence.
+    /// `grating`: diffraction orders on a smooth or rough base, each broadened by the light's coherence.
     Grating(Box<grating::WaveGrating>),
     /// `twosided`, `mask`, `mixturebsdf`/`blendbsdf`, bump/normal maps: wrappers of wave children.
     Wrapper(Box<wrappers::Wrapper>),

@@ -13,7 +13,7 @@ use plt_beam::fresnel_real::conductor_reflectance;
 use plt_beam::{Beam, Frame, Stokes};
 use std::f64::consts::TAU;
 
-fn grating(xml: &str) -> WaveGrating {
+pub(super) fn grating(xml: &str) -> WaveGrating {
     match wave(xml) {
         WaveBsdf::Grating(g) => *g,
         other => panic!("{}", other.model_name()),
@@ -21,7 +21,7 @@ fn grating(xml: &str) -> WaveGrating {
 }
 
 /// J_n(x) by its power series Σ_m (−1)^m (x/2)^(2m+n) / (m! (m+n)!) (accurate to ~1e−13 for x ≤ 6).
-fn bessel_series(n: i32, x: f64) -> f64 {
+pub(super) fn bessel_series(n: i32, x: f64) -> f64 {
     let n_abs = n.unsigned_abs() as i32;
     let mut term = (x / 2.0).powi(n_abs) / (1..=n_abs).map(|i| i as f64).product::<f64>();
     let mut sum = 0.0;
@@ -37,7 +37,7 @@ fn bessel_series(n: i32, x: f64) -> f64 {
 }
 
 /// ŝ at polar angle `deg`, azimuth `az` (degrees).
-fn toward_az(deg: f64, az: f64) -> DVec3 {
+pub(super) fn toward_az(deg: f64, az: f64) -> DVec3 {
     let (t, p) = (deg.to_radians(), az.to_radians());
     DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
 }
@@ -45,7 +45,12 @@ fn toward_az(deg: f64, az: f64) -> DVec3 {
 /// The oracle direction of order n: along ĝ the in-plane grating equation on direction cosines,
 /// r̂·ĝ = nλ/Λ − ŝ·ĝ; across ĝ (along the grooves) the tangential momentum is conserved,
 /// r̂·t̂ = −ŝ·t̂; `None` when evanescent.
-fn oracle_direction(s: DVec3, g: DVec2, n: i32, lambda_over_pitch: f64) -> Option<DVec3> {
+pub(super) fn oracle_direction(
+    s: DVec3,
+    g: DVec2,
+    n: i32,
+    lambda_over_pitch: f64,
+) -> Option<DVec3> {
     let t = DVec2::new(-g.y, g.x);
     let rg = n as f64 * lambda_over_pitch - s.truncate().dot(g);
     let rt = -s.truncate().dot(t);
@@ -56,7 +61,7 @@ fn oracle_direction(s: DVec3, g: DVec2, n: i32, lambda_over_pitch: f64) -> Optio
     })
 }
 
-fn angle(a: DVec3, b: DVec3) -> f64 {
+pub(super) fn angle(a: DVec3, b: DVec3) -> f64 {
     a.cross(b).length().atan2(a.dot(b))
 }
 
@@ -156,7 +161,7 @@ fn efficiencies_are_bessel_squares_summing_to_one_over_all_orders() {
 }
 
 /// An unpolarised beam of unit radiance from ŝ with transverse coherence σ (m) and σzz = 1 m.
-fn coherent_beam(lambda: f64, s: DVec3, sigma: f64) -> Beam {
+pub(super) fn coherent_beam(lambda: f64, s: DVec3, sigma: f64) -> Beam {
     let mut b = Beam::emitted(lambda, 1.0, Frame::from_z(-s), 0.0, 0.0);
     b.r = 1.0;
     b.theta_x = DMat2::IDENTITY * (sigma * sigma * b.k() * b.k());
@@ -175,7 +180,7 @@ fn s0(g: &WaveGrating, lambda: f64, b: &Beam, s: DVec3, r_perp: DVec2, uv: Vec2)
 }
 
 /// ∫ f over the square of half-width `h` about `c` (Gauss–Legendre 48²): [∫f, ∫f·x, ∫f·y, ∫f·x², ∫f·y²].
-fn window(c: DVec2, h: f64, f: impl Fn(DVec2) -> f64) -> [f64; 5] {
+pub(super) fn window(c: DVec2, h: f64, f: impl Fn(DVec2) -> f64) -> [f64; 5] {
     let mut m = [0.0; 5];
     for (i, mi) in m.iter_mut().enumerate() {
         *mi = gauss_legendre(-h, h, 48, |x| {
@@ -330,6 +335,18 @@ fn finite_at_grazing_angles_the_evanescent_boundary_and_the_spectrum_ends() {
         "<bsdf type=\"grating\"><float name=\"pitch\" value=\"0.72\"/><float name=\"height\" value=\"0.3\"/>\
          <string name=\"gratingType\" value=\"radial\"/></bsdf>",
     );
+    assert_finite_everywhere(&gr);
+    // The rim order is kept (|r̂⊥| = 1 to rounding) or dropped, but nothing beyond it exists.
+    let o = Orders::new(&gr.params, DVec3::Z, DVec2::X, 360e-9, 1.0);
+    assert!(o
+        .as_slice()
+        .iter()
+        .all(|o| o.centre.length() <= 1.0 && o.n.abs() <= 2));
+}
+
+/// Envelope, pdf, samples and full evaluations are finite and physical at grazing angles, at 360 and
+/// 830 nm, at several uv of a radial grating and coherences from 1 nm to 1 mm.
+pub(super) fn assert_finite_everywhere(gr: &WaveGrating) {
     let w = WaveBsdf::Grating(Box::new(gr.clone()));
     let dirs = [
         DVec3::Z,
@@ -374,51 +391,71 @@ fn finite_at_grazing_angles_the_evanescent_boundary_and_the_spectrum_ends() {
             }
         }
     }
-    // The rim order is kept (|r̂⊥| = 1 to rounding) or dropped, but nothing beyond it exists.
-    let o = Orders::new(&gr.params, DVec3::Z, DVec2::X, 360e-9, 1.0);
-    assert!(o
-        .as_slice()
-        .iter()
-        .all(|o| o.centre.length() <= 1.0 && o.n.abs() <= 2));
+}
+
+/// Builds the wave model of `<bsdf type="grating">` around `base` (the base on line 3 of g.xml):
+/// the model or the error message, and the build warnings.
+pub(super) fn build_grating(base: &str) -> (std::result::Result<WaveBsdf, String>, Vec<String>) {
+    let doc = format!("<scene version=\"0.6.0\">\n<bsdf type=\"grating\">\n{base}</bsdf></scene>");
+    let t = plt_xml::load_str(&doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
+    let objs = t.root.props.objects(plt_xml::ObjectKind::Bsdf);
+    let mut log = Vec::new();
+    let mut cache = crate::BuildCache::new();
+    let b = build_wave_bsdf(objs[0], &mut cache, &WaveSettings::default(), &mut log);
+    (b.map_err(|e| e.to_string()), cache.take_warnings())
 }
 
 #[test]
 fn bases_without_a_known_fresnel_matrix_are_refused_under_bdpt_plt() {
-    let err = |base: &str| {
-        let doc =
-            format!("<scene version=\"0.6.0\">\n<bsdf type=\"grating\">\n{base}</bsdf></scene>");
-        let t =
-            plt_xml::load_str(&doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
-        let objs = t.root.props.objects(plt_xml::ObjectKind::Bsdf);
-        let mut log = Vec::new();
-        let mut cache = crate::BuildCache::new();
-        match build_wave_bsdf(objs[0], &mut cache, &WaveSettings::default(), &mut log) {
-            Ok(b) => panic!("{base}: built {}", b.model_name()),
-            Err(e) => e.to_string(),
-        }
-    };
     for base in [
-        "<bsdf type=\"roughconductor\"/>",
-        "<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/></bsdf>",
-        "<bsdf type=\"diffuse\"/>",
+        "<bsdf type=\"plastic\"/>",
+        "<bsdf type=\"roughplastic\"/>",
+        "<bsdf type=\"phong\"/>",
+        "<bsdf type=\"twosided\"><bsdf type=\"conductor\"/></bsdf>",
     ] {
-        let e = err(base);
+        let e = match build_grating(base).0 {
+            Ok(b) => panic!("{base}: built {}", b.model_name()),
+            Err(e) => e,
+        };
+        // Located, and saying what is accepted.
         assert!(
-            e.contains("g.xml:3") && e.contains("smooth conductor or dielectric"),
+            e.contains("g.xml:3")
+                && e.contains("conductor or dielectric")
+                && e.contains("roughconductor, roughdielectric")
+                && e.contains("diffuse"),
             "{e}"
         );
     }
     // The accepted ones map to a grating, with its line before its base's.
-    let doc =
-        "<scene version=\"0.6.0\"><bsdf type=\"grating\"><bsdf type=\"conductor\"/></bsdf></scene>";
-    let t = plt_xml::load_str(doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
-    let log = describe(
-        &[t.root.props.objects(plt_xml::ObjectKind::Bsdf)[0]],
-        &WaveSettings::default(),
-    )
-    .unwrap();
-    assert!(
-        log.len() == 2 && log[0].contains("grating → sinusoidal phase grating"),
-        "{log:?}"
-    );
+    for (base, model) in [
+        (
+            "<bsdf type=\"conductor\"/>",
+            "sinusoidal phase grating on a smooth conductor",
+        ),
+        (
+            "<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/></bsdf>",
+            "sinusoidal phase grating on a rough conductor",
+        ),
+        (
+            "<bsdf type=\"roughconductor\"/>",
+            "sinusoidal phase grating on a rough conductor",
+        ),
+        (
+            "<bsdf type=\"roughdielectric\"/>",
+            "sinusoidal phase grating on a rough dielectric",
+        ),
+    ] {
+        let doc = format!("<scene version=\"0.6.0\"><bsdf type=\"grating\">{base}</bsdf></scene>");
+        let t =
+            plt_xml::load_str(&doc, std::path::Path::new("g.xml"), &Default::default()).unwrap();
+        let log = describe(
+            &[t.root.props.objects(plt_xml::ObjectKind::Bsdf)[0]],
+            &WaveSettings::default(),
+        )
+        .unwrap();
+        assert!(
+            log.len() == 2 && log[0].contains(&format!("grating → {model}")),
+            "{log:?}"
+        );
+    }
 }
