@@ -2,8 +2,9 @@
 //! radiometric, polarimetric and coherent that gives the same image.
 //!
 //! - **coherent** if some material's evaluation depends on the incident coherence: rough surfaces
-//!   with q > 0 and the rough microfacet plugins mapped to them, `grating`, `thinfilm` (and
-//!   `steinberg2021coating`), a birefringent `thindielectric`;
+//!   with q > 0 and the rough microfacet plugins mapped to them, `grating` (unless on a `diffuse`
+//!   base, where it is its base), `thinfilm` (and `steinberg2021coating`), a birefringent
+//!   `thindielectric`;
 //! - otherwise **polarimetric** if some path can hold two or more diattenuating events: a
 //!   diattenuating material (`dielectric`, `conductor` with a finite index, `plastic`, `coating`,
 //!   `thindielectric`, `polarizer`, `retarder`) can be met at every scattering vertex of a path
@@ -105,6 +106,8 @@ fn nonzero(obj: &Object, name: &str) -> bool {
 pub fn own_need(obj: &Object) -> Option<Need> {
     let q = float_or(obj, "q", 0.0);
     match obj.plugin_type.as_str() {
+        // On a diffuse base a grating shows no orders and renders as the base ([`super::grating`]).
+        "grating" if on_diffuse(obj) => None,
         "grating" | "thinfilm" | "steinberg2021coating" => Some(Need::Coherence),
         "roughconductor" | "roughdielectric" | "roughplastic" => Some(Need::Coherence),
         "conductor" | "dielectric" if q > 0.0 => Some(Need::Coherence),
@@ -120,6 +123,11 @@ pub fn own_need(obj: &Object) -> Option<Need> {
         | "retarder" => Some(Need::Diattenuation),
         _ => None,
     }
+}
+
+/// A grating whose nested base is `diffuse`.
+fn on_diffuse(obj: &Object) -> bool {
+    matches!(obj.props.objects(ObjectKind::Bsdf).as_slice(), [b] if b.plugin_type == "diffuse")
 }
 
 /// Every need of `obj` and of the BSDFs nested in it, with the element that has it.
@@ -240,6 +248,17 @@ mod tests {
             DEEP,
         );
         assert_eq!(c.model, Model::Radiometric, "{c}");
+        // A grating on a diffuse base shows no orders: it is its base.
+        let c = choose_xml(
+            "<bsdf type=\"grating\"><bsdf type=\"diffuse\"/></bsdf>",
+            DEEP,
+        );
+        assert_eq!(c.model, Model::Radiometric, "{c}");
+        let c = choose_xml(
+            "<bsdf type=\"grating\"><bsdf type=\"roughconductor\"/></bsdf>",
+            DEEP,
+        );
+        assert_eq!(c.model, Model::Coherent, "{c}");
     }
 
     #[test]
