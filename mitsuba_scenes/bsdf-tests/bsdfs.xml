@@ -115,6 +115,15 @@
     <!-- thindielectric with birefringence: classically the plain sheet (warns that the slab needs bdpt_plt) -->
     <bsdf type="thindielectric"><float name="intIOR" value="1.544"/><float name="birefringence" value="0.009"/><vector name="opticAxis" x="0" y="1" z="1"/><float name="thickness" value="2e-3"/></bsdf>
 
+    <!-- thindielectric with Gaussian-rough faces: specular part α, then reflected and transmitted lobes (lossless; all in the lobes; with a factor) -->
+    <bsdf type="thindielectric"><float name="q" value="0.02"/><float name="sigma2" value="1"/></bsdf>
+
+    <!--  -->
+    <bsdf type="thindielectric"><float name="intIOR" value="2.4"/><float name="q" value="1"/></bsdf>
+
+    <!--  -->
+    <bsdf type="thindielectric"><float name="q" value="0.05"/><float name="sigma2" value="0.2"/><spectrum name="specularTransmittance" value="0.6"/></bsdf>
+
     <!-- plastic: default, dense, nonlinear -->
     <bsdf type="plastic"/>
 

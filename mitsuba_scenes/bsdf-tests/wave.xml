@@ -35,6 +35,8 @@
     <bsdf type="steinberg2021coating"><float name="thickness" value="0.5"/><float name="sigma" value="0.15"/><string name="material" value="Au"/></bsdf>
     <bsdf type="thindielectric"/>
     <bsdf type="thindielectric"><float name="intIOR" value="1.658"/><float name="birefringence" value="-0.172"/><float name="thickness" value="1e-4"/><vector name="opticAxis" x="1" y="0.5" z="0.7"/><spectrum name="specularTransmittance" value="0.8"/></bsdf>
+    <bsdf type="thindielectric"><float name="q" value="0.02"/><float name="sigma2" value="1"/></bsdf>
+    <bsdf type="thindielectric"><float name="intIOR" value="1.544"/><float name="birefringence" value="0.009"/><vector name="opticAxis" x="1" y="0" z="0"/><float name="q" value="0.5"/><float name="sigma2" value="0.3"/><spectrum name="specularTransmittance" value="0.7"/></bsdf>
     <bsdf type="difftrans"><spectrum name="transmittance" value="0.8"/></bsdf>
     <bsdf type="grating"><float name="pitch" value="1.2"/><float name="height" value="0.15"/></bsdf>
     <bsdf type="grating"><float name="pitch" value="0.8"/><string name="lobes" value="0.6, 0.3, 0.1"/><float name="q" value="0.3"/><float name="lobesSamplingWeight" value="0.5"/><bsdf type="conductor"><string name="material" value="Ag"/></bsdf></bsdf>

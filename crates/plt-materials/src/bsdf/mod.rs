@@ -65,6 +65,7 @@ pub mod roughdiffuse;
 pub mod roughplastic;
 pub mod sheet;
 pub mod thindielectric;
+pub mod thindielectric_rough;
 pub mod thinfilm;
 pub mod twosided;
 pub mod ward;

@@ -15,6 +15,15 @@
 //! unpolarised light, so they render it as the plain sheet above, and the loader warns once per
 //! material with Δn ≠ 0 that the full model needs `bdpt_plt`.
 //!
+//! **Rough faces** (`q` > 0, plt-spec §4; [`super::thindielectric_rough`]): the fraction α of the
+//! light is the smooth sheet's (mirror and straight through, weighted α); the rest leaves in two
+//! glossy lobes, one about the mirror direction and one about the straight-through direction, which
+//! share it as the sheet tilted to the local facet ĥ ∝ ŝ + r̂ (mirror member) reflects and transmits.
+//! Classically the lobes are the wave model's maximally incoherent envelope (the default emitter's
+//! σ²_min: nearly cosine-wide lobes) with the sheet's R′ above, so a classical render is the mean of
+//! the `bdpt_plt` envelope; under `bdpt_plt` the lobes take the light's own coherence and
+//! polarisation ([`crate::wave::birefringent_rough`]).
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `intIOR`, `extIOR` | float or string | `bk7`, `air` | indices of the sheet (n_o) and its surroundings |
@@ -24,12 +33,18 @@
 //! | `opticAxis` | vector | (0, 0, 1) | optic axis in the shading frame (any length ≠ 0); the default is the paper's renderer's, a c-cut slab (axis along the normal: no retardance at normal incidence, some at oblique incidence); (1, 0, 0) lies in the slab plane along x̂ |
 //! | `thickness` | float | 0.001 | slab thickness d (m) |
 //! | `thicknessScale` | float | 1 | factor on d |
-//! | `q`, `sigma2` | float | 0, 1 | Gaussian roughness of the faces (µm, µm²); rough faces are not modelled yet: q > 0 warns and renders smooth |
+//! | `q` | float | 0 | rms height of the Gaussian-rough faces (µm); 0: smooth. The fraction α = exp(−(2 k q cos ϑi)²), k = 2π `extIOR`/λ, stays specular |
+//! | `sigma2` | float | 1 | σs², squared correlation length of the faces (µm²); only with q > 0 |
 //! | `birefringenceIntensityScale` | float | 1 | accepted for the paper's scenes; no effect (that renderer's intensity heuristic) |
 //!
 //! ```xml
 //! <bsdf type="thindielectric">
 //!     <string name="intIOR" value="bk7"/>
+//! </bsdf>
+//! <!-- frosted glass: rms height 0.2 µm, correlation length 1 µm -->
+//! <bsdf type="thindielectric">
+//!     <float name="q" value="0.2"/>
+//!     <float name="sigma2" value="1"/>
 //! </bsdf>
 //! <!-- a quartz quarter-wave plate at 550 nm: Δn d = 137.5 nm -->
 //! <bsdf type="thindielectric">
@@ -42,6 +57,7 @@
 
 use super::dielectric::is_one;
 use super::params::{ior_param, relative_ior, EnergyConservation};
+use super::thindielectric_rough::RoughFaces;
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::fresnel::fresnel_dielectric;
 use crate::math::mirror;
@@ -59,6 +75,8 @@ pub struct ThinDielectric {
     pub specular_transmittance: Texture,
     /// The slab's wave-optics parameters (only `bdpt_plt` reads them).
     pub slab: SlabParams,
+    /// The Gaussian-rough faces (`None`: smooth, q = 0).
+    pub rough: Option<RoughFaces>,
 }
 
 /// The birefringent slab as written (see the module doc).
@@ -123,18 +141,35 @@ pub fn sheet_reflectance(r: f32) -> f32 {
     }
 }
 
+impl ThinDielectric {
+    /// The sheet's total reflectance at |cos θ| (f64 for the rough faces' lobes).
+    fn refl(&self) -> impl Fn(f64) -> f64 + '_ {
+        |c: f64| sheet_reflectance(fresnel_dielectric(c as f32, self.eta).0) as f64
+    }
+
+    fn spec(&self) -> [&Texture; 2] {
+        [&self.specular_reflectance, &self.specular_transmittance]
+    }
+}
+
 impl BsdfModel for ThinDielectric {
-    fn eval<const N: usize>(&self, _: Vec3, _: Vec3, _: &BsdfContext<N>) -> SampledSpectrum<N> {
-        SampledSpectrum::zero()
+    fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        match &self.rough {
+            Some(f) => f.eval(wi, wo, ctx, &self.refl(), self.spec()),
+            None => SampledSpectrum::zero(),
+        }
     }
 
     fn sample<const N: usize>(
         &self,
         wi: Vec3,
         u: f32,
-        _u2: Vec2,
+        u2: Vec2,
         ctx: &BsdfContext<N>,
     ) -> Option<BsdfSample<N>> {
+        if let Some(f) = &self.rough {
+            return f.sample(wi, u, u2, ctx, &self.refl(), self.spec());
+        }
         if wi.z == 0.0 {
             return None;
         }
@@ -148,12 +183,20 @@ impl BsdfModel for ThinDielectric {
         }
     }
 
-    fn pdf<const N: usize>(&self, _: Vec3, _: Vec3, _: &BsdfContext<N>) -> f32 {
-        0.0
+    fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        match &self.rough {
+            Some(f) => f.pdf(wi, wo, ctx.wl, &self.refl()),
+            None => 0.0,
+        }
     }
 
     fn flags(&self) -> BsdfFlags {
-        BsdfFlags::DELTA | BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION
+        let f = BsdfFlags::DELTA | BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION;
+        if self.rough.is_some() {
+            f | BsdfFlags::GLOSSY
+        } else {
+            f
+        }
     }
 
     fn is_lossless(&self) -> bool {
@@ -161,8 +204,9 @@ impl BsdfModel for ThinDielectric {
     }
 }
 
-/// Reads the slab parameters; bad values are errors at the property's location.
-fn slab_params(obj: &Object, cache: &mut BuildCache) -> Result<SlabParams> {
+/// Reads the slab parameters and the faces' roughness; bad values are errors at the property's
+/// location.
+fn slab_params(obj: &Object, cache: &mut BuildCache) -> Result<(SlabParams, Option<RoughFaces>)> {
     let props = &obj.props;
     let loc = |n: &str| {
         props
@@ -211,12 +255,6 @@ fn slab_params(obj: &Object, cache: &mut BuildCache) -> Result<SlabParams> {
     if !(sigma2 > 0.0) || !sigma2.is_finite() {
         return bad("sigma2", format!("sigma2 must be > 0 µm², got {sigma2}"));
     }
-    if q > 0.0 {
-        cache.warn(format!(
-            "{}: thindielectric: rough faces (q = {q} µm) are not modelled yet; the faces are smooth",
-            obj.location
-        ));
-    }
     let _ = props.float("birefringenceIntensityScale", 1.0)?;
     let p = SlabParams {
         int_ior,
@@ -232,7 +270,10 @@ fn slab_params(obj: &Object, cache: &mut BuildCache) -> Result<SlabParams> {
             obj.location
         ));
     }
-    Ok(p)
+    // σ²_min of the default emitter; `bdpt_plt` sets the scene's (wave::build).
+    let sigma2_min = crate::wave::WaveSettings::default().sigma2_min_m2;
+    let rough = RoughFaces::from_um(q, sigma2, ext_ior, sigma2_min);
+    Ok((p, rough))
 }
 
 /// Builds a `thindielectric` BSDF.
@@ -241,12 +282,13 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     let ec = EnergyConservation::new(obj)?;
     let sr = texture_param(&obj.props, "specularReflectance", 1.0, cache)?;
     let st = texture_param(&obj.props, "specularTransmittance", 1.0, cache)?;
-    let slab = slab_params(obj, cache)?;
+    let (slab, rough) = slab_params(obj, cache)?;
     Ok(Bsdf::ThinDielectric(ThinDielectric {
         eta,
         specular_reflectance: ec.check(sr, "specularReflectance", 1.0, cache),
         specular_transmittance: ec.check(st, "specularTransmittance", 1.0, cache),
         slab,
+        rough,
     }))
 }
 
@@ -268,6 +310,7 @@ mod tests {
             specular_reflectance: constant(1.0),
             specular_transmittance: constant(1.0),
             slab: SlabParams::plain(1.5, 1.0),
+            rough: None,
         });
         assert!(b.is_lossless());
         let w = wl();
@@ -329,6 +372,32 @@ mod tests {
         // No birefringence: no warning.
         let (_, warnings, _) = load("<bsdf type=\"thindielectric\"/>");
         assert!(warnings.is_empty(), "{warnings:?}");
+    }
+
+    #[test]
+    fn rough_faces_load_without_warning_and_scatter() {
+        let (b, warnings, unused) = load(
+            "<bsdf type=\"thindielectric\"><float name=\"q\" value=\"0.2\"/>\
+             <float name=\"sigma2\" value=\"0.5\"/><float name=\"extIOR\" value=\"1.33\"/></bsdf>",
+        );
+        assert!(
+            unused.is_empty() && warnings.is_empty(),
+            "{unused:?} {warnings:?}"
+        );
+        let Ok(Bsdf::ThinDielectric(t)) = b else {
+            panic!("not a thindielectric")
+        };
+        let f = t.rough.as_ref().expect("rough faces");
+        let g = f.surface.as_gaussian().unwrap();
+        assert!((g.q_m - 0.2e-6).abs() < 1e-15 && (g.sigma_s2_m2 - 0.5e-12).abs() < 1e-24);
+        assert!((f.n_ext - 1.33).abs() < 1e-6);
+        assert!(t.flags().contains(BsdfFlags::GLOSSY));
+        let (b, _, _) =
+            load("<bsdf type=\"thindielectric\"><float name=\"q\" value=\"0\"/></bsdf>");
+        let Ok(Bsdf::ThinDielectric(t)) = b else {
+            panic!("not a thindielectric")
+        };
+        assert!(t.rough.is_none() && !t.flags().contains(BsdfFlags::GLOSSY));
     }
 
     #[test]

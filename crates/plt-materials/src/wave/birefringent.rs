@@ -5,8 +5,12 @@
 //!
 //! | lobe | full evaluation (beams) | envelope (scalar) |
 //! |---|---|---|
-//! | straight through (r̂ = −ŝ) | the slab's transmission Mueller matrix with γ↓, γ↑ from the beam | T′ = 1 − R′ |
-//! | mirror | the slab's reflection Mueller matrix (the orders that crossed the slab are retarded too) | R′ = ½(R′_s + R′_p) |
+//! | straight through (r̂ = −ŝ) | α × the slab's transmission Mueller matrix with γ↓, γ↑ from the beam | α T′, T′ = 1 − R′ |
+//! | mirror | α × the slab's reflection Mueller matrix (the orders that crossed the slab are retarded too) | α R′, R′ = ½(R′_s + R′_p) |
+//! | rough faces (q > 0): glossy about the mirror and about −ŝ | (1 − α) × the beam's coherence lobe × the slab tilted to the facet ĥ ([`super::birefringent_rough`]) | (1 − α) g R′(ĥ), (1 − α) g (1 − R′(ĥ)), g the σ²_min lobe ([`crate::bsdf::thindielectric_rough`]) |
+//!
+//! α = exp(−(2 k q cos ϑi)²), k = 2π n₁/λ, is 1 for smooth faces (q = 0), which are the smooth slab
+//! bit for bit.
 //!
 //! R′_{s,p} = 2R/(1 + R) is the incoherent sum of all internal reflections per s/p component, the
 //! exact value for unpolarised light of the plain sheet; Mitsuba's (and the classical plugin's)
@@ -60,21 +64,46 @@ fn gamma(b: &Beam, p: &BulkPass) -> f64 {
 }
 
 impl WaveThinDielectric {
-    /// The envelope's reflectance ½(R′_s + R′_p) at |cos θ| (no dispersion: one value).
-    pub fn reflectance(&self, cos: f32) -> f32 {
+    /// (R′_s, R′_p) of the plain sheet at |cos θ|: the incoherent sums 2R/(1 + R) per component.
+    pub fn reflectance_sp(&self, cos: f64) -> (f64, f64) {
         let p = &self.sheet.slab;
-        let f = Fresnel::new(cos.abs() as f64, p.ext_ior, Complex64::new(p.int_ior, 0.0));
+        let f = Fresnel::new(cos.abs(), p.ext_ior, Complex64::new(p.int_ior, 0.0));
         let (rs, rp) = f.reflectance();
         let sum = |r: f64| if r < 1.0 { 2.0 * r / (1.0 + r) } else { 1.0 };
-        (0.5 * (sum(rs) + sum(rp))) as f32
+        (sum(rs), sum(rp))
+    }
+
+    /// ½(R′_s + R′_p) at |cos θ| in f64 (the rough faces' split).
+    fn refl(&self) -> impl Fn(f64) -> f64 + '_ {
+        |c: f64| {
+            let (s, p) = self.reflectance_sp(c);
+            0.5 * (s + p)
+        }
+    }
+
+    fn spec(&self) -> [&crate::texture::Texture; 2] {
+        [
+            &self.sheet.specular_reflectance,
+            &self.sheet.specular_transmittance,
+        ]
+    }
+
+    /// The envelope's reflectance ½(R′_s + R′_p) at |cos θ| (no dispersion: one value).
+    pub fn reflectance(&self, cos: f32) -> f32 {
+        let (rs, rp) = self.reflectance_sp(cos as f64);
+        (0.5 * (rs + rp)) as f32
     }
 
     pub fn sample<const N: usize>(
         &self,
         wi: Vec3,
         u: f32,
+        u2: glam::Vec2,
         ctx: &BsdfContext<N>,
     ) -> Option<BsdfSample<N>> {
+        if let Some(f) = &self.sheet.rough {
+            return f.sample(wi, u, u2, ctx, &self.refl(), self.spec());
+        }
         if wi.z == 0.0 {
             return None;
         }
@@ -89,11 +118,16 @@ impl WaveThinDielectric {
     }
 
     pub fn flags(&self) -> BsdfFlags {
-        BsdfFlags::DELTA | BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION
+        let f = BsdfFlags::DELTA | BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION;
+        if self.sheet.rough.is_some() {
+            f | BsdfFlags::GLOSSY
+        } else {
+            f
+        }
     }
 
-    /// The physical scalar value (unpolarised light): R′/|cos θo| on the mirror, T′/|cos θo| straight
-    /// through.
+    /// The physical scalar value (unpolarised light): α R′/|cos θo| on the mirror, α T′/|cos θo|
+    /// straight through (α = 1 for smooth faces); the rough faces' lobes for `delta` = false.
     pub fn eval_scalar<const N: usize>(
         &self,
         to_light: Vec3,
@@ -102,17 +136,41 @@ impl WaveThinDielectric {
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
         let c = to_sensor.z.abs();
-        if !delta || !(c > 0.0) {
+        if !delta {
+            let Some(f) = &self.sheet.rough else {
+                return SampledSpectrum::zero();
+            };
+            let (s, r) = (to_light.as_dvec3(), to_sensor.as_dvec3());
+            let mut v = SampledSpectrum::zero();
+            for i in 0..N {
+                let l = ctx.wl.lambda(i) as f64 * 1e-9;
+                v[i] = f.lobe_value(l, s, r, &self.refl()) as f32;
+            }
+            let same = (s.z < 0.0) == (r.z < 0.0);
+            return v * self.spec()[if same { 0 } else { 1 }].eval(ctx.uv, ctx.wl);
+        }
+        if !(c > 0.0) {
             return SampledSpectrum::zero();
         }
         let bctx = ctx.bsdf();
         let r = self.reflectance(to_light.z);
-        match lobe(to_light, to_sensor) {
+        let v = match lobe(to_light, to_sensor) {
             Some(Lobe::Reflect) => self.sheet.specular_reflectance.lookup(&bctx) * (r / c),
             Some(Lobe::Transmit) => {
                 self.sheet.specular_transmittance.lookup(&bctx) * ((1.0 - r) / c)
             }
             None => SampledSpectrum::zero(),
+        };
+        match &self.sheet.rough {
+            Some(f) => {
+                let mut a = SampledSpectrum::zero();
+                for i in 0..N {
+                    let l = ctx.wl.lambda(i) as f64 * 1e-9;
+                    a[i] = f.alpha(l, to_light.z as f64) as f32;
+                }
+                v * a
+            }
+            None => v,
         }
     }
 
@@ -124,9 +182,16 @@ impl WaveThinDielectric {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
+        if !delta {
+            match &self.sheet.rough {
+                Some(f) => super::birefringent_rough::scatter_lobes(self, f, beams, s, r, ctx),
+                None => beams.iter_mut().for_each(darken),
+            }
+            return;
+        }
         let c = r.z.abs();
         let which = lobe(s.as_vec3(), r.as_vec3());
-        let (Some(which), true) = (which, delta && c > 0.0) else {
+        let (Some(which), true) = (which, c > 0.0) else {
             beams.iter_mut().for_each(darken);
             return;
         };
@@ -148,9 +213,15 @@ impl WaveThinDielectric {
                 phi: b.frame.rotation_angle_to(&o.frame),
             };
             let out = m.apply(ev.incident_stokes(b));
+            // α of the smooth part (1 exactly for smooth faces, so q = 0 is the smooth slab bit for bit).
+            let a = self
+                .sheet
+                .rough
+                .as_ref()
+                .map_or(1.0, |f| f.alpha(b.lambda_m, s.z));
             ev.finish(
                 b,
-                Stokes(out.0 * (spec[i] as f64 / c)),
+                Stokes(out.0 * (spec[i] as f64 * a / c)),
                 DMat2::IDENTITY,
                 DMat2::IDENTITY,
             );
@@ -160,20 +231,34 @@ impl WaveThinDielectric {
         }
     }
 
-    /// Unused by the envelope (pure deltas): kept for the uniform interface.
-    pub fn eval<const N: usize>(&self, _: Vec3, _: Vec3, _: &BsdfContext<N>) -> SampledSpectrum<N> {
-        SampledSpectrum::zero()
+    /// The envelope of the rough faces' lobes (0 for smooth faces: pure deltas).
+    pub fn eval<const N: usize>(
+        &self,
+        wi: Vec3,
+        wo: Vec3,
+        ctx: &BsdfContext<N>,
+    ) -> SampledSpectrum<N> {
+        match &self.sheet.rough {
+            Some(f) => f.eval(wi, wo, ctx, &self.refl(), self.spec()),
+            None => SampledSpectrum::zero(),
+        }
     }
 
-    pub fn pdf(&self, _: Vec3, _: Vec3) -> f32 {
-        0.0
+    pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
+        match &self.sheet.rough {
+            Some(f) => f.pdf(wi, wo, ctx.wl, &self.refl()),
+            None => 0.0,
+        }
     }
 
     pub fn model_name(&self) -> &'static str {
-        if self.sheet.slab.is_plain() {
-            "thin dielectric sheet (all internal reflections, polarising)"
-        } else {
-            "thin birefringent slab (o/e routes with the light's coherence, all internal reflections)"
+        match (self.sheet.slab.is_plain(), self.sheet.rough.is_some()) {
+            (true, false) => "thin dielectric sheet (all internal reflections, polarising)",
+            (false, false) => {
+                "thin birefringent slab (o/e routes with the light's coherence, all internal reflections)"
+            }
+            (true, true) => "thin dielectric sheet with Gaussian-rough faces (specular part α, scattered reflected and transmitted lobes)",
+            (false, true) => "thin birefringent slab with Gaussian-rough faces (specular part α with the o/e routes, scattered reflected and transmitted lobes)",
         }
     }
 
@@ -190,8 +275,18 @@ impl WaveThinDielectric {
         } else {
             format!("{lo:.5}…{hi:.5} (textured)")
         };
+        let rough = match &self.sheet.rough {
+            Some(f) => {
+                let (q, s2) = f
+                    .surface
+                    .as_gaussian()
+                    .map_or((0.0, 0.0), |g| (g.q_m, g.sigma_s2_m2));
+                format!(", faces q = {:.4} µm, σs² = {:.4} µm²", q * 1e6, s2 * 1e12)
+            }
+            None => String::new(),
+        };
         format!(
-            "{}, n_o = {:.4} in {:.4}, Δn = {dn}, d = {:.4e} m, optic axis ({:.3}, {:.3}, {:.3})",
+            "{}, n_o = {:.4} in {:.4}, Δn = {dn}, d = {:.4e} m, optic axis ({:.3}, {:.3}, {:.3}){rough}",
             self.model_name(),
             p.int_ior,
             p.ext_ior,

@@ -6,7 +6,7 @@
 //! | `conductor`, `dielectric` | rough surface with `q` and `psd`: Gaussian (`sigma2`) or K-correlation (`B`, `C`); smooth for q = 0 |
 //! | `roughconductor`, `roughdielectric` | Gaussian surface whose lobe matches the microfacet lobe (below) |
 //! | `polarizer`, `retarder` | thin sheets |
-//! | `thindielectric` | a thin slab with all internal reflections, polarising; with `birefringence` a uniaxial retarder with the light's coherence ([`super::birefringent`]) |
+//! | `thindielectric` | a thin slab with all internal reflections, polarising; with `birefringence` a uniaxial retarder with the light's coherence ([`super::birefringent`]); with `q` > 0 Gaussian-rough faces: the fraction α specular, the rest in reflected and transmitted lobes ([`super::birefringent_rough`]) |
 //! | `thinfilm`, `steinberg2021coating` | a film on a smooth or rough conductor or dielectric, all internal reflections weighted by the light's coherence ([`super::thinfilm`]); on a (rough) plastic's coat, the coat's reflection so, the diffuse base unpolarised ([`super::thinfilm_plastic`]) |
 //! | `grating` | diffraction orders −N…N on its smooth base (its own conductor, or a nested smooth `conductor`/`dielectric`), each broadened by the light's coherence ([`super::grating`]); other bases are refused |
 //! | `null` | invisible |
@@ -261,7 +261,11 @@ pub fn build_wave_bsdf(
             ));
             b
         }
-        Bsdf::ThinDielectric(sheet) => {
+        Bsdf::ThinDielectric(mut sheet) => {
+            // The rough faces' envelope lobes use the scene's σ²_min.
+            if let Some(f) = &mut sheet.rough {
+                f.sigma2_min_m2 = settings.sigma2_min_m2;
+            }
             let b = super::birefringent::WaveThinDielectric { sheet };
             line(b.describe());
             WaveBsdf::ThinDielectric(Box::new(b))

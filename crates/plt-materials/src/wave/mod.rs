@@ -39,7 +39,7 @@
 //! Gaussian rough surfaces ([`gaussian`]); rough conductors and dielectrics map to Gaussian surfaces
 //! whose lobe matches the microfacet width at 550 nm; `diffuse` is the ideal depolariser
 //! ([`depolariser`]); `polarizer`/`retarder` are thin sheets ([`sheet`]); `thindielectric` is a thin
-//! slab, birefringent or not ([`birefringent`]); `thinfilm` sums a film's internal reflections with
+//! slab, birefringent or not ([`birefringent`]), with Gaussian-rough faces ([`birefringent_rough`]); `thinfilm` sums a film's internal reflections with
 //! the light's coherence ([`thinfilm`]); `grating` diffracts into orders broadened by the light's
 //! coherence ([`grating`]); wrappers wrap their wave
 //! children ([`wrappers`]); the other classical lobes scatter as unpolarised, incoherent light
@@ -47,6 +47,7 @@
 
 pub mod apply;
 pub mod birefringent;
+pub mod birefringent_rough;
 pub mod build;
 pub mod coated;
 pub mod depolariser;
@@ -67,6 +68,8 @@ pub mod wrappers;
 mod tests;
 #[cfg(test)]
 mod tests_birefringent;
+#[cfg(test)]
+mod tests_birefringent_rough;
 #[cfg(test)]
 mod tests_coated;
 #[cfg(test)]
@@ -173,7 +176,7 @@ impl WaveBsdf {
             ),
             WaveBsdf::Incoherent(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Coated(b) => b.sample(wi, u, u2, ctx),
-            WaveBsdf::ThinDielectric(b) => b.sample(wi, u, ctx),
+            WaveBsdf::ThinDielectric(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::ThinFilm(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Grating(b) => b.sample(wi, u, u2, ctx),
             WaveBsdf::Wrapper(b) => b.sample(wi, u, u2, ctx),
@@ -188,7 +191,7 @@ impl WaveBsdf {
             WaveBsdf::Sheet(_) | WaveBsdf::Null => 0.0,
             WaveBsdf::Incoherent(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Coated(b) => b.pdf(wi, wo, ctx),
-            WaveBsdf::ThinDielectric(b) => b.pdf(wi, wo),
+            WaveBsdf::ThinDielectric(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::ThinFilm(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Grating(b) => b.pdf(wi, wo, ctx),
             WaveBsdf::Wrapper(b) => b.pdf(wi, wo, ctx),

@@ -3,7 +3,7 @@
 //!
 //! - **coherent** if some material's evaluation depends on the incident coherence: rough surfaces
 //!   with q > 0 and the rough microfacet plugins mapped to them, `grating`, `thinfilm` (and
-//!   `steinberg2021coating`), a birefringent `thindielectric`;
+//!   `steinberg2021coating`), a birefringent or rough (q > 0) `thindielectric`;
 //! - otherwise **polarimetric** if some path can hold two or more diattenuating events: a
 //!   diattenuating material (`dielectric`, `conductor` with a finite index, `plastic`, `coating`,
 //!   `thindielectric`, `polarizer`, `retarder`) can be met at every scattering vertex of a path
@@ -108,7 +108,7 @@ pub fn own_need(obj: &Object) -> Option<Need> {
         "grating" | "thinfilm" | "steinberg2021coating" => Some(Need::Coherence),
         "roughconductor" | "roughdielectric" | "roughplastic" => Some(Need::Coherence),
         "conductor" | "dielectric" if q > 0.0 => Some(Need::Coherence),
-        "thindielectric" if nonzero(obj, "birefringence") => Some(Need::Coherence),
+        "thindielectric" if q > 0.0 || nonzero(obj, "birefringence") => Some(Need::Coherence),
         "conductor" => {
             let none = obj
                 .props
@@ -250,6 +250,7 @@ mod tests {
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"twosided\"><bsdf type=\"roughconductor\"/></bsdf>", "roughconductor"),
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"conductor\"><float name=\"q\" value=\"0.1\"/></bsdf>", "conductor"),
             ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"thindielectric\"><float name=\"birefringence\" value=\"0.01\"/></bsdf>", "thindielectric"),
+            ("<bsdf type=\"diffuse\"/>\n<bsdf type=\"thindielectric\"><float name=\"q\" value=\"0.1\"/></bsdf>", "thindielectric"),
         ] {
             let c = choose_xml(xml, SceneFacts { max_depth: 2, ..DEEP });
             assert_eq!(c.model, Model::Coherent, "{c}");

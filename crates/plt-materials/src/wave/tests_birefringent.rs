@@ -10,7 +10,7 @@ use plt_beam::birefringent_slab::BirefringentSlab;
 use plt_beam::{Beam, Frame, Mueller, Stokes};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-fn slab_xml(n: f64, dn: f64, d: f64, axis: DVec3) -> String {
+pub(super) fn slab_xml(n: f64, dn: f64, d: f64, axis: DVec3) -> String {
     format!(
         "<bsdf type=\"thindielectric\"><float name=\"intIOR\" value=\"{n}\"/><string name=\"extIOR\" value=\"vacuum\"/>\
          <float name=\"birefringence\" value=\"{dn}\"/><float name=\"thickness\" value=\"{d}\"/>\
@@ -21,7 +21,7 @@ fn slab_xml(n: f64, dn: f64, d: f64, axis: DVec3) -> String {
 
 /// A beam along −`s` that has travelled `r_m` from a default emitter, with Stokes `st` given as a
 /// linear polarisation at local-frame direction `pol` (or unpolarised if `None`).
-fn beam_at(lambda_nm: f32, s: DVec3, r_m: f64, pol: Option<DVec3>) -> Beam {
+pub(super) fn beam_at(lambda_nm: f32, s: DVec3, r_m: f64, pol: Option<DVec3>) -> Beam {
     let mut b = Beam::emitted(lambda_nm as f64 * 1e-9, 1.0, Frame::from_z(-s), 0.0, 0.0);
     b.propagate(r_m, 1.0);
     if let Some(p) = pol {
@@ -32,7 +32,7 @@ fn beam_at(lambda_nm: f32, s: DVec3, r_m: f64, pol: Option<DVec3>) -> Beam {
 }
 
 /// Scatters one beam; returns it (value includes 1/|cos θo|).
-fn scatter(b: &WaveBsdf, beam: Beam, s: DVec3, r: DVec3, lambda_nm: f32) -> Beam {
+pub(super) fn scatter(b: &WaveBsdf, beam: Beam, s: DVec3, r: DVec3, lambda_nm: f32) -> Beam {
     let wl = one_wl(lambda_nm);
     let ctx = WaveContext::new(glam::Vec2::ZERO, &wl);
     let mut beams = [beam];
@@ -42,7 +42,7 @@ fn scatter(b: &WaveBsdf, beam: Beam, s: DVec3, r: DVec3, lambda_nm: f32) -> Beam
 }
 
 /// The intensity behind an ideal analyser along local-frame direction `a` (× |cos θo|).
-fn analysed(b: &Beam, a: DVec3, cos_o: f64) -> f64 {
+pub(super) fn analysed(b: &Beam, a: DVec3, cos_o: f64) -> f64 {
     let ang = a.dot(b.frame.y).atan2(a.dot(b.frame.x));
     Mueller::linear_polariser(ang).apply(b.stokes()).0.x * cos_o
 }
