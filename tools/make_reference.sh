@@ -25,6 +25,7 @@
 #   tools/make_reference.sh mitsuba_scenes/grating-disc/grating-disc-led.xml 128 4
 #   tools/make_reference.sh mitsuba_scenes/twin-scarab/twin-scarab.xml 1024 32
 #   tools/make_reference.sh mitsuba_scenes/stressed-window/stressed-window.xml 256 8
+#   tools/make_reference.sh mitsuba_scenes/stressed-window/stressed-window-sky.xml 256 8
 #   tools/make_reference.sh mitsuba_scenes/brewster/brewster.xml 512 16
 set -euo pipefail
 [ $# -ge 1 ] || { sed -n '2,30p' "$0"; exit 2; }

@@ -57,6 +57,7 @@ scenes! {
     grating_disc_led: "grating-disc/grating-disc-led.xml", 4, 0.000050, 0.004971;
     twin_scarab: "twin-scarab/twin-scarab.xml", 32, 0.000258, 0.002288;
     stressed_window: "stressed-window/stressed-window.xml", 8, 0.001347, 0.00148;
+    stressed_window_sky: "stressed-window/stressed-window-sky.xml", 8, 0.001182, 0.001484;
     brewster: "brewster/brewster.xml", 16, 0.000186, 0.000903;
     gltf_iridescent: "gltf/iridescent.xml", 64, 0.000843, 0.001745;
 }

@@ -1,6 +1,7 @@
 //! The stressed-window demo through its analyser: crossed and parallel analysers split the light
 //! exactly (M_P(0°) + M_P(90°) = the identity on intensity), the crossed pair is dark around the
-//! window, and the window's retardance shows as fringes.
+//! window, and the window's retardance shows as fringes; in polarised skylight (the sky demo) the sky itself
+//! is the first polariser.
 
 use plt_regression::{load, luminance, render_full};
 
@@ -50,4 +51,50 @@ fn crossed_and_parallel_analysers_split_the_window_s_light() {
         .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(*v), h.max(*v)));
     println!("crossed / open inside the window: {lo:.3} … {hi:.3}");
     assert!(hi - lo > 0.3 && hi <= 1.0 + 1e-4, "{lo} … {hi}");
+}
+
+/// The sky demo at 32×32, 4 spp, seed 9, 16 wavelengths per path.
+fn sky(defines: &[(&str, &str)]) -> plt_image::Image {
+    let mut d = vec![("res", "32")];
+    d.extend_from_slice(defines);
+    let scene = load("stressed-window/stressed-window-sky.xml", &d, None).expect("demo loads");
+    let r = render_full(&scene, 4, 9, 16).expect("renders");
+    assert_eq!(r.stats.nonfinite_samples, 0);
+    r.image
+}
+
+#[test]
+fn polarised_skylight_is_the_first_polariser() {
+    let polarised = sky(&[]);
+    let unpolarised = sky(&[("polarization", "0")]);
+    // The sky above the window, rows 0–2 and columns 14–17: the view there is 18.5–20.2° above the
+    // horizontal, so γ = 69.8–71.5° from the sun (straight up), and Rayleigh's degree
+    // P = sin²γ/(1 + cos²γ) is 0.78–0.81, its field along the image's x (⊥ the plane through the
+    // sun and the view), within 2.6° of it. The crossed analyser passes (1 − P cos 2ψ)/2 of the
+    // polarised sky and 1/2 of the unpolarised one: a ratio of 0.19–0.22. Same seeds, same paths:
+    // no noise in the ratio beyond the spread of P over the region's pixels.
+    let region = |img: &plt_image::Image| -> f64 {
+        (0..3)
+            .flat_map(|y| (14..18).map(move |x| (x, y)))
+            .map(|(x, y)| luminance(img.pixel(x, y)))
+            .sum()
+    };
+    let ratio = region(&polarised) / region(&unpolarised);
+    println!("crossed analyser, sky above the window: polarised / unpolarised = {ratio:.4}");
+    assert!((0.17..0.24).contains(&ratio), "{ratio}");
+    // Inside the window an unpolarised sky gives no fringes (the crossed analyser passes half of
+    // whatever the window lets through, polarisation-blind but for its weak Fresnel diattenuation):
+    // the window's luminance varies by a few per cent. The polarised sky makes the window's
+    // retardance visible: the same pixels range over a large part of the unpolarised level.
+    let spread = |img: &plt_image::Image| -> (f64, f64) {
+        let v: Vec<f64> = (12..20)
+            .flat_map(|y| (12..20).map(move |x| (x, y)))
+            .map(|(x, y)| luminance(img.pixel(x, y)) / luminance(unpolarised.pixel(x, y)))
+            .collect();
+        v.iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), x| (l.min(*x), h.max(*x)))
+    };
+    let (pl, ph) = spread(&polarised);
+    println!("inside the window, / unpolarised: polarised sky {pl:.3} … {ph:.3}");
+    assert!(ph - pl > 0.5, "fringes: {pl} … {ph}");
 }
