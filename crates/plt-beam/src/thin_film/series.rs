@@ -82,7 +82,8 @@ impl FilmSeries {
             self.ratio[cy].conj(),
         );
         let den = one - rx * ry;
-        let pairs = if den.norm() > 0.0 {
+        // |den| > 0, without the hypot of `norm`.
+        let pairs = if den.re != 0.0 || den.im != 0.0 {
             x1 * y1 / den
         } else {
             C::new(0.0, 0.0)
@@ -99,7 +100,8 @@ impl FilmSeries {
             px *= rx;
             py *= ry;
             sum += (xl * y0 + x0 * yl + pairs * (px + py)) * g;
-            if px.norm() < 1e-17 && py.norm() < 1e-17 {
+            // |ρ^Δ| < 1e−17, by the squared moduli (hypot costs as much as the rest of the lag).
+            if px.norm_sqr() < 1e-34 && py.norm_sqr() < 1e-34 {
                 break;
             }
         }
