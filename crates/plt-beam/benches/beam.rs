@@ -85,5 +85,39 @@ fn fresnel(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, envelope, disk_mass, fresnel);
+/// The hot spots of the coherent demos' materials: the birefringent slab's two-route Mueller matrix
+/// (stressed-window: two per event) and the partially coherent thin-film sum (gltf/iridescent,
+/// twin-scarab: one per beam per event).
+fn slab_and_film(c: &mut Criterion) {
+    use plt_beam::birefringent_slab::{two_route_mueller, BirefringentSlab};
+    use plt_beam::thin_film::ThinFilm;
+    let slab = BirefringentSlab {
+        n_ext: 1.0,
+        n_o: 1.5,
+        delta_n: 1e-4,
+        d_m: 5e-3,
+        axis: DVec3::new(0.6, 0.8, 0.0),
+    };
+    let o = slab.optics(DVec3::new(0.3, 0.2, -0.93).normalize(), 550e-9);
+    c.bench_function("two_route_mueller (slab pass)", |b| {
+        b.iter(|| two_route_mueller(black_box(&o.down.o), black_box(&o.down.e), black_box(0.6)))
+    });
+    c.bench_function("BirefringentSlab transmission_mueller", |b| {
+        b.iter(|| black_box(&o).transmission_mueller(black_box([0.6, 0.5])))
+    });
+    let film = ThinFilm {
+        n0: 1.0,
+        n_f: 1.45,
+        d_m: 420e-9,
+        eta_s: Complex64::new(2.8, 3.2),
+    };
+    c.bench_function("ThinFilm reflection mueller (partially coherent)", |b| {
+        b.iter(|| {
+            film.reflection(black_box(0.8), 550e-9, black_box(3e-6), black_box(2e-6))
+                .mueller()
+        })
+    });
+}
+
+criterion_group!(benches, envelope, disk_mass, fresnel, slab_and_film);
 criterion_main!(benches);

@@ -55,7 +55,6 @@ use crate::frame::Frame;
 use crate::fresnel::Fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
-use crate::stokes::{Coherency, Stokes};
 use glam::{DMat4, DVec3, DVec4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -251,37 +250,52 @@ impl BirefringentSlab {
     }
 }
 
-/// J C K†.
-fn sandwich(j: &Jones, c: &Coherency, k: &Jones) -> [[C; 2]; 2] {
-    j.mul(&Jones(c.0)).mul(&k.adjoint()).0
+/// J·C(e_j), C(e_j) = [`crate::stokes::Coherency::from_stokes`] of the j-th basis Stokes vector (½ times I,
+/// diag(1, −1), the swap, and [[0, −i], [i, 0]]): an exact reshuffle of J's elements.
+#[inline(always)]
+fn times_basis(m: &[[C; 2]; 2], j: usize) -> [[C; 2]; 2] {
+    let h = |z: C| z * 0.5;
+    let hi = |z: C| C::new(-0.5 * z.im, 0.5 * z.re); // i z / 2
+    match j {
+        0 => [[h(m[0][0]), h(m[0][1])], [h(m[1][0]), h(m[1][1])]],
+        1 => [[h(m[0][0]), -h(m[0][1])], [h(m[1][0]), -h(m[1][1])]],
+        2 => [[h(m[0][1]), h(m[0][0])], [h(m[1][1]), h(m[1][0])]],
+        _ => [[hi(m[0][1]), -hi(m[0][0])], [hi(m[1][1]), -hi(m[1][0])]],
+    }
 }
 
 /// The Mueller matrix of the two-route rule C ↦ A C A† + B C B† + γ(A C B† + B C A†)
-/// (column j = S(map(C(e_j))), Eq. 8).
+/// (column j = S(map(C(e_j))), Eq. 8), evaluated as A C U† + B C V† with U = A + γB, V = B + γA:
+/// two 2×2 products per column instead of four triple products (this runs for every pass of every
+/// birefringent event; equal to the four-sandwich form to rounding, tested).
 pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
     let g = if gamma.is_nan() {
         0.0
     } else {
         gamma.clamp(0.0, 1.0)
     };
+    let (a, b) = (&a.0, &b.0);
+    let mix = |x: &[[C; 2]; 2], y: &[[C; 2]; 2]| -> [[C; 2]; 2] {
+        std::array::from_fn(|r| std::array::from_fn(|k| x[r][k] + y[r][k] * g))
+    };
+    let (u, v) = (mix(a, b), mix(b, a));
     let mut cols = [DVec4::ZERO; 4];
     for (j, col) in cols.iter_mut().enumerate() {
-        let mut e = [0.0; 4];
-        e[j] = 1.0;
-        let c = Coherency::from_stokes(Stokes(DVec4::from_array(e)));
-        let (aa, bb, ab, ba) = (
-            sandwich(a, &c, a),
-            sandwich(b, &c, b),
-            sandwich(a, &c, b),
-            sandwich(b, &c, a),
+        let (p, q) = (times_basis(a, j), times_basis(b, j));
+        // X[r][l] = Σ_k P[r][k] conj(U[l][k]) + Q[r][k] conj(V[l][k]).
+        let x = |r: usize, l: usize| {
+            p[r][0] * u[l][0].conj()
+                + p[r][1] * u[l][1].conj()
+                + (q[r][0] * v[l][0].conj() + q[r][1] * v[l][1].conj())
+        };
+        let (x00, x01, x10, x11) = (x(0, 0), x(0, 1), x(1, 0), x(1, 1));
+        // Eq. 8: S0 = Xxx + Xyy, S1 = Xxx − Xyy, S2 = Re(Xxy + Xyx), S3 = Re(i(Xxy − Xyx)).
+        *col = DVec4::new(
+            x00.re + x11.re,
+            x00.re - x11.re,
+            x01.re + x10.re,
+            x10.im - x01.im,
         );
-        let mut m = [[C::new(0.0, 0.0); 2]; 2];
-        for i in 0..2 {
-            for k in 0..2 {
-                m[i][k] = aa[i][k] + bb[i][k] + (ab[i][k] + ba[i][k]) * g;
-            }
-        }
-        *col = Coherency(m).to_stokes().0;
     }
     Mueller(DMat4::from_cols(cols[0], cols[1], cols[2], cols[3]))
 }

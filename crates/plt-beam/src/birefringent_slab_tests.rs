@@ -3,6 +3,7 @@
 //! angle tan θ_S = (n_o/n_e)² tan ψ), the plain sheet from the real Fresnel formulas.
 
 use super::*;
+use crate::stokes::Stokes;
 use rand::{Rng, SeedableRng};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
@@ -380,4 +381,57 @@ fn finite_at_the_extremes() {
     let tir = dense.optics(down(70.0), 500e-9);
     assert_eq!(tir.transmission_mueller([1.0; 2]).m(0, 0), 0.0);
     assert!((tir.reflection_mueller([1.0; 2]).m(0, 0) - 1.0).abs() < 1e-12);
+}
+
+/// The two-product form of [`two_route_mueller`] against the rule written out: four sandwiches
+/// J C K† per basis coherency, for random complex A, B and γ from 0 to 1.
+#[test]
+fn two_route_mueller_matches_the_four_sandwiches() {
+    use crate::stokes::Coherency;
+    let reference = |a: &Jones, b: &Jones, g: f64| {
+        let sandwich = |j: &Jones, c: &Coherency, k: &Jones| j.mul(&Jones(c.0)).mul(&k.adjoint()).0;
+        let cols: [DVec4; 4] = std::array::from_fn(|j| {
+            let mut e = [0.0; 4];
+            e[j] = 1.0;
+            let c = Coherency::from_stokes(Stokes(DVec4::from_array(e)));
+            let (aa, bb, ab, ba) = (
+                sandwich(a, &c, a),
+                sandwich(b, &c, b),
+                sandwich(a, &c, b),
+                sandwich(b, &c, a),
+            );
+            let m = std::array::from_fn(|i| {
+                std::array::from_fn(|k| aa[i][k] + bb[i][k] + (ab[i][k] + ba[i][k]) * g)
+            });
+            Coherency(m).to_stokes().0
+        });
+        Mueller(DMat4::from_cols(cols[0], cols[1], cols[2], cols[3]))
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    let mut c = || C::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+    for trial in 0..200 {
+        let a = Jones([[c(), c()], [c(), c()]]);
+        let b = Jones([[c(), c()], [c(), c()]]);
+        let g = [0.0, 1.0, 0.37, 1e-9][trial % 4];
+        let (got, want) = (two_route_mueller(&a, &b, g), reference(&a, &b, g));
+        let scale = want
+            .0
+            .to_cols_array()
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        for (x, y) in got.0.to_cols_array().iter().zip(want.0.to_cols_array()) {
+            assert!((x - y).abs() <= 1e-14 * scale, "{got:?} vs {want:?}");
+        }
+    }
+    // The rule's special cases: γ = 1 is the Mueller matrix of A + B, B = 0 that of A.
+    let a = Jones([[c(), c()], [c(), c()]]);
+    let b = Jones([[c(), c()], [c(), c()]]);
+    let sum = Jones(std::array::from_fn(|i| {
+        std::array::from_fn(|k| a.0[i][k] + b.0[i][k])
+    }));
+    let (x, y) = (two_route_mueller(&a, &b, 1.0), sum.to_mueller());
+    assert!((x.0 - y.0).to_cols_array().iter().all(|d| d.abs() < 1e-13));
+    let zero = Jones([[C::new(0.0, 0.0); 2]; 2]);
+    let (x, y) = (two_route_mueller(&a, &zero, 0.5), a.to_mueller());
+    assert!((x.0 - y.0).to_cols_array().iter().all(|d| d.abs() < 1e-14));
 }
