@@ -123,3 +123,30 @@ fn a_white_rough_plastic_conserves_energy() {
         }
     }
 }
+
+/// The coat's ∫T 2μ dμ from the table's precomputed nodes is bit for bit the node-by-node rule, for
+/// lobes from needle-thin to wider than the disk and across the visible range (and the kcorrelation
+/// mixture, which keeps the node-by-node rule, is unchanged by construction).
+#[test]
+fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
+    for alpha in [0.05, 0.16, 0.5] {
+        let WaveBsdf::Coated(c) = rough_plastic(alpha, 0.5) else {
+            panic!("roughplastic builds a coat")
+        };
+        let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(0.37);
+        for o in c.coat.optics(&wl, true) {
+            for std in [1e-4, 1e-3, 0.02, 0.3, 1.0, 7.0, 2e3] {
+                let parts = [(1.0, std)];
+                let (fast, slow) = (
+                    c.coat.coat_mean(&o, &parts),
+                    c.coat.coat_mean_by_nodes(&o, &parts),
+                );
+                assert_eq!(
+                    fast.to_bits(),
+                    slow.to_bits(),
+                    "α {alpha} std {std}: {fast} vs {slow}"
+                );
+            }
+        }
+    }
+}
