@@ -153,6 +153,21 @@ impl GaussianInterface {
         })
     }
 
+    /// The first (hero) wavelength's k0 and light-side index, as [`Self::optics`] gives them, without
+    /// the far side's index (`eta` is NaN): for callers that need only the wavelength in the medium
+    /// (a conductor's index is two spectrum lookups per wavelength).
+    pub(super) fn hero_wavenumber<const N: usize>(
+        &self,
+        wl: &SampledWavelengths<N>,
+        above: bool,
+    ) -> Optics {
+        Optics {
+            k0: k0(wl.lambda(0)),
+            n_s: self.sides(above).0,
+            eta: Complex64::new(f64::NAN, f64::NAN),
+        }
+    }
+
     fn alpha(&self, o: &Optics, cos: f64) -> f64 {
         alpha_direct(o.k0 * o.n_s, self.surface.q_m(), cos)
     }

@@ -121,7 +121,7 @@ impl WaveGrating {
     /// The orders seen from `wi` on the hero wavelength, and its envelope width.
     fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> (Orders, f64) {
         let g = grating_axis(self.params.kind, ctx.uv);
-        let o = self.base.optics(ctx.wl, true)[0];
+        let o = self.base.hero_wavenumber(ctx.wl, true); // orders and widths need k0, n_s only
         (self.orders(wi.as_dvec3(), g, &o), self.envelope_std(&o))
     }
 
