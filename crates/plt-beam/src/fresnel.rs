@@ -40,6 +40,10 @@ pub struct Fresnel {
 impl Fresnel {
     /// Coefficients for incidence at `cos_i` (clamped to [0, 1]) from a medium of real index `eta_i`
     /// onto `eta_t` (complex for conductors). Index-matched grazing (0/0) gives r = 0, t = 1.
+    ///
+    /// Inlined so that callers reading only the reflection (the six Hessian evaluations of every
+    /// rough lobe, [`Self::sp_sum_diff`]) do not pay for the transmission's two divisions.
+    #[inline]
     pub fn new(cos_i: f64, eta_i: f64, eta_t: C) -> Self {
         let ci = if cos_i.is_nan() {
             0.0
@@ -84,6 +88,7 @@ impl Fresnel {
     /// (m00 + m10, m00 − m10) of [`Self::reflection_mueller`] scaled by `k` (reflection) or of
     /// [`Self::transmission_mueller`] scaled by `k` (`transmit`), computed by the same operations as
     /// those matrices' entries (so bit-identical to reading them off `.scale(k)`), without building them.
+    #[inline]
     pub fn sp_sum_diff(&self, transmit: bool, k: f64) -> (f64, f64) {
         let (fs, fp, f) = if transmit {
             let nic = self.eta_i * self.cos_i;
@@ -165,6 +170,7 @@ impl Fresnel {
 
 /// a/b scaled by the larger component of b first (num-complex's a·b̄/|b|² underflows for |b| < 1e−154).
 /// `None` for b = 0 or a non-finite quotient.
+#[inline]
 fn cdiv(a: C, b: C) -> Option<C> {
     let s = b.re.abs().max(b.im.abs());
     if !(s > 0.0) || !s.is_finite() {

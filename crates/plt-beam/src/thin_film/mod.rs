@@ -55,6 +55,7 @@ impl Face {
     /// r_s = (Na − Nb)/(Na + Nb), t_s = 2Na/(Na + Nb); r_p = (ηb² Na − ηa² Nb)/(ηb² Na + ηa² Nb),
     /// t_p = 2 ηa ηb Na/(ηb² Na + ηa² Nb): [`crate::fresnel::Fresnel`]'s forms multiplied through.
     /// Index-matched grazing (0/0) gives r = 0, t = 1.
+    #[inline(always)]
     fn new(eta_a: C, n_a: C, eta_b: C, n_b: C) -> Face {
         let div = |num: C, den: C, fallback: f64| {
             let q = num / den;
@@ -124,6 +125,9 @@ impl ThinFilm {
         n
     }
 
+    /// Inlined into [`Self::reflection`] and [`Self::transmission`], so each computes only the
+    /// face coefficients it reads (reflection skips the bottom face's t, transmission three r's).
+    #[inline(always)]
     fn layers(&self, cos0: f64, lambda_m: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> Layers {
         let cos0 = if cos0.is_nan() {
             0.0
