@@ -73,7 +73,8 @@ impl FilmSeries {
     /// x_m = x₁ ρx^(m−1) (m ≥ 1), the pairs m, n ≥ 1 at lag Δ = m − n ≥ 0 sum to
     /// x₁ y₁* ρx^Δ/(1 − ρx ρy*) (ρy*^|Δ| for Δ < 0), so the series is summed to infinity and only the
     /// lags where γ(Δ) = g^(Δ²) and ρ^Δ are not negligible are visited (one for incoherent light).
-    fn cross(&self, cx: usize, cy: usize) -> C {
+    #[cfg(test)]
+    pub(super) fn cross(&self, cx: usize, cy: usize) -> C {
         let one = C::new(1.0, 0.0);
         let (x0, x1, rx) = (self.a0[cx], self.a1[cx], self.ratio[cx]);
         let (y0, y1, ry) = (
@@ -108,6 +109,67 @@ impl FilmSeries {
         sum
     }
 
+    /// [`Self::cross`] for the pairs (s, s), (p, p) and (s, p) in one pass over the lags, bit for bit
+    /// (tested): γ(Δ) once per lag instead of once per pair, and the powers of ρs, ρs*, ρp, ρp* and
+    /// the products x₁ρ^(Δ−1) the pairs share computed once; each pair stops where [`Self::cross`]
+    /// would.
+    pub(super) fn crosses(&self) -> [C; 3] {
+        let one = C::new(1.0, 0.0);
+        let zero = C::new(0.0, 0.0);
+        // Per component c: x = (a0, a1, ρ) and y = their conjugates, as cross(·, c) takes them.
+        let x = |c: usize| (self.a0[c], self.a1[c], self.ratio[c]);
+        let y = |c: usize| (self.a0[c].conj(), self.a1[c].conj(), self.ratio[c].conj());
+        let (xs, xp, ys, yp) = (x(0), x(1), y(0), y(1));
+        // The pairs (x component, y component): (s, s), (p, p), (s, p).
+        let pairs_of = |(_, x1, rx): (C, C, C), (_, y1, ry): (C, C, C)| {
+            let den = one - rx * ry;
+            if den.re != 0.0 || den.im != 0.0 {
+                x1 * y1 / den
+            } else {
+                zero
+            }
+        };
+        let pairs = [pairs_of(xs, ys), pairs_of(xp, yp), pairs_of(xs, yp)];
+        let mut sum = [
+            xs.0 * ys.0 + pairs[0],
+            xp.0 * yp.0 + pairs[1],
+            xs.0 * yp.0 + pairs[2],
+        ];
+        let mut active = [true; 3];
+        // ρ^(Δ−1) of ρs, ρp (the x side) and ρs*, ρp* (the y side).
+        let (mut pxs, mut pxp, mut pys, mut pyp) = (one, one, one, one);
+        for lag in 1..MAX_LAG {
+            let g = self.g.powi(lag * lag);
+            if !(g > 1e-300) {
+                break;
+            }
+            let (xls, xlp) = (xs.1 * pxs, xp.1 * pxp);
+            let (yls, ylp) = (ys.1 * pys, yp.1 * pyp);
+            pxs *= xs.2;
+            pxp *= xp.2;
+            pys *= ys.2;
+            pyp *= yp.2;
+            let terms = [
+                (xls, yls, xs.0, ys.0, pxs, pys),
+                (xlp, ylp, xp.0, yp.0, pxp, pyp),
+                (xls, ylp, xs.0, yp.0, pxs, pyp),
+            ];
+            for (k, (xl, yl, x0, y0, px, py)) in terms.into_iter().enumerate() {
+                if active[k] {
+                    sum[k] += (xl * y0 + x0 * yl + pairs[k] * (px + py)) * g;
+                    // |ρ^Δ| < 1e−17, by the squared moduli (hypot costs as much as the rest).
+                    if px.norm_sqr() < 1e-34 && py.norm_sqr() < 1e-34 {
+                        active[k] = false;
+                    }
+                }
+            }
+            if active == [false; 3] {
+                break;
+            }
+        }
+        sum
+    }
+
     /// The three sums |s|², |p|², s p* (times the power factor), with a passive film's bounds applied.
     fn sums(&self) -> (f64, f64, C) {
         let k = if self.power.is_finite() {
@@ -117,9 +179,10 @@ impl FilmSeries {
         };
         // A passive film returns at most what arrives; the clamp only removes rounding (≤ 1e−6,
         // seen for lossless substrates at grazing incidence).
-        let ss = (k * self.cross(0, 0).re).clamp(0.0, 1.0);
-        let pp = (k * self.cross(1, 1).re).clamp(0.0, 1.0);
-        let mut sp = self.cross(0, 1) * k;
+        let [c_ss, c_pp, c_sp] = self.crosses();
+        let ss = (k * c_ss.re).clamp(0.0, 1.0);
+        let pp = (k * c_pp.re).clamp(0.0, 1.0);
+        let mut sp = c_sp * k;
         // |Σγ a_s a_p*| ≤ √(ss·pp) (Cauchy–Schwarz for the PSD form γ); guard rounding.
         let bound = (ss * pp).sqrt();
         if !sp.is_finite() {

@@ -376,3 +376,29 @@ fn the_closed_form_sums_equal_the_explicit_double_sum_over_beams() {
         }
     }
 }
+
+/// The one-pass sums of the three pairs are the pair-by-pair series bit for bit, from incoherent to
+/// coherent light, at normal to grazing incidence, in reflection and transmission, on a conductor
+/// and a dielectric substrate (the pairs then stop at different lags).
+#[test]
+fn the_one_pass_crosses_are_the_pairwise_series_bit_for_bit() {
+    for f in [scarab(), glass_film(2.2, 3e-6), glass_film(1.38, 1e-7)] {
+        for cos0 in [1.0, 0.8, 0.3, 0.02] {
+            for sigma in [0.0, 3e-7, 2e-6, 1e-5, 1e-3, f64::INFINITY] {
+                for fr in [
+                    f.reflection(cos0, 500e-9, sigma, 3e-6),
+                    f.transmission(cos0, 610e-9, sigma, 3e-6),
+                ] {
+                    let got = fr.crosses();
+                    let want = [fr.cross(0, 0), fr.cross(1, 1), fr.cross(0, 1)];
+                    for (g, w) in got.iter().zip(want) {
+                        assert!(
+                            g.re.to_bits() == w.re.to_bits() && g.im.to_bits() == w.im.to_bits(),
+                            "cos {cos0} σ {sigma}: {got:?} vs {want:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
