@@ -67,12 +67,12 @@ fn sky(defines: &[(&str, &str)]) -> plt_image::Image {
 fn polarised_skylight_is_the_first_polariser() {
     let polarised = sky(&[]);
     let unpolarised = sky(&[("polarization", "0")]);
-    // The sky above the window, rows 0–2 and columns 14–17: the view there is 18.5–20.2° above the
-    // horizontal, so γ = 69.8–71.5° from the sun (straight up), and Rayleigh's degree
-    // P = sin²γ/(1 + cos²γ) is 0.78–0.81, its field along the image's x (⊥ the plane through the
-    // sun and the view), within 2.6° of it. The crossed analyser passes (1 − P cos 2ψ)/2 of the
-    // polarised sky and 1/2 of the unpolarised one: a ratio of 0.19–0.22. Same seeds, same paths:
-    // no noise in the ratio beyond the spread of P over the region's pixels.
+    // The sky above the window, rows 0–2 and columns 14–17: the pixel centres look 17.1–19.4° above
+    // the horizontal (tan = 0.364 × 13.5/16 … 15.5/16), so γ = 70.6–72.9° from the sun (straight
+    // up), and Rayleigh's degree P = sin²γ/(1 + cos²γ) is 0.80–0.84, its field along the image's x
+    // (⊥ the plane through the sun and the view) within 1° of it. The crossed analyser passes
+    // (1 − P cos 2ψ)/2 of the polarised sky and 1/2 of the unpolarised one: a ratio of 0.16–0.20.
+    // Same seeds, same paths: no noise in the ratio beyond the spread of P over the region.
     let region = |img: &plt_image::Image| -> f64 {
         (0..3)
             .flat_map(|y| (14..18).map(move |x| (x, y)))
@@ -81,7 +81,7 @@ fn polarised_skylight_is_the_first_polariser() {
     };
     let ratio = region(&polarised) / region(&unpolarised);
     println!("crossed analyser, sky above the window: polarised / unpolarised = {ratio:.4}");
-    assert!((0.17..0.24).contains(&ratio), "{ratio}");
+    assert!((0.155..0.205).contains(&ratio), "{ratio}");
     // Inside the window an unpolarised sky gives no fringes (the crossed analyser passes half of
     // whatever the window lets through, polarisation-blind but for its weak Fresnel diattenuation):
     // the window's luminance varies by a few per cent. The polarised sky makes the window's

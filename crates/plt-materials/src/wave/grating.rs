@@ -165,10 +165,20 @@ impl WaveGrating {
     /// the Gaussian surface chooses its direct lobe.
     fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Hero {
         let g = grating_axis(self.params.kind, ctx.uv);
-        let opt = self.base.optics(ctx.wl, true);
-        let o = &opt[0];
+        // Orders, widths and α need k0 and n_s only: no lookup of the conductor's index.
+        let o = self.base.hero_wavenumber(ctx.wl, true);
         let cos = wi.z as f64;
-        let p_direct = opt.iter().map(|o| self.base.alpha(o, cos)).sum::<f64>() / N as f64;
+        let p_direct = (0..N)
+            .map(|i| {
+                let oi = Optics {
+                    k0: TAU / (ctx.wl.lambda(i) as f64 * 1e-9),
+                    ..o
+                };
+                self.base.alpha(&oi, cos)
+            })
+            .sum::<f64>()
+            / N as f64;
+        let o = &o;
         Hero {
             orders: self.orders(wi.as_dvec3(), g, o),
             std: self.envelope_std(o),
