@@ -135,7 +135,11 @@ impl<'o> Expander<'o> {
                     check_attrs(&el, &["filename"])?;
                     self.include(&el, params, at_scene_level, out)?;
                 }
-                "integrator" if at_scene_level && self.options.integrator_override.is_some() => {
+                "integrator"
+                    if at_scene_level
+                        && self.options.integrator_override.is_some()
+                        && !self.overrides_with_its_own_type(&el, params) =>
+                {
                     self.integrator_seen = true;
                     out.push(self.replacement(&el, params)?);
                 }
@@ -231,6 +235,25 @@ impl<'o> Expander<'o> {
             spliced.included_at = Some(Arc::new(format!("{chain}{suffix}")));
         }
         Ok(())
+    }
+
+    /// Whether `--integrator` names the type `old` already has (`plt` is `bdpt_plt`): then the
+    /// scene's element stays as it is, with all its settings (`spectralSamples`, `sceneUnit`, …).
+    fn overrides_with_its_own_type(&self, old: &Element, params: &Params) -> bool {
+        let canonical = |t: &str| match t.to_lowercase().as_str() {
+            "plt" => "bdpt_plt".to_string(),
+            other => other.to_string(),
+        };
+        let Some(new_type) = &self.options.integrator_override else {
+            return false;
+        };
+        old.attr("type")
+            .and_then(|t| {
+                params
+                    .substitute(t, "type", "integrator", &old.location)
+                    .ok()
+            })
+            .is_some_and(|t| canonical(&t) == canonical(new_type))
     }
 
     /// The `--integrator TYPE` replacement for a scene's integrator element: keeps maxDepth and

@@ -49,7 +49,7 @@ pub struct SceneArgs {
     /// Set a scene parameter `$name` (beats the scene's `<default>`); may be repeated.
     #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
     pub defines: Vec<(String, String)>,
-    /// Replace the scene's integrator by this one (keeping its maxDepth/rrDepth): path, bdpt, ...
+    /// Replace the scene's integrator by this one (keeping its maxDepth/rrDepth; one of the same type is kept whole): path, bdpt, ...
     #[arg(long, value_name = "TYPE")]
     pub integrator: Option<String>,
 }

@@ -167,3 +167,29 @@ fn the_replacement_keeps_the_id() {
         Some("main")
     );
 }
+
+#[test]
+fn the_integrator_s_own_type_keeps_every_setting() {
+    // A bdpt_plt scene rendered with `--integrator bdpt_plt` (or its alias `plt`) keeps its
+    // spectralSamples and sceneUnit: replacing it would silently render another scene.
+    let xml = scene(
+        r#"<integrator type="bdpt_plt">
+  <integer name="maxDepth" value="6"/>
+  <integer name="spectralSamples" value="4"/>
+  <float name="sceneUnit" value="0.05"/>
+</integrator>
+<shape type="cube"/>"#,
+    );
+    for t in ["bdpt_plt", "plt", "BDPT_PLT"] {
+        assert_eq!(
+            integrator(&xml, &with(t)),
+            ("bdpt_plt".into(), Some(6), None, 3),
+            "--integrator {t}"
+        );
+    }
+    // Another type is still a replacement that keeps only the depths.
+    assert_eq!(
+        integrator(&xml, &with("bdpt")),
+        ("bdpt".into(), Some(6), None, 1)
+    );
+}
