@@ -308,6 +308,9 @@ fn render_with<I: Integrator<N>, const N: usize>(
     let film = &scene.film;
     let crop = film.crop;
     let filter = &film.filter;
+    // the filter tabulated once per render (a few µs): the splats' weights are table lookups
+    let table = crate::rfilters::FilterTable::new(filter);
+    let table = &table;
     let names = integrator.layers();
     let nl = names.len();
     let splatting = integrator.splats();
@@ -372,8 +375,10 @@ fn render_with<I: Integrator<N>, const N: usize>(
         for y in t.y..t.y + t.height {
             for x in t.x..t.x + t.width {
                 let (fx, fy) = (x + crop.x, y + crop.y);
+                // one sampler per pixel: its per-dimension scrambles are computed once, not per sample
+                let mut s = PixelSampler::for_pixel(fx, fy, block, seed);
                 for i in samples.clone() {
-                    let mut s = PixelSampler::new(fx, fy, i, block, seed);
+                    s.start(i);
                     let u_film = s.next_2d();
                     let u_lens = s.next_2d();
                     let u_lambda = s.next_1d();
@@ -396,7 +401,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
                     c.nonfinite += sink.nonfinite;
                     let alpha = sink.alpha;
                     c.samples += 1;
-                    if !block_img.splat(filter, film_pos - crop_origin, &pixel, alpha) {
+                    if !block_img.splat(table, film_pos - crop_origin, &pixel, alpha) {
                         c.nonfinite += 1;
                     }
                 }
@@ -458,7 +463,7 @@ fn render_with<I: Integrator<N>, const N: usize>(
                 splat_lists.push(o.splats);
             }
             if splatting {
-                acc.splats.apply(filter, &splat_lists);
+                acc.splats.apply(table, &splat_lists);
             }
         }
         acc.ranges[0].end = samples.end;

@@ -84,14 +84,34 @@ impl SamplerSettings {
     }
 }
 
+/// Dimensions whose per-pixel scrambles [`PixelSampler`] keeps between the samples of a pixel.
+const CACHED_DIMENSIONS: usize = 48;
+
 /// The sample stream of one pixel sample: call [`PixelSampler::next_1d`] / [`PixelSampler::next_2d`]
 /// in a fixed order; the n-th call always returns the same value for the same (pixel, index, seed).
+///
+/// The scrambles of a dimension (two hashes of pixel, dimension and seed) do not depend on the
+/// sample index, so one sampler made by [`PixelSampler::for_pixel`] and restarted per sample with
+/// [`PixelSampler::start`] computes them once per pixel (for the first [`CACHED_DIMENSIONS`]
+/// dimensions) instead of once per sample: the values are exactly those of [`PixelSampler::new`].
 #[derive(Clone, Debug)]
 pub struct PixelSampler {
+    x: u32,
+    y: u32,
+    seed: u64,
+    /// The block of `spp` samples whose scrambles `pixel_hash` and `scrambles` hold.
+    block: u32,
     pixel_hash: u64,
     index: u32,
     spp: u32,
+    /// `spp − 1` with all bits below its highest set: the permutation's mask.
+    mask: u32,
+    /// Lemire's constant for `v % spp` without a division (`u64::MAX / spp + 1`).
+    fastmod: u64,
     dimension: u32,
+    /// (h, mix64(h)) of each dimension below `cached`, for the current pixel and block.
+    scrambles: [(u64, u64); CACHED_DIMENSIONS],
+    cached: u32,
 }
 
 impl PixelSampler {
@@ -104,43 +124,106 @@ impl PixelSampler {
     /// a fresh, independently scrambled block. So every index gives a new sample, never a repeat, and
     /// indices below `spp` give exactly what they always gave.
     pub fn new(x: u32, y: u32, index: u32, spp: u32, seed: u64) -> Self {
+        let mut s = PixelSampler::for_pixel(x, y, spp, seed);
+        s.start(index);
+        s
+    }
+
+    /// A sampler for the samples of pixel `(x, y)`; [`PixelSampler::start`] selects the sample.
+    /// Starts at sample 0.
+    pub fn for_pixel(x: u32, y: u32, spp: u32, seed: u64) -> Self {
         let spp = spp.max(1);
-        let (block, index) = (index / spp, index % spp);
-        let seed = if block == 0 {
-            seed
-        } else {
-            mix64(seed ^ (block as u64).wrapping_mul(0xa076_1d64_78bd_642f))
-        };
-        let pixel_hash = mix64(
-            ((x as u64) | ((y as u64) << 32)) ^ mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15)),
-        );
+        let mut mask = spp - 1;
+        mask |= mask >> 1;
+        mask |= mask >> 2;
+        mask |= mask >> 4;
+        mask |= mask >> 8;
+        mask |= mask >> 16;
         PixelSampler {
-            pixel_hash,
-            index,
+            x,
+            y,
+            seed,
+            block: 0,
+            pixel_hash: pixel_hash(x, y, seed),
+            index: 0,
             spp,
+            mask,
+            fastmod: (u64::MAX / spp as u64).wrapping_add(1),
             dimension: 0,
+            scrambles: [(0, 0); CACHED_DIMENSIONS],
+            cached: 0,
         }
     }
 
-    fn dimension_hash(&mut self) -> u64 {
-        let h =
-            mix64(self.pixel_hash ^ (self.dimension as u64).wrapping_mul(0xd1b5_4a32_d192_ed03));
+    /// Restarts the stream at dimension 0 of sample `index` of this sampler's pixel: the same
+    /// values as `PixelSampler::new(x, y, index, spp, seed)`.
+    #[inline]
+    pub fn start(&mut self, index: u32) {
+        let (block, index) = if index < self.spp {
+            (0, index)
+        } else {
+            (index / self.spp, index % self.spp)
+        };
+        if block != self.block {
+            let seed = if block == 0 {
+                self.seed
+            } else {
+                mix64(self.seed ^ (block as u64).wrapping_mul(0xa076_1d64_78bd_642f))
+            };
+            self.block = block;
+            self.pixel_hash = pixel_hash(self.x, self.y, seed);
+            self.cached = 0;
+        }
+        self.index = index;
+        self.dimension = 0;
+    }
+
+    /// The scrambles (h, mix64(h)) of the next dimension.
+    #[inline]
+    fn dimension_hashes(&mut self) -> (u64, u64) {
+        let d = self.dimension;
         self.dimension += 1;
-        h
+        if d < self.cached {
+            return self.scrambles[d as usize];
+        }
+        let h = mix64(self.pixel_hash ^ (d as u64).wrapping_mul(0xd1b5_4a32_d192_ed03));
+        let hs = (h, mix64(h));
+        // dimensions are drawn in order from 0, so the first uncached one is `cached`
+        if (d as usize) < CACHED_DIMENSIONS {
+            self.scrambles[d as usize] = hs;
+            self.cached = d + 1;
+        }
+        hs
+    }
+
+    /// Element `i` of the permutation of `0..spp` selected by `p` ([`permutation_element`],
+    /// with the mask and the modulo precomputed).
+    #[inline]
+    fn permuted(&self, p: u32) -> u32 {
+        if self.spp <= 1 {
+            return 0;
+        }
+        let v = permute_masked(self.index, self.spp, self.mask, p);
+        if self.spp & self.mask == 0 {
+            v & self.mask
+        } else {
+            fast_mod(v, self.fastmod, self.spp)
+        }
     }
 
     /// The next 1D sample in [0, 1).
+    #[inline]
     pub fn next_1d(&mut self) -> f32 {
-        let h = self.dimension_hash();
-        let i = permutation_element(self.index, self.spp, h as u32);
+        let (h, _) = self.dimension_hashes();
+        let i = self.permuted(h as u32);
         to_unit(owen_scramble_reversed(i, (h >> 32) as u32))
     }
 
     /// The next 2D sample in [0, 1)².
+    #[inline]
     pub fn next_2d(&mut self) -> Vec2 {
-        let h = self.dimension_hash();
-        let i = permutation_element(self.index, self.spp, h as u32);
-        let h2 = mix64(h);
+        let (h, h2) = self.dimension_hashes();
+        let i = self.permuted(h as u32);
         Vec2::new(
             to_unit(owen_scramble_reversed(i, h2 as u32)),
             to_unit(owen_scramble_reversed(
@@ -149,6 +232,17 @@ impl PixelSampler {
             )),
         )
     }
+}
+
+fn pixel_hash(x: u32, y: u32, seed: u64) -> u64 {
+    mix64(((x as u64) | ((y as u64) << 32)) ^ mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15)))
+}
+
+/// `v % d` by Lemire's method (exact for every u32 `v` and 1 < `d`; `m = u64::MAX / d + 1`).
+#[inline]
+fn fast_mod(v: u32, m: u64, d: u32) -> u32 {
+    let low = m.wrapping_mul(v as u64);
+    ((low as u128 * d as u128) >> 64) as u32
 }
 
 const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
@@ -170,16 +264,18 @@ pub(crate) fn mix64(mut v: u64) -> u64 {
 /// Sobol' dimension 1 (Pascal matrix mod 2) *bit-reversed*; with dimension 0 (whose reversed form
 /// is the index itself) it forms a (0, 2)-sequence. Working in the reversed domain saves the bit
 /// reversals the Owen scrambler would otherwise undo.
-fn sobol_dim1_reversed(mut i: u32) -> u32 {
-    let mut r = 0u32;
-    let mut v = 1u32;
-    while i != 0 {
-        if i & 1 != 0 {
-            r ^= v;
-        }
-        i >>= 1;
-        v ^= v << 1;
-    }
+fn sobol_dim1_reversed(i: u32) -> u32 {
+    // In the reversed domain column k of the matrix is (1 + x)^k over GF(2), so the result is the
+    // index's bit polynomial I(y) evaluated at y = 1 + x (a Taylor shift). Splitting
+    // I = L + y^s·H gives I(1 + x) = [L(1 + x) + H(1 + x)] + x^s·H(1 + x), as (1 + x)^s = 1 + x^s
+    // for s a power of two: shift both halves, then add the high half into the low one, at every
+    // level from single bits up. Branch-free, five steps instead of a loop over the index's bits.
+    let mut r = i;
+    r ^= (r >> 1) & 0x5555_5555;
+    r ^= (r >> 2) & 0x3333_3333;
+    r ^= (r >> 4) & 0x0f0f_0f0f;
+    r ^= (r >> 8) & 0x00ff_00ff;
+    r ^= (r >> 16) & 0x0000_ffff;
     r
 }
 
@@ -196,7 +292,8 @@ fn owen_scramble_reversed(mut v: u32, seed: u32) -> u32 {
 }
 
 /// Element `i` of a pseudo-random permutation of `0..l` selected by `p` (Kensler 2013).
-fn permutation_element(mut i: u32, l: u32, p: u32) -> u32 {
+#[cfg(test)]
+fn permutation_element(i: u32, l: u32, p: u32) -> u32 {
     if l <= 1 {
         return 0;
     }
@@ -206,6 +303,13 @@ fn permutation_element(mut i: u32, l: u32, p: u32) -> u32 {
     w |= w >> 4;
     w |= w >> 8;
     w |= w >> 16;
+    permute_masked(i, l, w, p) % l
+}
+
+/// Kensler's permutation before the final `% l`, with `w` the mask of `l − 1` (all bits below its
+/// highest set bit); the caller reduces the result modulo `l`.
+#[inline]
+fn permute_masked(mut i: u32, l: u32, w: u32, p: u32) -> u32 {
     loop {
         i ^= p;
         i = i.wrapping_mul(0xe170_893d);
@@ -229,7 +333,7 @@ fn permutation_element(mut i: u32, l: u32, p: u32) -> u32 {
             break;
         }
     }
-    (i.wrapping_add(p)) % l
+    i.wrapping_add(p)
 }
 
 #[cfg(test)]
@@ -300,6 +404,73 @@ mod tests {
                 strata[(u1 * n as f32) as usize] += 1;
             }
             assert!(strata.iter().all(|&c| c == 1), "block {block}: {strata:?}");
+        }
+    }
+
+    /// The per-pixel sampler restarted per sample gives bit for bit what a fresh sampler per sample
+    /// gives, for power-of-two and other sample counts, past the cached dimensions and past the
+    /// first block (whose scrambles it then recomputes), in any order of the indices.
+    #[test]
+    fn restarted_sampler_matches_fresh_ones() {
+        for spp in [1u32, 2, 3, 7, 16, 100] {
+            let mut s = PixelSampler::for_pixel(13, 4, spp, 9);
+            let indices: Vec<u32> = (0..2 * spp + 1).chain([0, spp + 1, 1, 5 * spp]).collect();
+            for &i in &indices {
+                let mut fresh = PixelSampler::new(13, 4, i, spp, 9);
+                s.start(i);
+                // 1D and 2D dimensions, in an order that differs from sample to sample
+                for d in 0..(CACHED_DIMENSIONS as u32 + 5) {
+                    if (d + i) % 3 == 0 {
+                        assert_eq!(s.next_1d().to_bits(), fresh.next_1d().to_bits());
+                    } else {
+                        let (a, b) = (s.next_2d(), fresh.next_2d());
+                        assert_eq!(
+                            (a.x.to_bits(), a.y.to_bits()),
+                            (b.x.to_bits(), b.y.to_bits())
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The branch-free Taylor shift equals the loop over the index's bits; Lemire's modulo and
+    /// the masked permutation equal `%` and [`permutation_element`].
+    #[test]
+    fn shortcuts_match_the_plain_definitions() {
+        fn dim1_loop(mut i: u32) -> u32 {
+            let (mut r, mut v) = (0u32, 1u32);
+            while i != 0 {
+                if i & 1 != 0 {
+                    r ^= v;
+                }
+                i >>= 1;
+                v ^= v << 1;
+            }
+            r
+        }
+        let mut v = 0x1234_5678u32;
+        for i in 0..(1u32 << 16) {
+            assert_eq!(sobol_dim1_reversed(i), dim1_loop(i), "{i}");
+            v = (mix64(v as u64 ^ i as u64) >> 7) as u32;
+            assert_eq!(sobol_dim1_reversed(v), dim1_loop(v), "{v}");
+            for d in [2u32, 3, 7, 100, 1000, 65_537, 1 << 24] {
+                let m = (u64::MAX / d as u64).wrapping_add(1);
+                assert_eq!(fast_mod(v, m, d), v % d, "{v} % {d}");
+            }
+        }
+        assert_eq!(fast_mod(u32::MAX, (u64::MAX / 3) + 1, 3), u32::MAX % 3);
+        for spp in [2u32, 3, 7, 16, 100, 256] {
+            let s = PixelSampler::for_pixel(0, 0, spp, 0);
+            for p in [0u32, 1, 0x1234_5678, u32::MAX] {
+                for i in 0..spp {
+                    let s = PixelSampler {
+                        index: i,
+                        ..s.clone()
+                    };
+                    assert_eq!(s.permuted(p), permutation_element(i, spp, p));
+                }
+            }
         }
     }
 

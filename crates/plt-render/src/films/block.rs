@@ -8,7 +8,7 @@
 //! `filter.eval(c − p)`. Layers (bdpt's per-strategy images) share the main image's weights: a
 //! camera sample adds its value to every layer, 0 where it has nothing.
 
-use crate::rfilters::RFilter;
+use crate::rfilters::{FilterProfile, RFilter};
 use glam::Vec2;
 
 /// The largest filter footprint per axis (lanczos with 16 lobes: 2·16 + 1 pixels).
@@ -72,8 +72,16 @@ impl ImageBlock {
 
     /// Adds the sample `values` (main image first, then one per layer) and its `alpha` taken at
     /// `pos` (crop-window pixel coordinates) with the filter's weights. Samples with a non-finite
-    /// component are dropped (and reported as `false`).
-    pub fn splat(&mut self, filter: &RFilter, pos: Vec2, values: &[[f32; 3]], alpha: f32) -> bool {
+    /// component are dropped (and reported as `false`). The renderer passes the filter's
+    /// [`FilterTable`](crate::rfilters::FilterTable); an [`RFilter`] evaluates the exact profile.
+    /// The weights are separable: each axis's are evaluated once per sample.
+    pub fn splat(
+        &mut self,
+        filter: &impl FilterProfile,
+        pos: Vec2,
+        values: &[[f32; 3]],
+        alpha: f32,
+    ) -> bool {
         debug_assert_eq!(values.len(), 1 + self.layers);
         if !values.iter().flatten().all(|v| v.is_finite()) || !pos.is_finite() {
             return false;
@@ -188,7 +196,7 @@ impl ImageBlock {
 /// The first block-relative pixel index, the weights and their count along one axis.
 #[inline]
 fn axis_weights(
-    filter: &RFilter,
+    filter: &impl FilterProfile,
     p: f32,
     r: f32,
     origin: i32,

@@ -11,7 +11,7 @@
 //! of the film (each pixel belongs to one band and sees the records in the same order whatever the
 //! thread count). So images stay bit-identical for any `--threads`.
 
-use crate::rfilters::RFilter;
+use crate::rfilters::{FilterProfile, RFilter};
 use glam::Vec2;
 use rayon::prelude::*;
 
@@ -26,6 +26,9 @@ pub struct Splat {
 
 /// Rows of the film per band of the parallel application.
 const BAND_ROWS: usize = 16;
+
+/// Pixels per row whose x weights a splat evaluates once (wider footprints evaluate per pixel).
+const MAX_FOOTPRINT: usize = 34;
 
 /// The accumulated splats of a crop window, for the main image and `layers` extra layers.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,8 +53,10 @@ impl SplatFilm {
         }
     }
 
-    /// Adds `tiles` (each a list of splats, in tile order) with the filter `filter`.
-    pub fn apply(&mut self, filter: &RFilter, tiles: &[Vec<Splat>]) {
+    /// Adds `tiles` (each a list of splats, in tile order) with the filter `filter` (the renderer
+    /// passes its [`FilterTable`](crate::rfilters::FilterTable)); a splat's x weights are
+    /// evaluated once, not once per row.
+    pub fn apply(&mut self, filter: &(impl FilterProfile + Sync), tiles: &[Vec<Splat>]) {
         if tiles.iter().all(|t| t.is_empty()) {
             return;
         }
@@ -77,6 +82,14 @@ impl SplatFilm {
                     let x_lo = ((s.pos.x - 0.5 - r).ceil() as i32).max(0);
                     let x_hi = ((s.pos.x - 0.5 + r).floor() as i32).min(width - 1);
                     let o = 3 * s.layer as usize;
+                    let nx = (x_hi - x_lo + 1).max(0) as usize;
+                    let mut wx = [0.0f32; MAX_FOOTPRINT];
+                    let tabulated = nx <= MAX_FOOTPRINT;
+                    if tabulated {
+                        for (k, w) in wx.iter_mut().enumerate().take(nx) {
+                            *w = filter.eval_1d((x_lo + k as i32) as f32 + 0.5 - s.pos.x);
+                        }
+                    }
                     for y in y_lo..=y_hi {
                         let wy = filter.eval_1d(y as f32 + 0.5 - s.pos.y);
                         if wy == 0.0 {
@@ -84,7 +97,12 @@ impl SplatFilm {
                         }
                         let row = (y - y_band) as usize * row_len;
                         for x in x_lo..=x_hi {
-                            let wgt = wy * filter.eval_1d(x as f32 + 0.5 - s.pos.x) * inv;
+                            let wx = if tabulated {
+                                wx[(x - x_lo) as usize]
+                            } else {
+                                filter.eval_1d(x as f32 + 0.5 - s.pos.x)
+                            };
+                            let wgt = wy * wx * inv;
                             if wgt == 0.0 {
                                 continue;
                             }

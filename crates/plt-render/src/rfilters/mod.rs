@@ -25,6 +25,7 @@ mod catmullrom;
 mod gaussian;
 mod lanczos;
 mod mitchell;
+mod table;
 mod tent;
 
 pub use catmullrom::catmullrom;
@@ -32,6 +33,7 @@ pub use gaussian::Gaussian;
 pub use lanczos::Lanczos;
 pub use mitchell::Mitchell;
 pub use r#box::BoxFilter;
+pub use table::{FilterProfile, FilterTable, TABLE_RESOLUTION};
 pub use tent::Tent;
 
 use plt_xml::{Object, Properties, Result};
