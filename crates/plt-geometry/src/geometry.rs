@@ -10,33 +10,39 @@
 //! `compute_barycentric` is wrong).
 
 use crate::instance::Instance;
+use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
 use crate::triangle::WatertightRay;
 use glam::{Vec2, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::CwBvh;
-use obvhs::ray::RayHit;
 
-/// One BVH primitive, stored in BVH leaf order.
-#[derive(Clone, Copy, Debug)]
-enum Prim {
-    Triangle { v: [Vec3; 3], shape: u32, tri: u32 },
-    Analytic { shape: u32 },
-    Instance { instance: u32 },
-}
-
-/// What the traversal closure records about the closest hit so far (in the space of the shape).
+/// What the traversal records about the closest hit so far (in the space of the shape).
+/// `TriangleSlot` is a leaf slot of the level being traversed, resolved into `Triangle` (with the
+/// vertices just tested, so that the hit record needs no second fetch) when its traversal ends.
 #[derive(Clone, Copy)]
 enum Found {
-    Triangle { shape: u32, tri: u32, b: [f32; 3] },
-    Analytic { shape: u32 },
+    TriangleSlot {
+        slot: u32,
+        b: [f32; 3],
+    },
+    Triangle {
+        shape: u32,
+        tri: u32,
+        idx: [u32; 3],
+        v: [Vec3; 3],
+        b: [f32; 3],
+    },
+    Analytic {
+        shape: u32,
+    },
 }
 
 /// One BVH with its primitives in leaf order: the top level, or a shape group.
 struct Level {
     bvh: Option<CwBvh>,
-    prims: Vec<Prim>,
+    leaves: Leaves,
     bounds: (Vec3, Vec3),
 }
 
@@ -80,33 +86,33 @@ impl Geometry {
         let groups: Vec<Level> = groups
             .iter()
             .map(|members| {
-                let mut prims = Vec::new();
+                let mut leaves = Leaves::default();
                 let mut boxes = Vec::new();
                 for &si in members {
                     in_group[si as usize] = true;
-                    shape_prims(&shapes[si as usize], si, &mut prims, &mut boxes);
+                    shape_prims(&shapes[si as usize], si, &mut leaves, &mut boxes);
                 }
-                Level::build(prims, boxes)
+                Level::build(leaves, boxes)
             })
             .collect();
-        let mut prims = Vec::new();
+        let mut leaves = Leaves::default();
         let mut boxes = Vec::new();
         for (si, s) in shapes.iter().enumerate() {
             if !in_group[si] {
-                shape_prims(s, si as u32, &mut prims, &mut boxes);
+                shape_prims(s, si as u32, &mut leaves, &mut boxes);
             }
         }
         for (i, inst) in instances.iter().enumerate() {
             let (lo, hi) = groups[inst.group as usize].bounds;
             if lo.cmple(hi).all() {
                 let (lo, hi) = inst.world_bounds(lo, hi);
-                prims.push(Prim::Instance { instance: i as u32 });
+                leaves.push(Prim::Instance { instance: i as u32 }, NOT_TRIANGLE);
                 boxes.push(aabb(lo, hi));
             }
         }
         Geometry {
             shapes,
-            top: Level::build(prims, boxes),
+            top: Level::build(leaves, boxes),
             groups,
             instances: instances.to_vec(),
             areas,
@@ -254,41 +260,89 @@ impl Geometry {
         let oray = Self::obvhs_ray(ray)?;
         let wray = WatertightRay::new(ray.o, ray.d);
         let mut best = None;
-        let mut rh = RayHit::none();
-        bvh.ray_traverse(oray, &mut rh, |r, id| match level.prims[id] {
-            Prim::Triangle { v, shape, tri } => match wray.intersect(v[0], v[1], v[2], r.tmax) {
-                Some(h) => {
-                    best = Some((Found::Triangle { shape, tri, b: h.b }, None));
-                    h.t
+        let verts = &level.leaves.verts;
+        let t = crate::traverse::closest(bvh, oray, verts, |r, id| {
+            let v = &verts[id];
+            if !is_not_triangle(v) {
+                return match wray.intersect(v[0], v[1], v[2], r.tmax) {
+                    Some(h) => {
+                        // The slot's metadata is read when traversal ends: start loading it.
+                        crate::traverse::prefetch(&level.leaves.prims[id], 1);
+                        let slot = id as u32;
+                        best = Some((Found::TriangleSlot { slot, b: h.b }, None));
+                        h.t
+                    }
+                    None => f32::INFINITY,
+                };
+            }
+            self.closest_other(level.leaves.prims[id], ray, r.tmax, &mut best)
+        });
+        best.map(|(found, instance)| {
+            let found = match found {
+                Found::TriangleSlot { slot, b } => {
+                    let Prim::Triangle { shape, tri, idx } = level.leaves.prims[slot as usize]
+                    else {
+                        unreachable!("a triangle slot holds a triangle")
+                    };
+                    let v = verts[slot as usize];
+                    Found::Triangle {
+                        shape,
+                        tri,
+                        idx,
+                        v,
+                        b,
+                    }
                 }
-                None => f32::INFINITY,
-            },
-            Prim::Analytic { shape } => match self.analytic_intersect(shape, ray, r.tmax) {
+                f => f,
+            };
+            (t, found, instance)
+        })
+    }
+
+    /// The closest-hit test of a non-triangle slot (analytic shape or instance), below `t_max`;
+    /// records it in `best`.
+    #[inline(never)]
+    fn closest_other(
+        &self,
+        prim: Prim,
+        ray: &Ray,
+        t_max: f32,
+        best: &mut Option<(Found, Option<u32>)>,
+    ) -> f32 {
+        match prim {
+            Prim::Triangle { .. } => unreachable!("triangles are tested by the traversal"),
+            Prim::Analytic { shape } => match self.analytic_intersect(shape, ray, t_max) {
                 Some(t) => {
-                    best = Some((Found::Analytic { shape }, None));
+                    *best = Some((Found::Analytic { shape }, None));
                     t
                 }
                 None => f32::INFINITY,
             },
             Prim::Instance { instance } => {
                 let inst = &self.instances[instance as usize];
-                let local = inst.to_local_ray(ray, r.tmax);
+                let local = inst.to_local_ray(ray, t_max);
                 match self.closest(&self.groups[inst.group as usize], &local) {
-                    Some((t, found, _)) if t < r.tmax => {
-                        best = Some((found, Some(instance)));
+                    Some((t, found, _)) if t < t_max => {
+                        *best = Some((found, Some(instance)));
                         t
                     }
                     _ => f32::INFINITY,
                 }
             }
-        });
-        best.map(|(found, instance)| (rh.t, found, instance))
+        }
     }
 
     /// The surface record of `found` at `t` along `ray` (both in the shape's space).
     fn found_hit(&self, ray: &Ray, t: f32, found: Found) -> Hit {
         match found {
-            Found::Triangle { shape, tri, b } => self.triangle_hit(shape, tri, b, t),
+            Found::Triangle {
+                shape,
+                tri,
+                idx,
+                v,
+                b,
+            } => self.triangle_hit_at(shape, tri, idx, v, b, t),
+            Found::TriangleSlot { .. } => unreachable!("slots are resolved by `closest`"),
             Found::Analytic { shape } => {
                 let mut h = match &self.shapes[shape as usize] {
                     ShapeGeometry::Sphere(s) => s.hit(ray, t),
@@ -312,24 +366,37 @@ impl Geometry {
             return false;
         };
         let wray = WatertightRay::new(ray.o, ray.d);
-        !bvh.ray_traverse_miss(oray, |r, id| match level.prims[id] {
-            Prim::Triangle { v, .. } => wray
-                .intersect(v[0], v[1], v[2], r.tmax)
-                .map_or(f32::INFINITY, |h| h.t),
+        let verts = &level.leaves.verts;
+        crate::traverse::any(bvh, oray, verts, |r, id| {
+            let v = &verts[id];
+            if !is_not_triangle(v) {
+                return wray
+                    .intersect(v[0], v[1], v[2], r.tmax)
+                    .map_or(f32::INFINITY, |h| h.t);
+            }
+            self.occluded_other(level.leaves.prims[id], ray, r.tmax)
+        })
+    }
+
+    /// The any-hit test of a non-triangle slot: a `t` below `t_max` when it blocks the ray.
+    #[inline(never)]
+    fn occluded_other(&self, prim: Prim, ray: &Ray, t_max: f32) -> f32 {
+        match prim {
+            Prim::Triangle { .. } => unreachable!("triangles are tested by the traversal"),
             Prim::Analytic { shape } => self
-                .analytic_intersect(shape, ray, r.tmax)
+                .analytic_intersect(shape, ray, t_max)
                 .unwrap_or(f32::INFINITY),
             Prim::Instance { instance } => {
                 let inst = &self.instances[instance as usize];
-                let local = inst.to_local_ray(ray, r.tmax);
+                let local = inst.to_local_ray(ray, t_max);
                 if self.occluded_in(&self.groups[inst.group as usize], &local) {
                     // any t inside the interval ends the traversal as a hit
-                    0.5 * r.tmax.min(f32::MAX)
+                    0.5 * t_max.min(f32::MAX)
                 } else {
                     f32::INFINITY
                 }
             }
-        })
+        }
     }
 
     /// The surface record of a mesh triangle at barycentrics `b` (weights of vertices 0, 1, 2).
@@ -338,7 +405,25 @@ impl Geometry {
             unreachable!("triangle primitive of a non-mesh shape")
         };
         let idx = m.indices[tri as usize];
-        let [p0, p1, p2] = m.vertices(tri as usize);
+        self.triangle_hit_at(shape, tri, idx, m.vertices(tri as usize), b, t)
+    }
+
+    /// [`Geometry::triangle_hit`] with the triangle's vertex indices `m.indices[tri]` and
+    /// vertices `m.vertices(tri)` already at hand (the traversal's leaf copies: the same values,
+    /// without a second gather from the mesh).
+    fn triangle_hit_at(
+        &self,
+        shape: u32,
+        tri: u32,
+        idx: [u32; 3],
+        v: [Vec3; 3],
+        b: [f32; 3],
+        t: f32,
+    ) -> Hit {
+        let ShapeGeometry::Mesh(m) = &self.shapes[shape as usize] else {
+            unreachable!("triangle primitive of a non-mesh shape")
+        };
+        let [p0, p1, p2] = v;
         let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
         // pbrt-v4 (6.30): interpolation from barycentrics is exact to γ(7) Σ|bᵢ pᵢ|.
         let p_error = gamma(7) * ((p0 * b[0]).abs() + (p1 * b[1]).abs() + (p2 * b[2]).abs());
@@ -436,29 +521,25 @@ impl Geometry {
 }
 
 impl Level {
-    fn build(prims: Vec<Prim>, boxes: Vec<Aabb>) -> Level {
+    fn build(leaves: Leaves, boxes: Vec<Aabb>) -> Level {
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for b in &boxes {
             bounds.0 = bounds.0.min(b.min.into());
             bounds.1 = bounds.1.max(b.max.into());
         }
-        if prims.is_empty() {
+        if leaves.is_empty() {
             return Level {
                 bvh: None,
-                prims,
+                leaves,
                 bounds,
             };
         }
         let bvh = crate::bvh::build(boxes);
-        // Reorder so that the traversal's primitive id indexes `prims` directly.
-        let prims = bvh
-            .primitive_indices
-            .iter()
-            .map(|&i| prims[i as usize])
-            .collect();
+        // Reorder so that the traversal's primitive id indexes the slots directly.
+        let leaves = leaves.permuted(&bvh.primitive_indices);
         Level {
             bvh: Some(bvh),
-            prims,
+            leaves,
             bounds,
         }
     }
@@ -469,21 +550,25 @@ impl Level {
             b.nodes.len() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
                 + b.primitive_indices.len() * 4
         });
-        (bvh + self.prims.len() * size_of::<Prim>()) as u64
+        bvh as u64 + self.leaves.memory_bytes()
     }
 }
 
 /// The primitives and boxes of shape `si`.
-fn shape_prims(s: &ShapeGeometry, si: u32, prims: &mut Vec<Prim>, boxes: &mut Vec<Aabb>) {
+fn shape_prims(s: &ShapeGeometry, si: u32, leaves: &mut Leaves, boxes: &mut Vec<Aabb>) {
     let (lo, hi) = match s {
         ShapeGeometry::Mesh(m) => {
             for t in 0..m.num_triangles() {
                 let v = m.vertices(t);
-                prims.push(Prim::Triangle {
+                let (tri, idx) = (t as u32, m.indices[t]);
+                leaves.push(
+                    Prim::Triangle {
+                        shape: si,
+                        tri,
+                        idx,
+                    },
                     v,
-                    shape: si,
-                    tri: t as u32,
-                });
+                );
                 boxes.push(aabb(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
             }
             return;
@@ -492,7 +577,7 @@ fn shape_prims(s: &ShapeGeometry, si: u32, prims: &mut Vec<Prim>, boxes: &mut Ve
         ShapeGeometry::Disk(d) => d.bounds(),
         ShapeGeometry::Cylinder(c) => c.bounds(),
     };
-    prims.push(Prim::Analytic { shape: si });
+    leaves.push(Prim::Analytic { shape: si }, NOT_TRIANGLE);
     boxes.push(padded(lo, hi));
 }
 
@@ -532,9 +617,9 @@ impl Geometry {
         let wray = WatertightRay::new(ray.o, ray.d);
         let mut best: Option<Hit> = None;
         let mut t_max = ray.t_max;
-        for p in &self.top.prims {
+        for (p, &v) in self.top.leaves.prims.iter().zip(&self.top.leaves.verts) {
             match *p {
-                Prim::Triangle { v, shape, tri } => {
+                Prim::Triangle { shape, tri, .. } => {
                     if let Some(h) = wray.intersect(v[0], v[1], v[2], t_max) {
                         t_max = h.t;
                         best = Some(self.triangle_hit(shape, tri, h.b, h.t));

@@ -30,10 +30,12 @@ pub mod bvh;
 pub mod differential;
 pub mod geometry;
 pub mod instance;
+mod leaves;
 pub mod mesh;
 pub mod ray;
 pub mod shape;
 pub mod shapes;
+mod traverse;
 pub mod triangle;
 
 pub use differential::{Footprint, RayDifferential, Scatter};
