@@ -46,6 +46,24 @@ fn vm_hwm_mib() -> f64 {
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
+/// CPU seconds of the whole process so far (all threads; `/proc/self/stat` utime + stime, in
+/// clock ticks of 1/100 s): the machine is shared, so wall time alone overstates the cost.
+fn cpu_s() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let f: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let tick = |i: usize| {
+        f.get(i)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (tick(11) + tick(12)) / 100.0
+}
+
 fn main() {
     let files: Vec<Vec<u8>> = big_scene::raw_meshes().iter().map(ply_bytes).collect();
     println!(
@@ -53,18 +71,18 @@ fn main() {
         files.iter().map(Vec::len).sum::<usize>() as f64 / (1 << 20) as f64,
         vm_hwm_mib()
     );
-    let t0 = Instant::now();
+    let (t0, c0) = (Instant::now(), cpu_s());
     let raws: Vec<RawMesh> = files
         .iter()
         .map(|b| plt_geometry::shapes::ply::parse(b).unwrap())
         .collect();
     drop(files);
-    let t1 = Instant::now();
+    let (t1, c1) = (Instant::now(), cpu_s());
     let shapes: Vec<ShapeGeometry> = raws
         .into_iter()
         .map(|r| ShapeGeometry::Mesh(r.finish("m", &MeshOptions::default()).unwrap()))
         .collect();
-    let t2 = Instant::now();
+    let (t2, c2) = (Instant::now(), cpu_s());
     let tris: usize = shapes
         .iter()
         .map(|s| match s {
@@ -73,14 +91,19 @@ fn main() {
         })
         .sum();
     let g = Geometry::build(shapes);
-    let t3 = Instant::now();
+    let (t3, c3) = (Instant::now(), cpu_s());
+    let w = |a: Instant, b: Instant| (b - a).as_secs_f64();
     println!(
-        "{tris} triangles: PLY parse {:.3} s, finish {:.3} s, Geometry::build (BVH) {:.3} s, \
-         total load + build {:.3} s",
-        (t1 - t0).as_secs_f64(),
-        (t2 - t1).as_secs_f64(),
-        (t3 - t2).as_secs_f64(),
-        (t3 - t0).as_secs_f64()
+        "{tris} triangles, wall (CPU) seconds: PLY parse {:.3} ({:.2}), finish {:.3} ({:.2}), \
+         Geometry::build (BVH) {:.3} ({:.2}), total load + build {:.3} ({:.2})",
+        w(t0, t1),
+        c1 - c0,
+        w(t1, t2),
+        c2 - c1,
+        w(t2, t3),
+        c3 - c2,
+        w(t0, t3),
+        c3 - c0
     );
     println!(
         "Geometry::memory_bytes {:.1} MiB; peak RSS (VmHWM) {:.1} MiB",

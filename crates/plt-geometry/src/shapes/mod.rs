@@ -7,6 +7,7 @@ pub mod gltf;
 pub mod gltf_material;
 pub mod obj;
 pub mod ply;
+mod ply_binary;
 pub mod rectangle;
 pub mod serialized;
 pub mod sphere;

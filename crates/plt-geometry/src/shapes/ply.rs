@@ -9,6 +9,8 @@
 //! | `maxSmoothAngle` | float | — | regenerate normals, splitting creases sharper than this (degrees) |
 //! | `srgb` | boolean | true | vertex colours (`red green blue`, 8-bit /255 or float) are sRGB-encoded; false: linear |
 //!
+//! Binary files of the usual layout are decoded directly ([`super::ply_binary`]), 20× faster.
+//!
 //! Vertex properties `x y z`, optional `nx ny nz` and texture coordinates named `u v`, `s t`,
 //! `texture_u texture_v` or `texture_s texture_t`; faces from the list `vertex_indices` (or
 //! `vertex_index`), polygons triangulated as fans.
@@ -19,6 +21,7 @@
 //! </shape>
 //! ```
 
+use super::ply_binary::{Column, Decoded};
 use crate::mesh::RawMesh;
 use crate::shape::{file_error, mesh_options, read_file, resolve_filename, ShapeGeometry};
 use glam::{DVec3, Vec2};
@@ -80,8 +83,19 @@ pub fn load(obj: &Object) -> Result<ShapeGeometry> {
         .map_err(|e| file_error(&loc, &path, e))
 }
 
-/// Parses PLY bytes into an object-space mesh.
+/// Parses PLY bytes into an object-space mesh: binary files of the common layout directly
+/// ([`super::ply_binary`]), everything else with `ply-rs-bw`; both into columns that
+/// [`interpret`] turns into the mesh.
 pub fn parse(bytes: &[u8]) -> std::result::Result<RawMesh, String> {
+    match super::ply_binary::decode(bytes) {
+        Some(d) => interpret(d),
+        None => interpret(parse_general(bytes)?),
+    }
+}
+
+/// Any PLY file, with `ply-rs-bw`, into the columns of [`super::ply_binary::Decoded`]. A vertex
+/// property that is not a scalar gets no column (as a missing one).
+pub(crate) fn parse_general(bytes: &[u8]) -> std::result::Result<Decoded, String> {
     let parser = Parser::<DefaultElement>::new();
     let ply = parser
         .read_ply(&mut std::io::Cursor::new(bytes))
@@ -90,90 +104,106 @@ pub fn parse(bytes: &[u8]) -> std::result::Result<RawMesh, String> {
         .payload
         .get("vertex")
         .ok_or("the PLY file has no \"vertex\" element")?;
-    let get3 = |e: &DefaultElement, k: [&str; 3]| -> Option<DVec3> {
-        Some(DVec3::new(
-            scalar(e.get(k[0])?)?,
-            scalar(e.get(k[1])?)?,
-            scalar(e.get(k[2])?)?,
-        ))
-    };
-    let mut raw = RawMesh::default();
-    for (i, v) in verts.iter().enumerate() {
-        raw.positions.push(
-            get3(v, ["x", "y", "z"]).ok_or_else(|| format!("vertex {i} lacks numeric x, y, z"))?,
-        );
-    }
-    if verts.first().is_some_and(|v| v.contains_key("nx")) {
-        let ns: Option<Vec<DVec3>> = verts.iter().map(|v| get3(v, ["nx", "ny", "nz"])).collect();
-        raw.normals = Some(ns.ok_or("some vertices lack nx, ny, nz")?);
-    }
-    for (ku, kv) in [
-        ("u", "v"),
-        ("s", "t"),
-        ("texture_u", "texture_v"),
-        ("texture_s", "texture_t"),
-    ] {
-        if verts
-            .first()
-            .is_some_and(|v| v.contains_key(ku) && v.contains_key(kv))
-        {
-            let uvs: Option<Vec<Vec2>> = verts
-                .iter()
-                .map(|v| {
-                    Some(Vec2::new(
-                        scalar(v.get(ku)?)? as f32,
-                        scalar(v.get(kv)?)? as f32,
-                    ))
-                })
-                .collect();
-            raw.uvs = Some(uvs.ok_or("some vertices lack texture coordinates")?);
-            break;
-        }
-    }
+    let mut columns = Vec::new();
     if let Some(first) = verts.first() {
-        if let Some(k) = ["red", "r", "diffuse_red"]
-            .iter()
-            .position(|k| first.contains_key(*k))
-        {
-            let keys = [
-                ["red", "green", "blue"],
-                ["r", "g", "b"],
-                ["diffuse_red", "diffuse_green", "diffuse_blue"],
-            ][k];
-            let colors: Option<Vec<[f32; 3]>> = verts
-                .iter()
-                .map(|v| {
-                    let mut c = [0.0f32; 3];
-                    for (ci, key) in keys.iter().enumerate() {
-                        let p = v.get(*key)?;
-                        // 8-bit colours are 0..255 (Mitsuba 0.6 divides by 255)
-                        let s = if matches!(p, Property::UChar(_)) {
-                            255.0
-                        } else {
-                            1.0
-                        };
-                        c[ci] = (scalar(p)? / s) as f32;
-                    }
-                    Some(c)
-                })
-                .collect();
-            raw.colors = Some(colors.ok_or("some vertices lack red, green, blue")?);
+        for (name, p) in first.iter() {
+            let values: Option<Vec<f64>> =
+                verts.iter().map(|v| v.get(name).and_then(scalar)).collect();
+            if let Some(values) = values {
+                let is_uchar = matches!(p, Property::UChar(_));
+                columns.push(Column {
+                    name: name.clone(),
+                    is_uchar,
+                    values,
+                });
+            }
         }
     }
     let faces = ply.payload.get("face").map(|f| f.as_slice()).unwrap_or(&[]);
-    let n = raw.positions.len() as i64;
+    let mut face_counts = Vec::with_capacity(faces.len());
+    let mut face_indices = Vec::with_capacity(3 * faces.len());
     for (fi, f) in faces.iter().enumerate() {
         let idx = f
             .get("vertex_indices")
             .or_else(|| f.get("vertex_index"))
             .and_then(list)
             .ok_or_else(|| format!("face {fi} has no integer list \"vertex_indices\""))?;
+        face_counts.push(idx.len() as u32);
+        face_indices.extend(idx);
+    }
+    Ok(Decoded {
+        vertex_count: verts.len(),
+        columns,
+        face_counts,
+        face_indices,
+    })
+}
+
+/// The mesh from decoded PLY columns: positions, optional normals, texture coordinates and
+/// colours by their usual property names, faces triangulated as fans.
+pub(crate) fn interpret(d: Decoded) -> std::result::Result<RawMesh, String> {
+    let col = |k: &str| d.columns.iter().find(|c| c.name == k);
+    let col3 = |k: [&str; 3]| Some([col(k[0])?, col(k[1])?, col(k[2])?]);
+    let n = d.vertex_count;
+    let mut raw = RawMesh::default();
+    if n > 0 {
+        let [x, y, z] = col3(["x", "y", "z"]).ok_or("vertex 0 lacks numeric x, y, z")?;
+        raw.positions = (0..n)
+            .map(|i| DVec3::new(x.values[i], y.values[i], z.values[i]))
+            .collect();
+        if col("nx").is_some() {
+            let [a, b, c] = col3(["nx", "ny", "nz"]).ok_or("some vertices lack nx, ny, nz")?;
+            raw.normals = Some(
+                (0..n)
+                    .map(|i| DVec3::new(a.values[i], b.values[i], c.values[i]))
+                    .collect(),
+            );
+        }
+        for (ku, kv) in [
+            ("u", "v"),
+            ("s", "t"),
+            ("texture_u", "texture_v"),
+            ("texture_s", "texture_t"),
+        ] {
+            if let (Some(u), Some(v)) = (col(ku), col(kv)) {
+                raw.uvs = Some(
+                    (0..n)
+                        .map(|i| Vec2::new(u.values[i] as f32, v.values[i] as f32))
+                        .collect(),
+                );
+                break;
+            }
+        }
+        if let Some(k) = ["red", "r", "diffuse_red"]
+            .iter()
+            .position(|k| col(k).is_some())
+        {
+            let keys = [
+                ["red", "green", "blue"],
+                ["r", "g", "b"],
+                ["diffuse_red", "diffuse_green", "diffuse_blue"],
+            ][k];
+            let cs = col3(keys).ok_or("some vertices lack red, green, blue")?;
+            // 8-bit colours are 0..255 (Mitsuba 0.6 divides by 255)
+            let scale = cs.map(|c| if c.is_uchar { 255.0 } else { 1.0 });
+            raw.colors = Some(
+                (0..n)
+                    .map(|i| std::array::from_fn(|ci| (cs[ci].values[i] / scale[ci]) as f32))
+                    .collect(),
+            );
+        }
+    }
+    let nv = raw.positions.len() as i64;
+    let mut at = 0;
+    for (fi, &k) in d.face_counts.iter().enumerate() {
+        let idx = &d.face_indices[at..at + k as usize];
+        at += k as usize;
         if idx.len() < 3 {
             return Err(format!("face {fi} has {} vertices", idx.len()));
         }
-        if let Some(&bad) = idx.iter().find(|&&i| i < 0 || i >= n) {
+        if let Some(&bad) = idx.iter().find(|&&i| i < 0 || i >= nv) {
             return Err(format!(
-                "face {fi} references vertex {bad}, but there are only {n} vertices"
+                "face {fi} references vertex {bad}, but there are only {nv} vertices"
             ));
         }
         for k in 1..idx.len() - 1 {
