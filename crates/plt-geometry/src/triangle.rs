@@ -5,6 +5,11 @@
 //! the same rounded vertex coordinates by every triangle sharing an edge, so a ray through a shared
 //! edge or vertex hits at least one of the neighbours (never falls through a crack). Edge functions
 //! that round to exactly zero are recomputed in double precision (§3 of the paper).
+//!
+//! The axis permutation (kx, ky, kz) is per ray; indexing vertex coordinates by it at run time
+//! compiled to a branch chain and a stack spill per access (12 per triangle). The test is therefore
+//! monomorphised over the six permutations and a ray dispatches once per triangle on its
+//! permutation: the same operations in the same order, so the same bits.
 
 use glam::Vec3;
 
@@ -12,9 +17,8 @@ use glam::Vec3;
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
     pub o: Vec3,
-    kx: usize,
-    ky: usize,
-    kz: usize,
+    /// The permutation: 2 kz + (kx, ky swapped because d[kz] < 0).
+    perm: u8,
     sx: f32,
     sy: f32,
     sz: f32,
@@ -43,14 +47,13 @@ impl WatertightRay {
         };
         let mut kx = (kz + 1) % 3;
         let mut ky = (kx + 1) % 3;
-        if d[kz] < 0.0 {
+        let swapped = d[kz] < 0.0;
+        if swapped {
             std::mem::swap(&mut kx, &mut ky);
         }
         WatertightRay {
             o,
-            kx,
-            ky,
-            kz,
+            perm: 2 * kz as u8 + swapped as u8,
             sx: d[kx] / d[kz],
             sy: d[ky] / d[kz],
             sz: 1.0 / d[kz],
@@ -58,9 +61,28 @@ impl WatertightRay {
     }
 
     /// Intersects the triangle (p0, p1, p2) for `t ∈ (0, t_max)`; both sides count.
-    #[inline]
+    #[inline(always)]
     pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriHit> {
-        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        match self.perm {
+            0 => self.intersect_k::<1, 2, 0>(p0, p1, p2, t_max),
+            1 => self.intersect_k::<2, 1, 0>(p0, p1, p2, t_max),
+            2 => self.intersect_k::<2, 0, 1>(p0, p1, p2, t_max),
+            3 => self.intersect_k::<0, 2, 1>(p0, p1, p2, t_max),
+            4 => self.intersect_k::<0, 1, 2>(p0, p1, p2, t_max),
+            _ => self.intersect_k::<1, 0, 2>(p0, p1, p2, t_max),
+        }
+    }
+
+    /// [`WatertightRay::intersect`] for the permutation (KX, KY, KZ) of this ray.
+    #[inline(always)]
+    fn intersect_k<const KX: usize, const KY: usize, const KZ: usize>(
+        &self,
+        p0: Vec3,
+        p1: Vec3,
+        p2: Vec3,
+        t_max: f32,
+    ) -> Option<TriHit> {
+        let (kx, ky, kz) = (KX, KY, KZ);
         let a = p0 - self.o;
         let b = p1 - self.o;
         let c = p2 - self.o;
@@ -154,6 +176,22 @@ mod tests {
         assert!(WatertightRay::new(o, d)
             .intersect(p0, p1, p2, h.t * 0.99)
             .is_none());
+        // Every axis permutation (dominant axis and its sign) gives the same hit.
+        let c = (p0 + p1 + p2) / 3.0;
+        for d in [Vec3::X, Vec3::Y, Vec3::Z]
+            .into_iter()
+            .flat_map(|a| [a, -a])
+        {
+            let d = d + Vec3::new(0.01, 0.02, 0.03);
+            let (q0, q1, q2) = (p0 - c, p1 - c, p2 - c);
+            // The triangle turned to face the ray: its normal along d.
+            let rot = glam::Quat::from_rotation_arc(Vec3::Z, d.normalize());
+            let (q0, q1, q2) = (rot * q0, rot * q1, rot * q2);
+            let h = WatertightRay::new(-3.0 * d, d)
+                .intersect(q0, q1, q2, f32::INFINITY)
+                .expect("a head-on ray hits");
+            assert!((h.t - 3.0).abs() < 1e-4, "{d}: t = {}", h.t);
+        }
         // Behind the origin.
         assert!(WatertightRay::new(o, -d)
             .intersect(p0, p1, p2, f32::INFINITY)
