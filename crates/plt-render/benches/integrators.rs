@@ -13,22 +13,15 @@
 //! ≤ 1.5× with the coherent one. The ratios of the throughputs in one run are the numbers to watch.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use plt_render::test_scenes::{cornell_spheres_xml, cornell_xml};
+use plt_render::test_scenes::{
+    build_with_integrator, cornell_spheres_xml, cornell_xml, CORNELL_INTEGRATOR,
+};
 use plt_render::{render, RenderOptions, Scene};
-use std::path::Path;
 
-const BOX_INTEGRATOR: &str =
-    r#"<integrator type="path"><integer name="maxDepth" value="8"/></integrator>"#;
+const BOX_INTEGRATOR: &str = CORNELL_INTEGRATOR;
 
-/// `xml` built with its integrator replaced by `integrator` (the element's inner settings: maxDepth 8).
 fn build(xml: &str, integrator: &str) -> Scene {
-    let text = xml.replace(BOX_INTEGRATOR, integrator);
-    assert!(
-        text.contains(integrator),
-        "the box's integrator line changed"
-    );
-    let tree = plt_xml::load_str(&text, Path::new("bench.xml"), &Default::default()).expect("load");
-    Scene::build(&tree).expect("build")
+    build_with_integrator(xml, integrator)
 }
 
 fn plt(model: &str) -> String {

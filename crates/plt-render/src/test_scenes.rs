@@ -153,3 +153,20 @@ pub fn open_xml(width: u32, spp: u32, emitter: &str) -> String {
         </scene>"#
     )
 }
+
+/// The integrator element of [`cornell_xml`] and [`cornell_spheres_xml`] (`path`, maxDepth 8).
+pub const CORNELL_INTEGRATOR: &str =
+    r#"<integrator type="path"><integer name="maxDepth" value="8"/></integrator>"#;
+
+/// A Cornell scene of this module built with its integrator element replaced by `integrator`
+/// (benches and tests that compare integrators on one scene).
+pub fn build_with_integrator(xml: &str, integrator: &str) -> crate::Scene {
+    let text = xml.replace(CORNELL_INTEGRATOR, integrator);
+    assert!(
+        text.contains(integrator),
+        "the box's integrator line changed"
+    );
+    let tree = plt_xml::load_str(&text, std::path::Path::new("test.xml"), &Default::default())
+        .expect("load");
+    crate::Scene::build(&tree).expect("build")
+}

@@ -6,10 +6,11 @@
 //! This file is its own test binary, so the counting allocator sees only these renders; the tests run
 //! one at a time under a lock, since the counter is global.
 
-use plt_render::test_scenes::{cornell_spheres_xml, cornell_xml};
+use plt_render::test_scenes::{
+    build_with_integrator, cornell_spheres_xml, cornell_xml, CORNELL_INTEGRATOR,
+};
 use plt_render::{render, RenderOptions, Scene};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -36,17 +37,10 @@ static GLOBAL: Counting = Counting;
 
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
-const BOX_INTEGRATOR: &str =
-    r#"<integrator type="path"><integer name="maxDepth" value="8"/></integrator>"#;
+const BOX_INTEGRATOR: &str = CORNELL_INTEGRATOR;
 
 fn build(xml: &str, integrator: &str) -> Scene {
-    let text = xml.replace(BOX_INTEGRATOR, integrator);
-    assert!(
-        text.contains(integrator),
-        "the box's integrator line changed"
-    );
-    let tree = plt_xml::load_str(&text, Path::new("alloc.xml"), &Default::default()).expect("load");
-    Scene::build(&tree).expect("build")
+    build_with_integrator(xml, integrator)
 }
 
 /// Allocations made by one render of `scene` at `spp`, in one pass on one thread.
