@@ -270,10 +270,15 @@ impl MipMap {
         let (as_, bs, cs) = (a * n, b * n, c * n);
         let mut result = [0.0f32; 3];
         let mut denominator = 0.0f32;
-        let uu0 = u0 as f32 - u;
         for vt in v0..=v1 {
             let vv = vt as f32 - v;
-            for ut in u0..=u1 {
+            // Only the texels of this row near the ellipse are visited: Q < n where
+            // as·uu² + bs·vv·uu + cs·vv² − n < 0, a range of uu about the roots, widened by a texel
+            // on each side for rounding; the Q test below decides each texel exactly as over the
+            // whole bounding box, so the sum is the same, in the same order. (An eccentric,
+            // rotated ellipse fills a few percent of its bounding box.)
+            let (ua, ub) = row_span(as_, bs * vv, cs * vv * vv - n, u, u0, u1);
+            for ut in ua..=ub {
                 let uu = ut as f32 - u;
                 let q = as_ * uu * uu + (bs * uu + cs * vv) * vv;
                 if q >= 0.0 && q < n {
@@ -284,12 +289,25 @@ impl MipMap {
                 }
             }
         }
-        let _ = uu0;
         if denominator == 0.0 {
             return self.eval_bilinear(level, uv);
         }
         result.map(|r| r / denominator)
     }
+}
+
+/// The texel columns `ut` of one EWA row that can hold `a uu² + b uu + c < 0`, `uu = ut − u`, within
+/// the bounding box `u0..=u1`: the roots' range, truncated toward zero and widened by two texels
+/// each side (truncation is off by at most one; rounding of the roots is far below a texel; no
+/// `floor`, a library call on baseline x86-64), or the whole box where the roots are not finite.
+#[inline]
+fn row_span(a: f32, b: f32, c: f32, u: f32, u0: i64, u1: i64) -> (i64, i64) {
+    let r = (b * b - 4.0 * a * c).max(0.0).sqrt();
+    let (lo, hi) = ((-b - r) / (2.0 * a), (-b + r) / (2.0 * a));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (u0, u1);
+    }
+    (((u + lo) as i64 - 2).max(u0), ((u + hi) as i64 + 2).min(u1))
 }
 
 #[cfg(test)]
@@ -393,5 +411,80 @@ mod tests {
             20.0,
         );
         assert_eq!(v[0], 0.0);
+    }
+
+    /// The EWA sum over the whole bounding box, as before the row spans: the reference the
+    /// spans must reproduce bit for bit.
+    fn ewa_over_the_bounding_box(m: &MipMap, level: usize, uv: Vec2, abc: [f32; 3]) -> [f32; 3] {
+        let l = &m.levels[level];
+        let (u, v) = (uv.x * l.width as f32 - 0.5, uv.y * l.height as f32 - 0.5);
+        let rx = l.width as f32 / m.levels[0].width as f32;
+        let ry = l.height as f32 / m.levels[0].height as f32;
+        let (a, b, c) = (abc[0] / (rx * rx), abc[1] / (rx * ry), abc[2] / (ry * ry));
+        let inv_det = 1.0 / (-b * b + 4.0 * a * c);
+        let (delta_u, delta_v) = (2.0 * (c * inv_det).sqrt(), 2.0 * (a * inv_det).sqrt());
+        let n = LUT_SIZE as f32;
+        let (mut result, mut denominator) = ([0.0f32; 3], 0.0f32);
+        for vt in (v - delta_v).ceil() as i64..=(v + delta_v).floor() as i64 {
+            let vv = vt as f32 - v;
+            for ut in (u - delta_u).ceil() as i64..=(u + delta_u).floor() as i64 {
+                let uu = ut as f32 - u;
+                let q = a * n * uu * uu + (b * n * uu + c * n * vv) * vv;
+                if q >= 0.0 && q < n {
+                    let w = m.weight_lut[(q as usize).min(LUT_SIZE - 1)];
+                    let t = m.texel(level, ut, vt);
+                    (0..3).for_each(|k| result[k] += t[k] * w);
+                    denominator += w;
+                }
+            }
+        }
+        if denominator == 0.0 {
+            return m.eval_bilinear(level, uv);
+        }
+        result.map(|r| r / denominator)
+    }
+
+    /// Visiting only each row's span of the ellipse gives the bounding box's sum bit for bit, for
+    /// ellipses from round to 40:1 at every angle, tiny to larger than the texture, on every level.
+    #[test]
+    fn ewa_row_spans_equal_the_bounding_box_sum() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let (w, h) = (97, 61);
+        let texels = (0..w * h)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        let m = MipMap::new(
+            Level {
+                width: w,
+                height: h,
+                texels,
+            },
+            WrapMode::Repeat,
+            WrapMode::Clamp,
+            true,
+        );
+        for i in 0..20_000 {
+            let major: f32 = 2f32.powf(rng.random_range(-1.0..7.0));
+            let minor = major / rng.random_range(1.0..40.0);
+            let theta: f32 = rng.random_range(0.0..std::f32::consts::PI);
+            let (s, co) = theta.sin_cos();
+            let (a2, b2) = (major * major, minor * minor);
+            let f = a2 * b2;
+            let abc = [
+                (a2 * co * co + b2 * s * s) / f,
+                (a2 - b2) * 2.0 * s * co / f,
+                (a2 * s * s + b2 * co * co) / f,
+            ];
+            let level = i % m.levels.len();
+            let uv = Vec2::new(rng.random_range(-0.5..1.5), rng.random_range(-0.2..1.2));
+            let got = m.ewa(level, uv, abc[0], abc[1], abc[2]);
+            let want = ewa_over_the_bounding_box(&m, level, uv, abc);
+            assert_eq!(
+                got.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "level {level}, uv {uv}, major {major}, minor {minor}, θ {theta}"
+            );
+        }
     }
 }
