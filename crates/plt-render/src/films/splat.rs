@@ -56,6 +56,10 @@ impl SplatFilm {
     /// Adds `tiles` (each a list of splats, in tile order) with the filter `filter` (the renderer
     /// passes its [`FilterTable`](crate::rfilters::FilterTable)); a splat's x weights are
     /// evaluated once, not once per row.
+    ///
+    /// The splats are first sorted into the bands their rows touch (a stable counting sort, so a
+    /// band's list keeps tile and record order); each band then walks only its own splats, rather
+    /// than every band testing every splat (64 bands × millions of splats on a 1024² film).
     pub fn apply(&mut self, filter: &(impl FilterProfile + Sync), tiles: &[Vec<Splat>]) {
         if tiles.iter().all(|t| t.is_empty()) {
             return;
@@ -64,18 +68,50 @@ impl SplatFilm {
         let row_len = w * stride;
         let (inv, r) = (self.inv_integral, filter.radius());
         let (width, height) = (self.width as i32, self.height as i32);
+        // The film rows a splat touches: pixel rows whose centre is within r of it.
+        let rows_of = |s: &Splat| {
+            let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(0);
+            let y_hi = ((s.pos.y - 0.5 + r).floor() as i32).min(height - 1);
+            (y_lo, y_hi)
+        };
+        let bands = (self.height as usize).div_ceil(BAND_ROWS);
+        let band_span = |s: &Splat| {
+            let (y_lo, y_hi) = rows_of(s);
+            (y_lo <= y_hi).then(|| (y_lo as usize / BAND_ROWS, y_hi as usize / BAND_ROWS))
+        };
+        let mut start = vec![0usize; bands + 1];
+        for s in tiles.iter().flatten() {
+            if let Some((b0, b1)) = band_span(s) {
+                start[b0 + 1..=b1 + 1].iter_mut().for_each(|c| *c += 1);
+            }
+        }
+        for b in 0..bands {
+            start[b + 1] += start[b];
+        }
+        // Each band's splats at start[band]..start[band + 1], in tile and record order (the
+        // placeholder is overwritten: every slot is filled).
+        let Some(first) = tiles.iter().flatten().next() else {
+            return;
+        };
+        let mut order = vec![first; start[bands]];
+        let mut next = start.clone();
+        for s in tiles.iter().flatten() {
+            if let Some((b0, b1)) = band_span(s) {
+                for n in &mut next[b0..=b1] {
+                    order[*n] = s;
+                    *n += 1;
+                }
+            }
+        }
         self.data
             .par_chunks_mut(BAND_ROWS * row_len)
             .enumerate()
             .for_each(|(band, rows)| {
                 let y_band = (band * BAND_ROWS) as i32;
                 let y_end = y_band + (rows.len() / row_len) as i32;
-                for s in tiles.iter().flatten() {
-                    // pixel rows whose centre is within r of the splat
-                    let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(y_band).max(0);
-                    let y_hi = ((s.pos.y - 0.5 + r).floor() as i32)
-                        .min(y_end - 1)
-                        .min(height - 1);
+                for &s in &order[start[band]..start[band + 1]] {
+                    let (y_lo, y_hi) = rows_of(s);
+                    let (y_lo, y_hi) = (y_lo.max(y_band), y_hi.min(y_end - 1));
                     if y_hi < y_lo {
                         continue;
                     }
@@ -239,5 +275,63 @@ mod tests {
                 "({x}, {y}): {got} vs {want}"
             );
         }
+    }
+
+    /// The bands' bucketed lists give every pixel the same sum, in the same order, as adding all
+    /// splats one after another over the whole film: bit for bit, with splats across band
+    /// borders, off the film, non-finite, in two layers and several tiles.
+    #[test]
+    fn band_buckets_equal_the_serial_sum_bit_for_bit() {
+        let f = RFilter::Gaussian(Gaussian::new(0.5));
+        let (w, h) = (37usize, 70usize);
+        let mut tiles: Vec<Vec<Splat>> = (0..5)
+            .map(|t| {
+                (0..300)
+                    .map(|i| Splat {
+                        pos: Vec2::new(
+                            ((i * 7 + t * 3) % 41) as f32 - 2.0 + 0.013 * i as f32 % 1.0,
+                            ((i * 13 + t * 11) % 76) as f32 - 3.0 + 0.029 * i as f32 % 1.0,
+                        ),
+                        xyz: [i as f32 * 0.1, 1.0 + t as f32, 0.5],
+                        layer: (i % 2) as u32,
+                    })
+                    .collect()
+            })
+            .collect();
+        tiles[2].push(Splat {
+            pos: Vec2::new(f32::NAN, 5.0),
+            xyz: [1.0; 3],
+            layer: 0,
+        });
+        tiles[3].push(Splat {
+            pos: Vec2::new(3.0, f32::INFINITY),
+            xyz: [1.0; 3],
+            layer: 1,
+        });
+        let mut film = SplatFilm::new(w as u32, h as u32, 1, &f);
+        film.apply(&f, &tiles);
+        let (inv, r, stride) = (1.0 / f.integral(), f.radius(), 6);
+        let mut want = vec![0.0f32; w * h * stride];
+        for s in tiles.iter().flatten() {
+            let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(0);
+            let y_hi = ((s.pos.y - 0.5 + r).floor() as i32).min(h as i32 - 1);
+            let x_lo = ((s.pos.x - 0.5 - r).ceil() as i32).max(0);
+            let x_hi = ((s.pos.x - 0.5 + r).floor() as i32).min(w as i32 - 1);
+            for y in y_lo..=y_hi {
+                let wy = f.eval_1d(y as f32 + 0.5 - s.pos.y);
+                for x in x_lo..=x_hi {
+                    let wgt = wy * f.eval_1d(x as f32 + 0.5 - s.pos.x) * inv;
+                    if wy == 0.0 || wgt == 0.0 {
+                        continue;
+                    }
+                    let o = (y as usize * w + x as usize) * stride + 3 * s.layer as usize;
+                    (0..3).for_each(|c| want[o + c] += wgt * s.xyz[c]);
+                }
+            }
+        }
+        let got: Vec<u32> = film.data().iter().map(|v| v.to_bits()).collect();
+        let want: Vec<u32> = want.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(got, want);
+        assert!(film.data().iter().any(|&v| v > 0.0));
     }
 }
