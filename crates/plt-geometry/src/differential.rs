@@ -12,7 +12,9 @@
 //! * After a diffuse or glossy bounce the scattered ray is a sample of a wide lobe, not of a
 //!   pixel: it gets a wide footprint, a cone of half-angle [`SCATTERED_SPREAD_RAD`] around it,
 //!   starting from the footprint at the bounce. Textures seen there are filtered over a large
-//!   area, which suits an integrand that the lobe blurs anyway.
+//!   area, which suits an integrand that the lobe blurs anyway; such a ray and the footprints it
+//!   leads to (through later specular bounces too) are marked `scattered`, so that a texture can
+//!   use a cheaper filter there than for a pixel's footprint (EWA falls back to trilinear).
 
 use crate::ray::Hit;
 use glam::{Vec2, Vec3};
@@ -27,6 +29,8 @@ pub struct RayDifferential {
     pub rx_d: Vec3,
     pub ry_o: Vec3,
     pub ry_d: Vec3,
+    /// The ray has left a diffuse or glossy lobe: the offsets are its cone, not a pixel's.
+    pub scattered: bool,
 }
 
 /// A hit's pixel footprint.
@@ -36,6 +40,8 @@ pub struct Footprint {
     pub dpdy: Vec3,
     pub duv_dx: Vec2,
     pub duv_dy: Vec2,
+    /// The footprint of a [`RayDifferential::scattered`] ray.
+    pub scattered: bool,
 }
 
 /// How the sampled direction left the surface.
@@ -68,7 +74,10 @@ impl RayDifferential {
         if !(dpdx.is_finite() && dpdy.is_finite()) {
             return Footprint::ZERO;
         }
-        Footprint::from_dp(hit, dpdx, dpdy)
+        Footprint {
+            scattered: self.scattered,
+            ..Footprint::from_dp(hit, dpdx, dpdy)
+        }
     }
 }
 
@@ -78,6 +87,7 @@ impl Footprint {
         dpdy: Vec3::ZERO,
         duv_dx: Vec2::ZERO,
         duv_dy: Vec2::ZERO,
+        scattered: false,
     };
 
     /// The uv derivatives of position derivatives on the surface (least squares over ∂p/∂u,
@@ -108,6 +118,7 @@ impl Footprint {
             dpdy,
             duv_dx: solve(dpdx),
             duv_dy: solve(dpdy),
+            scattered: false,
         }
     }
 
@@ -156,6 +167,7 @@ impl Footprint {
             rx_d: if rx_d == Vec3::ZERO { wo } else { rx_d },
             ry_o,
             ry_d: if ry_d == Vec3::ZERO { wo } else { ry_d },
+            scattered: incoming.scattered || scatter == Scatter::Wide,
         }
     }
 }
@@ -199,6 +211,7 @@ mod tests {
             rx_d: -Vec3::Z,
             ry_o: Vec3::new(0.0, 0.3, 5.0),
             ry_d: -Vec3::Z,
+            scattered: false,
         };
         let f = d.footprint(&plane_hit(Vec3::ZERO));
         assert!((f.dpdx - Vec3::new(0.1, 0.0, 0.0)).length() < 1e-6);
@@ -218,6 +231,7 @@ mod tests {
             rx_d: (dir + Vec3::X * delta).normalize(),
             ry_o: o,
             ry_d: (dir + up * delta).normalize(),
+            scattered: false,
         };
         let f = d.footprint(&plane_hit(Vec3::ZERO));
         let dist = 2f32.sqrt();
@@ -236,6 +250,7 @@ mod tests {
             rx_d: (-wi + Vec3::X * delta).normalize(),
             ry_o: Vec3::ZERO,
             ry_d: -wi,
+            scattered: false,
         };
         let wo = Vec3::new(0.0, 1.0, 1.0).normalize();
         let out = Footprint::ZERO.spawn(&hit, &incoming, wi, wo, Scatter::Reflect);
@@ -263,6 +278,7 @@ mod tests {
             rx_d: -wi_x,
             ry_o: Vec3::ZERO,
             ry_d: -wi,
+            scattered: false,
         };
         let wo = refract(wi);
         let out = Footprint::ZERO.spawn(&hit, &incoming, wi, wo, Scatter::Refract { eta });
@@ -284,10 +300,21 @@ mod tests {
             rx_d: -Vec3::Z,
             ry_o: Vec3::ZERO,
             ry_d: -Vec3::Z,
+            scattered: false,
         };
         let out = Footprint::ZERO.spawn(&hit, &incoming, Vec3::Z, wo, Scatter::Wide);
         let angle = out.rx_d.dot(wo).acos();
         assert!((angle - SCATTERED_SPREAD_RAD).abs() < 1e-4);
         assert!(out.rx_d.dot(out.ry_d) < wo.dot(wo));
+        // marked scattered, and so is everything after it (a mirror, a pass-through, its hits)
+        assert!(out.scattered && !incoming.scattered);
+        let mirrored = Footprint::ZERO.spawn(&hit, &out, Vec3::Z, wo, Scatter::Reflect);
+        let passed = Footprint::ZERO.spawn(&hit, &out, Vec3::Z, wo, Scatter::Pass);
+        assert!(mirrored.scattered && passed.scattered);
+        let far = plane_hit(Vec3::new(0.0, 0.0, -1.0));
+        assert!(out.footprint(&far).scattered);
+        // a pixel's differentials stay a pixel's through specular bounces
+        let specular = Footprint::ZERO.spawn(&hit, &incoming, Vec3::Z, wo, Scatter::Reflect);
+        assert!(!specular.scattered && !incoming.footprint(&far).scattered);
     }
 }

@@ -99,6 +99,8 @@ pub struct BsdfContext<'a, const N: usize> {
     /// full resolution).
     pub duv_dx: Vec2,
     pub duv_dy: Vec2,
+    /// The footprint is that of a ray scattered by a diffuse or glossy lobe, not of a pixel.
+    pub footprint_scattered: bool,
     /// The interpolated vertex colour (linear RGB), for `vertexcolors`.
     pub color: [f32; 3],
 }
@@ -114,15 +116,18 @@ impl<'a, const N: usize> BsdfContext<'a, N> {
             dpdv: Vec3::Y,
             duv_dx: Vec2::ZERO,
             duv_dy: Vec2::ZERO,
+            footprint_scattered: false,
             color: [0.0; 3],
         }
     }
 
-    /// The same query with the pixel's uv footprint (from ray differentials).
+    /// The same query with the pixel's uv footprint (from ray differentials); `scattered`: that of
+    /// a ray that left a diffuse or glossy lobe (textures may filter it more cheaply).
     #[inline]
-    pub fn with_footprint(mut self, duv_dx: Vec2, duv_dy: Vec2) -> Self {
+    pub fn with_footprint(mut self, duv_dx: Vec2, duv_dy: Vec2, scattered: bool) -> Self {
         self.duv_dx = duv_dx;
         self.duv_dy = duv_dy;
+        self.footprint_scattered = scattered;
         self
     }
 
@@ -140,6 +145,7 @@ impl<'a, const N: usize> BsdfContext<'a, N> {
             uv: self.uv,
             duv_dx: self.duv_dx,
             duv_dy: self.duv_dy,
+            scattered: self.footprint_scattered,
             color: self.color,
         }
     }

@@ -12,8 +12,11 @@
 //! With a footprint from ray differentials (`∂uv/∂x`, `∂uv/∂y` of one pixel, scaled by
 //! `1/√spp` as Mitsuba does), `ewa` and `trilinear` filter over the MIP map exactly as Mitsuba
 //! 0.6's `TMIPMap::eval`; without one (a path vertex without differentials) they read level 0
-//! bilinearly, as Mitsuba's `eval(uv)`. `bilinear` (accepted by Mitsuba, undocumented) always reads
-//! level 0; `nearest` the level-0 texel.
+//! bilinearly, as Mitsuba's `eval(uv)`. After a diffuse or glossy bounce the footprint is the
+//! lobe's cone, not a pixel's (`plt_geometry::differential`): there `ewa` filters trilinearly,
+//! a wider blur at a fraction of EWA's cost, where the lobe blurs the texture anyway.
+//! `bilinear` (accepted by Mitsuba, undocumented) always reads level 0; `nearest` the level-0
+//! texel.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
@@ -185,13 +188,16 @@ impl Bitmap {
     /// The linear RGB at `uv` filtered over the footprint `∂uv/∂x`, `∂uv/∂y` (surface uv; the
     /// texture's scale applies to them as in Mitsuba's `Texture2D::eval`).
     #[inline]
-    pub fn rgb_filtered(&self, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> [f32; 3] {
+    pub fn rgb_filtered(&self, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2, scattered: bool) -> [f32; 3] {
         let p = self.uv.apply(uv);
         let (d0, d1) = (duv_dx * self.uv.scale, duv_dy * self.uv.scale);
         match self.filter {
             FilterType::Nearest => self.mipmap.eval_box(0, p),
             FilterType::Bilinear => self.mipmap.eval_bilinear(0, p),
+            // A scattered ray's footprint is a blur radius, not a pixel: trilinear, not EWA's
+            // cost (tens of texels on an eccentric ellipse) for a lookup the lobe blurs anyway.
             FilterType::Trilinear => self.mipmap.eval_filtered(p, d0, d1, false, 1.0),
+            FilterType::Ewa if scattered => self.mipmap.eval_filtered(p, d0, d1, false, 1.0),
             FilterType::Ewa => self
                 .mipmap
                 .eval_filtered(p, d0, d1, true, self.max_anisotropy),
@@ -209,12 +215,13 @@ impl Bitmap {
         uv: Vec2,
         duv_dx: Vec2,
         duv_dy: Vec2,
+        scattered: bool,
         wl: &SampledWavelengths<N>,
     ) -> SampledSpectrum<N> {
         if duv_dx == Vec2::ZERO && duv_dy == Vec2::ZERO {
             return self.eval(uv, wl);
         }
-        Texel::from_rgb(self.rgb_filtered(uv, duv_dx, duv_dy), true).sample(wl)
+        Texel::from_rgb(self.rgb_filtered(uv, duv_dx, duv_dy, scattered), true).sample(wl)
     }
 }
 
@@ -473,6 +480,30 @@ mod tests {
         assert_eq!(b.eval(Vec2::NAN, &w)[0], 0.0);
     }
 
+    /// EWA filters a pixel's footprint; a scattered ray's footprint is filtered trilinearly (the
+    /// same value as `filterType` trilinear), which differs from EWA on an eccentric footprint.
+    #[test]
+    fn a_scattered_footprint_is_filtered_trilinearly() {
+        let stripes =
+            |x: usize, y: usize| [((x / 2 + y) % 3) as f32 / 2.0, 0.5, (x % 5) as f32 / 4.0];
+        let ewa = grid(128, 128, stripes, WrapMode::Repeat);
+        let mut trilinear = ewa.clone();
+        trilinear.filter = FilterType::Trilinear;
+        let (at, d0, d1) = (
+            Vec2::new(0.31, 0.57),
+            Vec2::new(9.0, 3.0) / 128.0,
+            Vec2::new(-0.2, 0.6) / 128.0,
+        );
+        let pixel = ewa.rgb_filtered(at, d0, d1, false);
+        let scattered = ewa.rgb_filtered(at, d0, d1, true);
+        assert_eq!(scattered, trilinear.rgb_filtered(at, d0, d1, false));
+        assert_eq!(trilinear.rgb_filtered(at, d0, d1, true), scattered);
+        let diff = (0..3)
+            .map(|k| (pixel[k] - scattered[k]).abs())
+            .fold(0.0, f32::max);
+        assert!(diff > 1e-3, "EWA {pixel:?} vs trilinear {scattered:?}");
+    }
+
     #[test]
     fn wrap_modes() {
         assert_eq!(WrapMode::Repeat.wrap(-1, 4), Ok(3));
@@ -497,7 +528,7 @@ mod tests {
         b.filter = FilterType::Nearest;
         let w = wl();
         let top = b.eval(Vec2::new(0.5, 0.1), &w);
-        let bottom = b.eval_filtered(Vec2::new(0.5, 0.9), Vec2::X, Vec2::Y, &w);
+        let bottom = b.eval_filtered(Vec2::new(0.5, 0.9), Vec2::X, Vec2::Y, false, &w);
         assert!((top[0] - 0.9).abs() < 1e-5 && (bottom[0] - 0.1).abs() < 1e-5);
     }
 
@@ -509,9 +540,9 @@ mod tests {
         let w = wl();
         let d = Vec2::splat(1.0 / 64.0);
         let at = Vec2::splat(19.5 / 64.0); // a texel centre
-        let unscaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, &w)[0];
+        let unscaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, false, &w)[0];
         b.uv.scale = Vec2::splat(4.0);
-        let scaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, &w)[0];
+        let scaled = b.eval_filtered(at, d * Vec2::X, d * Vec2::Y, false, &w)[0];
         assert!((scaled - 0.5).abs() < 0.05, "{scaled}");
         assert!((unscaled - 0.5).abs() > (scaled - 0.5).abs());
     }

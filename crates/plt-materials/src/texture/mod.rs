@@ -77,7 +77,7 @@ impl Texture {
     ) -> SampledSpectrum<N> {
         match self {
             Texture::Constant(s) => s.sample(wl),
-            Texture::Bitmap(b) => b.eval_filtered(tc.uv, tc.duv_dx, tc.duv_dy, wl),
+            Texture::Bitmap(b) => b.eval_filtered(tc.uv, tc.duv_dx, tc.duv_dy, tc.scattered, wl),
             Texture::Checkerboard(c) => c.eval(tc.uv, wl),
             Texture::Grid(g) => g.eval(tc.uv, wl),
             Texture::Scaled(t) => t.0.eval_at(tc, wl) * t.1,
@@ -152,13 +152,15 @@ fn constant_max(s: &Spectrum) -> f32 {
 }
 
 /// Where a texture is looked up: surface uv, its footprint of one pixel (`∂uv/∂x`, `∂uv/∂y`
-/// from ray differentials; zero = no footprint), and the interpolated vertex colour (linear
-/// RGB, for `vertexcolors`).
+/// from ray differentials; zero = no footprint; `scattered`: the footprint of a ray that left a
+/// diffuse or glossy lobe, see `plt_geometry::differential`), and the interpolated vertex colour
+/// (linear RGB, for `vertexcolors`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TexCoord {
     pub uv: Vec2,
     pub duv_dx: Vec2,
     pub duv_dy: Vec2,
+    pub scattered: bool,
     pub color: [f32; 3],
 }
 
@@ -170,6 +172,7 @@ impl TexCoord {
             uv,
             duv_dx: Vec2::ZERO,
             duv_dy: Vec2::ZERO,
+            scattered: false,
             color: [0.0; 3],
         }
     }

@@ -167,7 +167,7 @@ pub fn li<const N: usize>(
         }
         let footprint = diff.as_ref().map(|d| d.footprint(&hit));
         if let Some(fp) = &footprint {
-            ctx = ctx.with_footprint(fp.duv_dx, fp.duv_dy);
+            ctx = ctx.with_footprint(fp.duv_dx, fp.duv_dy, fp.scattered);
         }
 
         // Next-event estimation.

@@ -65,8 +65,9 @@ pub struct Vertex<const N: usize> {
     /// Unit direction towards the predecessor on this vertex's own subpath.
     pub wi: Vec3,
     /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
-    /// camera ray differentials as `path` follows them; `None` elsewhere (level-0 lookups).
-    pub duv: Option<(Vec2, Vec2)>,
+    /// camera ray differentials as `path` follows them, and whether they are a scattered ray's
+    /// ([`plt_geometry::RayDifferential::scattered`]); `None` elsewhere (level-0 lookups).
+    pub duv: Option<(Vec2, Vec2, bool)>,
 }
 
 impl<const N: usize> Vertex<N> {
@@ -193,8 +194,8 @@ impl<const N: usize> Vertex<N> {
                 self.frame.to_local(self.dpdv),
             );
         }
-        if let Some((dx, dy)) = self.duv {
-            ctx = ctx.with_footprint(dx, dy);
+        if let Some((dx, dy, scattered)) = self.duv {
+            ctx = ctx.with_footprint(dx, dy, scattered);
         }
         ctx
     }

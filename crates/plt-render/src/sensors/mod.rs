@@ -188,6 +188,7 @@ impl Camera {
             rx_d: (d + (dx - d) * scale).normalize(),
             ry_o: lens,
             ry_d: (d + (dy - d) * scale).normalize(),
+            scattered: false,
         }
     }
 

@@ -167,7 +167,7 @@ impl<const N: usize> Walk<'_, N> {
             let prev = *path.last().expect("walks start at an endpoint");
             let mut v = Vertex::surface(scene, &hit, -dir, beta, 0.0);
             let footprint = diff.as_ref().map(|d| d.footprint(&hit));
-            v.duv = footprint.map(|f| (f.duv_dx, f.duv_dy));
+            v.duv = footprint.map(|f| (f.duv_dx, f.duv_dy, f.scattered));
             v.pdf_fwd = convert_density(pdf_fwd_dir, &prev, &v);
             path.push(v);
             if path.len() >= max_vertices {
