@@ -12,9 +12,25 @@ use std::sync::Arc;
 pub struct PiecewiseLinear {
     lambda_nm: Vec<f32>,
     values: Vec<f32>,
+    /// 1 / knot spacing where the knots are evenly spaced (to 1e−4 of a step; Mitsuba scenes
+    /// list spectra every 4, 5 or 10 nm), else 0: the knot search starts at its guess.
+    inv_step: f32,
 }
 
 impl PiecewiseLinear {
+    /// Knots (strictly increasing, at least two, checked by the caller) and values.
+    fn from_knots(lambda_nm: Vec<f32>, values: Vec<f32>) -> Self {
+        let step = (lambda_nm[lambda_nm.len() - 1] - lambda_nm[0]) / (lambda_nm.len() - 1) as f32;
+        let even = lambda_nm
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-4 * step);
+        PiecewiseLinear {
+            lambda_nm,
+            values,
+            inv_step: if even && step > 0.0 { 1.0 / step } else { 0.0 },
+        }
+    }
+
     /// Wavelengths (nm, strictly increasing).
     pub fn lambdas(&self) -> &[f32] {
         &self.lambda_nm
@@ -23,7 +39,7 @@ impl PiecewiseLinear {
     pub fn values(&self) -> &[f32] {
         &self.values
     }
-    /// Value at `lambda_nm` (binary search; no allocation).
+    /// Value at `lambda_nm` (no allocation).
     #[inline]
     pub fn eval(&self, lambda_nm: f32) -> f32 {
         let l = &self.lambda_nm;
@@ -31,11 +47,32 @@ impl PiecewiseLinear {
         if !(lambda_nm >= first && lambda_nm <= last) {
             return 0.0;
         }
-        // index of the first knot > λ, in 1..len (λ ≥ first), clamped so i+1 exists
-        let hi = l.partition_point(|&x| x <= lambda_nm).clamp(1, l.len() - 1);
-        let i = hi - 1;
+        let i = self.segment(lambda_nm);
+        let hi = i + 1;
         let t = (lambda_nm - l[i]) / (l[hi] - l[i]);
         self.values[i] + t * (self.values[hi] - self.values[i])
+    }
+
+    /// The segment `i` (knots `i`, `i + 1`) holding `first ≤ λ ≤ last`: the last knot ≤ λ, or the
+    /// last segment at λ = last. Evenly spaced knots: the guess from the spacing, moved to the
+    /// exact knot (at most a step, for rounding); otherwise a binary search.
+    #[inline]
+    fn segment(&self, lambda_nm: f32) -> usize {
+        let l = &self.lambda_nm;
+        let n = l.len();
+        if self.inv_step > 0.0 {
+            let mut g = (((lambda_nm - l[0]) * self.inv_step) as usize).min(n - 1);
+            while g > 0 && l[g] > lambda_nm {
+                g -= 1;
+            }
+            while g + 1 < n && l[g + 1] <= lambda_nm {
+                g += 1;
+            }
+            g.min(n - 2)
+        } else {
+            // the first knot > λ, in 1..len (λ ≥ first), clamped so i + 1 exists
+            l.partition_point(|&x| x <= lambda_nm).clamp(1, n - 1) - 1
+        }
     }
 }
 
@@ -137,10 +174,9 @@ impl Spectrum {
         if let Some((i, &v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(SpectrumError::BadValue { index: i, value: v });
         }
-        Ok(Self::PiecewiseLinear(Arc::new(PiecewiseLinear {
-            lambda_nm: lambda_nm.to_vec(),
-            values: values.to_vec(),
-        })))
+        Ok(Self::PiecewiseLinear(Arc::new(
+            PiecewiseLinear::from_knots(lambda_nm.to_vec(), values.to_vec()),
+        )))
     }
 
     /// `scale` × Planck's law at `temperature_k` (W·m⁻²·sr⁻¹·nm⁻¹, Mitsuba 0.6's `<blackbody>`).
@@ -189,8 +225,8 @@ impl Spectrum {
         match self {
             Self::Constant(v) => Self::Constant(v * k),
             Self::PiecewiseLinear(p) => Self::PiecewiseLinear(Arc::new(PiecewiseLinear {
-                lambda_nm: p.lambda_nm.clone(),
                 values: p.values.iter().map(|v| v * k).collect(),
+                ..(**p).clone()
             })),
             Self::Blackbody {
                 temperature_k,
@@ -354,18 +390,61 @@ mod tests {
         }
     }
 
+    /// The spacing guess finds the same segment as a binary search: at every knot, one ulp to
+    /// either side of it, between knots and at random, for evenly spaced knots (4 nm, 0.25 nm,
+    /// and knots only nearly even within the 1e−4 test) and uneven ones; and the values agree.
+    #[test]
+    fn knot_search_by_spacing_equals_the_binary_search() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        let cases: Vec<Vec<f32>> = vec![
+            (0..76).map(|i| 400.0 + 4.0 * i as f32).collect(),
+            (0..=1880).map(|i| 360.0 + 0.25 * i as f32).collect(),
+            (0..40)
+                .map(|i| 380.0 + 10.0 * i as f32 + [0.0, 5e-4, -5e-4][i % 3])
+                .collect(),
+            vec![360.0, 361.0, 400.0, 555.5, 556.0, 830.0],
+            vec![500.0, 600.0],
+        ];
+        for (c, knots) in cases.into_iter().enumerate() {
+            let values: Vec<f32> = knots.iter().map(|_| rng.random()).collect();
+            let p = PiecewiseLinear::from_knots(knots.clone(), values);
+            assert_eq!(p.inv_step > 0.0, c != 3, "case {c}: evenly spaced?");
+            let n = knots.len();
+            let reference = |l: f32| knots.partition_point(|&x| x <= l).clamp(1, n - 1) - 1;
+            let mut probes: Vec<f32> = knots
+                .iter()
+                .flat_map(|&k| {
+                    [
+                        k,
+                        f32::from_bits(k.to_bits() - 1),
+                        f32::from_bits(k.to_bits() + 1),
+                    ]
+                })
+                .chain(knots.windows(2).map(|w| 0.5 * (w[0] + w[1])))
+                .collect();
+            probes.extend((0..2000).map(|_| rng.random_range(knots[0]..=knots[n - 1])));
+            for l in probes
+                .into_iter()
+                .filter(|&l| l >= knots[0] && l <= knots[n - 1])
+            {
+                assert_eq!(p.segment(l), reference(l), "λ {l} over {n} knots");
+            }
+        }
+    }
+
     /// XYZ → RGB of what a reflectance `s` sends back under D65 (the illuminant the sRGB
     /// table is fitted for), by quadrature.
     fn reflected_rgb(s: &Spectrum) -> [f32; 3] {
-        let lit = Spectrum::PiecewiseLinear(Arc::new(PiecewiseLinear {
-            lambda_nm: (0..=1880).map(|i| 360.0 + 0.25 * i as f32).collect(),
-            values: (0..=1880)
+        let lit = Spectrum::PiecewiseLinear(Arc::new(PiecewiseLinear::from_knots(
+            (0..=1880).map(|i| 360.0 + 0.25 * i as f32).collect(),
+            (0..=1880)
                 .map(|i| {
                     let l = 360.0 + 0.25 * i as f32;
                     s.eval(l) * D65.eval(l)
                 })
                 .collect(),
-        }));
+        )));
         xyz_to_linear_srgb(integrate_xyz(&lit))
     }
 
