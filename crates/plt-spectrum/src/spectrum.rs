@@ -76,6 +76,16 @@ impl PiecewiseLinear {
     }
 }
 
+/// `f` at each sampled wavelength.
+#[inline(always)]
+fn fill<const N: usize>(wl: &SampledWavelengths<N>, f: impl Fn(f32) -> f32) -> SampledSpectrum<N> {
+    let mut s = SampledSpectrum::zero();
+    for i in 0..N {
+        s[i] = f(wl.lambda(i));
+    }
+    s
+}
+
 /// Why a spectrum could not be built.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SpectrumError {
@@ -271,14 +281,17 @@ impl Spectrum {
     /// Values at the sampled wavelengths.
     #[inline]
     pub fn sample<const N: usize>(&self, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
-        if let Self::Constant(v) = self {
-            return SampledSpectrum::splat(*v);
+        // One match, then a loop over the wavelengths per kind (the same expressions as `eval`,
+        // so the same values), rather than a dispatch per wavelength.
+        match self {
+            Self::Constant(v) => SampledSpectrum::splat(*v),
+            Self::PiecewiseLinear(p) => fill(wl, |l| p.eval(l)),
+            Self::Rgb { sigmoid, scale } => fill(wl, |l| scale * sigmoid.eval(l)),
+            Self::RgbIlluminant { sigmoid, scale } => {
+                fill(wl, |l| scale * sigmoid.eval(l) * D65.eval(l))
+            }
+            _ => fill(wl, |l| self.eval(l)),
         }
-        let mut s = SampledSpectrum::zero();
-        for i in 0..N {
-            s[i] = self.eval(wl.lambda(i));
-        }
-        s
     }
 
     /// An upper bound of the values over 360–830 nm (exact for constant, RGB and tables; a
@@ -386,6 +399,35 @@ mod tests {
                     "{rgb:?} at {l} nm: {}",
                     s.eval(l)
                 );
+            }
+        }
+    }
+
+    /// `sample` (one match, a loop per kind) gives `eval`'s value at each wavelength, bit for bit,
+    /// for every kind of spectrum.
+    #[test]
+    fn sample_equals_eval_at_each_wavelength() {
+        let kinds = [
+            Spectrum::constant(0.3),
+            Spectrum::piecewise_linear(&[400.0, 404.0, 408.0, 700.0], &[0.1, 0.5, 0.2, 0.9])
+                .unwrap(),
+            Spectrum::blackbody(3200.0, 2.0),
+            Spectrum::from_rgb([0.2, 0.4, 0.8], RgbIntent::Albedo),
+            Spectrum::from_rgb([0.2, 0.4, 0.8], RgbIntent::Illuminant),
+            Spectrum::from_rgb([2.0, 0.4, 8.0], RgbIntent::Unbounded),
+            Spectrum::named("D65").unwrap().scaled(3.0),
+        ];
+        for s in &kinds {
+            for u in [0.0, 0.123, 0.5, 0.999] {
+                let wl = SampledWavelengths::<4>::sample_visible(u);
+                let got = s.sample(&wl);
+                for i in 0..4 {
+                    assert_eq!(
+                        got[i].to_bits(),
+                        s.eval(wl.lambda(i)).to_bits(),
+                        "{s:?} at {u}"
+                    );
+                }
             }
         }
     }
