@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
         })
         .count();
     let blocked = segments.iter().filter(|r| g.occluded(r)).count();
-    eprintln!("hit digest of 1M rays: {:016x}", digest(&g, lo, hi));
+    eprintln!("hit digest of 1M rays: {:016x}", big_scene::digest(&g));
     eprintln!(
         "{} triangles; closest hits: ours {ours}, obvhs {theirs} of {RAYS}; \
          occluded segments {blocked}",
@@ -132,42 +132,6 @@ fn on_cpu<T>(n: u64, mut f: impl FnMut() -> T) -> Duration {
         black_box(f());
     }
     Duration::from_nanos(now() - t0)
-}
-
-/// A hash of everything the queries return for a million rays and segments (hit records bit for
-/// bit, occlusion), to check that a layout or traversal change returns the same hits.
-fn digest(g: &Geometry, lo: glam::Vec3, hi: glam::Vec3) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut eat = |x: u32| h = (h ^ x as u64).wrapping_mul(0x100_0000_01b3);
-    for r in big_scene::rays(lo, hi, 1_000_000) {
-        match g.intersect(&r) {
-            Some(hit) => {
-                for x in [
-                    hit.t, hit.p.x, hit.p.y, hit.p.z, hit.ng.x, hit.ng.y, hit.ng.z,
-                ] {
-                    eat(x.to_bits());
-                }
-                for x in [
-                    hit.ns.x,
-                    hit.ns.y,
-                    hit.ns.z,
-                    hit.p_error.x,
-                    hit.uv.x,
-                    hit.dpdu.x,
-                ] {
-                    eat(x.to_bits());
-                }
-                eat(hit.shape);
-                eat(hit.prim);
-            }
-            None => eat(u32::MAX),
-        }
-        eat(g.occluded(&r) as u32);
-    }
-    for r in big_scene::segments(lo, hi, 1_000_000) {
-        eat(g.occluded(&r) as u32);
-    }
-    h
 }
 
 criterion_group!(benches, bench);

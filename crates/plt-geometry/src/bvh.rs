@@ -33,20 +33,37 @@ pub fn build(boxes: Vec<Aabb>) -> CwBvh {
 }
 
 fn build_here(boxes: &[Aabb]) -> CwBvh {
-    let params = BvhBuildParams::medium_build();
-    let n = boxes.len();
-    let mut bvh2 = PlocBuilder::with_capacity(n).build(
-        params.ploc_search_distance,
-        boxes,
-        (0..n as u32).collect(),
-        params.sort_precision,
-        params.search_depth_threshold,
-    );
-    ReinsertionOptimizer::default().run(&mut bvh2, params.reinsertion_batch_ratio, None);
+    let mut bvh2 = ploc(boxes);
+    reinsert(&mut bvh2);
     if depth(&bvh2) > MAX_BVH2_DEPTH {
         bvh2 = median_bvh2(boxes);
     }
-    bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
+    collapse(&bvh2)
+}
+
+/// The build parameters (obvhs's medium preset).
+const PARAMS: BvhBuildParams = BvhBuildParams::medium_build();
+
+/// Stage 1 of [`build`]: PLOC's BVH2 over `boxes` (one primitive per leaf).
+pub fn ploc(boxes: &[Aabb]) -> Bvh2 {
+    let n = boxes.len();
+    PlocBuilder::with_capacity(n).build(
+        PARAMS.ploc_search_distance,
+        boxes,
+        (0..n as u32).collect(),
+        PARAMS.sort_precision,
+        PARAMS.search_depth_threshold,
+    )
+}
+
+/// Stage 2 of [`build`]: reinsertion of the BVH2's nodes where they lower its SAH cost.
+pub fn reinsert(bvh2: &mut Bvh2) {
+    ReinsertionOptimizer::default().run(bvh2, PARAMS.reinsertion_batch_ratio, None);
+}
+
+/// Stage 3 of [`build`]: the BVH2 collapsed into the CWBVH (up to 3 primitives per leaf).
+pub fn collapse(bvh2: &Bvh2) -> CwBvh {
+    bvh2_to_cwbvh(bvh2, PARAMS.max_prims_per_leaf.clamp(1, 3), true, false)
 }
 
 /// Depth of a BVH2 (leaves count 1), without recursion.

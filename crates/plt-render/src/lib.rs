@@ -21,7 +21,7 @@
 //! `bdpt_plt` are `plt_materials::wave`'s, re-exported here), [`tiles`] (deterministic parallel tiles),
 //! [`scene`] (construction), [`render`] (passes, time budgets), [`accumulation`] (sums and weights:
 //! resume, merge), [`checkpoint`] (their EXR files and the settings fingerprint), [`memory`] (the
-//! estimate checked before allocating).
+//! estimate checked before allocating, the peak RSS reported after).
 
 // `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

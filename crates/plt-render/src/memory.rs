@@ -1,5 +1,6 @@
 //! The memory a render will need, estimated before anything is allocated, and the check against
-//! what the machine has (`MemAvailable` of `/proc/meminfo`; where that is unknown, no check).
+//! what the machine has (`MemAvailable` of `/proc/meminfo`; where that is unknown, no check); and
+//! afterwards what the process did use at most (`VmHWM` of `/proc/self/status`).
 //!
 //! The big items scale with the crop window: the film's sums and weights (2 + 3 per image
 //! floats per pixel: Σ w, Σ w·α and Σ w·XYZ), the splat film (3 per image), and at the end the developed images and the
@@ -75,6 +76,28 @@ pub fn available_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
+/// The peak resident set size of this process in bytes (`VmHWM` of `/proc/self/status`); `None`
+/// where that is not readable (not Linux).
+pub fn peak_resident_bytes() -> Option<u64> {
+    parse_vm_hwm(&std::fs::read_to_string("/proc/self/status").ok()?)
+}
+
+/// The `VmHWM:` field of a `/proc/<pid>/status` text (`VmHWM:\t  440320 kB`), in bytes.
+pub fn parse_vm_hwm(status: &str) -> Option<u64> {
+    let line = status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?;
+    let mut words = line.split_whitespace();
+    let kb: u64 = words.next()?.parse().ok()?;
+    (words.next() == Some("kB")).then_some(kb * 1024)
+}
+
+/// A peak RSS for messages: `430.0 MiB`, or `unknown`.
+pub fn format_peak(bytes: Option<u64>) -> String {
+    bytes.map_or_else(
+        || "unknown".to_string(),
+        |b| format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64),
+    )
+}
+
 fn gib(b: u64) -> f64 {
     b as f64 / (1u64 << 30) as f64
 }
@@ -125,5 +148,24 @@ mod tests {
         assert!(small.total() < 10 << 20);
         check(&small, 64, 64, Some(24 << 30)).unwrap();
         check(&e, 60000, 60000, None).unwrap();
+    }
+
+    /// A status text as Linux 6.x writes it: the field is found among its neighbours (`VmHWM`
+    /// before `VmRSS`, which is not the peak) and read in kB.
+    #[test]
+    fn the_peak_rss_is_vm_hwm_in_kib() {
+        let status = "Name:\tplt\nUmask:\t0022\nState:\tR (running)\nVmPeak:\t 1234568 kB\n\
+                      VmSize:\t 1200000 kB\nVmLck:\t       0 kB\nVmHWM:\t  440320 kB\n\
+                      VmRSS:\t  120000 kB\nThreads:\t3\n";
+        assert_eq!(parse_vm_hwm(status), Some(440320 * 1024));
+        assert_eq!(format_peak(parse_vm_hwm(status)), "430.0 MiB");
+        assert_eq!(parse_vm_hwm("Name:\tplt\nVmRSS:\t 12 kB\n"), None);
+        assert_eq!(parse_vm_hwm("VmHWM:\t 12 MB\n"), None, "only kB is known");
+        assert_eq!(parse_vm_hwm("VmHWM:\t\n"), None);
+        assert_eq!(format_peak(None), "unknown");
+        // This process's own, where there is a /proc.
+        if std::path::Path::new("/proc/self/status").exists() {
+            assert!(peak_resident_bytes().is_some_and(|b| b > 0));
+        }
     }
 }

@@ -234,7 +234,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     if let Some(dop) = &args.dop {
         crate::dop::write(dop, &result)?;
     }
-    eprintln!("{}", summary(&out, &result));
+    let peak = plt_render::memory::peak_resident_bytes();
+    eprintln!("{}", summary(&out, &result, peak));
     if let Some(choice) = &p.scene.wave_model {
         eprintln!("bdpt_plt model {choice}");
     }
@@ -331,11 +332,12 @@ fn png_image(p: &Prepared, result: &RenderResult) -> plt_image::Image {
     image
 }
 
-/// `OUT: WxH, N spp (P passes), T threads, S s, X Msamples/s, Y Mrays/s`.
-pub fn summary(out: &Path, result: &RenderResult) -> String {
+/// `OUT: WxH, N spp (P passes), T threads, S s, X Msamples/s, Y Mrays/s, peak RSS M MiB`, with
+/// the process's peak resident memory `peak_rss` in bytes (`unknown` for `None`).
+pub fn summary(out: &Path, result: &RenderResult, peak_rss: Option<u64>) -> String {
     let s = &result.stats;
     format!(
-        "{}: {}x{}, {} spp ({} this run in {} pass{}), {} threads, {:.2} s, {:.3} Msamples/s, {:.3} Mrays/s{}",
+        "{}: {}x{}, {} spp ({} this run in {} pass{}), {} threads, {:.2} s, {:.3} Msamples/s, {:.3} Mrays/s, peak RSS {}{}",
         out.display(),
         result.image.width,
         result.image.height,
@@ -347,6 +349,7 @@ pub fn summary(out: &Path, result: &RenderResult) -> String {
         s.wall_time.as_secs_f64(),
         s.samples_per_sec / 1e6,
         s.rays_per_sec / 1e6,
+        plt_render::memory::format_peak(peak_rss),
         if s.nonfinite_samples > 0 {
             format!(", {} non-finite samples dropped", s.nonfinite_samples)
         } else {

@@ -66,6 +66,26 @@ fn renders_to_exr_and_png_and_reports_throughput() {
             text.contains("samples/s") && text.contains("rays/s"),
             "no statistics line: {text}"
         );
+        // ... which ends with the peak resident memory (known on Linux, `unknown` elsewhere).
+        let peak = text
+            .lines()
+            .find_map(|l| l.split_once(", peak RSS ").map(|(_, p)| p))
+            .unwrap_or_else(|| panic!("no peak RSS in the statistics line: {text}"));
+        if cfg!(target_os = "linux") {
+            let mib: f64 = peak
+                .strip_suffix(" MiB")
+                .and_then(|m| m.parse().ok())
+                .unwrap();
+            assert!(
+                mib > 1.0 && mib < 4096.0,
+                "peak RSS {mib} MiB of a 16x16 render"
+            );
+        } else {
+            assert!(
+                peak.starts_with("unknown") || peak.ends_with("MiB"),
+                "{peak}"
+            );
+        }
         let img = plt_image::read_image(&out).unwrap();
         assert_eq!((img.width, img.height), (16, 16));
         assert!(img.data.iter().all(|v| v.is_finite()));

@@ -5,7 +5,7 @@
 #![allow(dead_code)]
 
 use glam::{DVec3, Vec3};
-use plt_geometry::{MeshOptions, RawMesh, Ray};
+use plt_geometry::{Geometry, MeshOptions, RawMesh, Ray};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -97,4 +97,41 @@ pub fn segments(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
             }
         })
         .collect()
+}
+
+/// A hash of everything the queries return for a million rays and segments (hit records bit for
+/// bit, occlusion), to check that a layout, traversal or build change returns the same hits.
+pub fn digest(g: &Geometry) -> u64 {
+    let (lo, hi) = g.bounds();
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |x: u32| h = (h ^ x as u64).wrapping_mul(0x100_0000_01b3);
+    for r in rays(lo, hi, 1_000_000) {
+        match g.intersect(&r) {
+            Some(hit) => {
+                for x in [
+                    hit.t, hit.p.x, hit.p.y, hit.p.z, hit.ng.x, hit.ng.y, hit.ng.z,
+                ] {
+                    eat(x.to_bits());
+                }
+                for x in [
+                    hit.ns.x,
+                    hit.ns.y,
+                    hit.ns.z,
+                    hit.p_error.x,
+                    hit.uv.x,
+                    hit.dpdu.x,
+                ] {
+                    eat(x.to_bits());
+                }
+                eat(hit.shape);
+                eat(hit.prim);
+            }
+            None => eat(u32::MAX),
+        }
+        eat(g.occluded(&r) as u32);
+    }
+    for r in segments(lo, hi, 1_000_000) {
+        eat(g.occluded(&r) as u32);
+    }
+    h
 }
