@@ -22,24 +22,36 @@ use obvhs::BvhBuildParams;
 const MAX_BVH2_DEPTH: usize = 90;
 
 /// Builds the CWBVH; `primitive_indices` of the result map leaf slots to indices into `boxes`.
-/// Runs on a thread with a large stack (obvhs's passes recurse over the tree).
+///
+/// obvhs's passes run in parallel in the caller's rayon pool, and give the same BVH for any
+/// number of threads: PLOC's neighbour search and reinsertion's candidate search are per node,
+/// its sorts are deterministic (rayon's quicksort splits the same way however many threads run
+/// it; rdst's radix sorts below 4 M keys are stable or sequential per bucket). Above that, rdst
+/// may pick its thread-dependent regions sort for reinsertion's candidates, so very large levels
+/// are reinserted on one thread. The only recursive pass, the collapse, sees a BVH2 at most
+/// [`MAX_BVH2_DEPTH`] deep, so the caller's stack suffices.
 pub fn build(boxes: Vec<Aabb>) -> CwBvh {
-    std::thread::Builder::new()
-        .stack_size(256 << 20)
-        .spawn(move || build_here(&boxes))
-        .expect("cannot spawn the BVH build thread")
-        .join()
-        .unwrap_or_else(|e| std::panic::resume_unwind(e))
-}
-
-fn build_here(boxes: &[Aabb]) -> CwBvh {
-    let mut bvh2 = ploc(boxes);
-    reinsert(&mut bvh2);
-    if depth(&bvh2) > MAX_BVH2_DEPTH {
-        bvh2 = median_bvh2(boxes);
+    let mut bvh2 = ploc(&boxes);
+    if boxes.len() > ONE_THREAD_REINSERTION_ABOVE {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("cannot start a one-thread pool")
+            .install(|| reinsert(&mut bvh2));
+    } else {
+        reinsert(&mut bvh2);
     }
+    if depth(&bvh2) > MAX_BVH2_DEPTH {
+        bvh2 = median_bvh2(&boxes);
+    }
+    drop(boxes);
     collapse(&bvh2)
 }
+
+/// Primitives above which reinsertion could sort more than 4 M candidates (a fifth of the
+/// primitives, see `ReinsertionOptimizer::find_candidates`), where rdst's choice depends on the
+/// thread count.
+const ONE_THREAD_REINSERTION_ABOVE: usize = 16_000_000;
 
 /// The build parameters (obvhs's medium preset).
 const PARAMS: BvhBuildParams = BvhBuildParams::medium_build();
@@ -133,6 +145,54 @@ pub fn median_bvh2(boxes: &[Aabb]) -> Bvh2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The triangle boxes of a bumpy 520² grid: 540 800, above every size at which obvhs's
+    /// passes go parallel (500 000 for PLOC's first, 4000 for its search).
+    fn terrain_boxes() -> Vec<Aabb> {
+        const N: usize = 520;
+        let p = |i: usize, j: usize| {
+            let (x, z) = (i as f32 / N as f32, j as f32 / N as f32);
+            Vec3::new(x, 0.05 * (9.0 * x).sin() * (7.0 * z).cos(), z)
+        };
+        let tri =
+            |a: Vec3, b: Vec3, c: Vec3| Aabb::new(a.min(b).min(c).into(), a.max(b).max(c).into());
+        (0..N * N)
+            .flat_map(|k| {
+                let (i, j) = (k % N, k / N);
+                let (a, b, c, d) = (p(i, j), p(i + 1, j), p(i, j + 1), p(i + 1, j + 1));
+                [tri(a, c, b), tri(b, c, d)]
+            })
+            .collect()
+    }
+
+    /// The nodes' float field (their origin) bit for bit: `==` takes −0 for +0.
+    fn origin_bits(b: &CwBvh) -> Vec<[u32; 3]> {
+        b.nodes
+            .iter()
+            .map(|n| n.p.to_array().map(f32::to_bits))
+            .collect()
+    }
+
+    #[test]
+    fn the_bvh_does_not_depend_on_the_thread_count() {
+        let boxes = terrain_boxes();
+        let with = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| build(boxes.clone()))
+        };
+        let one = with(1);
+        for threads in [2, 3] {
+            let other = with(threads);
+            assert!(other == one, "{threads} threads build another BVH than one");
+            assert!(
+                origin_bits(&other) == origin_bits(&one),
+                "{threads} threads: signs of zeros differ"
+            );
+        }
+    }
 
     #[test]
     fn coincident_boxes_get_a_shallow_tree() {

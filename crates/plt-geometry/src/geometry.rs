@@ -11,6 +11,7 @@
 
 use crate::instance::Instance;
 use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
+use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
 use crate::triangle::WatertightRay;
@@ -86,33 +87,26 @@ impl Geometry {
         let groups: Vec<Level> = groups
             .iter()
             .map(|members| {
-                let mut leaves = Leaves::default();
-                let mut boxes = Vec::new();
-                for &si in members {
-                    in_group[si as usize] = true;
-                    shape_prims(&shapes[si as usize], si, &mut leaves, &mut boxes);
-                }
-                Level::build(leaves, boxes)
+                members.iter().for_each(|&si| in_group[si as usize] = true);
+                let members = members.iter().map(|&si| (si, &shapes[si as usize]));
+                Level::build(Prims::of_shapes(members, 0), &shapes)
             })
             .collect();
-        let mut leaves = Leaves::default();
-        let mut boxes = Vec::new();
-        for (si, s) in shapes.iter().enumerate() {
-            if !in_group[si] {
-                shape_prims(s, si as u32, &mut leaves, &mut boxes);
-            }
-        }
+        let top_shapes = (0..shapes.len() as u32)
+            .filter(|&si| !in_group[si as usize])
+            .map(|si| (si, &shapes[si as usize]));
+        let mut prims = Prims::of_shapes(top_shapes, instances.len());
         for (i, inst) in instances.iter().enumerate() {
             let (lo, hi) = groups[inst.group as usize].bounds;
             if lo.cmple(hi).all() {
                 let (lo, hi) = inst.world_bounds(lo, hi);
-                leaves.push(Prim::Instance { instance: i as u32 }, NOT_TRIANGLE);
-                boxes.push(aabb(lo, hi));
+                prims.add(Prim::Instance { instance: i as u32 }, aabb(lo, hi));
             }
         }
+        let top = Level::build(prims, &shapes);
         Geometry {
             shapes,
-            top: Level::build(leaves, boxes),
+            top,
             groups,
             instances: instances.to_vec(),
             areas,
@@ -521,22 +515,26 @@ impl Geometry {
 }
 
 impl Level {
-    fn build(leaves: Leaves, boxes: Vec<Aabb>) -> Level {
+    /// The BVH over `prims` and their slots in its leaf order.
+    fn build(prims: Prims, shapes: &[ShapeGeometry]) -> Level {
+        let Prims { runs, boxes } = prims;
+        // In order: a parallel reduction could pick either of −0 and +0 by the thread count.
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for b in &boxes {
             bounds.0 = bounds.0.min(b.min.into());
             bounds.1 = bounds.1.max(b.max.into());
         }
-        if leaves.is_empty() {
+        if boxes.is_empty() {
             return Level {
                 bvh: None,
-                leaves,
+                leaves: Leaves::default(),
                 bounds,
             };
         }
         let bvh = crate::bvh::build(boxes);
-        // Reorder so that the traversal's primitive id indexes the slots directly.
-        let leaves = leaves.permuted(&bvh.primitive_indices);
+        // The slots in leaf order, so that the traversal's primitive id indexes them directly.
+        let (prims, verts) = parallel::unzip(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
+        let leaves = Leaves { verts, prims };
         Level {
             bvh: Some(bvh),
             leaves,
@@ -554,31 +552,98 @@ impl Level {
     }
 }
 
-/// The primitives and boxes of shape `si`.
-fn shape_prims(s: &ShapeGeometry, si: u32, leaves: &mut Leaves, boxes: &mut Vec<Aabb>) {
-    let (lo, hi) = match s {
-        ShapeGeometry::Mesh(m) => {
-            for t in 0..m.num_triangles() {
-                let v = m.vertices(t);
-                let (tri, idx) = (t as u32, m.indices[t]);
-                leaves.push(
-                    Prim::Triangle {
-                        shape: si,
-                        tri,
-                        idx,
-                    },
-                    v,
-                );
-                boxes.push(aabb(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
-            }
-            return;
+/// A level's primitives in build order, before the BVH puts them in leaf order: one box each,
+/// and what they are ([`Runs`]).
+struct Prims {
+    runs: Runs,
+    boxes: Vec<Aabb>,
+}
+
+/// Consecutive runs of primitives in build order: run `k` starts at primitive `starts[k]` and is
+/// the triangles of a mesh or a single analytic shape or instance. A slot's triangle data is read
+/// from its mesh once the leaf order is known, not copied twice.
+#[derive(Default)]
+struct Runs {
+    starts: Vec<u32>,
+    runs: Vec<Run>,
+}
+
+#[derive(Clone, Copy)]
+enum Run {
+    Mesh { shape: u32 },
+    One(Prim),
+}
+
+/// How many primitives shape `s` has.
+fn prim_count(s: &ShapeGeometry) -> usize {
+    match s {
+        ShapeGeometry::Mesh(m) => m.num_triangles(),
+        _ => 1,
+    }
+}
+
+impl Prims {
+    /// The primitives of `shapes` (index, shape) in order, with room for `more`.
+    fn of_shapes<'a>(
+        shapes: impl Iterator<Item = (u32, &'a ShapeGeometry)> + Clone,
+        more: usize,
+    ) -> Prims {
+        let n: usize = shapes.clone().map(|(_, s)| prim_count(s)).sum();
+        let mut prims = Prims {
+            runs: Runs::default(),
+            boxes: Vec::with_capacity(n + more),
+        };
+        for (si, s) in shapes {
+            prims.add_shape(s, si);
         }
-        ShapeGeometry::Sphere(sp) => sp.bounds(),
-        ShapeGeometry::Disk(d) => d.bounds(),
-        ShapeGeometry::Cylinder(c) => c.bounds(),
-    };
-    leaves.push(Prim::Analytic { shape: si }, NOT_TRIANGLE);
-    boxes.push(padded(lo, hi));
+        prims
+    }
+
+    /// The primitives of shape `si`: a mesh's triangles or the shape itself.
+    fn add_shape(&mut self, s: &ShapeGeometry, si: u32) {
+        let (lo, hi) = match s {
+            ShapeGeometry::Mesh(m) => {
+                self.runs.starts.push(self.boxes.len() as u32);
+                self.runs.runs.push(Run::Mesh { shape: si });
+                parallel::extend(&mut self.boxes, &m.indices, |t| {
+                    let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                    aabb(a.min(b).min(c), a.max(b).max(c))
+                });
+                return;
+            }
+            ShapeGeometry::Sphere(sp) => sp.bounds(),
+            ShapeGeometry::Disk(d) => d.bounds(),
+            ShapeGeometry::Cylinder(c) => c.bounds(),
+        };
+        self.add(Prim::Analytic { shape: si }, padded(lo, hi));
+    }
+
+    /// One non-triangle primitive.
+    fn add(&mut self, prim: Prim, bounds: Aabb) {
+        self.runs.starts.push(self.boxes.len() as u32);
+        self.runs.runs.push(Run::One(prim));
+        self.boxes.push(bounds);
+    }
+}
+
+impl Runs {
+    /// The slot of primitive `p`: what it is and its vertices ([`NOT_TRIANGLE`] if it is none).
+    fn slot(&self, shapes: &[ShapeGeometry], p: u32) -> (Prim, [Vec3; 3]) {
+        // The last run that starts at or before `p` (an empty mesh's run starts where the next does).
+        let k = self.starts.partition_point(|&s| s <= p) - 1;
+        match self.runs[k] {
+            Run::Mesh { shape } => {
+                let ShapeGeometry::Mesh(m) = &shapes[shape as usize] else {
+                    unreachable!("a mesh run of a non-mesh shape")
+                };
+                let tri = p - self.starts[k];
+                let idx = m.indices[tri as usize];
+                let v = idx.map(|i| m.positions[i as usize]);
+                (Prim::Triangle { shape, tri, idx }, v)
+            }
+            Run::One(prim) => (prim, NOT_TRIANGLE),
+        }
+    }
 }
 
 /// A shape's area and, for meshes, the cumulative triangle areas normalised to end at 1.
@@ -586,14 +651,18 @@ fn area_cdf(s: &ShapeGeometry) -> (f32, Vec<f32>) {
     let ShapeGeometry::Mesh(m) = s else {
         return (s.area(), Vec::new());
     };
+    // The areas in parallel, their running sum in order (the same sums for any thread count).
+    let areas = parallel::map(&m.indices, |&t| m.triangle_area_of(t));
     let mut acc = 0.0f64;
-    let mut cdf = Vec::with_capacity(m.num_triangles());
-    for t in 0..m.num_triangles() {
-        acc += m.triangle_area(t) as f64;
-        cdf.push(acc);
-    }
+    let cdf: Vec<f64> = areas
+        .iter()
+        .map(|&a| {
+            acc += a as f64;
+            acc
+        })
+        .collect();
     let cdf = if acc > 0.0 {
-        cdf.iter().map(|c| (c / acc) as f32).collect()
+        parallel::map(&cdf, |c| (c / acc) as f32)
     } else {
         Vec::new()
     };

@@ -40,23 +40,6 @@ pub(crate) struct Leaves {
 }
 
 impl Leaves {
-    pub fn push(&mut self, prim: Prim, verts: [Vec3; 3]) {
-        self.prims.push(prim);
-        self.verts.push(verts);
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.prims.is_empty()
-    }
-
-    /// The slots reordered: slot `i` of the result is slot `order[i]` of `self`.
-    pub fn permuted(&self, order: &[u32]) -> Leaves {
-        Leaves {
-            verts: order.iter().map(|&i| self.verts[i as usize]).collect(),
-            prims: order.iter().map(|&i| self.prims[i as usize]).collect(),
-        }
-    }
-
     pub fn memory_bytes(&self) -> u64 {
         (self.verts.len() * std::mem::size_of::<[Vec3; 3]>()
             + self.prims.len() * std::mem::size_of::<Prim>()) as u64

@@ -32,6 +32,7 @@ pub mod geometry;
 pub mod instance;
 mod leaves;
 pub mod mesh;
+mod parallel;
 pub mod ray;
 pub mod shape;
 pub mod shapes;

@@ -16,6 +16,7 @@
 //!    winding and lets the two disagree; its emitters and BSDFs follow the shading normal, and so does
 //!    our `ng`, which makes `flipNormals` act on both.
 
+use crate::parallel;
 use glam::{DMat3, DMat4, DVec3, Vec2, Vec3};
 use std::collections::HashMap;
 
@@ -59,7 +60,12 @@ impl TriangleMesh {
     }
 
     pub fn triangle_area(&self, tri: usize) -> f32 {
-        let [p0, p1, p2] = self.vertices(tri);
+        self.triangle_area_of(self.indices[tri])
+    }
+
+    /// The area of the triangle of vertex indices `idx`.
+    pub fn triangle_area_of(&self, idx: [u32; 3]) -> f32 {
+        let [p0, p1, p2] = idx.map(|i| self.positions[i as usize]);
         0.5 * (p1 - p0).cross(p2 - p0).length()
     }
 }
@@ -197,19 +203,14 @@ impl RawMesh {
 
         // Convert to f32 and drop degenerate triangles (zero area in single precision: those are
         // the ones the intersector cannot hit consistently and sampling cannot use).
-        let positions: Vec<Vec3> = self.positions.iter().map(|p| p.as_vec3()).collect();
-        let normals: Option<Vec<Vec3>> = self
-            .normals
-            .map(|ns| ns.iter().map(|v| v.as_vec3()).collect());
+        let positions = parallel::map(&self.positions, |p| p.as_vec3());
+        let normals = (self.normals).map(|ns| parallel::map(&ns, |v| v.as_vec3()));
         let before = self.indices.len();
-        let mut indices = Vec::with_capacity(before);
-        for &t in &self.indices {
+        let mut indices = parallel::filter(&self.indices, |t| {
             let [p0, p1, p2] = t.map(|i| positions[i as usize]);
             let c = (p1 - p0).cross(p2 - p0);
-            if c.length_squared() > 0.0 && c.is_finite() {
-                indices.push(t);
-            }
-        }
+            c.length_squared() > 0.0 && c.is_finite()
+        });
         if indices.len() < before {
             warnings.push(format!(
                 "{name}: dropped {} degenerate (zero-area) triangle(s) of {before}",
@@ -222,14 +223,14 @@ impl RawMesh {
 
         // Orientation: the winding follows the vertex normals.
         if let Some(ns) = &normals {
-            for t in &mut indices {
+            parallel::for_each_mut(&mut indices, |t| {
                 let [p0, p1, p2] = t.map(|i| positions[i as usize]);
                 let ng = (p1 - p0).cross(p2 - p0);
                 let nsum = ns[t[0] as usize] + ns[t[1] as usize] + ns[t[2] as usize];
                 if ng.dot(nsum) < 0.0 {
                     t.swap(1, 2);
                 }
-            }
+            });
         }
 
         Ok(TriangleMesh {
@@ -399,26 +400,36 @@ impl RawMesh {
 /// Wüthrich, JGT 1998), as Mitsuba 0.6's `TriMesh::computeNormals`. Vertices of degenerate triangles
 /// only get zero normals, replaced by the face normal at intersection time.
 pub fn angle_weighted_normals(positions: &[DVec3], indices: &[[u32; 3]]) -> Vec<DVec3> {
-    let mut ns = vec![DVec3::ZERO; positions.len()];
-    for t in indices {
+    // Each triangle's weighted normals at its corners are independent of the others: a chunk of
+    // triangles gets them in parallel, then they are added to the vertices in triangle order, so
+    // the sums are the same for any thread count (and the same as a sequential loop's; a
+    // degenerate triangle's zeros change no sum).
+    const CHUNK: usize = 1 << 16;
+    let corner_normals = |t: &[u32; 3]| -> [DVec3; 3] {
         let [p0, p1, p2] = t.map(|i| positions[i as usize]);
         let n = (p1 - p0).cross(p2 - p0);
         let len = n.length();
         if len == 0.0 || !len.is_finite() {
-            continue;
+            return [DVec3::ZERO; 3];
         }
         let n = n / len;
-        for c in 0..3 {
+        std::array::from_fn(|c| {
             let v0 = positions[t[c] as usize];
             let v1 = positions[t[(c + 1) % 3] as usize];
             let v2 = positions[t[(c + 2) % 3] as usize];
-            let angle = unit_angle((v1 - v0).normalize_or_zero(), (v2 - v0).normalize_or_zero());
-            ns[t[c] as usize] += n * angle;
+            n * unit_angle((v1 - v0).normalize_or_zero(), (v2 - v0).normalize_or_zero())
+        })
+    };
+    let mut ns = vec![DVec3::ZERO; positions.len()];
+    for chunk in indices.chunks(CHUNK) {
+        let corners = parallel::map(chunk, corner_normals);
+        for (t, c) in chunk.iter().zip(&corners) {
+            for (&v, n) in t.iter().zip(c) {
+                ns[v as usize] += *n;
+            }
         }
     }
-    for n in &mut ns {
-        *n = n.normalize_or_zero();
-    }
+    parallel::for_each_mut(&mut ns, |n| *n = n.normalize_or_zero());
     ns
 }
 
