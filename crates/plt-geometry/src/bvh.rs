@@ -12,7 +12,6 @@ use obvhs::aabb::Aabb;
 use obvhs::bvh2::node::Bvh2Node;
 use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
 use obvhs::bvh2::Bvh2;
-use obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ploc::PlocBuilder;
 use obvhs::BvhBuildParams;
@@ -73,9 +72,10 @@ pub fn reinsert(bvh2: &mut Bvh2) {
     ReinsertionOptimizer::default().run(bvh2, PARAMS.reinsertion_batch_ratio, None);
 }
 
-/// Stage 3 of [`build`]: the BVH2 collapsed into the CWBVH (up to 3 primitives per leaf).
+/// Stage 3 of [`build`]: the BVH2 collapsed into the CWBVH (up to 3 primitives per leaf), as
+/// obvhs's `bvh2_to_cwbvh` does it ([`crate::collapse`]).
 pub fn collapse(bvh2: &Bvh2) -> CwBvh {
-    bvh2_to_cwbvh(bvh2, PARAMS.max_prims_per_leaf.clamp(1, 3), true, false)
+    crate::collapse::collapse(bvh2, PARAMS.max_prims_per_leaf.clamp(1, 3))
 }
 
 /// Depth of a BVH2 (leaves count 1), without recursion.

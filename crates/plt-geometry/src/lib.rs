@@ -27,6 +27,7 @@
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
 pub mod bvh;
+mod collapse;
 pub mod differential;
 pub mod geometry;
 pub mod instance;
