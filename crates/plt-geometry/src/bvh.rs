@@ -13,7 +13,7 @@ use obvhs::bvh2::node::Bvh2Node;
 use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
 use obvhs::bvh2::Bvh2;
 use obvhs::cwbvh::CwBvh;
-use obvhs::ploc::PlocBuilder;
+use obvhs::ploc::{PlocBuilder, PlocSearchDistance};
 use obvhs::BvhBuildParams;
 
 /// BVH2 depth above which the CWBVH could exceed the traversal stack: collapsing into 8-wide nodes
@@ -52,8 +52,14 @@ pub fn build(boxes: Vec<Aabb>) -> CwBvh {
 /// thread count.
 const ONE_THREAD_REINSERTION_ABOVE: usize = 16_000_000;
 
-/// The build parameters (obvhs's medium preset).
-const PARAMS: BvhBuildParams = BvhBuildParams::medium_build();
+/// The build parameters: obvhs's medium preset with PLOC's neighbour search over 6 nodes either
+/// side instead of 14. On the 1 M-triangle bench mesh that is a third less PLOC time and a
+/// slightly lower SAH cost of the collapsed tree (10.24 against 10.32 root areas), with the same
+/// traversal speed and the same hits.
+const PARAMS: BvhBuildParams = BvhBuildParams {
+    ploc_search_distance: PlocSearchDistance::Low,
+    ..BvhBuildParams::medium_build()
+};
 
 /// Stage 1 of [`build`]: PLOC's BVH2 over `boxes` (one primitive per leaf).
 pub fn ploc(boxes: &[Aabb]) -> Bvh2 {
