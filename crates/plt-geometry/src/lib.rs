@@ -27,11 +27,13 @@
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
 pub mod bvh;
+mod collapse;
 pub mod differential;
 pub mod geometry;
 pub mod instance;
 mod leaves;
 pub mod mesh;
+mod parallel;
 pub mod ray;
 pub mod shape;
 pub mod shapes;
