@@ -77,7 +77,7 @@ impl SplatFilm {
         let bands = (self.height as usize).div_ceil(BAND_ROWS);
         let band_span = |s: &Splat| {
             let (y_lo, y_hi) = rows_of(s);
-            (y_lo <= y_hi).then(|| (y_lo as usize / BAND_ROWS, y_hi as usize / BAND_ROWS))
+            (y_lo <= y_hi).then_some((y_lo as usize / BAND_ROWS, y_hi as usize / BAND_ROWS))
         };
         let mut start = vec![0usize; bands + 1];
         for s in tiles.iter().flatten() {
