@@ -109,9 +109,14 @@ impl WaveGrating {
             .map(|ord| {
                 let mut v = 0.0;
                 if a > 0.0 {
-                    let mass = isotropic_disk_mass(ord.centre.length(), std);
-                    if mass > 0.0 {
-                        v += a * gaussian_2d(r_perp - ord.centre, std) / mass;
+                    // A lobe that has underflowed to 0 at r̂ (a sharp order far from it) adds
+                    // nothing whatever its mass: skip the mass (the same sum, bit for bit).
+                    let g = gaussian_2d(r_perp - ord.centre, std);
+                    if g != 0.0 {
+                        let mass = isotropic_disk_mass(ord.centre.length(), std);
+                        if mass > 0.0 {
+                            v += a * g / mass;
+                        }
                     }
                 }
                 if a < 1.0 {
@@ -234,7 +239,8 @@ impl WaveGrating {
         if !(wo.z > 0.0) {
             return None;
         }
-        let pdf = self.pdf(wi, wo, ctx);
+        // The pdf of the same hero state (`pdf` would build it again, orders and all).
+        let pdf = self.pdf_of(&hero, wo);
         let f = self.eval(wi, wo, ctx);
         let flags = BsdfFlags::REFLECTION | BsdfFlags::GLOSSY;
         (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, 1.0))
@@ -244,7 +250,11 @@ impl WaveGrating {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        let hero = self.hero(wi, ctx);
+        self.pdf_of(&self.hero(wi, ctx), wo)
+    }
+
+    /// [`Self::pdf`] for the sampling state seen from `wi` (`wo` above).
+    fn pdf_of(&self, hero: &Hero, wo: Vec3) -> f32 {
         let dir = wo.as_dvec3();
         let pd = hero.p_direct;
         let p: f64 = hero
@@ -252,7 +262,7 @@ impl WaveGrating {
             .selection(self.params.sampling_weight)
             .map(|(ord, p)| {
                 let mut v = 0.0;
-                if pd > 0.0 {
+                if pd > 0.0 && !underflows(dir.truncate(), ord.centre, hero.std) {
                     v += pd * EnvelopeSampler::new(ord.centre, hero.std, false).pdf(dir);
                 }
                 if pd < 1.0 {
@@ -388,13 +398,28 @@ impl WaveGrating {
     }
 }
 
+/// True when [`EnvelopeSampler`]'s lobe of standard deviation `std` (clamped as it clamps it) about
+/// `centre` is exactly 0 at `r_perp`: its exponent exceeds 800 (e^x is 0 below x = −745.2, far beyond
+/// the rounding of either form of the exponent), so a sharp order far from `r_perp` is skipped before
+/// its sampler (two erf differences) is built.
+fn underflows(r_perp: DVec2, centre: DVec2, std: f64) -> bool {
+    let s = std.clamp(1e-100, 1e100);
+    (r_perp - centre).length_squared() > 1600.0 * s * s
+}
+
 /// The lobe of covariance `sm` (in h⊥) as a density over r̂⊥, renormalised over the propagating disk.
+/// A lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed (the
+/// disk-mass quadrature is most of a sharp order's cost).
 fn disk_lobe(sm: DMat2, geom: &LobeGeometry, r_perp: DVec2) -> f64 {
+    let g = unit_gaussian(sm, geom.h(r_perp));
+    if g == 0.0 {
+        return 0.0;
+    }
     let mass = geom.to_disk_gaussian(sm).disk_mass();
     if !(mass > 0.0) {
         return 0.0;
     }
-    let v = geom.k_out * geom.k_out * unit_gaussian(sm, geom.h(r_perp)) / mass;
+    let v = geom.k_out * geom.k_out * g / mass;
     if v.is_finite() {
         v
     } else {
