@@ -514,11 +514,23 @@ impl GaussianInterface {
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let mut events = Events::default();
+        // The delta lobes' Fresnel matrix depends on the wavelength only through η: a dielectric
+        // without dispersion has one for all beams.
+        let mut direct: Option<(Complex64, Mueller)> = None;
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
             let ev = events.of(b, s, r);
             let ok = if delta {
-                self.scatter_direct(b, s, r, &opt[i], reflect, &ev)
+                let o = &opt[i];
+                let m = match direct {
+                    Some((eta, m)) if eta == o.eta => m,
+                    _ => {
+                        let m = self.direct_mueller(s, o, reflect);
+                        direct = Some((o.eta, m));
+                        m
+                    }
+                };
+                self.scatter_direct(b, s, r, o, &m, &ev)
             } else {
                 self.scatter_lobe(b, s, r, &opt[i], above, &ev)
             };
@@ -535,23 +547,28 @@ impl GaussianInterface {
         Fresnel::new(cos, 1.0, o.eta)
     }
 
-    /// The delta lobes: α·M_F(ϑi) in the s/p frames, over |cos θo|.
+    /// The delta lobes' Fresnel matrix M_F(ϑi) in the s/p frames (transmission with its radiance
+    /// scale), which depends on the wavelength only through η.
+    fn direct_mueller(&self, s: DVec3, o: &Optics, reflect: bool) -> Mueller {
+        let fr = self.fresnel_at(o, s.z);
+        if reflect {
+            fr.reflection_mueller()
+        } else {
+            fr.transmission_mueller()
+                .scale(radiance_scale(1.0, o.eta.re))
+        }
+    }
+
+    /// The delta lobes: α·M_F(ϑi) (`m`, [`Self::direct_mueller`]) over |cos θo|.
     fn scatter_direct(
         &self,
         b: &mut Beam,
         s: DVec3,
         r: DVec3,
         o: &Optics,
-        reflect: bool,
+        m: &Mueller,
         ev: &Event,
     ) -> bool {
-        let fr = self.fresnel_at(o, s.z);
-        let m = if reflect {
-            fr.reflection_mueller()
-        } else {
-            fr.transmission_mueller()
-                .scale(radiance_scale(1.0, o.eta.re))
-        };
         let k = self.alpha(o, s.z) / r.z.abs();
         let out = m.scale(k).apply(ev.incident_stokes(b));
         ev.finish(b, out, glam::DMat2::IDENTITY, glam::DMat2::IDENTITY);

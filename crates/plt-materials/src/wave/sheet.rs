@@ -55,9 +55,18 @@ impl Sheet {
             return;
         }
         let (m, f) = self.mueller_along(r);
+        // The beams of a walk share their frame: its angle to the sheet's is found once.
+        let mut last: Option<(Frame, f64)> = None;
         for b in beams.iter_mut() {
+            let phi = match last {
+                Some((from, phi)) if from == b.frame => phi,
+                _ => {
+                    let phi = b.frame.rotation_angle_to(&f);
+                    last = Some((b.frame, phi));
+                    phi
+                }
+            };
             // Straight through: the "s/p frames" are the sheet frame itself.
-            let phi = b.frame.rotation_angle_to(&f);
             let ev = Event { fi: f, fo: f, phi };
             let out = m.apply(ev.incident_stokes(b));
             let out = plt_beam::Stokes(out.0 / c);

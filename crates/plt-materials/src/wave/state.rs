@@ -238,8 +238,9 @@ impl<const N: usize> LightState<N> for Coherent<N> {
 
     fn detect_stokes(&self, frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
         let mut out = [SampledSpectrum::zero(); 4];
+        let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s = b.stokes().rotated(b.frame.rotation_angle_to(frame)).0;
+            let s = to_frame.of(&b.frame, frame).apply(b.stokes()).0;
             if s.is_finite() {
                 for (k, v) in [s.x, s.y, s.z, s.w].into_iter().enumerate() {
                     out[k][i] = v as f32;
@@ -251,16 +252,15 @@ impl<const N: usize> LightState<N> for Coherent<N> {
 
     fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
         let mut out = SampledSpectrum::zero();
+        // The analyser and the rotation into its frame are the same for every beam of a frame.
+        let polariser = analyser.map(|(theta, _)| Mueller::linear_polariser(theta));
+        let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s0 = match analyser {
-                None => b.radiance(),
-                Some((theta, frame)) => {
-                    let phi = b.frame.rotation_angle_to(frame);
-                    Mueller::linear_polariser(theta)
-                        .apply(b.stokes().rotated(phi))
-                        .0
-                        .x
+            let s0 = match (analyser, &polariser) {
+                (Some((_, frame)), Some(m)) => {
+                    m.apply(to_frame.of(&b.frame, frame).apply(b.stokes())).0.x
                 }
+                _ => b.radiance(),
             };
             out[i] = if s0.is_finite() {
                 s0.max(0.0) as f32
@@ -269,6 +269,28 @@ impl<const N: usize> LightState<N> for Coherent<N> {
             };
         }
         out
+    }
+}
+
+/// T(φ) from a beam's frame to a detector's (Eq. 58–59), computed once per distinct beam frame: the
+/// beams of a walk share their frame, so every beam after the first reuses its rotation (the same
+/// matrix as `Stokes::rotated(frame.rotation_angle_to(to))`, bit for bit).
+#[derive(Default)]
+struct FrameRotations {
+    last: Option<(BeamFrame, Mueller)>,
+}
+
+impl FrameRotations {
+    #[inline]
+    fn of(&mut self, from: &BeamFrame, to: &BeamFrame) -> Mueller {
+        match &self.last {
+            Some((f, m)) if f == from => *m,
+            _ => {
+                let m = Mueller::rotation(from.rotation_angle_to(to));
+                self.last = Some((*from, m));
+                m
+            }
+        }
     }
 }
 
