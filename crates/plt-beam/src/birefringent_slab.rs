@@ -143,8 +143,10 @@ impl BirefringentSlab {
     }
 
     /// The pass of the light that travels along `d_pass` outside (unit), |k_zo| = `kzo` inside;
-    /// `d_in` is the incident direction (the walk-off is projected on its transverse plane).
-    fn pass(&self, d_pass: DVec3, kzo: f64, d_in: DVec3, lambda_m: f64) -> BulkPass {
+    /// `d_in` is the incident direction (the walk-off is projected on its transverse plane). The e
+    /// route's phase e^(iδ), the only part that depends on the wavelength, is left to
+    /// [`with_phase`]: the second value says whether the pass takes one.
+    fn pass(&self, d_pass: DVec3, kzo: f64, d_in: DVec3) -> (BulkPass, bool) {
         let (n_o, n_e) = (self.n_o, self.n_e());
         let fwd = if d_pass.z > 0.0 { 1.0 } else { -1.0 };
         let t = DVec3::new(d_pass.x, d_pass.y, 0.0) * self.n_ext;
@@ -176,7 +178,7 @@ impl BirefringentSlab {
         // about k_zo: A Δ² + F′ Δ + F₀ = 0 with F₀ = −ε |k_o × â|².
         let eps = self.delta_n * (n_o + n_e) / (n_o * n_o * n_e * n_e);
         if eps == 0.0 || !(self.d_m > 0.0) {
-            return pass;
+            return (pass, false);
         }
         pass.split = true;
         let aa = 1.0 / (n_e * n_e) + eps * a.z * a.z;
@@ -194,21 +196,26 @@ impl BirefringentSlab {
         let ray = k_e / (n_e * n_e) + a * (eps * k_e.dot(a));
         if !(disc >= 0.0) || !(ray.z * fwd > 0.0) || !dk.is_finite() {
             pass.e = ZERO_JONES; // the e wave is evanescent: it carries nothing
-            return pass;
+            return (pass, false);
         }
         pass.opd_m = self.d_m * fwd * dk;
-        pass.delta = TAU / lambda_m * pass.opd_m;
-        pass.e = pass.e.scale(C::from_polar(1.0, pass.delta));
         let lateral = |v: DVec3| DVec3::new(v.x, v.y, 0.0) * (self.d_m / v.z.abs());
         let dx = lateral(ray) - lateral(k_o);
         pass.walk_off = dx - d_in * dx.dot(d_in);
-        pass
+        (pass, true)
     }
 
     /// The slab seen by light travelling along `dir` (local frame, either side) at vacuum wavelength
     /// `lambda_m`. Grazing light, total internal reflection at the entrance or bad input transmit
     /// nothing.
     pub fn optics(&self, dir: DVec3, lambda_m: f64) -> SlabOptics {
+        self.direction(dir).at(lambda_m)
+    }
+
+    /// [`Self::optics`] along `dir` for every wavelength at once: everything but the e routes'
+    /// phases (frames, faces, the passes' splits, walk-offs and path differences) depends on the
+    /// direction only, so a vertex computes it once for all its beams.
+    pub fn direction(&self, dir: DVec3) -> SlabDirection {
         let d = dir.try_normalize().unwrap_or(-DVec3::Z);
         let d_r = DVec3::new(d.x, d.y, -d.z);
         let (n1, n_o) = (self.n_ext, self.n_o);
@@ -216,36 +223,86 @@ impl BirefringentSlab {
         let entry = Fresnel::new(cos_i, n1, C::new(n_o, 0.0));
         let kzo = entry.eta_t_cos_t.re; // |k_zo| = n_o cos ϑ_o
         let inner = Fresnel::new(kzo / n_o, n_o, C::new(n1, 0.0));
-        let unsplit = BulkPass {
-            o: Jones::IDENTITY,
-            e: ZERO_JONES,
-            delta: 0.0,
-            o_angle: 0.0,
-            walk_off: DVec3::ZERO,
-            opd_m: 0.0,
-            split: false,
-        };
         let mut out = SlabOptics {
             frame: slab_frame(d),
             frame_reflected: slab_frame(d_r),
-            down: unsplit,
-            up: unsplit,
+            down: UNSPLIT,
+            up: UNSPLIT,
             j_o: ZERO_JONES,
             j_e: ZERO_JONES,
             entry,
             inner,
             transmits: false,
         };
-        let valid = n1 > 0.0 && n_o > 0.0 && self.n_e() > 0.0 && lambda_m > 0.0;
+        let valid = n1 > 0.0 && n_o > 0.0 && self.n_e() > 0.0;
         if !valid || !d.is_finite() || !(kzo > 0.0) || !(entry.transmittance().0 > 0.0) {
-            return out;
+            return SlabDirection {
+                optics: out,
+                phased: [false; 2],
+                faces: None,
+            };
         }
-        out.down = self.pass(d, kzo, d, lambda_m);
-        out.up = self.pass(d_r, kzo, d, lambda_m);
+        let (down, down_phased) = self.pass(d, kzo, d);
+        let (up, up_phased) = self.pass(d_r, kzo, d);
+        out.down = down;
+        out.up = up;
         let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
         out.j_o = tx.mul(&out.down.o).mul(&te);
-        out.j_e = tx.mul(&out.down.e).mul(&te);
         out.transmits = true;
+        SlabDirection {
+            optics: out,
+            phased: [down_phased, up_phased],
+            faces: Some((te, tx)),
+        }
+    }
+}
+
+/// A pass whose routes do not split and that carries nothing on its e route.
+const UNSPLIT: BulkPass = BulkPass {
+    o: Jones::IDENTITY,
+    e: ZERO_JONES,
+    delta: 0.0,
+    o_angle: 0.0,
+    walk_off: DVec3::ZERO,
+    opd_m: 0.0,
+    split: false,
+};
+
+/// The slab along one direction for any wavelength ([`BirefringentSlab::direction`]).
+#[derive(Clone, Copy, Debug)]
+pub struct SlabDirection {
+    /// The optics without the e routes' phases and without J_e.
+    optics: SlabOptics,
+    /// Whether each pass (down, up) takes the phase e^(iδ), δ = 2π OPD/λ, on its e route.
+    phased: [bool; 2],
+    /// The entry and exit faces' transmission Jones matrices; none when nothing is transmitted.
+    faces: Option<(Jones, Jones)>,
+}
+
+impl SlabDirection {
+    /// The optics at vacuum wavelength `lambda_m`: the e routes' phases and J_e (bit for bit the
+    /// direct evaluation's, tested); nothing is transmitted for a wavelength that is not positive.
+    pub fn at(&self, lambda_m: f64) -> SlabOptics {
+        let mut out = self.optics;
+        let Some((te, tx)) = self.faces else {
+            return out;
+        };
+        if !(lambda_m > 0.0) {
+            out.down = UNSPLIT;
+            out.up = UNSPLIT;
+            out.j_o = ZERO_JONES;
+            out.transmits = false;
+            return out;
+        }
+        let phase = |p: &mut BulkPass, phased: bool| {
+            if phased {
+                p.delta = TAU / lambda_m * p.opd_m;
+                p.e = p.e.scale(C::from_polar(1.0, p.delta));
+            }
+        };
+        phase(&mut out.down, self.phased[0]);
+        phase(&mut out.up, self.phased[1]);
+        out.j_e = tx.mul(&out.down.e).mul(&te);
         out
     }
 }

@@ -46,6 +46,10 @@ const MATERIALS: &[(&str, &str)] = &[
     ("plastic (coated)", r#"<bsdf type="plastic"/>"#),
     ("phong (incoherent)", r#"<bsdf type="phong"/>"#),
     (
+        "birefringent thindielectric",
+        r#"<bsdf type="thindielectric"><float name="birefringence" value="0.002"/><vector name="opticAxis" x="1" y="1" z="0"/></bsdf>"#,
+    ),
+    (
         "grating (Al, 4 µm)",
         r#"<bsdf type="grating"><float name="pitch" value="4"/><float name="height" value="0.25"/><string name="material" value="Al"/></bsdf>"#,
     ),
@@ -105,7 +109,10 @@ fn wave(c: &mut Criterion) {
         });
         let delta = matches!(
             name,
-            &"smooth dielectric" | &"polarizer" | &"plastic (coated)"
+            &"smooth dielectric"
+                | &"polarizer"
+                | &"plastic (coated)"
+                | &"birefringent thindielectric"
         );
         let rr = if *name == "polarizer" {
             -s

@@ -199,9 +199,10 @@ impl WaveThinDielectric {
             Lobe::Reflect => self.sheet.specular_reflectance.eval(ctx.uv, ctx.wl),
             Lobe::Transmit => self.sheet.specular_transmittance.eval(ctx.uv, ctx.wl),
         };
-        let slab = self.sheet.slab.at(ctx.uv);
+        // Frames, faces and routes are the same for every beam: only the e phases are per wavelength.
+        let along = self.sheet.slab.at(ctx.uv).direction(-s);
         for (i, b) in beams.iter_mut().enumerate() {
-            let o = slab.optics(-s, b.lambda_m);
+            let o = along.at(b.lambda_m);
             let g = [gamma(b, &o.down), gamma(b, &o.up)];
             let (m, fo) = match which {
                 Lobe::Reflect => (o.reflection_mueller(g), o.frame_reflected),

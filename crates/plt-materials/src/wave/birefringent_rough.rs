@@ -80,8 +80,8 @@ pub fn scatter_lobes<const N: usize>(
     } else {
         t.sheet.specular_transmittance.eval(ctx.uv, ctx.wl)
     };
-    let slab = t.sheet.slab.at(ctx.uv);
-    let dir = q.inverse() * -s;
+    // Frames, faces and routes are the same for every beam: only the e phases are per wavelength.
+    let along = t.sheet.slab.at(ctx.uv).direction(q.inverse() * -s);
     for (i, b) in beams.iter_mut().enumerate() {
         let lambda = b.lambda_m;
         let geom = LobeGeometry::reflection(faces.k(lambda), s.truncate());
@@ -89,7 +89,7 @@ pub fn scatter_lobes<const N: usize>(
             faces
                 .surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        let o = slab.optics(dir, lambda);
+        let o = along.at(lambda);
         let gamma = |p: &BulkPass| p.gamma(b.coherence_width_along(q * p.walk_off), b.sigma_zz);
         let g = [gamma(&o.down), gamma(&o.up)];
         let fi = turned(q, &o.frame);
