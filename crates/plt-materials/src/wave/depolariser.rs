@@ -60,11 +60,25 @@ impl Depolariser {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
+        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+    }
+
+    /// [`Self::scatter_beams`], returning the scalar value (the wave BSDF's `eval_scalar`) the beams
+    /// are scaled by.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
         let f = if delta {
             SampledSpectrum::zero()
         } else {
             self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
         };
         scatter_unpolarised(beams, &f, s, r);
+        f
     }
 }

@@ -83,6 +83,19 @@ impl Incoherent {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
+        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+    }
+
+    /// [`Self::scatter_beams`], returning the scalar value f = [`Self::eval_forward`] (the wave
+    /// BSDF's `eval_scalar`) the beams are scaled by.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
         let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
         let mirror = match self.coat_eta {
             Some(eta) if delta && s.z > 0.0 && r.z > 0.0 => {
@@ -93,7 +106,8 @@ impl Incoherent {
             _ => None,
         };
         let Some(m) = mirror else {
-            return scatter_unpolarised(beams, &f, s, r);
+            scatter_unpolarised(beams, &f, s, r);
+            return f;
         };
         let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
@@ -105,5 +119,6 @@ impl Incoherent {
             let out = Stokes(m.apply(ev.incident_stokes(b)).0 * f[i] as f64);
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
         }
+        f
     }
 }

@@ -278,6 +278,36 @@ impl WaveBsdf {
         }
     }
 
+    /// [`Self::scatter_beams`], returning [`Self::eval_scalar`] at the same directions rounded to
+    /// f32 (as the radiometric state evaluates it), bit for bit as calling both: where the full
+    /// evaluation scales the beams by that very value (ideal depolarisers, incoherent lobes, thin
+    /// films, two-sided fronts of these) it is computed once.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        to_light: DVec3,
+        to_sensor: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            WaveBsdf::Depolariser(b) => {
+                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
+            }
+            WaveBsdf::Incoherent(b) => {
+                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
+            }
+            WaveBsdf::ThinFilm(b) if !b.plastic => {
+                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
+            }
+            WaveBsdf::Wrapper(w) => w.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx),
+            _ => {
+                self.scatter_beams(beams, to_light, to_sensor, delta, ctx);
+                self.eval_scalar(to_light.as_vec3(), to_sensor.as_vec3(), delta, ctx)
+            }
+        }
+    }
+
     /// True where the full evaluation is the envelope's scalar value on unpolarised light, whatever
     /// the incident state: the light leaves unpolarised with S₀ = [`WaveBsdf::eval_scalar`] × S₀ and
     /// its coherence is not read (ideal depolarisers, incoherent classical lobes without a polarising

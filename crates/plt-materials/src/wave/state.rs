@@ -94,6 +94,20 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// integrator applies cosines, pdfs and MIS through [`LightState::scale`]).
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
 
+    /// [`LightState::scatter`] of this state and of the radiometric state `rad` that walks beside it
+    /// (`bdpt_plt`'s ratio D_model/D_radiometric), each exactly as by itself, with what both
+    /// evaluations need computed once ([`WaveBsdf::scatter_beams_scalar`]).
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        self.scatter(bsdf, v, ctx);
+        rad.scatter(bsdf, v, ctx);
+    }
+
     /// Multiplies by a model-independent factor per wavelength (cos/pdf, MIS weight, roulette).
     fn scale(&mut self, k: &SampledSpectrum<N>);
 
@@ -221,11 +235,24 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     }
 
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
-        let s = v.frame.to_local(v.to_light);
-        let r = v.frame.to_local(v.to_sensor);
-        convert_frames(&mut self.beams, |f| frame_to_local(&v.frame, f));
-        bsdf.scatter_beams(&mut self.beams, s, r, v.delta, ctx);
-        convert_frames(&mut self.beams, |f| frame_to_world(&v.frame, f));
+        self.in_local_frame(v, |beams, s, r| {
+            bsdf.scatter_beams(beams, s, r, v.delta, ctx)
+        });
+    }
+
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        // The radiometric state's factor is eval_scalar at the f32 local directions, which is what
+        // scatter_beams_scalar returns.
+        let f = self.in_local_frame(v, |beams, s, r| {
+            bsdf.scatter_beams_scalar(beams, s, r, v.delta, ctx)
+        });
+        rad.0 *= f;
     }
 
     #[inline]
@@ -294,6 +321,23 @@ impl FrameRotations {
     }
 }
 
+impl<const N: usize> Coherent<N> {
+    /// Runs `scatter(beams, ŝ, r̂)` with the beams and directions in `v`'s local frame.
+    #[inline]
+    fn in_local_frame<T>(
+        &mut self,
+        v: &WaveVertex,
+        scatter: impl FnOnce(&mut [Beam; N], DVec3, DVec3) -> T,
+    ) -> T {
+        let s = v.frame.to_local(v.to_light);
+        let r = v.frame.to_local(v.to_sensor);
+        convert_frames(&mut self.beams, |f| frame_to_local(&v.frame, f));
+        let out = scatter(&mut self.beams, s, r);
+        convert_frames(&mut self.beams, |f| frame_to_world(&v.frame, f));
+        out
+    }
+}
+
 /// Replaces every beam's frame by `convert(frame)`, converting each distinct frame once: the beams
 /// of a walk share their frame (bit for bit the same result as converting each).
 #[inline]
@@ -354,6 +398,17 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
     #[inline]
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
         self.0.scatter(bsdf, v, ctx);
+    }
+
+    #[inline]
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        self.0.scatter_beside(rad, bsdf, v, ctx);
     }
 
     #[inline]

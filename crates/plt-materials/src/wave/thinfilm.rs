@@ -161,8 +161,23 @@ impl WaveThinFilm {
         if self.plastic {
             return super::thinfilm_plastic::scatter(self, beams, s, r, delta, ctx);
         }
+        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+    }
+
+    /// [`Self::scatter_beams`] of a film that is not on a plastic, returning the envelope's value
+    /// (`eval_scalar`) the film's Mueller matrices scale.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        debug_assert!(!self.plastic, "a plastic's film scales its beams otherwise");
         let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
         self.apply_film(beams, s, r, &f, ctx);
+        f
     }
 
     /// Scales each beam by `f` times the film's Mueller matrix for its coherence, normalised by the

@@ -286,6 +286,28 @@ impl Wrapper {
         }
     }
 
+    /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper whose front both evaluations take
+    /// (ŝ above in f64 and in f32) forwards to its front; everything else evaluates apart (the back's
+    /// scalar sees the mirrored directions, its beams the turned ones).
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            Wrapper::TwoSided { front, .. } if s.z >= 0.0 && !(s.as_vec3().z < 0.0) => {
+                front.scatter_beams_scalar(beams, s, r, delta, ctx)
+            }
+            _ => {
+                self.scatter_beams(beams, s, r, delta, ctx);
+                self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx)
+            }
+        }
+    }
+
     pub fn scatter_beams<const N: usize>(
         &self,
         beams: &mut [Beam; N],

@@ -117,8 +117,7 @@ impl<const N: usize> Step<'_, N> {
                 delta,
             };
             let ctx = WaveContext::new(v.uv, self.wl);
-            state.scatter(bsdf, &wv, &ctx);
-            rad.scatter(bsdf, &wv, &ctx);
+            state.scatter_beside(rad, bsdf, &wv, &ctx);
             if let Some((int_ior, ext_ior)) = bsdf.interface_ior() {
                 let (a, b) = (v.ng.dot(prev.p - v.p), v.ng.dot(next.p - v.p));
                 if a * b < 0.0 {
