@@ -97,12 +97,16 @@ impl WaveGrating {
         if !(s.z > 0.0 && r.z > 0.0) {
             return 0.0;
         }
+        self.envelope_of(&self.orders(s, g, o), s, r, o)
+    }
+
+    /// [`Self::envelope`] with the orders seen from `s` (both directions above).
+    fn envelope_of(&self, orders: &Orders, s: DVec3, r: DVec3, o: &Optics) -> f64 {
         let std = self.envelope_std(o);
         let a = self.base.alpha(o, s.z);
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
-        let lobes: f64 = self
-            .orders(s, g, o)
+        let lobes: f64 = orders
             .as_slice()
             .iter()
             .filter(|ord| ord.efficiency > 0.0)
@@ -314,23 +318,76 @@ impl WaveGrating {
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
-            let o = &opt[i];
-            let lobes = self.lobes_stokes(b, s, r, g, o);
-            let ev = events.of(b, s, r);
-            let m = self.base.half_vector_mueller(s, r, o);
-            let out = m.apply(lobes.rotated(ev.phi));
-            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
-            if b.radiance().is_finite() {
-                super::scale_beam(b, spec[i] as f64);
-            } else {
-                darken(b);
-            }
+            let orders = self.orders(s, g, &opt[i]);
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+        }
+    }
+
+    /// [`super::WaveBsdf::scatter_beams_scalar`]: the full evaluation and the envelope for light from
+    /// `s` into `r` from one set of orders per wavelength (the orders are most of either's cost).
+    /// Unlike `eval_scalar`, which takes f32 directions, the envelope is evaluated at the f64 `s`,
+    /// `r` the beams see: the same value bit for bit where they are exact in f32 (tested), else
+    /// the envelope at directions within f32 rounding of those.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        if delta || !(s.z > 0.0 && r.z > 0.0) {
+            beams.iter_mut().for_each(darken);
+            return SampledSpectrum::zero();
+        }
+        let g = grating_axis(self.params.kind, ctx.uv);
+        let opt = self.base.optics(ctx.wl, true);
+        let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let mut events = Events::default();
+        let mut f = SampledSpectrum::zero();
+        for (i, b) in beams.iter_mut().enumerate() {
+            let orders = self.orders(s, g, &opt[i]);
+            f[i] = self.envelope_of(&orders, s, r, &opt[i]) as f32;
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+        }
+        f * spec
+    }
+
+    /// Scatters one beam (local frame) through the orders seen from ŝ.
+    #[allow(clippy::too_many_arguments)]
+    fn scatter_beam(
+        &self,
+        b: &mut Beam,
+        orders: &Orders,
+        (s, r): (DVec3, DVec3),
+        g: DVec2,
+        o: &Optics,
+        spec: f32,
+        events: &mut Events,
+    ) {
+        let lobes = self.lobes_stokes(b, orders, s, r, g, o);
+        let ev = events.of(b, s, r);
+        let m = self.base.half_vector_mueller(s, r, o);
+        let out = m.apply(lobes.rotated(ev.phi));
+        ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        if b.radiance().is_finite() {
+            super::scale_beam(b, spec as f64);
+        } else {
+            darken(b);
         }
     }
 
     /// Σ_n efficiency_n × [α × the Eq. 16 bracket of order n's coherence lobe + (1 − α) × the base's
     /// scattered bracket about order n] at r̂, in the incident beam frame.
-    fn lobes_stokes(&self, b: &Beam, s: DVec3, r: DVec3, g: DVec2, o: &Optics) -> Stokes {
+    fn lobes_stokes(
+        &self,
+        b: &Beam,
+        orders: &Orders,
+        s: DVec3,
+        r: DVec3,
+        g: DVec2,
+        o: &Optics,
+    ) -> Stokes {
         let a = self.base.alpha(o, s.z);
         // S = [Ξ⁻¹]_tangent per shape component (matter frame = the local frame), for the direct part.
         let tangent = |c: Component| {
@@ -347,7 +404,7 @@ impl WaveGrating {
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         let mut acc = glam::DVec4::ZERO;
-        for ord in self.orders(s, g, o).as_slice() {
+        for ord in orders.as_slice() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }

@@ -281,7 +281,8 @@ impl WaveBsdf {
     /// [`Self::scatter_beams`], returning [`Self::eval_scalar`] at the same directions rounded to
     /// f32 (as the radiometric state evaluates it), bit for bit as calling both: where the full
     /// evaluation scales the beams by that very value (ideal depolarisers, incoherent lobes, thin
-    /// films, two-sided fronts of these) it is computed once.
+    /// films, two-sided fronts of these) it is computed once. A grating evaluates both from one set
+    /// of orders, its envelope at the f64 directions ([`grating::WaveGrating::scatter_beams_scalar`]).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -301,6 +302,7 @@ impl WaveBsdf {
                 b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
             }
             WaveBsdf::Wrapper(w) => w.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Grating(b) => b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx),
             _ => {
                 self.scatter_beams(beams, to_light, to_sensor, delta, ctx);
                 self.eval_scalar(to_light.as_vec3(), to_sensor.as_vec3(), delta, ctx)

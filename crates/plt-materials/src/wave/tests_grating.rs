@@ -459,3 +459,65 @@ fn bases_without_a_known_fresnel_matrix_are_refused_under_bdpt_plt() {
         );
     }
 }
+
+#[test]
+fn one_pass_scatter_and_envelope_equal_the_two_evaluations() {
+    // scatter_beams_scalar builds each wavelength's orders once for the beams and the envelope: its
+    // beams are scatter_beams' bit for bit; its scalar is eval_scalar's bit for bit at directions
+    // exact in f32 and, at f64 directions, eval_scalar's at their f32 rounding (≤ 6e−8) within
+    // that rounding times the envelope's log-gradient — O(1) for these lobes 4–9 wide in r̂⊥
+    // (σ²_min's) and the Fresnel factor: 1e−5 relative.
+    let g = grating(
+        r#"<bsdf type="grating"><float name="pitch" value="4"/><float name="height" value="0.25"/>
+           <string name="gratingType" value="radial"/><string name="material" value="Al"/></bsdf>"#,
+    );
+    let wl = SampledWavelengths::<4>::sample_visible(0.37);
+    let ctx = WaveContext::new(Vec2::new(0.3, 0.6), &wl);
+    let beams: [Beam; 4] = std::array::from_fn(|i| {
+        let mut b = Beam::emitted(wl.lambda(i) as f64 * 1e-9, 1.0, Frame::IDENTITY, 1e-6, 1e-6);
+        b.propagate(1.0, 1.0);
+        b
+    });
+    let mut checked = 0;
+    for (th_s, az_s, th_r, az_r) in [
+        (20.0, 30.0, 25.0, 200.0),
+        (55.0, 200.0, 50.0, 20.0),
+        (70.0, 10.0, 5.0, 120.0),
+        (35.0, 90.0, 80.0, 270.0),
+    ] {
+        let exact = (
+            toward_az(th_s, az_s).as_vec3().as_dvec3(),
+            toward_az(th_r, az_r).as_vec3().as_dvec3(),
+        );
+        let nudged = (
+            (exact.0 + DVec3::new(3e-9, -2e-9, 1e-9)).normalize(),
+            (exact.1 + DVec3::new(-1e-9, 4e-9, 2e-9)).normalize(),
+        );
+        // (The nudged directions are not f32 numbers: they take the rounding path.)
+        assert_ne!(nudged.0, nudged.0.as_vec3().as_dvec3());
+        assert_ne!(nudged.1, nudged.1.as_vec3().as_dvec3());
+        for (s, r) in [exact, nudged] {
+            let frame = Frame::from_z(-s);
+            let mut apart = beams.map(|mut b| {
+                b.frame = frame;
+                b
+            });
+            let mut once = apart;
+            g.scatter_beams(&mut apart, s, r, false, &ctx);
+            let f = g.scatter_beams_scalar(&mut once, s, r, false, &ctx);
+            assert_eq!(once, apart, "beams at {s} → {r}");
+            let want = g.eval_scalar(s.as_vec3(), r.as_vec3(), false, &ctx);
+            for i in 0..4 {
+                assert!(want[i] > 0.0, "a lit configuration: {want:?}");
+                if (s, r) == exact {
+                    assert_eq!(f[i].to_bits(), want[i].to_bits(), "{s} → {r}");
+                } else {
+                    let rel = (f[i] / want[i] - 1.0).abs();
+                    assert!(rel < 1e-5, "{s} → {r}: {} vs {} ({rel:e})", f[i], want[i]);
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8);
+}
