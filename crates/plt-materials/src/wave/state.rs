@@ -95,8 +95,9 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
 
     /// [`LightState::scatter`] of this state and of the radiometric state `rad` that walks beside it
-    /// (`bdpt_plt`'s ratio D_model/D_radiometric), each exactly as by itself, with what both
-    /// evaluations need computed once ([`WaveBsdf::scatter_beams_scalar`]).
+    /// (`bdpt_plt`'s ratio D_model/D_radiometric), each as by itself — bit for bit, except that a
+    /// grating's envelope is taken at the f64 directions — with what both evaluations need computed
+    /// once ([`WaveBsdf::scatter_beams_scalar`]).
     fn scatter_beside(
         &mut self,
         rad: &mut Radiometric<N>,
@@ -247,8 +248,8 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         v: &WaveVertex,
         ctx: &WaveContext<N>,
     ) {
-        // The radiometric state's factor is eval_scalar at the f32 local directions, which is what
-        // scatter_beams_scalar returns.
+        // The radiometric state's factor: eval_scalar at the f32 local directions, which is what
+        // scatter_beams_scalar returns (a grating's envelope at the f64 ones).
         let f = self.in_local_frame(v, |beams, s, r| {
             bsdf.scatter_beams_scalar(beams, s, r, v.delta, ctx)
         });
