@@ -97,21 +97,30 @@ impl WaveGrating {
         if !(s.z > 0.0 && r.z > 0.0) {
             return 0.0;
         }
+        self.envelope_of(&self.orders(s, g, o), s, r, o)
+    }
+
+    /// [`Self::envelope`] with the orders seen from `s` (both directions above).
+    fn envelope_of(&self, orders: &Orders, s: DVec3, r: DVec3, o: &Optics) -> f64 {
         let std = self.envelope_std(o);
         let a = self.base.alpha(o, s.z);
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
-        let lobes: f64 = self
-            .orders(s, g, o)
+        let lobes: f64 = orders
             .as_slice()
             .iter()
             .filter(|ord| ord.efficiency > 0.0)
             .map(|ord| {
                 let mut v = 0.0;
                 if a > 0.0 {
-                    let mass = isotropic_disk_mass(ord.centre.length(), std);
-                    if mass > 0.0 {
-                        v += a * gaussian_2d(r_perp - ord.centre, std) / mass;
+                    // A lobe that has underflowed to 0 at r̂ (a sharp order far from it) adds
+                    // nothing whatever its mass: skip the mass (the same sum, bit for bit).
+                    let g = gaussian_2d(r_perp - ord.centre, std);
+                    if g != 0.0 {
+                        let mass = isotropic_disk_mass(ord.centre.length(), std);
+                        if mass > 0.0 {
+                            v += a * g / mass;
+                        }
                     }
                 }
                 if a < 1.0 {
@@ -234,7 +243,8 @@ impl WaveGrating {
         if !(wo.z > 0.0) {
             return None;
         }
-        let pdf = self.pdf(wi, wo, ctx);
+        // The pdf of the same hero state (`pdf` would build it again, orders and all).
+        let pdf = self.pdf_of(&hero, wo);
         let f = self.eval(wi, wo, ctx);
         let flags = BsdfFlags::REFLECTION | BsdfFlags::GLOSSY;
         (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, 1.0))
@@ -244,7 +254,11 @@ impl WaveGrating {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        let hero = self.hero(wi, ctx);
+        self.pdf_of(&self.hero(wi, ctx), wo)
+    }
+
+    /// [`Self::pdf`] for the sampling state seen from `wi` (`wo` above).
+    fn pdf_of(&self, hero: &Hero, wo: Vec3) -> f32 {
         let dir = wo.as_dvec3();
         let pd = hero.p_direct;
         let p: f64 = hero
@@ -252,7 +266,7 @@ impl WaveGrating {
             .selection(self.params.sampling_weight)
             .map(|(ord, p)| {
                 let mut v = 0.0;
-                if pd > 0.0 {
+                if pd > 0.0 && !underflows(dir.truncate(), ord.centre, hero.std) {
                     v += pd * EnvelopeSampler::new(ord.centre, hero.std, false).pdf(dir);
                 }
                 if pd < 1.0 {
@@ -304,23 +318,76 @@ impl WaveGrating {
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
         for (i, b) in beams.iter_mut().enumerate() {
-            let o = &opt[i];
-            let lobes = self.lobes_stokes(b, s, r, g, o);
-            let ev = events.of(b, s, r);
-            let m = self.base.half_vector_mueller(s, r, o);
-            let out = m.apply(lobes.rotated(ev.phi));
-            ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
-            if b.radiance().is_finite() {
-                super::scale_beam(b, spec[i] as f64);
-            } else {
-                darken(b);
-            }
+            let orders = self.orders(s, g, &opt[i]);
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+        }
+    }
+
+    /// [`super::WaveBsdf::scatter_beams_scalar`]: the full evaluation and the envelope for light from
+    /// `s` into `r` from one set of orders per wavelength (the orders are most of either's cost).
+    /// Unlike `eval_scalar`, which takes f32 directions, the envelope is evaluated at the f64 `s`,
+    /// `r` the beams see: the same value bit for bit where they are exact in f32 (tested), else
+    /// the envelope at directions within f32 rounding of those.
+    pub fn scatter_beams_scalar<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        if delta || !(s.z > 0.0 && r.z > 0.0) {
+            beams.iter_mut().for_each(darken);
+            return SampledSpectrum::zero();
+        }
+        let g = grating_axis(self.params.kind, ctx.uv);
+        let opt = self.base.optics(ctx.wl, true);
+        let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
+        let mut events = Events::default();
+        let mut f = SampledSpectrum::zero();
+        for (i, b) in beams.iter_mut().enumerate() {
+            let orders = self.orders(s, g, &opt[i]);
+            f[i] = self.envelope_of(&orders, s, r, &opt[i]) as f32;
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+        }
+        f * spec
+    }
+
+    /// Scatters one beam (local frame) through the orders seen from ŝ.
+    #[allow(clippy::too_many_arguments)]
+    fn scatter_beam(
+        &self,
+        b: &mut Beam,
+        orders: &Orders,
+        (s, r): (DVec3, DVec3),
+        g: DVec2,
+        o: &Optics,
+        spec: f32,
+        events: &mut Events,
+    ) {
+        let lobes = self.lobes_stokes(b, orders, s, r, g, o);
+        let ev = events.of(b, s, r);
+        let m = self.base.half_vector_mueller(s, r, o);
+        let out = m.apply(lobes.rotated(ev.phi));
+        ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        if b.radiance().is_finite() {
+            super::scale_beam(b, spec as f64);
+        } else {
+            darken(b);
         }
     }
 
     /// Σ_n efficiency_n × [α × the Eq. 16 bracket of order n's coherence lobe + (1 − α) × the base's
     /// scattered bracket about order n] at r̂, in the incident beam frame.
-    fn lobes_stokes(&self, b: &Beam, s: DVec3, r: DVec3, g: DVec2, o: &Optics) -> Stokes {
+    fn lobes_stokes(
+        &self,
+        b: &Beam,
+        orders: &Orders,
+        s: DVec3,
+        r: DVec3,
+        g: DVec2,
+        o: &Optics,
+    ) -> Stokes {
         let a = self.base.alpha(o, s.z);
         // S = [Ξ⁻¹]_tangent per shape component (matter frame = the local frame), for the direct part.
         let tangent = |c: Component| {
@@ -337,7 +404,7 @@ impl WaveGrating {
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         let mut acc = glam::DVec4::ZERO;
-        for ord in self.orders(s, g, o).as_slice() {
+        for ord in orders.as_slice() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
@@ -388,13 +455,28 @@ impl WaveGrating {
     }
 }
 
+/// True when [`EnvelopeSampler`]'s lobe of standard deviation `std` (clamped as it clamps it) about
+/// `centre` is exactly 0 at `r_perp`: its exponent exceeds 800 (e^x is 0 below x = −745.2, far beyond
+/// the rounding of either form of the exponent), so a sharp order far from `r_perp` is skipped before
+/// its sampler (two erf differences) is built.
+fn underflows(r_perp: DVec2, centre: DVec2, std: f64) -> bool {
+    let s = std.clamp(1e-100, 1e100);
+    (r_perp - centre).length_squared() > 1600.0 * s * s
+}
+
 /// The lobe of covariance `sm` (in h⊥) as a density over r̂⊥, renormalised over the propagating disk.
+/// A lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed (the
+/// disk-mass quadrature is most of a sharp order's cost).
 fn disk_lobe(sm: DMat2, geom: &LobeGeometry, r_perp: DVec2) -> f64 {
+    let g = unit_gaussian(sm, geom.h(r_perp));
+    if g == 0.0 {
+        return 0.0;
+    }
     let mass = geom.to_disk_gaussian(sm).disk_mass();
     if !(mass > 0.0) {
         return 0.0;
     }
-    let v = geom.k_out * geom.k_out * unit_gaussian(sm, geom.h(r_perp)) / mass;
+    let v = geom.k_out * geom.k_out * g / mass;
     if v.is_finite() {
         v
     } else {

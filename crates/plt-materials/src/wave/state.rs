@@ -94,6 +94,21 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// integrator applies cosines, pdfs and MIS through [`LightState::scale`]).
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>);
 
+    /// [`LightState::scatter`] of this state and of the radiometric state `rad` that walks beside it
+    /// (`bdpt_plt`'s ratio D_model/D_radiometric), each as by itself — bit for bit, except that a
+    /// grating's envelope is taken at the f64 directions — with what both evaluations need computed
+    /// once ([`WaveBsdf::scatter_beams_scalar`]).
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        self.scatter(bsdf, v, ctx);
+        rad.scatter(bsdf, v, ctx);
+    }
+
     /// Multiplies by a model-independent factor per wavelength (cos/pdf, MIS weight, roulette).
     fn scale(&mut self, k: &SampledSpectrum<N>);
 
@@ -221,11 +236,24 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     }
 
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
-        let s = v.frame.to_local(v.to_light);
-        let r = v.frame.to_local(v.to_sensor);
-        convert_frames(&mut self.beams, |f| frame_to_local(&v.frame, f));
-        bsdf.scatter_beams(&mut self.beams, s, r, v.delta, ctx);
-        convert_frames(&mut self.beams, |f| frame_to_world(&v.frame, f));
+        self.in_local_frame(v, |beams, s, r| {
+            bsdf.scatter_beams(beams, s, r, v.delta, ctx)
+        });
+    }
+
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        // The radiometric state's factor: eval_scalar at the f32 local directions, which is what
+        // scatter_beams_scalar returns (a grating's envelope at the f64 ones).
+        let f = self.in_local_frame(v, |beams, s, r| {
+            bsdf.scatter_beams_scalar(beams, s, r, v.delta, ctx)
+        });
+        rad.0 *= f;
     }
 
     #[inline]
@@ -238,8 +266,9 @@ impl<const N: usize> LightState<N> for Coherent<N> {
 
     fn detect_stokes(&self, frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
         let mut out = [SampledSpectrum::zero(); 4];
+        let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s = b.stokes().rotated(b.frame.rotation_angle_to(frame)).0;
+            let s = to_frame.of(&b.frame, frame).apply(b.stokes()).0;
             if s.is_finite() {
                 for (k, v) in [s.x, s.y, s.z, s.w].into_iter().enumerate() {
                     out[k][i] = v as f32;
@@ -251,16 +280,15 @@ impl<const N: usize> LightState<N> for Coherent<N> {
 
     fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
         let mut out = SampledSpectrum::zero();
+        // The analyser and the rotation into its frame are the same for every beam of a frame.
+        let polariser = analyser.map(|(theta, _)| Mueller::linear_polariser(theta));
+        let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s0 = match analyser {
-                None => b.radiance(),
-                Some((theta, frame)) => {
-                    let phi = b.frame.rotation_angle_to(frame);
-                    Mueller::linear_polariser(theta)
-                        .apply(b.stokes().rotated(phi))
-                        .0
-                        .x
+            let s0 = match (analyser, &polariser) {
+                (Some((_, frame)), Some(m)) => {
+                    m.apply(to_frame.of(&b.frame, frame).apply(b.stokes())).0.x
                 }
+                _ => b.radiance(),
             };
             out[i] = if s0.is_finite() {
                 s0.max(0.0) as f32
@@ -268,6 +296,45 @@ impl<const N: usize> LightState<N> for Coherent<N> {
                 0.0
             };
         }
+        out
+    }
+}
+
+/// T(φ) from a beam's frame to a detector's (Eq. 58–59), computed once per distinct beam frame: the
+/// beams of a walk share their frame, so every beam after the first reuses its rotation (the same
+/// matrix as `Stokes::rotated(frame.rotation_angle_to(to))`, bit for bit).
+#[derive(Default)]
+struct FrameRotations {
+    last: Option<(BeamFrame, Mueller)>,
+}
+
+impl FrameRotations {
+    #[inline]
+    fn of(&mut self, from: &BeamFrame, to: &BeamFrame) -> Mueller {
+        match &self.last {
+            Some((f, m)) if f == from => *m,
+            _ => {
+                let m = Mueller::rotation(from.rotation_angle_to(to));
+                self.last = Some((*from, m));
+                m
+            }
+        }
+    }
+}
+
+impl<const N: usize> Coherent<N> {
+    /// Runs `scatter(beams, ŝ, r̂)` with the beams and directions in `v`'s local frame.
+    #[inline]
+    fn in_local_frame<T>(
+        &mut self,
+        v: &WaveVertex,
+        scatter: impl FnOnce(&mut [Beam; N], DVec3, DVec3) -> T,
+    ) -> T {
+        let s = v.frame.to_local(v.to_light);
+        let r = v.frame.to_local(v.to_sensor);
+        convert_frames(&mut self.beams, |f| frame_to_local(&v.frame, f));
+        let out = scatter(&mut self.beams, s, r);
+        convert_frames(&mut self.beams, |f| frame_to_world(&v.frame, f));
         out
     }
 }
@@ -332,6 +399,17 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
     #[inline]
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
         self.0.scatter(bsdf, v, ctx);
+    }
+
+    #[inline]
+    fn scatter_beside(
+        &mut self,
+        rad: &mut Radiometric<N>,
+        bsdf: &WaveBsdf,
+        v: &WaveVertex,
+        ctx: &WaveContext<N>,
+    ) {
+        self.0.scatter_beside(rad, bsdf, v, ctx);
     }
 
     #[inline]
