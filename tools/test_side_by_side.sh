@@ -3,7 +3,8 @@
 # a stand-in executable that checks what it is given and returns one of our renders), and of
 # --check-page: it passes on the page and fails on the page with an image removed. With Chromium
 # installed the check opens the page in it; without, --check-page says SKIPPED and checks only
-# that the page's images exist.
+# that the page's images exist: those checks are then counted as skipped, not passed, and with
+# REQUIRE_CHROMIUM=1 (as .ci/run sets) a missing Chromium fails the test.
 #
 #   tools/test_side_by_side.sh     (from the project root, after cargo build --release -p plt)
 set -euo pipefail
@@ -11,11 +12,17 @@ cd "$(dirname "$0")/.."
 plt=${PLT:-$PWD/target/release/plt}
 export PLT=$plt
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-passed=0; failed=0
+passed=0; failed=0; skipped=0
 ok() { echo "  ok   $*"; passed=$((passed + 1)); }
+skip() { echo "  skip $*"; skipped=$((skipped + 1)); }
 bad() { echo "  FAIL $*"; failed=$((failed + 1)); }
 check() { local what=$1; shift; if "$@" >"$tmp/out" 2>&1; then ok "$what"; else bad "$what"; sed 's/^/       /' "$tmp/out"; fi; }
 scene=mitsuba_scenes/cornell-box/cornell-box.xml
+have_chromium=0
+for c in chromium chromium-browser google-chrome; do command -v "$c" >/dev/null && have_chromium=1; done
+if [ "$have_chromium" = 0 ] && [ "${REQUIRE_CHROMIUM:-0}" = 1 ]; then
+  bad "headless Chromium is required (REQUIRE_CHROMIUM=1) but none is installed (apt-get install chromium)"
+fi
 
 "$plt" render "$scene" -D res=32 --spp 4 --seed 9 -q -o "$tmp/fake06.exr" 2>/dev/null
 cat >"$tmp/mitsuba" <<'SH'
@@ -49,19 +56,23 @@ check "... an hdrfilm" grep -q '<film type="hdrfilm"' "$tmp/m06.xml"
 check "... and -D passed through" grep -qx 'res=32' "$tmp/m06.args"
 check "... the copy is removed" test -z "$(find mitsuba_scenes/cornell-box -name '.cornell-box.*')"
 check "its RGB output is noted on the page" grep -q 'the RGB of its film' "$page"
-check "--check-page passes on the page" tools/side_by_side --check-page "$page"
-sed 's/^/       /' "$tmp/out"
-if command -v chromium >/dev/null; then
+if [ "$have_chromium" = 1 ]; then
+  check "--check-page passes on the page (Chromium)" tools/side_by_side --check-page "$page"
+  sed 's/^/       /' "$tmp/out"
+else
+  skip "--check-page in Chromium: no Chromium here (apt-get install chromium)"
+fi
+if [ "$have_chromium" = 1 ]; then
   cp "$tmp/report/plt-bdpt-diff.png" "$tmp/keep.png"
   echo "not a PNG" >"$tmp/report/plt-bdpt-diff.png"
   if tools/side_by_side --check-page "$page" >"$tmp/out" 2>&1; then bad "--check-page fails on a corrupt image (Chromium)"
   else ok "--check-page fails on a corrupt image (Chromium): $(grep -m1 'console' "$tmp/out" | sed 's/^ *//' | cut -c1-120)"; fi
   mv "$tmp/keep.png" "$tmp/report/plt-bdpt-diff.png"
 else
-  echo "  skipped: the corrupt-image check needs Chromium (apt-get install chromium)"
+  skip "the corrupt-image check needs Chromium (apt-get install chromium)"
 fi
 rm "$tmp/report/plt-bdpt-diff.png"
 if tools/side_by_side --check-page "$page" >"$tmp/out" 2>&1; then bad "--check-page fails on a missing image"
 else ok "--check-page fails on a missing image: $(grep -m1 'plt-bdpt-diff' "$tmp/out" | sed 's/^ *//')"; fi
-echo "side_by_side: $passed passed, $failed failed"
+echo "side_by_side: $passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ]
