@@ -235,8 +235,9 @@ impl Spectrum {
         match self {
             Self::Constant(v) => Self::Constant(v * k),
             Self::PiecewiseLinear(p) => Self::PiecewiseLinear(Arc::new(PiecewiseLinear {
+                lambda_nm: p.lambda_nm.clone(),
                 values: p.values.iter().map(|v| v * k).collect(),
-                ..(**p).clone()
+                inv_step: p.inv_step,
             })),
             Self::Blackbody {
                 temperature_k,

@@ -194,13 +194,15 @@ impl Bitmap {
         match self.filter {
             FilterType::Nearest => self.mipmap.eval_box(0, p),
             FilterType::Bilinear => self.mipmap.eval_bilinear(0, p),
+            FilterType::Ewa if !scattered => {
+                self.mipmap
+                    .eval_filtered(p, d0, d1, true, self.max_anisotropy)
+            }
             // A scattered ray's footprint is a blur radius, not a pixel: trilinear, not EWA's
             // cost (tens of texels on an eccentric ellipse) for a lookup the lobe blurs anyway.
-            FilterType::Trilinear => self.mipmap.eval_filtered(p, d0, d1, false, 1.0),
-            FilterType::Ewa if scattered => self.mipmap.eval_filtered(p, d0, d1, false, 1.0),
-            FilterType::Ewa => self
-                .mipmap
-                .eval_filtered(p, d0, d1, true, self.max_anisotropy),
+            FilterType::Trilinear | FilterType::Ewa => {
+                self.mipmap.eval_filtered(p, d0, d1, false, 1.0)
+            }
         }
     }
 

@@ -273,8 +273,8 @@ impl MipMap {
         for vt in v0..=v1 {
             let vv = vt as f32 - v;
             // Only the texels of this row near the ellipse are visited: Q < n where
-            // as·uu² + bs·vv·uu + cs·vv² − n < 0, a range of uu about the roots, widened by a texel
-            // on each side for rounding; the Q test below decides each texel exactly as over the
+            // as·uu² + bs·vv·uu + cs·vv² − n < 0, a range of uu about the roots, widened by two
+            // texels on each side (`row_span`); the Q test below decides each texel exactly as over the
             // whole bounding box, so the sum is the same, in the same order. (An eccentric,
             // rotated ellipse fills a few percent of its bounding box.)
             let (ua, ub) = row_span(as_, bs * vv, cs * vv * vv - n, u, u0, u1);
