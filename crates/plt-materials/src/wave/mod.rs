@@ -84,6 +84,8 @@ mod tests_kcorrelation;
 mod tests_thinfilm;
 #[cfg(test)]
 mod tests_thinfilm_plastic;
+#[cfg(test)]
+mod tests_twosided;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};

@@ -1,8 +1,12 @@
 //! Wrappers of wave children: `twosided`, `mask`, `mixturebsdf`/`blendbsdf`.
 //!
-//! - `twosided`: light arriving from below (ŝ·ẑ < 0; for the envelope, `wi`·ẑ < 0 as the classical
-//!   plugin) sees the back child in the frame turned by π about x̂ — a proper rotation, so Stokes
-//!   handedness and `theta` conventions survive (the classical plugin mirrors z, fine for scalars).
+//! - `twosided`: light arriving from below (ŝ·ẑ < 0, decided on the f32 direction in every method)
+//!   sees the back child in the frame turned by π about x̂ — a proper rotation, so Stokes handedness
+//!   and `theta` conventions survive. The envelope (eval, sample, pdf, the scalar) turns too, so the
+//!   sampled directions and the beams see the same back. The classical plugin, which the radiometric
+//!   model uses, mirrors z as Mitsuba does; the two agree for every back symmetric under y → −y
+//!   (isotropic, axis-aligned anisotropy, `uv` gratings) and are mirror images for the others (a
+//!   `radial` grating away from the u and v axes, a rotated optic axis).
 //! - `mask`: the opacity scales the child, the rest passes straight through (a delta of weight
 //!   1 − opacity, beams unchanged).
 //! - `bumpmap`, `normalmap`: the child sees directions and beams in the perturbed frame (a proper
@@ -66,9 +70,16 @@ impl PerturbMap {
     }
 }
 
+/// The rotation by π about x̂ ([`turn`]) on f32 directions.
 #[inline]
-fn flip(v: Vec3) -> Vec3 {
-    Vec3::new(v.x, v.y, -v.z)
+fn turn32(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, -v.y, -v.z)
+}
+
+/// Whether light from `s` (its f32 z) sees a two-sided wrapper's back: one test for every method.
+#[inline]
+fn on_back(z: f32) -> bool {
+    z < 0.0
 }
 
 impl MixWeights {
@@ -94,8 +105,8 @@ impl Wrapper {
     ) -> SampledSpectrum<N> {
         match self {
             Wrapper::TwoSided { front, back } => {
-                if wi.z < 0.0 {
-                    back.eval(flip(wi), flip(wo), ctx)
+                if on_back(wi.z) {
+                    back.eval(turn32(wi), turn32(wo), ctx)
                 } else {
                     front.eval(wi, wo, ctx)
                 }
@@ -129,9 +140,9 @@ impl Wrapper {
     ) -> Option<BsdfSample<N>> {
         match self {
             Wrapper::TwoSided { front, back } => {
-                if wi.z < 0.0 {
-                    let mut s = back.sample(flip(wi), u, u2, ctx)?;
-                    s.wo = flip(s.wo);
+                if on_back(wi.z) {
+                    let mut s = back.sample(turn32(wi), u, u2, ctx)?;
+                    s.wo = turn32(s.wo);
                     Some(s)
                 } else {
                     front.sample(wi, u, u2, ctx)
@@ -206,8 +217,8 @@ impl Wrapper {
     pub fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         match self {
             Wrapper::TwoSided { front, back } => {
-                if wi.z < 0.0 {
-                    back.pdf(flip(wi), flip(wo), ctx)
+                if on_back(wi.z) {
+                    back.pdf(turn32(wi), turn32(wo), ctx)
                 } else {
                     front.pdf(wi, wo, ctx)
                 }
@@ -248,8 +259,8 @@ impl Wrapper {
     ) -> SampledSpectrum<N> {
         match self {
             Wrapper::TwoSided { front, back } => {
-                if s.z < 0.0 {
-                    back.eval_scalar(flip(s), flip(r), delta, ctx)
+                if on_back(s.z) {
+                    back.eval_scalar(turn32(s), turn32(r), delta, ctx)
                 } else {
                     front.eval_scalar(s, r, delta, ctx)
                 }
@@ -286,9 +297,8 @@ impl Wrapper {
         }
     }
 
-    /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper whose front both evaluations take
-    /// (ŝ above in f64 and in f32) forwards to its front; everything else evaluates apart (the back's
-    /// scalar sees the mirrored directions, its beams the turned ones).
+    /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper forwards to the side it shows (the
+    /// back in the turned frame, as [`Self::scatter_beams`]); everything else evaluates apart.
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -298,8 +308,14 @@ impl Wrapper {
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
         match self {
-            Wrapper::TwoSided { front, .. } if s.z >= 0.0 && !(s.as_vec3().z < 0.0) => {
-                front.scatter_beams_scalar(beams, s, r, delta, ctx)
+            Wrapper::TwoSided { front, back } => {
+                if !on_back(s.as_vec3().z) {
+                    return front.scatter_beams_scalar(beams, s, r, delta, ctx);
+                }
+                turn_frames(beams);
+                let f = back.scatter_beams_scalar(beams, turn(s), turn(r), delta, ctx);
+                turn_frames(beams);
+                f
             }
             _ => {
                 self.scatter_beams(beams, s, r, delta, ctx);
@@ -318,17 +334,12 @@ impl Wrapper {
     ) {
         match self {
             Wrapper::TwoSided { front, back } => {
-                if s.z >= 0.0 {
+                if !on_back(s.as_vec3().z) {
                     return front.scatter_beams(beams, s, r, delta, ctx);
                 }
-                let tf = |f: &Frame| Frame::new(turn(f.x), turn(f.y), turn(f.z));
-                for b in beams.iter_mut() {
-                    b.frame = tf(&b.frame);
-                }
+                turn_frames(beams);
                 back.scatter_beams(beams, turn(s), turn(r), delta, ctx);
-                for b in beams.iter_mut() {
-                    b.frame = tf(&b.frame);
-                }
+                turn_frames(beams);
             }
             Wrapper::Mask { opacity, nested } => {
                 let a = opacity.eval(ctx.uv, ctx.wl);
@@ -388,6 +399,13 @@ impl Wrapper {
             Wrapper::Mask { .. } => "mask",
             Wrapper::Mix { .. } => "incoherent mixture",
         }
+    }
+}
+
+/// Re-expresses every beam's frame turned by π about x̂ (its own inverse).
+fn turn_frames<const N: usize>(beams: &mut [Beam; N]) {
+    for b in beams.iter_mut() {
+        b.frame = Frame::new(turn(b.frame.x), turn(b.frame.y), turn(b.frame.z));
     }
 }
 
