@@ -3,11 +3,13 @@
 //!   2D + 1D + 2D + 1D) for 16 spp of 64 pixels, with one sampler restarted per sample (what the
 //!   renderer does) and with a fresh sampler per sample;
 //! - `splat`: 4096 samples splatted into a padded 64×64 image block with the exact filter and with
-//!   its table, for the film's default gaussian, mitchell and the Cornell box's tent.
+//!   its table, for the film's default gaussian, mitchell and the Cornell box's tent;
+//! - `splat_film`: bdpt's light-tracing splats (16 tiles of 4096, uniformly over a 256² film, the
+//!   default gaussian's table) applied to the splat film, the pass that sorts them into row bands.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::Vec2;
-use plt_render::films::ImageBlock;
+use plt_render::films::{ImageBlock, Splat, SplatFilm};
 use plt_render::rfilters::{FilterTable, Gaussian, Mitchell, RFilter, Tent};
 use plt_render::sampler::PixelSampler;
 use std::hint::black_box;
@@ -95,5 +97,33 @@ fn bench_splat(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_sampler, bench_splat);
+fn bench_splat_film(c: &mut Criterion) {
+    const SIDE: u32 = 256;
+    let tiles: Vec<Vec<Splat>> = (0..16u32)
+        .map(|t| {
+            (0..4096u32)
+                .map(|k| {
+                    let mut s = PixelSampler::new(k, t, 0, 1, 3);
+                    Splat {
+                        pos: s.next_2d() * SIDE as f32,
+                        xyz: [1.0, 0.5, 0.25],
+                        layer: 0,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let f = RFilter::Gaussian(Gaussian::new(0.5));
+    let table = FilterTable::new(&f);
+    let mut film = SplatFilm::new(SIDE, SIDE, 0, &f);
+    let mut group = c.benchmark_group("splat_film");
+    group.throughput(Throughput::Elements(16 * 4096));
+    group.bench_function("apply_gaussian_256", |b| {
+        b.iter(|| film.apply(&table, black_box(&tiles)))
+    });
+    group.finish();
+    black_box(film.data()[0]);
+}
+
+criterion_group!(benches, bench_sampler, bench_splat, bench_splat_film);
 criterion_main!(benches);
