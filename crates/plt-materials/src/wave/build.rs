@@ -321,7 +321,7 @@ pub fn build_wave_bsdf(
             b
         }
         Bsdf::TwoSided(_) => {
-            line("two-sided (back turned by π about x̂)".into());
+            line("two-sided (back mirrored z → −z, as Mitsuba)".into());
             let front = build_wave_bsdf(children[0], cache, settings, log)?;
             let back = match children.get(1) {
                 Some(b) => build_wave_bsdf(b, cache, settings, log)?,

@@ -1,7 +1,9 @@
-//! `twosided` under the wave model: light from below sees the back child turned by π about x̂ in every
-//! method — the envelope's value, pdf and samples, the scalar, and the beams — so the directions the
-//! integrator samples are the ones the beams light. Checked on a radial grating at a uv where ĝ is
-//! diagonal, where that turn and Mitsuba's z-mirror put the diffraction orders in different places.
+//! `twosided` under the wave model: light from below sees the back child mirrored z → −z (Mitsuba's
+//! twosided) in every method — the envelope's value, pdf and samples, the scalar, and the beams — so
+//! the directions the integrator samples are the ones the beams light. Checked on a radial grating at
+//! a uv where ĝ is diagonal, where that mirror and a rotation by π about x̂ put the diffraction orders
+//! in different places; and the beams' handedness against that rotation on an achiral child, where
+//! the two must agree.
 
 use super::tests::{beam, one_wl, wave};
 use super::tests_grating::{oracle_direction, toward_az};
@@ -19,7 +21,7 @@ fn turn(v: DVec3) -> DVec3 {
 }
 
 /// Mitsuba's twosided mirror (x, y, −z).
-fn mirror(v: DVec3) -> DVec3 {
+fn flip(v: DVec3) -> DVec3 {
     DVec3::new(v.x, v.y, -v.z)
 }
 
@@ -76,7 +78,7 @@ fn scatter(b: &WaveBsdf, lambda: f32, s: DVec3, r: DVec3) -> (f64, f32) {
 }
 
 #[test]
-fn the_back_is_its_child_turned_in_every_method() {
+fn the_back_is_its_child_mirrored_in_every_method() {
     let (two, child) = bsdfs();
     let lambda = 550.0;
     let wl = one_wl(lambda);
@@ -87,7 +89,7 @@ fn the_back_is_its_child_turned_in_every_method() {
         for (rdeg, raz) in [(10.0, 0.0), (35.0, 250.0), (70.0, 45.0)] {
             let r = -toward_az(rdeg, raz);
             let (s32, r32) = (s.as_vec3(), r.as_vec3());
-            let (ts, tr) = (turn(s).as_vec3(), turn(r).as_vec3());
+            let (ts, tr) = (flip(s).as_vec3(), flip(r).as_vec3());
             assert_eq!(two.eval(s32, r32, &bctx), child.eval(ts, tr, &bctx));
             assert_eq!(two.pdf(s32, r32, &bctx), child.pdf(ts, tr, &bctx));
             assert_eq!(
@@ -95,8 +97,8 @@ fn the_back_is_its_child_turned_in_every_method() {
                 child.eval_scalar(ts, tr, false, &ctx)
             );
             let (s0, f) = scatter(&two, lambda, s, r);
-            let (s0_child, f_child) = scatter(&child, lambda, turn(s), turn(r));
-            // The turned beam's frame is a rotation of the child's: same power, same scalar.
+            let (s0_child, f_child) = scatter(&child, lambda, flip(s), flip(r));
+            // Unpolarised light: the same power whatever the beam's transverse axes.
             assert!(
                 (s0 - s0_child).abs() <= 1e-12 * s0_child.abs().max(1e-300),
                 "{deg}° {az}° → {rdeg}° {raz}°: {s0} vs {s0_child}"
@@ -106,13 +108,13 @@ fn the_back_is_its_child_turned_in_every_method() {
             assert!(close(f, f_child), "{f} vs {f_child}");
             assert!(close(f, two.eval_scalar(s32, r32, false, &ctx)[0]));
         }
-        // Samples: the child's, turned back.
+        // Samples: the child's, mirrored back.
         for (u, u2) in [(0.1, Vec2::new(0.3, 0.7)), (0.95, Vec2::new(0.8, 0.2))] {
             let a = two.sample(s.as_vec3(), u, u2, &bctx);
-            let b = child.sample(turn(s).as_vec3(), u, u2, &bctx);
+            let b = child.sample(flip(s).as_vec3(), u, u2, &bctx);
             match (a, b) {
                 (Some(a), Some(b)) => {
-                    assert_eq!(a.wo, turn(b.wo.as_dvec3()).as_vec3());
+                    assert_eq!(a.wo, flip(b.wo.as_dvec3()).as_vec3());
                     assert_eq!(a.pdf, b.pdf);
                 }
                 (a, b) => assert_eq!(a.is_some(), b.is_some()),
@@ -139,13 +141,13 @@ fn sampled_directions_and_beams_see_the_same_diffraction_orders_from_below() {
     for (deg, az) in [(25.0, 70.0), (50.0, 160.0), (40.0, 250.0)] {
         let s = -toward_az(deg, az);
         for n in [-1, 1] {
-            // Order n of the back: the grating equation in the back's (turned) frame.
-            let Some(d) = oracle_direction(turn(s), g, n, 550e-9 / 1.3e-6) else {
+            // Order n of the back: the grating equation in the back's (mirrored) frame.
+            let Some(d) = oracle_direction(flip(s), g, n, 550e-9 / 1.3e-6) else {
                 continue;
             };
-            let r = turn(d);
-            // Where Mitsuba's mirror would put the order instead (far enough to tell apart).
-            let r_mirror = mirror(d);
+            let r = flip(d);
+            // Where a rotation by π about x̂ would put the order instead (far enough to tell apart).
+            let r_mirror = turn(d);
             if r.angle_between(r_mirror) < 0.2 {
                 continue;
             }
@@ -163,4 +165,87 @@ fn sampled_directions_and_beams_see_the_same_diffraction_orders_from_below() {
         }
     }
     assert!(checked >= 4, "{checked} orders checked");
+}
+
+/// The world-frame Stokes vector of `b` expressed in `frame` (same propagation direction).
+fn stokes_in(b: &plt_beam::Beam, frame: &plt_beam::Frame) -> glam::DVec4 {
+    assert!(b.frame.z.dot(frame.z) > 1.0 - 1e-12);
+    b.stokes().rotated(b.frame.rotation_angle_to(frame)).0
+}
+
+#[test]
+fn a_mirrored_achiral_back_polarises_as_the_rotated_one() {
+    // A smooth gold mirror has no handedness: seen from below through the mirror (with the beam's
+    // handedness corrected) it must reflect polarised light exactly as the same mirror rotated by π
+    // about x̂ does. A sign slip in χ or ς (diagonal, circular) under the mirror shows here.
+    let two = wave("<bsdf type=\"twosided\"><bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf></bsdf>");
+    let child = wave("<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf>");
+    let wl = one_wl(600.0);
+    let ctx = WaveContext::new(UV, &wl);
+    for (deg, az) in [(30.0, 20.0), (70.0, 135.0)] {
+        let s = -toward_az(deg, az);
+        let r = DVec3::new(-s.x, -s.y, s.z); // the mirror direction, below
+        let mut incident = beam(600.0, s);
+        // Elliptical light with a diagonal part: S = (1, 0.2, 0.5, 0.6).
+        incident.set_stokes(plt_beam::Stokes(glam::DVec4::new(1.0, 0.2, 0.5, 0.6)));
+        let mut mirrored = [incident];
+        two.scatter_beams(&mut mirrored, s, r, true, &ctx);
+        let turn_frame =
+            |f: &plt_beam::Frame| plt_beam::Frame::new(turn(f.x), turn(f.y), turn(f.z));
+        let mut rotated = [incident];
+        rotated[0].frame = turn_frame(&rotated[0].frame);
+        child.scatter_beams(&mut rotated, turn(s), turn(r), true, &ctx);
+        rotated[0].frame = turn_frame(&rotated[0].frame);
+        let (a, b) = (
+            stokes_in(&mirrored[0], &rotated[0].frame),
+            rotated[0].stokes().0,
+        );
+        // Gold at 600 nm turns the light elliptical: all four components are far from 0.
+        assert!(
+            b.y.abs() > 0.01 && b.z.abs() > 0.01 && b.w.abs() > 0.01,
+            "{b}"
+        );
+        assert!(
+            (a - b).abs().max_element() < 1e-12,
+            "{deg}° {az}°: {a} vs {b}"
+        );
+    }
+}
+
+#[test]
+fn a_mirrored_rough_back_sees_the_incident_coherence_as_the_rotated_one() {
+    // The coherent lobe of a rough gold surface follows the incident shape matrices; with sheared
+    // shapes (off-diagonals) the lobe is skewed, and the mirror must skew it as the rotation does.
+    let xml = "<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/>\
+               <float name=\"q\" value=\"0.05\"/><float name=\"sigma2\" value=\"4\"/></bsdf>";
+    let two = wave(&format!("<bsdf type=\"twosided\">{xml}</bsdf>"));
+    let child = wave(xml);
+    let wl = one_wl(600.0);
+    let ctx = WaveContext::new(UV, &wl);
+    let s = -toward_az(35.0, 20.0);
+    let mut incident = beam(600.0, s);
+    let shear = |m: glam::DMat2| {
+        let d = m.x_axis.x;
+        glam::DMat2::from_cols(
+            glam::DVec2::new(d, 0.6 * d),
+            glam::DVec2::new(0.6 * d, 0.5 * d),
+        )
+    };
+    incident.theta_x = shear(incident.theta_x);
+    incident.theta_y = shear(incident.theta_y);
+    let turn_frame = |f: &plt_beam::Frame| plt_beam::Frame::new(turn(f.x), turn(f.y), turn(f.z));
+    for (dx, dy) in [(0.05, 0.04), (-0.04, 0.05), (0.03, -0.06)] {
+        let r = DVec3::new(-s.x + dx, -s.y + dy, 0.0);
+        let r = DVec3::new(r.x, r.y, -(1.0 - r.truncate().length_squared()).sqrt());
+        let mut mirrored = [incident];
+        two.scatter_beams(&mut mirrored, s, r, false, &ctx);
+        let mut rotated = [incident];
+        rotated[0].frame = turn_frame(&rotated[0].frame);
+        child.scatter_beams(&mut rotated, turn(s), turn(r), false, &ctx);
+        let (a, b) = (mirrored[0].radiance(), rotated[0].radiance());
+        assert!(
+            b > 0.0 && (a - b).abs() <= 1e-9 * b,
+            "{dx} {dy}: {a} vs {b}"
+        );
+    }
 }

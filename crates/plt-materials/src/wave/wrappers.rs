@@ -1,12 +1,14 @@
 //! Wrappers of wave children: `twosided`, `mask`, `mixturebsdf`/`blendbsdf`.
 //!
 //! - `twosided`: light arriving from below (ŝ·ẑ < 0, decided on the f32 direction in every method)
-//!   sees the back child in the frame turned by π about x̂ — a proper rotation, so Stokes handedness
-//!   and `theta` conventions survive. The envelope (eval, sample, pdf, the scalar) turns too, so the
-//!   sampled directions and the beams see the same back. The classical plugin, which the radiometric
-//!   model uses, mirrors z as Mitsuba does; the two agree for every back symmetric under y → −y
-//!   (isotropic, axis-aligned anisotropy, `uv` gratings) and are mirror images for the others (a
-//!   `radial` grating away from the u and v axes, a rotated optic axis).
+//!   sees the back child in the mirrored frame z → −z, as Mitsuba's twosided does: the back's
+//!   grooves, optic axis and anisotropy point the same way in the world as the front's. Every method
+//!   mirrors — the envelope (eval, sample, pdf, the scalar, exactly the classical plugin's, so a
+//!   depolarising scene samples the paths `bdpt` samples) and the beams, so the sampled directions
+//!   and the beams see the same back. A mirror reverses handedness: each beam is re-expressed in the
+//!   right-handed frame (Mx̂, −Mŷ, Mẑ), which changes the signs of its diagonal and circular
+//!   polarisation (χ, ς) and of its shape matrices' off-diagonals ([`mirror_beam`]); the child computes
+//!   in right-handed frames as always.
 //! - `mask`: the opacity scales the child, the rest passes straight through (a delta of weight
 //!   1 − opacity, beams unchanged).
 //! - `bumpmap`, `normalmap`: the child sees directions and beams in the perturbed frame (a proper
@@ -15,7 +17,6 @@
 //!   Stokes vectors sum exactly; a beam has one pair of shape matrices, so the sum takes those of the
 //!   part carrying the most power (an approximation, exact when one part dominates or the parts agree).
 
-use super::apply::turn;
 use super::state::{frame_to_local, frame_to_world};
 use super::{darken, pass_through_scalar, scale_beam, WaveBsdf, WaveContext};
 use crate::bsdf::perturbed::Perturbed;
@@ -70,10 +71,29 @@ impl PerturbMap {
     }
 }
 
-/// The rotation by π about x̂ ([`turn`]) on f32 directions.
+/// Mitsuba's twosided mirror z → −z.
 #[inline]
-fn turn32(v: Vec3) -> Vec3 {
-    Vec3::new(v.x, -v.y, -v.z)
+fn flip(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, -v.z)
+}
+
+#[inline]
+fn flip64(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, v.y, -v.z)
+}
+
+/// `b` seen in the world mirrored by z → −z, in the right-handed frame (Mx̂, −Mŷ, Mẑ): along that
+/// ŷ the field's y component changes sign, so χ, ς and the shape matrices' off-diagonals do. Its
+/// own inverse.
+pub(super) fn mirror_beam(b: &mut Beam) {
+    let f = b.frame;
+    b.frame = Frame::new(flip64(f.x), -flip64(f.y), flip64(f.z));
+    b.chi = -b.chi;
+    b.varsigma = -b.varsigma;
+    for m in [&mut b.theta_x, &mut b.theta_y] {
+        m.x_axis.y = -m.x_axis.y;
+        m.y_axis.x = -m.y_axis.x;
+    }
 }
 
 /// Whether light from `s` (its f32 z) sees a two-sided wrapper's back: one test for every method.
@@ -106,7 +126,7 @@ impl Wrapper {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if on_back(wi.z) {
-                    back.eval(turn32(wi), turn32(wo), ctx)
+                    back.eval(flip(wi), flip(wo), ctx)
                 } else {
                     front.eval(wi, wo, ctx)
                 }
@@ -141,8 +161,8 @@ impl Wrapper {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if on_back(wi.z) {
-                    let mut s = back.sample(turn32(wi), u, u2, ctx)?;
-                    s.wo = turn32(s.wo);
+                    let mut s = back.sample(flip(wi), u, u2, ctx)?;
+                    s.wo = flip(s.wo);
                     Some(s)
                 } else {
                     front.sample(wi, u, u2, ctx)
@@ -218,7 +238,7 @@ impl Wrapper {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if on_back(wi.z) {
-                    back.pdf(turn32(wi), turn32(wo), ctx)
+                    back.pdf(flip(wi), flip(wo), ctx)
                 } else {
                     front.pdf(wi, wo, ctx)
                 }
@@ -260,7 +280,7 @@ impl Wrapper {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if on_back(s.z) {
-                    back.eval_scalar(turn32(s), turn32(r), delta, ctx)
+                    back.eval_scalar(flip(s), flip(r), delta, ctx)
                 } else {
                     front.eval_scalar(s, r, delta, ctx)
                 }
@@ -298,7 +318,7 @@ impl Wrapper {
     }
 
     /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper forwards to the side it shows (the
-    /// back in the turned frame, as [`Self::scatter_beams`]); everything else evaluates apart.
+    /// back in the mirrored frame, as [`Self::scatter_beams`]); everything else evaluates apart.
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -312,9 +332,9 @@ impl Wrapper {
                 if !on_back(s.as_vec3().z) {
                     return front.scatter_beams_scalar(beams, s, r, delta, ctx);
                 }
-                turn_frames(beams);
-                let f = back.scatter_beams_scalar(beams, turn(s), turn(r), delta, ctx);
-                turn_frames(beams);
+                beams.iter_mut().for_each(mirror_beam);
+                let f = back.scatter_beams_scalar(beams, flip64(s), flip64(r), delta, ctx);
+                beams.iter_mut().for_each(mirror_beam);
                 f
             }
             _ => {
@@ -337,9 +357,9 @@ impl Wrapper {
                 if !on_back(s.as_vec3().z) {
                     return front.scatter_beams(beams, s, r, delta, ctx);
                 }
-                turn_frames(beams);
-                back.scatter_beams(beams, turn(s), turn(r), delta, ctx);
-                turn_frames(beams);
+                beams.iter_mut().for_each(mirror_beam);
+                back.scatter_beams(beams, flip64(s), flip64(r), delta, ctx);
+                beams.iter_mut().for_each(mirror_beam);
             }
             Wrapper::Mask { opacity, nested } => {
                 let a = opacity.eval(ctx.uv, ctx.wl);
@@ -399,13 +419,6 @@ impl Wrapper {
             Wrapper::Mask { .. } => "mask",
             Wrapper::Mix { .. } => "incoherent mixture",
         }
-    }
-}
-
-/// Re-expresses every beam's frame turned by π about x̂ (its own inverse).
-fn turn_frames<const N: usize>(beams: &mut [Beam; N]) {
-    for b in beams.iter_mut() {
-        b.frame = Frame::new(turn(b.frame.x), turn(b.frame.y), turn(b.frame.z));
     }
 }
 
