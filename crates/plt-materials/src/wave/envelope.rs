@@ -9,9 +9,15 @@
 //! with probability ∝ wᵢ massᵢ, then plt-beam's square-truncated sampler of that component, so the pdf
 //! is Σ Pᵢ pdfᵢ (each pdfᵢ a sub-probability density, failed samples count as zero). For one component
 //! all of this is the Gaussian surface's own envelope and sampler.
+//!
+//! Within a component, half the samples come from a [`ScaleMixture`] of widths between the
+//! component's coherent limit and its envelope (that module's doc: the full lobe of coherent light is
+//! far narrower than the envelope), so pdfᵢ = ½ envelopeᵢ + ½ mixtureᵢ wherever the mixture has a
+//! range. Only sampling changes; [`Envelope::density`], the envelope's value, does not.
 
 use super::disk_table::isotropic_disk_mass;
 use super::gaussian::ReflectanceTable;
+use super::scale_mixture::{ScaleMixture, MIXTURE_SHARE};
 use glam::{DVec2, DVec3};
 use plt_beam::{DirectionSample, EnvelopeSampler, RoughSurface};
 use std::f64::consts::TAU;
@@ -73,8 +79,24 @@ impl Envelope<'_> {
         EnvelopeSampler::new(self.centre, std, transmitted)
     }
 
-    /// Samples a direction (matter frame; z < 0 when `transmitted`): the component from `u_pick`,
-    /// the direction from `u2`. The returned pdf is [`Self::pdf`]'s.
+    /// (weight, envelope standard deviation, scale mixture) per component: the mixture spans the
+    /// per-axis variances from the coherent limit 1/(σs² k²) to the envelope's.
+    fn proposal_parts(
+        &self,
+        transmitted: bool,
+    ) -> impl Iterator<Item = (f64, f64, Option<ScaleMixture>)> + '_ {
+        let k2 = (self.k_out * self.k_out).max(1e-300);
+        self.surface.weighted().map(move |(w, g)| {
+            let w_env = g.envelope_w(self.sigma2_min_m2);
+            let coherent = 1.0 / (g.sigma_s2_m2.max(1e-300) * k2);
+            let mix = ScaleMixture::new(self.centre, coherent, w_env / k2, transmitted);
+            (w, w_env.sqrt() / self.k_out.max(1e-300), mix)
+        })
+    }
+
+    /// Samples a direction (matter frame; z < 0 when `transmitted`): the component from `u_pick`, and
+    /// from what is left of it the envelope or the scale mixture (and the mixture's width); the
+    /// direction from `u2`. The returned pdf is [`Self::pdf`]'s.
     pub fn sample(&self, u_pick: f64, u2: DVec2, transmitted: bool) -> Option<DirectionSample> {
         let m = self.centre.length();
         let mass = self.mass();
@@ -83,19 +105,27 @@ impl Envelope<'_> {
         }
         let mut acc = 0.0;
         let mut chosen = None;
-        for (w, s) in self.parts() {
-            chosen = Some(s);
-            acc += w * isotropic_disk_mass(m, s) / mass;
+        for (w, s, mix) in self.proposal_parts(transmitted) {
+            let p = w * isotropic_disk_mass(m, s) / mass;
+            chosen = Some((s, mix, ((u_pick - acc) / p).clamp(0.0, 1.0)));
+            acc += p;
             if u_pick < acc {
                 break;
             }
         }
-        let ds = self.sampler(chosen?, transmitted).sample(u2)?;
+        let (s, mix, u) = chosen?;
+        let ds = match mix {
+            Some(mix) if u >= 1.0 - MIXTURE_SHARE => {
+                mix.sample((u - (1.0 - MIXTURE_SHARE)) / MIXTURE_SHARE, u2)?
+            }
+            _ => self.sampler(s, transmitted).sample(u2)?,
+        };
         let pdf = self.pdf(ds.dir, transmitted);
         (pdf > 0.0).then_some(DirectionSample { dir: ds.dir, pdf })
     }
 
-    /// pdf in solid angle of [`Self::sample`]: Σ Pᵢ pdfᵢ.
+    /// pdf in solid angle of [`Self::sample`]: Σ Pᵢ pdfᵢ, pdfᵢ = (1 − share) envelopeᵢ + share
+    /// mixtureᵢ (envelopeᵢ alone where the mixture has no range).
     pub fn pdf(&self, dir: DVec3, transmitted: bool) -> f64 {
         let m = self.centre.length();
         let mass = self.mass();
@@ -103,9 +133,14 @@ impl Envelope<'_> {
             return 0.0;
         }
         let p: f64 = self
-            .parts()
-            .map(|(w, s)| {
-                w * isotropic_disk_mass(m, s) / mass * self.sampler(s, transmitted).pdf(dir)
+            .proposal_parts(transmitted)
+            .map(|(w, s, mix)| {
+                let env = self.sampler(s, transmitted).pdf(dir);
+                let own = match mix {
+                    Some(mix) => (1.0 - MIXTURE_SHARE) * env + MIXTURE_SHARE * mix.pdf(dir),
+                    None => env,
+                };
+                w * isotropic_disk_mass(m, s) / mass * own
             })
             .sum();
         if p.is_finite() {

@@ -58,6 +58,7 @@ pub mod grating;
 pub mod grating_orders;
 pub mod incoherent;
 pub mod model;
+pub mod scale_mixture;
 pub mod sheet;
 pub mod state;
 pub mod thinfilm;
