@@ -295,7 +295,11 @@ impl GaussianInterface {
         } else {
             opt.iter().map(|o| self.alpha(o, wi.z)).sum::<f64>() / N as f64
         };
-        let p_refl = match self.rho_table(above).filter(|_| !self.reflect_only) {
+        // A smooth surface never takes the scattered branch: its reflection share is not needed.
+        let p_refl = match self
+            .rho_table(above)
+            .filter(|_| !self.reflect_only && p_direct < 1.0)
+        {
             Some(t) => self
                 .reflection_envelope(&opt[0], wi.truncate())
                 .reflectance(t, wi.z)
