@@ -85,7 +85,7 @@ fn flip64(v: DVec3) -> DVec3 {
 /// `b` seen in the world mirrored by z → −z, in the right-handed frame (Mx̂, −Mŷ, Mẑ): along that
 /// ŷ the field's y component changes sign, so χ, ς and the shape matrices' off-diagonals do. Its
 /// own inverse.
-pub(super) fn mirror_beam(b: &mut Beam) {
+fn mirror_beam(b: &mut Beam) {
     let f = b.frame;
     b.frame = Frame::new(flip64(f.x), -flip64(f.y), flip64(f.z));
     b.chi = -b.chi;
