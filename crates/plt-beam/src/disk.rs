@@ -1,17 +1,22 @@
 //! Gaussian masses over the propagating disk |r̂⊥| ≤ 1 (plt-spec §4: lobes and envelopes are
 //! renormalised over propagating directions), and the Gauss–Legendre rule used by tests and callers.
 //!
-//! [`DiskGaussian::disk_mass`]: in whitened coordinates about the mean, the mass is
+//! [`DiskCov::mass`] (and [`DiskGaussian::disk_mass`]) takes one of two trapezoid rules over an
+//! angle, each converging exponentially where the other is slow: the flux rule of
+//! [`crate::disk_flux`] (over the disk's rim; its node count falls with the lobe's width) for broad
+//! lobes, and for narrow ones the ψ-rule (over rays from the centre; its node count falls with the
+//! centre's distance to the rim): in whitened coordinates about the mean, the mass is
 //! (1/2π)∫ (e^(−ρ1²/2) − e^(−ρ2²/2)) dψ over the rays that cross the disk image (an ellipse), ρ1,2 the
 //! crossing radii; a smooth periodic integrand, so the trapezoid rule converges exponentially (except for
 //! a lobe centred exactly on the rim, where it is O(1/N)).
 //!
-//! Cost: each node is one 1 − e^(−ρ²/2) (centre inside the disk, the common case) or one e^(−ρ1²/2) and
-//! one 1 − e^(−Δ) (on or outside the rim); the loops run branch-free over contiguous node arrays, four
-//! nodes at a time with AVX2/FMA where the CPU has them (detected at run time), their exponentials a
-//! Cody–Waite/Taylor evaluation ([`exp_neg_parts`], within 1e−15 relative of libm's `exp`/`expm1`,
-//! tested; the sums within 1e−13 of the libm rule's, tested).
+//! Cost: each ψ-rule node is one 1 − e^(−ρ²/2) (centre inside the disk, the common case) or one
+//! e^(−ρ1²/2) and one 1 − e^(−Δ) (on or outside the rim); the loops run branch-free over contiguous node
+//! arrays, four nodes at a time with AVX2/FMA where the CPU has them (detected at run time), their
+//! exponentials a Cody–Waite/Taylor evaluation ([`exp_neg_parts`], within 1e−15 relative of libm's
+//! `exp`/`expm1`, tested; the sums within 1e−13 of the libm rule's, tested).
 
+pub use crate::fast_exp::{exp_neg_parts, one_minus_exp_neg};
 use glam::{DMat2, DVec2};
 use std::f64::consts::TAU;
 
@@ -64,86 +69,44 @@ fn psi_nodes() -> &'static [(f64, f64); DISK_MASS_MAX_NODES] {
     })
 }
 
-/// (cos ψ, sin ψ) of the ψ-rule's nodes in doubling order, as two arrays: [0, 16) are the 16-node
-/// rule's, and for n ≥ 16, [n, 2n) are the nodes that the 2n-node rule adds (offset ½ at n).
-struct DoublingNodes {
-    cos: [f64; DISK_MASS_MAX_NODES],
-    sin: [f64; DISK_MASS_MAX_NODES],
+/// (cos ψ, sin ψ) of a trapezoid rule's nodes in doubling order, as two arrays: [0, first) are the
+/// `first`-node rule's, and for n ≥ first, [n, 2n) are the nodes that the 2n-node rule adds (offset ½
+/// at n). Every node is one of the finest rule's.
+pub(crate) struct DoublingNodes {
+    pub(crate) cos: [f64; DISK_MASS_MAX_NODES],
+    pub(crate) sin: [f64; DISK_MASS_MAX_NODES],
 }
 
+/// The [`DoublingNodes`] whose first rule has `first` nodes (a power of two ≤ [`DISK_MASS_MAX_NODES`]).
+pub(crate) fn doubling_nodes_from(first: usize) -> Box<DoublingNodes> {
+    let mut d = Box::new(DoublingNodes {
+        cos: [0.0; DISK_MASS_MAX_NODES],
+        sin: [0.0; DISK_MASS_MAX_NODES],
+    });
+    let fine = psi_nodes();
+    let mut put = |slot: usize, k: usize| {
+        d.sin[slot] = fine[k].0;
+        d.cos[slot] = fine[k].1;
+    };
+    let stride0 = DISK_MASS_MAX_NODES / first;
+    for j in 0..first {
+        put(j, j * stride0);
+    }
+    let mut n = first;
+    while n < DISK_MASS_MAX_NODES {
+        let stride = DISK_MASS_MAX_NODES / n;
+        for j in 0..n {
+            put(n + j, stride / 2 + j * stride);
+        }
+        n *= 2;
+    }
+    d
+}
+
+/// The ψ-rule's nodes, from 16.
 fn doubling_nodes() -> &'static DoublingNodes {
     static NODES: std::sync::OnceLock<Box<DoublingNodes>> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| {
-        let mut d = Box::new(DoublingNodes {
-            cos: [0.0; DISK_MASS_MAX_NODES],
-            sin: [0.0; DISK_MASS_MAX_NODES],
-        });
-        let fine = psi_nodes();
-        let mut put = |slot: usize, k: usize| {
-            d.sin[slot] = fine[k].0;
-            d.cos[slot] = fine[k].1;
-        };
-        let stride0 = DISK_MASS_MAX_NODES / 16;
-        for j in 0..16 {
-            put(j, j * stride0);
-        }
-        let mut n = 16;
-        while n < DISK_MASS_MAX_NODES {
-            let stride = DISK_MASS_MAX_NODES / n;
-            for j in 0..n {
-                put(n + j, stride / 2 + j * stride);
-            }
-            n *= 2;
-        }
-        d
-    })
-}
-
-/// 1 − e^(−x) for x ≥ 0 (x > 700 gives 1; NaN gives NaN), within 1e−15 relative of
-/// `-(-x).exp_m1()` (tested): x = k ln 2 + r, |r| ≤ ln2/2, e^(−r) − 1 by its degree-13 Taylor
-/// polynomial (remainder < 5e−18), 1 − e^(−x) = (1 − 2^(−k)) − 2^(−k)(e^(−r) − 1), exact in the k = 0
-/// case where the cancellation would be. Branch-free; k by the 1.5·2^52 rounding trick.
-#[inline(always)]
-pub fn one_minus_exp_neg(x: f64) -> f64 {
-    exp_neg_parts(x).1
-}
-
-/// (e^(−x), 1 − e^(−x)) for x ≥ 0 by the evaluation of [`one_minus_exp_neg`]; e^(−x) is 0 for x ≥ 700
-/// (within 1e−15 relative of libm's `exp` below, tested).
-#[inline(always)]
-pub fn exp_neg_parts(x: f64) -> (f64, f64) {
-    const LN2_HI: f64 = 0.693_147_180_369_123_8;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    const C: [f64; 13] = [
-        1.0,
-        1.0 / 2.0,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5040.0,
-        1.0 / 40320.0,
-        1.0 / 362880.0,
-        1.0 / 3628800.0,
-        1.0 / 39916800.0,
-        1.0 / 479001600.0,
-        1.0 / 6227020800.0,
-    ];
-    let big = x >= 700.0;
-    let x = x.clamp(0.0, 700.0);
-    let shifted = x * std::f64::consts::LOG2_E + ROUND;
-    let k = shifted - ROUND;
-    let t = -((x - k * LN2_HI) - k * LN2_LO); // −r
-    let mut p = C[12];
-    for c in C[..12].iter().rev() {
-        p = p * t + c;
-    }
-    let em1 = t * p; // e^(−r) − 1
-    let ki = shifted.to_bits() & 0xffff_ffff; // k, 0 ≤ k ≤ 1010
-    let scale = f64::from_bits((1023 - ki) << 52); // 2^(−k)
-    let e = if big { 0.0 } else { scale + scale * em1 };
-    (e, (1.0 - scale) - scale * em1)
+    NODES.get_or_init(|| doubling_nodes_from(16))
 }
 
 /// Σ over `cos`/`sin` nodes of 1 − e^(−ρ²/2), ρ where the ray μ + ρ(l11 cos, l21 cos + l22 sin)
@@ -229,6 +192,100 @@ fn rule_sum_dispatch(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) 
     rule_sum(cos, sin, l, mu, cc)
 }
 
+/// `cov` as a finite SPD matrix: symmetrised, its eigenvalues clamped to [1e−200, 1e200].
+fn clamp_cov(cov: DMat2) -> DMat2 {
+    let c = crate::shape_matrix::symmetrise(cov);
+    let (l1, l2, v) = crate::shape_matrix::eigen_sym(c);
+    let clamp = |l: f64| {
+        if l.is_finite() {
+            l.clamp(1e-200, 1e200)
+        } else {
+            1e200
+        }
+    };
+    let (l1, l2) = (clamp(l1), clamp(l2));
+    let u = DVec2::new(-v.y, v.x);
+    DMat2::from_cols(
+        v * (l1 * v.x) + u * (l2 * u.x),
+        v * (l1 * v.y) + u * (l2 * u.y),
+    )
+}
+
+/// Narrow-axis variance from which [`DiskCov::mass`] takes the flux rule wherever the centre lies.
+const FLUX_VARIANCE: f64 = 0.2 * 0.2;
+/// Narrow-axis variance from which it takes the flux rule for a centre at |μ| ≥ [`FLUX_NEAR_RIM`].
+const FLUX_VARIANCE_NEAR_RIM: f64 = 0.08 * 0.08;
+const FLUX_NEAR_RIM: f64 = 0.9;
+/// Agreement of two successive flux-rule estimates at which the finer one is taken.
+const FLUX_TOL: f64 = 1e-8;
+
+/// A covariance over r̂⊥ prepared for the disk masses of the Gaussians that share it (a grating's
+/// orders differ only in their centres): clamped as [`DiskGaussian::new`] clamps it, with its
+/// eigenvalues. `DiskCov::new(cov).mass(mean)` is `DiskGaussian::new(mean, cov).disk_mass()` bit for
+/// bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiskCov {
+    cov: DMat2,
+    /// Eigenvalues, l1 ≥ l2.
+    l1: f64,
+    l2: f64,
+}
+
+impl DiskCov {
+    pub fn new(cov: DMat2) -> Self {
+        Self::clamped(clamp_cov(cov))
+    }
+
+    /// `cov` already clamped ([`clamp_cov`]).
+    fn clamped(cov: DMat2) -> Self {
+        let (l1, l2, _) = crate::shape_matrix::eigen_sym(cov);
+        Self { cov, l1, l2 }
+    }
+
+    /// ∫_{|r|≤1} N(r; `mean`, cov) d²r (a non-finite mean is taken as 0, as [`DiskGaussian::new`]
+    /// takes it), within 1e−9 relative (tested against an independent chord quadrature) except for
+    /// the ψ-rule's lobes centred on or outside the rim (within 1e−5).
+    ///
+    /// Two closed-form limits skip the quadrature: a lobe whose 6σ ellipse lies inside the disk has
+    /// mass 1 (to e^(−18) ≈ 1.5e−8, the quadrature's own tolerance), and a lobe at least 10 wide on
+    /// its narrow axis is flat over the disk to second order: mass = |Σ|^(−½)/2 · exp(−½(μᵀΣ⁻¹μ +
+    /// tr Σ⁻¹/4)) (the mean of the exponent over the disk; the neglected variance term is
+    /// ≤ |Σ⁻¹μ|²/8 ≤ 1.3e−5 relative). Otherwise the rule whose convergence suits the lobe: the flux
+    /// rule ([`crate::disk_flux`]), whose node count falls with the lobe's width, for a lobe at least
+    /// 0.2 wide on its narrow axis (0.08 for a centre at |μ| ≥ 0.9, on or outside the rim, where the
+    /// ψ-rule is slow); the ψ-rule ([`DiskGaussian::disk_mass_with_nodes`]), whose node count falls
+    /// with the centre's distance to the rim, for narrower ones. Where the flux rule's terms cancel
+    /// (a narrow lobe far outside the disk) beyond 1e−10 of the result, the ψ-rule is taken instead.
+    pub fn mass(&self, mean: DVec2) -> f64 {
+        let mean = if mean.is_finite() { mean } else { DVec2::ZERO };
+        let (l1, l2) = (self.l1, self.l2);
+        let m = mean.length();
+        if m + 6.0 * l1.max(0.0).sqrt() <= 1.0 {
+            return 1.0;
+        }
+        if l2 >= WIDE_VARIANCE {
+            let p = crate::shape_matrix::inverse_spd(self.cov);
+            let e = mean.dot(p * mean) + 0.25 * (p.x_axis.x + p.y_axis.y);
+            let v = (-0.5 * e).exp() / (2.0 * (l1 * l2).sqrt());
+            if v.is_finite() {
+                return v.clamp(0.0, 1.0);
+            }
+        }
+        if l2 >= FLUX_VARIANCE || (m >= FLUX_NEAR_RIM && l2 >= FLUX_VARIANCE_NEAR_RIM) {
+            let f = crate::disk_flux::flux_mass(mean, self.cov, FLUX_TOL);
+            if f.cancellation <= 1e6 {
+                return f.mass.clamp(0.0, 1.0);
+            }
+        }
+        DiskGaussian {
+            mean,
+            cov: self.cov,
+        }
+        .disk_mass_with_nodes()
+        .0
+    }
+}
+
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiskGaussian {
@@ -239,23 +296,11 @@ pub struct DiskGaussian {
 impl DiskGaussian {
     /// `cov` is clamped to a finite SPD matrix (variances in [1e−200, 1e200]).
     pub fn new(mean: DVec2, cov: DMat2) -> Self {
-        let c = crate::shape_matrix::symmetrise(cov);
-        let (l1, l2, v) = crate::shape_matrix::eigen_sym(c);
-        let clamp = |l: f64| {
-            if l.is_finite() {
-                l.clamp(1e-200, 1e200)
-            } else {
-                1e200
-            }
-        };
-        let (l1, l2) = (clamp(l1), clamp(l2));
-        let u = DVec2::new(-v.y, v.x);
-        let cov = DMat2::from_cols(
-            v * (l1 * v.x) + u * (l2 * u.x),
-            v * (l1 * v.y) + u * (l2 * u.y),
-        );
         let mean = if mean.is_finite() { mean } else { DVec2::ZERO };
-        Self { mean, cov }
+        Self {
+            mean,
+            cov: clamp_cov(cov),
+        }
     }
 
     /// Density over the plane (unit integral over ℝ²).
@@ -263,32 +308,15 @@ impl DiskGaussian {
         crate::diffraction::unit_gaussian(self.cov, r - self.mean)
     }
 
-    /// ∫_{|r|≤1} density d²r by the ψ-rule of the module doc: trapezoid nodes doubled from 16 until
-    /// two successive estimates agree to 1e−8 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is reached.
-    /// Smooth cases stop at 32–128 nodes; a lobe centred on the rim or outside the disk runs to the cap.
-    ///
-    /// Two closed-form limits skip the quadrature: a lobe whose 6σ ellipse lies inside the disk has
-    /// mass 1 (to e^(−18) ≈ 1.5e−8, the quadrature's own tolerance), and a lobe at least 10 wide on its narrow axis is flat over the
-    /// disk to second order: mass = |Σ|^(−½)/2 · exp(−½(μᵀΣ⁻¹μ + tr Σ⁻¹/4)) (the mean of the exponent
-    /// over the disk; the neglected variance term is ≤ |Σ⁻¹μ|²/8 ≤ 1.3e−5 relative).
+    /// ∫_{|r|≤1} density d²r ([`DiskCov::mass`]).
     pub fn disk_mass(&self) -> f64 {
-        let (l1, l2, _) = crate::shape_matrix::eigen_sym(self.cov);
-        let m = self.mean.length();
-        if m + 6.0 * l1.max(0.0).sqrt() <= 1.0 {
-            return 1.0;
-        }
-        if l2 >= WIDE_VARIANCE {
-            let p = crate::shape_matrix::inverse_spd(self.cov);
-            let e = self.mean.dot(p * self.mean) + 0.25 * (p.x_axis.x + p.y_axis.y);
-            let v = (-0.5 * e).exp() / (2.0 * (l1 * l2).sqrt());
-            if v.is_finite() {
-                return v.clamp(0.0, 1.0);
-            }
-        }
-        self.disk_mass_with_nodes().0
+        DiskCov::clamped(self.cov).mass(self.mean)
     }
 
-    /// [`Self::disk_mass`] and the number of nodes it used.
+    /// The ψ-rule of the module doc: trapezoid nodes doubled from 16 until two successive estimates
+    /// agree to 1e−8 (relative; the finer one is then far more accurate) or [`DISK_MASS_MAX_NODES`] is
+    /// reached; with the number of nodes it used. Smooth cases stop at 32–128 nodes; a lobe centred on
+    /// the rim or outside the disk runs to the cap.
     pub fn disk_mass_with_nodes(&self) -> (f64, usize) {
         let mut n = 16;
         let mut sum = self.psi_sum(n, 0.0);
@@ -336,40 +364,6 @@ mod tests {
     use super::*;
     use crate::special::erf_diff;
     use std::f64::consts::SQRT_2;
-
-    #[test]
-    fn one_minus_exp_neg_matches_libm() {
-        let mut worst = 0.0f64;
-        let mut x = 1e-300;
-        while x < 800.0 {
-            for f in [1.0, 1.37, 2.9, 5.3] {
-                let y = x * f;
-                let (got, want) = (one_minus_exp_neg(y), -(-y).exp_m1());
-                worst = worst.max((got - want).abs() / want);
-            }
-            x *= 1.09;
-        }
-        // Around the range-reduction switch points (k + ½) ln 2.
-        for k in 0..40 {
-            for d in [-1e-12, 0.0, 1e-12] {
-                let y = (k as f64 + 0.5) * std::f64::consts::LN_2 + d;
-                let (got, want) = (one_minus_exp_neg(y), -(-y).exp_m1());
-                worst = worst.max((got - want).abs() / want);
-            }
-        }
-        assert!(worst < 1e-15, "{worst}");
-        let mut worst_e = 0.0f64;
-        let mut x = 1e-300;
-        while x < 699.0 {
-            let (got, want) = (exp_neg_parts(x).0, (-x).exp());
-            worst_e = worst_e.max((got - want).abs() / want);
-            x *= 1.07;
-        }
-        assert!(worst_e < 1e-15, "{worst_e}");
-        assert_eq!(exp_neg_parts(800.0).0, 0.0);
-        assert_eq!(one_minus_exp_neg(0.0), 0.0);
-        assert_eq!(one_minus_exp_neg(f64::INFINITY), 1.0);
-    }
 
     /// The vectorised loops (and the dispatch) against the plain libm evaluation of the same ψ-rule,
     /// over a sweep of centres inside the disk (to 1e−3 from the rim), on it and outside, and
@@ -522,5 +516,31 @@ mod tests {
             );
         }
         assert!((rim - 0.5).abs() < 5e-3, "{rim}");
+    }
+    /// [`DiskGaussian::disk_mass`] against the chord quadrature on both sides of the thresholds that
+    /// choose its rule (narrow-axis standard deviation 0.2 anywhere, 0.08 from |μ| = 0.9 on): the
+    /// same accuracy from either rule, 1e−9 relative, except the ψ-rule's lobes centred outside the
+    /// disk (1e−5, its kinks); and a prepared covariance gives the same masses bit for bit.
+    #[test]
+    fn either_rule_matches_chord_quadrature_at_the_thresholds() {
+        use crate::disk_flux::tests::{chord_mass, rotated};
+        for m in [0.0, 0.5, 0.899, 0.9, 0.97, 1.0, 1.05, 1.3] {
+            for s in [0.079, 0.08, 0.081, 0.199, 0.2, 0.201, 0.5] {
+                for (ratio, rot) in [(1.0, 0.0), (0.25, 0.6), (0.05, 2.2)] {
+                    let mean = DVec2::new(m * 0.8, -m * 0.6);
+                    let cov = rotated(s * s / ratio, s * s, rot);
+                    let g = DiskGaussian::new(mean, cov);
+                    let (got, want) = (g.disk_mass(), chord_mass(mean, cov));
+                    let flux = s * s >= FLUX_VARIANCE
+                        || (m >= FLUX_NEAR_RIM && s * s >= FLUX_VARIANCE_NEAR_RIM);
+                    let tol = if m >= 1.0 && !flux { 1e-5 } else { 1e-9 };
+                    assert!(
+                        (got - want).abs() <= tol * want,
+                        "{mean} {cov} (flux {flux}): {got} vs {want}"
+                    );
+                    assert_eq!(DiskCov::new(cov).mass(mean).to_bits(), got.to_bits());
+                }
+            }
+        }
     }
 }

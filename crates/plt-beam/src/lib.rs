@@ -21,6 +21,8 @@
 //!   the maximally-incoherent envelope (Eq. 31), grating efficiencies;
 //! - [`sampling`]: the envelope truncated to the propagating disk and its pdf in solid angle;
 //! - [`disk`]: Gaussian masses over the propagating disk, Gauss–Legendre quadrature;
+//! - [`disk_flux`]: the boundary (flux) form of those masses, for broad lobes;
+//! - [`fast_exp`]: the vectorisable e^(−x), 1 − e^(−x) of their inner loops;
 //! - [`birefringent_slab`]: a uniaxial thin slab, o/e routes, retardance, walk-off, partial coherence;
 //! - [`thin_film`]: a film on a substrate, all internal reflections, partially coherent (Airy at γ = 1);
 //! - [`special`]: thin wrappers over crate special functions (libm erf/erfc, puruspe erf⁻¹, J_n).
@@ -35,6 +37,8 @@ pub mod beam;
 pub mod birefringent_slab;
 pub mod diffraction;
 pub mod disk;
+pub mod disk_flux;
+pub mod fast_exp;
 pub mod frame;
 pub mod fresnel;
 pub mod fresnel_real;
