@@ -15,7 +15,7 @@
 //! - Clamp D{Ξ½} ≤ √(D{Ξx} D{Ξy}).
 //! - Grating (spec §6): efficiency of order n is J_n(υ)², υ = k (b/2)(cos ϑi + cos ϑo).
 
-use crate::disk::DiskGaussian;
+use crate::disk::{DiskCov, DiskGaussian};
 use crate::frame::Frame;
 use crate::psd::GaussianPsd;
 use crate::shape_matrix::{inverse_spd, symmetrise};
@@ -115,6 +115,13 @@ impl LobeGeometry {
     /// A Gaussian of covariance `s` in h⊥ seen as a distribution over r̂⊥.
     pub fn to_disk_gaussian(&self, s: DMat2) -> DiskGaussian {
         DiskGaussian::new(self.centre(), s / (self.k_out * self.k_out))
+    }
+
+    /// The covariance over r̂⊥ of [`Self::to_disk_gaussian`], prepared for the masses of every lobe
+    /// of covariance `s` with this `k_out` (it does not depend on ŝ⊥, so the shifted geometries of a
+    /// grating's orders share it): `disk_cov(s).mass(centre())` is `to_disk_gaussian(s).disk_mass()`.
+    pub fn disk_cov(&self, s: DMat2) -> DiskCov {
+        DiskCov::new(s / (self.k_out * self.k_out))
     }
 }
 

@@ -48,9 +48,11 @@ use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 use plt_beam::diffraction::{bracket_stokes, unit_gaussian, xi_inverse_in_matter, LobeGeometry};
+use plt_beam::disk::DiskCov;
 use plt_beam::shape_matrix::symmetrise;
 use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
+use std::cell::OnceCell;
 use std::f64::consts::TAU;
 
 #[derive(Clone, Debug)]
@@ -403,6 +405,9 @@ impl WaveGrating {
         });
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
+        // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): prepared
+        // once, when a lobe first needs its mass.
+        let covs: [OnceCell<DiskCov>; 3] = Default::default();
         let mut acc = glam::DVec4::ZERO;
         for ord in orders.as_slice() {
             if !(ord.efficiency > 0.0) {
@@ -412,12 +417,12 @@ impl WaveGrating {
             let mut lobe = glam::DVec4::ZERO;
             if let Some(sm) = &sm {
                 let br = bracket_stokes(b, |c| {
-                    let m = match c {
-                        Component::X => sm[0],
-                        Component::Y => sm[1],
-                        Component::Half => sm[2],
+                    let i = match c {
+                        Component::X => 0,
+                        Component::Y => 1,
+                        Component::Half => 2,
                     };
-                    disk_lobe(m, &geom, r_perp)
+                    disk_lobe(sm[i], &covs[i], &geom, r_perp)
                 });
                 lobe += br.0 * a;
             }
@@ -464,15 +469,16 @@ fn underflows(r_perp: DVec2, centre: DVec2, std: f64) -> bool {
     (r_perp - centre).length_squared() > 1600.0 * s * s
 }
 
-/// The lobe of covariance `sm` (in h⊥) as a density over r̂⊥, renormalised over the propagating disk.
-/// A lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed (the
-/// disk-mass quadrature is most of a sharp order's cost).
-fn disk_lobe(sm: DMat2, geom: &LobeGeometry, r_perp: DVec2) -> f64 {
+/// The lobe of covariance `sm` (in h⊥) as a density over r̂⊥, renormalised over the propagating disk;
+/// `cov` holds (or receives) `geom.disk_cov(sm)`, which every order with the same `sm` shares. A
+/// lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed (the
+/// disk-mass quadrature is most of a sharp order's cost), nor is its covariance prepared.
+fn disk_lobe(sm: DMat2, cov: &OnceCell<DiskCov>, geom: &LobeGeometry, r_perp: DVec2) -> f64 {
     let g = unit_gaussian(sm, geom.h(r_perp));
     if g == 0.0 {
         return 0.0;
     }
-    let mass = geom.to_disk_gaussian(sm).disk_mass();
+    let mass = cov.get_or_init(|| geom.disk_cov(sm)).mass(geom.centre());
     if !(mass > 0.0) {
         return 0.0;
     }
