@@ -96,6 +96,24 @@ struct Layers {
     g: f64,
     /// cos ϑ_f (real part; 0 for an evanescent wave).
     cos_f: f64,
+    /// The lateral shear and the path difference between successive beams (0 for an evanescent wave).
+    shear: f64,
+    path: f64,
+}
+
+/// g = exp(−½((shear/σ⊥)² + (path/σzz)²)), the coherence between successive beams: a zero offset
+/// adds nothing, a zero width (incoherent light) makes any other offset decorrelate fully.
+fn coherence_factor(shear: f64, path: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
+    let q = |x: f64, sigma: f64| {
+        if x == 0.0 {
+            0.0
+        } else if !(sigma > 0.0) {
+            f64::INFINITY
+        } else {
+            (x / sigma).powi(2)
+        }
+    };
+    (-0.5 * (q(shear, sigma_perp_m) + q(path, sigma_zz_m))).exp()
 }
 
 impl Layers {
@@ -149,27 +167,20 @@ impl ThinFilm {
         } else {
             0.0
         };
-        let g = if propagating {
+        // The shear and the path difference between successive beams (0 for an evanescent wave in
+        // the film, N_f imaginary: no propagating beams, so no shear or delay, g = 1).
+        let (shear, path) = if propagating {
             let sin_f = (1.0 - cos_f * cos_f).max(0.0).sqrt();
             let shear = if cos_f > 0.0 {
                 2.0 * d * sin_f / cos_f * cos0
             } else {
                 f64::INFINITY
             };
-            let path = 2.0 * self.n_f * d * cos_f;
-            let q = |x: f64, sigma: f64| {
-                if x == 0.0 {
-                    0.0
-                } else if !(sigma > 0.0) {
-                    f64::INFINITY
-                } else {
-                    (x / sigma).powi(2)
-                }
-            };
-            (-0.5 * (q(shear, sigma_perp_m) + q(path, sigma_zz_m))).exp()
+            (shear, 2.0 * self.n_f * d * cos_f)
         } else {
-            1.0
+            (0.0, 0.0)
         };
+        let g = coherence_factor(shear, path, sigma_perp_m, sigma_zz_m);
         Layers {
             top: Face::new(e0, n_0, ef, n_f),
             up: Face::new(ef, n_f, e0, n_0),
@@ -180,6 +191,8 @@ impl ThinFilm {
             n_s,
             g,
             cos_f,
+            shear,
+            path,
         }
     }
 
@@ -203,6 +216,56 @@ impl ThinFilm {
             )
         };
         l.series(c(0), c(1), 1.0)
+    }
+
+    /// [`Self::reflection`] at the given coherence and of incoherent light (σ⊥ = σzz = 0), from one
+    /// evaluation of the faces: the same two series, bit for bit, at half the cost.
+    pub fn reflection_and_incoherent(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+    ) -> (FilmSeries, FilmSeries) {
+        let mut l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let c = |l: &Layers, j: usize| {
+            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
+            (
+                l.top.r[j],
+                l.top.t[j] * l.up.t[j] * l.bottom.r[j] * l.round_trip,
+                ratio,
+            )
+        };
+        let (cs, cp) = (c(&l, 0), c(&l, 1));
+        let coherent = l.series(cs, cp, 1.0);
+        l.g = coherence_factor(l.shear, l.path, 0.0, 0.0);
+        (coherent, l.series(cs, cp, 1.0))
+    }
+
+    /// [`Self::transmission`] at the given coherence and of incoherent light, as
+    /// [`Self::reflection_and_incoherent`].
+    pub fn transmission_and_incoherent(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+    ) -> (FilmSeries, FilmSeries) {
+        let mut l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let c = |l: &Layers, j: usize| {
+            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
+            let b0 = l.top.t[j] * l.bottom.t[j] * l.single_pass;
+            (b0, b0 * ratio, ratio)
+        };
+        let (cs, cp) = (c(&l, 0), c(&l, 1));
+        let power = if l.n_0 > 0.0 {
+            (l.n_s.re / l.n_0).max(0.0)
+        } else {
+            0.0
+        };
+        let coherent = l.series(cs, cp, power);
+        l.g = coherence_factor(l.shear, l.path, 0.0, 0.0);
+        (coherent, l.series(cs, cp, power))
     }
 
     /// The transmission into the substrate (as [`ThinFilm::reflection`]); its power factor

@@ -402,3 +402,52 @@ fn the_one_pass_crosses_are_the_pairwise_series_bit_for_bit() {
         }
     }
 }
+
+/// The pair of series from one evaluation of the faces is the two separate evaluations, bit for
+/// bit: conductor and dielectric substrates, normal to grazing incidence, a film the light reaches
+/// evanescently (n0 > n_f past its critical angle), no film, and coherence from none to full.
+#[test]
+fn coherent_and_incoherent_pair_is_the_two_evaluations() {
+    let films = [
+        scarab(),
+        ThinFilm {
+            n0: 1.0,
+            n_f: 1.38,
+            d_m: 420e-9,
+            eta_s: C::new(1.5, 0.0),
+        },
+        ThinFilm {
+            n0: 1.7,
+            n_f: 1.2,
+            d_m: 200e-9,
+            eta_s: C::new(1.5, 0.0),
+        },
+        ThinFilm {
+            n0: 1.0,
+            n_f: 1.5,
+            d_m: 0.0,
+            eta_s: C::new(0.2, 3.0),
+        },
+    ];
+    let same = |a: &FilmSeries, b: &FilmSeries| format!("{a:?}") == format!("{b:?}");
+    for f in &films {
+        for cos0 in [1.0, 0.8, 0.5, 0.2, 1e-3, 0.0] {
+            for lambda in [380e-9, 550e-9, 800e-9] {
+                for (sp, sz) in [
+                    (0.0, 0.0),
+                    (1e-7, 1e-6),
+                    (2e-6, 1e-4),
+                    (f64::INFINITY, 1e-3),
+                    (f64::INFINITY, f64::INFINITY),
+                ] {
+                    let (r, ri) = f.reflection_and_incoherent(cos0, lambda, sp, sz);
+                    assert!(same(&r, &f.reflection(cos0, lambda, sp, sz)));
+                    assert!(same(&ri, &f.reflection(cos0, lambda, 0.0, 0.0)));
+                    let (t, ti) = f.transmission_and_incoherent(cos0, lambda, sp, sz);
+                    assert!(same(&t, &f.transmission(cos0, lambda, sp, sz)));
+                    assert!(same(&ti, &f.transmission(cos0, lambda, 0.0, 0.0)));
+                }
+            }
+        }
+    }
+}

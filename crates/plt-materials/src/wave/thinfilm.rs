@@ -202,18 +202,13 @@ impl WaveThinFilm {
             let sigma_perp = b.coherence_width_along(ev.fi.y);
             let film = self.coat.film(cos as f32, ctx.uv, ctx.wl, i);
             let (lambda, c) = (b.lambda_m, cos.abs());
-            let (m, plain) = if reflect {
-                (
-                    film.reflection(c, lambda, sigma_perp, b.sigma_zz).mueller(),
-                    film.reflection(c, lambda, 0.0, 0.0).unpolarised(),
-                )
+            // The beam's film and the incoherent one share their faces: one evaluation.
+            let (coherent, incoherent) = if reflect {
+                film.reflection_and_incoherent(c, lambda, sigma_perp, b.sigma_zz)
             } else {
-                (
-                    film.transmission(c, lambda, sigma_perp, b.sigma_zz)
-                        .mueller(),
-                    film.transmission(c, lambda, 0.0, 0.0).unpolarised(),
-                )
+                film.transmission_and_incoherent(c, lambda, sigma_perp, b.sigma_zz)
             };
+            let (m, plain) = (coherent.mueller(), incoherent.unpolarised());
             if !(plain > 0.0) {
                 darken(b);
                 continue;
