@@ -39,7 +39,7 @@
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
 use super::apply::{turn, Event, Events};
-use super::envelope::{mixture_reflectance, Envelope};
+use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
 use crate::bsdf::dielectric::refraction_scale;
@@ -105,11 +105,6 @@ fn k0(lambda_nm: f32) -> f64 {
 #[inline]
 fn flip(v: DVec3) -> DVec3 {
     DVec3::new(v.x, v.y, -v.z)
-}
-
-fn gaussian_2d(d: DVec2, std: f64) -> f64 {
-    let v = std * std;
-    (-0.5 * d.length_squared() / v).exp() / (TAU * v)
 }
 
 impl GaussianInterface {
