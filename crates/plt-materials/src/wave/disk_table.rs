@@ -51,38 +51,66 @@ fn table() -> &'static Table {
 
 /// ∫_{|r|≤1} N(r; c, std² I) d²r for |c| = `m`.
 pub fn isotropic_disk_mass(m: f64, std: f64) -> f64 {
-    let m = m.abs();
-    if !(std > 0.0) || !m.is_finite() {
-        return 0.0;
+    IsotropicDiskMass::new(std).mass(m)
+}
+
+/// [`isotropic_disk_mass`] at one standard deviation, prepared for many centres (a grating's
+/// orders share their envelope's width): the ln std axis's node and weights are found once.
+#[derive(Clone, Copy, Debug)]
+pub struct IsotropicDiskMass {
+    std: f64,
+    /// The first of the three ln std nodes and their Lagrange weights, where the table serves.
+    axis: Option<(usize, [f64; 3])>,
+}
+
+impl IsotropicDiskMass {
+    pub fn new(std: f64) -> Self {
+        let axis = if std > 0.0 && std <= 1000.0 {
+            let ln = std.ln();
+            (ln >= LN_STD_MIN).then(|| {
+                let n_std = table().n_std;
+                let fy = (ln - LN_STD_MIN) / LN_STEP;
+                // Quadratic Lagrange through the three nodes nearest in ln std (the log-mass curves
+                // like −(m − 1)²/2std², too much for linear interpolation at small std), linear in m.
+                let j0 = (fy.round() as usize).clamp(1, n_std - 2) - 1;
+                let x = fy - j0 as f64; // in [0.5, 1.5] inside, up to 2 at the last node
+                let w = [
+                    0.5 * (x - 1.0) * (x - 2.0),
+                    -x * (x - 2.0),
+                    0.5 * x * (x - 1.0),
+                ];
+                (j0, w)
+            })
+        } else {
+            None
+        };
+        Self { std, axis }
     }
-    if std > 1000.0 {
-        return (-(m * m) / (2.0 * std * std)).exp() / (2.0 * std * std);
+
+    /// The mass for a centre at distance `m` from the origin.
+    pub fn mass(&self, m: f64) -> f64 {
+        let (m, std) = (m.abs(), self.std);
+        if !(std > 0.0) || !m.is_finite() {
+            return 0.0;
+        }
+        if std > 1000.0 {
+            return (-(m * m) / (2.0 * std * std)).exp() / (2.0 * std * std);
+        }
+        let Some((j0, w)) = self.axis.filter(|_| m < M_MAX) else {
+            return exact(m, std);
+        };
+        let t = table();
+        let fx = m * M_STEPS as f64 / M_MAX;
+        let i = fx as usize;
+        let tx = fx - i as f64;
+        let row = M_STEPS + 1;
+        let mut v = 0.0;
+        for (k, wk) in w.iter().enumerate() {
+            let base = (j0 + k) * row;
+            v += wk * (t.v[base + i] * (1.0 - tx) + t.v[base + i + 1] * tx);
+        }
+        v.exp().clamp(0.0, 1.0)
     }
-    let ln = std.ln();
-    if ln < LN_STD_MIN || m >= M_MAX {
-        return exact(m, std);
-    }
-    let t = table();
-    let fy = (ln - LN_STD_MIN) / LN_STEP;
-    let fx = m * M_STEPS as f64 / M_MAX;
-    let i = fx as usize;
-    let tx = fx - i as f64;
-    // Quadratic Lagrange through the three nodes nearest in ln std (the log-mass curves like
-    // −(m − 1)²/2std², too much for linear interpolation at small std), linear in m.
-    let j0 = (fy.round() as usize).clamp(1, t.n_std - 2) - 1;
-    let x = fy - j0 as f64; // in [0.5, 1.5] inside, up to 2 at the last node
-    let w = [
-        0.5 * (x - 1.0) * (x - 2.0),
-        -x * (x - 2.0),
-        0.5 * x * (x - 1.0),
-    ];
-    let row = M_STEPS + 1;
-    let mut v = 0.0;
-    for (k, wk) in w.iter().enumerate() {
-        let base = (j0 + k) * row;
-        v += wk * (t.v[base + i] * (1.0 - tx) + t.v[base + i + 1] * tx);
-    }
-    v.exp().clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

@@ -43,7 +43,7 @@ use super::apply::Events;
 use super::envelope::gaussian_2d;
 use super::gaussian::{GaussianInterface, Optics};
 use super::grating_orders::{grating_axis, Orders};
-use super::{darken, disk_table::isotropic_disk_mass, WaveContext};
+use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
@@ -108,6 +108,9 @@ impl WaveGrating {
         let a = self.base.alpha(o, s.z);
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
+        // Every direct lobe has the width `std`: its table lookup is prepared once, when a lobe
+        // first needs its mass.
+        let mut disk_mass: Option<IsotropicDiskMass> = None;
         let lobes: f64 = orders
             .as_slice()
             .iter()
@@ -119,7 +122,9 @@ impl WaveGrating {
                     // nothing whatever its mass: skip the mass (the same sum, bit for bit).
                     let g = gaussian_2d(r_perp - ord.centre, std);
                     if g != 0.0 {
-                        let mass = isotropic_disk_mass(ord.centre.length(), std);
+                        let mass = disk_mass
+                            .get_or_insert_with(|| IsotropicDiskMass::new(std))
+                            .mass(ord.centre.length());
                         if mass > 0.0 {
                             v += a * g / mass;
                         }
