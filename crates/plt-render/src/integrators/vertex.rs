@@ -56,6 +56,10 @@ pub struct Vertex<const N: usize> {
     /// spot, directional, collimated lights; the point-like sun of a `sunsky`, which is so only
     /// for the samples that chose it): no camera path can hit it.
     pub delta_light: bool,
+    /// A surface vertex whose BSDF is all delta lobes (cannot be connected to), cached from
+    /// [`Bsdf::is_delta`] when the vertex is made: bdpt asks it for every strategy through the
+    /// vertex, and the flags of nested BSDFs are a recursive walk.
+    pub delta_bsdf: bool,
     /// Path throughput up to and including this vertex.
     pub beta: SampledSpectrum<N>,
     pub pdf_fwd: f32,
@@ -88,6 +92,7 @@ impl<const N: usize> Vertex<N> {
             infinite: false,
             delta: false,
             delta_light: false,
+            delta_bsdf: false,
             beta: SampledSpectrum::zero(),
             pdf_fwd: 0.0,
             pdf_rev: 0.0,
@@ -146,6 +151,7 @@ impl<const N: usize> Vertex<N> {
         v.prim = hit.prim;
         v.instance = hit.instance;
         v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
+        v.delta_bsdf = scene.bsdfs[hit.shape as usize].is_delta();
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
         v.wi = wi;
@@ -161,7 +167,7 @@ impl<const N: usize> Vertex<N> {
                 Some(l) => !emitter_has_delta_direction(scene.emitters.get(l as usize)),
                 None => false,
             },
-            VertexKind::Surface => !scene.bsdfs[self.shape as usize].is_delta(),
+            VertexKind::Surface => !self.delta_bsdf,
         }
     }
 
@@ -388,3 +394,7 @@ pub fn infinite_light_density(scene: &Scene, dir: Vec3) -> f32 {
 fn emitter_has_delta_direction(e: &Emitter) -> bool {
     e.has_delta_direction()
 }
+
+#[cfg(test)]
+#[path = "vertex_tests.rs"]
+mod tests;
