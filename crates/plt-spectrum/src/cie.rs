@@ -62,23 +62,54 @@ pub fn z_bar(lambda_nm: f32) -> f32 {
 
 /// Monte Carlo estimate of XYZ from one set of sampled wavelengths:
 /// `X = (1/N) Σᵢ s(λᵢ) x̄(λᵢ) / pdf(λᵢ) / ∫ȳ`, terms with pdf 0 (terminated secondaries) left
-/// out. Unbiased; a constant spectrum 1 gives an expected Y of 1.
+/// out. Unbiased; a constant spectrum 1 gives an expected Y of 1. For many spectra at the same
+/// wavelengths, [`XyzWeights`] looks the matching functions up once.
 #[inline]
 pub fn to_xyz<const N: usize>(s: &SampledSpectrum<N>, wl: &SampledWavelengths<N>) -> [f32; 3] {
-    let mut xyz = [0.0f32; 3];
-    let pdf = wl.pdf();
-    for i in 0..N {
-        if pdf[i] == 0.0 {
-            continue;
+    XyzWeights::new(wl).to_xyz(s)
+}
+
+/// The matching functions and densities at one set of sampled wavelengths, for converting many
+/// spectra at those wavelengths (bdpt adds a contribution per strategy): [`XyzWeights::to_xyz`]
+/// is [`to_xyz`], bit for bit, without its table lookups.
+#[derive(Clone, Copy, Debug)]
+pub struct XyzWeights<const N: usize> {
+    /// x̄, ȳ, z̄ at each wavelength.
+    cmf: [[f32; 3]; N],
+    pdf: [f32; N],
+}
+
+impl<const N: usize> XyzWeights<N> {
+    #[inline]
+    pub fn new(wl: &SampledWavelengths<N>) -> Self {
+        let pdf = wl.pdf();
+        let mut cmf = [[0.0f32; 3]; N];
+        for (i, c) in cmf.iter_mut().enumerate() {
+            let l = wl.lambda(i);
+            *c = [x_bar(l), y_bar(l), z_bar(l)];
         }
-        let l = wl.lambda(i);
-        let w = s[i] / pdf[i];
-        xyz[0] += w * x_bar(l);
-        xyz[1] += w * y_bar(l);
-        xyz[2] += w * z_bar(l);
+        XyzWeights {
+            cmf,
+            pdf: std::array::from_fn(|i| pdf[i]),
+        }
     }
-    let k = 1.0 / (N as f32 * CIE_Y_INTEGRAL);
-    xyz.map(|v| v * k)
+
+    /// [`to_xyz`] of `s`.
+    #[inline]
+    pub fn to_xyz(&self, s: &SampledSpectrum<N>) -> [f32; 3] {
+        let mut xyz = [0.0f32; 3];
+        for i in 0..N {
+            if self.pdf[i] == 0.0 {
+                continue;
+            }
+            let w = s[i] / self.pdf[i];
+            xyz[0] += w * self.cmf[i][0];
+            xyz[1] += w * self.cmf[i][1];
+            xyz[2] += w * self.cmf[i][2];
+        }
+        let k = 1.0 / (N as f32 * CIE_Y_INTEGRAL);
+        xyz.map(|v| v * k)
+    }
 }
 
 /// Deterministic XYZ of a whole spectrum by midpoint quadrature on a 0.25 nm grid (f64
@@ -171,6 +202,30 @@ mod reflectance_tests {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cached weights give the estimator's formula bit for bit, terminated secondaries
+    /// (pdf 0) left out.
+    #[test]
+    fn xyz_weights_equal_the_formula_bit_for_bit() {
+        let mut wl = SampledWavelengths::<4>::sample_visible(0.37);
+        let s = SampledSpectrum::new([0.3, 1.7, 0.02, 5.0]);
+        let formula = |wl: &SampledWavelengths<4>| {
+            let (pdf, mut xyz) = (wl.pdf(), [0.0f32; 3]);
+            for i in (0..4).filter(|&i| pdf[i] != 0.0) {
+                let (l, w) = (wl.lambda(i), s[i] / pdf[i]);
+                xyz[0] += w * x_bar(l);
+                xyz[1] += w * y_bar(l);
+                xyz[2] += w * z_bar(l);
+            }
+            xyz.map(|v| (v * (1.0 / (4.0 * CIE_Y_INTEGRAL))).to_bits())
+        };
+        let bits = |v: [f32; 3]| v.map(f32::to_bits);
+        assert_eq!(bits(XyzWeights::new(&wl).to_xyz(&s)), formula(&wl));
+        assert_eq!(bits(to_xyz(&s, &wl)), formula(&wl));
+        wl.terminate_secondary();
+        assert_eq!(bits(XyzWeights::new(&wl).to_xyz(&s)), formula(&wl));
+        assert_ne!(formula(&wl), bits(to_xyz(&s, &SampledWavelengths::sample_visible(0.37))));
+    }
 
     #[test]
     fn y_integral_matches_published_value() {

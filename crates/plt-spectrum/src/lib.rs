@@ -25,7 +25,7 @@ mod spectrum;
 mod wavelengths;
 
 pub use blackbody::planck_nm;
-pub use cie::{linear_srgb_to_xyz, to_xyz, xyz_to_linear_srgb, CIE_Y_INTEGRAL};
+pub use cie::{linear_srgb_to_xyz, to_xyz, xyz_to_linear_srgb, XyzWeights, CIE_Y_INTEGRAL};
 pub use named::named;
 pub use rgb::{rgb_upsampler, RgbIntent, RgbSigmoid, RgbUpsampler};
 pub use sampled::SampledSpectrum;

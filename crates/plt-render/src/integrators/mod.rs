@@ -26,7 +26,7 @@ use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use glam::{Vec2, Vec3};
 use plt_geometry::Ray;
-use plt_spectrum::{to_xyz, SampledSpectrum, SampledWavelengths};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths, XyzWeights};
 use plt_xml::{Object, Result};
 
 /// The integrator of a scene and its settings.
@@ -115,7 +115,9 @@ pub struct CameraSample<const N: usize> {
 /// the main image and every extra layer (filtered and normalised by filter weight), and splats
 /// anywhere on the film (normalised by the sample count).
 pub struct SampleSink<'a, const N: usize> {
-    wl: &'a SampledWavelengths<N>,
+    /// The matching functions at the sample's wavelengths, looked up once per sample rather than
+    /// once per contribution (bdpt adds one per strategy).
+    xyz: XyzWeights<N>,
     /// Main image first, then the layers.
     pixel: &'a mut [[f32; 3]],
     splats: &'a mut Vec<Splat>,
@@ -135,7 +137,7 @@ impl<'a, const N: usize> SampleSink<'a, N> {
         crop_origin: Vec2,
     ) -> Self {
         SampleSink {
-            wl,
+            xyz: XyzWeights::new(wl),
             pixel,
             splats,
             crop_origin,
@@ -154,7 +156,7 @@ impl<'a, const N: usize> SampleSink<'a, N> {
     /// Adds radiance `l` to image `layer` (0 = main) at the camera sample's position.
     #[inline]
     pub fn add(&mut self, layer: usize, l: &SampledSpectrum<N>) {
-        let xyz = to_xyz(l, self.wl);
+        let xyz = self.xyz.to_xyz(l);
         let p = &mut self.pixel[layer];
         p[0] += xyz[0];
         p[1] += xyz[1];
@@ -165,7 +167,7 @@ impl<'a, const N: usize> SampleSink<'a, N> {
     /// dropped and counted.
     #[inline]
     pub fn splat(&mut self, layer: usize, film: Vec2, l: &SampledSpectrum<N>) {
-        let xyz = to_xyz(l, self.wl);
+        let xyz = self.xyz.to_xyz(l);
         if !xyz.iter().all(|v| v.is_finite()) {
             self.nonfinite += 1;
             return;
