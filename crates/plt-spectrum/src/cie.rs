@@ -224,7 +224,10 @@ mod tests {
         assert_eq!(bits(to_xyz(&s, &wl)), formula(&wl));
         wl.terminate_secondary();
         assert_eq!(bits(XyzWeights::new(&wl).to_xyz(&s)), formula(&wl));
-        assert_ne!(formula(&wl), bits(to_xyz(&s, &SampledWavelengths::sample_visible(0.37))));
+        assert_ne!(
+            formula(&wl),
+            bits(to_xyz(&s, &SampledWavelengths::sample_visible(0.37)))
+        );
     }
 
     #[test]

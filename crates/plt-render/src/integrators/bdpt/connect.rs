@@ -16,6 +16,7 @@
 
 use super::super::vertex::{Vertex, VertexKind};
 use super::super::{BdptSettings, Counters};
+use super::endpoint::SurfaceEnd;
 use super::mis::{mis_weight, Endpoints};
 use super::subpath::Walk;
 use crate::sampler::PixelSampler;
@@ -98,6 +99,9 @@ pub(super) fn connect<const N: usize>(
     counters: &mut Counters,
 ) -> Option<Contribution<N>> {
     let (scene, wl) = (w.scene, w.wl);
+    // The surface endpoints' densities for the MIS weight, from their connection terms.
+    let (mut qs_pdfs, mut pt_pdfs) = (None, None);
+    let pt_minus = (t > 1).then(|| &camera[t - 2]);
     // An escaped camera ray ends in the environment: only s = 0 can use that vertex.
     if t > 1 && s != 0 && camera[t - 1].kind == VertexKind::Light {
         return None;
@@ -124,13 +128,13 @@ pub(super) fn connect<const N: usize>(
             w.camera.forward(),
             SampledSpectrum::splat(cs.we / cs.pdf),
         );
-        let l = qs.beta
-            * qs.f(scene, cs.lens, wl, TransportMode::Importance)
-            * cam.beta
-            * cos_at(qs, cs.wi);
+        let qs_minus = (s > 1).then(|| &light[s - 2]);
+        let end = SurfaceEnd::new(scene, wl, qs, qs_minus, cs.lens, TransportMode::Importance);
+        let l = qs.beta * end.f() * cam.beta * cos_at(qs, cs.wi);
         if l.is_black() || !visible(w, qs, cs.lens, false, counters) {
             return None;
         }
+        qs_pdfs = Some(end.pdfs(&cam));
         (l, Some(cam), Some(cs.raster))
     } else if s == 1 {
         let pt = &camera[t - 1];
@@ -147,19 +151,18 @@ pub(super) fn connect<const N: usize>(
         if let Some(qs) = own {
             // the light subpath's own origin on an area light
             let le = qs.le(scene, pt.p, wl) * (1.0 / qs.pdf_fwd);
-            let l = pt.beta * pt.f(scene, qs.p, wl, TransportMode::Radiance) * le * g(qs, pt);
+            let end = SurfaceEnd::new(scene, wl, pt, pt_minus, qs.p, TransportMode::Radiance);
+            let l = pt.beta * end.f() * le * g(qs, pt);
             if l.is_black() || !visible(w, pt, qs.p, false, counters) {
                 return None;
             }
-            let weight = mis_weight(
-                w,
-                settings,
-                light,
-                camera,
-                s,
-                t,
-                Endpoints { qs: Some(qs), pt },
-            );
+            let ends = Endpoints {
+                qs: Some(qs),
+                pt,
+                qs_pdfs: None,
+                pt_pdfs: Some(end.pdfs(qs)),
+            };
+            let weight = mis_weight(w, settings, light, camera, s, t, ends);
             return Some(Contribution {
                 l,
                 weight,
@@ -187,21 +190,22 @@ pub(super) fn connect<const N: usize>(
         }
         lv.delta_light = e.is_delta() || ls.delta;
         lv.pdf_fwd = lv.pdf_light_origin(scene, pt);
-        let l =
-            pt.beta * pt.f(scene, lp, wl, TransportMode::Radiance) * lv.beta * cos_at(pt, ls.wi);
+        let end = SurfaceEnd::new(scene, wl, pt, pt_minus, lp, TransportMode::Radiance);
+        let l = pt.beta * end.f() * lv.beta * cos_at(pt, ls.wi);
         if l.is_black() || !visible(w, pt, lp, infinite, counters) {
             return None;
         }
+        pt_pdfs = Some(end.pdfs(&lv));
         (l, Some(lv), None)
     } else {
         let (qs, pt) = (&light[s - 1], &camera[t - 1]);
         if qs.kind != VertexKind::Surface || !qs.connectible(scene) || !pt.connectible(scene) {
             return None;
         }
-        let l = qs.beta
-            * qs.f(scene, pt.p, wl, TransportMode::Importance)
-            * pt.f(scene, qs.p, wl, TransportMode::Radiance)
-            * pt.beta;
+        let qs_minus = (s > 1).then(|| &light[s - 2]);
+        let qe = SurfaceEnd::new(scene, wl, qs, qs_minus, pt.p, TransportMode::Importance);
+        let pe = SurfaceEnd::new(scene, wl, pt, pt_minus, qs.p, TransportMode::Radiance);
+        let l = qs.beta * qe.f() * pe.f() * pt.beta;
         if l.is_black() {
             return None;
         }
@@ -209,21 +213,19 @@ pub(super) fn connect<const N: usize>(
         if l.is_black() || !visible(w, qs, pt.p, false, counters) {
             return None;
         }
+        (qs_pdfs, pt_pdfs) = (Some(qe.pdfs(pt)), Some(pe.pdfs(qs)));
         (l, None, None)
     };
-    let ends = match (s, t, sampled.as_ref()) {
-        (1, _, Some(lv)) => Endpoints {
-            qs: Some(lv),
-            pt: &camera[t - 1],
-        },
-        (_, 1, Some(cam)) => Endpoints {
-            qs: Some(&light[s - 1]),
-            pt: cam,
-        },
-        _ => Endpoints {
-            qs: (s > 0).then(|| &light[s - 1]),
-            pt: &camera[t - 1],
-        },
+    let (qs, pt) = match (s, t, sampled.as_ref()) {
+        (1, _, Some(lv)) => (Some(lv), &camera[t - 1]),
+        (_, 1, Some(cam)) => (Some(&light[s - 1]), cam),
+        _ => ((s > 0).then(|| &light[s - 1]), &camera[t - 1]),
+    };
+    let ends = Endpoints {
+        qs,
+        pt,
+        qs_pdfs,
+        pt_pdfs,
     };
     let weight = mis_weight(w, settings, light, camera, s, t, ends);
     Some(Contribution {

@@ -27,6 +27,11 @@ fn remap0(x: f32) -> f32 {
 pub(super) struct Endpoints<'v, const N: usize> {
     pub qs: Option<&'v Vertex<N>>,
     pub pt: &'v Vertex<N>,
+    /// For a surface endpoint the connection has evaluated ([`super::endpoint::SurfaceEnd::pdfs`]):
+    /// `qs_pdfs` = (`qs.pdf(qs−1 → pt)`, `qs.pdf(pt → qs−1)`), `pt_pdfs` = (`pt.pdf(pt−1 → qs)`,
+    /// `pt.pdf(qs → pt−1)`); `None`: computed here.
+    pub qs_pdfs: Option<(f32, f32)>,
+    pub pt_pdfs: Option<(f32, f32)>,
 }
 
 /// The power-heuristic weight of strategy (s, t).
@@ -43,21 +48,34 @@ pub(super) fn mis_weight<const N: usize>(
         return 1.0;
     }
     let (scene, cam, wl) = (w.scene, w.camera, w.wl);
-    let Endpoints { qs, pt } = ends;
+    let Endpoints {
+        qs,
+        pt,
+        qs_pdfs,
+        pt_pdfs,
+    } = ends;
     let qs_minus = (s > 1).then(|| &light[s - 2]);
     let pt_minus = (t > 1).then(|| &camera[t - 2]);
 
     // Reverse densities of the connection's endpoints and their predecessors.
-    let pt_rev = match qs {
-        Some(q) => q.pdf(scene, cam, qs_minus, pt, wl),
-        None => pt.pdf_light_origin(scene, pt_minus.expect("s = 0 needs t ≥ 2")),
+    let pt_rev = match (qs, qs_pdfs) {
+        (Some(_), Some((to_pt, _))) => to_pt,
+        (Some(q), None) => q.pdf(scene, cam, qs_minus, pt, wl),
+        (None, _) => pt.pdf_light_origin(scene, pt_minus.expect("s = 0 needs t ≥ 2")),
     };
-    let pt_minus_rev = pt_minus.map(|pm| match qs {
-        Some(q) => pt.pdf(scene, cam, Some(q), pm, wl),
-        None => pt.pdf_light(scene, pm),
+    let pt_minus_rev = pt_minus.map(|pm| match (qs, pt_pdfs) {
+        (Some(_), Some((_, to_pm))) => to_pm,
+        (Some(q), None) => pt.pdf(scene, cam, Some(q), pm, wl),
+        (None, _) => pt.pdf_light(scene, pm),
     });
-    let qs_rev = qs.map(|q| pt.pdf(scene, cam, pt_minus, q, wl));
-    let qs_minus_rev = qs_minus.map(|qm| qs.expect("s ≥ 2").pdf(scene, cam, Some(pt), qm, wl));
+    let qs_rev = qs.map(|q| match pt_pdfs {
+        Some((to_qs, _)) => to_qs,
+        None => pt.pdf(scene, cam, pt_minus, q, wl),
+    });
+    let qs_minus_rev = qs_minus.map(|qm| match qs_pdfs {
+        Some((_, to_qm)) => to_qm,
+        None => qs.expect("s ≥ 2").pdf(scene, cam, Some(pt), qm, wl),
+    });
 
     let mut sum = 0.0f32;
 

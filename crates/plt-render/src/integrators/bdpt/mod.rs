@@ -26,6 +26,7 @@
 //! (`sSTt`) and its unweighted one (`sSTt.unweighted`) as extra image layers.
 
 mod connect;
+mod endpoint;
 mod mis;
 mod solve;
 mod subpath;
