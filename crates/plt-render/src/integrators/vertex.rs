@@ -68,6 +68,11 @@ pub struct Vertex<const N: usize> {
     pub pdf_dir: f32,
     /// Unit direction towards the predecessor on this vertex's own subpath.
     pub wi: Vec3,
+    /// Cached when a surface vertex is made, for every connection through it: `wi` in the
+    /// shading frame, and |wi·ns|, |wi·ng| (the incident side of [`shading_correction`]).
+    pub wi_local: Vec3,
+    pub wi_cos_ns: f32,
+    pub wi_cos_ng: f32,
     /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
     /// camera ray differentials as `path` follows them, and whether they are a scattered ray's
     /// ([`plt_geometry::RayDifferential::scattered`]); `None` elsewhere (level-0 lookups).
@@ -98,6 +103,9 @@ impl<const N: usize> Vertex<N> {
             pdf_rev: 0.0,
             pdf_dir: 0.0,
             wi: Vec3::ZERO,
+            wi_local: Vec3::ZERO,
+            wi_cos_ns: 0.0,
+            wi_cos_ng: 0.0,
             duv: None,
         }
     }
@@ -155,6 +163,9 @@ impl<const N: usize> Vertex<N> {
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
         v.wi = wi;
+        v.wi_local = v.frame.to_local(wi);
+        v.wi_cos_ns = wi.dot(v.frame.n).abs();
+        v.wi_cos_ng = wi.dot(v.ng).abs();
         v
     }
 
@@ -228,7 +239,7 @@ impl<const N: usize> Vertex<N> {
             .eval(self.frame.to_local(self.wi), self.frame.to_local(wo), &ctx);
         match mode {
             TransportMode::Radiance => f,
-            TransportMode::Importance => f * shading_correction(self, self.wi, wo),
+            TransportMode::Importance => f * shading_correction(self, wo),
         }
     }
 
@@ -365,13 +376,14 @@ pub fn convert_density<const N: usize>(pdf: f32, from: &Vertex<N>, to: &Vertex<N
 }
 
 /// The adjoint correction factor for shading normals (see [`Vertex::f`]) of a light path
-/// arriving along `wi` (towards its previous vertex) and leaving along `wo`; 0 where the
-/// directions are tangent to the geometric surface.
+/// arriving at surface vertex `v` along its `wi` (towards its previous vertex) and leaving along
+/// `wo`; 0 where the directions are tangent to the geometric surface. The incident cosines are
+/// the vertex's cached ones.
 #[inline]
-pub fn shading_correction<const N: usize>(v: &Vertex<N>, wi: Vec3, wo: Vec3) -> f32 {
+pub fn shading_correction<const N: usize>(v: &Vertex<N>, wo: Vec3) -> f32 {
     let ns = v.frame.n;
-    let num = wi.dot(ns).abs() * wo.dot(v.ng).abs();
-    let den = wi.dot(v.ng).abs() * wo.dot(ns).abs();
+    let num = v.wi_cos_ns * wo.dot(v.ng).abs();
+    let den = v.wi_cos_ng * wo.dot(ns).abs();
     if den > 0.0 {
         num / den
     } else {

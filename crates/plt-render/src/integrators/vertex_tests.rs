@@ -29,3 +29,19 @@ fn connectible_follows_the_bsdf() {
     let cam = Vertex::<4>::camera(Vec3::ZERO, Vec3::Z, SampledSpectrum::splat(1.0));
     assert!(cam.connectible(&s));
 }
+
+/// The incident direction's shading-frame coordinates and cosines are cached as the vertex's
+/// frame and normals give them.
+#[test]
+fn incident_terms_are_cached_as_computed() {
+    let s = scene(&caustic_xml(4, 4, 1, 0.5));
+    let d = Vec3::new(0.3, -1.0, 0.2).normalize();
+    for o in [Vec3::new(0.1, 2.0, 0.0), Vec3::new(1.5, 2.0, 0.5)] {
+        let v = vertex_at(&s, o, d);
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        assert_eq!(bits(v.wi_local), bits(v.frame.to_local(-d)));
+        assert_eq!(v.wi_cos_ns.to_bits(), (-d).dot(v.frame.n).abs().to_bits());
+        assert_eq!(v.wi_cos_ng.to_bits(), (-d).dot(v.ng).abs().to_bits());
+        assert!(v.wi_cos_ns > 0.0 && v.wi_local.z != 0.0);
+    }
+}

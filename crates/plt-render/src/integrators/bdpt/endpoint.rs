@@ -67,12 +67,10 @@ impl<'a, const N: usize> SurfaceEnd<'a, N> {
             return SampledSpectrum::zero();
         }
         let v = self.v;
-        let f = self
-            .bsdf
-            .eval(v.frame.to_local(v.wi), self.wo_local, &self.ctx);
+        let f = self.bsdf.eval(v.wi_local, self.wo_local, &self.ctx);
         match self.mode {
             TransportMode::Radiance => f,
-            TransportMode::Importance => f * shading_correction(v, v.wi, self.wo),
+            TransportMode::Importance => f * shading_correction(v, self.wo),
         }
     }
 

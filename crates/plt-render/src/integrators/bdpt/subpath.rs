@@ -179,7 +179,7 @@ impl<const N: usize> Walk<'_, N> {
             let u_rr = sampler.next_1d();
             let bsdf = v.bsdf(scene);
             let ctx = v.context(scene, self.wl, mode);
-            let wi_local = v.frame.to_local(v.wi);
+            let wi_local = v.wi_local;
             let Some(bs) = bsdf.sample(wi_local, u_lobe, u_dir, &ctx) else {
                 break;
             };
@@ -189,7 +189,7 @@ impl<const N: usize> Walk<'_, N> {
             let wo = v.frame.to_world(bs.wo);
             let mut weight = bs.f * (bs.wo.z.abs() / bs.pdf);
             if mode == TransportMode::Importance {
-                weight *= shading_correction(&v, v.wi, wo);
+                weight *= shading_correction(&v, wo);
             }
             beta *= weight;
             rr_weight *= weight;
