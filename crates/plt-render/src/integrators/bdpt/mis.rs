@@ -96,7 +96,8 @@ pub(super) fn mis_weight<const N: usize>(
         let (fwd, rev, delta) = cam_at(i);
         let r = remap0(rev) / remap0(fwd);
         ri *= r * r;
-        let prev_delta = cam_at(i - 1).2;
+        // (vertex i − 1 < t − 1 keeps its own delta flag)
+        let prev_delta = camera[i - 1].delta;
         // the alternative with i camera vertices; i = 1 is light tracing (t' = 1)
         let available = i > 1 || settings.light_image;
         if !delta && !prev_delta && available {
@@ -125,11 +126,8 @@ pub(super) fn mis_weight<const N: usize>(
             let (fwd, rev, delta) = light_at(i);
             let r = remap0(rev) / remap0(fwd);
             ri *= r * r;
-            let prev_delta = if i > 0 {
-                light_at(i - 1).2
-            } else {
-                delta_light
-            };
+            // (vertex i − 1 < s − 1 keeps its own delta flag)
+            let prev_delta = if i > 0 { light[i - 1].delta } else { delta_light };
             if !delta && !prev_delta {
                 sum += ri;
             }
