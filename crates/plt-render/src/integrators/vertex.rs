@@ -73,6 +73,9 @@ pub struct Vertex<const N: usize> {
     pub wi_local: Vec3,
     pub wi_cos_ns: f32,
     pub wi_cos_ng: f32,
+    /// bdpt's MIS: the sum over this vertex and those below it on its subpath of their stored
+    /// density ratios (`bdpt::mis::set_prefix_sums`).
+    pub mis_prefix: f32,
     /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
     /// camera ray differentials as `path` follows them, and whether they are a scattered ray's
     /// ([`plt_geometry::RayDifferential::scattered`]); `None` elsewhere (level-0 lookups).
@@ -106,6 +109,7 @@ impl<const N: usize> Vertex<N> {
             wi_local: Vec3::ZERO,
             wi_cos_ns: 0.0,
             wi_cos_ng: 0.0,
+            mis_prefix: 0.0,
             duv: None,
         }
     }

@@ -238,6 +238,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
             sink.set_hit();
         }
         walk.light_subpath(self.light_vertices, sampler, light, counters);
+        mis::set_prefix_sums(self.settings.light_image, light, camera);
         walkers.reset();
         let max_depth = self.settings.max_depth;
         for t in 1..=camera.len() {
