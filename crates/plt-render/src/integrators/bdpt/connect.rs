@@ -204,8 +204,14 @@ pub(super) fn connect<const N: usize>(
         }
         let qs_minus = (s > 1).then(|| &light[s - 2]);
         let qe = SurfaceEnd::new(scene, wl, qs, qs_minus, pt.p, TransportMode::Importance);
+        // Light-side half first: when it vanishes (the camera vertex behind the light vertex's
+        // surface, both on one wall) the camera side's BSDF is never set up.
+        let half = qs.beta * qe.f();
+        if half.is_black() {
+            return None;
+        }
         let pe = SurfaceEnd::new(scene, wl, pt, pt_minus, qs.p, TransportMode::Radiance);
-        let l = qs.beta * qe.f() * pe.f() * pt.beta;
+        let l = half * pe.f() * pt.beta;
         if l.is_black() {
             return None;
         }
