@@ -30,9 +30,6 @@ pub(super) struct Contribution<const N: usize> {
     pub l: SampledSpectrum<N>,
     pub weight: f32,
     pub raster: Option<Vec2>,
-    /// The endpoint sampled anew by the strategy (s = 1: the light vertex; t = 1: the lens
-    /// vertex), which the subpaths do not hold.
-    pub sampled: Option<Vertex<N>>,
 }
 
 /// Whether the segment between vertex `a` and point `b` is unoccluded (`b` at infinity along
@@ -96,6 +93,7 @@ pub(super) fn connect<const N: usize>(
     s: usize,
     t: usize,
     sampler: &mut PixelSampler,
+    sampled: &mut Option<Vertex<N>>,
     counters: &mut Counters,
 ) -> Option<Contribution<N>> {
     let (scene, wl) = (w.scene, w.wl);
@@ -106,12 +104,15 @@ pub(super) fn connect<const N: usize>(
     if t > 1 && s != 0 && camera[t - 1].kind == VertexKind::Light {
         return None;
     }
-    let (l, sampled, raster) = if s == 0 {
+    // The endpoint the strategy samples anew (s = 1: the light vertex; t = 1: the lens vertex),
+    // made in the caller's slot rather than moved out with the contribution.
+    *sampled = None;
+    let (l, raster) = if s == 0 {
         let pt = &camera[t - 1];
         if pt.light.is_none() && !pt.infinite {
             return None;
         }
-        (pt.beta * pt.le(scene, camera[t - 2].p, wl), None, None)
+        (pt.beta * pt.le(scene, camera[t - 2].p, wl), None)
     } else if t == 1 {
         let qs = &light[s - 1];
         let u = sampler.next_2d();
@@ -123,19 +124,19 @@ pub(super) fn connect<const N: usize>(
         } else {
             w.camera.connect(qs.p, camera[0].p)?
         };
-        let cam = Vertex::camera(
+        let cam = sampled.insert(Vertex::camera(
             cs.lens,
             w.camera.forward(),
             SampledSpectrum::splat(cs.we / cs.pdf),
-        );
+        ));
         let qs_minus = (s > 1).then(|| &light[s - 2]);
         let end = SurfaceEnd::new(scene, wl, qs, qs_minus, cs.lens, TransportMode::Importance);
         let l = qs.beta * end.f() * cam.beta * cos_at(qs, cs.wi);
         if l.is_black() || !visible(w, qs, cs.lens, false, counters) {
             return None;
         }
-        qs_pdfs = Some(end.pdfs(&cam));
-        (l, Some(cam), Some(cs.raster))
+        qs_pdfs = Some(end.pdfs(cam));
+        (l, Some(cs.raster))
     } else if s == 1 {
         let pt = &camera[t - 1];
         let (u_light, u_pos) = (sampler.next_1d(), sampler.next_2d());
@@ -167,7 +168,6 @@ pub(super) fn connect<const N: usize>(
                 l,
                 weight,
                 raster: None,
-                sampled: None,
             });
         }
         let emitters = &scene.emitters;
@@ -183,7 +183,13 @@ pub(super) fn connect<const N: usize>(
         } else {
             pt.p + ls.wi * ls.dist
         };
-        let mut lv = Vertex::light(li as u32, lp, ls.n, ls.li * (1.0 / (ls.pdf * pmf)), 0.0);
+        let lv = sampled.insert(Vertex::light(
+            li as u32,
+            lp,
+            ls.n,
+            ls.li * (1.0 / (ls.pdf * pmf)),
+            0.0,
+        ));
         if infinite {
             lv.infinite = true;
             lv.ng = -ls.wi;
@@ -195,8 +201,8 @@ pub(super) fn connect<const N: usize>(
         if l.is_black() || !visible(w, pt, lp, infinite, counters) {
             return None;
         }
-        pt_pdfs = Some(end.pdfs(&lv));
-        (l, Some(lv), None)
+        pt_pdfs = Some(end.pdfs(lv));
+        (l, None)
     } else {
         let (qs, pt) = (&light[s - 1], &camera[t - 1]);
         if qs.kind != VertexKind::Surface || !qs.connectible(scene) || !pt.connectible(scene) {
@@ -220,7 +226,7 @@ pub(super) fn connect<const N: usize>(
             return None;
         }
         (qs_pdfs, pt_pdfs) = (Some(qe.pdfs(pt)), Some(pe.pdfs(qs)));
-        (l, None, None)
+        (l, None)
     };
     let (qs, pt) = match (s, t, sampled.as_ref()) {
         (1, _, Some(lv)) => (Some(lv), &camera[t - 1]),
@@ -234,10 +240,5 @@ pub(super) fn connect<const N: usize>(
         pt_pdfs,
     };
     let weight = mis_weight(w, settings, light, camera, s, t, ends);
-    Some(Contribution {
-        l,
-        weight,
-        raster,
-        sampled,
-    })
+    Some(Contribution { l, weight, raster })
 }

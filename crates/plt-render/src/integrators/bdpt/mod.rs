@@ -64,6 +64,8 @@ pub struct Bdpt {
 pub struct Scratch<const N: usize> {
     camera: Vec<Vertex<N>>,
     light: Vec<Vertex<N>>,
+    /// The endpoint a strategy sampled anew ([`connect::connect`]).
+    sampled: Option<Vertex<N>>,
     walkers: solve::Walkers<N>,
 }
 
@@ -151,6 +153,7 @@ impl Bdpt {
         light: &[Vertex<N>],
         camera: &[Vertex<N>],
         (s, t): (usize, usize),
+        sampled: Option<&Vertex<N>>,
         walkers: &mut solve::Walkers<N>,
     ) -> Option<[SampledSpectrum<N>; 4]> {
         let stokes = self.stokes_layer.is_some();
@@ -160,7 +163,7 @@ impl Bdpt {
                 camera,
                 s,
                 t,
-                sampled: c.sampled.as_ref(),
+                sampled,
             };
             walkers.ratios(sv, scene, wl, &path, stokes)
         } else {
@@ -180,6 +183,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         Scratch {
             camera: Vec::with_capacity(self.camera_vertices.min(64)),
             light: Vec::with_capacity(self.light_vertices.min(64)),
+            sampled: None,
             walkers: solve::Walkers::Unset,
         }
     }
@@ -218,6 +222,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         let Scratch {
             camera,
             light,
+            sampled,
             walkers,
         } = scratch;
         // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
@@ -258,6 +263,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     s,
                     t,
                     sampler,
+                    sampled,
                     counters,
                 ) else {
                     continue;
@@ -267,8 +273,16 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     || self.unpolarised_analyser != 1.0
                     || self.stokes_layer.is_some()
                 {
-                    stokes =
-                        self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), walkers);
+                    stokes = self.plt_reweight(
+                        &mut c,
+                        scene,
+                        &cs.wl,
+                        light,
+                        camera,
+                        (s, t),
+                        sampled.as_ref(),
+                        walkers,
+                    );
                 }
                 if let (Some(first), Some(sk)) = (self.stokes_layer, &stokes) {
                     for (k, v) in sk.iter().enumerate() {
