@@ -56,6 +56,10 @@ pub struct Vertex<const N: usize> {
     /// spot, directional, collimated lights; the point-like sun of a `sunsky`, which is so only
     /// for the samples that chose it): no camera path can hit it.
     pub delta_light: bool,
+    /// A surface vertex whose BSDF is all delta lobes (cannot be connected to), cached from
+    /// [`Bsdf::is_delta`] when the vertex is made: bdpt asks it for every strategy through the
+    /// vertex, and the flags of nested BSDFs are a recursive walk.
+    pub delta_bsdf: bool,
     /// Path throughput up to and including this vertex.
     pub beta: SampledSpectrum<N>,
     pub pdf_fwd: f32,
@@ -64,6 +68,14 @@ pub struct Vertex<const N: usize> {
     pub pdf_dir: f32,
     /// Unit direction towards the predecessor on this vertex's own subpath.
     pub wi: Vec3,
+    /// Cached when a surface vertex is made, for every connection through it: `wi` in the
+    /// shading frame, and |wi·ns|, |wi·ng| (the incident side of [`shading_correction`]).
+    pub wi_local: Vec3,
+    pub wi_cos_ns: f32,
+    pub wi_cos_ng: f32,
+    /// bdpt's MIS: the sum over this vertex and those below it on its subpath of their stored
+    /// density ratios (`bdpt::mis::set_prefix_sums`).
+    pub mis_prefix: f32,
     /// Texture footprint (∂uv/∂x, ∂uv/∂y per pixel) of camera-subpath surface vertices, from the
     /// camera ray differentials as `path` follows them, and whether they are a scattered ray's
     /// ([`plt_geometry::RayDifferential::scattered`]); `None` elsewhere (level-0 lookups).
@@ -88,11 +100,16 @@ impl<const N: usize> Vertex<N> {
             infinite: false,
             delta: false,
             delta_light: false,
+            delta_bsdf: false,
             beta: SampledSpectrum::zero(),
             pdf_fwd: 0.0,
             pdf_rev: 0.0,
             pdf_dir: 0.0,
             wi: Vec3::ZERO,
+            wi_local: Vec3::ZERO,
+            wi_cos_ns: 0.0,
+            wi_cos_ng: 0.0,
+            mis_prefix: 0.0,
             duv: None,
         }
     }
@@ -146,9 +163,13 @@ impl<const N: usize> Vertex<N> {
         v.prim = hit.prim;
         v.instance = hit.instance;
         v.light = scene.emitters.area_light(hit.shape).map(|l| l as u32);
+        v.delta_bsdf = scene.bsdfs[hit.shape as usize].is_delta();
         v.beta = beta;
         v.pdf_fwd = pdf_fwd;
         v.wi = wi;
+        v.wi_local = v.frame.to_local(wi);
+        v.wi_cos_ns = wi.dot(v.frame.n).abs();
+        v.wi_cos_ng = wi.dot(v.ng).abs();
         v
     }
 
@@ -161,7 +182,7 @@ impl<const N: usize> Vertex<N> {
                 Some(l) => !emitter_has_delta_direction(scene.emitters.get(l as usize)),
                 None => false,
             },
-            VertexKind::Surface => !scene.bsdfs[self.shape as usize].is_delta(),
+            VertexKind::Surface => !self.delta_bsdf,
         }
     }
 
@@ -222,7 +243,7 @@ impl<const N: usize> Vertex<N> {
             .eval(self.frame.to_local(self.wi), self.frame.to_local(wo), &ctx);
         match mode {
             TransportMode::Radiance => f,
-            TransportMode::Importance => f * shading_correction(self, self.wi, wo),
+            TransportMode::Importance => f * shading_correction(self, wo),
         }
     }
 
@@ -359,13 +380,14 @@ pub fn convert_density<const N: usize>(pdf: f32, from: &Vertex<N>, to: &Vertex<N
 }
 
 /// The adjoint correction factor for shading normals (see [`Vertex::f`]) of a light path
-/// arriving along `wi` (towards its previous vertex) and leaving along `wo`; 0 where the
-/// directions are tangent to the geometric surface.
+/// arriving at surface vertex `v` along its `wi` (towards its previous vertex) and leaving along
+/// `wo`; 0 where the directions are tangent to the geometric surface. The incident cosines are
+/// the vertex's cached ones.
 #[inline]
-pub fn shading_correction<const N: usize>(v: &Vertex<N>, wi: Vec3, wo: Vec3) -> f32 {
+pub fn shading_correction<const N: usize>(v: &Vertex<N>, wo: Vec3) -> f32 {
     let ns = v.frame.n;
-    let num = wi.dot(ns).abs() * wo.dot(v.ng).abs();
-    let den = wi.dot(v.ng).abs() * wo.dot(ns).abs();
+    let num = v.wi_cos_ns * wo.dot(v.ng).abs();
+    let den = v.wi_cos_ng * wo.dot(ns).abs();
     if den > 0.0 {
         num / den
     } else {
@@ -388,3 +410,7 @@ pub fn infinite_light_density(scene: &Scene, dir: Vec3) -> f32 {
 fn emitter_has_delta_direction(e: &Emitter) -> bool {
     e.has_delta_direction()
 }
+
+#[cfg(test)]
+#[path = "vertex_tests.rs"]
+mod tests;

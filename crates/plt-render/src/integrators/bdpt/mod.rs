@@ -26,6 +26,7 @@
 //! (`sSTt`) and its unweighted one (`sSTt.unweighted`) as extra image layers.
 
 mod connect;
+mod endpoint;
 mod mis;
 mod solve;
 mod subpath;
@@ -63,6 +64,8 @@ pub struct Bdpt {
 pub struct Scratch<const N: usize> {
     camera: Vec<Vertex<N>>,
     light: Vec<Vertex<N>>,
+    /// The endpoint a strategy sampled anew ([`connect::connect`]).
+    sampled: Option<Vertex<N>>,
     walkers: solve::Walkers<N>,
 }
 
@@ -150,6 +153,7 @@ impl Bdpt {
         light: &[Vertex<N>],
         camera: &[Vertex<N>],
         (s, t): (usize, usize),
+        sampled: Option<&Vertex<N>>,
         walkers: &mut solve::Walkers<N>,
     ) -> Option<[SampledSpectrum<N>; 4]> {
         let stokes = self.stokes_layer.is_some();
@@ -159,7 +163,7 @@ impl Bdpt {
                 camera,
                 s,
                 t,
-                sampled: c.sampled.as_ref(),
+                sampled,
             };
             walkers.ratios(sv, scene, wl, &path, stokes)
         } else {
@@ -179,6 +183,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         Scratch {
             camera: Vec::with_capacity(self.camera_vertices.min(64)),
             light: Vec::with_capacity(self.light_vertices.min(64)),
+            sampled: None,
             walkers: solve::Walkers::Unset,
         }
     }
@@ -217,6 +222,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
         let Scratch {
             camera,
             light,
+            sampled,
             walkers,
         } = scratch;
         // The camera ray's differentials, as `path` has them: camera-subpath vertices filter
@@ -237,6 +243,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
             sink.set_hit();
         }
         walk.light_subpath(self.light_vertices, sampler, light, counters);
+        mis::set_prefix_sums(self.settings.light_image, light, camera);
         walkers.reset();
         let max_depth = self.settings.max_depth;
         for t in 1..=camera.len() {
@@ -256,6 +263,7 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     s,
                     t,
                     sampler,
+                    sampled,
                     counters,
                 ) else {
                     continue;
@@ -265,8 +273,16 @@ impl<const N: usize> Integrator<N> for Bdpt {
                     || self.unpolarised_analyser != 1.0
                     || self.stokes_layer.is_some()
                 {
-                    stokes =
-                        self.plt_reweight(&mut c, scene, &cs.wl, light, camera, (s, t), walkers);
+                    stokes = self.plt_reweight(
+                        &mut c,
+                        scene,
+                        &cs.wl,
+                        light,
+                        camera,
+                        (s, t),
+                        sampled.as_ref(),
+                        walkers,
+                    );
                 }
                 if let (Some(first), Some(sk)) = (self.stokes_layer, &stokes) {
                     for (k, v) in sk.iter().enumerate() {
