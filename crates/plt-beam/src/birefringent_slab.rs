@@ -362,21 +362,7 @@ impl BulkPass {
     /// `sigma_perp_m` along the walk-off and longitudinal `sigma_zz_m` (`f64::INFINITY`: coherent);
     /// 1 when the routes do not split.
     pub fn gamma(&self, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
-        let q = |x: f64, sigma: f64| {
-            if x == 0.0 {
-                0.0
-            } else if !(sigma > 0.0) {
-                f64::INFINITY
-            } else {
-                (x / sigma).powi(2)
-            }
-        };
-        let e = 0.5 * (q(self.walk_off.length(), sigma_perp_m) + q(self.opd_m, sigma_zz_m));
-        if e.is_nan() {
-            0.0
-        } else {
-            (-e).exp()
-        }
+        crate::decorrelation::gamma(self.walk_off.length(), self.opd_m, sigma_perp_m, sigma_zz_m)
     }
 
     /// The pass's Mueller matrix (no faces) for cross coherence `gamma` (1 if the routes do not split).

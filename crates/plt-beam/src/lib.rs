@@ -35,6 +35,7 @@
 
 pub mod beam;
 pub mod birefringent_slab;
+pub mod decorrelation;
 pub mod diffraction;
 pub mod disk;
 pub mod disk_flux;

@@ -101,19 +101,10 @@ struct Layers {
     path: f64,
 }
 
-/// g = exp(−½((shear/σ⊥)² + (path/σzz)²)), the coherence between successive beams: a zero offset
-/// adds nothing, a zero width (incoherent light) makes any other offset decorrelate fully.
+/// g = exp(−½((shear/σ⊥)² + (path/σzz)²)), the coherence between successive beams
+/// ([`crate::decorrelation::gamma`]).
 fn coherence_factor(shear: f64, path: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
-    let q = |x: f64, sigma: f64| {
-        if x == 0.0 {
-            0.0
-        } else if !(sigma > 0.0) {
-            f64::INFINITY
-        } else {
-            (x / sigma).powi(2)
-        }
-    };
-    (-0.5 * (q(shear, sigma_perp_m) + q(path, sigma_zz_m))).exp()
+    crate::decorrelation::gamma(shear, path, sigma_perp_m, sigma_zz_m)
 }
 
 impl Layers {
