@@ -101,13 +101,45 @@ struct Layers {
     path: f64,
 }
 
-/// g = exp(−½((shear/σ⊥)² + (path/σzz)²)), the coherence between successive beams
-/// ([`crate::decorrelation::gamma`]).
-fn coherence_factor(shear: f64, path: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
-    crate::decorrelation::gamma(shear, path, sigma_perp_m, sigma_zz_m)
-}
-
 impl Layers {
+    /// (beam 0, beam 1, ratio) of the reflected series for polarisation `j` (0 = s, 1 = p).
+    fn reflected(&self, j: usize) -> (C, C, C) {
+        let ratio = self.up.r[j] * self.bottom.r[j] * self.round_trip;
+        (
+            self.top.r[j],
+            self.top.t[j] * self.up.t[j] * self.bottom.r[j] * self.round_trip,
+            ratio,
+        )
+    }
+
+    /// (beam 0, beam 1, ratio) of the transmitted series for polarisation `j`.
+    fn transmitted(&self, j: usize) -> (C, C, C) {
+        let ratio = self.up.r[j] * self.bottom.r[j] * self.round_trip;
+        let b0 = self.top.t[j] * self.bottom.t[j] * self.single_pass;
+        (b0, b0 * ratio, ratio)
+    }
+
+    /// The transmitted series' power factor (the rest of Re(η_s cos ϑ_s)/(n0 cos ϑ0) is in the faces).
+    fn transmitted_power(&self) -> f64 {
+        if self.n_0 > 0.0 {
+            (self.n_s.re / self.n_0).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The series at this coherence and for incoherent light (g of zero widths), same faces.
+    fn with_incoherent(
+        mut self,
+        s: (C, C, C),
+        p: (C, C, C),
+        power: f64,
+    ) -> (FilmSeries, FilmSeries) {
+        let coherent = self.series(s, p, power);
+        self.g = crate::decorrelation::gamma(self.shear, self.path, 0.0, 0.0);
+        (coherent, self.series(s, p, power))
+    }
+
     /// The series of beams (beam 0, beam 1, ratio) for s and p, with power factor `power`.
     fn series(&self, s: (C, C, C), p: (C, C, C), power: f64) -> FilmSeries {
         FilmSeries {
@@ -171,7 +203,7 @@ impl ThinFilm {
         } else {
             (0.0, 0.0)
         };
-        let g = coherence_factor(shear, path, sigma_perp_m, sigma_zz_m);
+        let g = crate::decorrelation::gamma(shear, path, sigma_perp_m, sigma_zz_m);
         Layers {
             top: Face::new(e0, n_0, ef, n_f),
             up: Face::new(ef, n_f, e0, n_0),
@@ -198,15 +230,7 @@ impl ThinFilm {
         sigma_zz_m: f64,
     ) -> FilmSeries {
         let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
-        let c = |j: usize| {
-            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
-            (
-                l.top.r[j],
-                l.top.t[j] * l.up.t[j] * l.bottom.r[j] * l.round_trip,
-                ratio,
-            )
-        };
-        l.series(c(0), c(1), 1.0)
+        l.series(l.reflected(0), l.reflected(1), 1.0)
     }
 
     /// [`Self::reflection`] at the given coherence and of incoherent light (σ⊥ = σzz = 0), from one
@@ -218,19 +242,9 @@ impl ThinFilm {
         sigma_perp_m: f64,
         sigma_zz_m: f64,
     ) -> (FilmSeries, FilmSeries) {
-        let mut l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
-        let c = |l: &Layers, j: usize| {
-            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
-            (
-                l.top.r[j],
-                l.top.t[j] * l.up.t[j] * l.bottom.r[j] * l.round_trip,
-                ratio,
-            )
-        };
-        let (cs, cp) = (c(&l, 0), c(&l, 1));
-        let coherent = l.series(cs, cp, 1.0);
-        l.g = coherence_factor(l.shear, l.path, 0.0, 0.0);
-        (coherent, l.series(cs, cp, 1.0))
+        let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let (s, p) = (l.reflected(0), l.reflected(1));
+        l.with_incoherent(s, p, 1.0)
     }
 
     /// [`Self::transmission`] at the given coherence and of incoherent light, as
@@ -242,21 +256,10 @@ impl ThinFilm {
         sigma_perp_m: f64,
         sigma_zz_m: f64,
     ) -> (FilmSeries, FilmSeries) {
-        let mut l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
-        let c = |l: &Layers, j: usize| {
-            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
-            let b0 = l.top.t[j] * l.bottom.t[j] * l.single_pass;
-            (b0, b0 * ratio, ratio)
-        };
-        let (cs, cp) = (c(&l, 0), c(&l, 1));
-        let power = if l.n_0 > 0.0 {
-            (l.n_s.re / l.n_0).max(0.0)
-        } else {
-            0.0
-        };
-        let coherent = l.series(cs, cp, power);
-        l.g = coherence_factor(l.shear, l.path, 0.0, 0.0);
-        (coherent, l.series(cs, cp, power))
+        let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        let (s, p) = (l.transmitted(0), l.transmitted(1));
+        let power = l.transmitted_power();
+        l.with_incoherent(s, p, power)
     }
 
     /// The transmission into the substrate (as [`ThinFilm::reflection`]); its power factor
@@ -270,17 +273,7 @@ impl ThinFilm {
         sigma_zz_m: f64,
     ) -> FilmSeries {
         let l = self.layers(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
-        let c = |j: usize| {
-            let ratio = l.up.r[j] * l.bottom.r[j] * l.round_trip;
-            let b0 = l.top.t[j] * l.bottom.t[j] * l.single_pass;
-            (b0, b0 * ratio, ratio)
-        };
-        let power = if l.n_0 > 0.0 {
-            (l.n_s.re / l.n_0).max(0.0)
-        } else {
-            0.0
-        };
-        l.series(c(0), c(1), power)
+        l.series(l.transmitted(0), l.transmitted(1), l.transmitted_power())
     }
 }
 
