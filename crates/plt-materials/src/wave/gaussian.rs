@@ -57,7 +57,7 @@ use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Finite-difference step (radians) of the pBSDF Hessians of Eq. 19.
 pub const HESSIAN_STEP: f64 = 1e-3;
@@ -786,11 +786,14 @@ fn equivalent_std(sm: glam::DMat2, s_perp: DVec2, k: f64) -> f64 {
 /// ρ_R(cos ϑi, std): the hemispherical reflectance of the scattered reflection lobe (an isotropic
 /// Gaussian of standard deviation `std` in r̂⊥ about the mirror direction, renormalised over the disk,
 /// times the unpolarised Fresnel reflectance about the half-vector) of one side of a dielectric.
+///
+/// The grid (1881 integrals of 3072 nodes, ≈ 1 G instructions) is built on its first lookup: only
+/// rough interfaces read it, and a scene of smooth glass should not wait for it at every start.
 #[derive(Clone, Debug)]
 pub struct ReflectanceTable {
     /// Relative index of the far side.
     pub eta: f64,
-    v: Vec<f64>,
+    v: OnceLock<Vec<f64>>,
     /// The nodes of [`GaussianInterface::coat_transmittance`]'s 16-point rule over μ = cos ϑ with
     /// what does not depend on the light: the unpolarised Fresnel reflectance F(μ, η) and the μ axis of
     /// the lookup (bit for bit what the rule would compute at each node).
@@ -819,20 +822,9 @@ const RHO_LN_STEP: f64 = 0.25;
 const RHO_STD: usize = 57; // to ln 1e3
 
 impl ReflectanceTable {
-    /// Tabulates ρ_R for relative index `eta` (far side over light side).
+    /// The table of ρ_R for relative index `eta` (far side over light side); its grid is tabulated
+    /// when first read.
     pub fn new(eta: f64) -> Self {
-        use rayon::prelude::*;
-        // Rows in parallel (the same values whatever the thread count).
-        let v = (0..RHO_STD)
-            .into_par_iter()
-            .flat_map_iter(|j| {
-                let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
-                (0..RHO_COS).map(move |i| {
-                    let cos = i as f64 / (RHO_COS - 1) as f64;
-                    Self::integrate(eta, cos, std)
-                })
-            })
-            .collect();
         let mut nodes = Vec::with_capacity(16);
         gauss_legendre_nodes(0.0, 1.0, 16, |mu, weight| {
             nodes.push(CoatNode {
@@ -843,7 +835,36 @@ impl ReflectanceTable {
             })
         });
         let coat_nodes = Box::new(std::array::from_fn(|k| nodes[k]));
-        ReflectanceTable { eta, v, coat_nodes }
+        ReflectanceTable {
+            eta,
+            v: OnceLock::new(),
+            coat_nodes,
+        }
+    }
+
+    /// The grid of ρ_R, rows by lobe width: tabulated on the first call (rows in parallel, the
+    /// same values whatever the thread count or the thread that gets here first).
+    fn grid(&self) -> &[f64] {
+        self.v.get_or_init(|| {
+            use rayon::prelude::*;
+            let eta = self.eta;
+            (0..RHO_STD)
+                .into_par_iter()
+                .flat_map_iter(|j| {
+                    let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
+                    (0..RHO_COS).map(move |i| {
+                        let cos = i as f64 / (RHO_COS - 1) as f64;
+                        Self::integrate(eta, cos, std)
+                    })
+                })
+                .collect()
+        })
+    }
+
+    /// True once the grid has been tabulated (for tests).
+    #[cfg(test)]
+    pub(super) fn is_tabulated(&self) -> bool {
+        self.v.get().is_some()
     }
 
     /// ∫ N(r⊥; −ŝ⊥, std²) F(ĥ) over the disk / the disk mass, by Gauss–Legendre × trapezoid in polar
@@ -912,7 +933,8 @@ impl ReflectanceTable {
     /// [`Self::lookup`] at axes found once for several lookups.
     pub(super) fn lookup_axes(&self, c: Axis, w: Axis) -> f64 {
         let (i, j, tx, ty) = (c.i, w.i, c.t, w.t);
-        let at = |j: usize, i: usize| self.v[j * RHO_COS + i];
+        let v = self.grid();
+        let at = |j: usize, i: usize| v[j * RHO_COS + i];
         let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
         let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
         a * (1.0 - ty) + b * ty

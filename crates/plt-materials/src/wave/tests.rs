@@ -607,3 +607,57 @@ fn a_normal_map_shows_its_child_the_tilted_frame() {
     assert!(g > 0.0 && (g - c).abs() < 1e-5 * g, "{g} vs {c}");
     assert!((got[0].degree_of_polarisation() - child[0].degree_of_polarisation()).abs() < 1e-5);
 }
+
+/// The dielectric's scattered-reflectance tables of both sides.
+fn rho_tables(b: &WaveBsdf) -> std::sync::Arc<[gaussian::ReflectanceTable; 2]> {
+    match b {
+        WaveBsdf::Gaussian(g) => match &g.interface {
+            gaussian::Interface::Dielectric { rho, .. } => rho.clone(),
+            gaussian::Interface::Conductor { .. } => panic!("not a dielectric"),
+        },
+        _ => panic!("not a Gaussian interface"),
+    }
+}
+
+#[test]
+fn smooth_glass_never_tabulates_the_scattered_reflectance_and_rough_glass_does_on_first_use() {
+    let smooth = wave("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/></bsdf>");
+    let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+    let ctx = BsdfContext::new(Vec2::ZERO, &wl);
+    let wctx = WaveContext::new(Vec2::ZERO, &wl);
+    // Every method, from both sides, reflected and refracted.
+    for deg in [0.0, 56.3, 89.0, 120.0, 179.0] {
+        let s = toward(deg);
+        let wi = s.as_vec3();
+        for i in 0..8 {
+            let u = (i as f32 + 0.5) / 8.0;
+            let _ = smooth.sample(wi, u, Vec2::new(0.3, 0.7), &ctx);
+        }
+        for r in [
+            DVec3::new(-s.x, 0.0, s.z),
+            DVec3::new(-s.x, 0.0, -s.z),
+            up(DVec2::new(0.1, 0.2)),
+        ] {
+            let _ = smooth.eval(wi, r.as_vec3(), &ctx) + smooth.pdf(wi, r.as_vec3(), &ctx);
+            let mut beams = [beam(550.0, s); 4];
+            let _ = smooth.scatter_beams_scalar(&mut beams, s, r, true, &wctx);
+        }
+    }
+    assert!(rho_tables(&smooth).iter().all(|t| !t.is_tabulated()));
+
+    let rough = wave(
+        "<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"q\" value=\"0.2\"/></bsdf>",
+    );
+    let tables = rho_tables(&rough);
+    assert!(tables.iter().all(|t| !t.is_tabulated()));
+    let s = toward(40.0);
+    // Light from ŝ (40°) into the Snell direction, sin θt = sin 40°/1.5.
+    let st = 40f64.to_radians().sin() / 1.5;
+    let t = DVec3::new(-st, 0.0, -(1.0 - st * st).sqrt());
+    let _ = rough.eval(t.as_vec3(), s.as_vec3(), &ctx);
+    assert!(tables[0].is_tabulated(), "a refracted lobe reads ρ_R");
+    // At a node of the grid the lookup is the integral there (cos = 1/2, std = 1e−3·e^{0.25·12}).
+    let std = (-6.907_755_278_982_137f64 + 12.0 * 0.25).exp();
+    let want = gaussian::ReflectanceTable::integrate(tables[0].eta, 0.5, std);
+    assert!((tables[0].lookup(0.5, std) - want).abs() < 1e-12);
+}
