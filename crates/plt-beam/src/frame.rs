@@ -106,6 +106,28 @@ impl Frame {
         0.0
     }
 
+    /// (cos 2φ, sin 2φ) of φ = [`Frame::rotation_angle_to`], from the projections alone (no
+    /// trigonometric functions): what a Stokes rotation (Eq. 59) needs. (1, 0) where φ is 0 by
+    /// convention (both projections vanish).
+    pub fn double_angle_to(&self, other: &Frame) -> (f64, f64) {
+        let xp = other.x - self.z * self.z.dot(other.x);
+        let (a, b) = if xp.length_squared() > 1e-20 {
+            (xp.dot(self.x), xp.dot(self.y))
+        } else {
+            let yp = other.y - self.z * self.z.dot(other.y);
+            if !(yp.length_squared() > 1e-20) {
+                return (1.0, 0.0);
+            }
+            // ŷ rotated by φ is (−sin φ, cos φ) in (x̂, ŷ).
+            (yp.dot(self.y), -yp.dot(self.x))
+        };
+        let rho2 = a * a + b * b;
+        if !(rho2 > 0.0) {
+            return (1.0, 0.0);
+        }
+        ((a * a - b * b) / rho2, 2.0 * a * b / rho2)
+    }
+
     /// True if the axes are unit, orthogonal and right-handed to `tol`.
     pub fn is_orthonormal(&self, tol: f64) -> bool {
         (self.x.length() - 1.0).abs() <= tol
@@ -150,6 +172,27 @@ impl Frame {
 mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn the_double_angle_is_that_of_the_rotation_angle_in_every_branch() {
+        let f = Frame::from_z(DVec3::new(0.3, -0.5, 0.8));
+        for phi in [0.0, 0.3, FRAC_PI_2, 2.0, PI, -0.7, -FRAC_PI_2 + 1e-9] {
+            let g = f.rotated(phi);
+            // The x̂ branch, the ŷ branch (x̂′ along ẑ) and a tilted target frame.
+            let tipped = Frame::new(f.z, g.y, -g.x);
+            let tilted = Frame::from_z_x(f.z + 0.2 * g.y, g.x);
+            for h in [g, tipped, tilted] {
+                let want = f.rotation_angle_to(&h);
+                let (c2, s2) = f.double_angle_to(&h);
+                assert!((c2 - (2.0 * want).cos()).abs() < 1e-12, "{phi}: {c2} vs {want}");
+                assert!((s2 - (2.0 * want).sin()).abs() < 1e-12, "{phi}: {s2} vs {want}");
+            }
+        }
+        // Both projections vanish: φ = 0 by convention.
+        let odd = Frame::new(f.z, f.z, f.z);
+        assert_eq!(f.double_angle_to(&odd), (1.0, 0.0));
+        assert_eq!(f.rotation_angle_to(&odd), 0.0);
+    }
 
     #[test]
     fn from_z_is_orthonormal_everywhere() {

@@ -72,6 +72,18 @@ impl Stokes {
     pub fn rotated(&self, phi: f64) -> Self {
         Mueller::rotation(phi).apply(*self)
     }
+
+    /// [`Stokes::rotated`] given (cos 2φ, sin 2φ) (e.g. from [`Frame::double_angle_to`]).
+    #[inline]
+    pub fn rotated_by(&self, (c2, s2): (f64, f64)) -> Self {
+        let v = self.0;
+        Stokes(DVec4::new(
+            v.x,
+            c2 * v.y + s2 * v.z,
+            c2 * v.z - s2 * v.y,
+            v.w,
+        ))
+    }
 }
 
 /// A Stokes vector together with the frame it is expressed in.
@@ -140,6 +152,16 @@ impl Coherency {
 mod tests {
     use super::*;
     use std::f64::consts::FRAC_1_SQRT_2;
+
+    #[test]
+    fn rotated_by_the_double_angle_is_rotated() {
+        let s = Stokes::new(1.0, 0.3, -0.5, 0.2);
+        for phi in [0.0, 0.4, -1.3, 2.9] {
+            let want = s.rotated(phi);
+            let got = s.rotated_by(((2.0 * phi).cos(), (2.0 * phi).sin()));
+            assert!((got.0 - want.0).abs().max_element() < 1e-15, "{phi}");
+        }
+    }
 
     #[test]
     fn named_states_from_fields() {

@@ -49,6 +49,42 @@ impl Event {
     }
 }
 
+/// One scattering event for light whose wavelengths share one frame (the polarimetric model's
+/// [`super::polarised::Polarised`]): the s/p frames and the rotation into the incident one as
+/// (cos 2φ, sin 2φ), found from dot products.
+#[derive(Clone, Copy, Debug)]
+pub struct SpEvent {
+    /// Incident s/p frame (s, (−ŝ) × s, −ŝ).
+    pub fi: Frame,
+    /// Outgoing s/p frame (s, r̂ × s, r̂).
+    pub fo: Frame,
+    /// (cos 2φ, sin 2φ) from the light's frame to `fi`.
+    pub rotation: (f64, f64),
+}
+
+impl SpEvent {
+    /// The event for light in `frame` (travelling along −`s`) scattered into `r`.
+    #[inline]
+    pub fn new(frame: &Frame, s: DVec3, r: DVec3) -> SpEvent {
+        let (fi, fo) = Frame::sp_frames(s, r, frame.x);
+        SpEvent {
+            fi,
+            fo,
+            rotation: frame.double_angle_to(&fi),
+        }
+    }
+
+    /// Straight through a sheet whose frame (for the direction of travel) is `f`.
+    #[inline]
+    pub fn through(frame: &Frame, f: Frame) -> SpEvent {
+        SpEvent {
+            fi: f,
+            fo: f,
+            rotation: frame.double_angle_to(&f),
+        }
+    }
+}
+
 /// The events of the beams at one vertex. The beams of a walk all travel the same path, so they share
 /// their frame and with it the event's geometry (s/p frames, φ): it is computed for the first beam and
 /// reused, bit for bit, by every following beam with the same frame.

@@ -22,6 +22,7 @@
 
 use super::apply::scatter_unpolarised;
 use super::gaussian::GaussianInterface;
+use super::polarised::Polarised;
 use super::wrappers::BeamSum;
 use super::{darken, WaveContext};
 use crate::bsdf::plastic::{steer, Plastic};
@@ -216,6 +217,30 @@ impl Coated {
         scatter_unpolarised(&mut base, &f, s, r);
         acc.add(beams, &base, 1.0);
         acc.finish(beams);
+    }
+
+    /// [`Self::scatter_beams`] for polarised, coherence-blind light: a delta direction is the coat's
+    /// mirror directly; a smooth one goes through coherence-blind beams. Returns `eval_scalar`.
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
+        if !delta {
+            light.through_beams(ctx.wl, |beams| {
+                self.scatter_beams(beams, s, r, false, ctx);
+                f
+            });
+        } else if s.z <= 0.0 || r.z <= 0.0 {
+            light.darken();
+        } else {
+            self.coat.scatter_polarised(light, s, r, true, ctx);
+        }
+        f
     }
 
     pub fn model_name(&self) -> &'static str {

@@ -4,12 +4,13 @@
 //! shape matrices are only re-expressed in the outgoing frame (U = I).
 
 use super::apply::scatter_unpolarised;
+use super::polarised::Polarised;
 use super::WaveContext;
 use crate::bsdf::diffuse::Diffuse;
 use crate::bsdf::BsdfModel;
 use crate::{BsdfContext, BsdfSample};
 use glam::{DVec3, Vec2, Vec3};
-use plt_beam::Beam;
+use plt_beam::{Beam, Frame};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -79,6 +80,24 @@ impl Depolariser {
             self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
         };
         scatter_unpolarised(beams, &f, s, r);
+        f
+    }
+
+    /// [`Self::scatter_beams_scalar`] for polarised, coherence-blind light.
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let f = if delta {
+            SampledSpectrum::zero()
+        } else {
+            self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
+        };
+        light.depolarise(&f, Frame::sp_frames(s, r, light.frame.x).1);
         f
     }
 }

@@ -38,7 +38,8 @@
 //! | `C` | float | 2 | `kcorrelation`: the fall-off exponent C > 1 |
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
-use super::apply::{turn, Event, Events};
+use super::apply::{turn, Event, Events, SpEvent};
+use super::polarised::Polarised;
 use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
@@ -496,20 +497,12 @@ impl GaussianInterface {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
-        let diel = self.is_dielectric();
-        let above = s.z > 0.0;
-        if s.z == 0.0 || r.z == 0.0 || (!diel && (!above || r.z < 0.0)) {
+        let Some((above, s, r)) = self.light_above(s, r) else {
             beams.iter_mut().for_each(darken);
             return;
-        }
-        // Light from below a dielectric: turn the frame by π about x̂ (proper), so ŝ is above.
+        };
         let t = |v: DVec3| if above { v } else { turn(v) };
-        let (s, r) = (t(s), t(r));
         let reflect = r.z > 0.0;
-        if self.reflect_only && !reflect {
-            beams.iter_mut().for_each(darken);
-            return;
-        }
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let mut events = Events::default();
@@ -540,6 +533,65 @@ impl GaussianInterface {
             }
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
         }
+    }
+
+    /// The full evaluation's geometry: whether the light comes from above, and ŝ, r̂ with the light
+    /// above (light from below a dielectric: the frame turned by π about x̂, a proper rotation);
+    /// None where nothing scatters.
+    fn light_above(&self, s: DVec3, r: DVec3) -> Option<(bool, DVec3, DVec3)> {
+        let above = s.z > 0.0;
+        if s.z == 0.0 || r.z == 0.0 || (!self.is_dielectric() && (!above || r.z < 0.0)) {
+            return None;
+        }
+        let (s, r) = if above { (s, r) } else { (turn(s), turn(r)) };
+        (!self.reflect_only || r.z > 0.0).then_some((above, s, r))
+    }
+
+    /// [`Self::scatter_beams`] for polarised, coherence-blind light, returning
+    /// [`Self::eval_scalar`]: the delta lobes directly, α·M_F(ϑi)/|cos θo| per wavelength; the
+    /// scattered lobes through coherence-blind beams.
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        if !delta {
+            return light.through_beams(ctx.wl, |beams| {
+                self.scatter_beams(beams, s, r, false, ctx);
+                self.eval_scalar(s.as_vec3(), r.as_vec3(), false, ctx)
+            });
+        }
+        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), true, ctx);
+        let Some((above, s, r)) = self.light_above(s, r) else {
+            light.darken();
+            return f;
+        };
+        let t = |v: DVec3| if above { v } else { turn(v) };
+        let reflect = r.z > 0.0;
+        let opt = self.optics(ctx.wl, above);
+        let spec = self.spec(reflect, ctx.uv, ctx.wl);
+        let frame = light.frame;
+        let ev = SpEvent::new(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
+        // The Fresnel matrix depends on the wavelength only through η (one for a dielectric).
+        let mut direct: Option<(Complex64, Mueller)> = None;
+        light.apply(&ev, |i| {
+            let o = &opt[i];
+            let m = match direct {
+                Some((eta, m)) if eta == o.eta => m,
+                _ => {
+                    let m = self.direct_mueller(s, o, reflect);
+                    direct = Some((o.eta, m));
+                    m
+                }
+            };
+            m.scale(self.alpha(o, s.z) / r.z.abs() * spec[i] as f64)
+        });
+        let fo = light.frame;
+        light.frame = Frame::new(t(fo.x), t(fo.y), t(fo.z));
+        f
     }
 
     fn fresnel_at(&self, o: &Optics, cos: f64) -> Fresnel {

@@ -11,12 +11,13 @@
 //! Brewster's angle). The light that crossed the coat scatters off the base and leaves unpolarised and
 //! incoherent, without interference in the coat.
 
-use super::apply::{scatter_unpolarised, Events};
+use super::apply::{scatter_unpolarised, Events, SpEvent};
+use super::polarised::Polarised;
 use super::{darken, WaveContext};
 use crate::{Bsdf, BsdfContext, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
 use num_complex::Complex64;
-use plt_beam::{Beam, Fresnel, Stokes};
+use plt_beam::{Beam, Fresnel, Mueller, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -97,15 +98,7 @@ impl Incoherent {
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
         let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
-        let mirror = match self.coat_eta {
-            Some(eta) if delta && s.z > 0.0 && r.z > 0.0 => {
-                let m = Fresnel::new(s.z, 1.0, Complex64::new(eta, 0.0)).reflection_mueller();
-                let m00 = m.m(0, 0);
-                (m00 > 0.0).then(|| m.scale(1.0 / m00))
-            }
-            _ => None,
-        };
-        let Some(m) = mirror else {
+        let Some(m) = self.coat_mirror(s, r, delta) else {
             scatter_unpolarised(beams, &f, s, r);
             return f;
         };
@@ -118,6 +111,42 @@ impl Incoherent {
             let ev = events.of(b, s, r);
             let out = Stokes(m.apply(ev.incident_stokes(b)).0 * f[i] as f64);
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        }
+        f
+    }
+
+    /// A layered plugin's mirror off its coat, from ŝ into r̂ (both above): the coat's Fresnel
+    /// matrix normalised to m00 = 1 (the classical delta's value carries the intensity).
+    fn coat_mirror(&self, s: DVec3, r: DVec3, delta: bool) -> Option<Mueller> {
+        match self.coat_eta {
+            Some(eta) if delta && s.z > 0.0 && r.z > 0.0 => {
+                let m = Fresnel::new(s.z, 1.0, Complex64::new(eta, 0.0)).reflection_mueller();
+                let m00 = m.m(0, 0);
+                (m00 > 0.0).then(|| m.scale(1.0 / m00))
+            }
+            _ => None,
+        }
+    }
+
+    /// [`Self::scatter_beams_scalar`] for polarised, coherence-blind light.
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
+        let ev = SpEvent::new(&light.frame, s, r);
+        match self.coat_mirror(s, r, delta) {
+            Some(m) => {
+                light.apply(&ev, |_| m);
+                for i in 0..N {
+                    light.scale(i, f[i] as f64);
+                }
+            }
+            None => light.depolarise(&f, ev.fo),
         }
         f
     }

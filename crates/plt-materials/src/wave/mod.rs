@@ -58,6 +58,7 @@ pub mod grating;
 pub mod grating_orders;
 pub mod incoherent;
 pub mod model;
+pub mod polarised;
 pub mod scale_mixture;
 pub mod sheet;
 pub mod state;
@@ -87,6 +88,8 @@ mod tests_thinfilm;
 mod tests_thinfilm_plastic;
 #[cfg(test)]
 mod tests_twosided;
+#[cfg(test)]
+mod tests_polarised;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};
@@ -310,6 +313,41 @@ impl WaveBsdf {
                 self.scatter_beams(beams, to_light, to_sensor, delta, ctx);
                 self.eval_scalar(to_light.as_vec3(), to_sensor.as_vec3(), delta, ctx)
             }
+        }
+    }
+
+    /// [`Self::scatter_beams_scalar`] for the polarimetric model's light (one frame, a Stokes vector
+    /// per wavelength, no coherence; local frame as `scatter_beams`): the same values, up to
+    /// rounding, where a material's Mueller matrix is in closed form (ideal depolarisers, incoherent
+    /// lobes, sheets, null, the delta lobes of smooth interfaces and coats, two-sided wrappers of
+    /// these), and exactly the beams' values elsewhere ([`polarised::Polarised::through_beams`]).
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut polarised::Polarised<N>,
+        to_light: DVec3,
+        to_sensor: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        let (s, r) = (to_light, to_sensor);
+        match self {
+            WaveBsdf::Depolariser(b) => b.scatter_polarised(light, s, r, delta, ctx),
+            WaveBsdf::Gaussian(b) => b.scatter_polarised(light, s, r, delta, ctx),
+            WaveBsdf::Sheet(b) => b.scatter_polarised(light, s, r, delta),
+            WaveBsdf::Null => {
+                let k = pass_through_scalar::<N>(s.as_vec3(), r.as_vec3(), delta);
+                for i in 0..N {
+                    light.scale(i, k[i] as f64);
+                }
+                k
+            }
+            WaveBsdf::Incoherent(b) => b.scatter_polarised(light, s, r, delta, ctx),
+            WaveBsdf::Coated(b) => b.scatter_polarised(light, s, r, delta, ctx),
+            WaveBsdf::Wrapper(b) => b.scatter_polarised(light, s, r, delta, ctx),
+            WaveBsdf::ThinDielectric(_) | WaveBsdf::ThinFilm(_) | WaveBsdf::Grating(_) => light
+                .through_beams(ctx.wl, |beams| {
+                    self.scatter_beams_scalar(beams, s, r, delta, ctx)
+                }),
         }
     }
 

@@ -4,7 +4,8 @@
 //! a = cos θ x̂ + sin θ ŷ (so light crossing from the back sees the mirrored angle, as a physical sheet
 //! does), and the Mueller matrix of the sheet is applied. Shape matrices only change frame (U = I).
 
-use super::apply::Event;
+use super::apply::{Event, SpEvent};
+use super::polarised::Polarised;
 use super::{darken, pass_through_scalar};
 use crate::bsdf::sheet::{Sheet, SheetKind};
 use crate::{BsdfFlags, BsdfSample};
@@ -72,6 +73,25 @@ impl Sheet {
             let out = plt_beam::Stokes(out.0 / c);
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
         }
+    }
+
+    /// [`Self::scatter_beams`] for polarised, coherence-blind light, returning the scalar value.
+    pub(crate) fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+    ) -> SampledSpectrum<N> {
+        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta);
+        let c = r.z.abs();
+        if !delta || !(c > 0.0) || (s + r).length_squared() > 1e-6 {
+            light.darken();
+            return f;
+        }
+        let (m, frame) = self.mueller_along(r);
+        light.apply(&SpEvent::through(&light.frame, frame), |_| m.scale(1.0 / c));
+        f
     }
 
     pub(crate) fn model_name(&self) -> &'static str {

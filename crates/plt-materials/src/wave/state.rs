@@ -20,6 +20,7 @@
 //! [`crate::Frame::to_beam`]) and the two directions at the vertex: `to_light` (ŝ, toward the previous
 //! vertex on the light side) and `to_sensor` (r̂, the scattered direction).
 
+use super::polarised::Polarised;
 use super::{WaveBsdf, WaveContext};
 use glam::DVec3;
 use plt_beam::{Beam, Frame as BeamFrame, Mueller, Stokes};
@@ -360,45 +361,88 @@ fn convert_frames<const N: usize>(
     }
 }
 
-/// Polarised, coherence-blind light: [`Coherent`] beams with zero shape matrices, never propagated
-/// (the polarimetric model is chosen only where no material's evaluation depends on the incident
-/// coherence, `model.rs`; Eq. 20 maps zero shapes to zero, so scattering skips it). Scattering is the
-/// full Mueller evaluation, so intensity follows the polarisation along the path.
+/// Polarised, coherence-blind light: one frame and a Stokes vector per wavelength
+/// ([`Polarised`]), never propagated (the polarimetric model is chosen only where no material's
+/// evaluation depends on the incident coherence, `model.rs`). Scattering is the full Mueller
+/// evaluation ([`WaveBsdf::scatter_polarised`]), so intensity follows the polarisation along the
+/// path; it is the value of [`Coherent`] beams with zero shape matrices, without their per-beam
+/// frames, shapes and transcendental frame angles.
 #[derive(Clone, Debug)]
-pub struct Polarimetric<const N: usize>(pub Coherent<N>);
+pub struct Polarimetric<const N: usize>(pub Polarised<N>);
+
+impl<const N: usize> Polarimetric<N> {
+    /// Runs `scatter(light, ŝ, r̂)` with the light and directions in `v`'s local frame.
+    #[inline]
+    fn in_local_frame<T>(
+        &mut self,
+        v: &WaveVertex,
+        scatter: impl FnOnce(&mut Polarised<N>, DVec3, DVec3) -> T,
+    ) -> T {
+        let s = v.frame.to_local(v.to_light);
+        let r = v.frame.to_local(v.to_sensor);
+        self.0.frame = frame_to_local(&v.frame, &self.0.frame);
+        let out = scatter(&mut self.0, s, r);
+        self.0.frame = frame_to_world(&v.frame, &self.0.frame);
+        out
+    }
+}
 
 impl<const N: usize> LightState<N> for Polarimetric<N> {
     const NAME: &'static str = "polarimetric";
 
-    fn new(wl: &SampledWavelengths<N>) -> Self {
-        Polarimetric(Coherent::new(wl))
+    fn new(_wl: &SampledWavelengths<N>) -> Self {
+        Polarimetric(Polarised::dark())
     }
 
-    #[inline]
     fn emit(
         &mut self,
-        wl: &SampledWavelengths<N>,
+        _wl: &SampledWavelengths<N>,
         le: &SampledSpectrum<N>,
         dir: DVec3,
         coherence: Coherence,
     ) {
-        self.0.emit(wl, le, dir, coherence);
-        for b in &mut self.0.beams {
-            b.theta_x = glam::DMat2::ZERO;
-            b.theta_y = glam::DMat2::ZERO;
+        let frame = BeamFrame::from_z(dir);
+        // The path length a coherence-blind beam starts with (the distance of a distant source).
+        let r_m = match coherence {
+            Coherence::Radiator { .. } => 0.0,
+            Coherence::Distant {
+                distance_m,
+                source_area_m2,
+            } => Beam::distant(550e-9, 0.0, frame, distance_m, source_area_m2).r,
+        };
+        let light = &mut self.0;
+        light.frame = frame;
+        light.r_m = r_m;
+        for (st, l) in light.stokes.iter_mut().zip(le.0) {
+            *st = Stokes::unpolarised((l as f64).max(0.0));
         }
     }
 
     #[inline]
     fn propagate(&mut self, _distance_m: f64, _eta: f64) {}
 
+    fn set_sigma_zz(&mut self, sigma_zz_m: f64) {
+        self.0.sigma_zz_m = sigma_zz_m;
+    }
+
     fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
-        self.0.polarise(degree, axis);
+        // The axis at angle ψ from x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0), (cos 2ψ, sin 2ψ) from
+        // the projections (one for every wavelength).
+        let f = &self.0.frame;
+        let axis_frame = BeamFrame::new(axis, f.z.cross(axis), f.z);
+        let (cs, sn) = f.double_angle_to(&axis_frame);
+        for (i, st) in self.0.stokes.iter_mut().enumerate() {
+            let p = (degree[i] as f64).clamp(0.0, 1.0);
+            let s0 = st.0.x;
+            *st = Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0);
+        }
     }
 
     #[inline]
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
-        self.0.scatter(bsdf, v, ctx);
+        self.in_local_frame(v, |light, s, r| {
+            bsdf.scatter_polarised(light, s, r, v.delta, ctx)
+        });
     }
 
     #[inline]
@@ -409,22 +453,55 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
         v: &WaveVertex,
         ctx: &WaveContext<N>,
     ) {
-        self.0.scatter_beside(rad, bsdf, v, ctx);
+        rad.0 *= self.in_local_frame(v, |light, s, r| {
+            bsdf.scatter_polarised(light, s, r, v.delta, ctx)
+        });
     }
 
     #[inline]
     fn scale(&mut self, k: &SampledSpectrum<N>) {
-        self.0.scale(k);
+        for (st, k) in self.0.stokes.iter_mut().zip(k.0) {
+            *st = Stokes(st.0 * k as f64);
+        }
     }
 
-    #[inline]
     fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
-        self.0.detect(analyser)
+        let light = &self.0;
+        // One rotation into the analyser's frame and one polariser for every wavelength.
+        let through = analyser.map(|(theta, frame)| {
+            (
+                light.frame.double_angle_to(frame),
+                Mueller::linear_polariser(theta),
+            )
+        });
+        let mut out = SampledSpectrum::zero();
+        for (i, st) in light.stokes.iter().enumerate() {
+            let s0 = match &through {
+                Some((rotation, m)) => m.apply(st.rotated_by(*rotation)).0.x,
+                None => st.0.x,
+            };
+            out[i] = if s0.is_finite() {
+                s0.max(0.0) as f32
+            } else {
+                0.0
+            };
+        }
+        out
     }
 
-    #[inline]
     fn detect_stokes(&self, frame: &BeamFrame) -> [SampledSpectrum<N>; 4] {
-        self.0.detect_stokes(frame)
+        let light = &self.0;
+        let rotation = light.frame.double_angle_to(frame);
+        let mut out = [SampledSpectrum::zero(); 4];
+        for (i, st) in light.stokes.iter().enumerate() {
+            let s = st.rotated_by(rotation).0;
+            if s.is_finite() {
+                for (k, v) in [s.x, s.y, s.z, s.w].into_iter().enumerate() {
+                    out[k][i] = v as f32;
+                }
+            }
+        }
+        out
     }
 }
 

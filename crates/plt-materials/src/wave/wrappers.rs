@@ -17,6 +17,7 @@
 //!   Stokes vectors sum exactly; a beam has one pair of shape matrices, so the sum takes those of the
 //!   part carrying the most power (an approximation, exact when one part dominates or the parts agree).
 
+use super::polarised::Polarised;
 use super::state::{frame_to_local, frame_to_world};
 use super::{darken, pass_through_scalar, scale_beam, WaveBsdf, WaveContext};
 use crate::bsdf::perturbed::Perturbed;
@@ -341,6 +342,32 @@ impl Wrapper {
                 self.scatter_beams(beams, s, r, delta, ctx);
                 self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx)
             }
+        }
+    }
+
+    /// [`WaveBsdf::scatter_polarised`]: a two-sided wrapper forwards to the side it shows (the back
+    /// in the mirrored frame); everything else goes through coherence-blind beams.
+    pub fn scatter_polarised<const N: usize>(
+        &self,
+        light: &mut Polarised<N>,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        match self {
+            Wrapper::TwoSided { front, back } => {
+                if !on_back(s.as_vec3().z) {
+                    return front.scatter_polarised(light, s, r, delta, ctx);
+                }
+                light.mirror();
+                let f = back.scatter_polarised(light, flip64(s), flip64(r), delta, ctx);
+                light.mirror();
+                f
+            }
+            _ => light.through_beams(ctx.wl, |beams| {
+                self.scatter_beams_scalar(beams, s, r, delta, ctx)
+            }),
         }
     }
 

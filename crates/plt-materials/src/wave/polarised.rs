@@ -1,0 +1,131 @@
+//! The polarimetric model's light at a vertex: every wavelength's Stokes vector in one frame.
+//!
+//! The beams of a walk travel the same path, so their frames are always the same; a coherence-blind
+//! walk (zero shape matrices, plt-spec §7's polarimetric model) needs nothing else of a [`Beam`]. So
+//! [`super::WaveBsdf::scatter_polarised`] scatters one frame and N Stokes vectors: the s/p frames are
+//! built once, the rotation into them is (cos 2φ, sin 2φ) from dot products
+//! ([`Frame::double_angle_to`]), and each wavelength costs one Mueller product. The materials whose
+//! full evaluation is a Mueller matrix in closed form (ideal depolarisers, incoherent lobes, sheets,
+//! the delta lobes of smooth interfaces and coats, two-sided wrappers of these) scatter it directly;
+//! every other one goes through [`Polarised::through_beams`], the full evaluation on coherence-blind
+//! beams, so the model's value is the same whichever way a material takes.
+
+use super::apply::SpEvent;
+use glam::{DMat2, DVec3};
+use plt_beam::{Beam, Frame, Mueller, Stokes};
+use plt_spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// Polarised, coherence-blind light: one frame (ẑ = the direction of travel) and a Stokes vector
+/// per wavelength in it; the path length and σzz that coherence-blind beams carry, for the
+/// materials that take the beams' way.
+#[derive(Clone, Copy, Debug)]
+pub struct Polarised<const N: usize> {
+    pub frame: Frame,
+    pub stokes: [Stokes; N],
+    /// Cumulative path length (m) as a coherence-blind beam keeps it (the emitter's distance).
+    pub r_m: f64,
+    /// Longitudinal coherence length (m).
+    pub sigma_zz_m: f64,
+}
+
+impl<const N: usize> Polarised<N> {
+    /// Dark light in the world frame.
+    pub fn dark() -> Self {
+        Polarised {
+            frame: Frame::IDENTITY,
+            stokes: [Stokes::default(); N],
+            r_m: 0.0,
+            sigma_zz_m: plt_beam::beam::DEFAULT_SIGMA_ZZ_M,
+        }
+    }
+
+    /// Nothing scatters: every wavelength dark (the frame is kept).
+    pub fn darken(&mut self) {
+        self.stokes = [Stokes::default(); N];
+    }
+
+    /// Multiplies wavelength `i` by `k` (NaN or negative gives dark, as [`super::scale_beam`]).
+    #[inline]
+    pub fn scale(&mut self, i: usize, k: f64) {
+        let k = if k > 0.0 && k.is_finite() { k } else { 0.0 };
+        self.stokes[i] = Stokes(self.stokes[i].0 * k);
+    }
+
+    /// Light leaving along `fo.z` unpolarised with S₀ = f·S₀(incident) (ideal depolarisers and
+    /// incoherent lobes); f ≤ 0 or NaN gives dark.
+    pub fn depolarise(&mut self, f: &SampledSpectrum<N>, fo: Frame) {
+        for (i, st) in self.stokes.iter_mut().enumerate() {
+            let k = f[i] as f64;
+            *st = if k > 0.0 {
+                Stokes::unpolarised(k * st.0.x)
+            } else {
+                Stokes::default()
+            };
+        }
+        self.frame = fo;
+    }
+
+    /// Applies `m(i)` (a Mueller matrix between the event's s/p frames, cached by the caller) to
+    /// every wavelength's Stokes vector re-expressed in the incident s/p frame, and leaves in the
+    /// outgoing one. Non-finite results are dark.
+    #[inline]
+    pub fn apply(&mut self, ev: &SpEvent, mut m: impl FnMut(usize) -> Mueller) {
+        for (i, st) in self.stokes.iter_mut().enumerate() {
+            let out = m(i).apply(st.rotated_by(ev.rotation));
+            *st = if out.0.is_finite() {
+                out
+            } else {
+                Stokes::default()
+            };
+        }
+        self.frame = ev.fo;
+    }
+
+    /// This light seen in the world mirrored by z → −z, in the right-handed frame (Mx̂, −Mŷ, Mẑ):
+    /// S2 and S3 change sign (as `wrappers::mirror_beam` does for beams). Its own inverse.
+    pub fn mirror(&mut self) {
+        let f = self.frame;
+        let m = |v: DVec3| DVec3::new(v.x, v.y, -v.z);
+        self.frame = Frame::new(m(f.x), -m(f.y), m(f.z));
+        for st in &mut self.stokes {
+            st.0.z = -st.0.z;
+            st.0.w = -st.0.w;
+        }
+    }
+
+    /// Scatters through the full evaluation on coherence-blind beams (zero shape matrices, this
+    /// light's r and σzz): `scatter` is a material's `scatter_beams_scalar`, whose scalar value is
+    /// returned. The lit beams leave in one frame; a dark beam may keep another, and is dark in it.
+    pub fn through_beams(
+        &mut self,
+        wl: &SampledWavelengths<N>,
+        scatter: impl FnOnce(&mut [Beam; N]) -> SampledSpectrum<N>,
+    ) -> SampledSpectrum<N> {
+        let mut beams: [Beam; N] = std::array::from_fn(|i| {
+            Beam {
+                lambda_m: wl.lambda(i) as f64 * 1e-9,
+                lx: 0.0,
+                ly: 0.0,
+                chi: 0.0,
+                varsigma: 0.0,
+                theta_x: DMat2::ZERO,
+                theta_y: DMat2::ZERO,
+                sigma_zz: self.sigma_zz_m,
+                r: self.r_m,
+                frame: self.frame,
+            }
+            .with_stokes(self.stokes[i])
+        });
+        let f = scatter(&mut beams);
+        let lit = beams.iter().find(|b| b.radiance() > 0.0);
+        self.frame = lit.map_or(beams[0].frame, |b| b.frame);
+        for (st, b) in self.stokes.iter_mut().zip(&beams) {
+            *st = if b.frame == self.frame {
+                b.stokes()
+            } else {
+                b.stokes().rotated_by(b.frame.double_angle_to(&self.frame))
+            };
+        }
+        f
+    }
+}

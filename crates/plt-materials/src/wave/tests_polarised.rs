@@ -1,0 +1,161 @@
+//! The polarimetric model's direct scattering ([`WaveBsdf::scatter_polarised`]) against the full
+//! evaluation on coherence-blind beams ([`Polarised::through_beams`]), which is what the model was
+//! before it had its own light: per material, from both sides, for polarised input (linear,
+//! diagonal and circular parts, so that every Mueller element and both frame rotations matter).
+
+use super::polarised::Polarised;
+use super::tests::{toward, wave};
+use super::*;
+use glam::DVec3;
+use plt_beam::{Frame, Stokes};
+use plt_spectrum::SampledWavelengths;
+
+/// Partially polarised light in a frame turned by 0.7 rad from `from_z(−ŝ)` (so that the rotation
+/// into the s/p frame is not trivial), different per wavelength.
+fn light<const N: usize>(s: DVec3) -> Polarised<N> {
+    let mut l = Polarised::dark();
+    l.frame = Frame::from_z(-s).rotated(0.7);
+    for (i, st) in l.stokes.iter_mut().enumerate() {
+        let k = i as f64;
+        *st = Stokes::new(1.0 + 0.1 * k, 0.3 - 0.1 * k, -0.4 + 0.05 * k, 0.5 - 0.2 * k);
+    }
+    l
+}
+
+/// Scatters `light(ŝ)` both ways; asserts equal scalars, frames with the same ẑ, and Stokes vectors
+/// equal in one frame to 1e−12 of S0; returns the outgoing S0 of the first wavelength.
+fn agree(b: &WaveBsdf, s: DVec3, r: DVec3, delta: bool) -> f64 {
+    let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+    let ctx = WaveContext::new(glam::Vec2::new(0.25, 0.5), &wl);
+    let mut direct = light::<4>(s);
+    let f = b.scatter_polarised(&mut direct, s, r, delta, &ctx);
+    let mut beams = light::<4>(s);
+    let g = beams.through_beams(&wl, |bs| b.scatter_beams_scalar(bs, s, r, delta, &ctx));
+    assert_eq!(f.0, g.0, "{}: scalar", b.model_name());
+    let lit = beams.stokes.iter().any(|st| st.0.x > 0.0);
+    if lit {
+        assert!(
+            (direct.frame.z - beams.frame.z).length() < 1e-12,
+            "{}: frames {:?} vs {:?}",
+            b.model_name(),
+            direct.frame,
+            beams.frame
+        );
+    }
+    let to_beams = direct.frame.double_angle_to(&beams.frame);
+    for (d, w) in direct.stokes.iter().zip(&beams.stokes) {
+        let d = d.rotated_by(to_beams).0;
+        let tol = 1e-12 * w.0.x.abs().max(1e-300);
+        assert!(
+            (d - w.0).abs().max_element() <= tol,
+            "{} ŝ {s:?} r̂ {r:?}: {d:?} vs {:?}",
+            b.model_name(),
+            w.0
+        );
+    }
+    direct.stokes[0].0.x
+}
+
+fn mirror_of(s: DVec3) -> DVec3 {
+    DVec3::new(-s.x, -s.y, s.z)
+}
+
+fn snell(s: DVec3, eta: f64) -> DVec3 {
+    let t = s.truncate() / eta;
+    let z = (1.0 - t.length_squared()).sqrt();
+    DVec3::new(-t.x, -t.y, -z.copysign(s.z))
+}
+
+#[test]
+fn smooth_interfaces_reflect_and_refract_as_their_beams_do_from_both_sides() {
+    let glass = wave("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/></bsdf>");
+    let gold = wave("<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf>");
+    let mut lit = 0;
+    for deg in [0.0, 30.0, 56.3, 80.0, 89.9] {
+        let above = DVec3::new(0.3, 0.2, 0.0) + toward(deg);
+        let s = above.normalize();
+        lit += (agree(&glass, s, mirror_of(s), true) > 0.0) as i32;
+        lit += (agree(&glass, s, snell(s, 1.5), true) > 0.0) as i32;
+        lit += (agree(&gold, s, mirror_of(s), true) > 0.0) as i32;
+        // From inside the glass, including total internal reflection past 41.8°.
+        let below = DVec3::new(s.x, s.y, -s.z);
+        lit += (agree(&glass, below, mirror_of(below), true) > 0.0) as i32;
+        if deg < 41.0 {
+            lit += (agree(&glass, below, snell(below, 1.0 / 1.5), true) > 0.0) as i32;
+        }
+        // Scattered directions of a smooth surface (nothing) and of light from below a conductor.
+        agree(&glass, s, DVec3::new(0.1, -0.2, 0.97).normalize(), false);
+        agree(&gold, below, mirror_of(below), true);
+    }
+    assert!(lit >= 20, "most of these directions carry light: {lit}");
+}
+
+#[test]
+fn depolarisers_incoherent_lobes_coats_and_plastics_agree_with_their_beams() {
+    let bsdfs = [
+        "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.8, 0.5, 0.2\"/></bsdf>",
+        "<bsdf type=\"roughdiffuse\"><float name=\"alpha\" value=\"0.4\"/></bsdf>",
+        "<bsdf type=\"coating\"><float name=\"intIOR\" value=\"1.6\"/><bsdf type=\"diffuse\"/></bsdf>",
+        "<bsdf type=\"plastic\"><float name=\"intIOR\" value=\"1.5\"/></bsdf>",
+    ];
+    for xml in bsdfs {
+        let b = wave(xml);
+        for deg in [0.0, 45.0, 56.3, 85.0] {
+            let s = (toward(deg) + DVec3::new(0.0, 0.15, 0.0)).normalize();
+            // The coat's mirror (delta) and a diffuse direction.
+            agree(&b, s, mirror_of(s), true);
+            assert!(agree(&b, s, DVec3::new(-0.2, 0.4, 0.89).normalize(), false) > 0.0, "{xml}");
+            // Light from below a one-sided material: dark.
+            let below = DVec3::new(s.x, s.y, -s.z);
+            assert_eq!(agree(&b, below, DVec3::new(0.1, 0.0, 0.99).normalize(), false), 0.0);
+        }
+    }
+}
+
+#[test]
+fn sheets_and_null_pass_straight_through_as_their_beams_do() {
+    for xml in [
+        "<bsdf type=\"polarizer\"><float name=\"theta\" value=\"30\"/></bsdf>",
+        "<bsdf type=\"retarder\"><float name=\"theta\" value=\"-20\"/><float name=\"delta\" value=\"90\"/></bsdf>",
+        "<bsdf type=\"null\"/>",
+    ] {
+        let b = wave(xml);
+        for d in [
+            -DVec3::Z,
+            DVec3::Z,
+            DVec3::new(0.3, -0.2, -0.93).normalize(),
+        ] {
+            assert!(agree(&b, -d, d, true) > 0.0, "{xml} along {d:?}");
+            // Not straight through, or not the delta: dark.
+            assert_eq!(agree(&b, -d, (d + DVec3::X * 0.3).normalize(), true), 0.0);
+            assert_eq!(agree(&b, -d, d, false), 0.0);
+        }
+    }
+}
+
+#[test]
+fn a_two_sided_back_is_its_child_mirrored_as_for_beams() {
+    // A conductor's Fresnel matrix has retardance: circular light matters, so S3's sign does.
+    let b = wave(
+        "<bsdf type=\"twosided\"><bsdf type=\"conductor\"><string name=\"material\" value=\"Cu\"/></bsdf>\
+         <bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf></bsdf>",
+    );
+    for deg in [20.0, 60.0] {
+        let s = (toward(deg) + DVec3::new(0.0, 0.3, 0.0)).normalize();
+        let below = DVec3::new(s.x, s.y, -s.z);
+        assert!(agree(&b, s, mirror_of(s), true) > 0.0);
+        assert!(agree(&b, below, mirror_of(below), true) > 0.0);
+    }
+}
+
+#[test]
+fn films_slabs_and_gratings_take_the_beams_way_and_agree() {
+    for xml in [
+        "<bsdf type=\"thindielectric\"><float name=\"intIOR\" value=\"1.5\"/></bsdf>",
+        "<bsdf type=\"thinfilm\"><float name=\"thickness\" value=\"400\"/><bsdf type=\"conductor\"/></bsdf>",
+    ] {
+        let b = wave(xml);
+        let s = toward(40.0);
+        assert!(agree(&b, s, mirror_of(s), true) > 0.0, "{xml}");
+    }
+}
