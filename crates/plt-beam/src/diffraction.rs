@@ -35,6 +35,10 @@ pub fn xi_inverse_in_matter(theta_inv: &DMat3, beam: &Frame, matter: &Frame) -> 
 
 /// α_direct = exp(−(2 k q cos ϑi)²) (Davies, spec §4); k = k0 ηi in a medium. q = 0 gives 1.
 pub fn alpha_direct(k: f64, q_m: f64, cos_i: f64) -> f64 {
+    // A smooth surface (the common case) without the exp: exp(−0) is exactly 1.
+    if q_m == 0.0 && k.is_finite() && cos_i.is_finite() {
+        return 1.0;
+    }
     let x = 2.0 * k * q_m * cos_i.abs();
     let a = (-(x * x)).exp();
     if a.is_nan() {
@@ -411,6 +415,9 @@ mod tests {
         // Grazing: specular again (α → 1), rough at normal incidence: α → 0 without NaN.
         assert_eq!(alpha_direct(k, 1e-6, 0.0), 1.0);
         assert_eq!(alpha_direct(k, 1.0, 1.0), 0.0);
+        // Undefined input stays dark on a smooth surface too, as exp(NaN) gives it.
+        assert_eq!(alpha_direct(k, 0.0, f64::NAN), 0.0);
+        assert_eq!(alpha_direct(f64::INFINITY, 0.0, 1.0), 0.0);
     }
 
     #[test]

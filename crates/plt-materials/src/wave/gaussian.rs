@@ -467,10 +467,19 @@ impl GaussianInterface {
         let opt = self.optics(ctx.wl, above);
         let reflect = r.z > 0.0;
         let mut f = SampledSpectrum::zero();
+        // The Fresnel factor depends on the wavelength only through η (one for a dielectric).
+        let mut last: Option<(Complex64, f64)> = None;
         for (i, o) in opt.iter().enumerate() {
             let v = if delta {
                 let a = self.alpha(o, s.z);
-                let fr = self.fresnel(o, s.z);
+                let fr = match last {
+                    Some((eta, fr)) if eta == o.eta => fr,
+                    _ => {
+                        let fr = self.fresnel(o, s.z);
+                        last = Some((o.eta, fr));
+                        fr
+                    }
+                };
                 if reflect {
                     a * fr / r.z
                 } else {
