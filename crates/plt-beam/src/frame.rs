@@ -184,8 +184,14 @@ mod tests {
             for h in [g, tipped, tilted] {
                 let want = f.rotation_angle_to(&h);
                 let (c2, s2) = f.double_angle_to(&h);
-                assert!((c2 - (2.0 * want).cos()).abs() < 1e-12, "{phi}: {c2} vs {want}");
-                assert!((s2 - (2.0 * want).sin()).abs() < 1e-12, "{phi}: {s2} vs {want}");
+                assert!(
+                    (c2 - (2.0 * want).cos()).abs() < 1e-12,
+                    "{phi}: {c2} vs {want}"
+                );
+                assert!(
+                    (s2 - (2.0 * want).sin()).abs() < 1e-12,
+                    "{phi}: {s2} vs {want}"
+                );
             }
         }
         // Both projections vanish: φ = 0 by convention.

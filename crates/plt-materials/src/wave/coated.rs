@@ -220,7 +220,8 @@ impl Coated {
     }
 
     /// [`Self::scatter_beams`] for polarised, coherence-blind light: a delta direction is the coat's
-    /// mirror directly; a smooth one goes through coherence-blind beams. Returns `eval_scalar`.
+    /// mirror directly (its scalar is the coat's, as `eval_scalar`'s); a smooth one goes through
+    /// coherence-blind beams. Returns the scalar value.
     pub fn scatter_polarised<const N: usize>(
         &self,
         light: &mut Polarised<N>,
@@ -229,18 +230,17 @@ impl Coated {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
-        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
         if !delta {
             light.through_beams(ctx.wl, |beams| {
                 self.scatter_beams(beams, s, r, false, ctx);
-                f
-            });
+                self.eval_scalar(s.as_vec3(), r.as_vec3(), false, ctx)
+            })
         } else if s.z <= 0.0 || r.z <= 0.0 {
             light.darken();
+            SampledSpectrum::zero()
         } else {
-            self.coat.scatter_polarised(light, s, r, true, ctx);
+            self.coat.scatter_polarised(light, s, r, true, ctx)
         }
-        f
     }
 
     pub fn model_name(&self) -> &'static str {

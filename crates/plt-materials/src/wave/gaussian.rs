@@ -39,8 +39,8 @@
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
 use super::apply::{turn, Event, Events, SpEvent};
-use super::polarised::Polarised;
 use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
+use super::polarised::Polarised;
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
 use crate::bsdf::dielectric::refraction_scale;
@@ -556,9 +556,10 @@ impl GaussianInterface {
         (!self.reflect_only || r.z > 0.0).then_some((above, s, r))
     }
 
-    /// [`Self::scatter_beams`] for polarised, coherence-blind light, returning
-    /// [`Self::eval_scalar`]: the delta lobes directly, α·M_F(ϑi)/|cos θo| per wavelength; the
-    /// scattered lobes through coherence-blind beams.
+    /// [`Self::scatter_beams`] for polarised, coherence-blind light, returning the scalar value of
+    /// [`Self::eval_scalar`]: the delta lobes directly, α·M_F(ϑi)/|cos θo| per wavelength, whose
+    /// unpolarised value m00 is the scalar (at the f64 directions: `eval_scalar` takes the f32
+    /// ones, 1e−7 apart); the scattered lobes through coherence-blind beams.
     pub fn scatter_polarised<const N: usize>(
         &self,
         light: &mut Polarised<N>,
@@ -573,10 +574,9 @@ impl GaussianInterface {
                 self.eval_scalar(s.as_vec3(), r.as_vec3(), false, ctx)
             });
         }
-        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), true, ctx);
         let Some((above, s, r)) = self.light_above(s, r) else {
             light.darken();
-            return f;
+            return SampledSpectrum::zero();
         };
         let t = |v: DVec3| if above { v } else { turn(v) };
         let reflect = r.z > 0.0;
@@ -586,6 +586,7 @@ impl GaussianInterface {
         let ev = SpEvent::new(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
         // The Fresnel matrix depends on the wavelength only through η (one for a dielectric).
         let mut direct: Option<(Complex64, Mueller)> = None;
+        let mut f = SampledSpectrum::zero();
         light.apply(&ev, |i| {
             let o = &opt[i];
             let m = match direct {
@@ -596,7 +597,14 @@ impl GaussianInterface {
                     m
                 }
             };
-            m.scale(self.alpha(o, s.z) / r.z.abs() * spec[i] as f64)
+            let m = m.scale(self.alpha(o, s.z) / r.z.abs() * spec[i] as f64);
+            let v = m.m(0, 0);
+            f[i] = if v.is_finite() {
+                v.max(0.0) as f32
+            } else {
+                0.0
+            };
+            m
         });
         let fo = light.frame;
         light.frame = Frame::new(t(fo.x), t(fo.y), t(fo.z));

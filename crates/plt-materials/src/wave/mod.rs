@@ -83,13 +83,13 @@ mod tests_grating_rough;
 #[cfg(test)]
 mod tests_kcorrelation;
 #[cfg(test)]
+mod tests_polarised;
+#[cfg(test)]
 mod tests_thinfilm;
 #[cfg(test)]
 mod tests_thinfilm_plastic;
 #[cfg(test)]
 mod tests_twosided;
-#[cfg(test)]
-mod tests_polarised;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
 pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};
@@ -321,6 +321,9 @@ impl WaveBsdf {
     /// rounding, where a material's Mueller matrix is in closed form (ideal depolarisers, incoherent
     /// lobes, sheets, null, the delta lobes of smooth interfaces and coats, two-sided wrappers of
     /// these), and exactly the beams' values elsewhere ([`polarised::Polarised::through_beams`]).
+    /// The scalar is `eval_scalar`'s, except for the delta lobes of smooth interfaces and coats:
+    /// there it is the unpolarised value m00 of the Mueller matrix applied, at the f64 directions
+    /// (`eval_scalar` rounds them to f32: 1e−7 relative).
     pub fn scatter_polarised<const N: usize>(
         &self,
         light: &mut polarised::Polarised<N>,

@@ -23,15 +23,25 @@ fn light<const N: usize>(s: DVec3) -> Polarised<N> {
 }
 
 /// Scatters `light(ŝ)` both ways; asserts equal scalars, frames with the same ẑ, and Stokes vectors
-/// equal in one frame to 1e−12 of S0; returns the outgoing S0 of the first wavelength.
+/// equal in one frame to 1e−12 of S0; returns the outgoing S0 of the first wavelength. The
+/// directions are rounded to f32 first, as the integrator's are, so that `eval_scalar` (which takes
+/// them as f32) and the delta lobes' m00 (f64) see the same numbers: they then agree to rounding
+/// (1e−10, amplified up to 1/cos θo at grazing), the other materials bit for bit.
 fn agree(b: &WaveBsdf, s: DVec3, r: DVec3, delta: bool) -> f64 {
+    let (s, r) = (s.as_vec3().as_dvec3(), r.as_vec3().as_dvec3());
     let wl = SampledWavelengths::<4>::sample_uniform(0.3);
     let ctx = WaveContext::new(glam::Vec2::new(0.25, 0.5), &wl);
     let mut direct = light::<4>(s);
     let f = b.scatter_polarised(&mut direct, s, r, delta, &ctx);
     let mut beams = light::<4>(s);
     let g = beams.through_beams(&wl, |bs| b.scatter_beams_scalar(bs, s, r, delta, &ctx));
-    assert_eq!(f.0, g.0, "{}: scalar", b.model_name());
+    for (f, g) in f.0.iter().zip(g.0) {
+        assert!(
+            (f - g).abs() <= 1e-10 * g.abs(),
+            "{}: scalar {f} vs {g}",
+            b.model_name()
+        );
+    }
     let lit = beams.stokes.iter().any(|st| st.0.x > 0.0);
     if lit {
         assert!(
@@ -104,10 +114,16 @@ fn depolarisers_incoherent_lobes_coats_and_plastics_agree_with_their_beams() {
             let s = (toward(deg) + DVec3::new(0.0, 0.15, 0.0)).normalize();
             // The coat's mirror (delta) and a diffuse direction.
             agree(&b, s, mirror_of(s), true);
-            assert!(agree(&b, s, DVec3::new(-0.2, 0.4, 0.89).normalize(), false) > 0.0, "{xml}");
+            assert!(
+                agree(&b, s, DVec3::new(-0.2, 0.4, 0.89).normalize(), false) > 0.0,
+                "{xml}"
+            );
             // Light from below a one-sided material: dark.
             let below = DVec3::new(s.x, s.y, -s.z);
-            assert_eq!(agree(&b, below, DVec3::new(0.1, 0.0, 0.99).normalize(), false), 0.0);
+            assert_eq!(
+                agree(&b, below, DVec3::new(0.1, 0.0, 0.99).normalize(), false),
+                0.0
+            );
         }
     }
 }
