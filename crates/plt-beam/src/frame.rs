@@ -110,22 +110,39 @@ impl Frame {
     /// trigonometric functions): what a Stokes rotation (Eq. 59) needs. (1, 0) where φ is 0 by
     /// convention (both projections vanish).
     pub fn double_angle_to(&self, other: &Frame) -> (f64, f64) {
-        let xp = other.x - self.z * self.z.dot(other.x);
-        let (a, b) = if xp.length_squared() > 1e-20 {
-            (xp.dot(self.x), xp.dot(self.y))
-        } else {
-            let yp = other.y - self.z * self.z.dot(other.y);
-            if !(yp.length_squared() > 1e-20) {
-                return (1.0, 0.0);
-            }
-            // ŷ rotated by φ is (−sin φ, cos φ) in (x̂, ŷ).
-            (yp.dot(self.y), -yp.dot(self.x))
-        };
+        let (a, b) = self.angle_projections(other);
         let rho2 = a * a + b * b;
         if !(rho2 > 0.0) {
             return (1.0, 0.0);
         }
         ((a * a - b * b) / rho2, 2.0 * a * b / rho2)
+    }
+
+    /// φ = [`Frame::rotation_angle_to`] with (cos φ, sin φ) from the same projections (one
+    /// atan2, no sine or cosine): for callers that rotate several beams and shape matrices by it.
+    pub fn angle_cs_to(&self, other: &Frame) -> (f64, (f64, f64)) {
+        let (a, b) = self.angle_projections(other);
+        let rho = (a * a + b * b).sqrt();
+        if !(rho > 0.0) {
+            return (0.0, (1.0, 0.0));
+        }
+        (b.atan2(a), (a / rho, b / rho))
+    }
+
+    /// (ρ cos φ, ρ sin φ) for some ρ > 0, φ as [`Frame::rotation_angle_to`] defines it; (0, 0)
+    /// where both projections vanish.
+    #[inline]
+    fn angle_projections(&self, other: &Frame) -> (f64, f64) {
+        let xp = other.x - self.z * self.z.dot(other.x);
+        if xp.length_squared() > 1e-20 {
+            return (xp.dot(self.x), xp.dot(self.y));
+        }
+        let yp = other.y - self.z * self.z.dot(other.y);
+        if !(yp.length_squared() > 1e-20) {
+            return (0.0, 0.0);
+        }
+        // ŷ rotated by φ is (−sin φ, cos φ) in (x̂, ŷ).
+        (yp.dot(self.y), -yp.dot(self.x))
     }
 
     /// True if the axes are unit, orthogonal and right-handed to `tol`.
@@ -192,12 +209,16 @@ mod tests {
                     (s2 - (2.0 * want).sin()).abs() < 1e-12,
                     "{phi}: {s2} vs {want}"
                 );
+                let (angle, (c, s)) = f.angle_cs_to(&h);
+                assert_eq!(angle, want);
+                assert!((c - want.cos()).abs() < 1e-12 && (s - want.sin()).abs() < 1e-12);
             }
         }
         // Both projections vanish: φ = 0 by convention.
         let odd = Frame::new(f.z, f.z, f.z);
         assert_eq!(f.double_angle_to(&odd), (1.0, 0.0));
         assert_eq!(f.rotation_angle_to(&odd), 0.0);
+        assert_eq!(f.angle_cs_to(&odd), (0.0, (1.0, 0.0)));
     }
 
     #[test]

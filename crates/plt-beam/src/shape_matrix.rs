@@ -18,12 +18,24 @@ use glam::{DMat2, DVec2, DVec3};
 /// R(φ) = [[cos φ, −sin φ], [sin φ, cos φ]].
 pub fn rotation2(phi: f64) -> DMat2 {
     let (s, c) = phi.sin_cos();
+    rotation2_cs(c, s)
+}
+
+/// R(φ) from (cos φ, sin φ).
+#[inline]
+pub fn rotation2_cs(c: f64, s: f64) -> DMat2 {
     DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c))
 }
 
 /// θ′ = R(φ)ᵀ θ R(φ): the tensor in a frame turned by φ (spec §1).
 pub fn rotate_tensor(theta: DMat2, phi: f64) -> DMat2 {
     let r = rotation2(phi);
+    symmetrise(r.transpose() * theta * r)
+}
+
+/// [`rotate_tensor`] by the rotation R(φ) (from [`rotation2_cs`]).
+#[inline]
+fn rotate_tensor_by(theta: DMat2, r: DMat2) -> DMat2 {
     symmetrise(r.transpose() * theta * r)
 }
 
@@ -88,10 +100,16 @@ pub fn eigen_sym(a: DMat2) -> (f64, f64, DVec2) {
 /// Eq. 20 without the deformation: mix by cos²φz/sin²φz, then re-express in the outgoing frame.
 pub fn mix_and_rotate(theta_x: DMat2, theta_y: DMat2, phi_z: f64) -> (DMat2, DMat2) {
     let (s, c) = phi_z.sin_cos();
+    mix_and_rotate_cs(theta_x, theta_y, (c, s))
+}
+
+/// [`mix_and_rotate`] given (cos φz, sin φz) (one sine and cosine for the mix and both rotations).
+pub fn mix_and_rotate_cs(theta_x: DMat2, theta_y: DMat2, (c, s): (f64, f64)) -> (DMat2, DMat2) {
     let (c2, s2) = (c * c, s * s);
     let mx = theta_x * c2 + theta_y * s2;
     let my = theta_y * c2 + theta_x * s2;
-    (rotate_tensor(mx, phi_z), rotate_tensor(my, phi_z))
+    let r = rotation2_cs(c, s);
+    (rotate_tensor_by(mx, r), rotate_tensor_by(my, r))
 }
 
 /// U = Ũ⁻¹/√|det Ũ⁻¹| (Eq. 18), positive definite with det U = 1; I if Ũ is indefinite, nearly
@@ -165,7 +183,19 @@ pub fn scatter(
     u_x: DMat2,
     u_y: DMat2,
 ) -> (DMat2, DMat2) {
-    let (mx, my) = mix_and_rotate(theta_x, theta_y, phi_z);
+    let (s, c) = phi_z.sin_cos();
+    scatter_cs(theta_x, theta_y, (c, s), u_x, u_y)
+}
+
+/// [`scatter`] given (cos φz, sin φz).
+pub fn scatter_cs(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    cs: (f64, f64),
+    u_x: DMat2,
+    u_y: DMat2,
+) -> (DMat2, DMat2) {
+    let (mx, my) = mix_and_rotate_cs(theta_x, theta_y, cs);
     let ox = symmetrise(u_x * mx * u_x.transpose());
     let oy = symmetrise(u_y * my * u_y.transpose());
     (

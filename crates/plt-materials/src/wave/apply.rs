@@ -4,7 +4,7 @@
 //! (θo = U · Rot(cos²φ θ + sin²φ θ′) · Uᵀ, the frame rule θ′ = R(φ)ᵀ θ R(φ)).
 
 use glam::{DMat2, DVec3};
-use plt_beam::shape_matrix::scatter;
+use plt_beam::shape_matrix::scatter_cs;
 use plt_beam::{Beam, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
 
@@ -17,6 +17,9 @@ pub struct Event {
     pub fo: Frame,
     /// Angle from the beam's frame to `fi` about the propagation axis.
     pub phi: f64,
+    /// (cos φ, sin φ), from the same projections as φ: every beam's Stokes rotation and shape
+    /// matrices turn by it without a sine or cosine.
+    pub cs: (f64, f64),
 }
 
 impl Event {
@@ -24,14 +27,27 @@ impl Event {
     #[inline]
     pub fn new(beam: &Beam, s: DVec3, r: DVec3) -> Event {
         let (fi, fo) = Frame::sp_frames(s, r, beam.frame.x);
-        let phi = beam.frame.rotation_angle_to(&fi);
-        Event { fi, fo, phi }
+        Event::between(&beam.frame, fi, fo)
+    }
+
+    /// The event from a beam in `frame` into the incident s/p frame `fi`, leaving in `fo`.
+    #[inline]
+    pub fn between(frame: &Frame, fi: Frame, fo: Frame) -> Event {
+        let (phi, cs) = frame.angle_cs_to(&fi);
+        Event { fi, fo, phi, cs }
+    }
+
+    /// A Stokes vector of the beam's frame re-expressed in the incident s/p frame (Eq. 59).
+    #[inline]
+    pub fn rotate(&self, s: Stokes) -> Stokes {
+        let (c, sn) = self.cs;
+        s.rotated_by((c * c - sn * sn, 2.0 * c * sn))
     }
 
     /// The beam's Stokes vector re-expressed in the incident s/p frame.
     #[inline]
     pub fn incident_stokes(&self, beam: &Beam) -> Stokes {
-        beam.stokes().rotated(self.phi)
+        self.rotate(beam.stokes())
     }
 
     /// Replaces `beam` by the scattered beam: Stokes `out` (outgoing s/p frame), shapes by Eq. 20 with
@@ -40,7 +56,7 @@ impl Event {
     /// A coherence-blind beam (zero shape matrices, the polarimetric state's) stays one.
     pub fn finish(&self, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
         if beam.theta_x != DMat2::ZERO || beam.theta_y != DMat2::ZERO {
-            let (tx, ty) = scatter(beam.theta_x, beam.theta_y, self.phi, u_x, u_y);
+            let (tx, ty) = scatter_cs(beam.theta_x, beam.theta_y, self.cs, u_x, u_y);
             beam.theta_x = tx;
             beam.theta_y = ty;
         }

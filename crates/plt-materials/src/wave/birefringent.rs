@@ -208,11 +208,7 @@ impl WaveThinDielectric {
                 Lobe::Reflect => (o.reflection_mueller(g), o.frame_reflected),
                 Lobe::Transmit => (o.transmission_mueller(g), o.frame),
             };
-            let ev = Event {
-                fi: o.frame,
-                fo,
-                phi: b.frame.rotation_angle_to(&o.frame),
-            };
+            let ev = Event::between(&b.frame, o.frame, fo);
             let out = m.apply(ev.incident_stokes(b));
             // α of the smooth part (1 exactly for smooth faces, so q = 0 is the smooth slab bit for bit).
             let a = self

@@ -98,13 +98,9 @@ pub fn scatter_lobes<const N: usize>(
         } else {
             (o.transmission_mueller(g), carried(fi.x, r, &fi))
         };
-        let ev = Event {
-            fi,
-            fo,
-            phi: b.frame.rotation_angle_to(&fi),
-        };
+        let ev = Event::between(&b.frame, fi, fo);
         let k = (1.0 - faces.alpha(lambda, s.z)) * spec[i] as f64;
-        let out = m.scale(k).apply(bracket.rotated(ev.phi));
+        let out = m.scale(k).apply(ev.rotate(bracket));
         let sh = scatter_from_pbsdf_sp(
             b.theta_x,
             b.theta_y,

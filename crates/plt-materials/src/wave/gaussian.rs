@@ -719,7 +719,7 @@ impl GaussianInterface {
             m_h.scale((1.0 - rho) / t)
         };
         let a = 1.0 - self.alpha(o, s.z);
-        let out = m.scale(a).apply(bracket.rotated(ev.phi));
+        let out = m.scale(a).apply(ev.rotate(bracket));
         let sh = scatter_from_pbsdf_sp(
             b.theta_x,
             b.theta_y,

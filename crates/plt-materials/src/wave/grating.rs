@@ -375,7 +375,7 @@ impl WaveGrating {
         let lobes = self.lobes_stokes(b, orders, s, r, g, o);
         let ev = events.of(b, s, r);
         let m = self.base.half_vector_mueller(s, r, o);
-        let out = m.apply(lobes.rotated(ev.phi));
+        let out = m.apply(ev.rotate(lobes));
         ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
         if b.radiance().is_finite() {
             super::scale_beam(b, spec as f64);

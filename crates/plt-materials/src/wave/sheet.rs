@@ -57,18 +57,17 @@ impl Sheet {
         }
         let (m, f) = self.mueller_along(r);
         // The beams of a walk share their frame: its angle to the sheet's is found once.
-        let mut last: Option<(Frame, f64)> = None;
+        let mut last: Option<(Frame, Event)> = None;
         for b in beams.iter_mut() {
-            let phi = match last {
-                Some((from, phi)) if from == b.frame => phi,
+            let ev = match last {
+                Some((from, ev)) if from == b.frame => ev,
                 _ => {
-                    let phi = b.frame.rotation_angle_to(&f);
-                    last = Some((b.frame, phi));
-                    phi
+                    // Straight through: the "s/p frames" are the sheet frame itself.
+                    let ev = Event::between(&b.frame, f, f);
+                    last = Some((b.frame, ev));
+                    ev
                 }
             };
-            // Straight through: the "s/p frames" are the sheet frame itself.
-            let ev = Event { fi: f, fo: f, phi };
             let out = m.apply(ev.incident_stokes(b));
             let out = plt_beam::Stokes(out.0 / c);
             ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
