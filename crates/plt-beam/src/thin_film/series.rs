@@ -109,69 +109,51 @@ impl FilmSeries {
         sum
     }
 
-    /// [`Self::cross`] for the pairs (s, s), (p, p) and (s, p) in one pass over the lags, bit for bit
-    /// (tested): γ(Δ) once per lag instead of once per pair, and the powers of ρs, ρs*, ρp, ρp* and
-    /// the products x₁ρ^(Δ−1) the pairs share computed once; each pair stops where [`Self::cross`]
-    /// would.
-    pub(super) fn crosses(&self) -> [C; 3] {
-        let one = C::new(1.0, 0.0);
+    /// [`Self::cross`] for the pairs (s, s), (p, p) and (s, p), from two lag series instead of three
+    /// pair loops. The lag Δ ≥ 1 of pair (x, y) adds γ(Δ)[x₁ρx^(Δ−1) y₀* + x₀ y₁* ρy*^(Δ−1) +
+    /// P(ρx^Δ + ρy*^Δ)], P = x₁y₁*/(1 − ρx ρy*), and γ is real, so every pair's lags are made of
+    /// S_c = Σ_{Δ≥1} γ(Δ) ρc^(Δ−1) for c = s, p (ρ* gives S_c*):
+    ///   Σ = x₀y₀* + P + x₁y₀* S_x + x₀y₁* S_y* + P (ρx S_x + (ρy S_y)*).
+    /// Per lag that is one complex multiply-add per component instead of nine complex products per
+    /// pair. The same numbers re-associated (within 1e−14 of [`Self::cross`] relative to the terms'
+    /// moduli, tested; γ(Δ) = g^(Δ²) by running products, whose relative error grows by ≤ 2ε a lag).
+    /// Without `with_sp` the (s, p) pair is left 0 (what [`Self::powers`] needs).
+    pub(super) fn crosses(&self, with_sp: bool) -> [C; 3] {
         let zero = C::new(0.0, 0.0);
-        // Per component c: x = (a0, a1, ρ) and y = their conjugates, as cross(·, c) takes them.
-        let x = |c: usize| (self.a0[c], self.a1[c], self.ratio[c]);
-        let y = |c: usize| (self.a0[c].conj(), self.a1[c].conj(), self.ratio[c].conj());
-        let (xs, xp, ys, yp) = (x(0), x(1), y(0), y(1));
-        // The pairs (x component, y component): (s, s), (p, p), (s, p).
-        let pairs_of = |(_, x1, rx): (C, C, C), (_, y1, ry): (C, C, C)| {
-            let den = one - rx * ry;
-            if den.re != 0.0 || den.im != 0.0 {
+        let lag_s = lag_series(self.g, self.ratio[0]);
+        // At normal incidence s and p are one series.
+        let lag_p = if self.ratio[1] == self.ratio[0] {
+            lag_s
+        } else {
+            lag_series(self.g, self.ratio[1])
+        };
+        let lags = [lag_s, lag_p];
+        let pair = |cx: usize, cy: usize| {
+            let (x0, x1, rx) = (self.a0[cx], self.a1[cx], self.ratio[cx]);
+            let (y0, y1, ry) = (self.a0[cy].conj(), self.a1[cy].conj(), self.ratio[cy]);
+            let den = C::new(1.0, 0.0) - rx * ry.conj();
+            let p = if den.re != 0.0 || den.im != 0.0 {
                 x1 * y1 / den
             } else {
                 zero
+            };
+            let (sx, sy) = (lags[cx], lags[cy]);
+            if sx == zero && sy == zero {
+                // Incoherent light (γ(1) = 0): beam 0 and the pairs only.
+                return x0 * y0 + p;
             }
+            x0 * y0 + p + x1 * y0 * sx + x0 * y1 * sy.conj() + p * (rx * sx + (ry * sy).conj())
         };
-        let pairs = [pairs_of(xs, ys), pairs_of(xp, yp), pairs_of(xs, yp)];
-        let mut sum = [
-            xs.0 * ys.0 + pairs[0],
-            xp.0 * yp.0 + pairs[1],
-            xs.0 * yp.0 + pairs[2],
-        ];
-        let mut active = [true; 3];
-        // ρ^(Δ−1) of ρs, ρp (the x side) and ρs*, ρp* (the y side).
-        let (mut pxs, mut pxp, mut pys, mut pyp) = (one, one, one, one);
-        for lag in 1..MAX_LAG {
-            let g = self.g.powi(lag * lag);
-            if !(g > 1e-300) {
-                break;
-            }
-            let (xls, xlp) = (xs.1 * pxs, xp.1 * pxp);
-            let (yls, ylp) = (ys.1 * pys, yp.1 * pyp);
-            pxs *= xs.2;
-            pxp *= xp.2;
-            pys *= ys.2;
-            pyp *= yp.2;
-            let terms = [
-                (xls, yls, xs.0, ys.0, pxs, pys),
-                (xlp, ylp, xp.0, yp.0, pxp, pyp),
-                (xls, ylp, xs.0, yp.0, pxs, pyp),
-            ];
-            for (k, (xl, yl, x0, y0, px, py)) in terms.into_iter().enumerate() {
-                if active[k] {
-                    sum[k] += (xl * y0 + x0 * yl + pairs[k] * (px + py)) * g;
-                    // |ρ^Δ| < 1e−17, by the squared moduli (hypot costs as much as the rest).
-                    if px.norm_sqr() < 1e-34 && py.norm_sqr() < 1e-34 {
-                        active[k] = false;
-                    }
-                }
-            }
-            if active == [false; 3] {
-                break;
-            }
-        }
-        sum
+        [
+            pair(0, 0),
+            pair(1, 1),
+            if with_sp { pair(0, 1) } else { zero },
+        ]
     }
 
-    /// The three sums |s|², |p|², s p* (times the power factor), with a passive film's bounds applied.
-    fn sums(&self) -> (f64, f64, C) {
+    /// The three sums |s|², |p|², s p* (times the power factor), with a passive film's bounds applied;
+    /// s p* = 0 without `with_sp`.
+    fn sums(&self, with_sp: bool) -> (f64, f64, C) {
         let k = if self.power.is_finite() {
             self.power
         } else {
@@ -179,7 +161,7 @@ impl FilmSeries {
         };
         // A passive film returns at most what arrives; the clamp only removes rounding (≤ 1e−6,
         // seen for lossless substrates at grazing incidence).
-        let [c_ss, c_pp, c_sp] = self.crosses();
+        let [c_ss, c_pp, c_sp] = self.crosses(with_sp);
         let ss = (k * c_ss.re).clamp(0.0, 1.0);
         let pp = (k * c_pp.re).clamp(0.0, 1.0);
         let mut sp = c_sp * k;
@@ -195,7 +177,7 @@ impl FilmSeries {
 
     /// (s, p): the power reflectances or transmittances of s- and p-polarised light.
     pub fn powers(&self) -> (f64, f64) {
-        let (ss, pp, _) = self.sums();
+        let (ss, pp, _) = self.sums(false);
         (ss, pp)
     }
 
@@ -208,7 +190,7 @@ impl FilmSeries {
     /// The Mueller matrix in the s/p frames (x̂ = s), as [`crate::fresnel::sp_mueller`] with the
     /// partially coherent sums (module doc), times the power factor.
     pub fn mueller(&self) -> Mueller {
-        let (ss, pp, sp) = self.sums();
+        let (ss, pp, sp) = self.sums(true);
         let m00 = 0.5 * (ss + pp);
         let m01 = 0.5 * (ss - pp);
         Mueller::from_rows([
@@ -218,4 +200,27 @@ impl FilmSeries {
             [0.0, 0.0, -sp.im, sp.re],
         ])
     }
+}
+
+/// S = Σ_{Δ≥1} γ(Δ) ρ^(Δ−1), γ(Δ) = g^(Δ²) (see [`FilmSeries::crosses`]): γ by the running products
+/// g^(Δ²) = g^((Δ−1)²)·g^(2Δ−1), g^(2Δ+1) = g^(2Δ−1)·g²; stopped where γ has underflowed (≤ 1e−300)
+/// or |ρ^Δ| < 1e−17 (by its squared modulus), as [`FilmSeries::cross`] stops.
+fn lag_series(g: f64, rho: C) -> C {
+    let mut sum = C::new(0.0, 0.0);
+    // ρ^(Δ−1), γ(Δ − 1) and g^(2Δ−1).
+    let (mut power, mut gamma, mut step) = (C::new(1.0, 0.0), 1.0, g);
+    let g2 = g * g;
+    for _ in 1..MAX_LAG {
+        gamma *= step;
+        step *= g2;
+        if !(gamma > 1e-300) {
+            break;
+        }
+        sum += power * gamma;
+        power *= rho;
+        if power.norm_sqr() < 1e-34 {
+            break;
+        }
+    }
+    sum
 }

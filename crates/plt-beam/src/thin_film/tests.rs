@@ -377,30 +377,68 @@ fn the_closed_form_sums_equal_the_explicit_double_sum_over_beams() {
     }
 }
 
-/// The one-pass sums of the three pairs are the pair-by-pair series bit for bit, from incoherent to
-/// coherent light, at normal to grazing incidence, in reflection and transmission, on a conductor
-/// and a dielectric substrate (the pairs then stop at different lags).
+/// Σ over the lags of the moduli of [`FilmSeries::cross`]'s terms for the pair (`cx`, `cy`): the scale
+/// of the rounding of any order of summing them.
+fn cross_moduli(fr: &FilmSeries, cx: usize, cy: usize) -> f64 {
+    let (x0, x1, rx) = (fr.a0[cx].norm(), fr.a1[cx].norm(), fr.ratio[cx].norm());
+    let (y0, y1, ry) = (fr.a0[cy].norm(), fr.a1[cy].norm(), fr.ratio[cy].norm());
+    let den = (C::new(1.0, 0.0) - fr.ratio[cx] * fr.ratio[cy].conj()).norm();
+    let p = if den > 0.0 { x1 * y1 / den } else { 0.0 };
+    let mut sum = x0 * y0 + p;
+    for lag in 1..100_000 {
+        let g = fr.g.powi(lag * lag);
+        let (px, py) = (rx.powi(lag - 1), ry.powi(lag - 1));
+        sum += g * (x1 * px * y0 + x0 * y1 * py + p * (px * rx + py * ry));
+        if !(g > 1e-300) || (px < 1e-18 && py < 1e-18) {
+            break;
+        }
+    }
+    sum
+}
+
+/// The three pairs from the two lag series are the pair-by-pair series re-associated: within 1e−14
+/// of them relative to the sum of their terms' moduli (a few ε per term, and the running products
+/// of γ lose ≤ 2ε a lag over the ≲ 100 lags that matter here), from incoherent to coherent light,
+/// at normal to grazing incidence, in reflection and transmission, on a conductor and a dielectric
+/// substrate (the pairs then stop at different lags); bit for bit where nothing is re-associated
+/// (γ(1) = 0: beam 0 and the pairs P only).
 #[test]
-fn the_one_pass_crosses_are_the_pairwise_series_bit_for_bit() {
+fn the_two_lag_series_give_the_pairwise_sums() {
+    let mut worst = 0.0f64;
     for f in [scarab(), glass_film(2.2, 3e-6), glass_film(1.38, 1e-7)] {
         for cos0 in [1.0, 0.8, 0.3, 0.02] {
             for sigma in [0.0, 3e-7, 2e-6, 1e-5, 1e-3, f64::INFINITY] {
                 for fr in [
                     f.reflection(cos0, 500e-9, sigma, 3e-6),
                     f.transmission(cos0, 610e-9, sigma, 3e-6),
+                    f.reflection(cos0, 400e-9, sigma, 1e-3),
+                    f.reflection(cos0, 700e-9, sigma, 0.0),
                 ] {
-                    let got = fr.crosses();
-                    let want = [fr.cross(0, 0), fr.cross(1, 1), fr.cross(0, 1)];
-                    for (g, w) in got.iter().zip(want) {
+                    let got = fr.crosses(true);
+                    let diag = fr.crosses(false);
+                    assert_eq!(format!("{:?}", &diag[..2]), format!("{:?}", &got[..2]));
+                    for (g, (cx, cy)) in got.iter().zip([(0, 0), (1, 1), (0, 1)]) {
+                        let w = fr.cross(cx, cy);
+                        let scale = cross_moduli(&fr, cx, cy);
+                        let err = (g - w).norm() / scale;
                         assert!(
-                            g.re.to_bits() == w.re.to_bits() && g.im.to_bits() == w.im.to_bits(),
-                            "cos {cos0} σ {sigma}: {got:?} vs {want:?}"
+                            err <= 1e-14,
+                            "cos {cos0} σ {sigma} ({cx}, {cy}): {g} vs {w} (scale {scale})"
                         );
+                        worst = worst.max(err);
+                        if fr.g == 0.0 {
+                            assert_eq!(g.re.to_bits(), w.re.to_bits(), "{g} vs {w}");
+                            assert_eq!(g.im.to_bits(), w.im.to_bits(), "{g} vs {w}");
+                        }
                     }
                 }
             }
         }
     }
+    assert!(
+        worst > 0.0,
+        "re-associated, so not every sum is bit for bit"
+    );
 }
 
 /// The pair of series from one evaluation of the faces is the two separate evaluations, bit for
