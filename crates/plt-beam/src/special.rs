@@ -61,11 +61,49 @@ pub fn erfc_inv(q: f64) -> f64 {
 }
 
 /// Bessel function of the first kind J_n(x) for integer n (J_−n = (−1)ⁿ J_n; x < 0 by parity).
+///
+/// For n ≥ 2, puruspe's `Jn` takes the upward recurrence J_{k+1} = (2k/x) J_k − J_{k−1} from its
+/// J_0(x), J_1(x) where x > n, and below that Miller's downward recurrence from order
+/// n + √(160 n), normalised by Σ J_2k — about five times the cost at the grating's orders n = 2, 3
+/// and υ ≈ 1–3. The upward recurrence loses accuracy only gradually below x = n (its error grows
+/// as the dominant solution Y_n over J_n), so it is taken from [`upward_from`] on, where it stays
+/// within 1e−13 relative of the downward value (tested over n ≤ 32 against puruspe's and libm's
+/// J_n): bit for bit puruspe's own where x > n, and the same function to rounding below.
 pub fn bessel_j(n: i32, x: f64) -> f64 {
     let m = n.unsigned_abs();
     let sign_n = if n < 0 && m % 2 == 1 { -1.0 } else { 1.0 };
     let sign_x = if x < 0.0 && m % 2 == 1 { -1.0 } else { 1.0 };
-    sign_n * sign_x * puruspe::Jn(m, x.abs())
+    let ax = x.abs();
+    let j = if m >= 2 && ax >= upward_from(m) && ax.is_finite() {
+        bessel_j_upward(m, ax)
+    } else {
+        puruspe::Jn(m, ax)
+    };
+    sign_n * sign_x * j
+}
+
+/// The smallest x at which [`bessel_j`] takes the upward recurrence for order `n` ≥ 2: n/2 for
+/// n ≤ 3 (relative error ≤ 1e−13 there, measured 9e−14 at n = 3, x = 1.5), n − 1 above (≤ 2e−14).
+fn upward_from(n: u32) -> f64 {
+    if n <= 3 {
+        0.5 * n as f64
+    } else {
+        n as f64 - 1.0
+    }
+}
+
+/// J_n(x) (n ≥ 1, x > 0) by the upward recurrence from puruspe's J_0(x) and J_1(x), in the order of
+/// operations of puruspe's own upward branch (so bit for bit its `Jn` where x > n).
+fn bessel_j_upward(n: u32, x: f64) -> f64 {
+    let tox = 2.0 / x;
+    let mut bjm = puruspe::Jn(0, x);
+    let mut bj = puruspe::Jn(1, x);
+    for j in 1..n {
+        let bjp = j as f64 * tox * bj - bjm;
+        bjm = bj;
+        bj = bjp;
+    }
+    bj
 }
 
 #[cfg(test)]
@@ -106,6 +144,54 @@ mod tests {
         let d = erf_diff(10.0, 11.0);
         assert!((d / 2.088487583762545e-45 - 1.0).abs() < 1e-6, "{d}");
         assert!((erf_diff(-11.0, -10.0) - d).abs() < 1e-55);
+    }
+
+    /// The upward branch against two independent downward evaluations (puruspe's Miller recurrence
+    /// and libm's continued fraction, which agree to 5e−15): within 1e−13 relative (to the larger of
+    /// |J_n| and 1 % of |J_0| + |J_1|, which matters only near J_n's zeros) from where it is
+    /// taken up to x = n, for every order a grating can have (n ≤ 32), and bit for bit puruspe's
+    /// `Jn` above x = n (to n + 40); below [`upward_from`], x → 0, and at n = 0, 1, the crate's own
+    /// values.
+    #[test]
+    fn bessel_upward_branch_matches_downward_evaluations() {
+        let mut worst = 0.0f64;
+        for n in 2u32..=32 {
+            let lo = upward_from(n);
+            for i in 0..4000 {
+                let x = lo + (n as f64 + 40.0 - lo) * (i as f64 / 3999.0).powi(3);
+                let got = bessel_j(n as i32, x);
+                let (p, l) = (puruspe::Jn(n, x), libm::jn(n as i32, x));
+                // Near a zero of J_n any evaluation errs by ε times the neighbouring orders' size
+                // (puruspe and libm differ by 1e−16 at J_2's zero 5.1356): relative to the larger
+                // of |J_n| and 1 % of |J_0| + |J_1|.
+                let scale = l
+                    .abs()
+                    .max(1e-2 * (puruspe::Jn(0, x).abs() + puruspe::Jn(1, x).abs()));
+                if x > n as f64 {
+                    assert_eq!(got.to_bits(), p.to_bits(), "J_{n}({x})");
+                } else {
+                    for want in [p, l] {
+                        let err = (got - want).abs() / scale;
+                        assert!(err <= 1e-13, "J_{n}({x}) = {got} vs {want}");
+                        worst = worst.max(err);
+                    }
+                }
+                assert_eq!(
+                    bessel_j(-(n as i32), x),
+                    if n % 2 == 1 { -got } else { got }
+                );
+                assert_eq!(bessel_j(n as i32, -x), if n % 2 == 1 { -got } else { got });
+            }
+            for x in [0.0, 1e-300, 1e-12, 1e-3, 0.3, 0.999 * lo] {
+                assert_eq!(bessel_j(n as i32, x).to_bits(), puruspe::Jn(n, x).to_bits());
+            }
+        }
+        assert!(worst > 0.0 && worst < 1e-13, "{worst}");
+        for x in [0.0, 1e-9, 0.5, 3.0, 40.0] {
+            assert_eq!(bessel_j(0, x), puruspe::Jn(0, x));
+            assert_eq!(bessel_j(1, x), puruspe::Jn(1, x));
+        }
+        assert!(bessel_j(3, f64::INFINITY).is_finite() || bessel_j(3, f64::INFINITY).is_nan());
     }
 
     #[test]
