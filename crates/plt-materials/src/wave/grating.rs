@@ -112,7 +112,6 @@ impl WaveGrating {
         // first needs its mass.
         let mut disk_mass: Option<IsotropicDiskMass> = None;
         let lobes: f64 = orders
-            .as_slice()
             .iter()
             .filter(|ord| ord.efficiency > 0.0)
             .map(|ord| {
@@ -414,7 +413,7 @@ impl WaveGrating {
         // once, when a lobe first needs its mass.
         let covs: [OnceCell<DiskCov>; 3] = Default::default();
         let mut acc = glam::DVec4::ZERO;
-        for ord in orders.as_slice() {
+        for ord in orders.iter() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }

@@ -51,29 +51,41 @@ pub struct Order {
     pub efficiency: f64,
 }
 
-/// The propagating orders |n| ≤ N of one incident direction and wavelength.
+/// The propagating orders |n| ≤ N of one incident direction and wavelength: their n and efficiency
+/// (a centre is −ŝ⊥ + nΔ ĝ, recomputed when read). Built several times per path vertex, so kept
+/// small (under 700 bytes for up to [`MAX_ORDERS`] orders, where a list of [`Order`]s took 2 KiB
+/// to clear and to move).
 #[derive(Clone, Copy, Debug)]
 pub struct Orders {
     len: usize,
-    items: [Order; MAX_ORDERS],
+    /// −ŝ⊥, ĝ and Δ = λ0/(ηi Λ).
+    minus_s: DVec2,
+    g: DVec2,
+    step: f64,
+    n: [i8; MAX_ORDERS],
+    efficiency: [f64; MAX_ORDERS],
 }
 
 impl Orders {
     /// The orders for light from `s` (local, s.z > 0) of vacuum wavelength `lambda_m` on the side of
     /// index `n_s`, grating axis `g`.
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) -> Self {
+        let step = lambda_m / (n_s * p.pitch_m);
         let mut o = Orders {
             len: 0,
-            items: [Order::default(); MAX_ORDERS],
+            minus_s: -s.truncate(),
+            g,
+            step,
+            n: [0; MAX_ORDERS],
+            efficiency: [0.0; MAX_ORDERS],
         };
         if !(s.z > 0.0) || !(lambda_m > 0.0) || !(n_s > 0.0) {
             return o;
         }
-        let step = lambda_m / (n_s * p.pitch_m);
         let k = TAU * n_s / lambda_m;
         let n_max = p.lobe_count.min(MAX_LOBE_COUNT) as i32;
         for n in -n_max..=n_max {
-            let centre = -s.truncate() + g * (n as f64 * step);
+            let centre = o.centre(n);
             let m2 = centre.length_squared();
             if !(m2 <= 1.0) {
                 continue;
@@ -88,42 +100,59 @@ impl Orders {
                     m => lobes.get(m - 1).copied().unwrap_or(0.0),
                 },
             };
-            o.items[o.len] = Order {
-                n,
-                centre,
-                efficiency: if efficiency.is_finite() {
-                    efficiency.max(0.0)
-                } else {
-                    0.0
-                },
+            o.n[o.len] = n as i8;
+            o.efficiency[o.len] = if efficiency.is_finite() {
+                efficiency.max(0.0)
+            } else {
+                0.0
             };
             o.len += 1;
         }
         let sum = o.total();
         if sum > 1.0 {
-            o.items[..o.len]
-                .iter_mut()
-                .for_each(|x| x.efficiency /= sum);
+            o.efficiency[..o.len].iter_mut().for_each(|x| *x /= sum);
         }
         o
     }
 
-    pub fn as_slice(&self) -> &[Order] {
-        &self.items[..self.len]
+    /// Order n's direction: r̂⊥ = −ŝ⊥ + nΔ ĝ.
+    fn centre(&self, n: i32) -> DVec2 {
+        self.minus_s + self.g * (n as f64 * self.step)
+    }
+
+    /// How many orders propagate.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The propagating orders, in increasing n.
+    pub fn iter(&self) -> impl Iterator<Item = Order> + '_ {
+        (0..self.len).map(|i| {
+            let n = self.n[i] as i32;
+            Order {
+                n,
+                centre: self.centre(n),
+                efficiency: self.efficiency[i],
+            }
+        })
     }
 
     /// Σ efficiencies.
     pub fn total(&self) -> f64 {
-        self.as_slice().iter().map(|o| o.efficiency).sum()
+        self.efficiency[..self.len].iter().sum()
     }
 
     /// The probability of choosing each order when sampling: `w`·efficiency/Σ + (1 − `w`)/count
     /// (uniform where every efficiency is 0).
-    pub fn selection(&self, w: f64) -> impl Iterator<Item = (&Order, f64)> + '_ {
+    pub fn selection(&self, w: f64) -> impl Iterator<Item = (Order, f64)> + '_ {
         let total = self.total();
         let uniform = 1.0 / self.len.max(1) as f64;
         let w = if total > 0.0 { w.clamp(0.0, 1.0) } else { 0.0 };
-        self.as_slice().iter().map(move |o| {
+        self.iter().map(move |o| {
             let by_eff = if total > 0.0 {
                 o.efficiency / total
             } else {

@@ -99,7 +99,7 @@ fn orders_satisfy_the_grating_equation_and_evanescent_orders_are_absent() {
                     let want: Vec<(i32, DVec3)> = (-4..=4)
                         .filter_map(|n| oracle_direction(s, g, n, lp).map(|d| (n, d)))
                         .collect();
-                    let got = orders.as_slice();
+                    let got: Vec<_> = orders.iter().collect();
                     assert_eq!(
                         got.iter().map(|o| o.n).collect::<Vec<_>>(),
                         want.iter().map(|w| w.0).collect::<Vec<_>>(),
@@ -120,7 +120,7 @@ fn orders_satisfy_the_grating_equation_and_evanescent_orders_are_absent() {
     );
     for (lambda, deg) in [(400e-9, 10.0f64), (700e-9, 50.0)] {
         let s = DVec3::new(-deg.to_radians().sin(), 0.0, deg.to_radians().cos());
-        for o in Orders::new(&gr.params, s, DVec2::X, lambda, 1.0).as_slice() {
+        for o in Orders::new(&gr.params, s, DVec2::X, lambda, 1.0).iter() {
             let theta_o = (deg.to_radians().sin() + o.n as f64 * lambda / 1.3e-6).asin();
             let want = DVec3::new(theta_o.sin(), 0.0, theta_o.cos());
             assert!(
@@ -142,11 +142,11 @@ fn efficiencies_are_bessel_squares_summing_to_one_over_all_orders() {
     );
     let lambda = 550e-9;
     let orders = Orders::new(&gr.params, DVec3::Z, DVec2::Y, lambda, 1.0);
-    assert_eq!(orders.as_slice().len(), 65);
+    assert_eq!(orders.len(), 65);
     assert!((orders.total() - 1.0).abs() < 1e-6, "{}", orders.total());
     // Each order against the series with its own υ_n = k (b/2)(1 + cos ϑo,n).
     let k = TAU / lambda;
-    for o in orders.as_slice() {
+    for o in orders.iter() {
         let cos_o = (1.0 - o.centre.length_squared()).sqrt();
         let ups = k * 0.5 * 0.4377e-6 * (1.0 + cos_o);
         let want = bessel_series(o.n, ups).powi(2);
@@ -338,10 +338,7 @@ fn finite_at_grazing_angles_the_evanescent_boundary_and_the_spectrum_ends() {
     assert_finite_everywhere(&gr);
     // The rim order is kept (|r̂⊥| = 1 to rounding) or dropped, but nothing beyond it exists.
     let o = Orders::new(&gr.params, DVec3::Z, DVec2::X, 360e-9, 1.0);
-    assert!(o
-        .as_slice()
-        .iter()
-        .all(|o| o.centre.length() <= 1.0 && o.n.abs() <= 2));
+    assert!(o.iter().all(|o| o.centre.length() <= 1.0 && o.n.abs() <= 2));
 }
 
 /// Envelope, pdf, samples and full evaluations are finite and physical at grazing angles, at 360 and
