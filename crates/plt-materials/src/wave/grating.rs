@@ -400,13 +400,9 @@ impl WaveGrating {
             let xi = xi_inverse_in_matter(&b.shape_matrix_inverse(c), &b.frame, &Frame::IDENTITY);
             symmetrise(DMat2::from_cols(xi.x_axis.truncate(), xi.y_axis.truncate()))
         };
-        let sm = (a > 0.0).then(|| {
-            [
-                tangent(Component::X),
-                tangent(Component::Y),
-                tangent(Component::Half),
-            ]
-        });
+        // Prepared when a lobe first needs them: bracket_stokes asks only for the distinct shapes
+        // (until a diattenuating interaction, X alone).
+        let sm: [OnceCell<DMat2>; 3] = Default::default();
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): prepared
@@ -419,14 +415,14 @@ impl WaveGrating {
             }
             let geom = self.order_geometry(k, s.truncate(), g, ord.n);
             let mut lobe = glam::DVec4::ZERO;
-            if let Some(sm) = &sm {
+            if a > 0.0 {
                 let br = bracket_stokes(b, |c| {
                     let i = match c {
                         Component::X => 0,
                         Component::Y => 1,
                         Component::Half => 2,
                     };
-                    disk_lobe(sm[i], &covs[i], &geom, r_perp)
+                    disk_lobe(*sm[i].get_or_init(|| tangent(c)), &covs[i], &geom, r_perp)
                 });
                 lobe += br.0 * a;
             }
