@@ -307,24 +307,14 @@ impl SlabDirection {
     }
 }
 
-/// J·C(e_j), C(e_j) = [`crate::stokes::Coherency::from_stokes`] of the j-th basis Stokes vector (½ times I,
-/// diag(1, −1), the swap, and [[0, −i], [i, 0]]): an exact reshuffle of J's elements.
-#[inline(always)]
-fn times_basis(m: &[[C; 2]; 2], j: usize) -> [[C; 2]; 2] {
-    let h = |z: C| z * 0.5;
-    let hi = |z: C| C::new(-0.5 * z.im, 0.5 * z.re); // i z / 2
-    match j {
-        0 => [[h(m[0][0]), h(m[0][1])], [h(m[1][0]), h(m[1][1])]],
-        1 => [[h(m[0][0]), -h(m[0][1])], [h(m[1][0]), -h(m[1][1])]],
-        2 => [[h(m[0][1]), h(m[0][0])], [h(m[1][1]), h(m[1][0])]],
-        _ => [[hi(m[0][1]), -hi(m[0][0])], [hi(m[1][1]), -hi(m[1][0])]],
-    }
-}
-
 /// The Mueller matrix of the two-route rule C ↦ A C A† + B C B† + γ(A C B† + B C A†)
-/// (column j = S(map(C(e_j))), Eq. 8), evaluated as A C U† + B C V† with U = A + γB, V = B + γA:
-/// two 2×2 products per column instead of four triple products (this runs for every pass of every
-/// birefringent event; equal to the four-sandwich form to rounding, tested).
+/// (column j = S(map(C(e_j))), Eq. 8), evaluated as A C U† + B C V† with U = A + γB, V = B + γA.
+/// Every column is made of the same sixteen products Q[r][k][l][m] = A[r][k] U[l][m]* +
+/// B[r][k] V[l][m]*: with C(e_j) = [`crate::stokes::Coherency::from_stokes`] of the basis Stokes
+/// vectors (½ times I, diag(1, −1), the swap, [[0, −i], [i, 0]]), X_j[r][l] = Σ_km C(e_j)[k][m]
+/// Q[r][k][l][m] is ½(Q_r0l0 ± Q_r1l1), ½(Q_r0l1 + Q_r1l0) or (i/2)(Q_r1l0 − Q_r0l1). That is 32
+/// complex products per call instead of 64 (this runs for every pass of every birefringent event;
+/// equal to the four-sandwich form to rounding, tested).
 pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
     let g = if gamma.is_nan() {
         0.0
@@ -336,17 +326,34 @@ pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
         std::array::from_fn(|r| std::array::from_fn(|k| x[r][k] + y[r][k] * g))
     };
     let (u, v) = (mix(a, b), mix(b, a));
+    // q(r, k, l, m) = A[r][k] conj(U[l][m]) + B[r][k] conj(V[l][m]).
+    let mut q = [[[[C::new(0.0, 0.0); 2]; 2]; 2]; 2];
+    for (r, qr) in q.iter_mut().enumerate() {
+        for (k, qrk) in qr.iter_mut().enumerate() {
+            for (l, qrkl) in qrk.iter_mut().enumerate() {
+                for (m, z) in qrkl.iter_mut().enumerate() {
+                    *z = a[r][k] * u[l][m].conj() + b[r][k] * v[l][m].conj();
+                }
+            }
+        }
+    }
+    // X_j[r][l] of each basis coherency, then Eq. 8: S0 = Xxx + Xyy, S1 = Xxx − Xyy,
+    // S2 = Re(Xxy + Xyx), S3 = Im(Xyx − Xxy).
+    let x = |j: usize, r: usize, l: usize| -> C {
+        let h = match j {
+            0 => q[r][0][l][0] + q[r][1][l][1],
+            1 => q[r][0][l][0] - q[r][1][l][1],
+            2 => q[r][0][l][1] + q[r][1][l][0],
+            _ => {
+                let d = q[r][1][l][0] - q[r][0][l][1];
+                C::new(-d.im, d.re)
+            }
+        };
+        h * 0.5
+    };
     let mut cols = [DVec4::ZERO; 4];
     for (j, col) in cols.iter_mut().enumerate() {
-        let (p, q) = (times_basis(a, j), times_basis(b, j));
-        // X[r][l] = Σ_k P[r][k] conj(U[l][k]) + Q[r][k] conj(V[l][k]).
-        let x = |r: usize, l: usize| {
-            p[r][0] * u[l][0].conj()
-                + p[r][1] * u[l][1].conj()
-                + (q[r][0] * v[l][0].conj() + q[r][1] * v[l][1].conj())
-        };
-        let (x00, x01, x10, x11) = (x(0, 0), x(0, 1), x(1, 0), x(1, 1));
-        // Eq. 8: S0 = Xxx + Xyy, S1 = Xxx − Xyy, S2 = Re(Xxy + Xyx), S3 = Re(i(Xxy − Xyx)).
+        let (x00, x01, x10, x11) = (x(j, 0, 0), x(j, 0, 1), x(j, 1, 0), x(j, 1, 1));
         *col = DVec4::new(
             x00.re + x11.re,
             x00.re - x11.re,
