@@ -396,12 +396,12 @@ impl SlabOptics {
         }
         let (bd, bu) = (self.down.mueller(g[0]), self.up.mueller(g[1]));
         let rb = self.inner.reflection_mueller();
-        let x = rb.mul(&bu).mul(&rb).mul(&bd);
+        let x = times_sp(&sp_times(&rb, &bu), &rb).mul(&bd);
         let inv = (DMat4::IDENTITY - x.0).inverse();
         if !inv.is_finite() {
             return None;
         }
-        let s = Mueller(inv).mul(&self.entry.transmission_mueller());
+        let s = times_sp(&Mueller(inv), &self.entry.transmission_mueller());
         Some((bd, bu, s))
     }
 
@@ -409,7 +409,7 @@ impl SlabOptics {
     /// coherences `g` = [γ of the first pass, γ of the reflected pass] (all internal reflections).
     pub fn transmission_mueller(&self, g: [f64; 2]) -> Mueller {
         match self.orders(g) {
-            Some((bd, _, s)) => self.inner.transmission_mueller().mul(&bd).mul(&s),
+            Some((bd, _, s)) => sp_times(&self.inner.transmission_mueller(), &bd).mul(&s),
             None => Mueller::ZERO,
         }
     }
@@ -421,11 +421,7 @@ impl SlabOptics {
         match self.orders(g) {
             Some((bd, bu, s)) => {
                 let rb = self.inner.reflection_mueller();
-                let through = self
-                    .inner
-                    .transmission_mueller()
-                    .mul(&bu)
-                    .mul(&rb)
+                let through = times_sp(&sp_times(&self.inner.transmission_mueller(), &bu), &rb)
                     .mul(&bd)
                     .mul(&s);
                 Mueller(top.0 + through.0)
@@ -433,6 +429,50 @@ impl SlabOptics {
             None => top,
         }
     }
+}
+
+/// True when `m` has the s/p form of [`crate::fresnel::sp_mueller`]: zero outside its two 2×2
+/// diagonal blocks.
+fn is_sp_form(m: &Mueller) -> bool {
+    let c = m.0.to_cols_array_2d();
+    (0..2).all(|j| c[j][2] == 0.0 && c[j][3] == 0.0 && c[j + 2][0] == 0.0 && c[j + 2][1] == 0.0)
+}
+
+/// `l · r` for an s/p-form face matrix `l` ([`is_sp_form`]): glam's column sums Σ_k l_ik r_kj, in
+/// its order (k = 0 … 3), without the products by l's exact zeros, so the same numbers except
+/// perhaps the sign of a zero (and no 0·∞ for a non-finite `r`). Half the products of `Mueller::mul`.
+fn sp_times(l: &Mueller, r: &Mueller) -> Mueller {
+    debug_assert!(is_sp_form(l));
+    let (a, b) = (l.0.x_axis, l.0.y_axis);
+    let (c, d) = (l.0.z_axis, l.0.w_axis);
+    let col = |v: DVec4| {
+        DVec4::new(
+            a.x * v.x + b.x * v.y,
+            a.y * v.x + b.y * v.y,
+            c.z * v.z + d.z * v.w,
+            c.w * v.z + d.w * v.w,
+        )
+    };
+    Mueller(DMat4::from_cols(
+        col(r.0.x_axis),
+        col(r.0.y_axis),
+        col(r.0.z_axis),
+        col(r.0.w_axis),
+    ))
+}
+
+/// `l · r` for an s/p-form face matrix `r`, as [`sp_times`]: column j of the product is
+/// l_0 r_0j + l_1 r_1j (j < 2) or l_2 r_2j + l_3 r_3j (j ≥ 2), l_k the columns of `l`.
+fn times_sp(l: &Mueller, r: &Mueller) -> Mueller {
+    debug_assert!(is_sp_form(r));
+    let (l0, l1, l2, l3) = (l.0.x_axis, l.0.y_axis, l.0.z_axis, l.0.w_axis);
+    let (c0, c1, c2, c3) = (r.0.x_axis, r.0.y_axis, r.0.z_axis, r.0.w_axis);
+    Mueller(DMat4::from_cols(
+        l0 * c0.x + l1 * c0.y,
+        l0 * c1.x + l1 * c1.y,
+        l2 * c2.z + l3 * c2.w,
+        l2 * c3.z + l3 * c3.w,
+    ))
 }
 
 #[cfg(test)]
