@@ -33,6 +33,7 @@ pub mod geometry;
 pub mod instance;
 mod leaves;
 pub mod mesh;
+mod node;
 mod parallel;
 pub mod ray;
 pub mod shape;

@@ -1,16 +1,20 @@
 //! CWBVH traversal with software prefetching, for large meshes whose incoherent traversal waits
 //! on cache misses (node and leaf loads were the hottest instructions in `perf annotate`).
 //!
-//! This is obvhs's own traversal loop (its `traverse!` macro, the same node test, child order and
-//! primitive order as `CwBvh::ray_traverse` and `ray_traverse_miss`), so hits are bit for bit the
-//! same; the only addition is that as soon as a node's children are tested, the nodes of the hit
-//! inner children and the leaf data of the hit leaves are prefetched, so their loads overlap the
-//! work on the siblings before them.
+//! This is obvhs's own traversal loop (its `traverse!` macro: the same child order and primitive
+//! order as `CwBvh::ray_traverse` and `ray_traverse_miss`, with its node test in
+//! [`crate::node`]), so hits are bit for bit the same. Two additions: as soon as a node's
+//! children are tested, the nodes of the hit inner children and the leaf data of the hit leaves
+//! are prefetched, so their loads overlap the work on the siblings before them (only in BVHs too
+//! big for the caches: in a small scene they are cached anyway and the prefetch is a tenth of a
+//! shadow ray's instructions); and the stack is not zeroed per ray (obvhs's is, 256 bytes).
 
-use glam::UVec2;
+use crate::node::NodeRay;
+use glam::Vec3A;
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray;
+use std::mem::MaybeUninit;
 
 /// Prefetches the cache lines of `len` bytes at `p` into all cache levels.
 #[inline(always)]
@@ -55,64 +59,140 @@ fn prefetch_children<L>(bvh: &CwBvh, node: &CwBvhNode, hitmask: u32, oct_inv4: u
     }
 }
 
+/// BVHs of at least this many nodes are traversed with prefetching (80 bytes each: 2.5 MiB, about
+/// the L2 cache of a core, with their leaf data).
+const PREFETCH_FROM_NODES: usize = 1 << 15;
+
+/// obvhs's octant code of a direction (`ray_get_octant_inv4`, private there): per axis the bit
+/// of the child order to flip, in every byte.
+#[inline(always)]
+pub(crate) fn octant_inv4(d: Vec3A) -> u32 {
+    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
+        | if d.y < 0.0 { 0 } else { 0x0202_0202 }
+        | if d.z < 0.0 { 0 } else { 0x0101_0101 }
+}
+
+/// Node groups still to visit: (first child index, hit bits | inner mask) as obvhs's `UVec2`.
+/// Its 32 entries and its overflow (the last entry is overwritten) are obvhs's `StackStack`;
+/// `crate::bvh` keeps trees shallow enough for it.
+struct Stack {
+    data: [MaybeUninit<(u32, u32)>; 32],
+    len: usize,
+}
+
+impl Stack {
+    #[inline(always)]
+    fn new() -> Stack {
+        Stack {
+            data: [MaybeUninit::uninit(); 32],
+            len: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, g: (u32, u32)) {
+        self.data[self.len] = MaybeUninit::new(g);
+        self.len = (self.len + 1).min(self.data.len() - 1);
+    }
+
+    /// The top entry; the stack must not be empty.
+    #[inline(always)]
+    fn pop(&mut self) -> (u32, u32) {
+        debug_assert!(self.len > 0);
+        self.len -= 1;
+        // SAFETY: entries below `len` were written by `push` (`len` only grows by a push, which
+        // writes the entry first).
+        unsafe { self.data[self.len].assume_init() }
+    }
+}
+
+/// obvhs's `traverse!` loop over `bvh` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
+/// may lower `ray.tmax`, which later node tests use); it returns true to end the traversal.
+#[inline(always)]
+fn walk<L>(bvh: &CwBvh, ray: &mut Ray, leaf: &[L], mut prim: impl FnMut(&mut Ray, usize) -> bool) {
+    if bvh.nodes.is_empty() {
+        return;
+    }
+    let node_ray = NodeRay::new(ray);
+    let oct_inv4 = octant_inv4(ray.direction);
+    let prefetch = bvh.nodes.len() >= PREFETCH_FROM_NODES;
+    let mut stack = Stack::new();
+    let mut current = (0u32, 0x8000_0000u32);
+    let mut prims = (0u32, 0u32);
+    loop {
+        while prims.1 != 0 {
+            let local = 31 - prims.1.leading_zeros();
+            prims.1 &= !(1 << local);
+            if prim(ray, (prims.0 + local) as usize) {
+                return;
+            }
+        }
+        if current.1 & 0xff00_0000 != 0 {
+            let hits_imask = current.1;
+            let child_index_offset = 31 - hits_imask.leading_zeros();
+            current.1 &= !(1 << child_index_offset);
+            if current.1 & 0xff00_0000 != 0 {
+                stack.push(current);
+            }
+            let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
+            let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
+            let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            let hitmask = node_ray.intersect(node, ray, oct_inv4);
+            if prefetch {
+                prefetch_children(bvh, node, hitmask, oct_inv4, leaf);
+            }
+            current = (
+                node.child_base_idx,
+                (hitmask & 0xff00_0000) | node.imask as u32,
+            );
+            prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
+        } else {
+            current = (0, 0);
+        }
+        if prims.1 == 0 && current.1 & 0xff00_0000 == 0 {
+            if stack.len == 0 {
+                return;
+            }
+            current = stack.pop();
+        }
+    }
+}
+
 /// The closest hit: `f(ray, slot)` intersects leaf slot `slot` for `t < ray.tmax` and returns its
 /// `t` (∞ for a miss); returns the smallest such `t` (∞ if none), as `CwBvh::ray_traverse`.
 /// `leaf` is the per-slot data `f` reads first (prefetched).
 #[inline(always)]
 pub fn closest<L, F: FnMut(&Ray, usize) -> f32>(
     bvh: &CwBvh,
-    ray: Ray,
+    mut ray: Ray,
     leaf: &[L],
     mut f: F,
 ) -> f32 {
-    let mut traverse_ray = ray;
     let mut best = f32::INFINITY;
-    let mut state = bvh.new_traversal(ray.direction);
-    let mut node;
-    obvhs::traverse!(
-        bvh,
-        node,
-        state,
-        {
-            let hm = node.intersect_ray(&traverse_ray, state.oct_inv4);
-            prefetch_children(bvh, node, hm, state.oct_inv4, leaf);
-            hm
-        },
-        {
-            let t = f(&traverse_ray, state.primitive_id as usize);
-            if t < traverse_ray.tmax {
-                best = t;
-                traverse_ray.tmax = t;
-            }
+    walk(bvh, &mut ray, leaf, |r, slot| {
+        let t = f(r, slot);
+        if t < r.tmax {
+            best = t;
+            r.tmax = t;
         }
-    );
+        false
+    });
     best
 }
 
 /// Whether any slot is hit: `f` as for [`closest`]; stops at the first `t < ray.tmax`, as
 /// `CwBvh::ray_traverse_miss`.
 #[inline(always)]
-pub fn any<L, F: FnMut(&Ray, usize) -> f32>(bvh: &CwBvh, ray: Ray, leaf: &[L], mut f: F) -> bool {
-    let mut state = bvh.new_traversal(ray.direction);
-    let mut node;
+pub fn any<L, F: FnMut(&Ray, usize) -> f32>(
+    bvh: &CwBvh,
+    mut ray: Ray,
+    leaf: &[L],
+    mut f: F,
+) -> bool {
     let mut hit = false;
-    'outer: {
-        obvhs::traverse!(
-            bvh,
-            node,
-            state,
-            {
-                let hm = node.intersect_ray(&ray, state.oct_inv4);
-                prefetch_children(bvh, node, hm, state.oct_inv4, leaf);
-                hm
-            },
-            {
-                if f(&ray, state.primitive_id as usize) < ray.tmax {
-                    hit = true;
-                    break 'outer;
-                }
-            }
-        );
-    }
+    walk(bvh, &mut ray, leaf, |r, slot| {
+        hit = f(r, slot) < r.tmax;
+        hit
+    });
     hit
 }
