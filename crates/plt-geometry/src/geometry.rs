@@ -531,9 +531,14 @@ impl Level {
                 bounds,
             };
         }
-        let bvh = crate::bvh::build(boxes);
+        let mut bvh = crate::bvh::build(boxes);
+        // The nodes again, in huge pages (obvhs's vector is written before we could ask).
+        let mut nodes = crate::huge::vec(bvh.nodes.len());
+        nodes.extend_from_slice(&bvh.nodes);
+        bvh.nodes = nodes;
         // The slots in leaf order, so that the traversal's primitive id indexes them directly.
-        let (prims, verts) = parallel::unzip(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
+        let (prims, verts) =
+            parallel::unzip_huge(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
         let leaves = Leaves { verts, prims };
         Level {
             bvh: Some(bvh),

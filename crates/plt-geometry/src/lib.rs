@@ -30,6 +30,7 @@ pub mod bvh;
 mod collapse;
 pub mod differential;
 pub mod geometry;
+mod huge;
 pub mod instance;
 mod leaves;
 pub mod mesh;

@@ -21,23 +21,30 @@ pub(crate) fn extend<S: Sync, T: Send>(
     }
 }
 
-/// `items.iter().map(f).collect()`.
+/// `items.iter().map(f).collect()`, into a vector whose large pages are huge pages
+/// ([`crate::huge`]: mesh positions and normals are read at random for hit records).
 pub(crate) fn map<S: Sync, T: Send>(items: &[S], f: impl Fn(&S) -> T + Sync + Send) -> Vec<T> {
-    let mut out = Vec::with_capacity(items.len());
+    let mut out = crate::huge::vec(items.len());
     extend(&mut out, items, f);
     out
 }
 
-/// `items.iter().map(f).unzip()`.
-pub(crate) fn unzip<S: Sync, A: Send, B: Send>(
+/// `items.iter().map(f).unzip()`, into vectors whose large pages are huge pages
+/// ([`crate::huge`]): the leaf slots, which traversal reads at random.
+pub(crate) fn unzip_huge<S: Sync, A: Send, B: Send>(
     items: &[S],
     f: impl Fn(&S) -> (A, B) + Sync + Send,
 ) -> (Vec<A>, Vec<B>) {
+    let (mut a, mut b) = (crate::huge::vec(items.len()), crate::huge::vec(items.len()));
     if items.len() < SEQUENTIAL_BELOW {
-        return items.iter().map(f).unzip();
+        for (x, y) in items.iter().map(f) {
+            a.push(x);
+            b.push(y);
+        }
+    } else {
+        // Into the vectors' own allocations (rayon reuses them when they are large enough).
+        items.par_iter().map(f).unzip_into_vecs(&mut a, &mut b);
     }
-    let (mut a, mut b) = (Vec::new(), Vec::new());
-    items.par_iter().map(f).unzip_into_vecs(&mut a, &mut b);
     (a, b)
 }
 
@@ -77,7 +84,7 @@ mod tests {
             let mut out = vec![42];
             extend(&mut out, &items, f);
             assert_eq!(out[1..], expected[..]);
-            let (a, b) = unzip(&items, |x| (*x, f(x)));
+            let (a, b) = unzip_huge(&items, |x| (*x, f(x)));
             assert_eq!((a.as_slice(), b), (items.as_slice(), expected.clone()));
             let odd: Vec<u64> = items.iter().copied().filter(|x| x % 2 == 1).collect();
             assert_eq!(filter(&items, |x| x % 2 == 1), odd);
