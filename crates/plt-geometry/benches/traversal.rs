@@ -1,5 +1,6 @@
 //! Incoherent rays per second, single-threaded (so per core), on a ~1 M-triangle mesh
-//! ([`big_scene`]): our closest hit, our shadow (any-hit, early exit) queries, and obvhs's own
+//! ([`big_scene`]): our closest hit, our shadow (any-hit, early exit) queries, one ray at a time
+//! and many at once (`intersect_many`, `occluded_many`: interleaved traversals), and obvhs's own
 //! CWBVH traversal with its own (non-watertight Möller–Trumbore) triangle test on the same rays,
 //! over a CWBVH obvhs builds itself with the same parameters, triangles in its leaf order. Times
 //! are the thread's CPU time, not wall time (the machine is shared).
@@ -91,6 +92,33 @@ fn bench(c: &mut Criterion) {
         b.iter_custom(|n| {
             on_cpu(n, || {
                 segments.iter().filter(|r| black_box(g.occluded(r))).count()
+            })
+        })
+    });
+    // The many-ray queries (interleaved traversals), into buffers allocated once.
+    let mut hits = vec![None; RAYS];
+    group.bench_function("ours_closest_many", |b| {
+        b.iter_custom(|n| {
+            on_cpu(n, || {
+                g.intersect_many(&rays, &mut hits);
+                hits.iter().filter(|h| h.is_some()).count()
+            })
+        })
+    });
+    let mut blocked = vec![false; RAYS];
+    group.bench_function("ours_occluded_many_same_rays", |b| {
+        b.iter_custom(|n| {
+            on_cpu(n, || {
+                g.occluded_many(&rays, &mut blocked);
+                blocked.iter().filter(|&&b| b).count()
+            })
+        })
+    });
+    group.bench_function("ours_shadow_segments_many", |b| {
+        b.iter_custom(|n| {
+            on_cpu(n, || {
+                g.occluded_many(&segments, &mut blocked);
+                blocked.iter().filter(|&&b| b).count()
             })
         })
     });

@@ -19,11 +19,14 @@ use glam::{Vec2, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::CwBvh;
 
+/// The closest hit so far of a traversal and the instance it came through.
+pub(crate) type Best = Option<(Found, Option<u32>)>;
+
 /// What the traversal records about the closest hit so far (in the space of the shape).
 /// `TriangleSlot` is a leaf slot of the level being traversed, resolved into `Triangle` (with the
 /// vertices just tested, so that the hit record needs no second fetch) when its traversal ends.
 #[derive(Clone, Copy)]
-enum Found {
+pub(crate) enum Found {
     TriangleSlot {
         slot: u32,
         b: [f32; 3],
@@ -41,16 +44,16 @@ enum Found {
 }
 
 /// One BVH with its primitives in leaf order: the top level, or a shape group.
-struct Level {
-    bvh: Option<CwBvh>,
-    leaves: Leaves,
+pub(crate) struct Level {
+    pub bvh: Option<CwBvh>,
+    pub leaves: Leaves,
     bounds: (Vec3, Vec3),
 }
 
 /// All shapes + BVHs. Immutable after [`Geometry::build`]; `Send + Sync`.
 pub struct Geometry {
     shapes: Vec<ShapeGeometry>,
-    top: Level,
+    pub(crate) top: Level,
     groups: Vec<Level>,
     instances: Vec<Instance>,
     areas: Vec<f32>,
@@ -190,7 +193,7 @@ impl Geometry {
         self.areas[i]
     }
 
-    fn obvhs_ray(ray: &Ray) -> Option<obvhs::ray::Ray> {
+    pub(crate) fn obvhs_ray(ray: &Ray) -> Option<obvhs::ray::Ray> {
         if !(ray.o.is_finite() && ray.d.is_finite())
             || ray.d == Vec3::ZERO
             || ray.t_max.is_nan()
@@ -234,7 +237,12 @@ impl Geometry {
     /// The closest hit in (0, `ray.t_max`).
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let (t, found, instance) = self.closest(&self.top, ray)?;
-        Some(match instance {
+        Some(self.hit_record(ray, t, found, instance))
+    }
+
+    /// The world hit record of what `closest` found at `t` along `ray`.
+    pub(crate) fn hit_record(&self, ray: &Ray, t: f32, found: Found, instance: Option<u32>) -> Hit {
+        match instance {
             None => self.found_hit(ray, t, found),
             Some(i) => {
                 let inst = &self.instances[i as usize];
@@ -244,7 +252,7 @@ impl Geometry {
                     ..inst.hit_to_world(local)
                 }
             }
-        })
+        }
     }
 
     /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
@@ -256,21 +264,41 @@ impl Geometry {
         let mut best = None;
         let verts = &level.leaves.verts;
         let t = crate::traverse::closest(bvh, oray, verts, |r, id| {
-            let v = &verts[id];
-            if !is_not_triangle(v) {
-                return match wray.intersect(v[0], v[1], v[2], r.tmax) {
-                    Some(h) => {
-                        // The slot's metadata is read when traversal ends: start loading it.
-                        crate::traverse::prefetch(&level.leaves.prims[id], 1);
-                        let slot = id as u32;
-                        best = Some((Found::TriangleSlot { slot, b: h.b }, None));
-                        h.t
-                    }
-                    None => f32::INFINITY,
-                };
-            }
-            self.closest_other(level.leaves.prims[id], ray, r.tmax, &mut best)
+            self.closest_slot(level, &wray, ray, r.tmax, id, &mut best)
         });
+        Self::resolve(level, t, best)
+    }
+
+    /// The closest-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test
+    /// form) below `t_max`: its `t` (∞ for none); a hit is recorded in `best`.
+    #[inline(always)]
+    pub(crate) fn closest_slot(
+        &self,
+        level: &Level,
+        wray: &WatertightRay,
+        ray: &Ray,
+        t_max: f32,
+        id: usize,
+        best: &mut Best,
+    ) -> f32 {
+        let v = &level.leaves.verts[id];
+        if !is_not_triangle(v) {
+            return match wray.intersect(v[0], v[1], v[2], t_max) {
+                Some(h) => {
+                    // The slot's metadata is read when traversal ends: start loading it.
+                    crate::traverse::prefetch(&level.leaves.prims[id], 1);
+                    let slot = id as u32;
+                    *best = Some((Found::TriangleSlot { slot, b: h.b }, None));
+                    h.t
+                }
+                None => f32::INFINITY,
+            };
+        }
+        self.closest_other(level.leaves.prims[id], ray, t_max, best)
+    }
+
+    /// The result of a closest-hit traversal of `level` that ended at `t` with `best`.
+    pub(crate) fn resolve(level: &Level, t: f32, best: Best) -> Option<(f32, Found, Option<u32>)> {
         best.map(|(found, instance)| {
             let found = match found {
                 Found::TriangleSlot { slot, b } => {
@@ -278,7 +306,7 @@ impl Geometry {
                     else {
                         unreachable!("a triangle slot holds a triangle")
                     };
-                    let v = verts[slot as usize];
+                    let v = level.leaves.verts[slot as usize];
                     Found::Triangle {
                         shape,
                         tri,
@@ -296,13 +324,7 @@ impl Geometry {
     /// The closest-hit test of a non-triangle slot (analytic shape or instance), below `t_max`;
     /// records it in `best`.
     #[inline(never)]
-    fn closest_other(
-        &self,
-        prim: Prim,
-        ray: &Ray,
-        t_max: f32,
-        best: &mut Option<(Found, Option<u32>)>,
-    ) -> f32 {
+    fn closest_other(&self, prim: Prim, ray: &Ray, t_max: f32, best: &mut Best) -> f32 {
         match prim {
             Prim::Triangle { .. } => unreachable!("triangles are tested by the traversal"),
             Prim::Analytic { shape } => match self.analytic_intersect(shape, ray, t_max) {
@@ -360,16 +382,29 @@ impl Geometry {
             return false;
         };
         let wray = WatertightRay::new(ray.o, ray.d);
-        let verts = &level.leaves.verts;
-        crate::traverse::any(bvh, oray, verts, |r, id| {
-            let v = &verts[id];
-            if !is_not_triangle(v) {
-                return wray
-                    .intersect(v[0], v[1], v[2], r.tmax)
-                    .map_or(f32::INFINITY, |h| h.t);
-            }
-            self.occluded_other(level.leaves.prims[id], ray, r.tmax)
+        crate::traverse::any(bvh, oray, &level.leaves.verts, |r, id| {
+            self.occluded_slot(level, &wray, ray, r.tmax, id)
         })
+    }
+
+    /// The any-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test form):
+    /// a `t` below `t_max` when it blocks the ray.
+    #[inline(always)]
+    pub(crate) fn occluded_slot(
+        &self,
+        level: &Level,
+        wray: &WatertightRay,
+        ray: &Ray,
+        t_max: f32,
+        id: usize,
+    ) -> f32 {
+        let v = &level.leaves.verts[id];
+        if !is_not_triangle(v) {
+            return wray
+                .intersect(v[0], v[1], v[2], t_max)
+                .map_or(f32::INFINITY, |h| h.t);
+        }
+        self.occluded_other(level.leaves.prims[id], ray, t_max)
     }
 
     /// The any-hit test of a non-triangle slot: a `t` below `t_max` when it blocks the ray.

@@ -26,6 +26,7 @@
 //! - `Geometry::sample_shape` is uniform by area (`pdf_area = 1 / area`); spheres also offer cone
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
+mod batch;
 pub mod bvh;
 mod collapse;
 pub mod differential;

@@ -106,8 +106,87 @@ impl Stack {
     }
 }
 
+/// One ray's traversal, as obvhs's `traverse!` loop, advanced a round at a time by
+/// [`Walker::step`] so that the traversals of several rays can be interleaved.
+pub(crate) struct Walker {
+    pub ray: Ray,
+    node_ray: NodeRay,
+    oct_inv4: u32,
+    stack: Stack,
+    current: (u32, u32),
+    prims: (u32, u32),
+}
+
+impl Walker {
+    #[inline(always)]
+    pub fn new(bvh: &CwBvh, ray: Ray) -> Walker {
+        Walker {
+            node_ray: NodeRay::new(&ray),
+            oct_inv4: octant_inv4(ray.direction),
+            ray,
+            stack: Stack::new(),
+            current: (0, if bvh.nodes.is_empty() { 0 } else { 0x8000_0000 }),
+            prims: (0, 0),
+        }
+    }
+
+    /// One round of the loop: the pending leaf slots, then the next node (its hit children's
+    /// data prefetched if `prefetch`). `prim(ray, slot)` tests leaf slot `slot` (and may lower
+    /// `ray.tmax`, which later node tests use); it returns true to end the traversal. Returns
+    /// whether the traversal goes on.
+    #[inline(always)]
+    pub fn step<L>(
+        &mut self,
+        bvh: &CwBvh,
+        leaf: &[L],
+        prefetch: bool,
+        mut prim: impl FnMut(&mut Ray, usize) -> bool,
+    ) -> bool {
+        let (ray, stack) = (&mut self.ray, &mut self.stack);
+        let (current, prims) = (&mut self.current, &mut self.prims);
+        while prims.1 != 0 {
+            let local = 31 - prims.1.leading_zeros();
+            prims.1 &= !(1 << local);
+            if prim(ray, (prims.0 + local) as usize) {
+                return false;
+            }
+        }
+        if current.1 & 0xff00_0000 != 0 {
+            let hits_imask = current.1;
+            let child_index_offset = 31 - hits_imask.leading_zeros();
+            current.1 &= !(1 << child_index_offset);
+            if current.1 & 0xff00_0000 != 0 {
+                stack.push(*current);
+            }
+            let slot_index = (child_index_offset - 24) ^ (self.oct_inv4 & 0xff);
+            let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
+            let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            let hitmask = self.node_ray.intersect(node, ray, self.oct_inv4);
+            if prefetch {
+                prefetch_children(bvh, node, hitmask, self.oct_inv4, leaf);
+            }
+            *current = (
+                node.child_base_idx,
+                (hitmask & 0xff00_0000) | node.imask as u32,
+            );
+            *prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
+        } else {
+            *current = (0, 0);
+        }
+        if prims.1 == 0 && current.1 & 0xff00_0000 == 0 {
+            if stack.len == 0 {
+                return false;
+            }
+            *current = stack.pop();
+        }
+        true
+    }
+}
+
 /// obvhs's `traverse!` loop over `bvh` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
 /// may lower `ray.tmax`, which later node tests use); it returns true to end the traversal.
+/// [`Walker::step`] is one round of this loop (for interleaved rays); in one function the
+/// state stays in registers (as a `Walker`, a shadow ray took 15 % more instructions).
 #[inline(always)]
 fn walk<L>(bvh: &CwBvh, ray: &mut Ray, leaf: &[L], mut prim: impl FnMut(&mut Ray, usize) -> bool) {
     if bvh.nodes.is_empty() {
@@ -156,6 +235,104 @@ fn walk<L>(bvh: &CwBvh, ray: &mut Ray, leaf: &[L], mut prim: impl FnMut(&mut Ray
             current = stack.pop();
         }
     }
+}
+
+/// How many traversals [`closest_many`] and [`any_many`] interleave.
+const LANES: usize = 8;
+
+/// Interleaves the traversals of rays `0..n`, a round of each in turn, so that one ray's
+/// cache misses (prefetched as soon as its nodes are tested) overlap the other rays' work.
+/// `start(i)` gives ray `i`'s obvhs ray and context (`None`: nothing to traverse);
+/// `prim(context, ray, slot)` tests a slot as for [`Walker::step`]; `done(i, context, ray,
+/// ended)` receives each traversal's end state (`ended`: `prim` returned true).
+#[inline(always)]
+fn interleave<C, L>(
+    bvh: &CwBvh,
+    leaf: &[L],
+    n: usize,
+    mut start: impl FnMut(usize) -> Option<(Ray, C)>,
+    mut prim: impl FnMut(&mut C, &mut Ray, usize) -> bool,
+    mut done: impl FnMut(usize, C, &Ray, bool),
+) {
+    let mut lanes: Vec<(usize, Walker, C)> = Vec::with_capacity(LANES);
+    let mut next = 0;
+    loop {
+        while lanes.len() < LANES && next < n {
+            if let Some((ray, c)) = start(next) {
+                lanes.push((next, Walker::new(bvh, ray), c));
+            }
+            next += 1;
+        }
+        if lanes.is_empty() {
+            return;
+        }
+        let mut k = 0;
+        while k < lanes.len() {
+            let (_, w, c) = &mut lanes[k];
+            let mut ended = false;
+            let alive = w.step(bvh, leaf, true, |r, slot| {
+                ended = prim(c, r, slot);
+                ended
+            });
+            if alive {
+                k += 1;
+            } else {
+                let (i, w, c) = lanes.swap_remove(k);
+                done(i, c, &w.ray, ended);
+            }
+        }
+    }
+}
+
+/// [`closest`] for rays `0..n` at once, interleaved (for BVHs too big for the caches; the
+/// same hits): `start` and `done` as for `interleave`, `f(context, ray, slot)` as `f` of
+/// [`closest`]; `done` gets the closest `t` (∞ if none).
+#[inline(always)]
+pub fn closest_many<C, L>(
+    bvh: &CwBvh,
+    leaf: &[L],
+    n: usize,
+    mut start: impl FnMut(usize) -> Option<(Ray, C)>,
+    mut f: impl FnMut(&mut C, &Ray, usize) -> f32,
+    mut done: impl FnMut(usize, C, f32),
+) {
+    let start_inf = |i| start(i).map(|(r, c)| (r, (c, f32::INFINITY)));
+    interleave(
+        bvh,
+        leaf,
+        n,
+        start_inf,
+        |(c, best), r, slot| {
+            let t = f(c, r, slot);
+            if t < r.tmax {
+                *best = t;
+                r.tmax = t;
+            }
+            false
+        },
+        |i, (c, best), _, _| done(i, c, best),
+    );
+}
+
+/// [`any`] for rays `0..n` at once, interleaved: `start`, `f` as for [`closest_many`]; `done`
+/// gets whether the ray is blocked.
+#[inline(always)]
+pub fn any_many<C, L>(
+    bvh: &CwBvh,
+    leaf: &[L],
+    n: usize,
+    start: impl FnMut(usize) -> Option<(Ray, C)>,
+    mut f: impl FnMut(&mut C, &Ray, usize) -> f32,
+    mut done: impl FnMut(usize, bool),
+) {
+    interleave(
+        bvh,
+        leaf,
+        n,
+        start,
+        |c, r, slot| f(c, r, slot) < r.tmax,
+        |i, _, _, ended| done(i, ended),
+    );
 }
 
 /// The closest hit: `f(ray, slot)` intersects leaf slot `slot` for `t < ray.tmax` and returns its

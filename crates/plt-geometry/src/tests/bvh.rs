@@ -125,6 +125,52 @@ fn bvh_closest_and_any_hit_equal_brute_force() {
     );
 }
 
+/// The many-ray queries answer each ray as the one-ray queries do, bit for bit (rays of all
+/// kinds, some invalid, in batches of every size around the interleaving width).
+#[test]
+fn many_ray_queries_equal_one_ray_queries() {
+    let mut r = rng();
+    let g = geom(random_scene(&mut r));
+    let mut rays: Vec<Ray> = (0..3000)
+        .map(|i| {
+            let o = rand_vec(&mut r, 8.0);
+            let mut d = (rand_vec(&mut r, 4.0) - o).normalize();
+            if i % 10 == 0 {
+                d = [Vec3::X, -Vec3::Y, Vec3::Z][i % 3];
+            }
+            let t_max = if i % 3 == 0 {
+                r.random_range(0.1..10.0)
+            } else {
+                f32::INFINITY
+            };
+            Ray { o, d, t_max }
+        })
+        .collect();
+    rays[5].d = Vec3::ZERO;
+    rays[6].o.x = f32::NAN;
+    rays[7].t_max = 0.0;
+    let bits = |h: &Option<Hit>| {
+        h.map(|h| {
+            let f = [h.t, h.p.x, h.p.y, h.p.z, h.ng.x, h.ns.y, h.uv.x, h.dpdu.z];
+            (f.map(f32::to_bits), h.shape, h.prim, h.instance)
+        })
+    };
+    let mut blocked_rays = 0;
+    for n in [0, 1, 7, 8, 9, 3000] {
+        let rays = &rays[..n];
+        let mut hits = vec![None; n];
+        g.intersect_many(rays, &mut hits);
+        let mut blocked = vec![true; n];
+        g.occluded_many(rays, &mut blocked);
+        for (i, ray) in rays.iter().enumerate() {
+            assert_eq!(bits(&hits[i]), bits(&g.intersect(ray)), "ray {i} of {n}");
+            assert_eq!(blocked[i], g.occluded(ray), "ray {i} of {n}");
+            blocked_rays += blocked[i] as u32;
+        }
+    }
+    assert!(blocked_rays > 1000, "only {blocked_rays} blocked rays");
+}
+
 #[test]
 fn closed_mesh_is_watertight_at_shared_edges_and_vertices() {
     let mut r = rng();
