@@ -26,13 +26,16 @@
 //! - `Geometry::sample_shape` is uniform by area (`pdf_area = 1 / area`); spheres also offer cone
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
+mod batch;
 pub mod bvh;
 mod collapse;
 pub mod differential;
 pub mod geometry;
+mod huge;
 pub mod instance;
 mod leaves;
 pub mod mesh;
+mod node;
 mod parallel;
 pub mod ray;
 pub mod shape;
