@@ -53,6 +53,21 @@ impl Depolariser {
         self.lambert.eval(to_sensor, to_light, &ctx.bsdf())
     }
 
+    /// The full evaluation's scalar: ρ/π for the smooth lobe, nothing for a delta.
+    fn value<const N: usize>(
+        &self,
+        s: DVec3,
+        r: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+    ) -> SampledSpectrum<N> {
+        if delta {
+            SampledSpectrum::zero()
+        } else {
+            self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
+        }
+    }
+
     pub fn scatter_beams<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -74,11 +89,7 @@ impl Depolariser {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
-        let f = if delta {
-            SampledSpectrum::zero()
-        } else {
-            self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
-        };
+        let f = self.value(s, r, delta, ctx);
         scatter_unpolarised(beams, &f, s, r);
         f
     }
@@ -92,11 +103,7 @@ impl Depolariser {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
-        let f = if delta {
-            SampledSpectrum::zero()
-        } else {
-            self.eval_forward(s.as_vec3(), r.as_vec3(), ctx)
-        };
+        let f = self.value(s, r, delta, ctx);
         light.depolarise(&f, Frame::sp_frames(s, r, light.frame.x).1);
         f
     }

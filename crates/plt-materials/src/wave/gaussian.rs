@@ -515,22 +515,13 @@ impl GaussianInterface {
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let mut events = Events::default();
-        // The delta lobes' Fresnel matrix depends on the wavelength only through η: a dielectric
-        // without dispersion has one for all beams.
-        let mut direct: Option<(Complex64, Mueller)> = None;
+        let mut direct = None;
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
             let ev = events.of(b, s, r);
             let ok = if delta {
                 let o = &opt[i];
-                let m = match direct {
-                    Some((eta, m)) if eta == o.eta => m,
-                    _ => {
-                        let m = self.direct_mueller(s, o, reflect);
-                        direct = Some((o.eta, m));
-                        m
-                    }
-                };
+                let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
                 self.scatter_direct(b, s, r, o, &m, &ev)
             } else {
                 self.scatter_lobe(b, s, r, &opt[i], above, &ev)
@@ -584,19 +575,11 @@ impl GaussianInterface {
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let frame = light.frame;
         let ev = SpEvent::new(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
-        // The Fresnel matrix depends on the wavelength only through η (one for a dielectric).
-        let mut direct: Option<(Complex64, Mueller)> = None;
+        let mut direct = None;
         let mut f = SampledSpectrum::zero();
         light.apply(&ev, |i| {
             let o = &opt[i];
-            let m = match direct {
-                Some((eta, m)) if eta == o.eta => m,
-                _ => {
-                    let m = self.direct_mueller(s, o, reflect);
-                    direct = Some((o.eta, m));
-                    m
-                }
-            };
+            let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
             let m = m.scale(self.alpha(o, s.z) / r.z.abs() * spec[i] as f64);
             let v = m.m(0, 0);
             f[i] = if v.is_finite() {
@@ -624,6 +607,25 @@ impl GaussianInterface {
         } else {
             fr.transmission_mueller()
                 .scale(radiance_scale(1.0, o.eta.re))
+        }
+    }
+
+    /// [`Self::direct_mueller`], kept in `last` for the following wavelengths: it depends on the
+    /// wavelength only through η, so a dielectric without dispersion has one for all of them.
+    fn direct_mueller_shared(
+        &self,
+        last: &mut Option<(Complex64, Mueller)>,
+        s: DVec3,
+        o: &Optics,
+        reflect: bool,
+    ) -> Mueller {
+        match *last {
+            Some((eta, m)) if eta == o.eta => m,
+            _ => {
+                let m = self.direct_mueller(s, o, reflect);
+                *last = Some((o.eta, m));
+                m
+            }
         }
     }
 
