@@ -1,13 +1,15 @@
 //! Per-call cost of the wave BSDFs (`cargo bench -p plt-materials --bench wave`): the envelope's
-//! sample and pdf (4 hero wavelengths, as the subpath sampling of `bdpt_plt` calls them) and the full
-//! evaluation of 16 beams (the forward walk, `spectralSamples` = 16), per material; for the rough
+//! sample and pdf (4 hero wavelengths, as the subpath sampling of `bdpt_plt` calls them), the full
+//! evaluation of 16 beams (the forward walk, `spectralSamples` = 16) and the polarimetric model's
+//! scattering of 16 Stokes vectors in one frame (`scatter_polarised`), per material; for the rough
 //! conductor and the grating also with the weakly coherent light of an LED (A = 1 mm², Ω = 1e−6 sr at
 //! 1 m, `grating-disc-led.xml`), whose broad lobes take the disk-mass quadrature instead of its
 //! narrow-lobe shortcut.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Frame};
+use plt_beam::{Beam, Frame, Stokes};
+use plt_materials::wave::polarised::Polarised;
 use plt_materials::wave::{build_wave_bsdf, WaveBsdf, WaveContext, WaveSettings};
 use plt_materials::{BsdfContext, BuildCache};
 use plt_spectrum::SampledWavelengths;
@@ -126,6 +128,16 @@ fn wave(c: &mut Criterion) {
                 let mut bs = beams;
                 m.scatter_beams(&mut bs, black_box(s), black_box(rr), delta, &wctx);
                 bs
+            })
+        });
+        let mut light = Polarised::<16>::dark();
+        light.frame = Frame::from_z(-s);
+        light.stokes = [Stokes::new(1.0, 0.3, -0.2, 0.1); 16];
+        g.bench_function("polarised (16 λ)", |b| {
+            b.iter(|| {
+                let mut l = light;
+                let f = m.scatter_polarised(&mut l, black_box(s), black_box(rr), delta, &wctx);
+                (l, f)
             })
         });
         if matches!(name, &"gaussian conductor" | &"grating (Al, 4 µm)") {
