@@ -241,6 +241,7 @@ impl Geometry {
     }
 
     /// The world hit record of what `closest` found at `t` along `ray`.
+    #[inline(always)]
     pub(crate) fn hit_record(&self, ray: &Ray, t: f32, found: Found, instance: Option<u32>) -> Hit {
         match instance {
             None => self.found_hit(ray, t, found),
@@ -298,6 +299,7 @@ impl Geometry {
     }
 
     /// The result of a closest-hit traversal of `level` that ended at `t` with `best`.
+    #[inline(always)]
     pub(crate) fn resolve(level: &Level, t: f32, best: Best) -> Option<(f32, Found, Option<u32>)> {
         best.map(|(found, instance)| {
             let found = match found {
