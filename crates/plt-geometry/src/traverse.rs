@@ -8,6 +8,10 @@
 //! are prefetched, so their loads overlap the work on the siblings before them (only in BVHs too
 //! big for the caches: in a small scene they are cached anyway and the prefetch is a tenth of a
 //! shadow ray's instructions); and the stack is not zeroed per ray (obvhs's is, 256 bytes).
+//!
+//! [`closest_many`] and [`any_many`] run the same loop for many rays, a round of each of
+//! [`LANES`] rays in turn ([`Walker`]), so that one ray's prefetched loads overlap the others'
+//! work ([`crate::batch`]).
 
 use crate::node::NodeRay;
 use glam::Vec3A;
