@@ -21,11 +21,7 @@ pub(crate) fn vec<T>(n: usize) -> Vec<T> {
 
 #[cfg(target_os = "linux")]
 fn advise(start: usize, len: usize) {
-    const MADV_HUGEPAGE: i32 = 14;
     const HUGE: usize = 2 << 20;
-    extern "C" {
-        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
-    }
     if len < FROM_BYTES {
         return;
     }
@@ -34,7 +30,7 @@ fn advise(start: usize, len: usize) {
     if hi > lo {
         // SAFETY: the range lies inside an allocation this process owns; MADV_HUGEPAGE only
         // changes how its pages are backed, never their contents.
-        unsafe { madvise(lo as *mut std::ffi::c_void, hi - lo, MADV_HUGEPAGE) };
+        unsafe { libc::madvise(lo as *mut libc::c_void, hi - lo, libc::MADV_HUGEPAGE) };
     }
 }
 
