@@ -36,18 +36,38 @@ fn flux_nodes() -> &'static DoublingNodes {
 fn flux_terms(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
     const CHUNK: usize = 8;
     let [p11, p12, p22] = p;
+    let term = |c: f64, s: f64| {
+        let (dx, dy) = (c - mu.x, s - mu.y);
+        let x = p11 * dx * dx + (2.0 * p12 * dx + p22 * dy) * dy;
+        // h(x) = (1 − e^(−x/2))/x; the floor keeps x → 0 (a centre on the rim) at h = ½.
+        let h = one_minus_exp_neg(0.5 * x) / x.max(1e-300);
+        h * (1.0 - mu.x * c - mu.y * s)
+    };
     let (mut total, mut total_abs) = (0.0, 0.0);
-    for (cc, ss) in cos.chunks(CHUNK).zip(sin.chunks(CHUNK)) {
+    // Whole chunks (every rule's node count is a multiple of CHUNK), without the bounds handling of
+    // a partial one; then any rest, summed the same way.
+    let (cos_rest, sin_rest) = (
+        cos.chunks_exact(CHUNK).remainder(),
+        sin.chunks_exact(CHUNK).remainder(),
+    );
+    for (cc, ss) in cos.chunks_exact(CHUNK).zip(sin.chunks_exact(CHUNK)) {
+        let (cc, ss): (&[f64; CHUNK], &[f64; CHUNK]) =
+            (cc.try_into().unwrap(), ss.try_into().unwrap());
         let mut v = [0.0; CHUNK];
         for ((out, &c), &s) in v.iter_mut().zip(cc).zip(ss) {
-            let (dx, dy) = (c - mu.x, s - mu.y);
-            let x = p11 * dx * dx + (2.0 * p12 * dx + p22 * dy) * dy;
-            // h(x) = (1 − e^(−x/2))/x; the floor keeps x → 0 (a centre on the rim) at h = ½.
-            let h = one_minus_exp_neg(0.5 * x) / x.max(1e-300);
-            *out = h * (1.0 - mu.x * c - mu.y * s);
+            *out = term(c, s);
         }
         total += v.iter().sum::<f64>();
         total_abs += v.iter().map(|t| t.abs()).sum::<f64>();
+    }
+    let rest = cos_rest.len().min(sin_rest.len());
+    if rest > 0 {
+        let mut v = [0.0; CHUNK];
+        for (out, (&c, &s)) in v.iter_mut().zip(cos_rest.iter().zip(sin_rest)) {
+            *out = term(c, s);
+        }
+        total += v[..rest].iter().sum::<f64>();
+        total_abs += v[..rest].iter().map(|t| t.abs()).sum::<f64>();
     }
     (total, total_abs)
 }
@@ -185,6 +205,41 @@ pub(crate) mod tests {
             }
         }
         assert!(worst > 0.0);
+    }
+
+    /// The whole-chunk sums are the sums over `chunks(8)` with a zero-padded last chunk (the loop
+    /// as first written) bit for bit, for whole and partial chunk counts.
+    #[test]
+    fn flux_terms_sum_chunk_by_chunk_as_written() {
+        let reference = |cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2| {
+            let [p11, p12, p22] = p;
+            let (mut total, mut total_abs) = (0.0, 0.0);
+            for (cc, ss) in cos.chunks(8).zip(sin.chunks(8)) {
+                let mut v = [0.0; 8];
+                for ((out, &c), &s) in v.iter_mut().zip(cc).zip(ss) {
+                    let (dx, dy) = (c - mu.x, s - mu.y);
+                    let x = p11 * dx * dx + (2.0 * p12 * dx + p22 * dy) * dy;
+                    let h = one_minus_exp_neg(0.5 * x) / x.max(1e-300);
+                    *out = h * (1.0 - mu.x * c - mu.y * s);
+                }
+                total += v.iter().sum::<f64>();
+                total_abs += v.iter().map(|t| t.abs()).sum::<f64>();
+            }
+            (total, total_abs)
+        };
+        let d = flux_nodes();
+        for n in [1, 5, 8, 13, 16, 32, 64, 100] {
+            for (mu, p) in [
+                (DVec2::new(0.3, -0.2), [4.0, 0.7, 9.0]),
+                (DVec2::new(1.2, 0.4), [30.0, -3.0, 2.0]),
+                (DVec2::X, [1.0, 0.0, 1.0]),
+            ] {
+                let (c, s) = (&d.cos[..n], &d.sin[..n]);
+                let (got, want) = (flux_terms_dispatch(c, s, p, mu), reference(c, s, p, mu));
+                assert_eq!(got.0.to_bits(), want.0.to_bits(), "{n} {mu}");
+                assert_eq!(got.1.to_bits(), want.1.to_bits(), "{n} {mu}");
+            }
+        }
     }
 
     /// Closed forms: the centred isotropic lobe (the Rayleigh mass 1 − e^(−1/2s²)), which the rule
