@@ -114,24 +114,48 @@ fn doubling_nodes() -> &'static DoublingNodes {
 /// number, each cancellation-free for its sign of b. Branch-free over chunks, so it vectorises.
 #[inline(always)]
 fn inside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
-    const CHUNK: usize = 16;
     let [l11, l21, l22] = l;
+    chunk_sums(cos, sin, |co, s| {
+        let (lx, ly) = (l11 * co, l21 * co + l22 * s);
+        let a = lx * lx + ly * ly;
+        let b = mu.x * lx + mu.y * ly;
+        let sq = (b * b - a * cc).sqrt();
+        let rmax = if b >= 0.0 {
+            -cc / (b + sq)
+        } else {
+            (sq - b) / a
+        };
+        one_minus_exp_neg(0.5 * rmax * rmax)
+    })
+}
+
+/// Σ f(cos, sin) over the nodes, summed per chunk of 16 terms and then over the chunks: the whole
+/// chunks (every ψ-rule node count is a multiple of 16) in a fixed-length loop that vectorises
+/// without a partial chunk's bounds handling, then any rest.
+#[inline(always)]
+fn chunk_sums(cos: &[f64], sin: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
+    const CHUNK: usize = 16;
     let mut total = 0.0;
-    for (cc_, ss_) in cos.chunks(CHUNK).zip(sin.chunks(CHUNK)) {
+    for (cc, ss) in cos.chunks_exact(CHUNK).zip(sin.chunks_exact(CHUNK)) {
+        let (cc, ss): (&[f64; CHUNK], &[f64; CHUNK]) =
+            (cc.try_into().unwrap(), ss.try_into().unwrap());
         let mut v = [0.0; CHUNK];
-        for ((out, &co), &s) in v.iter_mut().zip(cc_).zip(ss_) {
-            let (lx, ly) = (l11 * co, l21 * co + l22 * s);
-            let a = lx * lx + ly * ly;
-            let b = mu.x * lx + mu.y * ly;
-            let sq = (b * b - a * cc).sqrt();
-            let rmax = if b >= 0.0 {
-                -cc / (b + sq)
-            } else {
-                (sq - b) / a
-            };
-            *out = one_minus_exp_neg(0.5 * rmax * rmax);
+        for ((out, &c), &s) in v.iter_mut().zip(cc).zip(ss) {
+            *out = f(c, s);
         }
         total += v.iter().sum::<f64>();
+    }
+    let (cr, sr) = (
+        cos.chunks_exact(CHUNK).remainder(),
+        sin.chunks_exact(CHUNK).remainder(),
+    );
+    let rest = cr.len().min(sr.len());
+    if rest > 0 {
+        let mut v = [0.0; CHUNK];
+        for (out, (&c, &s)) in v.iter_mut().zip(cr.iter().zip(sr)) {
+            *out = f(c, s);
+        }
+        total += v[..rest].iter().sum::<f64>();
     }
     total
 }
@@ -140,28 +164,25 @@ fn inside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 
 /// disk image do so between ρ1 and ρ2, each adding e^(−ρ1²/2)(1 − e^(−(ρ2² − ρ1²)/2)); the others 0.
 #[inline(always)]
 fn outside_sum(cos: &[f64], sin: &[f64], l: [f64; 3], mu: DVec2, cc: f64) -> f64 {
-    const CHUNK: usize = 16;
     let [l11, l21, l22] = l;
-    let mut total = 0.0;
-    for (cc_, ss_) in cos.chunks(CHUNK).zip(sin.chunks(CHUNK)) {
-        let mut v = [0.0; CHUNK];
-        for ((out, &co), &s) in v.iter_mut().zip(cc_).zip(ss_) {
-            let (lx, ly) = (l11 * co, l21 * co + l22 * s);
-            let a = lx * lx + ly * ly;
-            let b = mu.x * lx + mu.y * ly;
-            let disc = b * b - a * cc;
-            let crosses = disc >= 0.0 && b < 0.0 && a > 0.0;
-            let sq = disc.max(0.0).sqrt();
-            let r2 = (sq - b) / a;
-            let r1 = cc / (a * r2);
-            let (e1, _) = exp_neg_parts(0.5 * r1 * r1);
-            let (_, d) = exp_neg_parts(0.5 * (r2 * r2 - r1 * r1));
-            let val = e1 * d;
-            *out = if crosses { val } else { 0.0 };
+    chunk_sums(cos, sin, |co, s| {
+        let (lx, ly) = (l11 * co, l21 * co + l22 * s);
+        let a = lx * lx + ly * ly;
+        let b = mu.x * lx + mu.y * ly;
+        let disc = b * b - a * cc;
+        let crosses = disc >= 0.0 && b < 0.0 && a > 0.0;
+        let sq = disc.max(0.0).sqrt();
+        let r2 = (sq - b) / a;
+        let r1 = cc / (a * r2);
+        let (e1, _) = exp_neg_parts(0.5 * r1 * r1);
+        let (_, d) = exp_neg_parts(0.5 * (r2 * r2 - r1 * r1));
+        let val = e1 * d;
+        if crosses {
+            val
+        } else {
+            0.0
         }
-        total += v.iter().sum::<f64>();
-    }
-    total
+    })
 }
 
 #[inline(always)]
@@ -368,6 +389,41 @@ mod tests {
     /// The vectorised loops (and the dispatch) against the plain libm evaluation of the same ψ-rule,
     /// over a sweep of centres inside the disk (to 1e−3 from the rim), on it and outside, and
     /// covariances from needle-thin to wide, anisotropic and rotated.
+    /// chunk_sums is the per-chunk summation of the loops as first written (chunks(16), a
+    /// zero-padded last chunk) bit for bit, for whole and partial chunk counts, on both rules'
+    /// terms (so the ψ-rule's sums did not change).
+    #[test]
+    fn chunk_sums_sum_as_the_chunked_loops_did() {
+        let reference = |cos: &[f64], sin: &[f64], f: &dyn Fn(f64, f64) -> f64| {
+            let mut total = 0.0;
+            for (cc, ss) in cos.chunks(16).zip(sin.chunks(16)) {
+                let mut v = [0.0; 16];
+                for ((out, &c), &s) in v.iter_mut().zip(cc).zip(ss) {
+                    *out = f(c, s);
+                }
+                total += v.iter().sum::<f64>();
+            }
+            total
+        };
+        let d = doubling_nodes();
+        let (l, mu) = ([0.3, 0.1, 0.2], DVec2::new(0.4, -0.3));
+        for n in [1, 7, 16, 33, 64, 512, DISK_MASS_MAX_NODES] {
+            let (c, s) = (&d.cos[..n], &d.sin[..n]);
+            for (mu, cc) in [
+                (mu, mu.length_squared() - 1.0),
+                (mu * 3.0, 9.0 * mu.length_squared() - 1.0),
+            ] {
+                let got = rule_sum_dispatch(c, s, l, mu, cc);
+                let want = if cc < 0.0 {
+                    reference(c, s, &|co, sn| inside_sum(&[co], &[sn], l, mu, cc))
+                } else {
+                    reference(c, s, &|co, sn| outside_sum(&[co], &[sn], l, mu, cc))
+                };
+                assert_eq!(got.to_bits(), want.to_bits(), "{n} {mu}");
+            }
+        }
+    }
+
     #[test]
     fn vectorised_loops_match_the_libm_psi_rule() {
         let reference = |g: &DiskGaussian, n: usize| {
