@@ -32,8 +32,10 @@ fn flux_nodes() -> &'static DoublingNodes {
 }
 
 /// (Σ, Σ|·|) over `cos`/`sin` nodes of h(x)(1 − μ·r), `p` = Σ⁻¹ as (p11, p12, p22) (module doc).
+/// With `ABS` false the terms are known to be ≥ 0 (a centre inside the disk) and Σ|·| is Σ itself,
+/// summed in the same order: not summed twice.
 #[inline(always)]
-fn flux_terms(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
+fn flux_terms<const ABS: bool>(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
     const CHUNK: usize = 8;
     let [p11, p12, p22] = p;
     let term = |c: f64, s: f64| {
@@ -58,7 +60,9 @@ fn flux_terms(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
             *out = term(c, s);
         }
         total += v.iter().sum::<f64>();
-        total_abs += v.iter().map(|t| t.abs()).sum::<f64>();
+        if ABS {
+            total_abs += v.iter().map(|t| t.abs()).sum::<f64>();
+        }
     }
     let rest = cos_rest.len().min(sin_rest.len());
     if rest > 0 {
@@ -67,28 +71,52 @@ fn flux_terms(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
             *out = term(c, s);
         }
         total += v[..rest].iter().sum::<f64>();
-        total_abs += v[..rest].iter().map(|t| t.abs()).sum::<f64>();
+        if ABS {
+            total_abs += v[..rest].iter().map(|t| t.abs()).sum::<f64>();
+        }
     }
-    (total, total_abs)
+    (total, if ABS { total_abs } else { total })
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn flux_terms_avx2(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
-    flux_terms(cos, sin, p, mu)
+fn flux_terms_avx2<const ABS: bool>(
+    cos: &[f64],
+    sin: &[f64],
+    p: [f64; 3],
+    mu: DVec2,
+) -> (f64, f64) {
+    flux_terms::<ABS>(cos, sin, p, mu)
 }
 
 /// [`flux_terms`], with AVX2/FMA where the CPU has them.
-fn flux_terms_dispatch(cos: &[f64], sin: &[f64], p: [f64; 3], mu: DVec2) -> (f64, f64) {
+/// `positive`: every term is known to be ≥ 0 (see [`flux_terms`]).
+fn flux_terms_dispatch(
+    cos: &[f64],
+    sin: &[f64],
+    p: [f64; 3],
+    mu: DVec2,
+    positive: bool,
+) -> (f64, f64) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU has the features the function is compiled for.
-            return unsafe { flux_terms_avx2(cos, sin, p, mu) };
+            return unsafe {
+                if positive {
+                    flux_terms_avx2::<false>(cos, sin, p, mu)
+                } else {
+                    flux_terms_avx2::<true>(cos, sin, p, mu)
+                }
+            };
         }
     }
-    flux_terms(cos, sin, p, mu)
+    if positive {
+        flux_terms::<false>(cos, sin, p, mu)
+    } else {
+        flux_terms::<true>(cos, sin, p, mu)
+    }
 }
 
 /// What [`flux_mass`] found.
@@ -112,8 +140,11 @@ pub fn flux_mass(mean: DVec2, cov: DMat2, tol: f64) -> FluxMass {
     let p = crate::shape_matrix::inverse_spd(cov);
     let p = [p.x_axis.x, 0.5 * (p.x_axis.y + p.y_axis.x), p.y_axis.y];
     let d = flux_nodes();
+    // A centre inside the disk makes every term positive, 1 − μ·r ≥ 1 − |μ| > 0 (with a margin for
+    // its rounding, ~3ε): then Σ|term| is the sum itself.
+    let positive = mean.length_squared() < 1.0 - 1e-9;
     let sum_of = |range: std::ops::Range<usize>| {
-        flux_terms_dispatch(&d.cos[range.clone()], &d.sin[range], p, mean)
+        flux_terms_dispatch(&d.cos[range.clone()], &d.sin[range], p, mean, positive)
     };
     let mut n = FLUX_FIRST_NODES;
     let (mut sum, mut sum_abs) = sum_of(0..n);
@@ -231,13 +262,21 @@ pub(crate) mod tests {
         for n in [1, 5, 8, 13, 16, 32, 64, 100] {
             for (mu, p) in [
                 (DVec2::new(0.3, -0.2), [4.0, 0.7, 9.0]),
+                (DVec2::new(0.7, 0.71), [60.0, 5.0, 1.5]),
                 (DVec2::new(1.2, 0.4), [30.0, -3.0, 2.0]),
                 (DVec2::X, [1.0, 0.0, 1.0]),
             ] {
                 let (c, s) = (&d.cos[..n], &d.sin[..n]);
-                let (got, want) = (flux_terms_dispatch(c, s, p, mu), reference(c, s, p, mu));
+                let want = reference(c, s, p, mu);
+                let got = flux_terms_dispatch(c, s, p, mu, false);
                 assert_eq!(got.0.to_bits(), want.0.to_bits(), "{n} {mu}");
                 assert_eq!(got.1.to_bits(), want.1.to_bits(), "{n} {mu}");
+                if mu.length_squared() < 1.0 - 1e-9 {
+                    // Inside: the terms are positive and Σ|·| is the same sum.
+                    let pos = flux_terms_dispatch(c, s, p, mu, true);
+                    assert_eq!(pos.0.to_bits(), want.0.to_bits(), "{n} {mu}");
+                    assert_eq!(pos.1.to_bits(), want.1.to_bits(), "{n} {mu}");
+                }
             }
         }
     }
