@@ -26,8 +26,16 @@ impl Event {
     /// The event for `beam` (travelling along −`s`) scattered into `r`.
     #[inline]
     pub fn new(beam: &Beam, s: DVec3, r: DVec3) -> Event {
-        let (fi, fo) = Frame::sp_frames(s, r, beam.frame.x);
-        Event::between(&beam.frame, fi, fo)
+        Event::of_frame(&beam.frame, s, r)
+    }
+
+    /// The event for light in `frame` (travelling along −`s`) scattered into `r`: the beams' event
+    /// for the polarimetric model's light ([`super::polarised::Polarised`]), whose wavelengths
+    /// share one frame.
+    #[inline]
+    pub fn of_frame(frame: &Frame, s: DVec3, r: DVec3) -> Event {
+        let (fi, fo) = Frame::sp_frames(s, r, frame.x);
+        Event::between(frame, fi, fo)
     }
 
     /// The event from a beam in `frame` into the incident s/p frame `fi`, leaving in `fo`.
@@ -62,42 +70,6 @@ impl Event {
         }
         beam.frame = self.fo;
         beam.set_stokes(out);
-    }
-}
-
-/// One scattering event for light whose wavelengths share one frame (the polarimetric model's
-/// [`super::polarised::Polarised`]): the s/p frames and the rotation into the incident one as
-/// (cos 2φ, sin 2φ), found from dot products.
-#[derive(Clone, Copy, Debug)]
-pub struct SpEvent {
-    /// Incident s/p frame (s, (−ŝ) × s, −ŝ).
-    pub fi: Frame,
-    /// Outgoing s/p frame (s, r̂ × s, r̂).
-    pub fo: Frame,
-    /// (cos 2φ, sin 2φ) from the light's frame to `fi`.
-    pub rotation: (f64, f64),
-}
-
-impl SpEvent {
-    /// The event for light in `frame` (travelling along −`s`) scattered into `r`.
-    #[inline]
-    pub fn new(frame: &Frame, s: DVec3, r: DVec3) -> SpEvent {
-        let (fi, fo) = Frame::sp_frames(s, r, frame.x);
-        SpEvent {
-            fi,
-            fo,
-            rotation: frame.double_angle_to(&fi),
-        }
-    }
-
-    /// Straight through a sheet whose frame (for the direction of travel) is `f`.
-    #[inline]
-    pub fn through(frame: &Frame, f: Frame) -> SpEvent {
-        SpEvent {
-            fi: f,
-            fo: f,
-            rotation: frame.double_angle_to(&f),
-        }
     }
 }
 

@@ -38,7 +38,7 @@
 //! | `C` | float | 2 | `kcorrelation`: the fall-off exponent C > 1 |
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
-use super::apply::{turn, Event, Events, SpEvent};
+use super::apply::{turn, Event, Events};
 use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
 use super::polarised::Polarised;
 use super::{darken, WaveContext};
@@ -574,7 +574,7 @@ impl GaussianInterface {
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let frame = light.frame;
-        let ev = SpEvent::new(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
+        let ev = Event::of_frame(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
         let mut direct = None;
         let mut f = SampledSpectrum::zero();
         light.apply(&ev, |i| {

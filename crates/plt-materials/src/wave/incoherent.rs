@@ -11,7 +11,7 @@
 //! Brewster's angle). The light that crossed the coat scatters off the base and leaves unpolarised and
 //! incoherent, without interference in the coat.
 
-use super::apply::{scatter_unpolarised, Events, SpEvent};
+use super::apply::{scatter_unpolarised, Event, Events};
 use super::polarised::Polarised;
 use super::{darken, WaveContext};
 use crate::{Bsdf, BsdfContext, BsdfSample};
@@ -138,7 +138,7 @@ impl Incoherent {
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
         let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
-        let ev = SpEvent::new(&light.frame, s, r);
+        let ev = Event::of_frame(&light.frame, s, r);
         match self.coat_mirror(s, r, delta) {
             Some(m) => {
                 light.apply(&ev, |_| m);

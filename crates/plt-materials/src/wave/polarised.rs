@@ -3,14 +3,14 @@
 //! The beams of a walk travel the same path, so their frames are always the same; a coherence-blind
 //! walk (zero shape matrices, plt-spec §7's polarimetric model) needs nothing else of a [`Beam`]. So
 //! [`super::WaveBsdf::scatter_polarised`] scatters one frame and N Stokes vectors: the s/p frames are
-//! built once, the rotation into them is (cos 2φ, sin 2φ) from dot products
-//! ([`Frame::double_angle_to`]), and each wavelength costs one Mueller product. The materials whose
+//! built once (the beams' [`Event`]), the rotation into them comes from the frames' projections
+//! ([`Frame::angle_cs_to`]), and each wavelength costs one Mueller product. The materials whose
 //! full evaluation is a Mueller matrix in closed form (ideal depolarisers, incoherent lobes, sheets,
 //! the delta lobes of smooth interfaces and coats, two-sided wrappers of these) scatter it directly;
 //! every other one goes through [`Polarised::through_beams`], the full evaluation on coherence-blind
 //! beams, so the model's value is the same whichever way a material takes.
 
-use super::apply::SpEvent;
+use super::apply::Event;
 use glam::{DMat2, DVec3};
 use plt_beam::{Beam, Frame, Mueller, Stokes};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
@@ -69,9 +69,9 @@ impl<const N: usize> Polarised<N> {
     /// every wavelength's Stokes vector re-expressed in the incident s/p frame, and leaves in the
     /// outgoing one. Non-finite results are dark.
     #[inline]
-    pub fn apply(&mut self, ev: &SpEvent, mut m: impl FnMut(usize) -> Mueller) {
+    pub fn apply(&mut self, ev: &Event, mut m: impl FnMut(usize) -> Mueller) {
         for (i, st) in self.stokes.iter_mut().enumerate() {
-            let out = m(i).apply(st.rotated_by(ev.rotation));
+            let out = m(i).apply(ev.rotate(*st));
             *st = if out.0.is_finite() {
                 out
             } else {

@@ -4,7 +4,7 @@
 //! a = cos θ x̂ + sin θ ŷ (so light crossing from the back sees the mirrored angle, as a physical sheet
 //! does), and the Mueller matrix of the sheet is applied. Shape matrices only change frame (U = I).
 
-use super::apply::{Event, SpEvent};
+use super::apply::Event;
 use super::polarised::Polarised;
 use super::{darken, pass_through_scalar};
 use crate::bsdf::sheet::{Sheet, SheetKind};
@@ -89,7 +89,10 @@ impl Sheet {
             return f;
         }
         let (m, frame) = self.mueller_along(r);
-        light.apply(&SpEvent::through(&light.frame, frame), |_| m.scale(1.0 / c));
+        // Straight through: the "s/p frames" are the sheet frame itself.
+        light.apply(&Event::between(&light.frame, frame, frame), |_| {
+            m.scale(1.0 / c)
+        });
         f
     }
 
