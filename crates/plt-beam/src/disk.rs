@@ -279,25 +279,110 @@ impl DiskCov {
     /// (a narrow lobe far outside the disk) beyond 1e−10 of the result, the ψ-rule is taken instead.
     pub fn mass(&self, mean: DVec2) -> f64 {
         let mean = if mean.is_finite() { mean } else { DVec2::ZERO };
+        match self.rule(mean) {
+            Rule::Value(v) => v,
+            Rule::Flux => {
+                let f = crate::disk_flux::flux_mass(mean, self.cov, FLUX_TOL);
+                self.flux_or_psi(mean, f)
+            }
+            Rule::Psi => self.psi(mean),
+        }
+    }
+
+    /// [`Self::mass`] at μ₀ + j d into `out[j]` for every j < `want.len()` with `want[j]` (the
+    /// others untouched): the same rule per centre, the flux rule's centres evaluated together
+    /// ([`crate::disk_flux_line`]), so the same masses to rounding (1e−12 relative, tested) at a
+    /// fraction of the cost — a grating's orders share their lobes' covariance.
+    pub fn masses_on_line(&self, mu0: DVec2, d: DVec2, want: &[bool], out: &mut [f64]) {
+        use crate::disk_flux_line::BLOCK;
+        for (b, (want, out)) in want.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {
+            self.masses_on_block(mu0 + d * (b * BLOCK) as f64, d, want, out);
+        }
+    }
+
+    /// [`Self::masses_on_line`] for at most [`crate::disk_flux_line::BLOCK`] centres.
+    fn masses_on_block(&self, mu0: DVec2, d: DVec2, want: &[bool], out: &mut [f64]) {
+        use crate::disk_flux::FluxMass;
+        use crate::disk_flux_line::{flux_masses_on_line, line_supported, BLOCK};
+        let count = want.len().min(out.len()).min(BLOCK);
+        let mean = |j: usize| mu0 + d * j as f64;
+        let mut flux = [false; BLOCK];
+        let (mut first, mut last) = (usize::MAX, 0);
+        for j in (0..count).filter(|&j| want[j]) {
+            let m = mean(j);
+            if !m.is_finite() {
+                out[j] = self.mass(m);
+                continue;
+            }
+            match self.rule(m) {
+                Rule::Value(v) => out[j] = v,
+                Rule::Psi => out[j] = self.psi(m),
+                Rule::Flux => {
+                    flux[j] = true;
+                    (first, last) = (first.min(j), j);
+                }
+            }
+        }
+        if first > last {
+            return;
+        }
+        let span = first..last + 1;
+        if !line_supported(mean(first), d, span.len(), 1.0 / self.l2) {
+            for j in span.filter(|&j| flux[j]) {
+                out[j] = self.mass(mean(j));
+            }
+            return;
+        }
+        let mut found = [FluxMass {
+            mass: 0.0,
+            nodes: 0,
+            cancellation: f64::INFINITY,
+        }; BLOCK];
+        flux_masses_on_line(
+            mean(first),
+            d,
+            self.cov,
+            FLUX_TOL,
+            &flux[span.clone()],
+            &mut found[..span.len()],
+        );
+        for j in span.filter(|&j| flux[j]) {
+            out[j] = self.flux_or_psi(mean(j), found[j - first]);
+        }
+    }
+
+    /// Which rule [`Self::mass`] takes at a finite `mean`, or the value of a closed form.
+    fn rule(&self, mean: DVec2) -> Rule {
         let (l1, l2) = (self.l1, self.l2);
         let m = mean.length();
         if m + 6.0 * l1.max(0.0).sqrt() <= 1.0 {
-            return 1.0;
+            return Rule::Value(1.0);
         }
         if l2 >= WIDE_VARIANCE {
             let p = crate::shape_matrix::inverse_spd(self.cov);
             let e = mean.dot(p * mean) + 0.25 * (p.x_axis.x + p.y_axis.y);
             let v = (-0.5 * e).exp() / (2.0 * (l1 * l2).sqrt());
             if v.is_finite() {
-                return v.clamp(0.0, 1.0);
+                return Rule::Value(v.clamp(0.0, 1.0));
             }
         }
         if l2 >= FLUX_VARIANCE || (m >= FLUX_NEAR_RIM && l2 >= FLUX_VARIANCE_NEAR_RIM) {
-            let f = crate::disk_flux::flux_mass(mean, self.cov, FLUX_TOL);
-            if f.cancellation <= 1e6 {
-                return f.mass.clamp(0.0, 1.0);
-            }
+            Rule::Flux
+        } else {
+            Rule::Psi
         }
+    }
+
+    /// The flux rule's result where its terms do not cancel beyond 1e−10 of it, else the ψ-rule's.
+    fn flux_or_psi(&self, mean: DVec2, f: crate::disk_flux::FluxMass) -> f64 {
+        if f.cancellation <= 1e6 {
+            f.mass.clamp(0.0, 1.0)
+        } else {
+            self.psi(mean)
+        }
+    }
+
+    fn psi(&self, mean: DVec2) -> f64 {
         DiskGaussian {
             mean,
             cov: self.cov,
@@ -305,6 +390,13 @@ impl DiskCov {
         .disk_mass_with_nodes()
         .0
     }
+}
+
+/// The rule [`DiskCov::mass`] takes.
+enum Rule {
+    Value(f64),
+    Flux,
+    Psi,
 }
 
 /// A 2D Gaussian over r̂⊥ (mean, covariance), and its mass over the unit disk.

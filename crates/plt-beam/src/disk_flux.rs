@@ -26,7 +26,8 @@ use glam::{DMat2, DVec2};
 /// Nodes of the flux rule's first estimate (the next doubling's agreement with it decides).
 pub const FLUX_FIRST_NODES: usize = 8;
 
-fn flux_nodes() -> &'static DoublingNodes {
+/// The flux rule's nodes, in doubling order (shared with [`crate::disk_flux_line`]).
+pub(crate) fn flux_nodes() -> &'static DoublingNodes {
     static NODES: std::sync::OnceLock<Box<DoublingNodes>> = std::sync::OnceLock::new();
     NODES.get_or_init(|| doubling_nodes_from(FLUX_FIRST_NODES))
 }

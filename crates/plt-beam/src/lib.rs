@@ -39,6 +39,7 @@ pub mod decorrelation;
 pub mod diffraction;
 pub mod disk;
 pub mod disk_flux;
+pub mod disk_flux_line;
 pub mod fast_exp;
 pub mod frame;
 pub mod fresnel;

@@ -42,13 +42,13 @@
 use super::apply::Events;
 use super::envelope::gaussian_2d;
 use super::gaussian::{GaussianInterface, Optics};
-use super::grating_orders::{grating_axis, Orders};
+use super::grating_orders::{grating_axis, Orders, MAX_ORDERS};
 use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
-use plt_beam::diffraction::{bracket_stokes, unit_gaussian, xi_inverse_in_matter, LobeGeometry};
-use plt_beam::disk::DiskCov;
+use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry};
+use plt_beam::shape_matrix::inverse_spd;
 use plt_beam::shape_matrix::symmetrise;
 use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
@@ -111,30 +111,27 @@ impl WaveGrating {
         // Every direct lobe has the width `std`: its table lookup is prepared once, when a lobe
         // first needs its mass.
         let mut disk_mass: Option<IsotropicDiskMass> = None;
-        let lobes: f64 = orders
-            .iter()
-            .filter(|ord| ord.efficiency > 0.0)
-            .map(|ord| {
-                let mut v = 0.0;
-                if a > 0.0 {
-                    // A lobe that has underflowed to 0 at r̂ (a sharp order far from it) adds
-                    // nothing whatever its mass: skip the mass (the same sum, bit for bit).
-                    let g = gaussian_2d(r_perp - ord.centre, std);
-                    if g != 0.0 {
-                        let mass = disk_mass
-                            .get_or_insert_with(|| IsotropicDiskMass::new(std))
-                            .mass(ord.centre.length());
-                        if mass > 0.0 {
-                            v += a * g / mass;
-                        }
+        let mut lobes = 0.0;
+        for ord in orders.iter().filter(|ord| ord.efficiency > 0.0) {
+            let mut v = 0.0;
+            if a > 0.0 {
+                // A lobe that has underflowed to 0 at r̂ (a sharp order far from it) adds nothing
+                // whatever its mass: skip the mass (the same sum, bit for bit).
+                let g = gaussian_2d(r_perp - ord.centre, std);
+                if g != 0.0 {
+                    let mass = disk_mass
+                        .get_or_insert_with(|| IsotropicDiskMass::new(std))
+                        .mass(ord.centre.length());
+                    if mass > 0.0 {
+                        v += a * g / mass;
                     }
                 }
-                if a < 1.0 {
-                    v += (1.0 - a) * self.base.envelope(k, ord.centre).density(r_perp);
-                }
-                ord.efficiency * v
-            })
-            .sum();
+            }
+            if a < 1.0 {
+                v += (1.0 - a) * self.base.envelope(k, ord.centre).density(r_perp);
+            }
+            lobes += ord.efficiency * v;
+        }
         let h = (s + r).normalize_or_zero();
         let v = lobes * self.base.fresnel(o, s.dot(h).abs());
         if v.is_finite() {
@@ -405,11 +402,11 @@ impl WaveGrating {
         let sm: [OnceCell<DMat2>; 3] = Default::default();
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
-        // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): prepared
-        // once, when a lobe first needs its mass.
-        let covs: [OnceCell<DiskCov>; 3] = Default::default();
+        // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): the
+        // orders' values are computed together, when a lobe first needs them.
+        let direct: [OnceCell<[f64; MAX_ORDERS]>; 3] = Default::default();
         let mut acc = glam::DVec4::ZERO;
-        for ord in orders.iter() {
+        for (i, ord) in orders.iter().enumerate() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
@@ -417,12 +414,21 @@ impl WaveGrating {
             let mut lobe = glam::DVec4::ZERO;
             if a > 0.0 {
                 let br = bracket_stokes(b, |c| {
-                    let i = match c {
+                    let c = match c {
                         Component::X => 0,
                         Component::Y => 1,
                         Component::Half => 2,
                     };
-                    disk_lobe(*sm[i].get_or_init(|| tangent(c)), &covs[i], &geom, r_perp)
+                    direct[c].get_or_init(|| {
+                        let sm = *sm[c].get_or_init(|| {
+                            tangent(match c {
+                                0 => Component::X,
+                                1 => Component::Y,
+                                _ => Component::Half,
+                            })
+                        });
+                        self.direct_lobes(sm, orders, k, s.truncate(), g, r_perp)
+                    })[i]
                 });
                 lobe += br.0 * a;
             }
@@ -439,6 +445,62 @@ impl WaveGrating {
             acc += lobe * ord.efficiency;
         }
         Stokes(acc)
+    }
+
+    /// Every order's coherence lobe of covariance `sm` (in h⊥) at r̂⊥ = `r_perp`, as a density over
+    /// r̂⊥ renormalised over the propagating disk ([`disk_lobe`]'s value, indexed as `orders.iter()`):
+    /// the lobes share their covariance over r̂⊥ and their centres lie in steps of (2π/(Λk)) ĝ, so
+    /// their disk masses are found together ([`plt_beam::disk::DiskCov::masses_on_line`]). A lobe that has
+    /// underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed.
+    fn direct_lobes(
+        &self,
+        sm: DMat2,
+        orders: &Orders,
+        k: f64,
+        s_perp: DVec2,
+        g: DVec2,
+        r_perp: DVec2,
+    ) -> [f64; MAX_ORDERS] {
+        let mut out = [0.0; MAX_ORDERS];
+        let det = sm.determinant();
+        let Some(first) = orders.iter().next() else {
+            return out;
+        };
+        if !(det > 0.0) || !det.is_finite() {
+            return out;
+        }
+        // unit_gaussian's evaluation with S⁻¹ and the normalisation found once.
+        let (inv, norm) = (inverse_spd(sm), TAU * det.sqrt());
+        let mut want = [false; MAX_ORDERS];
+        for (i, ord) in orders.iter().enumerate() {
+            if !(ord.efficiency > 0.0) {
+                continue;
+            }
+            debug_assert_eq!(ord.n - first.n, i as i32, "the orders are consecutive");
+            let h = self.order_geometry(k, s_perp, g, ord.n).h(r_perp);
+            let v = (-0.5 * h.dot(inv * h)).exp() / norm;
+            if v != 0.0 && v.is_finite() {
+                (out[i], want[i]) = (v, true);
+            }
+        }
+        let len = orders.len();
+        let geom = self.order_geometry(k, s_perp, g, first.n);
+        let mut mass = [0.0; MAX_ORDERS];
+        geom.disk_cov(sm).masses_on_line(
+            geom.centre(),
+            g * (TAU / (self.params.pitch_m * k)),
+            &want[..len],
+            &mut mass[..len],
+        );
+        for i in 0..len {
+            let v = if want[i] && mass[i] > 0.0 {
+                k * k * out[i] / mass[i]
+            } else {
+                0.0
+            };
+            out[i] = if v.is_finite() { v } else { 0.0 };
+        }
+        out
     }
 
     /// "… grating on a <the base's model>", e.g. "sinusoidal phase grating on a gaussian conductor".
@@ -471,10 +533,16 @@ fn underflows(r_perp: DVec2, centre: DVec2, std: f64) -> bool {
 
 /// The lobe of covariance `sm` (in h⊥) as a density over r̂⊥, renormalised over the propagating disk;
 /// `cov` holds (or receives) `geom.disk_cov(sm)`, which every order with the same `sm` shares. A
-/// lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed (the
-/// disk-mass quadrature is most of a sharp order's cost), nor is its covariance prepared.
-fn disk_lobe(sm: DMat2, cov: &OnceCell<DiskCov>, geom: &LobeGeometry, r_perp: DVec2) -> f64 {
-    let g = unit_gaussian(sm, geom.h(r_perp));
+/// lobe that has underflowed to 0 at r̂ is 0 whatever its mass, which is then not computed. One
+/// order at a time: [`WaveGrating::direct_lobes`] computes all of them, and is tested against this.
+#[cfg(test)]
+fn disk_lobe(
+    sm: DMat2,
+    cov: &OnceCell<plt_beam::disk::DiskCov>,
+    geom: &LobeGeometry,
+    r_perp: DVec2,
+) -> f64 {
+    let g = plt_beam::diffraction::unit_gaussian(sm, geom.h(r_perp));
     if g == 0.0 {
         return 0.0;
     }
@@ -487,5 +555,55 @@ fn disk_lobe(sm: DMat2, cov: &OnceCell<DiskCov>, geom: &LobeGeometry, r_perp: DV
         v
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wave::tests_grating::grating;
+
+    /// All orders' coherence lobes at once are the one-order evaluation's, order by order: the same
+    /// Gaussian bit for bit and the mass to the line rule's rounding (plt-beam's
+    /// `disk_cov_line_is_mass_per_centre`: 1e−12 + 1e−15 × the flux terms' cancellation, which
+    /// `DiskCov` keeps ≤ 1e6), over sharp (ψ-rule, mass 1) and broad (flux rule) lobes, isotropic and
+    /// eccentric, at normal and oblique incidence, for 7 and 21 orders.
+    #[test]
+    fn direct_lobes_are_the_one_order_lobes() {
+        let mut compared = 0;
+        for lobes in [3, 10] {
+            let gr = grating(&format!(
+                "<bsdf type=\"grating\"><float name=\"pitch\" value=\"2\"/><float name=\"height\" value=\"0.3\"/>\
+                 <integer name=\"lobeCount\" value=\"{lobes}\"/></bsdf>"
+            ));
+            let (lambda, g) = (0.55e-6, DVec2::new(0.6, 0.8));
+            let k = TAU / lambda;
+            for s in [DVec3::Z, DVec3::new(0.5, -0.3, 0.81).normalize()] {
+                let orders = Orders::new(&gr.params, s, g, lambda, 1.0);
+                assert!(orders.len() >= 5, "{}", orders.len());
+                for (a, b) in [(1e-4, 1e-4), (0.05, 0.05), (0.3, 0.02), (2.0, 0.5)] {
+                    // Covariances in h⊥ of (a, b) × k² over r̂⊥, rotated by 0.4 rad.
+                    let (sn, c) = 0.4f64.sin_cos();
+                    let rot = DMat2::from_cols(DVec2::new(c, sn), DVec2::new(-sn, c));
+                    let sm = rot * DMat2::from_diagonal(DVec2::new(a, b) * k * k) * rot.transpose();
+                    for r_perp in [DVec2::ZERO, DVec2::new(0.3, 0.1), DVec2::new(-0.6, 0.7)] {
+                        let all = gr.direct_lobes(sm, &orders, k, s.truncate(), g, r_perp);
+                        for (i, ord) in orders.iter().enumerate() {
+                            let geom = gr.order_geometry(k, s.truncate(), g, ord.n);
+                            let one = disk_lobe(sm, &OnceCell::new(), &geom, r_perp);
+                            let tol = 1e-9 * one.abs();
+                            assert!(
+                                (all[i] - one).abs() <= tol,
+                                "n {} ({a}, {b}) at {r_perp}: {} vs {one}",
+                                ord.n,
+                                all[i]
+                            );
+                            compared += (one > 0.0) as usize;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 100, "{compared}");
     }
 }
