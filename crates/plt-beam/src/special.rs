@@ -69,17 +69,70 @@ pub fn erfc_inv(q: f64) -> f64 {
 /// as the dominant solution Y_n over J_n), so it is taken from [`upward_from`] on, where it stays
 /// within 1e−13 relative of the downward value (tested over n ≤ 32 against puruspe's and libm's
 /// J_n): bit for bit puruspe's own where x > n, and the same function to rounding below.
+///
+/// Below x = [`SERIES_MAX`] (the gratings' υ = k (b/2)(cos ϑi + cos ϑo) for heights up to ~λ/2),
+/// orders 2 ≤ n ≤ [`SERIES_MAX_ORDER`] take the power series instead, a third of the recurrences'
+/// cost: J_n(x) = (x/2)ⁿ/n! Σ_k c_k u^k, u = −x²/4, c_k = n!/(k!(n + k)!), 18 terms by Horner's
+/// rule (the remainder is below 2e−18 of the first term there). J_n has no zero below x = 5.13 for
+/// n ≥ 2 and the largest term exceeds the sum by at most ~30 (n = 2, x = 5, where J_2 nears its zero
+/// at 5.136), so it stays within 1e−13 relative of libm's J_n, the recurrences' accuracy (tested:
+/// 1.5e−14 at worst).
 pub fn bessel_j(n: i32, x: f64) -> f64 {
     let m = n.unsigned_abs();
     let sign_n = if n < 0 && m % 2 == 1 { -1.0 } else { 1.0 };
     let sign_x = if x < 0.0 && m % 2 == 1 { -1.0 } else { 1.0 };
     let ax = x.abs();
-    let j = if m >= 2 && ax >= upward_from(m) && ax.is_finite() {
+    let j = if (2..=SERIES_MAX_ORDER).contains(&m) && ax <= SERIES_MAX {
+        bessel_j_series(m, ax)
+    } else if m >= 2 && ax >= upward_from(m) && ax.is_finite() {
         bessel_j_upward(m, ax)
     } else {
         puruspe::Jn(m, ax)
     };
     sign_n * sign_x * j
+}
+
+/// Largest x of [`bessel_j`]'s power series.
+pub const SERIES_MAX: f64 = 5.0;
+/// Largest order of [`bessel_j`]'s power series (a grating's largest `lobeCount`).
+pub const SERIES_MAX_ORDER: u32 = 32;
+const SERIES_TERMS: usize = 18;
+
+/// Per order n ≤ [`SERIES_MAX_ORDER`]: 1/n! and the series coefficients c_k = n!/(k!(n + k)!).
+struct SeriesTable {
+    inv_factorial: [f64; SERIES_MAX_ORDER as usize + 1],
+    c: [[f64; SERIES_TERMS]; SERIES_MAX_ORDER as usize + 1],
+}
+
+const SERIES: SeriesTable = {
+    let mut t = SeriesTable {
+        inv_factorial: [1.0; SERIES_MAX_ORDER as usize + 1],
+        c: [[1.0; SERIES_TERMS]; SERIES_MAX_ORDER as usize + 1],
+    };
+    let mut n = 0;
+    while n <= SERIES_MAX_ORDER as usize {
+        if n > 0 {
+            t.inv_factorial[n] = t.inv_factorial[n - 1] / n as f64;
+        }
+        let mut k = 1;
+        while k < SERIES_TERMS {
+            t.c[n][k] = t.c[n][k - 1] / (k * (n + k)) as f64;
+            k += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+/// J_n(x) by its power series (2 ≤ n ≤ [`SERIES_MAX_ORDER`], 0 ≤ x ≤ [`SERIES_MAX`]).
+fn bessel_j_series(n: u32, x: f64) -> f64 {
+    let c = &SERIES.c[n as usize];
+    let u = -0.25 * x * x;
+    let mut p = c[SERIES_TERMS - 1];
+    for &ck in c[..SERIES_TERMS - 1].iter().rev() {
+        p = p * u + ck;
+    }
+    (0.5 * x).powi(n as i32) * SERIES.inv_factorial[n as usize] * p
 }
 
 /// The smallest x at which [`bessel_j`] takes the upward recurrence for order `n` ≥ 2: n/2 for
@@ -167,9 +220,9 @@ mod tests {
                 let scale = l
                     .abs()
                     .max(1e-2 * (puruspe::Jn(0, x).abs() + puruspe::Jn(1, x).abs()));
-                if x > n as f64 {
+                if x > n as f64 && x > SERIES_MAX {
                     assert_eq!(got.to_bits(), p.to_bits(), "J_{n}({x})");
-                } else {
+                } else if x > SERIES_MAX {
                     for want in [p, l] {
                         let err = (got - want).abs() / scale;
                         assert!(err <= 1e-13, "J_{n}({x}) = {got} vs {want}");
@@ -183,7 +236,15 @@ mod tests {
                 assert_eq!(bessel_j(n as i32, -x), if n % 2 == 1 { -got } else { got });
             }
             for x in [0.0, 1e-300, 1e-12, 1e-3, 0.3, 0.999 * lo] {
-                assert_eq!(bessel_j(n as i32, x).to_bits(), puruspe::Jn(n, x).to_bits());
+                let (got, want) = (bessel_j(n as i32, x), puruspe::Jn(n, x));
+                if x > SERIES_MAX {
+                    assert_eq!(got.to_bits(), want.to_bits());
+                } else {
+                    assert!(
+                        (got - want).abs() <= 1e-13 * want.abs(),
+                        "J_{n}({x}): {got} vs {want}"
+                    );
+                }
             }
         }
         assert!(worst > 0.0 && worst < 1e-13, "{worst}");
@@ -192,6 +253,34 @@ mod tests {
             assert_eq!(bessel_j(1, x), puruspe::Jn(1, x));
         }
         assert!(bessel_j(3, f64::INFINITY).is_finite() || bessel_j(3, f64::INFINITY).is_nan());
+    }
+
+    /// The power series below x = 5 against libm's J_n (and puruspe's), orders 2…32, x from 0 to 5:
+    /// within 1e−13 relative (J_n has no zero there; the worst, 1.5e−14, is J_2 near 5), underflowing
+    /// to 0 together (x = 5 itself included: the other branches, puruspe's, agree there).
+    #[test]
+    fn bessel_series_branch_matches_libm() {
+        let mut worst = 0.0f64;
+        for n in 2u32..=SERIES_MAX_ORDER {
+            for i in 0..=2000 {
+                let x = SERIES_MAX * (i as f64 / 2000.0).powi(2);
+                let got = bessel_j(n as i32, x);
+                let want = libm::jn(n as i32, x);
+                if want == 0.0 || x == 0.0 {
+                    assert!(got.abs() <= 1e-300, "J_{n}({x}) = {got}");
+                    continue;
+                }
+                let err = (got - want).abs() / want.abs();
+                assert!(err <= 1e-13, "J_{n}({x}) = {got} vs {want} ({err:e})");
+                worst = worst.max(err);
+                let p = puruspe::Jn(n, x);
+                assert!(
+                    (got - p).abs() <= 1e-13 * p.abs(),
+                    "J_{n}({x}) = {got} vs {p}"
+                );
+            }
+        }
+        assert!(worst > 0.0 && worst < 3e-14, "{worst:e}");
     }
 
     #[test]
