@@ -53,9 +53,17 @@ pub fn clamp_half(d_half: f64, d_x: f64, d_y: f64) -> f64 {
     d_half.min((d_x.max(0.0) * d_y.max(0.0)).sqrt()).max(0.0)
 }
 
-/// Efficiency of grating order n: J_n(υ)² (spec §6, Σ_n J_n² = 1).
+/// Efficiency of grating order n: J_n(υ)² (spec §6, Σ_n J_n² = 1), within 2e−14 absolute.
 pub fn grating_efficiency(n: i32, upsilon: f64) -> f64 {
-    let j = bessel_j(n, upsilon);
+    use crate::special::{bessel_j_series, SERIES_MAX, SERIES_MAX_ORDER};
+    let (m, x) = (n.unsigned_abs(), upsilon.abs());
+    // J_n² is even in n and in υ; below υ = 5 the power series serves every order, within 2e−14
+    // absolute of J_n² (tested in `special`).
+    let j = if m <= SERIES_MAX_ORDER && x <= SERIES_MAX {
+        bessel_j_series(m, x)
+    } else {
+        bessel_j(n, upsilon)
+    };
     j * j
 }
 

@@ -124,15 +124,24 @@ const SERIES: SeriesTable = {
     t
 };
 
-/// J_n(x) by its power series (2 ≤ n ≤ [`SERIES_MAX_ORDER`], 0 ≤ x ≤ [`SERIES_MAX`]).
-fn bessel_j_series(n: u32, x: f64) -> f64 {
+/// J_n(x) by its power series (n ≤ [`SERIES_MAX_ORDER`], 0 ≤ x ≤ [`SERIES_MAX`]). For n ≥ 2 within
+/// 1e−13 relative ([`bessel_j`]); for n = 0, 1, whose zeros lie below 5, within 1e−14 absolute (the
+/// largest term, ~10 at n = 0, x = 5, times the rounding), so for the powers J_n² of a grating's
+/// efficiencies within 2e−14 absolute at every n (tested).
+pub fn bessel_j_series(n: u32, x: f64) -> f64 {
     let c = &SERIES.c[n as usize];
     let u = -0.25 * x * x;
     let mut p = c[SERIES_TERMS - 1];
     for &ck in c[..SERIES_TERMS - 1].iter().rev() {
         p = p * u + ck;
     }
-    (0.5 * x).powi(n as i32) * SERIES.inv_factorial[n as usize] * p
+    // (x/2)ⁿ by n products (n ≤ 32; `powi` is a library call).
+    let h = 0.5 * x;
+    let mut power = 1.0;
+    for _ in 0..n {
+        power *= h;
+    }
+    power * SERIES.inv_factorial[n as usize] * p
 }
 
 /// The smallest x at which [`bessel_j`] takes the upward recurrence for order `n` ≥ 2: n/2 for
@@ -281,6 +290,23 @@ mod tests {
             }
         }
         assert!(worst > 0.0 && worst < 3e-14, "{worst:e}");
+    }
+
+    /// The series at orders 0 and 1 (a grating's efficiencies take it there too): within 1e−14
+    /// absolute of puruspe's J_0, J_1 up to x = 5, zeros included, and so J² within 2e−14.
+    #[test]
+    fn bessel_series_at_orders_0_and_1_is_absolutely_accurate() {
+        let mut worst = 0.0f64;
+        for n in 0u32..=1 {
+            for i in 0..=4000 {
+                let x = SERIES_MAX * i as f64 / 4000.0;
+                let (got, want) = (bessel_j_series(n, x), puruspe::Jn(n, x));
+                worst = worst.max((got - want).abs());
+                assert!((got - want).abs() <= 1e-14, "J_{n}({x}) = {got} vs {want}");
+                assert!((got * got - want * want).abs() <= 2e-14);
+            }
+        }
+        assert!(worst > 0.0, "{worst:e}");
     }
 
     #[test]
