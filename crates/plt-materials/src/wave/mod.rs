@@ -92,7 +92,9 @@ mod tests_thinfilm_plastic;
 mod tests_twosided;
 
 pub use build::{build_wave_bsdf, describe, WaveSettings};
-pub use state::{Coherence, Coherent, LightState, Polarimetric, Radiometric, WaveVertex};
+pub use state::{
+    Coherence, Coherent, LightState, LinearAnalyser, Polarimetric, Radiometric, WaveVertex,
+};
 
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DVec3, Vec2, Vec3};

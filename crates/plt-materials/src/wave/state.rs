@@ -26,6 +26,24 @@ use glam::DVec3;
 use plt_beam::{Beam, Frame as BeamFrame, Mueller, Stokes};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
+/// An ideal linear analyser at angle `theta` (radians) in the sensor frame, with its Mueller matrix
+/// M_P(θ) prepared once: the sensor's polariser is the same for every path, so its trigonometry is
+/// not redone per detection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearAnalyser {
+    pub theta: f64,
+    pub mueller: Mueller,
+}
+
+impl LinearAnalyser {
+    pub fn new(theta: f64) -> Self {
+        Self {
+            theta,
+            mueller: Mueller::linear_polariser(theta),
+        }
+    }
+}
+
 /// How an emitter's light starts (plt-spec §3): a small radiator of area `A` into solid angle `Ω`, or a
 /// distant source of area `source_area` at `distance`. Only the shape matrices depend on it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,9 +131,9 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// Multiplies by a model-independent factor per wavelength (cos/pdf, MIS weight, roulette).
     fn scale(&mut self, k: &SampledSpectrum<N>);
 
-    /// What the sensor records: S₀ per wavelength after an optional ideal linear analyser at angle
-    /// `analyser` (radians, in the frame `sensor_frame` whose ẑ is the arriving direction).
-    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N>;
+    /// What the sensor records: S₀ per wavelength after an optional ideal linear analyser (its angle
+    /// in the frame `sensor_frame`, whose ẑ is the arriving direction).
+    fn detect(&self, analyser: Option<(&LinearAnalyser, &BeamFrame)>) -> SampledSpectrum<N>;
 
     /// The arriving Stokes vector per wavelength in `frame` (ẑ = the arriving direction): S0…S3.
     /// A state without polarisation holds unpolarised light, (S0, 0, 0, 0).
@@ -159,7 +177,7 @@ impl<const N: usize> LightState<N> for Radiometric<N> {
     }
 
     #[inline]
-    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+    fn detect(&self, analyser: Option<(&LinearAnalyser, &BeamFrame)>) -> SampledSpectrum<N> {
         match analyser {
             Some(_) => self.0 * 0.5,
             None => self.0,
@@ -279,17 +297,19 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         out
     }
 
-    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+    fn detect(&self, analyser: Option<(&LinearAnalyser, &BeamFrame)>) -> SampledSpectrum<N> {
         let mut out = SampledSpectrum::zero();
         // The analyser and the rotation into its frame are the same for every beam of a frame.
-        let polariser = analyser.map(|(theta, _)| Mueller::linear_polariser(theta));
         let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s0 = match (analyser, &polariser) {
-                (Some((_, frame)), Some(m)) => {
-                    m.apply(to_frame.of(&b.frame, frame).apply(b.stokes())).0.x
+            let s0 = match analyser {
+                Some((a, frame)) => {
+                    a.mueller
+                        .apply(to_frame.of(&b.frame, frame).apply(b.stokes()))
+                        .0
+                        .x
                 }
-                _ => b.radiance(),
+                None => b.radiance(),
             };
             out[i] = if s0.is_finite() {
                 s0.max(0.0) as f32
@@ -465,15 +485,10 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
         }
     }
 
-    fn detect(&self, analyser: Option<(f64, &BeamFrame)>) -> SampledSpectrum<N> {
+    fn detect(&self, analyser: Option<(&LinearAnalyser, &BeamFrame)>) -> SampledSpectrum<N> {
         let light = &self.0;
         // One rotation into the analyser's frame and one polariser for every wavelength.
-        let through = analyser.map(|(theta, frame)| {
-            (
-                light.frame.double_angle_to(frame),
-                Mueller::linear_polariser(theta),
-            )
-        });
+        let through = analyser.map(|(a, frame)| (light.frame.double_angle_to(frame), a.mueller));
         let mut out = SampledSpectrum::zero();
         for (i, st) in light.stokes.iter().enumerate() {
             let s0 = match &through {

@@ -66,6 +66,8 @@ pub struct Analyser {
     pub theta_rad: f64,
     /// w ∈ [0, 1].
     pub intensity: f64,
+    /// M_P(θ), prepared at load.
+    pub polariser: plt_materials::wave::LinearAnalyser,
 }
 
 impl Analyser {
@@ -88,6 +90,7 @@ impl Analyser {
         Ok(enabled.then_some(Analyser {
             theta_rad: theta.to_radians(),
             intensity: w,
+            polariser: plt_materials::wave::LinearAnalyser::new(theta.to_radians()),
         }))
     }
 }

@@ -20,7 +20,7 @@ use super::super::vertex::{Vertex, VertexKind};
 use super::walker::Walker;
 use crate::scene::Scene;
 use glam::DVec4;
-use plt_beam::{Mueller, Stokes};
+use plt_beam::Stokes;
 use plt_materials::wave::model::Model;
 use plt_materials::wave::{Coherent, Polarimetric};
 use plt_materials::Bsdf;
@@ -127,7 +127,7 @@ pub fn analysed<const N: usize>(
     let Some(a) = scene.camera.analyser else {
         return s;
     };
-    let m = Mueller::linear_polariser(a.theta_rad);
+    let m = a.polariser.mueller;
     let w = a.intensity;
     let mut out = [SampledSpectrum::zero(); 4];
     for i in 0..N {

@@ -272,7 +272,7 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
         out[0] = match scene.camera.analyser {
             Some(a) => {
                 let frame = scene.camera.image_frame(travel);
-                let through = self.state.detect(Some((a.theta_rad, &frame)));
+                let through = self.state.detect(Some((&a.polariser, &frame)));
                 let w = a.intensity as f32;
                 self.state.detect(None) * (1.0 - w) + through * w
             }
