@@ -291,8 +291,9 @@ impl DiskCov {
 
     /// [`Self::mass`] at μ₀ + j d into `out[j]` for every j < `want.len()` with `want[j]` (the
     /// others untouched): the same rule per centre, the flux rule's centres evaluated together
-    /// ([`crate::disk_flux_line`]), so the same masses to rounding (1e−12 relative, tested) at a
-    /// fraction of the cost — a grating's orders share their lobes' covariance.
+    /// ([`crate::disk_flux_line`]), so the same masses to rounding (1e−12 relative plus 1e−15 × the
+    /// flux terms' cancellation, which is ≤ 1e6 where the flux rule is kept; tested) at a fraction of
+    /// the cost: a grating's orders share their lobes' covariance.
     pub fn masses_on_line(&self, mu0: DVec2, d: DVec2, want: &[bool], out: &mut [f64]) {
         use crate::disk_flux_line::BLOCK;
         for (b, (want, out)) in want.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {

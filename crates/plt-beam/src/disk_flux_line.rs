@@ -7,9 +7,10 @@
 //! e^(−(2j − 1)C/2): two exponentials per node serve every point, where [`crate::disk_flux::flux_mass`]
 //! takes one per node and point. Each point keeps that rule's own stopping test (two successive
 //! doublings agreeing to `tol`), so a point's mass is `flux_mass`'s to rounding: the recurrence's
-//! products (≤ 2j + 2 roundings of e^(−x/2)) and, where x < 0.02, the series of h(x) in place of
-//! (1 − e^(−x/2))/x, which would lose digits to the cancellation with a product-built e^(−x/2)
-//! (both within 1e−12 relative of `flux_mass`, tested).
+//! products (≤ 2j + 2 roundings of e^(−x/2)); where x < 0.02 (a node near a centre on the rim) the
+//! one-point form of 1 − e^(−x/2), which the product-built e^(−x/2) would lose to cancellation.
+//! Tested within 1e−12 relative of `flux_mass` plus 1e−15 × the terms' cancellation Σ|t|/|Σt|.
+//! Lines are taken [`BLOCK`] points at a time (the per-point state is that many).
 //!
 //! Range: the recurrence's factors must stay finite and normal: e^(−A/2) ≥ e^(−700), e^(|B|) and
 //! e^(count·C) ≤ e^(690). [`line_supported`] checks it from bounds on P, |μ| and |d|; the caller
