@@ -4,6 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{DMat2, DVec2, DVec3};
 use num_complex::Complex64;
+use plt_beam::disk::DiskCov;
 use plt_beam::{DiskGaussian, EnvelopeSampler, Fresnel, GaussianSurface, LobeGeometry};
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -66,6 +67,32 @@ fn disk_mass(c: &mut Criterion) {
     }
 }
 
+/// The seven orders of a weakly coherent grating (`lobeCount` 3, std ≈ 0.4, steps λ/Λ ≈ 0.14) one
+/// at a time and on one line (`DiskCov::masses_on_line`).
+fn disk_mass_line(c: &mut Criterion) {
+    let cov = DiskCov::new(DMat2::from_cols(
+        DVec2::new(0.16, 0.03),
+        DVec2::new(0.03, 0.11),
+    ));
+    let (mu0, d) = (DVec2::new(-0.45, -0.2), DVec2::new(0.14, 0.02));
+    c.bench_function("disk_mass 7 grating orders, one by one", |b| {
+        b.iter(|| {
+            let mut out = [0.0; 7];
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = cov.mass(black_box(mu0) + d * j as f64);
+            }
+            out
+        })
+    });
+    c.bench_function("disk_mass 7 grating orders, on one line", |b| {
+        b.iter(|| {
+            let mut out = [0.0; 7];
+            cov.masses_on_line(black_box(mu0), d, &[true; 7], &mut out);
+            out
+        })
+    });
+}
+
 fn fresnel(c: &mut Criterion) {
     let gold = Complex64::new(0.2, 3.0);
     let glass = Complex64::new(1.5, 0.0);
@@ -119,5 +146,12 @@ fn slab_and_film(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, envelope, disk_mass, fresnel, slab_and_film);
+criterion_group!(
+    benches,
+    envelope,
+    disk_mass,
+    disk_mass_line,
+    fresnel,
+    slab_and_film
+);
 criterion_main!(benches);
