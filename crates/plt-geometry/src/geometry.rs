@@ -15,6 +15,7 @@ use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
 use crate::triangle::WatertightRay;
+use crate::triangle_point::{orient, position};
 use glam::{Vec2, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::CwBvh;
@@ -454,12 +455,7 @@ impl Geometry {
         let ShapeGeometry::Mesh(m) = &self.shapes[shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape")
         };
-        let [p0, p1, p2] = v;
-        let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
-        // pbrt-v4 (6.30): interpolation from barycentrics is exact to γ(7) Σ|bᵢ pᵢ|.
-        let p_error = gamma(7) * ((p0 * b[0]).abs() + (p1 * b[1]).abs() + (p2 * b[2]).abs());
-        let (e1, e2) = (p1 - p0, p2 - p0);
-        let mut ng = e1.cross(e2).normalize();
+        let (p, p_error, [e1, e2], ng) = position(v, b);
         let uv_tangents = m.uvs.as_ref().map(|uvs| {
             let [t0, t1, t2] = idx.map(|i| uvs[i as usize]);
             let (d1, d2) = (t1 - t0, t2 - t0);
@@ -477,22 +473,7 @@ impl Geometry {
                 (other.map_or(Vec2::ZERO, |o| o.0), t, ng.cross(t))
             }
         };
-        let ns = match &m.normals {
-            Some(ns) => {
-                let [n0, n1, n2] = idx.map(|i| ns[i as usize]);
-                let n = (n0 * b[0] + n1 * b[1] + n2 * b[2]).normalize_or_zero();
-                if n == Vec3::ZERO {
-                    ng
-                } else {
-                    // pbrt-v4: the geometric normal follows the shading normal's side.
-                    if n.dot(ng) < 0.0 {
-                        ng = -ng;
-                    }
-                    n
-                }
-            }
-            None => ng,
-        };
+        let (ns, ng) = orient(m, idx, b, ng);
         Hit {
             t,
             p,

@@ -42,6 +42,7 @@ pub mod shape;
 pub mod shapes;
 mod traverse;
 pub mod triangle;
+mod triangle_point;
 
 pub use differential::{Footprint, RayDifferential, Scatter};
 pub use geometry::Geometry;
@@ -51,6 +52,7 @@ pub use ray::{
     offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, NO_INSTANCE, SHADOW_EPSILON,
 };
 pub use shape::{load_shape, Cylinder, Disk, ShapeGeometry, Sphere, SHAPE_TYPES};
+pub use triangle_point::TrianglePoint;
 
 #[cfg(test)]
 mod tests;

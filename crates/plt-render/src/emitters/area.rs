@@ -163,11 +163,13 @@ impl AreaLight {
                     let b1 = u.y / 2.0;
                     (ux - b1, b1)
                 };
-                let h = geom.triangle_hit(self.shape, tri as u32, [b0, b1, 1.0 - b0 - b1], 0.0);
+                // The position and normal only: the full hit record's uvs and tangents are
+                // most of its cost, and a light point is sampled per connection.
+                let q = geom.triangle_point(self.shape, tri as u32, [b0, b1, 1.0 - b0 - b1]);
                 Some(SurfacePoint {
-                    p: h.p,
-                    p_error: h.p_error,
-                    n: h.ng,
+                    p: q.p,
+                    p_error: q.p_error,
+                    n: q.ng,
                 })
             }
             None => {
