@@ -30,13 +30,24 @@ pub struct Diffuse {
     pub reflectance: Texture,
 }
 
+impl Diffuse {
+    /// ρ at the query: the caller's value when it has one ([`BsdfContext::reflectance`]).
+    #[inline]
+    fn rho<const N: usize>(&self, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
+        match ctx.reflectance {
+            Some(rho) => rho,
+            None => self.reflectance.lookup(ctx),
+        }
+    }
+}
+
 impl BsdfModel for Diffuse {
     #[inline]
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        self.reflectance.lookup(ctx) * FRAC_1_PI
+        self.rho(ctx) * FRAC_1_PI
     }
 
     #[inline]
@@ -57,7 +68,7 @@ impl BsdfModel for Diffuse {
         }
         Some(BsdfSample {
             wo,
-            f: self.reflectance.lookup(ctx) * FRAC_1_PI,
+            f: self.rho(ctx) * FRAC_1_PI,
             pdf,
             delta: false,
             flags: BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION,

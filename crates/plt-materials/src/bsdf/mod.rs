@@ -103,6 +103,11 @@ pub struct BsdfContext<'a, const N: usize> {
     pub footprint_scattered: bool,
     /// The interpolated vertex colour (linear RGB), for `vertexcolors`.
     pub color: [f32; 3],
+    /// The reflectance a `diffuse` reads here, when the caller has already looked it up (see
+    /// [`Bsdf::diffuse_reflectance`]): bdpt queries one vertex from one side for every
+    /// connection through it, and the texture (an RGB upsampling at least) is most of a diffuse
+    /// evaluation.
+    pub reflectance: Option<SampledSpectrum<N>>,
 }
 
 impl<'a, const N: usize> BsdfContext<'a, N> {
@@ -118,6 +123,7 @@ impl<'a, const N: usize> BsdfContext<'a, N> {
             duv_dy: Vec2::ZERO,
             footprint_scattered: false,
             color: [0.0; 3],
+            reflectance: None,
         }
     }
 
@@ -128,6 +134,15 @@ impl<'a, const N: usize> BsdfContext<'a, N> {
         self.duv_dx = duv_dx;
         self.duv_dy = duv_dy;
         self.footprint_scattered = scattered;
+        self
+    }
+
+    /// The same query with the diffuse reflectance already looked up: `rho` must be what
+    /// [`Bsdf::diffuse_reflectance`]`(wi)` gives at this query, and the context used only with
+    /// that BSDF and incident directions on the side of `wi`.
+    #[inline]
+    pub fn with_reflectance(mut self, rho: SampledSpectrum<N>) -> Self {
+        self.reflectance = Some(rho);
         self
     }
 
@@ -417,6 +432,22 @@ impl Bsdf {
             | Bsdf::ThinFilm(_) => false,
             // A wave BSDF's bump/normal-map wrappers read them.
             Bsdf::Wave(_) => true,
+        }
+    }
+
+    /// The reflectance texture that [`Bsdf::eval`] and [`Bsdf::sample`] read for incident
+    /// direction `wi` when the BSDF, seen from `wi`'s side, is one `diffuse` (itself, or a side
+    /// of a `twosided`); `None` for every other BSDF. A caller that queries one point from one
+    /// side many times looks the texture up once ([`crate::texture::Texture::lookup`]) and passes
+    /// the value in [`BsdfContext::with_reflectance`]: the same value, so the same results.
+    pub fn diffuse_reflectance(&self, wi: Vec3) -> Option<&crate::texture::Texture> {
+        match self {
+            Bsdf::Diffuse(d) => Some(&d.reflectance),
+            Bsdf::TwoSided(t) => {
+                let (side, wi) = t.side(wi);
+                side.diffuse_reflectance(wi)
+            }
+            _ => None,
         }
     }
 

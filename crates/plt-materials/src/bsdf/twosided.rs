@@ -34,6 +34,18 @@ fn flip(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
 }
 
+impl TwoSided {
+    /// The side that serves incident direction `wi` and `wi` as that side sees it.
+    #[inline]
+    pub fn side(&self, wi: Vec3) -> (&Bsdf, Vec3) {
+        if wi.z < 0.0 {
+            (&self.back, flip(wi))
+        } else {
+            (&self.front, wi)
+        }
+    }
+}
+
 impl BsdfModel for TwoSided {
     #[inline]
     fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> SampledSpectrum<N> {
@@ -163,5 +175,38 @@ mod tests {
         furnace_check(&b, Vec3::new(0.3, 0.0, -0.954).normalize(), 0.2);
         chi2_check(&b, Vec3::new(0.1, 0.4, -0.91).normalize());
         no_nan_at_grazing(&b);
+    }
+
+    /// `diffuse_reflectance` names the texture of the side `wi` selects (none for other BSDFs),
+    /// and a context carrying its value gives eval and sample bit for bit what the lookup gives.
+    #[test]
+    fn looked_up_reflectance_is_the_sides_and_gives_the_same_values() {
+        let b = two(0.8, 0.2);
+        let w = wl();
+        let ctx = BsdfContext::new(Vec2::ZERO, &w);
+        let (up, down) = (Vec3::new(0.3, 0.1, 0.95), Vec3::new(-0.2, 0.3, -0.93));
+        for (wi, wo, rho) in [(up, Vec3::new(0.5, -0.1, 0.86), 0.8), (down, -up, 0.2)] {
+            let tex = b.diffuse_reflectance(wi).expect("a diffuse side");
+            let looked_up = tex.lookup(&ctx);
+            assert_eq!(looked_up.0, Spectrum::constant(rho).sample(&w).0);
+            let cached = ctx.with_reflectance(looked_up);
+            assert_eq!(b.eval(wi, wo, &cached).0, b.eval(wi, wo, &ctx).0);
+            assert!(!b.eval(wi, wo, &ctx).is_black());
+            let (s0, s1) = (
+                b.sample(wi, 0.3, Vec2::new(0.6, 0.2), &ctx).unwrap(),
+                b.sample(wi, 0.3, Vec2::new(0.6, 0.2), &cached).unwrap(),
+            );
+            assert_eq!((s0.f.0, s0.wo, s0.pdf), (s1.f.0, s1.wo, s1.pdf));
+            // the value is used, not looked up again
+            let other = ctx.with_reflectance(SampledSpectrum::splat(0.5));
+            let f = b.eval(wi, wo, &other);
+            assert_eq!(f.0, [0.5 * std::f32::consts::FRAC_1_PI; 4]);
+        }
+        let half = Bsdf::TwoSided(TwoSided {
+            front: Box::new(diffuse(0.5)),
+            back: Box::new(Bsdf::Null(super::super::null::Null)),
+        });
+        assert!(half.diffuse_reflectance(down).is_none());
+        assert!(half.diffuse_reflectance(up).is_some());
     }
 }

@@ -80,6 +80,11 @@ pub struct Vertex<const N: usize> {
     /// camera ray differentials as `path` follows them, and whether they are a scattered ray's
     /// ([`plt_geometry::RayDifferential::scattered`]); `None` elsewhere (level-0 lookups).
     pub duv: Option<(Vec2, Vec2, bool)>,
+    /// The diffuse reflectance a surface vertex's BSDF reads from the side of `wi`
+    /// ([`Bsdf::diffuse_reflectance`]), looked up once by [`Vertex::look_up_reflectance`] and
+    /// passed in every [`Vertex::context`]: bdpt evaluates the BSDF at a vertex for every
+    /// connection through it, and with the texture lookup (an RGB upsampling) repeated each time.
+    pub reflectance: Option<SampledSpectrum<N>>,
 }
 
 impl<const N: usize> Vertex<N> {
@@ -111,6 +116,7 @@ impl<const N: usize> Vertex<N> {
             wi_cos_ng: 0.0,
             mis_prefix: 0.0,
             duv: None,
+            reflectance: None,
         }
     }
 
@@ -193,7 +199,7 @@ impl<const N: usize> Vertex<N> {
     }
 
     /// The BSDF query context at this vertex for transport `mode`.
-    #[inline]
+    #[inline(always)]
     pub fn context<'w>(
         &self,
         scene: &Scene,
@@ -218,7 +224,23 @@ impl<const N: usize> Vertex<N> {
         if let Some((dx, dy, scattered)) = self.duv {
             ctx = ctx.with_footprint(dx, dy, scattered);
         }
+        if let Some(rho) = self.reflectance {
+            ctx = ctx.with_reflectance(rho);
+        }
         ctx
+    }
+
+    /// Looks up, once, the diffuse reflectance the surface vertex's BSDF reads from the side of
+    /// its `wi` (none for other BSDFs), for [`Vertex::context`]; to be called when the vertex's
+    /// uv footprint is set. Its BSDF is then only queried with that `wi` (`f`, the walk's
+    /// sample) or through densities, which do not read the reflectance.
+    #[inline]
+    pub fn look_up_reflectance(&mut self, scene: &Scene, wl: &SampledWavelengths<N>) {
+        self.reflectance = None;
+        if let Some(tex) = self.bsdf(scene).diffuse_reflectance(self.wi_local) {
+            let rho = tex.lookup(&self.context(scene, wl, TransportMode::Radiance));
+            self.reflectance = Some(rho);
+        }
     }
 
     /// f(wi → towards `next`) of a surface vertex for transport `mode`, with the adjoint

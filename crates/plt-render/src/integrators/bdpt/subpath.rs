@@ -168,6 +168,7 @@ impl<const N: usize> Walk<'_, N> {
             let mut v = Vertex::surface(scene, &hit, -dir, beta, 0.0);
             let footprint = diff.as_ref().map(|d| d.footprint(&hit));
             v.duv = footprint.map(|f| (f.duv_dx, f.duv_dy, f.scattered));
+            v.look_up_reflectance(scene, self.wl);
             v.pdf_fwd = convert_density(pdf_fwd_dir, &prev, &v);
             path.push(v);
             if path.len() >= max_vertices {
