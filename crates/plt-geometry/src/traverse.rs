@@ -258,21 +258,28 @@ fn interleave<C, L>(
     mut prim: impl FnMut(&mut C, &mut Ray, usize) -> bool,
     mut done: impl FnMut(usize, C, &Ray, bool),
 ) {
-    let mut lanes: Vec<(usize, Walker, C)> = Vec::with_capacity(LANES);
+    // The live traversals are `lanes[..live]`, in a fixed array: no allocation per call (the
+    // batches are per sample). A finished one is swapped with the last live one, as
+    // `Vec::swap_remove`.
+    let mut lanes: [Option<(usize, Walker, C)>; LANES] = std::array::from_fn(|_| None);
+    let mut live = 0;
     let mut next = 0;
     loop {
-        while lanes.len() < LANES && next < n {
+        while live < LANES && next < n {
             if let Some((ray, c)) = start(next) {
-                lanes.push((next, Walker::new(bvh, ray), c));
+                lanes[live] = Some((next, Walker::new(bvh, ray), c));
+                live += 1;
             }
             next += 1;
         }
-        if lanes.is_empty() {
+        if live == 0 {
             return;
         }
         let mut k = 0;
-        while k < lanes.len() {
-            let (_, w, c) = &mut lanes[k];
+        while k < live {
+            let Some((_, w, c)) = &mut lanes[k] else {
+                unreachable!("lanes below `live` are occupied")
+            };
             let mut ended = false;
             let alive = w.step(bvh, leaf, true, |r, slot| {
                 ended = prim(c, r, slot);
@@ -281,7 +288,9 @@ fn interleave<C, L>(
             if alive {
                 k += 1;
             } else {
-                let (i, w, c) = lanes.swap_remove(k);
+                live -= 1;
+                lanes.swap(k, live);
+                let (i, w, c) = lanes[live].take().expect("an occupied lane");
                 done(i, c, &w.ray, ended);
             }
         }

@@ -111,3 +111,58 @@ fn bdpt_plt_allocates_nothing_per_sample_with_every_model() {
     let metal_glass = cornell_spheres_xml(16, 16, 1, ROUGH_GOLD, GLASS);
     assert_no_allocation_per_sample("bdpt_plt coherent", &plt("auto"), &metal_glass);
 }
+
+/// The batched queries (`intersect_many`, `occluded_many`: 8 traversals interleaved) keep their
+/// lanes on the stack: a hundred calls allocate no more than one.
+#[test]
+fn batched_traversals_allocate_nothing_per_call() {
+    use glam::Vec3;
+    use plt_geometry::{Hit, Ray};
+    let _guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let scene = build(&cornell_xml(4, 4, 1, "gaussian"), BOX_INTEGRATOR);
+    let geom = &scene.geometry;
+    // 11 rays from inside the box (more than one round of lanes), a few of them short
+    let rays: Vec<Ray> = (0..11)
+        .map(|i| {
+            let a = i as f32 * 0.6;
+            let mut r = Ray::new(
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(a.cos(), 0.3 - 0.05 * i as f32, a.sin()),
+            );
+            if i % 4 == 0 {
+                r.t_max = 0.05;
+            }
+            r
+        })
+        .collect();
+    let mut hits: Vec<Option<Hit>> = vec![None; rays.len()];
+    let mut blocked = vec![false; rays.len()];
+    let calls = |k: usize, hits: &mut [Option<Hit>], blocked: &mut [bool]| {
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for _ in 0..k {
+            geom.intersect_many(&rays, hits);
+            geom.occluded_many(&rays, blocked);
+        }
+        ALLOCATIONS.load(Ordering::Relaxed) - before
+    };
+    let one = calls(1, &mut hits, &mut blocked);
+    let hundred = calls(100, &mut hits, &mut blocked);
+    assert!(
+        hundred <= one,
+        "{one} allocations for one call, {hundred} for a hundred"
+    );
+    // the queries did traverse: their answers are the single-ray ones, and not all trivial
+    for (i, r) in rays.iter().enumerate() {
+        assert_eq!(
+            hits[i].map(|h| h.t),
+            geom.intersect(r).map(|h| h.t),
+            "ray {i}"
+        );
+        assert_eq!(blocked[i], geom.occluded(r), "ray {i}");
+    }
+    let n_blocked = blocked.iter().filter(|b| **b).count();
+    assert!(
+        n_blocked > 2 && n_blocked < rays.len(),
+        "{n_blocked} blocked"
+    );
+}
