@@ -111,7 +111,7 @@ impl AreaLight {
         ref_p: Vec3,
         (c, r, flip, d2): (Vec3, f32, bool, f32),
         u: Vec2,
-        wl: &SampledWavelengths<N>,
+        radiance: impl FnOnce() -> SampledSpectrum<N>,
     ) -> Option<LightSample<N>> {
         if flip {
             return None; // normals point inwards: nothing leaves towards an outside point
@@ -138,7 +138,7 @@ impl AreaLight {
             wi,
             dist: t,
             n,
-            li: self.radiance.sample(wl),
+            li: radiance(),
             pdf,
             delta: false,
         })
@@ -190,8 +190,23 @@ impl AreaLight {
         u: Vec2,
         wl: &SampledWavelengths<N>,
     ) -> Option<LightSample<N>> {
+        self.sample_li_with(geom, ref_p, u, || self.radiance.sample(wl))
+    }
+
+    /// [`AreaLight::sample_li`] with the radiance at the wavelengths, `radiance()`, from the
+    /// caller: the light's radiance is one spectrum, and bdpt, which samples it from every
+    /// camera vertex, already has its value from the light subpath (`sample_le`'s `le`).
+    /// Called only for samples that reach the light.
+    #[inline]
+    pub fn sample_li_with<const N: usize>(
+        &self,
+        geom: &Geometry,
+        ref_p: Vec3,
+        u: Vec2,
+        radiance: impl FnOnce() -> SampledSpectrum<N>,
+    ) -> Option<LightSample<N>> {
         if let Some(cone) = self.cone_of(ref_p) {
-            return self.sample_cone(ref_p, cone, u, wl);
+            return self.sample_cone(ref_p, cone, u, radiance);
         }
         let s = self.sample_point(geom, u)?;
         let d = s.p - ref_p;
@@ -213,7 +228,7 @@ impl AreaLight {
             wi,
             dist,
             n: s.n,
-            li: self.radiance.sample(wl),
+            li: radiance(),
             pdf,
             delta: false,
         })

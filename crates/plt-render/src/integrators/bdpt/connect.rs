@@ -19,6 +19,7 @@ use super::super::{BdptSettings, Counters};
 use super::endpoint::SurfaceEnd;
 use super::mis::{mis_weight, Endpoints};
 use super::subpath::Walk;
+use crate::emitters::Emitter;
 use crate::sampler::PixelSampler;
 use glam::{Vec2, Vec3};
 use plt_geometry::{spawn_ray_to, Ray};
@@ -81,6 +82,16 @@ fn g<const N: usize>(a: &Vertex<N>, b: &Vertex<N>) -> f32 {
     }
     let dn = d / d2.sqrt();
     cos_at(a, dn) * cos_at(b, dn) / d2
+}
+
+/// The radiance of emitter `li` at the sample's wavelengths when the light subpath starts on it
+/// at a finite point: the origin's `beta` is the emission sample's `le`, which for an area light
+/// is its radiance spectrum at the wavelengths, the value its `sample_li` would evaluate again
+/// for every s = 1 connection.
+#[inline]
+fn origin_radiance<const N: usize>(light: &[Vertex<N>], li: usize) -> Option<SampledSpectrum<N>> {
+    let l0 = light.first()?;
+    (l0.kind == VertexKind::Light && l0.light == Some(li as u32) && !l0.infinite).then_some(l0.beta)
 }
 
 /// Strategy (s, t) of the sampled subpaths; `None` when it contributes nothing.
@@ -173,7 +184,10 @@ pub(super) fn connect<const N: usize>(
         let emitters = &scene.emitters;
         let (li, pmf) = emitters.sample(u_light)?;
         let e = emitters.get(li);
-        let ls = e.sample_li(&scene.geometry, pt.p, u_pos, wl)?;
+        let ls = match (e, origin_radiance(light, li)) {
+            (Emitter::Area(a), Some(le)) => a.sample_li_with(&scene.geometry, pt.p, u_pos, || le),
+            _ => e.sample_li(&scene.geometry, pt.p, u_pos, wl),
+        }?;
         if !(ls.pdf > 0.0) || ls.li.is_black() {
             return None;
         }
@@ -241,4 +255,82 @@ pub(super) fn connect<const N: usize>(
     };
     let weight = mis_weight(w, settings, light, camera, s, t, ends);
     Some(Contribution { l, weight, raster })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use plt_spectrum::SampledWavelengths;
+    use std::path::Path;
+
+    /// Two area lights of different spectra, a rectangle and a sphere (cone sampling), over a
+    /// floor.
+    fn two_lights() -> Scene {
+        let xml = r#"<scene version="0.6.0">
+            <sensor type="perspective">
+                <transform name="toWorld"><lookat origin="0, 1, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+                <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+            </sensor>
+            <shape type="rectangle">
+                <transform name="toWorld"><rotate x="1" angle="-90"/><scale value="5"/></transform>
+                <bsdf type="diffuse"/>
+            </shape>
+            <shape type="rectangle">
+                <transform name="toWorld"><rotate x="1" angle="90"/><translate x="-1" y="3"/></transform>
+                <emitter type="area"><rgb name="radiance" value="4, 2, 1"/></emitter>
+            </shape>
+            <shape type="sphere"><point name="center" x="1.5" y="2" z="0"/><float name="radius" value="0.3"/>
+                <emitter type="area"><spectrum name="radiance" value="400:1, 700:7"/></emitter>
+            </shape>
+            </scene>"#;
+        let tree = plt_xml::load_str(xml, Path::new("test.xml"), &Default::default()).unwrap();
+        Scene::build(&tree).unwrap()
+    }
+
+    /// The radiance a light subpath's origin carries is, bit for bit, what `sample_li` of the
+    /// same light evaluates, and it is offered only for the light the subpath started on.
+    #[test]
+    fn origin_radiance_is_the_lights_sample_li_radiance() {
+        let scene = two_lights();
+        let wl = SampledWavelengths::<4>::sample_visible(0.61);
+        let walk = Walk {
+            scene: &scene,
+            camera: &scene.importance,
+            wl: &wl,
+            rr_depth: 5,
+        };
+        let bits = |s: SampledSpectrum<4>| s.0.map(f32::to_bits);
+        let (mut light, mut counters) = (Vec::new(), Counters::default());
+        let mut seen = [false; 2];
+        for i in 0..64 {
+            let mut sampler = PixelSampler::new(1, 2, i, 64, 5);
+            walk.light_subpath(3, &mut sampler, &mut light, &mut counters);
+            let Some(from) = light.first().and_then(|l0| l0.light) else {
+                continue;
+            };
+            assert_eq!(scene.emitters.len(), seen.len());
+            for (li, seen_li) in seen.iter_mut().enumerate() {
+                let e = scene.emitters.get(li);
+                let got = origin_radiance(&light, li);
+                assert_eq!(got.is_some(), li == from as usize, "sample {i}, light {li}");
+                let Some(le) = got else { continue };
+                *seen_li = true;
+                let p = Vec3::new(0.2, 0.0, 0.3);
+                let ls = e
+                    .sample_li(&scene.geometry, p, Vec2::new(0.3, 0.6), &wl)
+                    .unwrap();
+                assert_eq!(bits(le), bits(ls.li), "sample {i}, light {li}");
+                let Emitter::Area(a) = e else {
+                    panic!("an area light")
+                };
+                let with = a
+                    .sample_li_with(&scene.geometry, p, Vec2::new(0.3, 0.6), || le)
+                    .unwrap();
+                assert_eq!((with.wi, with.dist, with.pdf), (ls.wi, ls.dist, ls.pdf));
+            }
+        }
+        // both lights (the rectangle and the cone-sampled sphere) started subpaths
+        assert_eq!(seen, [true, true]);
+    }
 }
