@@ -49,7 +49,8 @@ pub use geometry::Geometry;
 pub use instance::{Instance, INSTANCING_TYPES};
 pub use mesh::{MeshOptions, RawMesh, TriangleMesh};
 pub use ray::{
-    offset_ray_origin, spawn_ray_to, Hit, Ray, SurfaceSample, NO_INSTANCE, SHADOW_EPSILON,
+    offset_is_below, offset_ray_origin, shadow_ray, spawn_ray_to, Hit, Ray, SurfaceSample,
+    NO_INSTANCE, SHADOW_EPSILON,
 };
 pub use shape::{load_shape, Cylinder, Disk, ShapeGeometry, Sphere, SHAPE_TYPES};
 pub use triangle_point::TrianglePoint;

@@ -88,8 +88,14 @@ impl Hit {
 pub const SHADOW_EPSILON: f32 = 1e-4;
 
 /// Shadow ray from a surface point (with its error bound and normal) towards `target`.
+#[inline]
 pub fn spawn_ray_to(p: Vec3, p_error: Vec3, n: Vec3, target: Vec3) -> Ray {
-    let o = offset_ray_origin(p, p_error, n, target - p);
+    shadow_ray(offset_ray_origin(p, p_error, n, target - p), target)
+}
+
+/// The shadow ray of [`spawn_ray_to`] from its (offset) origin `o` to `target`.
+#[inline]
+pub fn shadow_ray(o: Vec3, target: Vec3) -> Ray {
     Ray {
         o,
         d: target - o,
@@ -97,11 +103,20 @@ pub fn spawn_ray_to(p: Vec3, p_error: Vec3, n: Vec3, target: Vec3) -> Ray {
     }
 }
 
+/// Whether [`offset_ray_origin`] moves the point to the back of `n` for direction `w`: the only
+/// way its result depends on `w`, so that an origin offset for one direction serves every
+/// direction on the same side (bdpt's connections from a vertex its walk left).
+#[inline]
+pub fn offset_is_below(n: Vec3, w: Vec3) -> bool {
+    w.dot(n) < 0.0
+}
+
 /// pbrt-v4's `OffsetRayOrigin`: moves `p` out of its error box along `n`, to the side of `w`.
+#[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);
     let mut offset = n * d;
-    if w.dot(n) < 0.0 {
+    if offset_is_below(n, w) {
         offset = -offset;
     }
     let mut po = p + offset;

@@ -85,6 +85,11 @@ pub struct Vertex<const N: usize> {
     /// passed in every [`Vertex::context`]: bdpt evaluates the BSDF at a vertex for every
     /// connection through it, and with the texture lookup (an RGB upsampling) repeated each time.
     pub reflectance: Option<SampledSpectrum<N>>,
+    /// The origin of the ray the walk left a surface vertex by ([`plt_geometry::Hit::spawn_ray`])
+    /// and whether it was offset below `ng` ([`plt_geometry::offset_is_below`]): the offset
+    /// origin depends on the direction only by that side, so bdpt's shadow rays from the vertex
+    /// to that side start there instead of offsetting the point again.
+    pub exit: Option<(bool, Vec3)>,
 }
 
 impl<const N: usize> Vertex<N> {
@@ -117,6 +122,7 @@ impl<const N: usize> Vertex<N> {
             mis_prefix: 0.0,
             duv: None,
             reflectance: None,
+            exit: None,
         }
     }
 

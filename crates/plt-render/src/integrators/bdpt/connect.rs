@@ -22,7 +22,7 @@ use super::subpath::Walk;
 use crate::emitters::Emitter;
 use crate::sampler::PixelSampler;
 use glam::{Vec2, Vec3};
-use plt_geometry::{spawn_ray_to, Ray};
+use plt_geometry::{offset_is_below, offset_ray_origin, shadow_ray, spawn_ray_to, Ray};
 use plt_materials::TransportMode;
 use plt_spectrum::SampledSpectrum;
 
@@ -43,22 +43,27 @@ fn visible<const N: usize>(
     counters: &mut Counters,
 ) -> bool {
     counters.rays += 1;
-    let ray = if to_infinity {
-        let d = b - a.p;
-        match a.kind {
-            VertexKind::Surface => {
-                let o = plt_geometry::offset_ray_origin(a.p, a.p_error, a.ng, d);
-                Ray::new(o, d)
-            }
-            _ => Ray::new(a.p, d),
-        }
-    } else {
-        match a.kind {
-            VertexKind::Surface => spawn_ray_to(a.p, a.p_error, a.ng, b),
-            _ => spawn_ray_to(a.p, Vec3::ZERO, Vec3::ZERO, b),
-        }
+    !w.scene
+        .geometry
+        .occluded(&shadow_ray_from(a, b, to_infinity))
+}
+
+/// The ray [`visible`] traces: from `a` (offset off its surface, to the side of `b`) to `b`, or
+/// towards `b` and beyond when `to_infinity`. A surface vertex's offset origin is the one its
+/// walk left by ([`Vertex::exit`]) when `b` lies on that side: the same point.
+#[inline]
+fn shadow_ray_from<const N: usize>(a: &Vertex<N>, b: Vec3, to_infinity: bool) -> Ray {
+    let d = b - a.p;
+    let origin = || match a.exit {
+        Some((below, o)) if below == offset_is_below(a.ng, d) => o,
+        _ => offset_ray_origin(a.p, a.p_error, a.ng, d),
     };
-    !w.scene.geometry.occluded(&ray)
+    match (a.kind, to_infinity) {
+        (VertexKind::Surface, true) => Ray::new(origin(), d),
+        (VertexKind::Surface, false) => shadow_ray(origin(), b),
+        (_, true) => Ray::new(a.p, d),
+        (_, false) => spawn_ray_to(a.p, Vec3::ZERO, Vec3::ZERO, b),
+    }
 }
 
 /// |cos| of the direction `d` at vertex `v` (shading normal on surfaces, the geometric one on
@@ -332,5 +337,42 @@ mod tests {
         }
         // both lights (the rectangle and the cone-sampled sphere) started subpaths
         assert_eq!(seen, [true, true]);
+    }
+
+    /// Shadow rays from a surface vertex that its walk left upwards are bit for bit those made
+    /// without the walk's origin, towards points and directions above and below the surface.
+    #[test]
+    fn shadow_rays_from_the_exit_origin_are_the_offset_ones() {
+        let scene = two_lights();
+        let d = Vec3::new(0.1, -1.0, 0.05).normalize();
+        let hit = scene
+            .geometry
+            .intersect(&Ray::new(Vec3::new(3.7, 2.0, -2.9), d))
+            .unwrap();
+        assert!(hit.p_error.max_element() > 0.0);
+        let one = SampledSpectrum::<4>::splat(1.0);
+        let plain = Vertex::surface(&scene, &hit, -d, one, 0.0);
+        let wo = Vec3::new(-0.3, 0.8, 0.1).normalize();
+        let mut left = plain;
+        left.exit = Some((offset_is_below(hit.ng, wo), hit.spawn_ray(wo).o));
+        let bits = |r: Ray| (r.o.to_array().map(f32::to_bits), r.d.to_array(), r.t_max);
+        let mut sides = [0; 2];
+        for b in [
+            Vec3::new(1.0, 3.0, 0.5),
+            Vec3::new(-2.0, 0.5, 4.0),
+            Vec3::new(3.0, -1.0, -2.0),
+            Vec3::new(0.0, -0.2, 0.0),
+        ] {
+            for to_infinity in [false, true] {
+                let want = shadow_ray_from(&plain, b, to_infinity);
+                assert_eq!(
+                    bits(shadow_ray_from(&left, b, to_infinity)),
+                    bits(want),
+                    "{b}"
+                );
+                sides[(b - hit.p).dot(hit.ng).is_sign_negative() as usize] += 1;
+            }
+        }
+        assert_eq!(sides, [4, 4]);
     }
 }

@@ -206,6 +206,7 @@ impl<const N: usize> Walk<'_, N> {
             path[n - 2].pdf_rev = rev_area;
             pdf_fwd_dir = fwd;
             ray = hit.spawn_ray(wo);
+            path[n - 1].exit = Some((plt_geometry::offset_is_below(hit.ng, wo), ray.o));
             if let (Some(d), Some(fp)) = (&diff, &footprint) {
                 diff = Some(fp.spawn(&hit, d, v.wi, wo, scatter_kind(&bs)));
             }
