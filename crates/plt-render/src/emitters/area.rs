@@ -111,7 +111,7 @@ impl AreaLight {
         ref_p: Vec3,
         (c, r, flip, d2): (Vec3, f32, bool, f32),
         u: Vec2,
-        wl: &SampledWavelengths<N>,
+        radiance: impl FnOnce() -> SampledSpectrum<N>,
     ) -> Option<LightSample<N>> {
         if flip {
             return None; // normals point inwards: nothing leaves towards an outside point
@@ -138,7 +138,7 @@ impl AreaLight {
             wi,
             dist: t,
             n,
-            li: self.radiance.sample(wl),
+            li: radiance(),
             pdf,
             delta: false,
         })
@@ -163,11 +163,13 @@ impl AreaLight {
                     let b1 = u.y / 2.0;
                     (ux - b1, b1)
                 };
-                let h = geom.triangle_hit(self.shape, tri as u32, [b0, b1, 1.0 - b0 - b1], 0.0);
+                // The position and normal only: the full hit record's uvs and tangents are
+                // most of its cost, and a light point is sampled per connection.
+                let q = geom.triangle_point(self.shape, tri as u32, [b0, b1, 1.0 - b0 - b1]);
                 Some(SurfacePoint {
-                    p: h.p,
-                    p_error: h.p_error,
-                    n: h.ng,
+                    p: q.p,
+                    p_error: q.p_error,
+                    n: q.ng,
                 })
             }
             None => {
@@ -188,8 +190,23 @@ impl AreaLight {
         u: Vec2,
         wl: &SampledWavelengths<N>,
     ) -> Option<LightSample<N>> {
+        self.sample_li_with(geom, ref_p, u, || self.radiance.sample(wl))
+    }
+
+    /// [`AreaLight::sample_li`] with the radiance at the wavelengths, `radiance()`, from the
+    /// caller: the light's radiance is one spectrum, and bdpt, which samples it from every
+    /// camera vertex, already has its value from the light subpath (`sample_le`'s `le`).
+    /// Called only for samples that reach the light.
+    #[inline]
+    pub fn sample_li_with<const N: usize>(
+        &self,
+        geom: &Geometry,
+        ref_p: Vec3,
+        u: Vec2,
+        radiance: impl FnOnce() -> SampledSpectrum<N>,
+    ) -> Option<LightSample<N>> {
         if let Some(cone) = self.cone_of(ref_p) {
-            return self.sample_cone(ref_p, cone, u, wl);
+            return self.sample_cone(ref_p, cone, u, radiance);
         }
         let s = self.sample_point(geom, u)?;
         let d = s.p - ref_p;
@@ -211,7 +228,7 @@ impl AreaLight {
             wi,
             dist,
             n: s.n,
-            li: self.radiance.sample(wl),
+            li: radiance(),
             pdf,
             delta: false,
         })

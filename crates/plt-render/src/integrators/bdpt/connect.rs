@@ -19,9 +19,10 @@ use super::super::{BdptSettings, Counters};
 use super::endpoint::SurfaceEnd;
 use super::mis::{mis_weight, Endpoints};
 use super::subpath::Walk;
+use crate::emitters::Emitter;
 use crate::sampler::PixelSampler;
 use glam::{Vec2, Vec3};
-use plt_geometry::{spawn_ray_to, Ray};
+use plt_geometry::{offset_is_below, offset_ray_origin, shadow_ray, spawn_ray_to, Ray};
 use plt_materials::TransportMode;
 use plt_spectrum::SampledSpectrum;
 
@@ -42,22 +43,27 @@ fn visible<const N: usize>(
     counters: &mut Counters,
 ) -> bool {
     counters.rays += 1;
-    let ray = if to_infinity {
-        let d = b - a.p;
-        match a.kind {
-            VertexKind::Surface => {
-                let o = plt_geometry::offset_ray_origin(a.p, a.p_error, a.ng, d);
-                Ray::new(o, d)
-            }
-            _ => Ray::new(a.p, d),
-        }
-    } else {
-        match a.kind {
-            VertexKind::Surface => spawn_ray_to(a.p, a.p_error, a.ng, b),
-            _ => spawn_ray_to(a.p, Vec3::ZERO, Vec3::ZERO, b),
-        }
+    !w.scene
+        .geometry
+        .occluded(&shadow_ray_from(a, b, to_infinity))
+}
+
+/// The ray [`visible`] traces: from `a` (offset off its surface, to the side of `b`) to `b`, or
+/// towards `b` and beyond when `to_infinity`. A surface vertex's offset origin is the one its
+/// walk left by ([`Vertex::exit`]) when `b` lies on that side: the same point.
+#[inline]
+fn shadow_ray_from<const N: usize>(a: &Vertex<N>, b: Vec3, to_infinity: bool) -> Ray {
+    let d = b - a.p;
+    let origin = || match a.exit {
+        Some((below, o)) if below == offset_is_below(a.ng, d) => o,
+        _ => offset_ray_origin(a.p, a.p_error, a.ng, d),
     };
-    !w.scene.geometry.occluded(&ray)
+    match (a.kind, to_infinity) {
+        (VertexKind::Surface, true) => Ray::new(origin(), d),
+        (VertexKind::Surface, false) => shadow_ray(origin(), b),
+        (_, true) => Ray::new(a.p, d),
+        (_, false) => spawn_ray_to(a.p, Vec3::ZERO, Vec3::ZERO, b),
+    }
 }
 
 /// |cos| of the direction `d` at vertex `v` (shading normal on surfaces, the geometric one on
@@ -81,6 +87,16 @@ fn g<const N: usize>(a: &Vertex<N>, b: &Vertex<N>) -> f32 {
     }
     let dn = d / d2.sqrt();
     cos_at(a, dn) * cos_at(b, dn) / d2
+}
+
+/// The radiance of emitter `li` at the sample's wavelengths when the light subpath starts on it
+/// at a finite point: the origin's `beta` is the emission sample's `le`, which for an area light
+/// is its radiance spectrum at the wavelengths, the value its `sample_li` would evaluate again
+/// for every s = 1 connection.
+#[inline]
+fn origin_radiance<const N: usize>(light: &[Vertex<N>], li: usize) -> Option<SampledSpectrum<N>> {
+    let l0 = light.first()?;
+    (l0.kind == VertexKind::Light && l0.light == Some(li as u32) && !l0.infinite).then_some(l0.beta)
 }
 
 /// Strategy (s, t) of the sampled subpaths; `None` when it contributes nothing.
@@ -173,7 +189,10 @@ pub(super) fn connect<const N: usize>(
         let emitters = &scene.emitters;
         let (li, pmf) = emitters.sample(u_light)?;
         let e = emitters.get(li);
-        let ls = e.sample_li(&scene.geometry, pt.p, u_pos, wl)?;
+        let ls = match (e, origin_radiance(light, li)) {
+            (Emitter::Area(a), Some(le)) => a.sample_li_with(&scene.geometry, pt.p, u_pos, || le),
+            _ => e.sample_li(&scene.geometry, pt.p, u_pos, wl),
+        }?;
         if !(ls.pdf > 0.0) || ls.li.is_black() {
             return None;
         }
@@ -241,4 +260,119 @@ pub(super) fn connect<const N: usize>(
     };
     let weight = mis_weight(w, settings, light, camera, s, t, ends);
     Some(Contribution { l, weight, raster })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use plt_spectrum::SampledWavelengths;
+    use std::path::Path;
+
+    /// Two area lights of different spectra, a rectangle and a sphere (cone sampling), over a
+    /// floor.
+    fn two_lights() -> Scene {
+        let xml = r#"<scene version="0.6.0">
+            <sensor type="perspective">
+                <transform name="toWorld"><lookat origin="0, 1, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+                <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+            </sensor>
+            <shape type="rectangle">
+                <transform name="toWorld"><rotate x="1" angle="-90"/><scale value="5"/></transform>
+                <bsdf type="diffuse"/>
+            </shape>
+            <shape type="rectangle">
+                <transform name="toWorld"><rotate x="1" angle="90"/><translate x="-1" y="3"/></transform>
+                <emitter type="area"><rgb name="radiance" value="4, 2, 1"/></emitter>
+            </shape>
+            <shape type="sphere"><point name="center" x="1.5" y="2" z="0"/><float name="radius" value="0.3"/>
+                <emitter type="area"><spectrum name="radiance" value="400:1, 700:7"/></emitter>
+            </shape>
+            </scene>"#;
+        let tree = plt_xml::load_str(xml, Path::new("test.xml"), &Default::default()).unwrap();
+        Scene::build(&tree).unwrap()
+    }
+
+    /// The radiance a light subpath's origin carries is, bit for bit, what `sample_li` of the
+    /// same light evaluates, and it is offered only for the light the subpath started on.
+    #[test]
+    fn origin_radiance_is_the_lights_sample_li_radiance() {
+        let scene = two_lights();
+        let wl = SampledWavelengths::<4>::sample_visible(0.61);
+        let walk = Walk {
+            scene: &scene,
+            camera: &scene.importance,
+            wl: &wl,
+            rr_depth: 5,
+        };
+        let bits = |s: SampledSpectrum<4>| s.0.map(f32::to_bits);
+        let (mut light, mut counters) = (Vec::new(), Counters::default());
+        let mut seen = [false; 2];
+        for i in 0..64 {
+            let mut sampler = PixelSampler::new(1, 2, i, 64, 5);
+            walk.light_subpath(3, &mut sampler, &mut light, &mut counters);
+            let Some(from) = light.first().and_then(|l0| l0.light) else {
+                continue;
+            };
+            assert_eq!(scene.emitters.len(), seen.len());
+            for (li, seen_li) in seen.iter_mut().enumerate() {
+                let e = scene.emitters.get(li);
+                let got = origin_radiance(&light, li);
+                assert_eq!(got.is_some(), li == from as usize, "sample {i}, light {li}");
+                let Some(le) = got else { continue };
+                *seen_li = true;
+                let p = Vec3::new(0.2, 0.0, 0.3);
+                let ls = e
+                    .sample_li(&scene.geometry, p, Vec2::new(0.3, 0.6), &wl)
+                    .unwrap();
+                assert_eq!(bits(le), bits(ls.li), "sample {i}, light {li}");
+                let Emitter::Area(a) = e else {
+                    panic!("an area light")
+                };
+                let with = a
+                    .sample_li_with(&scene.geometry, p, Vec2::new(0.3, 0.6), || le)
+                    .unwrap();
+                assert_eq!((with.wi, with.dist, with.pdf), (ls.wi, ls.dist, ls.pdf));
+            }
+        }
+        // both lights (the rectangle and the cone-sampled sphere) started subpaths
+        assert_eq!(seen, [true, true]);
+    }
+
+    /// Shadow rays from a surface vertex that its walk left upwards are bit for bit those made
+    /// without the walk's origin, towards points and directions above and below the surface.
+    #[test]
+    fn shadow_rays_from_the_exit_origin_are_the_offset_ones() {
+        let scene = two_lights();
+        let d = Vec3::new(0.1, -1.0, 0.05).normalize();
+        let hit = scene
+            .geometry
+            .intersect(&Ray::new(Vec3::new(3.7, 2.0, -2.9), d))
+            .unwrap();
+        assert!(hit.p_error.max_element() > 0.0);
+        let one = SampledSpectrum::<4>::splat(1.0);
+        let plain = Vertex::surface(&scene, &hit, -d, one, 0.0);
+        let wo = Vec3::new(-0.3, 0.8, 0.1).normalize();
+        let mut left = plain;
+        left.exit = Some((offset_is_below(hit.ng, wo), hit.spawn_ray(wo).o));
+        let bits = |r: Ray| (r.o.to_array().map(f32::to_bits), r.d.to_array(), r.t_max);
+        let mut sides = [0; 2];
+        for b in [
+            Vec3::new(1.0, 3.0, 0.5),
+            Vec3::new(-2.0, 0.5, 4.0),
+            Vec3::new(3.0, -1.0, -2.0),
+            Vec3::new(0.0, -0.2, 0.0),
+        ] {
+            for to_infinity in [false, true] {
+                let want = shadow_ray_from(&plain, b, to_infinity);
+                assert_eq!(
+                    bits(shadow_ray_from(&left, b, to_infinity)),
+                    bits(want),
+                    "{b}"
+                );
+                sides[(b - hit.p).dot(hit.ng).is_sign_negative() as usize] += 1;
+            }
+        }
+        assert_eq!(sides, [4, 4]);
+    }
 }

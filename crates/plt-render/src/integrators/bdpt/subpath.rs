@@ -168,6 +168,7 @@ impl<const N: usize> Walk<'_, N> {
             let mut v = Vertex::surface(scene, &hit, -dir, beta, 0.0);
             let footprint = diff.as_ref().map(|d| d.footprint(&hit));
             v.duv = footprint.map(|f| (f.duv_dx, f.duv_dy, f.scattered));
+            v.look_up_reflectance(scene, self.wl);
             v.pdf_fwd = convert_density(pdf_fwd_dir, &prev, &v);
             path.push(v);
             if path.len() >= max_vertices {
@@ -205,6 +206,7 @@ impl<const N: usize> Walk<'_, N> {
             path[n - 2].pdf_rev = rev_area;
             pdf_fwd_dir = fwd;
             ray = hit.spawn_ray(wo);
+            path[n - 1].exit = Some((plt_geometry::offset_is_below(hit.ng, wo), ray.o));
             if let (Some(d), Some(fp)) = (&diff, &footprint) {
                 diff = Some(fp.spawn(&hit, d, v.wi, wo, scatter_kind(&bs)));
             }
