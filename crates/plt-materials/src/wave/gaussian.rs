@@ -765,10 +765,13 @@ impl GaussianInterface {
             return self.coat_mean_by_nodes(o, parts);
         }
         let w = ReflectanceTable::std_axis(parts[0].1);
+        let rows = &table.tables().coat_rows;
+        let (r0, r1) = (&rows[w.i], &rows[w.i + 1]);
         let mut sum = 0.0;
-        for n in table.coat_nodes.iter() {
+        for (k, n) in table.coat_nodes.iter().enumerate() {
             let a = self.alpha(o, n.mu);
-            let scattered = table.lookup_axes(n.cos_axis, w);
+            // lookup_axes(n.cos_axis, w) with the two cos-interpolated rows read from the table.
+            let scattered = r0[k] * (1.0 - w.t) + r1[k] * w.t;
             let t = (1.0 - a * n.fresnel - (1.0 - a) * scattered).max(0.0);
             sum += n.weight * (2.0 * n.mu * t);
         }
@@ -864,11 +867,22 @@ fn equivalent_std(sm: glam::DMat2, s_perp: DVec2, k: f64) -> f64 {
 pub struct ReflectanceTable {
     /// Relative index of the far side.
     pub eta: f64,
-    v: OnceLock<Vec<f64>>,
+    v: OnceLock<Tables>,
     /// The nodes of [`GaussianInterface::coat_transmittance`]'s 16-point rule over μ = cos ϑ with
     /// what does not depend on the light: the unpolarised Fresnel reflectance F(μ, η) and the μ axis of
     /// the lookup (bit for bit what the rule would compute at each node).
     coat_nodes: Box<[CoatNode; 16]>,
+}
+
+/// The tabulated grid of a [`ReflectanceTable`] and what the coat's rule reads from it.
+#[derive(Clone, Debug)]
+struct Tables {
+    /// ρ_R, rows by lobe width.
+    grid: Vec<f64>,
+    /// Per lobe-width row j, the grid interpolated along cos ϑi at every coat node k (its
+    /// `cos_axis`): the first stage of [`ReflectanceTable::lookup_axes`], bit for bit, so that the
+    /// 16-node rule does one interpolation per node instead of three.
+    coat_rows: Vec<[f64; 16]>,
 }
 
 /// One node of the coat's ∫T 2μ dμ rule (see [`ReflectanceTable::coat_nodes`]).
@@ -916,10 +930,15 @@ impl ReflectanceTable {
     /// The grid of ρ_R, rows by lobe width: tabulated on the first call (rows in parallel, the
     /// same values whatever the thread count or the thread that gets here first).
     fn grid(&self) -> &[f64] {
+        &self.tables().grid
+    }
+
+    /// The grid and the coat's rows, tabulated on the first call.
+    fn tables(&self) -> &Tables {
         self.v.get_or_init(|| {
             use rayon::prelude::*;
             let eta = self.eta;
-            (0..RHO_STD)
+            let grid: Vec<f64> = (0..RHO_STD)
                 .into_par_iter()
                 .flat_map_iter(|j| {
                     let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
@@ -928,8 +947,24 @@ impl ReflectanceTable {
                         Self::integrate(eta, cos, std)
                     })
                 })
-                .collect()
+                .collect();
+            let coat_rows = (0..RHO_STD)
+                .map(|j| {
+                    std::array::from_fn(|k| {
+                        let Axis { i, t } = self.coat_nodes[k].cos_axis;
+                        Self::along_cos(&grid, j, i, t)
+                    })
+                })
+                .collect();
+            Tables { grid, coat_rows }
         })
+    }
+
+    /// Row `j` of `grid` interpolated along cos ϑi in cell `i` at `t`.
+    #[inline]
+    fn along_cos(grid: &[f64], j: usize, i: usize, t: f64) -> f64 {
+        let at = |i: usize| grid[j * RHO_COS + i];
+        at(i) * (1.0 - t) + at(i + 1) * t
     }
 
     /// True once the grid has been tabulated (for tests).
@@ -1005,9 +1040,36 @@ impl ReflectanceTable {
     pub(super) fn lookup_axes(&self, c: Axis, w: Axis) -> f64 {
         let (i, j, tx, ty) = (c.i, w.i, c.t, w.t);
         let v = self.grid();
-        let at = |j: usize, i: usize| v[j * RHO_COS + i];
-        let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
-        let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
+        let a = Self::along_cos(v, j, i, tx);
+        let b = Self::along_cos(v, j + 1, i, tx);
         a * (1.0 - ty) + b * ty
+    }
+}
+
+#[cfg(test)]
+mod table_tests {
+    use super::*;
+
+    /// The coat's rows are the first stage of `lookup_axes` at every node and lobe-width row, bit for
+    /// bit, so the 16-node rule reading them gives the bilinear lookups' numbers exactly.
+    #[test]
+    fn coat_rows_are_the_lookup_at_the_nodes() {
+        for eta in [1.5, 1.0 / 1.5, 2.4] {
+            let t = ReflectanceTable::new(eta);
+            let rows = &t.tables().coat_rows;
+            assert_eq!(rows.len(), RHO_STD);
+            for std in [1e-4, 1e-3, 0.0123, 0.3, 1.0, 7.0, 999.0, 2e3] {
+                let w = ReflectanceTable::std_axis(std);
+                for (k, n) in t.coat_nodes.iter().enumerate() {
+                    let from_rows = rows[w.i][k] * (1.0 - w.t) + rows[w.i + 1][k] * w.t;
+                    let direct = t.lookup_axes(n.cos_axis, w);
+                    assert_eq!(
+                        from_rows.to_bits(),
+                        direct.to_bits(),
+                        "η {eta} std {std} node {k}"
+                    );
+                }
+            }
+        }
     }
 }
