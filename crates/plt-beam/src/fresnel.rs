@@ -205,6 +205,81 @@ pub fn radiance_scale(eta_i: f64, eta_t: f64) -> f64 {
     }
 }
 
+/// (R, dR/dμ, d²R/dμ²) of the power reflectances R_s = |r_s|² and R_p = |r_p|² at cos ϑi = μ for
+/// light from index 1 onto the relative index η, [`Fresnel::new`]`(μ, 1, η)`'s (same branch of
+/// ηt cos ϑt = w = √(η² − 1 + μ²), Im w ≥ 0), in closed form: with w′ = μ/w, w″ = (η² − 1)/w³ and
+/// r = N/D (N = μ − w, D = μ + w for s; N = η²μ − w, D = η²μ + w for p),
+/// r′ = (N′D − ND′)/D², r″ = (N″D − ND″)/D² − 2D′(N′D − ND′)/D³, R′ = 2 Re(r̄ r′),
+/// R″ = 2 Re(r̄ r″) + 2|r′|². None where it is not finite (w = 0 or D = 0: grazing or index-matched).
+pub fn reflectance_sp_derivatives(mu: f64, eta: C) -> Option<[[f64; 3]; 2]> {
+    let e2 = eta * eta;
+    let em1 = e2 - 1.0;
+    let mut w = (em1 + mu * mu).sqrt();
+    if w.im < 0.0 {
+        w = -w;
+    }
+    let wp = mu / w;
+    let wpp = em1 / (w * w * w);
+    let one = |n: C, d: C, np: C, dp: C| -> [f64; 3] {
+        let (npp, dpp) = (-wpp, wpp);
+        let r = n / d;
+        let q = np * d - n * dp;
+        let d2 = d * d;
+        let r1 = q / d2;
+        let r2 = (npp * d - n * dpp) / d2 - dp * q * 2.0 / (d2 * d);
+        [
+            r.norm_sqr(),
+            2.0 * (r.conj() * r1).re,
+            2.0 * (r.conj() * r2).re + 2.0 * r1.norm_sqr(),
+        ]
+    };
+    let mu_c = C::new(mu, 0.0);
+    let s = one(mu_c - w, mu_c + w, 1.0 - wp, 1.0 + wp);
+    let p = one(e2 * mu - w, e2 * mu + w, e2 - wp, e2 + wp);
+    let all = s.iter().chain(p.iter()).all(|v| v.is_finite());
+    all.then_some([s, p])
+}
+
+/// Ũx, Ũy of Eq. 19 for reflection about the wave half-vector in closed form: the Hessians, with
+/// respect to the offset ρ of the outgoing direction r̂ → (r̂ + ρx x̂ + ρy ŷ)/|…| (x̂, ŷ orthonormal,
+/// ⊥ r̂: [`crate::shape_matrix::offset_direction`]), of g(ρ) = cos ϑo · R(ŝ·ĥ) with ĥ ∝ ŝ + r̂ and
+/// R = |r_s|², |r_p|² ([`reflectance_sp_derivatives`]; index 1 on the light's side, relative index
+/// η), what the finite differences of [`crate::shape_matrix::hessian_fd_pair`] approximate.
+///
+/// With t = ŝ·r̂ and z = r̂_z: t(ρ) = (t₀ + a·ρ)/√(1 + |ρ|²), a = (ŝ·x̂, ŝ·ŷ), so ∇t = a and
+/// Hess t = −t₀ I (likewise z with b = (x̂_z, ŷ_z)); ŝ·ĥ = μ = √((1 + t)/2), so F(t) = R(μ) has
+/// F′ = R′/(4μ), F″ = R″/(16μ²) − R′/(16μ³), and
+/// Hess g = −z₀(F + t₀F′) I + F′(b aᵀ + a bᵀ) + z₀ F″ a aᵀ.
+/// ŝ and r̂ unit, both above the surface (r̂_z > 0); None otherwise or where R's derivatives are
+/// not finite (callers fall back to finite differences).
+pub fn half_vector_reflection_hessians(
+    s: glam::DVec3,
+    r: glam::DVec3,
+    x: glam::DVec3,
+    y: glam::DVec3,
+    eta: C,
+) -> Option<(glam::DMat2, glam::DMat2)> {
+    use glam::{DMat2, DVec2};
+    let (t0, z0) = (s.dot(r), r.z);
+    let mu2 = 0.5 * (1.0 + t0);
+    if !(z0 > 0.0 && s.z > 0.0 && mu2 > 1e-12) {
+        return None;
+    }
+    let mu = mu2.sqrt();
+    let [rs, rp] = reflectance_sp_derivatives(mu.min(1.0), eta)?;
+    let a = DVec2::new(s.dot(x), s.dot(y));
+    let b = DVec2::new(x.z, y.z);
+    let outer = |u: DVec2, v: DVec2| DMat2::from_cols(u * v.x, u * v.y);
+    let ab = outer(b, a) + outer(a, b);
+    let aa = outer(a, a);
+    let hess = |[f, r1, r2]: [f64; 3]| {
+        let f1 = r1 / (4.0 * mu);
+        let f2 = r2 / (16.0 * mu2) - r1 / (16.0 * mu2 * mu);
+        DMat2::from_diagonal(DVec2::splat(-z0 * (f + t0 * f1))) + ab * f1 + aa * (z0 * f2)
+    };
+    Some((hess(rs), hess(rp)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -406,6 +481,136 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Fine central differences of R(μ) from `Fresnel::new` against the closed form: steps 2e-4 and
+    /// 1e-4 with Richardson extrapolation (truncation O(h⁴), so also near the total-internal-reflection
+    /// edge where R″′ is large; rounding ≈ 1e−16/h² ≈ 1e−8 for the second derivative).
+    #[test]
+    fn reflectance_derivatives_match_fine_differences() {
+        let etas = [
+            C::new(1.5, 0.0),
+            C::new(1.0 / 1.5, 0.0),
+            C::new(0.2, 3.0),
+            C::new(2.5, 3.4),
+            C::new(1.1, 0.01),
+        ];
+        let r = |mu: f64, eta: C| Fresnel::new(mu, 1.0, eta).reflectance();
+        for eta in etas {
+            for mu in [0.05, 0.2, 0.5, 0.7, 0.8, 0.9, 0.98] {
+                let Some([ds, dp]) = reflectance_sp_derivatives(mu, eta) else {
+                    panic!("η {eta} μ {mu}: not finite")
+                };
+                for (d, f) in [(ds, (|v| v.0) as fn((f64, f64)) -> f64), (dp, |v| v.1)] {
+                    let f0 = f(r(mu, eta));
+                    let diffs = |h: f64| {
+                        let (fm, fp) = (f(r(mu - h, eta)), f(r(mu + h, eta)));
+                        ((fp - fm) / (2.0 * h), (fp - 2.0 * f0 + fm) / (h * h))
+                    };
+                    // Richardson: (4 D(h/2) − D(h))/3 cancels the h² term of both differences.
+                    let ((a1, a2), (b1, b2)) = (diffs(2e-4), diffs(1e-4));
+                    let (d1, d2) = ((4.0 * b1 - a1) / 3.0, (4.0 * b2 - a2) / 3.0);
+                    assert!(
+                        (d[0] - f0).abs() < 1e-14,
+                        "η {eta} μ {mu}: R {} vs {f0}",
+                        d[0]
+                    );
+                    assert!(
+                        (d[1] - d1).abs() < 1e-7 * (1.0 + d1.abs()),
+                        "η {eta} μ {mu}: R′ {} vs {d1}",
+                        d[1]
+                    );
+                    assert!(
+                        (d[2] - d2).abs() < 1e-5 * (1.0 + d2.abs()),
+                        "η {eta} μ {mu}: R″ {} vs {d2}",
+                        d[2]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The closed-form Hessians of cos ϑo·R(ŝ·ĥ) against fine central differences of the function
+    /// the renderer's finite differences evaluate (offset direction, half-vector, `Fresnel::new`):
+    /// central differences (mixed one included) at steps 2e-4 and 1e-4 with Richardson
+    /// extrapolation, a reference good to ≈ 1e−8 of the Hessian's size (rounding ≈ 1e−16/h²); also
+    /// how far the production rule (step 1e-3, forward mixed difference) is from it.
+    #[test]
+    fn half_vector_hessians_match_fine_differences() {
+        use glam::{DMat2, DVec2, DVec3};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let g = |s: DVec3, rr: DVec3, eta: C| {
+            let h = (s + rr).normalize_or_zero();
+            Fresnel::new(s.dot(h).abs(), 1.0, eta).sp_sum_diff(false, rr.z.abs())
+        };
+        for eta in [
+            C::new(1.5, 0.0),
+            C::new(0.2, 3.0),
+            C::new(2.5, 3.4),
+            C::new(1.0 / 1.5, 0.0),
+        ] {
+            let (mut worst, mut worst_prod) = (0.0f64, 0.0f64);
+            for _ in 0..200 {
+                let dir = |rng: &mut rand_pcg::Pcg64| {
+                    let z: f64 = rng.random_range(0.05..1.0);
+                    let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+                    let q = (1.0 - z * z).sqrt();
+                    DVec3::new(q * a.cos(), q * a.sin(), z)
+                };
+                let (s, r) = (dir(&mut rng), dir(&mut rng));
+                let x = r.cross(DVec3::new(0.3, -0.8, 0.5)).normalize();
+                let y = r.cross(x);
+                let Some((hx, hy)) = half_vector_reflection_hessians(s, r, x, y, eta) else {
+                    // Only at the total-internal-reflection edge (w = 0) of the inner side.
+                    assert!(eta.re < 1.0, "η {eta}: no closed form at s {s} r {r}");
+                    continue;
+                };
+                let at =
+                    |rho: DVec2| g(s, crate::shape_matrix::offset_direction(r, x, y, rho), eta);
+                let central = |h: f64, pick: fn((f64, f64)) -> f64| {
+                    let f = |a: f64, b: f64| pick(at(DVec2::new(a * h, b * h)));
+                    let fxx = (f(1.0, 0.0) - 2.0 * f(0.0, 0.0) + f(-1.0, 0.0)) / (h * h);
+                    let fyy = (f(0.0, 1.0) - 2.0 * f(0.0, 0.0) + f(0.0, -1.0)) / (h * h);
+                    let fxy =
+                        (f(1.0, 1.0) - f(1.0, -1.0) - f(-1.0, 1.0) + f(-1.0, -1.0)) / (4.0 * h * h);
+                    DMat2::from_cols(DVec2::new(fxx, fxy), DVec2::new(fxy, fyy))
+                };
+                // Richardson over steps 2e-4 and 1e-4: O(h⁴).
+                let fine = |h: f64, pick: fn((f64, f64)) -> f64| {
+                    (central(h, pick) * 4.0 - central(2.0 * h, pick)) * (1.0 / 3.0)
+                };
+                let (px, py) = crate::shape_matrix::hessian_fd_pair(at, 1e-3);
+                for (an, fd, prod) in [(hx, fine(1e-4, |v| v.0), px), (hy, fine(1e-4, |v| v.1), py)]
+                {
+                    let size = fd
+                        .abs()
+                        .to_cols_array()
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(*v));
+                    let err = (an - fd)
+                        .abs()
+                        .to_cols_array()
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(*v));
+                    // Inside total internal reflection R ≡ 1 (all derivatives of R vanish).
+                    assert!(
+                        err <= 1e-6 * size.max(1e-3),
+                        "η {eta} s {s} r {r}: {an} vs {fd}"
+                    );
+                    let e = (prod - fd)
+                        .abs()
+                        .to_cols_array()
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(*v));
+                    worst = worst.max(err / size.max(1e-3));
+                    worst_prod = worst_prod.max(e / size.max(1e-3));
+                }
+            }
+            eprintln!(
+                "η {eta}: closed form {worst:.1e}, production differences {worst_prod:.1e} of the Hessian from the reference"
+            );
         }
     }
 }

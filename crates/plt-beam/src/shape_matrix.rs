@@ -255,17 +255,41 @@ pub fn scatter_from_pbsdf_sp(
     h: f64,
 ) -> ScatteredShapes {
     let dec = m.decompose();
+    let hessians = (h > 0.0).then_some(move || hessian_fd_pair(pbsdf_sp, h));
+    scatter_with_hessians_of(theta_x, theta_y, frame_angle, dec, hessians)
+}
+
+/// [`scatter_from_pbsdf_sp`] with the two Hessians Ũx, Ũy of Eq. 19 from `hessians` (called only
+/// where M is not a polariser), e.g. in closed form ([`crate::fresnel::half_vector_reflection_hessians`]).
+pub fn scatter_with_hessians(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    m: &crate::mueller::Mueller,
+    frame_angle: Option<f64>,
+    hessians: impl FnOnce() -> (DMat2, DMat2),
+) -> ScatteredShapes {
+    let dec = m.decompose();
+    scatter_with_hessians_of(theta_x, theta_y, frame_angle, dec, Some(hessians))
+}
+
+fn scatter_with_hessians_of(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    frame_angle: Option<f64>,
+    dec: Option<crate::mueller::Decomposition>,
+    hessians: Option<impl FnOnce() -> (DMat2, DMat2)>,
+) -> ScatteredShapes {
     let phi_z = match (frame_angle, dec) {
         (Some(p), _) => p,
         (None, Some(d)) => d.phi_z,
         (None, None) => 0.0,
     };
-    let deform = h > 0.0 && dec.is_some_and(|d| !d.polariser);
-    let (u_x, u_y) = if deform {
-        let (hx, hy) = hessian_fd_pair(pbsdf_sp, h);
-        (deformation(hx), deformation(hy))
-    } else {
-        (DMat2::IDENTITY, DMat2::IDENTITY)
+    let (u_x, u_y) = match hessians {
+        Some(hess) if dec.is_some_and(|d| !d.polariser) => {
+            let (hx, hy) = hess();
+            (deformation(hx), deformation(hy))
+        }
+        _ => (DMat2::IDENTITY, DMat2::IDENTITY),
     };
     let (tx, ty) = scatter(theta_x, theta_y, phi_z, u_x, u_y);
     ScatteredShapes {

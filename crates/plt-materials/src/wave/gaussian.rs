@@ -17,7 +17,8 @@
 //!   normalised to m00 = 1. (Fresnel at the refractive half-vector alone would lose up to 30 % of the
 //!   energy of wide lobes: steep implied facets; this split makes R + T = 1 exact for isotropic lobes.)
 //! - Shape matrices: Eq. 20 with the deformations U from the Hessians of cos ϑo·|f_ss|², cos ϑo·|f_pp|²
-//!   (finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
+//!   (reflection: in closed form, [`plt_beam::fresnel::half_vector_reflection_hessians`];
+//!   transmission: finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
 //!
 //! The envelope (Eq. 31) replaces the incident coherence by σ²_min I: an isotropic Gaussian of variance
 //! w = 1/σ²_min + 1/σs² per h component, i.e. standard deviation √w/k_out in r̂⊥ (for `kcorrelation`, a
@@ -52,9 +53,9 @@ use num_complex::Complex64;
 use plt_beam::beam::Component;
 use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
-use plt_beam::fresnel::{radiance_scale, Fresnel};
+use plt_beam::fresnel::{half_vector_reflection_hessians, radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp};
+use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp, scatter_with_hessians};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
@@ -722,17 +723,27 @@ impl GaussianInterface {
         };
         let a = 1.0 - self.alpha(o, s.z);
         let out = m.scale(a).apply(ev.rotate(bracket));
-        let sh = scatter_from_pbsdf_sp(
-            b.theta_x,
-            b.theta_y,
-            &m_h,
-            Some(ev.phi),
-            |rho| {
-                let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
-                self.half_vector_sp(s, rr, o, rr.z.abs())
-            },
-            HESSIAN_STEP,
-        );
+        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
+        // apply: refraction, or R's derivatives not finite).
+        let closed = if reflect {
+            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
+        } else {
+            None
+        };
+        let sh = match closed {
+            Some(hess) => scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi), || hess),
+            None => scatter_from_pbsdf_sp(
+                b.theta_x,
+                b.theta_y,
+                &m_h,
+                Some(ev.phi),
+                |rho| {
+                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
+                    self.half_vector_sp(s, rr, o, rr.z.abs())
+                },
+                HESSIAN_STEP,
+            ),
+        };
         ev.finish(b, out, sh.u_x, sh.u_y);
         b.radiance().is_finite()
     }
