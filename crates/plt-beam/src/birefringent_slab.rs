@@ -234,12 +234,14 @@ impl BirefringentSlab {
             inner,
             transmits: false,
         };
+        let faces_m = FaceMuellers::of(&entry, &inner);
         let valid = n1 > 0.0 && n_o > 0.0 && self.n_e() > 0.0;
         if !valid || !d.is_finite() || !(kzo > 0.0) || !(entry.transmittance().0 > 0.0) {
             return SlabDirection {
                 optics: out,
                 phased: [false; 2],
                 faces: None,
+                faces_m,
             };
         }
         let (down, down_phased) = self.pass(d, kzo, d);
@@ -253,8 +255,51 @@ impl BirefringentSlab {
             optics: out,
             phased: [down_phased, up_phased],
             faces: Some((te, tx)),
+            faces_m,
         }
     }
+}
+
+/// The faces' Mueller matrices, which depend on the direction only: R_b (inner reflection),
+/// T_in (entry), T_out (leaving), R_0 (outer top face).
+#[derive(Clone, Copy, Debug)]
+struct FaceMuellers {
+    rb: Mueller,
+    t_in: Mueller,
+    t_out: Mueller,
+    top: Mueller,
+}
+
+impl FaceMuellers {
+    fn of(entry: &Fresnel, inner: &Fresnel) -> Self {
+        FaceMuellers {
+            rb: inner.reflection_mueller(),
+            t_in: entry.transmission_mueller(),
+            t_out: inner.transmission_mueller(),
+            top: entry.reflection_mueller(),
+        }
+    }
+}
+
+/// S = (I − X)⁻¹ T_in with X = R_t B↑ R_b B↓ (R_t = R_b): what every order shares.
+fn orders_with(bd: &Mueller, bu: &Mueller, rb: &Mueller, t_in: &Mueller) -> Option<Mueller> {
+    let x = times_sp(&sp_times(rb, bu), rb).mul(bd);
+    let inv = (DMat4::IDENTITY - x.0).inverse();
+    if !inv.is_finite() {
+        return None;
+    }
+    Some(times_sp(&Mueller(inv), t_in))
+}
+
+/// M_T = T_out B↓ S.
+fn transmission_with(bd: &Mueller, s: &Mueller, t_out: &Mueller) -> Mueller {
+    sp_times(t_out, bd).mul(s)
+}
+
+/// M_R = R_0 + T_out B↑ R_b B↓ S.
+fn reflection_with(f: &FaceMuellers, bd: &Mueller, bu: &Mueller, s: &Mueller) -> Mueller {
+    let through = times_sp(&sp_times(&f.t_out, bu), &f.rb).mul(bd).mul(s);
+    Mueller(f.top.0 + through.0)
 }
 
 /// A pass whose routes do not split and that carries nothing on its e route.
@@ -277,6 +322,8 @@ pub struct SlabDirection {
     phased: [bool; 2],
     /// The entry and exit faces' transmission Jones matrices; none when nothing is transmitted.
     faces: Option<(Jones, Jones)>,
+    /// The faces' Mueller matrices.
+    faces_m: FaceMuellers,
 }
 
 impl SlabDirection {
@@ -304,6 +351,64 @@ impl SlabDirection {
         phase(&mut out.up, self.phased[1]);
         out.j_e = tx.mul(&out.down.e).mul(&te);
         out
+    }
+
+    /// Slab frame of the incident (and transmitted) light.
+    pub fn frame(&self) -> &Frame {
+        &self.optics.frame
+    }
+
+    /// Slab frame of the reflected light.
+    pub fn frame_reflected(&self) -> &Frame {
+        &self.optics.frame_reflected
+    }
+
+    /// The passes (down, up) without the e routes' phases: their walk-offs, path differences and
+    /// splits (what [`BulkPass::gamma`] reads) are those of every wavelength.
+    pub fn passes(&self) -> (&BulkPass, &BulkPass) {
+        (&self.optics.down, &self.optics.up)
+    }
+
+    /// The pass's Mueller matrix at `lambda_m` (> 0) with its e phase: `self.at(λ)`'s pass's
+    /// [`BulkPass::mueller`], without building the optics.
+    fn pass_mueller(&self, p: &BulkPass, phased: bool, lambda_m: f64, gamma: f64) -> Mueller {
+        let e = if phased {
+            p.e.scale(C::from_polar(1.0, TAU / lambda_m * p.opd_m))
+        } else {
+            p.e
+        };
+        two_route_mueller(&p.o, &e, if p.split { gamma } else { 1.0 })
+    }
+
+    /// (B↓, B↑, S) at `lambda_m` ([`SlabOptics::orders`] of `self.at(λ)`), None when nothing is
+    /// transmitted.
+    fn orders_at(&self, lambda_m: f64, g: [f64; 2]) -> Option<(Mueller, Mueller, Mueller)> {
+        if self.faces.is_none() || !(lambda_m > 0.0) {
+            return None;
+        }
+        let (d, u) = (&self.optics.down, &self.optics.up);
+        let bd = self.pass_mueller(d, self.phased[0], lambda_m, g[0]);
+        let bu = self.pass_mueller(u, self.phased[1], lambda_m, g[1]);
+        let s = orders_with(&bd, &bu, &self.faces_m.rb, &self.faces_m.t_in)?;
+        Some((bd, bu, s))
+    }
+
+    /// `self.at(lambda_m).transmission_mueller(g)`, bit for bit (tested), with the faces' Mueller
+    /// matrices computed once for the direction and no per-wavelength copy of the optics.
+    pub fn transmission_mueller(&self, lambda_m: f64, g: [f64; 2]) -> Mueller {
+        match self.orders_at(lambda_m, g) {
+            Some((bd, _, s)) => transmission_with(&bd, &s, &self.faces_m.t_out),
+            None => Mueller::ZERO,
+        }
+    }
+
+    /// `self.at(lambda_m).reflection_mueller(g)`, bit for bit (tested), as
+    /// [`Self::transmission_mueller`].
+    pub fn reflection_mueller(&self, lambda_m: f64, g: [f64; 2]) -> Mueller {
+        match self.orders_at(lambda_m, g) {
+            Some((bd, bu, s)) => reflection_with(&self.faces_m, &bd, &bu, &s),
+            None => self.faces_m.top,
+        }
     }
 }
 
@@ -396,12 +501,7 @@ impl SlabOptics {
         }
         let (bd, bu) = (self.down.mueller(g[0]), self.up.mueller(g[1]));
         let rb = self.inner.reflection_mueller();
-        let x = times_sp(&sp_times(&rb, &bu), &rb).mul(&bd);
-        let inv = (DMat4::IDENTITY - x.0).inverse();
-        if !inv.is_finite() {
-            return None;
-        }
-        let s = times_sp(&Mueller(inv), &self.entry.transmission_mueller());
+        let s = orders_with(&bd, &bu, &rb, &self.entry.transmission_mueller())?;
         Some((bd, bu, s))
     }
 
@@ -409,7 +509,7 @@ impl SlabOptics {
     /// coherences `g` = [γ of the first pass, γ of the reflected pass] (all internal reflections).
     pub fn transmission_mueller(&self, g: [f64; 2]) -> Mueller {
         match self.orders(g) {
-            Some((bd, _, s)) => sp_times(&self.inner.transmission_mueller(), &bd).mul(&s),
+            Some((bd, _, s)) => transmission_with(&bd, &s, &self.inner.transmission_mueller()),
             None => Mueller::ZERO,
         }
     }
@@ -417,16 +517,10 @@ impl SlabOptics {
     /// The reflection's Mueller matrix, incident slab frame → reflected slab frame (the s/p frames of
     /// [`crate::Frame::sp_frames`] away from normal incidence), with cross coherences `g`.
     pub fn reflection_mueller(&self, g: [f64; 2]) -> Mueller {
-        let top = self.entry.reflection_mueller();
+        let faces = FaceMuellers::of(&self.entry, &self.inner);
         match self.orders(g) {
-            Some((bd, bu, s)) => {
-                let rb = self.inner.reflection_mueller();
-                let through = times_sp(&sp_times(&self.inner.transmission_mueller(), &bu), &rb)
-                    .mul(&bd)
-                    .mul(&s);
-                Mueller(top.0 + through.0)
-            }
-            None => top,
+            Some((bd, bu, s)) => reflection_with(&faces, &bd, &bu, &s),
+            None => faces.top,
         }
     }
 }

@@ -460,3 +460,65 @@ fn sp_form_products_are_the_full_products() {
         }
     }
 }
+
+/// The direction's transmission and reflection matrices at a wavelength (faces' Mueller matrices
+/// once per direction, no copy of the optics) are `direction(d).at(λ)`'s, bit for bit, across
+/// angles, axes (in the plane, tilted, along the normal), Δn = 0, both sides, γ from 0 to 1 and
+/// wavelengths that transmit nothing; the passes' walk-offs, path differences and splits (what γ
+/// reads) are every positive wavelength's.
+#[test]
+fn direction_matrices_are_the_optics_at_the_wavelength() {
+    let axes = [
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(0.3, -0.2, 0.9),
+        DVec3::Z,
+    ];
+    let bits = |m: &Mueller| m.0.to_cols_array().map(f64::to_bits);
+    let mut n = 0;
+    for axis in axes {
+        for (n_o, dn, d) in [(1.5, 2e-3, 1e-3), (1.658, -0.172, 2e-5), (1.5, 0.0, 1e-3)] {
+            let sl = slab(n_o, dn, d, axis);
+            for deg in [0.0, 12.0, 45.0, 70.0, 89.0] {
+                for side in [1.0, -1.0] {
+                    let dir = down(deg) * side;
+                    let along = sl.direction(dir);
+                    for lambda in [380e-9, 550e-9, 829e-9, 0.0, -1.0] {
+                        for g in [[1.0, 1.0], [0.3, 0.7], [0.0, 0.0]] {
+                            let o = along.at(lambda);
+                            assert_eq!(
+                                bits(&along.transmission_mueller(lambda, g)),
+                                bits(&o.transmission_mueller(g)),
+                                "T {axis} {dn} {deg}° {side} {lambda} {g:?}"
+                            );
+                            assert_eq!(
+                                bits(&along.reflection_mueller(lambda, g)),
+                                bits(&o.reflection_mueller(g)),
+                                "R {axis} {dn} {deg}° {side} {lambda} {g:?}"
+                            );
+                            let (pd, pu) = along.passes();
+                            if !(lambda > 0.0) {
+                                // No light: at() drops the passes (γ is then irrelevant).
+                                n += 1;
+                                continue;
+                            }
+                            assert_eq!(
+                                (pd.walk_off, pd.opd_m, pd.split),
+                                (o.down.walk_off, o.down.opd_m, o.down.split)
+                            );
+                            assert_eq!(
+                                (pu.walk_off, pu.opd_m, pu.split),
+                                (o.up.walk_off, o.up.opd_m, o.up.split)
+                            );
+                            assert_eq!(
+                                (*along.frame(), *along.frame_reflected()),
+                                (o.frame, o.frame_reflected)
+                            );
+                            n += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(n, 3 * 3 * 5 * 2 * 5 * 3);
+}

@@ -201,14 +201,17 @@ impl WaveThinDielectric {
         };
         // Frames, faces and routes are the same for every beam: only the e phases are per wavelength.
         let along = self.sheet.slab.at(ctx.uv).direction(-s);
+        let (down, up) = along.passes();
         for (i, b) in beams.iter_mut().enumerate() {
-            let o = along.at(b.lambda_m);
-            let g = [gamma(b, &o.down), gamma(b, &o.up)];
+            let g = [gamma(b, down), gamma(b, up)];
             let (m, fo) = match which {
-                Lobe::Reflect => (o.reflection_mueller(g), o.frame_reflected),
-                Lobe::Transmit => (o.transmission_mueller(g), o.frame),
+                Lobe::Reflect => (
+                    along.reflection_mueller(b.lambda_m, g),
+                    *along.frame_reflected(),
+                ),
+                Lobe::Transmit => (along.transmission_mueller(b.lambda_m, g), *along.frame()),
             };
-            let ev = Event::between(&b.frame, o.frame, fo);
+            let ev = Event::between(&b.frame, *along.frame(), fo);
             let out = m.apply(ev.incident_stokes(b));
             // α of the smooth part (1 exactly for smooth faces, so q = 0 is the smooth slab bit for bit).
             let a = self

@@ -89,14 +89,17 @@ pub fn scatter_lobes<const N: usize>(
             faces
                 .surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        let o = along.at(lambda);
         let gamma = |p: &BulkPass| p.gamma(b.coherence_width_along(q * p.walk_off), b.sigma_zz);
-        let g = [gamma(&o.down), gamma(&o.up)];
-        let fi = turned(q, &o.frame);
+        let (down, up) = along.passes();
+        let g = [gamma(down), gamma(up)];
+        let fi = turned(q, along.frame());
         let (m, fo) = if reflect {
-            (o.reflection_mueller(g), turned(q, &o.frame_reflected))
+            (
+                along.reflection_mueller(lambda, g),
+                turned(q, along.frame_reflected()),
+            )
         } else {
-            (o.transmission_mueller(g), carried(fi.x, r, &fi))
+            (along.transmission_mueller(lambda, g), carried(fi.x, r, &fi))
         };
         let ev = Event::between(&b.frame, fi, fo);
         let k = (1.0 - faces.alpha(lambda, s.z)) * spec[i] as f64;
