@@ -196,6 +196,11 @@ pub fn scatter_cs(
     u_y: DMat2,
 ) -> (DMat2, DMat2) {
     let (mx, my) = mix_and_rotate_cs(theta_x, theta_y, cs);
+    // No deformation (delta, diffuse, sheet and grating lobes): U θ Uᵀ = θ, and the mixed tensors
+    // are already symmetric, so the products below would return them (up to the sign of a zero).
+    if u_x == DMat2::IDENTITY && u_y == DMat2::IDENTITY {
+        return (mx, my);
+    }
     let ox = symmetrise(u_x * mx * u_x.transpose());
     let oy = symmetrise(u_y * my * u_y.transpose());
     (
@@ -342,6 +347,24 @@ mod tests {
             let vn = rotation2(phi).transpose() * v; // components in the turned frame
             let tn = rotate_tensor(t, phi);
             assert!((v.dot(t * v) - vn.dot(tn * vn)).abs() < 1e-13);
+        }
+    }
+
+    /// Without deformation the result is the mixed, rotated tensors: what the U θ Uᵀ products with
+    /// U = I give (same values; at most the sign of a zero differs).
+    #[test]
+    fn identity_deformation_is_the_mix() {
+        let mut rng = Pcg64::seed_from_u64(5);
+        for _ in 0..500 {
+            let (tx, ty) = (random_spd(&mut rng, 1e-3), random_spd(&mut rng, 1e3));
+            let phi: f64 = rng.random_range(-4.0..4.0);
+            let cs = (phi.cos(), phi.sin());
+            let (ox, oy) = scatter_cs(tx, ty, cs, DMat2::IDENTITY, DMat2::IDENTITY);
+            let (mx, my) = mix_and_rotate_cs(tx, ty, cs);
+            let i = DMat2::IDENTITY;
+            let (px, py) = (symmetrise(i * mx * i), symmetrise(i * my * i));
+            assert_eq!((ox, oy), (mx, my));
+            assert!(ox == px && oy == py, "{ox} vs {px}, {oy} vs {py}");
         }
     }
 
