@@ -372,12 +372,13 @@ impl SlabDirection {
     /// The pass's Mueller matrix at `lambda_m` (> 0) with its e phase: `self.at(λ)`'s pass's
     /// [`BulkPass::mueller`], without building the optics.
     fn pass_mueller(&self, p: &BulkPass, phased: bool, lambda_m: f64, gamma: f64) -> Mueller {
-        let e = if phased {
-            p.e.scale(C::from_polar(1.0, TAU / lambda_m * p.opd_m))
+        // The phase only enters through δ (the e route's projector is kept for the B = 0 test).
+        let delta = if phased {
+            TAU / lambda_m * p.opd_m
         } else {
-            p.e
+            p.delta
         };
-        two_route_mueller(&p.o, &e, if p.split { gamma } else { 1.0 })
+        pass_mueller(&p.o, &p.e, delta, p.split, gamma)
     }
 
     /// (B↓, B↑, S) at `lambda_m` ([`SlabOptics::orders`] of `self.at(λ)`), None when nothing is
@@ -469,6 +470,39 @@ pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
     Mueller(DMat4::from_cols(cols[0], cols[1], cols[2], cols[3]))
 }
 
+/// A pass's two-route matrix ([`two_route_mueller`] of A = û_o û_oᵀ and B = e^(iδ) û_e û_eᵀ, û_e ⊥ û_o
+/// real, with γ if the routes split, else 1) in closed form: in the (û_o, û_e) frame it is the
+/// partially coherent linear retarder [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, γ cos δ, −γ sin δ],
+/// [0, 0, γ sin δ, γ cos δ]] (C_uv → γ e^(−iδ) C_uv), re-expressed in the slab frame by the
+/// rotation of 2θ, θ the angle of û_o (cos 2θ = o₀₀ − o₁₁, sin 2θ = 2 o₀₁ from the projector A = `o`).
+/// An e route that carries nothing (B = 0) takes the general rule. The same matrix as
+/// [`two_route_mueller`] to rounding (tested), at a fraction of its 32 complex products.
+fn pass_mueller(o: &Jones, e: &Jones, delta: f64, split: bool, gamma: f64) -> Mueller {
+    if *e == ZERO_JONES {
+        return two_route_mueller(o, e, if split { gamma } else { 1.0 });
+    }
+    let g = if !split {
+        1.0
+    } else if gamma.is_nan() {
+        0.0
+    } else {
+        gamma.clamp(0.0, 1.0)
+    };
+    let (sd, cd) = delta.sin_cos();
+    let (gc, gs) = (g * cd, g * sd);
+    let c2 = o.0[0][0].re - o.0[1][1].re;
+    let s2 = 2.0 * o.0[0][1].re;
+    // S1′ = (c2² + γc s2²) S1 + c2 s2 (1 − γc) S2 + γs s2 S3, S2′ = c2 s2 (1 − γc) S1 +
+    // (s2² + γc c2²) S2 − γs c2 S3, S3′ = −γs s2 S1 + γs c2 S2 + γc S3 (rows).
+    let cross = c2 * s2 * (1.0 - gc);
+    Mueller::from_rows([
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, c2 * c2 + gc * s2 * s2, cross, gs * s2],
+        [0.0, cross, s2 * s2 + gc * c2 * c2, -gs * c2],
+        [0.0, -gs * s2, gs * c2, gc],
+    ])
+}
+
 impl BulkPass {
     /// γ = exp(−½[(|w|/σ⊥)² + (OPD/σzz)²]) for the incident beam's transverse coherence width
     /// `sigma_perp_m` along the walk-off and longitudinal `sigma_zz_m` (`f64::INFINITY`: coherent);
@@ -479,7 +513,7 @@ impl BulkPass {
 
     /// The pass's Mueller matrix (no faces) for cross coherence `gamma` (1 if the routes do not split).
     pub fn mueller(&self, gamma: f64) -> Mueller {
-        two_route_mueller(&self.o, &self.e, if self.split { gamma } else { 1.0 })
+        pass_mueller(&self.o, &self.e, self.delta, self.split, gamma)
     }
 }
 

@@ -522,3 +522,42 @@ fn direction_matrices_are_the_optics_at_the_wavelength() {
     }
     assert_eq!(n, 3 * 3 * 5 * 2 * 5 * 3);
 }
+
+/// The passes' closed-form retarder is the general two-route rule (its 32 complex products) to
+/// rounding: entries ≤ 1 in modulus, a few operations each, so within 1e−15 absolute (observed
+/// ≤ 4.5e−16), for random axes, retardances over many turns, γ in [0, 1] (and NaN, out of range),
+/// split or not.
+#[test]
+fn pass_matrix_is_the_two_route_rule() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+    let mut worst = 0.0f64;
+    for _ in 0..2000 {
+        let th: f64 = rng.random_range(-4.0..4.0);
+        let u = [th.cos(), th.sin()];
+        let v = [-u[1], u[0]];
+        let delta: f64 = rng.random_range(-200.0..200.0);
+        let split = rng.random_bool(0.8);
+        let gamma = match rng.random_range(0..10) {
+            0 => f64::NAN,
+            1 => 1.7,
+            2 => -0.3,
+            _ => rng.random_range(0.0..=1.0),
+        };
+        let (o, e) = (
+            super::projector(u),
+            super::projector(v).scale(C::from_polar(1.0, delta)),
+        );
+        let closed = super::pass_mueller(&o, &e, delta, split, gamma);
+        let general = two_route_mueller(&o, &e, if split { gamma } else { 1.0 });
+        for (a, b) in closed
+            .0
+            .to_cols_array()
+            .iter()
+            .zip(general.0.to_cols_array())
+        {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    assert!(worst <= 1e-15, "{worst:e}");
+    eprintln!("closed-form pass vs two-route rule: {worst:.1e}");
+}
