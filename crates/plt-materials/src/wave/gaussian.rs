@@ -789,6 +789,44 @@ impl GaussianInterface {
         sum
     }
 
+    /// [`Self::coat_mean`] through a small per-thread memo keyed by every number it reads (the
+    /// light's k0, n_s and η, q, the table's index, the one lobe's weight and width), so it returns
+    /// exactly what `coat_mean` would: a path evaluates its coats' envelope several times at the
+    /// same wavelengths (sampling, connections, the full evaluation's scalar), each time the same
+    /// 16-node rule with its 16 exponentials. Only the table's single-lobe rule is kept.
+    pub(super) fn coat_mean_memo(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
+        let table_eta = match &self.interface {
+            Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 && parts.len() == 1 => {
+                rho[0].eta
+            }
+            _ => return self.coat_mean(o, parts),
+        };
+        let key = [
+            o.k0,
+            o.n_s,
+            o.eta.re,
+            o.eta.im,
+            self.surface.q_m(),
+            table_eta,
+            parts[0].0,
+            parts[0].1,
+        ]
+        .map(f64::to_bits);
+        let h = key
+            .iter()
+            .fold(0u64, |h, k| (h ^ k).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let slot = (h >> (64 - COAT_MEMO_BITS)) as usize;
+        COAT_MEMO.with(|memo| {
+            let e = memo[slot].get();
+            if e.key == key {
+                return e.mean;
+            }
+            let mean = self.coat_mean(o, parts);
+            memo[slot].set(CoatMemo { key, mean });
+            mean
+        })
+    }
+
     /// [`Self::coat_mean`] evaluated node by node.
     pub(super) fn coat_mean_by_nodes(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
         gauss_legendre(0.0, 1.0, 16, |mu| {
@@ -830,8 +868,13 @@ impl GaussianInterface {
                 n += 1;
             }
             let parts = &parts[..n];
-            // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ).
-            let mean = self.coat_mean(o, parts);
+            // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ); the envelope's (the
+            // same lobe widths for every evaluation at this wavelength) from the memo.
+            let mean = if beams.is_none() {
+                self.coat_mean_memo(o, parts)
+            } else {
+                self.coat_mean(o, parts)
+            };
             [
                 self.transmittance(o, cos_i, parts),
                 self.transmittance(o, cos_o, parts),
@@ -851,6 +894,23 @@ impl GaussianInterface {
             (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
         }
     }
+}
+
+/// One entry of [`GaussianInterface::coat_mean_memo`]: the bits of its inputs and the result.
+#[derive(Clone, Copy)]
+struct CoatMemo {
+    key: [u64; 8],
+    mean: f64,
+}
+
+const COAT_MEMO_BITS: u32 = 3;
+
+thread_local! {
+    /// Direct-mapped by a hash of the key; an empty entry's key (all ones, NaN bits) matches no
+    /// input of a coat's rule (k0 is finite).
+    static COAT_MEMO: [std::cell::Cell<CoatMemo>; 1 << COAT_MEMO_BITS] = const {
+        [const { std::cell::Cell::new(CoatMemo { key: [u64::MAX; 8], mean: 0.0 }) }; 1 << COAT_MEMO_BITS]
+    };
 }
 
 /// The isotropic lobe width (in r̂⊥) standing in for the lobe of covariance `sm` (in h⊥) where only

@@ -150,3 +150,43 @@ fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
         }
     }
 }
+
+/// The envelope's memo of the coat's ∫T 2μ dμ returns exactly `coat_mean`'s numbers, for repeated
+/// and interleaved calls of coats that differ only in roughness (same index, same table widths at
+/// the same wavelength) or in index, at the same wavelengths, more keys than the memo has entries.
+#[test]
+fn coat_mean_memo_is_coat_mean() {
+    let coats: Vec<_> = [(0.05, 1.5), (0.3, 1.5), (0.3, 1.33), (0.16, 2.0)]
+        .iter()
+        .map(|&(alpha, ior)| {
+            let xml = format!(
+                "<bsdf type=\"roughplastic\"><float name=\"intIOR\" value=\"{ior}\"/>\
+                 <float name=\"alpha\" value=\"{alpha}\"/></bsdf>"
+            );
+            match wave(&xml) {
+                WaveBsdf::Coated(c) => c,
+                _ => panic!("roughplastic builds a coat"),
+            }
+        })
+        .collect();
+    let mut n = 0;
+    for round in 0..3 {
+        for u in [0.37, 0.81, 0.37] {
+            let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(u);
+            for c in &coats {
+                for o in c.coat.optics(&wl, true) {
+                    for std in [0.02, 7.0] {
+                        let parts = [(1.0, std)];
+                        let (memo, direct) = (
+                            c.coat.coat_mean_memo(&o, &parts),
+                            c.coat.coat_mean(&o, &parts),
+                        );
+                        assert_eq!(memo.to_bits(), direct.to_bits(), "round {round} std {std}");
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(n, 3 * 3 * 4 * 4 * 2);
+}
