@@ -460,3 +460,104 @@ fn sp_form_products_are_the_full_products() {
         }
     }
 }
+
+/// The direction's transmission and reflection matrices at a wavelength (faces' Mueller matrices
+/// once per direction, no copy of the optics) are `direction(d).at(λ)`'s, bit for bit, across
+/// angles, axes (in the plane, tilted, along the normal), Δn = 0, both sides, γ from 0 to 1 and
+/// wavelengths that transmit nothing; the passes' walk-offs, path differences and splits (what γ
+/// reads) are every positive wavelength's.
+#[test]
+fn direction_matrices_are_the_optics_at_the_wavelength() {
+    let axes = [
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(0.3, -0.2, 0.9),
+        DVec3::Z,
+    ];
+    let bits = |m: &Mueller| m.0.to_cols_array().map(f64::to_bits);
+    let mut n = 0;
+    for axis in axes {
+        for (n_o, dn, d) in [(1.5, 2e-3, 1e-3), (1.658, -0.172, 2e-5), (1.5, 0.0, 1e-3)] {
+            let sl = slab(n_o, dn, d, axis);
+            for deg in [0.0, 12.0, 45.0, 70.0, 89.0] {
+                for side in [1.0, -1.0] {
+                    let dir = down(deg) * side;
+                    let along = sl.direction(dir);
+                    for lambda in [380e-9, 550e-9, 829e-9, 0.0, -1.0] {
+                        for g in [[1.0, 1.0], [0.3, 0.7], [0.0, 0.0]] {
+                            let o = along.at(lambda);
+                            assert_eq!(
+                                bits(&along.transmission_mueller(lambda, g)),
+                                bits(&o.transmission_mueller(g)),
+                                "T {axis} {dn} {deg}° {side} {lambda} {g:?}"
+                            );
+                            assert_eq!(
+                                bits(&along.reflection_mueller(lambda, g)),
+                                bits(&o.reflection_mueller(g)),
+                                "R {axis} {dn} {deg}° {side} {lambda} {g:?}"
+                            );
+                            let (pd, pu) = along.passes();
+                            if !(lambda > 0.0) {
+                                // No light: at() drops the passes (γ is then irrelevant).
+                                n += 1;
+                                continue;
+                            }
+                            assert_eq!(
+                                (pd.walk_off, pd.opd_m, pd.split),
+                                (o.down.walk_off, o.down.opd_m, o.down.split)
+                            );
+                            assert_eq!(
+                                (pu.walk_off, pu.opd_m, pu.split),
+                                (o.up.walk_off, o.up.opd_m, o.up.split)
+                            );
+                            assert_eq!(
+                                (*along.frame(), *along.frame_reflected()),
+                                (o.frame, o.frame_reflected)
+                            );
+                            n += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(n, 3 * 3 * 5 * 2 * 5 * 3);
+}
+
+/// The passes' closed-form retarder is the general two-route rule (its 32 complex products) to
+/// rounding: entries ≤ 1 in modulus, a few operations each, so within 1e−15 absolute (observed
+/// ≤ 4.5e−16), for random axes, retardances over many turns, γ in [0, 1] (and NaN, out of range),
+/// split or not.
+#[test]
+fn pass_matrix_is_the_two_route_rule() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+    let mut worst = 0.0f64;
+    for _ in 0..2000 {
+        let th: f64 = rng.random_range(-4.0..4.0);
+        let u = [th.cos(), th.sin()];
+        let v = [-u[1], u[0]];
+        let delta: f64 = rng.random_range(-200.0..200.0);
+        let split = rng.random_bool(0.8);
+        let gamma = match rng.random_range(0..10) {
+            0 => f64::NAN,
+            1 => 1.7,
+            2 => -0.3,
+            _ => rng.random_range(0.0..=1.0),
+        };
+        let (o, e) = (
+            super::projector(u),
+            super::projector(v).scale(C::from_polar(1.0, delta)),
+        );
+        let closed = super::pass_mueller(&o, &e, delta, split, gamma);
+        let general = two_route_mueller(&o, &e, if split { gamma } else { 1.0 });
+        for (a, b) in closed
+            .0
+            .to_cols_array()
+            .iter()
+            .zip(general.0.to_cols_array())
+        {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    assert!(worst <= 1e-15, "{worst:e}");
+    eprintln!("closed-form pass vs two-route rule: {worst:.1e}");
+}

@@ -196,6 +196,11 @@ pub fn scatter_cs(
     u_y: DMat2,
 ) -> (DMat2, DMat2) {
     let (mx, my) = mix_and_rotate_cs(theta_x, theta_y, cs);
+    // No deformation (delta, diffuse, sheet and grating lobes): U θ Uᵀ = θ, and the mixed tensors
+    // are already symmetric, so the products below would return them (up to the sign of a zero).
+    if u_x == DMat2::IDENTITY && u_y == DMat2::IDENTITY {
+        return (mx, my);
+    }
     let ox = symmetrise(u_x * mx * u_x.transpose());
     let oy = symmetrise(u_y * my * u_y.transpose());
     (
@@ -255,17 +260,41 @@ pub fn scatter_from_pbsdf_sp(
     h: f64,
 ) -> ScatteredShapes {
     let dec = m.decompose();
+    let hessians = (h > 0.0).then_some(move || hessian_fd_pair(pbsdf_sp, h));
+    scatter_with_hessians_of(theta_x, theta_y, frame_angle, dec, hessians)
+}
+
+/// [`scatter_from_pbsdf_sp`] with the two Hessians Ũx, Ũy of Eq. 19 from `hessians` (called only
+/// where M is not a polariser), e.g. in closed form ([`crate::fresnel::half_vector_reflection_hessians`]).
+pub fn scatter_with_hessians(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    m: &crate::mueller::Mueller,
+    frame_angle: Option<f64>,
+    hessians: impl FnOnce() -> (DMat2, DMat2),
+) -> ScatteredShapes {
+    let dec = m.decompose();
+    scatter_with_hessians_of(theta_x, theta_y, frame_angle, dec, Some(hessians))
+}
+
+fn scatter_with_hessians_of(
+    theta_x: DMat2,
+    theta_y: DMat2,
+    frame_angle: Option<f64>,
+    dec: Option<crate::mueller::Decomposition>,
+    hessians: Option<impl FnOnce() -> (DMat2, DMat2)>,
+) -> ScatteredShapes {
     let phi_z = match (frame_angle, dec) {
         (Some(p), _) => p,
         (None, Some(d)) => d.phi_z,
         (None, None) => 0.0,
     };
-    let deform = h > 0.0 && dec.is_some_and(|d| !d.polariser);
-    let (u_x, u_y) = if deform {
-        let (hx, hy) = hessian_fd_pair(pbsdf_sp, h);
-        (deformation(hx), deformation(hy))
-    } else {
-        (DMat2::IDENTITY, DMat2::IDENTITY)
+    let (u_x, u_y) = match hessians {
+        Some(hess) if dec.is_some_and(|d| !d.polariser) => {
+            let (hx, hy) = hess();
+            (deformation(hx), deformation(hy))
+        }
+        _ => (DMat2::IDENTITY, DMat2::IDENTITY),
     };
     let (tx, ty) = scatter(theta_x, theta_y, phi_z, u_x, u_y);
     ScatteredShapes {
@@ -318,6 +347,24 @@ mod tests {
             let vn = rotation2(phi).transpose() * v; // components in the turned frame
             let tn = rotate_tensor(t, phi);
             assert!((v.dot(t * v) - vn.dot(tn * vn)).abs() < 1e-13);
+        }
+    }
+
+    /// Without deformation the result is the mixed, rotated tensors: what the U θ Uᵀ products with
+    /// U = I give (same values; at most the sign of a zero differs).
+    #[test]
+    fn identity_deformation_is_the_mix() {
+        let mut rng = Pcg64::seed_from_u64(5);
+        for _ in 0..500 {
+            let (tx, ty) = (random_spd(&mut rng, 1e-3), random_spd(&mut rng, 1e3));
+            let phi: f64 = rng.random_range(-4.0..4.0);
+            let cs = (phi.cos(), phi.sin());
+            let (ox, oy) = scatter_cs(tx, ty, cs, DMat2::IDENTITY, DMat2::IDENTITY);
+            let (mx, my) = mix_and_rotate_cs(tx, ty, cs);
+            let i = DMat2::IDENTITY;
+            let (px, py) = (symmetrise(i * mx * i), symmetrise(i * my * i));
+            assert_eq!((ox, oy), (mx, my));
+            assert!(ox == px && oy == py, "{ox} vs {px}, {oy} vs {py}");
         }
     }
 

@@ -17,7 +17,8 @@
 //!   normalised to m00 = 1. (Fresnel at the refractive half-vector alone would lose up to 30 % of the
 //!   energy of wide lobes: steep implied facets; this split makes R + T = 1 exact for isotropic lobes.)
 //! - Shape matrices: Eq. 20 with the deformations U from the Hessians of cos ϑo·|f_ss|², cos ϑo·|f_pp|²
-//!   (finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
+//!   (reflection: in closed form, [`plt_beam::fresnel::half_vector_reflection_hessians`];
+//!   transmission: finite differences, step [`HESSIAN_STEP`]); U = I for the delta lobes.
 //!
 //! The envelope (Eq. 31) replaces the incident coherence by σ²_min I: an isotropic Gaussian of variance
 //! w = 1/σ²_min + 1/σs² per h component, i.e. standard deviation √w/k_out in r̂⊥ (for `kcorrelation`, a
@@ -52,9 +53,9 @@ use num_complex::Complex64;
 use plt_beam::beam::Component;
 use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
-use plt_beam::fresnel::{radiance_scale, Fresnel};
+use plt_beam::fresnel::{half_vector_reflection_hessians, radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp};
+use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp, scatter_with_hessians};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
@@ -722,17 +723,27 @@ impl GaussianInterface {
         };
         let a = 1.0 - self.alpha(o, s.z);
         let out = m.scale(a).apply(ev.rotate(bracket));
-        let sh = scatter_from_pbsdf_sp(
-            b.theta_x,
-            b.theta_y,
-            &m_h,
-            Some(ev.phi),
-            |rho| {
-                let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
-                self.half_vector_sp(s, rr, o, rr.z.abs())
-            },
-            HESSIAN_STEP,
-        );
+        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
+        // apply: refraction, or R's derivatives not finite).
+        let closed = if reflect {
+            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
+        } else {
+            None
+        };
+        let sh = match closed {
+            Some(hess) => scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi), || hess),
+            None => scatter_from_pbsdf_sp(
+                b.theta_x,
+                b.theta_y,
+                &m_h,
+                Some(ev.phi),
+                |rho| {
+                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
+                    self.half_vector_sp(s, rr, o, rr.z.abs())
+                },
+                HESSIAN_STEP,
+            ),
+        };
         ev.finish(b, out, sh.u_x, sh.u_y);
         b.radiance().is_finite()
     }
@@ -765,14 +776,55 @@ impl GaussianInterface {
             return self.coat_mean_by_nodes(o, parts);
         }
         let w = ReflectanceTable::std_axis(parts[0].1);
+        let rows = &table.tables().coat_rows;
+        let (r0, r1) = (&rows[w.i], &rows[w.i + 1]);
         let mut sum = 0.0;
-        for n in table.coat_nodes.iter() {
+        for (k, n) in table.coat_nodes.iter().enumerate() {
             let a = self.alpha(o, n.mu);
-            let scattered = table.lookup_axes(n.cos_axis, w);
+            // lookup_axes(n.cos_axis, w) with the two cos-interpolated rows read from the table.
+            let scattered = r0[k] * (1.0 - w.t) + r1[k] * w.t;
             let t = (1.0 - a * n.fresnel - (1.0 - a) * scattered).max(0.0);
             sum += n.weight * (2.0 * n.mu * t);
         }
         sum
+    }
+
+    /// [`Self::coat_mean`] through a small per-thread memo keyed by every number it reads (the
+    /// light's k0, n_s and η, q, the table's index, the one lobe's weight and width), so it returns
+    /// exactly what `coat_mean` would: a path evaluates its coats' envelope several times at the
+    /// same wavelengths (sampling, connections, the full evaluation's scalar), each time the same
+    /// 16-node rule with its 16 exponentials. Only the table's single-lobe rule is kept.
+    pub(super) fn coat_mean_memo(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
+        let table_eta = match &self.interface {
+            Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 && parts.len() == 1 => {
+                rho[0].eta
+            }
+            _ => return self.coat_mean(o, parts),
+        };
+        let key = [
+            o.k0,
+            o.n_s,
+            o.eta.re,
+            o.eta.im,
+            self.surface.q_m(),
+            table_eta,
+            parts[0].0,
+            parts[0].1,
+        ]
+        .map(f64::to_bits);
+        let h = key
+            .iter()
+            .fold(0u64, |h, k| (h ^ k).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let slot = (h >> (64 - COAT_MEMO_BITS)) as usize;
+        COAT_MEMO.with(|memo| {
+            let e = memo[slot].get();
+            if e.key == key {
+                return e.mean;
+            }
+            let mean = self.coat_mean(o, parts);
+            memo[slot].set(CoatMemo { key, mean });
+            mean
+        })
     }
 
     /// [`Self::coat_mean`] evaluated node by node.
@@ -816,8 +868,13 @@ impl GaussianInterface {
                 n += 1;
             }
             let parts = &parts[..n];
-            // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ).
-            let mean = self.coat_mean(o, parts);
+            // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ); the envelope's (the
+            // same lobe widths for every evaluation at this wavelength) from the memo.
+            let mean = if beams.is_none() {
+                self.coat_mean_memo(o, parts)
+            } else {
+                self.coat_mean(o, parts)
+            };
             [
                 self.transmittance(o, cos_i, parts),
                 self.transmittance(o, cos_o, parts),
@@ -837,6 +894,23 @@ impl GaussianInterface {
             (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
         }
     }
+}
+
+/// One entry of [`GaussianInterface::coat_mean_memo`]: the bits of its inputs and the result.
+#[derive(Clone, Copy)]
+struct CoatMemo {
+    key: [u64; 8],
+    mean: f64,
+}
+
+const COAT_MEMO_BITS: u32 = 3;
+
+thread_local! {
+    /// Direct-mapped by a hash of the key; an empty entry's key (all ones, NaN bits) matches no
+    /// input of a coat's rule (k0 is finite).
+    static COAT_MEMO: [std::cell::Cell<CoatMemo>; 1 << COAT_MEMO_BITS] = const {
+        [const { std::cell::Cell::new(CoatMemo { key: [u64::MAX; 8], mean: 0.0 }) }; 1 << COAT_MEMO_BITS]
+    };
 }
 
 /// The isotropic lobe width (in r̂⊥) standing in for the lobe of covariance `sm` (in h⊥) where only
@@ -864,11 +938,22 @@ fn equivalent_std(sm: glam::DMat2, s_perp: DVec2, k: f64) -> f64 {
 pub struct ReflectanceTable {
     /// Relative index of the far side.
     pub eta: f64,
-    v: OnceLock<Vec<f64>>,
+    v: OnceLock<Tables>,
     /// The nodes of [`GaussianInterface::coat_transmittance`]'s 16-point rule over μ = cos ϑ with
     /// what does not depend on the light: the unpolarised Fresnel reflectance F(μ, η) and the μ axis of
     /// the lookup (bit for bit what the rule would compute at each node).
     coat_nodes: Box<[CoatNode; 16]>,
+}
+
+/// The tabulated grid of a [`ReflectanceTable`] and what the coat's rule reads from it.
+#[derive(Clone, Debug)]
+struct Tables {
+    /// ρ_R, rows by lobe width.
+    grid: Vec<f64>,
+    /// Per lobe-width row j, the grid interpolated along cos ϑi at every coat node k (its
+    /// `cos_axis`): the first stage of [`ReflectanceTable::lookup_axes`], bit for bit, so that the
+    /// 16-node rule does one interpolation per node instead of three.
+    coat_rows: Vec<[f64; 16]>,
 }
 
 /// One node of the coat's ∫T 2μ dμ rule (see [`ReflectanceTable::coat_nodes`]).
@@ -916,10 +1001,15 @@ impl ReflectanceTable {
     /// The grid of ρ_R, rows by lobe width: tabulated on the first call (rows in parallel, the
     /// same values whatever the thread count or the thread that gets here first).
     fn grid(&self) -> &[f64] {
+        &self.tables().grid
+    }
+
+    /// The grid and the coat's rows, tabulated on the first call.
+    fn tables(&self) -> &Tables {
         self.v.get_or_init(|| {
             use rayon::prelude::*;
             let eta = self.eta;
-            (0..RHO_STD)
+            let grid: Vec<f64> = (0..RHO_STD)
                 .into_par_iter()
                 .flat_map_iter(|j| {
                     let std = (RHO_LN_MIN + j as f64 * RHO_LN_STEP).exp();
@@ -928,8 +1018,24 @@ impl ReflectanceTable {
                         Self::integrate(eta, cos, std)
                     })
                 })
-                .collect()
+                .collect();
+            let coat_rows = (0..RHO_STD)
+                .map(|j| {
+                    std::array::from_fn(|k| {
+                        let Axis { i, t } = self.coat_nodes[k].cos_axis;
+                        Self::along_cos(&grid, j, i, t)
+                    })
+                })
+                .collect();
+            Tables { grid, coat_rows }
         })
+    }
+
+    /// Row `j` of `grid` interpolated along cos ϑi in cell `i` at `t`.
+    #[inline]
+    fn along_cos(grid: &[f64], j: usize, i: usize, t: f64) -> f64 {
+        let at = |i: usize| grid[j * RHO_COS + i];
+        at(i) * (1.0 - t) + at(i + 1) * t
     }
 
     /// True once the grid has been tabulated (for tests).
@@ -1005,9 +1111,36 @@ impl ReflectanceTable {
     pub(super) fn lookup_axes(&self, c: Axis, w: Axis) -> f64 {
         let (i, j, tx, ty) = (c.i, w.i, c.t, w.t);
         let v = self.grid();
-        let at = |j: usize, i: usize| v[j * RHO_COS + i];
-        let a = at(j, i) * (1.0 - tx) + at(j, i + 1) * tx;
-        let b = at(j + 1, i) * (1.0 - tx) + at(j + 1, i + 1) * tx;
+        let a = Self::along_cos(v, j, i, tx);
+        let b = Self::along_cos(v, j + 1, i, tx);
         a * (1.0 - ty) + b * ty
+    }
+}
+
+#[cfg(test)]
+mod table_tests {
+    use super::*;
+
+    /// The coat's rows are the first stage of `lookup_axes` at every node and lobe-width row, bit for
+    /// bit, so the 16-node rule reading them gives the bilinear lookups' numbers exactly.
+    #[test]
+    fn coat_rows_are_the_lookup_at_the_nodes() {
+        for eta in [1.5, 1.0 / 1.5, 2.4] {
+            let t = ReflectanceTable::new(eta);
+            let rows = &t.tables().coat_rows;
+            assert_eq!(rows.len(), RHO_STD);
+            for std in [1e-4, 1e-3, 0.0123, 0.3, 1.0, 7.0, 999.0, 2e3] {
+                let w = ReflectanceTable::std_axis(std);
+                for (k, n) in t.coat_nodes.iter().enumerate() {
+                    let from_rows = rows[w.i][k] * (1.0 - w.t) + rows[w.i + 1][k] * w.t;
+                    let direct = t.lookup_axes(n.cos_axis, w);
+                    assert_eq!(
+                        from_rows.to_bits(),
+                        direct.to_bits(),
+                        "η {eta} std {std} node {k}"
+                    );
+                }
+            }
+        }
     }
 }
