@@ -121,12 +121,20 @@ impl Frame {
     /// φ = [`Frame::rotation_angle_to`] with (cos φ, sin φ) from the same projections (one
     /// atan2, no sine or cosine): for callers that rotate several beams and shape matrices by it.
     pub fn angle_cs_to(&self, other: &Frame) -> (f64, (f64, f64)) {
+        let ((a, b), cs) = self.projections_cs_to(other);
+        (b.atan2(a), cs)
+    }
+
+    /// The projections (a, b) = ρ (cos φ, sin φ) behind [`Frame::angle_cs_to`] ((0, 0) where φ is 0 by
+    /// convention) and (cos φ, sin φ): φ is `b.atan2(a)`, bit for bit `angle_cs_to`'s, for callers
+    /// that need the angle itself only sometimes (its atan2 is most of the cost).
+    pub fn projections_cs_to(&self, other: &Frame) -> ((f64, f64), (f64, f64)) {
         let (a, b) = self.angle_projections(other);
         let rho = (a * a + b * b).sqrt();
         if !(rho > 0.0) {
-            return (0.0, (1.0, 0.0));
+            return ((0.0, 0.0), (1.0, 0.0));
         }
-        (b.atan2(a), (a / rho, b / rho))
+        ((a, b), (a / rho, b / rho))
     }
 
     /// (ρ cos φ, ρ sin φ) for some ρ > 0, φ as [`Frame::rotation_angle_to`] defines it; (0, 0)

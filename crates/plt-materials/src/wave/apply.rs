@@ -15,8 +15,9 @@ pub struct Event {
     pub fi: Frame,
     /// Outgoing s/p frame (s, r̂ × s, r̂).
     pub fo: Frame,
-    /// Angle from the beam's frame to `fi` about the propagation axis.
-    pub phi: f64,
+    /// ρ (cos φ, sin φ), the projections φ is found from ([`Event::phi`]): most events need only
+    /// `cs`, so the atan2 is taken when asked for.
+    proj: (f64, f64),
     /// (cos φ, sin φ), from the same projections as φ: every beam's Stokes rotation and shape
     /// matrices turn by it without a sine or cosine.
     pub cs: (f64, f64),
@@ -41,8 +42,15 @@ impl Event {
     /// The event from a beam in `frame` into the incident s/p frame `fi`, leaving in `fo`.
     #[inline]
     pub fn between(frame: &Frame, fi: Frame, fo: Frame) -> Event {
-        let (phi, cs) = frame.angle_cs_to(&fi);
-        Event { fi, fo, phi, cs }
+        let (proj, cs) = frame.projections_cs_to(&fi);
+        Event { fi, fo, proj, cs }
+    }
+
+    /// The angle φ from the beam's frame to `fi` about the propagation axis
+    /// ([`Frame::angle_cs_to`]'s, bit for bit).
+    #[inline]
+    pub fn phi(&self) -> f64 {
+        self.proj.1.atan2(self.proj.0)
     }
 
     /// A Stokes vector of the beam's frame re-expressed in the incident s/p frame (Eq. 59).

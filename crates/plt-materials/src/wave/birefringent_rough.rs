@@ -108,7 +108,7 @@ pub fn scatter_lobes<const N: usize>(
             b.theta_x,
             b.theta_y,
             &m,
-            Some(ev.phi),
+            Some(ev.phi()),
             |rho| sp_weights(t, s, offset_direction(r, fo.x, fo.y, rho)),
             HESSIAN_STEP,
         );

@@ -731,12 +731,14 @@ impl GaussianInterface {
             None
         };
         let sh = match closed {
-            Some(hess) => scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi), || hess),
+            Some(hess) => {
+                scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi()), || hess)
+            }
             None => scatter_from_pbsdf_sp(
                 b.theta_x,
                 b.theta_y,
                 &m_h,
-                Some(ev.phi),
+                Some(ev.phi()),
                 |rho| {
                     let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
                     self.half_vector_sp(s, rr, o, rr.z.abs())

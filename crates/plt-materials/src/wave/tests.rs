@@ -451,7 +451,7 @@ fn shape_matrices_stay_spd_and_obey_minkowski_after_any_sequence() {
             for t in [after.theta_x, after.theta_y] {
                 assert!(plt_beam::shape_matrix::is_spd(t), "{t:?}");
             }
-            let (c2, s2) = (ev.phi.cos().powi(2), ev.phi.sin().powi(2));
+            let (c2, s2) = (ev.phi().cos().powi(2), ev.phi().sin().powi(2));
             let dx = before.theta_x.determinant().sqrt();
             let dy = before.theta_y.determinant().sqrt();
             let ox = after.theta_x.determinant().sqrt();
