@@ -96,6 +96,12 @@ impl Mueller {
     /// Ideal linear polariser, transmission axis at `theta` from x̂ (uses cos 2θ, sin 2θ).
     pub fn linear_polariser(theta: f64) -> Mueller {
         let (s, c) = (2.0 * theta).sin_cos();
+        Mueller::linear_polariser_cs((c, s))
+    }
+
+    /// [`Mueller::linear_polariser`] from (cos 2θ, sin 2θ), e.g. [`crate::Frame::double_angle_to`]'s:
+    /// no trigonometric function.
+    pub fn linear_polariser_cs((c, s): (f64, f64)) -> Mueller {
         Mueller::from_rows([
             [0.5, 0.5 * c, 0.5 * s, 0.0],
             [0.5 * c, 0.5 * c * c, 0.5 * c * s, 0.0],

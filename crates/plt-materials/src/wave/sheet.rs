@@ -35,10 +35,21 @@ impl Sheet {
         let f = Frame::from_z_x(d, DVec3::X);
         let (sn, cs) = self.theta_rad.sin_cos();
         let a = DVec3::new(cs, sn, 0.0);
-        let theta = a.dot(f.y).atan2(a.dot(f.x));
+        // The axis's angle θ in `f` has ρ(cos θ, sin θ) = (a·x̂, a·ŷ).
+        let (p, q) = (a.dot(f.x), a.dot(f.y));
         let m = match self.kind {
-            SheetKind::Polarizer => Mueller::linear_polariser(theta),
-            SheetKind::Retarder { delta_rad } => Mueller::retarder(theta, delta_rad),
+            // (cos 2θ, sin 2θ) from the projections: no atan2, sin or cos ((1, 0) where the axis
+            // is along the travel, θ = 0 by convention as atan2(0, 0) gives it).
+            SheetKind::Polarizer => {
+                let rho2 = p * p + q * q;
+                let c2s2 = if rho2 > 0.0 {
+                    ((p * p - q * q) / rho2, 2.0 * p * q / rho2)
+                } else {
+                    (1.0, 0.0)
+                };
+                Mueller::linear_polariser_cs(c2s2)
+            }
+            SheetKind::Retarder { delta_rad } => Mueller::retarder(q.atan2(p), delta_rad),
         };
         (m, f)
     }
@@ -101,5 +112,56 @@ impl Sheet {
             SheetKind::Polarizer => "ideal linear polariser",
             SheetKind::Retarder { .. } => "linear retarder",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::sheet::{Sheet, SheetKind};
+
+    /// The polariser's matrix from the projections is M_P at the axis's angle θ = atan2 of them (the
+    /// rule it replaces) to rounding, over axis angles and directions of travel from normal to
+    /// grazing and along the axis itself (θ = 0 by convention there); the retarder keeps the angle.
+    #[test]
+    fn polariser_matrix_from_projections_is_the_angle_rule() {
+        let dirs = [
+            DVec3::Z,
+            -DVec3::Z,
+            DVec3::new(0.3, -0.4, 0.866),
+            DVec3::new(-0.7, 0.1, -0.2),
+            DVec3::new(0.999, 0.0, 0.0447),
+            DVec3::X,
+        ];
+        let mut compared = 0;
+        for deg in [0.0f64, 17.0, 45.0, 90.0, 133.0, -60.0] {
+            let theta_rad = deg.to_radians();
+            for d in dirs.map(|d| d.normalize()) {
+                for kind in [SheetKind::Polarizer, SheetKind::Retarder { delta_rad: 1.1 }] {
+                    let sheet = Sheet { kind, theta_rad };
+                    let (m, f) = sheet.mueller_along(d);
+                    let a = DVec3::new(theta_rad.cos(), theta_rad.sin(), 0.0);
+                    let theta = a.dot(f.y).atan2(a.dot(f.x));
+                    let want = match kind {
+                        SheetKind::Polarizer => Mueller::linear_polariser(theta),
+                        SheetKind::Retarder { delta_rad } => Mueller::retarder(theta, delta_rad),
+                    };
+                    let (got, want) = (m.to_rows(), want.to_rows());
+                    for i in 0..4 {
+                        for j in 0..4 {
+                            let e = (got[i][j] - want[i][j]).abs();
+                            assert!(
+                                e <= 1e-15,
+                                "{deg}° {d}: [{i}][{j}] {} vs {}",
+                                got[i][j],
+                                want[i][j]
+                            );
+                        }
+                    }
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 72);
     }
 }

@@ -287,7 +287,7 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         let mut out = [SampledSpectrum::zero(); 4];
         let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
-            let s = to_frame.of(&b.frame, frame).apply(b.stokes()).0;
+            let s = to_frame.of(&b.frame, frame, b.stokes()).0;
             if s.is_finite() {
                 for (k, v) in [s.x, s.y, s.z, s.w].into_iter().enumerate() {
                     out[k][i] = v as f32;
@@ -305,7 +305,7 @@ impl<const N: usize> LightState<N> for Coherent<N> {
             let s0 = match analyser {
                 Some((a, frame)) => {
                     a.mueller
-                        .apply(to_frame.of(&b.frame, frame).apply(b.stokes()))
+                        .apply(to_frame.of(&b.frame, frame, b.stokes()))
                         .0
                         .x
                 }
@@ -321,25 +321,28 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     }
 }
 
-/// T(φ) from a beam's frame to a detector's (Eq. 58–59), computed once per distinct beam frame: the
-/// beams of a walk share their frame, so every beam after the first reuses its rotation (the same
-/// matrix as `Stokes::rotated(frame.rotation_angle_to(to))`, bit for bit).
+/// The double angle (cos 2φ, sin 2φ) from a beam's frame to a detector's (Eq. 58–59), from the
+/// frames' projections ([`BeamFrame::double_angle_to`], no trigonometric function), computed once
+/// per distinct beam frame: the beams of a walk share their frame, so every beam after the first
+/// reuses it.
 #[derive(Default)]
 struct FrameRotations {
-    last: Option<(BeamFrame, Mueller)>,
+    last: Option<(BeamFrame, (f64, f64))>,
 }
 
 impl FrameRotations {
+    /// `stokes` (in `from`) re-expressed in `to`.
     #[inline]
-    fn of(&mut self, from: &BeamFrame, to: &BeamFrame) -> Mueller {
-        match &self.last {
-            Some((f, m)) if f == from => *m,
+    fn of(&mut self, from: &BeamFrame, to: &BeamFrame, stokes: Stokes) -> Stokes {
+        let rotation = match &self.last {
+            Some((f, r)) if f == from => *r,
             _ => {
-                let m = Mueller::rotation(from.rotation_angle_to(to));
-                self.last = Some((*from, m));
-                m
+                let r = from.double_angle_to(to);
+                self.last = Some((*from, r));
+                r
             }
-        }
+        };
+        stokes.rotated_by(rotation)
     }
 }
 
