@@ -272,16 +272,36 @@ pub fn bracket_stokes(
 
 /// |S|^(−½)/(2π) exp(−½ hᵀS⁻¹h): the unit-mass Gaussian of covariance S, finite for any input.
 pub fn unit_gaussian(s: DMat2, h: DVec2) -> f64 {
-    let det = s.determinant();
-    if !(det > 0.0) || !det.is_finite() {
-        return 0.0;
+    UnitGaussian::new(s).map_or(0.0, |g| g.at(h))
+}
+
+/// [`unit_gaussian`] of one covariance S prepared for many `h` (S⁻¹ and the normalisation found
+/// once): `UnitGaussian::new(s).map_or(0.0, |g| g.at(h))` is `unit_gaussian(s, h)` bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct UnitGaussian {
+    inverse: DMat2,
+    norm: f64,
+}
+
+impl UnitGaussian {
+    /// None where S is not positive definite or not finite (the density is then taken as 0).
+    pub fn new(s: DMat2) -> Option<Self> {
+        let det = s.determinant();
+        (det > 0.0 && det.is_finite()).then(|| UnitGaussian {
+            inverse: inverse_spd(s),
+            norm: TAU * det.sqrt(),
+        })
     }
-    let e = -0.5 * h.dot(inverse_spd(s) * h);
-    let v = e.exp() / (TAU * det.sqrt());
-    if v.is_finite() {
-        v
-    } else {
-        0.0
+
+    /// The density at `h`, 0 where it is not finite.
+    #[inline]
+    pub fn at(&self, h: DVec2) -> f64 {
+        let v = (-0.5 * h.dot(self.inverse * h)).exp() / self.norm;
+        if v.is_finite() {
+            v
+        } else {
+            0.0
+        }
     }
 }
 

@@ -120,6 +120,13 @@ fn flux_terms_dispatch(
     }
 }
 
+/// μ lies inside the disk with a margin for its rounding (~3ε): every flux term is positive,
+/// 1 − μ·r ≥ 1 − |μ| > 0.
+#[inline]
+pub(crate) fn inside(mu: DVec2) -> bool {
+    mu.length_squared() < 1.0 - 1e-9
+}
+
 /// What [`flux_mass`] found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FluxMass {
@@ -141,9 +148,8 @@ pub fn flux_mass(mean: DVec2, cov: DMat2, tol: f64) -> FluxMass {
     let p = crate::shape_matrix::inverse_spd(cov);
     let p = [p.x_axis.x, 0.5 * (p.x_axis.y + p.y_axis.x), p.y_axis.y];
     let d = flux_nodes();
-    // A centre inside the disk makes every term positive, 1 − μ·r ≥ 1 − |μ| > 0 (with a margin for
-    // its rounding, ~3ε): then Σ|term| is the sum itself.
-    let positive = mean.length_squared() < 1.0 - 1e-9;
+    // A centre inside the disk makes every term positive: then Σ|term| is the sum itself.
+    let positive = inside(mean);
     let sum_of = |range: std::ops::Range<usize>| {
         flux_terms_dispatch(&d.cos[range.clone()], &d.sin[range], p, mean, positive)
     };

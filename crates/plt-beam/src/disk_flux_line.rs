@@ -17,19 +17,13 @@
 //! takes the one-point rule elsewhere.
 
 use crate::disk::DISK_MASS_MAX_NODES;
-use crate::disk_flux::{flux_nodes, FluxMass, FLUX_FIRST_NODES};
+use crate::disk_flux::{flux_nodes, inside, FluxMass, FLUX_FIRST_NODES};
 use crate::fast_exp::{exp_fast, one_minus_exp_neg};
 use glam::{DMat2, DVec2};
 
 /// Nodes per chunk of the inner loops: one AVX2 register per quantity, so that a lane's state
 /// (six quantities) and the constants stay in registers along the line.
 const CHUNK: usize = 4;
-
-/// μ lies inside the disk with a margin for its rounding (~3ε): every flux term is positive.
-#[inline]
-fn inside(mu: DVec2) -> bool {
-    mu.length_squared() < 1.0 - 1e-9
-}
 
 /// True when the line's recurrence stays in range (module doc) for `count` points from `mu0` in
 /// steps of `d`, P = Σ⁻¹ with largest eigenvalue at most `p_max`.
@@ -70,6 +64,8 @@ fn line_terms(
 ) {
     let [p11, p12, p22] = p;
     let p12x2 = 2.0 * p12;
+    // x = (r − μ)ᵀ P (r − μ) for r − μ = (dx, dy).
+    let quadratic = |dx: f64, dy: f64| (p11 * dx).mul_add(dx, p12x2.mul_add(dx, p22 * dy) * dy);
     // μ at the range's first point and P d.
     let base = mu0 + d * lo as f64;
     let (q1, q2) = (p11 * d.x + p12 * d.y, p12 * d.x + p22 * d.y);
@@ -89,8 +85,7 @@ fn line_terms(
         for i in 0..CHUNK {
             dx[i] = cc[i] - base.x;
             dy[i] = ss[i] - base.y;
-            let a = p11 * dx[i] * dx[i] + (2.0 * p12 * dx[i] + p22 * dy[i]) * dy[i];
-            e[i] = exp_fast(-0.5 * a);
+            e[i] = exp_fast(-0.5 * quadratic(dx[i], dy[i]));
             g[i] = exp_fast(q1 * dx[i] + q2 * dy[i]);
             l[i] = 1.0 - base.x * cc[i] - base.y * ss[i];
             ld[i] = d.x * cc[i] + d.y * ss[i];
@@ -99,8 +94,7 @@ fn line_terms(
             let (mut v, mut x) = ([0.0; CHUNK], [0.0; CHUNK]);
             let mut small = false;
             for i in 0..CHUNK {
-                let t = p12x2.mul_add(dx[i], p22 * dy[i]) * dy[i];
-                x[i] = (p11 * dx[i]).mul_add(dx[i], t);
+                x[i] = quadratic(dx[i], dy[i]);
                 small |= x[i] < 0.02;
                 v[i] = (1.0 - e[i]) / x[i] * l[i];
             }

@@ -47,8 +47,7 @@ use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
-use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry};
-use plt_beam::shape_matrix::inverse_spd;
+use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry, UnitGaussian};
 use plt_beam::shape_matrix::symmetrise;
 use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
@@ -397,13 +396,11 @@ impl WaveGrating {
             let xi = xi_inverse_in_matter(&b.shape_matrix_inverse(c), &b.frame, &Frame::IDENTITY);
             symmetrise(DMat2::from_cols(xi.x_axis.truncate(), xi.y_axis.truncate()))
         };
-        // Prepared when a lobe first needs them: bracket_stokes asks only for the distinct shapes
-        // (until a diattenuating interaction, X alone).
-        let sm: [OnceCell<DMat2>; 3] = Default::default();
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): the
-        // orders' values are computed together, when a lobe first needs them.
+        // orders' values are computed together, when a lobe first needs them (bracket_stokes asks
+        // only for the distinct shapes: until a diattenuating interaction, X alone).
         let direct: [OnceCell<[f64; MAX_ORDERS]>; 3] = Default::default();
         let mut acc = glam::DVec4::ZERO;
         for (i, ord) in orders.iter().enumerate() {
@@ -414,20 +411,13 @@ impl WaveGrating {
             let mut lobe = glam::DVec4::ZERO;
             if a > 0.0 {
                 let br = bracket_stokes(b, |c| {
-                    let c = match c {
+                    let ci = match c {
                         Component::X => 0,
                         Component::Y => 1,
                         Component::Half => 2,
                     };
-                    direct[c].get_or_init(|| {
-                        let sm = *sm[c].get_or_init(|| {
-                            tangent(match c {
-                                0 => Component::X,
-                                1 => Component::Y,
-                                _ => Component::Half,
-                            })
-                        });
-                        self.direct_lobes(sm, orders, k, s.truncate(), g, r_perp)
+                    direct[ci].get_or_init(|| {
+                        self.direct_lobes(tangent(c), orders, k, s.truncate(), g, r_perp)
                     })[i]
                 });
                 lobe += br.0 * a;
@@ -462,24 +452,17 @@ impl WaveGrating {
         r_perp: DVec2,
     ) -> [f64; MAX_ORDERS] {
         let mut out = [0.0; MAX_ORDERS];
-        let det = sm.determinant();
-        let Some(first) = orders.iter().next() else {
+        let (Some(first), Some(gauss)) = (orders.iter().next(), UnitGaussian::new(sm)) else {
             return out;
         };
-        if !(det > 0.0) || !det.is_finite() {
-            return out;
-        }
-        // unit_gaussian's evaluation with S⁻¹ and the normalisation found once.
-        let (inv, norm) = (inverse_spd(sm), TAU * det.sqrt());
         let mut want = [false; MAX_ORDERS];
         for (i, ord) in orders.iter().enumerate() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
             debug_assert_eq!(ord.n - first.n, i as i32, "the orders are consecutive");
-            let h = self.order_geometry(k, s_perp, g, ord.n).h(r_perp);
-            let v = (-0.5 * h.dot(inv * h)).exp() / norm;
-            if v != 0.0 && v.is_finite() {
+            let v = gauss.at(self.order_geometry(k, s_perp, g, ord.n).h(r_perp));
+            if v != 0.0 {
                 (out[i], want[i]) = (v, true);
             }
         }

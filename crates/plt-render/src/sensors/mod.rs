@@ -63,11 +63,10 @@ pub struct Camera {
 /// the image frame ([`Camera::image_frame`]). Classical light is unpolarised: it passes 1 − w/2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Analyser {
-    pub theta_rad: f64,
+    /// θ (radians) and M_P(θ), prepared at load.
+    pub polariser: plt_materials::wave::LinearAnalyser,
     /// w ∈ [0, 1].
     pub intensity: f64,
-    /// M_P(θ), prepared at load.
-    pub polariser: plt_materials::wave::LinearAnalyser,
 }
 
 impl Analyser {
@@ -88,9 +87,8 @@ impl Analyser {
             ));
         }
         Ok(enabled.then_some(Analyser {
-            theta_rad: theta.to_radians(),
-            intensity: w,
             polariser: plt_materials::wave::LinearAnalyser::new(theta.to_radians()),
+            intensity: w,
         }))
     }
 }
