@@ -52,9 +52,10 @@ fn step_factors(p: [f64; 3], d: DVec2) -> [f64; BLOCK] {
 
 /// Σ over the nodes `cos`/`sin` of h(x_j)(1 − μ_j·r) and of its |·|, for j in `lo..hi` (< [`BLOCK`]),
 /// added to `sum[j]`, `abs[j]` (module doc); Σ|·| only where μ_j lies outside the disk (inside every
-/// term is positive: the caller takes Σ for it). `k`: [`step_factors`].
+/// term is positive: the caller takes Σ for it), and not summed at all without `ABS` (every μ_j of
+/// the range inside). `k`: [`step_factors`].
 #[inline(always)]
-fn line_terms(
+fn line_terms<const ABS: bool>(
     cos: &[f64],
     sin: &[f64],
     (p, mu0, d, k): ([f64; 3], DVec2, DVec2, &[f64; BLOCK]),
@@ -107,7 +108,9 @@ fn line_terms(
             }
             for i in 0..CHUNK {
                 acc[i] += v[i];
-                acc_abs[i] += v[i].abs();
+                if ABS {
+                    acc_abs[i] += v[i].abs();
+                }
                 // On to point j + 1.
                 e[i] *= g[i] * *kj;
                 dx[i] -= d.x;
@@ -118,7 +121,7 @@ fn line_terms(
     }
     for j in 0..count {
         sum[lo + j] += lanes[j].iter().sum::<f64>();
-        if !inside(mu0 + d * (lo + j) as f64) {
+        if ABS && !inside(mu0 + d * (lo + j) as f64) {
             abs[lo + j] += lanes_abs[j].iter().sum::<f64>();
         }
     }
@@ -126,7 +129,7 @@ fn line_terms(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn line_terms_avx2(
+fn line_terms_avx2<const ABS: bool>(
     cos: &[f64],
     sin: &[f64],
     geometry: ([f64; 3], DVec2, DVec2, &[f64; BLOCK]),
@@ -134,10 +137,11 @@ fn line_terms_avx2(
     sum: &mut [f64; BLOCK],
     abs: &mut [f64; BLOCK],
 ) {
-    line_terms(cos, sin, geometry, range, sum, abs)
+    line_terms::<ABS>(cos, sin, geometry, range, sum, abs)
 }
 
-/// [`line_terms`], with AVX2/FMA where the CPU has them.
+/// [`line_terms`], with AVX2/FMA where the CPU has them; Σ|·| only where some point of `range` lies
+/// outside the disk.
 fn line_terms_dispatch(
     cos: &[f64],
     sin: &[f64],
@@ -146,15 +150,27 @@ fn line_terms_dispatch(
     sum: &mut [f64; BLOCK],
     abs: &mut [f64; BLOCK],
 ) {
+    let (_, mu0, d, _) = geometry;
+    let outside = (range.0..range.1).any(|j| !inside(mu0 + d * j as f64));
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU has the features the function is compiled for.
-            return unsafe { line_terms_avx2(cos, sin, geometry, range, sum, abs) };
+            return unsafe {
+                if outside {
+                    line_terms_avx2::<true>(cos, sin, geometry, range, sum, abs)
+                } else {
+                    line_terms_avx2::<false>(cos, sin, geometry, range, sum, abs)
+                }
+            };
         }
     }
-    line_terms(cos, sin, geometry, range, sum, abs)
+    if outside {
+        line_terms::<true>(cos, sin, geometry, range, sum, abs)
+    } else {
+        line_terms::<false>(cos, sin, geometry, range, sum, abs)
+    }
 }
 
 /// The flux rule's mass of N(μ₀ + j d, `cov`) for every j < `want.len()` with `want[j]`, into
