@@ -67,6 +67,25 @@ pub fn grating_efficiency(n: i32, upsilon: f64) -> f64 {
     j * j
 }
 
+/// [`grating_efficiency`] of order `n` at several υ, each lane its value bit for bit (the power series
+/// over the lanes together where it serves, the recurrences per lane elsewhere).
+pub fn grating_efficiency_lanes<const N: usize>(n: i32, upsilon: &[f64; N]) -> [f64; N] {
+    use crate::special::{bessel_j_series_lanes, SERIES_MAX, SERIES_MAX_ORDER};
+    let m = n.unsigned_abs();
+    let x: [f64; N] = std::array::from_fn(|i| upsilon[i].abs());
+    let mut j = if m <= SERIES_MAX_ORDER {
+        bessel_j_series_lanes(m, &x)
+    } else {
+        [0.0; N]
+    };
+    for i in 0..N {
+        if !(m <= SERIES_MAX_ORDER && x[i] <= SERIES_MAX) {
+            j[i] = bessel_j(n, upsilon[i]);
+        }
+    }
+    std::array::from_fn(|i| j[i] * j[i])
+}
+
 /// υ = k (b/2)(cos ϑi + cos ϑo), b the peak-to-peak height (spec §6).
 pub fn grating_upsilon(k: f64, b_m: f64, cos_i: f64, cos_o: f64) -> f64 {
     k * 0.5 * b_m * (cos_i + cos_o)
@@ -308,6 +327,25 @@ impl UnitGaussian {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every lane is the one-υ efficiency bit for bit: by the power series (υ ≤ 5) and by the
+    /// recurrences beyond it, mixed in one call, at every order a grating can have, both signs.
+    #[test]
+    fn efficiency_lanes_are_the_one_argument_efficiency() {
+        for n in -32..=32 {
+            for u in [
+                [0.0, 0.4, 2.9, 5.0],
+                [5.01, 1.3, 7.5, -3.2],
+                [12.0, 0.01, -0.5, 4.999],
+            ] {
+                let lanes = grating_efficiency_lanes(n, &u);
+                for i in 0..4 {
+                    let one = grating_efficiency(n, u[i]);
+                    assert_eq!(lanes[i].to_bits(), one.to_bits(), "n {n} υ {}", u[i]);
+                }
+            }
+        }
+    }
     use crate::beam::{Beam, Component};
     use crate::disk::gauss_legendre;
     use crate::shape_matrix::eigen_sym;

@@ -144,6 +144,30 @@ pub fn bessel_j_series(n: u32, x: f64) -> f64 {
     power * SERIES.inv_factorial[n as usize] * p
 }
 
+/// [`bessel_j_series`] of one order n at several arguments (0 ≤ x ≤ [`SERIES_MAX`]), lane by lane
+/// in the same operations and order, so each lane's value is `bessel_j_series(n, x[i])` bit for bit
+/// (tested); the lanes share the order's coefficients, so the loops vectorise.
+#[inline]
+pub fn bessel_j_series_lanes<const N: usize>(n: u32, x: &[f64; N]) -> [f64; N] {
+    let c = &SERIES.c[n as usize];
+    let u: [f64; N] = std::array::from_fn(|i| -0.25 * x[i] * x[i]);
+    let mut p = [c[SERIES_TERMS - 1]; N];
+    for &ck in c[..SERIES_TERMS - 1].iter().rev() {
+        for i in 0..N {
+            p[i] = p[i] * u[i] + ck;
+        }
+    }
+    let h: [f64; N] = std::array::from_fn(|i| 0.5 * x[i]);
+    let mut power = [1.0; N];
+    for _ in 0..n {
+        for i in 0..N {
+            power[i] *= h[i];
+        }
+    }
+    let inv = SERIES.inv_factorial[n as usize];
+    std::array::from_fn(|i| power[i] * inv * p[i])
+}
+
 /// The smallest x at which [`bessel_j`] takes the upward recurrence for order `n` ≥ 2: n/2 for
 /// n ≤ 3 (relative error ≤ 1e−13 there, measured 9e−14 at n = 3, x = 1.5), n − 1 above (≤ 2e−14).
 fn upward_from(n: u32) -> f64 {
@@ -171,6 +195,24 @@ fn bessel_j_upward(n: u32, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each lane is the one-argument series bit for bit, at every order and across the range.
+    #[test]
+    fn series_lanes_are_the_series() {
+        for n in 0..=SERIES_MAX_ORDER {
+            for x in [[0.0, 0.3, 1.7, 5.0], [4.99, 2.5, 1e-9, 3.3]] {
+                let lanes = bessel_j_series_lanes(n, &x);
+                for i in 0..4 {
+                    assert_eq!(
+                        lanes[i].to_bits(),
+                        bessel_j_series(n, x[i]).to_bits(),
+                        "n {n} x {}",
+                        x[i]
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn erf_inv_inverts_erf_including_tiny_arguments() {

@@ -87,6 +87,34 @@ impl IsotropicDiskMass {
         Self { std, axis }
     }
 
+    /// ln of [`Self::mass`] (−∞ where it is 0), without the exponential where the table serves:
+    /// `ln_mass(m).exp()` is `mass(m)` there (the table holds ln mass; a value above 0, mass 1, is 0).
+    pub fn ln_mass(&self, m: f64) -> f64 {
+        let (m, std) = (m.abs(), self.std);
+        match self
+            .axis
+            .filter(|_| std <= 1000.0 && m < M_MAX && std > 0.0)
+        {
+            Some((j0, w)) => self.table_ln(j0, w, m).min(0.0),
+            None => self.mass(m).ln(),
+        }
+    }
+
+    /// The table's interpolated ln mass at `m` < [`M_MAX`] (quadratic in ln std, linear in m).
+    fn table_ln(&self, j0: usize, w: [f64; 3], m: f64) -> f64 {
+        let t = table();
+        let fx = m * M_STEPS as f64 / M_MAX;
+        let i = fx as usize;
+        let tx = fx - i as f64;
+        let row = M_STEPS + 1;
+        let mut v = 0.0;
+        for (k, wk) in w.iter().enumerate() {
+            let base = (j0 + k) * row;
+            v += wk * (t.v[base + i] * (1.0 - tx) + t.v[base + i + 1] * tx);
+        }
+        v
+    }
+
     /// The mass for a centre at distance `m` from the origin.
     pub fn mass(&self, m: f64) -> f64 {
         let (m, std) = (m.abs(), self.std);
@@ -99,23 +127,32 @@ impl IsotropicDiskMass {
         let Some((j0, w)) = self.axis.filter(|_| m < M_MAX) else {
             return exact(m, std);
         };
-        let t = table();
-        let fx = m * M_STEPS as f64 / M_MAX;
-        let i = fx as usize;
-        let tx = fx - i as f64;
-        let row = M_STEPS + 1;
-        let mut v = 0.0;
-        for (k, wk) in w.iter().enumerate() {
-            let base = (j0 + k) * row;
-            v += wk * (t.v[base + i] * (1.0 - tx) + t.v[base + i + 1] * tx);
-        }
-        v.exp().clamp(0.0, 1.0)
+        self.table_ln(j0, w, m).exp().clamp(0.0, 1.0)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// ln_mass is the log of mass (to the rounding of exp∘ln, |ln| ulps) where the table serves, on
+    /// the exact quadrature (narrow lobes, far centres) and in the flat limit; −∞ for a zero mass.
+    #[test]
+    fn ln_mass_is_the_log_of_the_mass() {
+        for std in [0.1, 0.6, 3.0, 80.0, 2000.0] {
+            let d = IsotropicDiskMass::new(std);
+            for m in [0.0, 0.5, 0.99, 1.7, 3.9, 4.5] {
+                let (ln, mass) = (d.ln_mass(m), d.mass(m));
+                // exp(ln x) rounds to x within |ln x| ulps.
+                let tol = 1e-15 * (1.0 + ln.abs()) * mass;
+                assert!(
+                    (ln.exp() - mass).abs() <= tol,
+                    "std {std} m {m}: {ln} vs {mass}"
+                );
+            }
+        }
+        assert_eq!(IsotropicDiskMass::new(0.0).ln_mass(0.5), f64::NEG_INFINITY);
+    }
 
     #[test]
     fn table_matches_the_exact_mass() {

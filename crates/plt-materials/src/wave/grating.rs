@@ -40,9 +40,10 @@
 //! - The classical integrators render a grating as its base ([`crate::bsdf::grating`]).
 
 use super::apply::Events;
+#[cfg(test)]
 use super::envelope::gaussian_2d;
 use super::gaussian::{GaussianInterface, Optics};
-use super::grating_orders::{grating_axis, Orders, MAX_ORDERS};
+use super::grating_orders::{grating_axis, Orders, OrdersLanes, MAX_ORDERS};
 use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
@@ -93,7 +94,9 @@ impl WaveGrating {
         1.0 / (o.k0 * o.n_s * self.sigma2_min_m2.max(1e-300).sqrt())
     }
 
-    /// The envelope value for light from `s` into `r` (both above), without `specularReflectance`.
+    /// The envelope value for light from `s` into `r` (both above), without `specularReflectance`:
+    /// one wavelength at a time, the reference [`Self::envelope_lanes`] is tested against.
+    #[cfg(test)]
     fn envelope(&self, s: DVec3, r: DVec3, g: DVec2, o: &Optics) -> f64 {
         if !(s.z > 0.0 && r.z > 0.0) {
             return 0.0;
@@ -102,6 +105,7 @@ impl WaveGrating {
     }
 
     /// [`Self::envelope`] with the orders seen from `s` (both directions above).
+    #[cfg(test)]
     fn envelope_of(&self, orders: &Orders, s: DVec3, r: DVec3, o: &Optics) -> f64 {
         let std = self.envelope_std(o);
         let a = self.base.alpha(o, s.z);
@@ -152,11 +156,79 @@ impl WaveGrating {
         }
         let g = grating_axis(self.params.kind, uv);
         let opt = self.base.optics(wl, true);
-        let mut f = SampledSpectrum::zero();
-        for (i, o) in opt.iter().enumerate() {
-            f[i] = self.envelope(s, r, g, o) as f32;
+        let e = self.envelope_lanes(&self.orders_lanes(s, g, &opt), s, r, &opt);
+        SampledSpectrum(e.map(|v| v as f32)) * self.base.specular_reflectance.eval(uv, wl)
+    }
+
+    /// Every wavelength's orders seen from `s`.
+    fn orders_lanes<const N: usize>(
+        &self,
+        s: DVec3,
+        g: DVec2,
+        opt: &[Optics; N],
+    ) -> OrdersLanes<N> {
+        let lambda = std::array::from_fn(|i| lambda_m(&opt[i]));
+        let n_s = std::array::from_fn(|i| opt[i].n_s);
+        OrdersLanes::new(&self.params, s, g, &lambda, &n_s)
+    }
+
+    /// The envelope of every wavelength at once (both directions above; without
+    /// `specularReflectance`): [`Self::envelope_of`] per lane, with each direct lobe's Gaussian over
+    /// its disk mass taken as one exponential, e^(−d²/2s² − ln mass)/(2πs²) (plt-beam's branch-free
+    /// e^x over the lanes): the same value within 1e−13 relative (tested). A lobe whose Gaussian
+    /// has underflowed at r̂ (e^(−745)) adds nothing, as there.
+    fn envelope_lanes<const N: usize>(
+        &self,
+        orders: &OrdersLanes<N>,
+        s: DVec3,
+        r: DVec3,
+        opt: &[Optics; N],
+    ) -> [f64; N] {
+        use plt_beam::fast_exp::exp_fast;
+        let std: [f64; N] = std::array::from_fn(|i| self.envelope_std(&opt[i]));
+        let a: [f64; N] = std::array::from_fn(|i| self.base.alpha(&opt[i], s.z));
+        let norm: [f64; N] = std::array::from_fn(|i| 1.0 / (TAU * std[i] * std[i]));
+        let disk: [IsotropicDiskMass; N] = std::array::from_fn(|i| IsotropicDiskMass::new(std[i]));
+        let r_perp = r.truncate();
+        let mut lobes = [0.0; N];
+        for (_, centre, eff) in orders.rows() {
+            // The direct lobes' exponents, −∞ where a lane adds none.
+            let mut x = [f64::NEG_INFINITY; N];
+            for i in 0..N {
+                if eff[i] > 0.0 && a[i] > 0.0 {
+                    let e = -0.5 * (r_perp - centre[i]).length_squared() / (std[i] * std[i]);
+                    if e > -745.0 {
+                        let ln_mass = disk[i].ln_mass(centre[i].length());
+                        if ln_mass > f64::NEG_INFINITY {
+                            x[i] = e - ln_mass;
+                        }
+                    }
+                }
+            }
+            let mut v: [f64; N] = std::array::from_fn(|i| {
+                if x[i] >= -700.0 {
+                    a[i] * (exp_fast(x[i]) * norm[i])
+                } else {
+                    0.0
+                }
+            });
+            for i in 0..N {
+                if eff[i] > 0.0 && a[i] < 1.0 {
+                    let k = opt[i].k0 * opt[i].n_s;
+                    v[i] += (1.0 - a[i]) * self.base.envelope(k, centre[i]).density(r_perp);
+                }
+                lobes[i] += eff[i] * v[i];
+            }
         }
-        f * self.base.specular_reflectance.eval(uv, wl)
+        let h = (s + r).normalize_or_zero();
+        std::array::from_fn(|i| {
+            let v = lobes[i] * self.base.fresnel(&opt[i], s.dot(h).abs());
+            if v.is_finite() {
+                v.max(0.0)
+            } else {
+                0.0
+            }
+        })
     }
 
     pub fn eval<const N: usize>(
@@ -319,9 +391,9 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
+        let lanes = self.orders_lanes(s, g, &opt);
         for (i, b) in beams.iter_mut().enumerate() {
-            let orders = self.orders(s, g, &opt[i]);
-            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
         }
     }
 
@@ -346,13 +418,12 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
-        let mut f = SampledSpectrum::zero();
+        let lanes = self.orders_lanes(s, g, &opt);
+        let e = self.envelope_lanes(&lanes, s, r, &opt);
         for (i, b) in beams.iter_mut().enumerate() {
-            let orders = self.orders(s, g, &opt[i]);
-            f[i] = self.envelope_of(&orders, s, r, &opt[i]) as f32;
-            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], &mut events);
+            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
         }
-        f * spec
+        SampledSpectrum(e.map(|v| v as f32)) * spec
     }
 
     /// Scatters one beam (local frame) through the orders seen from ŝ.
@@ -551,6 +622,59 @@ mod tests {
     /// `disk_cov_line_is_mass_per_centre`: 1e−12 + 1e−15 × the flux terms' cancellation, which
     /// `DiskCov` keeps ≤ 1e6), over sharp (ψ-rule, mass 1) and broad (flux rule) lobes, isotropic and
     /// eccentric, at normal and oblique incidence, for 7 and 21 orders.
+    /// The envelope of every wavelength at once is the one-wavelength envelope per lane, to the
+    /// fused exponential's rounding (1e−13 relative), on a smooth base (α = 1), on rough conductor
+    /// and dielectric bases (0 < α < 1: the scattered envelopes too), with broad (σ²_min small) and
+    /// sharp (σ²_min large: lobes that underflow away from r̂) direct lobes, at normal, oblique and
+    /// grazing directions.
+    #[test]
+    fn envelope_lanes_are_the_one_wavelength_envelopes() {
+        use crate::wave::tests_grating::toward_az;
+        const AL: &str = r#"<string name="material" value="Al"/>"#;
+        let mut compared = 0;
+        for (base, sigma2) in [
+            (AL, 1e-4),
+            (AL, 1.0),
+            (AL, 400.0),
+            (
+                r#"<bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.2"/></bsdf>"#,
+                1e-2,
+            ),
+            (
+                r#"<bsdf type="roughdielectric"><float name="alpha" value="0.1"/></bsdf>"#,
+                1e-2,
+            ),
+        ] {
+            let mut gr = grating(&format!(
+                r#"<bsdf type="grating"><float name="pitch" value="3"/><float name="height" value="0.3"/>{base}</bsdf>"#
+            ));
+            gr.sigma2_min_m2 = sigma2 * 1e-12;
+            let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(0.61);
+            let opt = gr.base.optics(&wl, true);
+            let g = DVec2::new(0.8, 0.6);
+            for (ts, azs, tr, azr) in [
+                (0.0, 0.0, 10.0, 30.0),
+                (40.0, 20.0, 35.0, 200.0),
+                (75.0, 300.0, 88.0, 100.0),
+                (89.5, 10.0, 1.0, 0.0),
+            ] {
+                let (s, r) = (toward_az(ts, azs), toward_az(tr, azr));
+                let all = gr.envelope_lanes(&gr.orders_lanes(s, g, &opt), s, r, &opt);
+                for i in 0..4 {
+                    let one = gr.envelope(s, r, g, &opt[i]);
+                    assert!(
+                        (all[i] - one).abs() <= 1e-13 * one.abs() + 1e-300,
+                        "σ² {sigma2} µm², {s} → {r}, λ {}: {} vs {one}",
+                        wl.lambda(i),
+                        all[i]
+                    );
+                    compared += (one > 0.0) as usize;
+                }
+            }
+        }
+        assert!(compared > 50, "{compared}");
+    }
+
     #[test]
     fn direct_lobes_are_the_one_order_lobes() {
         let mut compared = 0;

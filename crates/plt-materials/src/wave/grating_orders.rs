@@ -14,9 +14,10 @@
 //!   created. (`lobes`): the fixed efficiencies of [`crate::bsdf::grating`].
 //! - Orders are kept for |n| ≤ N (`lobeCount`).
 
+use super::prefix::Prefix;
 use crate::bsdf::grating::{Efficiencies, GratingParams, GratingType, MAX_LOBE_COUNT};
 use glam::{DVec2, DVec3, Vec2};
-use plt_beam::diffraction::{grating_efficiency, grating_upsilon};
+use plt_beam::diffraction::{grating_efficiency, grating_efficiency_lanes, grating_upsilon};
 use std::f64::consts::TAU;
 
 /// Most orders a grating can have: −N…N for the largest N.
@@ -51,33 +52,30 @@ pub struct Order {
     pub efficiency: f64,
 }
 
-/// The propagating orders |n| ≤ N of one incident direction and wavelength: their n and efficiency
-/// (a centre is −ŝ⊥ + nΔ ĝ, recomputed when read). Built several times per path vertex, so kept
-/// small (under 700 bytes for up to [`MAX_ORDERS`] orders, where a list of [`Order`]s took 2 KiB
-/// to clear and to move).
-#[derive(Clone, Copy, Debug)]
+/// The propagating orders |n| ≤ N of one incident direction and wavelength: their efficiencies, from
+/// the first propagating n on (they are consecutive: the line of centres −ŝ⊥ + nΔ ĝ meets the disk in
+/// one segment, and order 0 always propagates); a centre is recomputed when read. Built several
+/// times per path vertex, so kept small and never cleared beyond what it holds ([`Prefix`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orders {
-    len: usize,
+    first: i32,
     /// −ŝ⊥, ĝ and Δ = λ0/(ηi Λ).
     minus_s: DVec2,
     g: DVec2,
     step: f64,
-    n: [i8; MAX_ORDERS],
-    efficiency: [f64; MAX_ORDERS],
+    efficiency: Prefix<f64, MAX_ORDERS>,
 }
 
 impl Orders {
     /// The orders for light from `s` (local, s.z > 0) of vacuum wavelength `lambda_m` on the side of
     /// index `n_s`, grating axis `g`.
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) -> Self {
-        let step = lambda_m / (n_s * p.pitch_m);
         let mut o = Orders {
-            len: 0,
+            first: 0,
             minus_s: -s.truncate(),
             g,
-            step,
-            n: [0; MAX_ORDERS],
-            efficiency: [0.0; MAX_ORDERS],
+            step: lambda_m / (n_s * p.pitch_m),
+            efficiency: Prefix::new(),
         };
         if !(s.z > 0.0) || !(lambda_m > 0.0) || !(n_s > 0.0) {
             return o;
@@ -88,30 +86,24 @@ impl Orders {
             let centre = o.centre(n);
             let m2 = centre.length_squared();
             if !(m2 <= 1.0) {
-                continue;
+                if o.efficiency.is_empty() {
+                    continue;
+                }
+                break;
             }
             let efficiency = match &p.efficiencies {
                 Efficiencies::Height { b_m } => {
                     let cos_o = (1.0 - m2).max(0.0).sqrt();
                     grating_efficiency(n, grating_upsilon(k, *b_m, s.z, cos_o))
                 }
-                Efficiencies::Fixed { q, lobes } => match n.unsigned_abs() as usize {
-                    0 => *q,
-                    m => lobes.get(m - 1).copied().unwrap_or(0.0),
-                },
+                Efficiencies::Fixed { q, lobes } => fixed_efficiency(*q, lobes, n),
             };
-            o.n[o.len] = n as i8;
-            o.efficiency[o.len] = if efficiency.is_finite() {
-                efficiency.max(0.0)
-            } else {
-                0.0
-            };
-            o.len += 1;
+            if o.efficiency.is_empty() {
+                o.first = n;
+            }
+            o.efficiency.push(clean(efficiency));
         }
-        let sum = o.total();
-        if sum > 1.0 {
-            o.efficiency[..o.len].iter_mut().for_each(|x| *x /= sum);
-        }
+        normalise(o.efficiency.as_mut_slice());
         o
     }
 
@@ -122,35 +114,39 @@ impl Orders {
 
     /// How many orders propagate.
     pub fn len(&self) -> usize {
-        self.len
+        self.efficiency.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.efficiency.is_empty()
     }
 
     /// The propagating orders, in increasing n.
     pub fn iter(&self) -> impl Iterator<Item = Order> + '_ {
-        (0..self.len).map(|i| {
-            let n = self.n[i] as i32;
-            Order {
-                n,
-                centre: self.centre(n),
-                efficiency: self.efficiency[i],
-            }
-        })
+        self.efficiency
+            .as_slice()
+            .iter()
+            .enumerate()
+            .map(|(i, &efficiency)| {
+                let n = self.first + i as i32;
+                Order {
+                    n,
+                    centre: self.centre(n),
+                    efficiency,
+                }
+            })
     }
 
     /// Σ efficiencies.
     pub fn total(&self) -> f64 {
-        self.efficiency[..self.len].iter().sum()
+        self.efficiency.as_slice().iter().sum()
     }
 
     /// The probability of choosing each order when sampling: `w`·efficiency/Σ + (1 − `w`)/count
     /// (uniform where every efficiency is 0).
     pub fn selection(&self, w: f64) -> impl Iterator<Item = (Order, f64)> + '_ {
         let total = self.total();
-        let uniform = 1.0 / self.len.max(1) as f64;
+        let uniform = 1.0 / self.len().max(1) as f64;
         let w = if total > 0.0 { w.clamp(0.0, 1.0) } else { 0.0 };
         self.iter().map(move |o| {
             let by_eff = if total > 0.0 {
@@ -160,5 +156,208 @@ impl Orders {
             };
             (o, w * by_eff + (1.0 - w) * uniform)
         })
+    }
+}
+
+/// A fixed efficiency (the paper renderer's `lobes`): order 0 carries `q`, ±m `lobes[m − 1]`.
+fn fixed_efficiency(q: f64, lobes: &[f64], n: i32) -> f64 {
+    match n.unsigned_abs() as usize {
+        0 => q,
+        m => lobes.get(m - 1).copied().unwrap_or(0.0),
+    }
+}
+
+/// An efficiency as kept: finite and ≥ 0.
+fn clean(e: f64) -> f64 {
+    if e.is_finite() {
+        e.max(0.0)
+    } else {
+        0.0
+    }
+}
+
+/// Scales efficiencies that sum above 1 to sum to 1 (energy is never created).
+fn normalise(e: &mut [f64]) {
+    let sum: f64 = e.iter().sum();
+    if sum > 1.0 {
+        e.iter_mut().for_each(|x| *x /= sum);
+    }
+}
+
+/// The propagating orders of `N` wavelengths at once (lane i: wavelength i), for the evaluations
+/// that need every wavelength's orders at one pair of directions (the envelope spectrum, the full
+/// evaluation): each order n is computed for all lanes together, so the efficiencies' power series
+/// runs over the lanes at once. [`Self::lane`] is [`Orders::new`] at that wavelength bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct OrdersLanes<const N: usize> {
+    /// Row j holds order `lo` + j, for the orders that propagate in any lane (consecutive: each
+    /// lane's are, and all hold order 0).
+    lo: i32,
+    minus_s: DVec2,
+    g: DVec2,
+    step: [f64; N],
+    /// Per lane: its first propagating order and how many.
+    first: [i32; N],
+    len: [usize; N],
+    /// Per row and lane, the efficiency (0 where that lane's order does not propagate).
+    efficiency: Prefix<[f64; N], MAX_ORDERS>,
+}
+
+impl<const N: usize> OrdersLanes<N> {
+    /// [`Orders::new`] at `lambda_m[i]`, `n_s[i]` for every lane i (the same `s`, `g`).
+    pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: &[f64; N], n_s: &[f64; N]) -> Self {
+        let mut o = OrdersLanes {
+            lo: 0,
+            minus_s: -s.truncate(),
+            g,
+            step: std::array::from_fn(|i| lambda_m[i] / (n_s[i] * p.pitch_m)),
+            first: [0; N],
+            len: [0; N],
+            efficiency: Prefix::new(),
+        };
+        let valid: [bool; N] =
+            std::array::from_fn(|i| s.z > 0.0 && lambda_m[i] > 0.0 && n_s[i] > 0.0);
+        if !valid.iter().any(|&v| v) {
+            return o;
+        }
+        let k: [f64; N] = std::array::from_fn(|i| TAU * n_s[i] / lambda_m[i]);
+        let n_max = p.lobe_count.min(MAX_LOBE_COUNT) as i32;
+        for n in -n_max..=n_max {
+            let mut propagates = [false; N];
+            let mut cos_o = [0.0; N];
+            for i in 0..N {
+                let centre = o.minus_s + o.g * (n as f64 * o.step[i]);
+                let m2 = centre.length_squared();
+                propagates[i] = valid[i] && m2 <= 1.0;
+                cos_o[i] = (1.0 - m2).max(0.0).sqrt();
+            }
+            if !propagates.iter().any(|&v| v) {
+                if o.efficiency.is_empty() {
+                    continue;
+                }
+                break;
+            }
+            let efficiency = match &p.efficiencies {
+                Efficiencies::Height { b_m } => {
+                    let upsilon =
+                        std::array::from_fn(|i| grating_upsilon(k[i], *b_m, s.z, cos_o[i]));
+                    grating_efficiency_lanes(n, &upsilon)
+                }
+                Efficiencies::Fixed { q, lobes } => [fixed_efficiency(*q, lobes, n); N],
+            };
+            if o.efficiency.is_empty() {
+                o.lo = n;
+            }
+            let mut row = [0.0; N];
+            for i in 0..N {
+                if propagates[i] {
+                    if o.len[i] == 0 {
+                        o.first[i] = n;
+                    }
+                    debug_assert_eq!(
+                        o.first[i] + o.len[i] as i32,
+                        n,
+                        "a lane's orders are consecutive"
+                    );
+                    o.len[i] += 1;
+                    row[i] = clean(efficiency[i]);
+                }
+            }
+            o.efficiency.push(row);
+        }
+        for i in 0..N {
+            let rows = o.rows_of(i);
+            let sum: f64 = o.efficiency.as_slice()[rows.clone()]
+                .iter()
+                .map(|r| r[i])
+                .sum();
+            if sum > 1.0 {
+                o.efficiency.as_mut_slice()[rows]
+                    .iter_mut()
+                    .for_each(|r| r[i] /= sum);
+            }
+        }
+        o
+    }
+
+    /// The rows of lane i's orders.
+    fn rows_of(&self, i: usize) -> std::ops::Range<usize> {
+        let j0 = (self.first[i] - self.lo).max(0) as usize;
+        j0..j0 + self.len[i]
+    }
+
+    /// Lane i's orders, as [`Orders::new`] gives them.
+    pub fn lane(&self, i: usize) -> Orders {
+        let mut efficiency = Prefix::new();
+        for r in &self.efficiency.as_slice()[self.rows_of(i)] {
+            efficiency.push(r[i]);
+        }
+        Orders {
+            first: if self.len[i] > 0 { self.first[i] } else { 0 },
+            minus_s: self.minus_s,
+            g: self.g,
+            step: self.step[i],
+            efficiency,
+        }
+    }
+
+    /// The orders of any lane, in increasing n: n, and per lane the centre's r̂⊥ and the
+    /// efficiency (0 where that lane's order does not propagate).
+    pub fn rows(&self) -> impl Iterator<Item = (i32, [DVec2; N], [f64; N])> + '_ {
+        self.efficiency
+            .as_slice()
+            .iter()
+            .enumerate()
+            .map(move |(j, &e)| {
+                let n = self.lo + j as i32;
+                let centre =
+                    std::array::from_fn(|i| self.minus_s + self.g * (n as f64 * self.step[i]));
+                (n, centre, e)
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wave::tests_grating::{grating, toward_az};
+
+    /// Each lane is [`Orders::new`] at its wavelength bit for bit — efficiencies by height (the
+    /// power series, and the recurrences for υ > 5 on a tall grating) and fixed — at normal,
+    /// oblique and grazing incidence, for 1 to 32 lobes, across the spectrum (a lane can lose
+    /// orders the others keep), in air and water; a lane with no valid wavelength has no orders.
+    #[test]
+    fn lanes_are_each_wavelengths_orders() {
+        let mut lanes_compared = 0;
+        for bsdf in [
+            r#"<float name="pitch" value="4"/><float name="height" value="0.25"/>"#,
+            r#"<float name="pitch" value="1.2"/><float name="height" value="0.9"/><integer name="lobeCount" value="10"/>"#,
+            r#"<float name="pitch" value="30"/><float name="height" value="0.2"/><integer name="lobeCount" value="32"/>"#,
+            r#"<float name="pitch" value="0.8"/><float name="height" value="0.3"/><integer name="lobeCount" value="1"/>"#,
+            r#"<float name="pitch" value="2"/><string name="lobes" value="0.2, 0.1"/><float name="q" value="0.5"/>"#,
+        ] {
+            let gr = grating(&format!(r#"<bsdf type="grating">{bsdf}</bsdf>"#));
+            for (th, az) in [(0.0, 0.0), (30.0, 40.0), (65.0, 200.0), (89.0, 300.0)] {
+                let s = toward_az(th, az);
+                let g = DVec2::new(0.6, -0.8);
+                for n_s in [1.0, 1.33] {
+                    let lambda = [360e-9, 480e-9, 655e-9, 830e-9];
+                    let lanes = OrdersLanes::new(&gr.params, s, g, &lambda, &[n_s; 4]);
+                    for (i, &l) in lambda.iter().enumerate() {
+                        let one = Orders::new(&gr.params, s, g, l, n_s);
+                        assert_eq!(lanes.lane(i), one, "λ {l} at {th}°/{az}°");
+                        let n: Vec<i32> = one.iter().map(|o| o.n).collect();
+                        assert!(
+                            n.windows(2).all(|w| w[1] == w[0] + 1) && n.contains(&0),
+                            "{n:?}"
+                        );
+                        lanes_compared += 1;
+                    }
+                }
+            }
+            let none = OrdersLanes::new(&gr.params, DVec3::Z, DVec2::X, &[0.0, -1.0], &[1.0; 2]);
+            assert!(none.lane(0).is_empty() && none.lane(1).is_empty() && none.rows().count() == 0);
+        }
+        assert_eq!(lanes_compared, 5 * 4 * 2 * 4);
     }
 }

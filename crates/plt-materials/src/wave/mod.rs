@@ -59,6 +59,7 @@ pub mod grating_orders;
 pub mod incoherent;
 pub mod model;
 pub mod polarised;
+pub mod prefix;
 pub mod scale_mixture;
 pub mod sheet;
 pub mod state;
