@@ -194,32 +194,29 @@ impl Geometry {
         self.areas[i]
     }
 
+    /// obvhs's form of `ray`; `None` for a ray that can hit nothing (non-finite origin or
+    /// direction, zero direction, `t_max` not positive). Vectorised: the checks and the three
+    /// divisions on all axes at once (the same divisions, so the same bits).
+    #[inline(always)]
     pub(crate) fn obvhs_ray(ray: &Ray) -> Option<obvhs::ray::Ray> {
-        if !(ray.o.is_finite() && ray.d.is_finite())
-            || ray.d == Vec3::ZERO
-            || ray.t_max.is_nan()
-            || ray.t_max <= 0.0
-        {
+        let (o, d) = (Vec3A::from(ray.o), Vec3A::from(ray.d));
+        let finite = o.abs().cmplt(Vec3A::INFINITY) & d.abs().cmplt(Vec3A::INFINITY);
+        if !finite.all() || d.cmpeq(Vec3A::ZERO).all() || !(ray.t_max > 0.0) {
             return None;
         }
         // obvhs's `safe_inverse` clamps |1/d| to 1/ε, which culls boxes a nearly axis-parallel ray
         // does reach; a tiny non-zero floor keeps the slab test exact and free of 0·∞ NaNs.
         // The sign must be obvhs's octant rule (`d < 0`), so −0 counts as positive.
-        let inv = |x: f32| {
-            if x.abs() < 1e-30 {
-                if x < 0.0 {
-                    -1e30
-                } else {
-                    1e30
-                }
-            } else {
-                1.0 / x
-            }
-        };
+        let floor = Vec3A::select(
+            d.cmplt(Vec3A::ZERO),
+            Vec3A::splat(-1e30),
+            Vec3A::splat(1e30),
+        );
+        let inv = Vec3A::select(d.abs().cmplt(Vec3A::splat(1e-30)), floor, Vec3A::ONE / d);
         Some(obvhs::ray::Ray {
-            origin: Vec3A::from(ray.o),
-            direction: Vec3A::from(ray.d),
-            inv_direction: Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)),
+            origin: o,
+            direction: d,
+            inv_direction: inv,
             tmin: 0.0,
             tmax: ray.t_max,
         })

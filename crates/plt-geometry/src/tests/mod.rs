@@ -6,6 +6,7 @@ mod conventions;
 mod gltf;
 mod instances;
 mod loaders;
+mod ray_setup;
 mod sampling;
 mod xml;
 
