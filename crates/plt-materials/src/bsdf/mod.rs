@@ -440,6 +440,7 @@ impl Bsdf {
     /// of a `twosided`); `None` for every other BSDF. A caller that queries one point from one
     /// side many times looks the texture up once ([`crate::texture::Texture::lookup`]) and passes
     /// the value in [`BsdfContext::with_reflectance`]: the same value, so the same results.
+    #[inline]
     pub fn diffuse_reflectance(&self, wi: Vec3) -> Option<&crate::texture::Texture> {
         match self {
             Bsdf::Diffuse(d) => Some(&d.reflectance),

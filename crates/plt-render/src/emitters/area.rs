@@ -279,8 +279,20 @@ impl AreaLight {
         wo: Vec3,
         wl: &SampledWavelengths<N>,
     ) -> SampledSpectrum<N> {
+        self.le_surface_with(ng, wo, || self.radiance.sample(wl))
+    }
+
+    /// [`AreaLight::le_surface`] with the radiance at the wavelengths, `radiance()`, from the
+    /// caller (as [`AreaLight::sample_li_with`]); called only where light leaves.
+    #[inline]
+    pub fn le_surface_with<const N: usize>(
+        &self,
+        ng: Vec3,
+        wo: Vec3,
+        radiance: impl FnOnce() -> SampledSpectrum<N>,
+    ) -> SampledSpectrum<N> {
         if ng.dot(wo) > 0.0 {
-            self.radiance.sample(wl)
+            radiance()
         } else {
             SampledSpectrum::zero()
         }

@@ -29,7 +29,7 @@
 use super::mis::power_heuristic;
 use super::vertex::PrevVertex;
 use super::{CameraSample, Counters, Integrator, PathSettings, SampleSink};
-use crate::emitters::Emitters;
+use crate::emitters::{AreaLight, Emitter, Emitters};
 use crate::sampler::PixelSampler;
 use crate::scene::Scene;
 use plt_geometry::{Ray, RayDifferential, Scatter};
@@ -105,6 +105,7 @@ pub fn li<const N: usize>(
     // The previous scattering vertex (position, BSDF pdf of the sampled direction, delta lobe).
     let mut prev: Option<PrevVertex> = None;
     let mut first_hit = false;
+    let mut radiance = LastRadiance(None);
     loop {
         counters.rays += 1;
         // Mitsuba 0.6: `hideEmitters` hides emitters until the path has scattered off something
@@ -135,7 +136,10 @@ pub fn li<const N: usize>(
         if visible {
             if let Some(light) = emitters.area_light(hit.shape) {
                 let e = emitters.get(light);
-                let le = e.le(&hit, wi, wl);
+                let le = match e {
+                    Emitter::Area(a) => a.le_surface_with(hit.ng, wi, || radiance.of(light, a, wl)),
+                    _ => e.le(&hit, wi, wl),
+                };
                 if !le.is_black() {
                     let w = match prev {
                         Some(v) if !v.delta => {
@@ -169,6 +173,11 @@ pub fn li<const N: usize>(
         if let Some(fp) = &footprint {
             ctx = ctx.with_footprint(fp.duv_dx, fp.duv_dy, fp.scattered);
         }
+        // A diffuse surface's reflectance texture, looked up once for the light sample's eval and
+        // the BSDF sample (both from `wi`'s side) instead of by each.
+        if let Some(tex) = bsdf.diffuse_reflectance(wi_local) {
+            ctx = ctx.with_reflectance(tex.lookup(&ctx));
+        }
 
         // Next-event estimation.
         let u_light = s.next_1d();
@@ -176,7 +185,13 @@ pub fn li<const N: usize>(
         if !bsdf.is_delta() {
             if let Some((light, pmf)) = emitters.sample(u_light) {
                 let e = emitters.get(light);
-                if let Some(ls) = e.sample_li(geom, hit.p, u_light2, wl) {
+                let ls = match e {
+                    Emitter::Area(a) => {
+                        a.sample_li_with(geom, hit.p, u_light2, || radiance.of(light, a, wl))
+                    }
+                    _ => e.sample_li(geom, hit.p, u_light2, wl),
+                };
+                if let Some(ls) = ls {
                     let wo_local = frame.to_local(ls.wi);
                     let consistent =
                         !settings.strict_normals || ls.wi.dot(hit.ng) * wo_local.z > 0.0;
@@ -245,6 +260,32 @@ pub fn li<const N: usize>(
     (l, first_hit)
 }
 
+/// The radiance of the area light last evaluated in a sample, at the sample's wavelengths. An
+/// area light's radiance is one spectrum ([`AreaLight::radiance`]), which next-event estimation
+/// at every bounce and every hit on the light evaluated anew (an RGB illuminant: a sigmoid and a
+/// D65 look-up per wavelength, ~280 instructions); kept here, it is evaluated once per sample
+/// and light, by the same call, so to the same bits.
+struct LastRadiance<const N: usize>(Option<(usize, SampledSpectrum<N>)>);
+
+impl<const N: usize> LastRadiance<N> {
+    #[inline]
+    fn of(
+        &mut self,
+        light: usize,
+        a: &AreaLight,
+        wl: &SampledWavelengths<N>,
+    ) -> SampledSpectrum<N> {
+        match self.0 {
+            Some((l, v)) if l == light => v,
+            _ => {
+                let v = a.radiance.sample(wl);
+                self.0 = Some((light, v));
+                v
+            }
+        }
+    }
+}
+
 /// How a sampled direction carries ray differentials: through a pass-through unchanged, through a
 /// specular lobe mirrored or refracted, after a diffuse or glossy lobe as a wide cone.
 #[inline]
@@ -257,5 +298,53 @@ pub(crate) fn scatter_kind<const N: usize>(bs: &BsdfSample<N>) -> Scatter {
         Scatter::Refract { eta: bs.eta }
     } else {
         Scatter::Reflect
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use std::path::Path;
+
+    /// The cached radiance of each of two area lights of different spectra (an RGB illuminant and
+    /// a tabulated one), asked for in turn, is bit for bit what the light evaluates, and
+    /// `le_surface_with` is `le_surface` on both sides of the light.
+    #[test]
+    fn cached_area_radiance_is_the_lights_own() {
+        let xml = r#"<scene version="0.6.0">
+            <sensor type="perspective">
+                <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+            </sensor>
+            <shape type="rectangle">
+                <emitter type="area"><rgb name="radiance" value="4, 2, 1"/></emitter>
+            </shape>
+            <shape type="sphere"><point name="center" x="3" y="0" z="0"/>
+                <emitter type="area"><spectrum name="radiance" value="400:1, 700:7"/></emitter>
+            </shape>
+            </scene>"#;
+        let tree = plt_xml::load_str(xml, Path::new("test.xml"), &Default::default()).unwrap();
+        let scene = Scene::build(&tree).unwrap();
+        let bits = |s: SampledSpectrum<4>| s.0.map(f32::to_bits);
+        let mut cache = LastRadiance(None);
+        let mut compared = 0;
+        for (k, u) in [0.1f32, 0.7, 0.3, 0.9].into_iter().enumerate() {
+            let wl = SampledWavelengths::<4>::sample_visible(u);
+            cache.0 = None;
+            for light in [0, 1, 1, 0, 1] {
+                let Emitter::Area(a) = scene.emitters.get(light) else {
+                    panic!("area lights")
+                };
+                let want = a.radiance.sample(&wl);
+                assert_eq!(bits(cache.of(light, a, &wl)), bits(want), "{k}, {light}");
+                for ng in [Vec3::Z, -Vec3::Z] {
+                    let wo = Vec3::new(0.3, 0.1, 0.9).normalize();
+                    let with = a.le_surface_with(ng, wo, || want);
+                    assert_eq!(bits(with), bits(a.le_surface(ng, wo, &wl)));
+                }
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 20);
     }
 }

@@ -156,7 +156,9 @@ impl<const N: usize> Vertex<N> {
         v
     }
 
-    /// A scattering vertex at `hit`, reached along `-wi`.
+    /// A scattering vertex at `hit`, reached along `-wi`. Always inlined: made out of line (by
+    /// the inliner's budget for bdpt's walk), it is returned through the stack and copied.
+    #[inline(always)]
     pub fn surface(
         scene: &Scene,
         hit: &Hit,
