@@ -8,6 +8,7 @@
 //! `filter.eval(c − p)`. Layers (bdpt's per-strategy images) share the main image's weights: a
 //! camera sample adds its value to every layer, 0 where it has nothing.
 
+use super::round::{ceil_i32, floor_i32};
 use crate::rfilters::{FilterProfile, RFilter};
 use glam::Vec2;
 
@@ -26,6 +27,9 @@ pub struct ImageBlock {
     /// Per pixel: the weight, the weighted alpha, then 3 values per image (main first).
     data: Vec<f32>,
 }
+
+/// Floats per pixel of a block without extra layers.
+const PIXEL: usize = stride(0);
 
 /// Floats per pixel of a block with `layers` extra layers: Σ w, Σ w·α, then 3 per image.
 pub const fn stride(layers: usize) -> usize {
@@ -90,6 +94,30 @@ impl ImageBlock {
         let stride = self.stride();
         let (x_lo, wx, nx) = axis_weights(filter, pos.x, r, self.x0, self.width);
         let (y_lo, wy, ny) = axis_weights(filter, pos.y, r, self.y0, self.height);
+        if self.layers == 0 {
+            // The same sums for the main image alone, in fixed-size pixels.
+            let v = values[0];
+            for (j, wyj) in wy.iter().enumerate().take(ny) {
+                if *wyj == 0.0 {
+                    continue;
+                }
+                let row = (y_lo + j) * self.width as usize;
+                let start = (row + x_lo) * PIXEL;
+                let pixels = self.data[start..start + nx * PIXEL].chunks_exact_mut(PIXEL);
+                for (px, wxi) in pixels.zip(&wx[..nx]) {
+                    let w = wxi * wyj;
+                    if w == 0.0 {
+                        continue;
+                    }
+                    px[0] += w;
+                    px[1] += w * alpha;
+                    px[2] += w * v[0];
+                    px[3] += w * v[1];
+                    px[4] += w * v[2];
+                }
+            }
+            return true;
+        }
         for (j, wyj) in wy.iter().enumerate().take(ny) {
             if *wyj == 0.0 {
                 continue;
@@ -202,8 +230,8 @@ fn axis_weights(
     origin: i32,
     size: u32,
 ) -> (usize, [f32; MAX_FOOTPRINT], usize) {
-    let lo = ((p - 0.5 - r).ceil() as i32).max(origin);
-    let hi = ((p - 0.5 + r).floor() as i32).min(origin + size as i32 - 1);
+    let lo = ceil_i32(p - 0.5 - r).max(origin);
+    let hi = floor_i32(p - 0.5 + r).min(origin + size as i32 - 1);
     let mut w = [0.0; MAX_FOOTPRINT];
     if hi < lo {
         return (0, w, 0);

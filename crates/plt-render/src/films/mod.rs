@@ -8,6 +8,7 @@ pub mod block;
 pub mod hdrfilm;
 pub mod ldrfilm;
 pub mod output;
+mod round;
 pub mod splat;
 
 pub use block::ImageBlock;

@@ -11,6 +11,7 @@
 //! of the film (each pixel belongs to one band and sees the records in the same order whatever the
 //! thread count). So images stay bit-identical for any `--threads`.
 
+use super::round::{ceil_i32, floor_i32};
 use crate::rfilters::{FilterProfile, RFilter};
 use glam::Vec2;
 use rayon::prelude::*;
@@ -70,8 +71,8 @@ impl SplatFilm {
         let (width, height) = (self.width as i32, self.height as i32);
         // The film rows a splat touches: pixel rows whose centre is within r of it.
         let rows_of = |s: &Splat| {
-            let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(0);
-            let y_hi = ((s.pos.y - 0.5 + r).floor() as i32).min(height - 1);
+            let y_lo = ceil_i32(s.pos.y - 0.5 - r).max(0);
+            let y_hi = floor_i32(s.pos.y - 0.5 + r).min(height - 1);
             (y_lo, y_hi)
         };
         let bands = (self.height as usize).div_ceil(BAND_ROWS);
@@ -115,8 +116,8 @@ impl SplatFilm {
                     if y_hi < y_lo {
                         continue;
                     }
-                    let x_lo = ((s.pos.x - 0.5 - r).ceil() as i32).max(0);
-                    let x_hi = ((s.pos.x - 0.5 + r).floor() as i32).min(width - 1);
+                    let x_lo = ceil_i32(s.pos.x - 0.5 - r).max(0);
+                    let x_hi = floor_i32(s.pos.x - 0.5 + r).min(width - 1);
                     let o = 3 * s.layer as usize;
                     let nx = (x_hi - x_lo + 1).max(0) as usize;
                     let mut wx = [0.0f32; MAX_FOOTPRINT];
@@ -313,10 +314,10 @@ mod tests {
         let (inv, r, stride) = (1.0 / f.integral(), f.radius(), 6);
         let mut want = vec![0.0f32; w * h * stride];
         for s in tiles.iter().flatten() {
-            let y_lo = ((s.pos.y - 0.5 - r).ceil() as i32).max(0);
-            let y_hi = ((s.pos.y - 0.5 + r).floor() as i32).min(h as i32 - 1);
-            let x_lo = ((s.pos.x - 0.5 - r).ceil() as i32).max(0);
-            let x_hi = ((s.pos.x - 0.5 + r).floor() as i32).min(w as i32 - 1);
+            let y_lo = ceil_i32(s.pos.y - 0.5 - r).max(0);
+            let y_hi = floor_i32(s.pos.y - 0.5 + r).min(h as i32 - 1);
+            let x_lo = ceil_i32(s.pos.x - 0.5 - r).max(0);
+            let x_hi = floor_i32(s.pos.x - 0.5 + r).min(w as i32 - 1);
             for y in y_lo..=y_hi {
                 let wy = f.eval_1d(y as f32 + 0.5 - s.pos.y);
                 for x in x_lo..=x_hi {
