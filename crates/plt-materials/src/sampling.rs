@@ -131,7 +131,9 @@ impl Distribution1D {
     }
 
     /// Picks a bin with probability [`pmf`](Self::pmf) and returns it with `u` remapped to
-    /// `[0, 1)` inside the bin (sample reuse).
+    /// `[0, 1)` inside the bin (sample reuse). Inlined: a caller that needs no remapped `u`
+    /// (the light selection at every path vertex) then pays no division for it.
+    #[inline]
     pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
         let i = self.find(u);
         let pmf = self.cdf[i + 1] - self.cdf[i];
@@ -162,8 +164,20 @@ impl Distribution1D {
         self.pmf(i) * n as f32
     }
 
+    #[inline]
     fn find(&self, u: f32) -> usize {
         // Largest i with cdf[i] <= u, restricted to bins of non-zero probability when possible.
+        let n = self.func.len();
+        if n == 1 {
+            // the only bin, whatever its probability (as `search` finds it): one light
+            return 0;
+        }
+        self.search(u)
+    }
+
+    /// [`Distribution1D::find`] by binary search.
+    #[inline]
+    fn search(&self, u: f32) -> usize {
         let n = self.func.len();
         let i = self
             .cdf
@@ -248,6 +262,21 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
+
+    /// The one-bin shortcut of `find` is what the search gives, for live and dead bins and `u`
+    /// anywhere (inside, outside, NaN).
+    #[test]
+    fn one_bin_find_equals_the_search() {
+        for w in [1.0, 0.25, 0.0, 1e-30] {
+            let d = Distribution1D::new(&[w]);
+            for u in [0.0, 0.3, 0.999, 1.0, -0.5, 2.0, f32::NAN, f32::INFINITY] {
+                assert_eq!(d.find(u), d.search(u), "w {w}, u {u}");
+                assert_eq!(d.search(u), 0);
+            }
+        }
+        let empty = Distribution1D::new(&[]);
+        assert_eq!((empty.find(0.5), empty.search(0.5)), (0, 0));
+    }
 
     fn rng() -> Pcg64 {
         Pcg64::seed_from_u64(7)
