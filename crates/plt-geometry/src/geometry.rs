@@ -201,7 +201,7 @@ impl Geometry {
     pub(crate) fn obvhs_ray(ray: &Ray) -> Option<obvhs::ray::Ray> {
         let (o, d) = (Vec3A::from(ray.o), Vec3A::from(ray.d));
         let finite = o.abs().cmplt(Vec3A::INFINITY) & d.abs().cmplt(Vec3A::INFINITY);
-        if !finite.all() || d.cmpeq(Vec3A::ZERO).all() || !(ray.t_max > 0.0) {
+        if !finite.all() || d.cmpeq(Vec3A::ZERO).all() || ray.t_max.is_nan() || ray.t_max <= 0.0 {
             return None;
         }
         // obvhs's `safe_inverse` clamps |1/d| to 1/ε, which culls boxes a nearly axis-parallel ray

@@ -42,8 +42,9 @@ impl WatertightRay {
     pub fn new(o: Vec3, d: Vec3) -> Self {
         let a = d.abs();
         // kz: x if it beats y and z, else y if it beats z, else z.
-        let x_wins = a.x > a.y && a.x > a.z;
-        let y_wins = !(a.x > a.y) && a.y > a.z;
+        let x_over_y = a.x > a.y;
+        let x_wins = x_over_y && a.x > a.z;
+        let y_wins = !x_over_y && a.y > a.z;
         // (d[kx], d[ky], d[kz]) for kx = kz + 1, ky = kz + 2 (mod 3).
         let (dx, dy, dz) = if x_wins {
             (d.y, d.z, d.x)
