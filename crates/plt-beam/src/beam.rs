@@ -239,13 +239,37 @@ impl Beam {
         let Some(w) = w.try_normalize() else {
             return f64::INFINITY;
         };
-        let p = DVec3::new(w.dot(self.frame.x), w.dot(self.frame.y), 0.0);
-        let q = p.dot(self.shape_matrix_inverse(Component::Half) * p);
+        // pᵀ Θ½⁻¹ p with p = (p⊥, 0): only the transverse block (k²/r²) θ½⁻¹ of
+        // [`Self::shape_matrix_inverse`] is read, in the same order (the longitudinal terms are
+        // exact zeros), so the same number without building the 3×3.
+        let p = DVec2::new(w.dot(self.frame.x), w.dot(self.frame.y));
+        let r = self.r.max(1e-12);
+        let ti = inverse_spd(self.theta_half()) * (self.k() * self.k() / (r * r));
+        let q = p.dot(ti * p);
         if q > 0.0 {
             1.0 / q.sqrt()
         } else {
             f64::INFINITY
         }
+    }
+
+    /// (|w|/σ⊥(ŵ))² for each displacement `w` (m, in the coordinates the beam's frame is given in),
+    /// σ⊥ = [`Self::coherence_width_along`]: the quadratic form pᵀ Θ½⁻¹ p of the transverse part p
+    /// of w itself, with one inverse of θ½ for all of them and no square root; the same to rounding
+    /// (tested). 0 for a zero displacement, a degenerate shape or a form that is not positive
+    /// (an infinite width, as there); +∞ where the width is 0.
+    pub fn transverse_exponents<const M: usize>(&self, ws: [DVec3; M]) -> [f64; M] {
+        let r = self.r.max(1e-12);
+        let ti = inverse_spd(self.theta_half()) * (self.k() * self.k() / (r * r));
+        ws.map(|w| {
+            let p = DVec2::new(w.dot(self.frame.x), w.dot(self.frame.y));
+            let q = p.dot(ti * p);
+            if q > 0.0 {
+                q
+            } else {
+                0.0
+            }
+        })
     }
 
     /// g_Θc(ξ) = exp(−½ ξᵀ Θc⁻¹ ξ) for a displacement ξ in the beam frame (Eq. 1).
@@ -380,6 +404,78 @@ mod tests {
         b.propagate(1.0, 1.0);
         let s = b.transverse_shape(Component::X).x_axis.x.sqrt();
         assert!((s - 0.1995e-6).abs() < 0.001e-6, "{s}");
+    }
+
+    #[test]
+    fn coherence_width_along_is_the_shape_matrix_form() {
+        // 1/√(pᵀ Θ½⁻¹ p) with the full 3×3 Θ½⁻¹, bit for bit, for an anisotropic tilted shape, in a
+        // rotated frame, at the extreme wavelengths, for σ from sub-wavelength to metres, and
+        // displacements with a longitudinal part (which Θ's transverse width ignores).
+        let frame = Frame::from_z(DVec3::new(0.3, -0.2, 0.9)).rotated(0.4);
+        for lambda in [360e-9, 830e-9] {
+            for (area, r) in [(1e-6, 1e-3), (1e-6, 1.0), (1e-12, 30.0), (1.0, 1e-6)] {
+                let mut b = Beam::emitted(lambda, 1.0, frame, area, 1e-6);
+                b.propagate(r, 1.0);
+                b.theta_x =
+                    DMat2::from_cols(DVec2::new(3.0, 0.7), DVec2::new(0.7, 1.0)) * b.theta_x;
+                for w in [
+                    frame.x,
+                    frame.y * 1e-6 + frame.z,
+                    DVec3::new(1.0, 2.0, -0.5) * 1e-7,
+                    frame.z,
+                ] {
+                    let u = w.normalize();
+                    let p = DVec3::new(u.dot(b.frame.x), u.dot(b.frame.y), 0.0);
+                    let q = p.dot(b.shape_matrix_inverse(Component::Half) * p);
+                    let want = if q > 0.0 {
+                        1.0 / q.sqrt()
+                    } else {
+                        f64::INFINITY
+                    };
+                    assert_eq!(b.coherence_width_along(w), want, "{lambda} {area} {r} {w}");
+                }
+                assert_eq!(b.coherence_width_along(DVec3::ZERO), f64::INFINITY);
+            }
+        }
+    }
+
+    #[test]
+    fn transverse_exponents_are_the_squared_widths() {
+        // (|w|/σ⊥)² against coherence_width_along, for shapes from incoherent (σ ≈ 1e−11 m) to
+        // coherent over metres, anisotropic, at the extreme wavelengths; zero displacements and
+        // those along the propagation give 0.
+        let frame = Frame::from_z(DVec3::new(-0.4, 0.1, 0.9)).rotated(1.1);
+        for lambda in [360e-9, 830e-9] {
+            for (area, r) in [(1e-6, 1e-3), (1e-6, 1.0), (1e-12, 30.0), (1.0, 1e-6)] {
+                let mut b = Beam::emitted(lambda, 1.0, frame, area, 1e-6);
+                b.propagate(r, 1.0);
+                b.theta_y =
+                    DMat2::from_cols(DVec2::new(0.2, -0.1), DVec2::new(-0.1, 2.0)) * b.theta_y;
+                let ws = [
+                    frame.x * 1e-6,
+                    (frame.y + frame.z) * 3e-4,
+                    DVec3::new(1.0, 2.0, -0.5) * 1e-9,
+                    frame.z,
+                    DVec3::ZERO,
+                ];
+                let got = b.transverse_exponents(ws);
+                for (w, e) in ws.iter().zip(got) {
+                    let width = b.coherence_width_along(*w);
+                    let want = if width.is_finite() {
+                        (w.length() / width).powi(2)
+                    } else {
+                        0.0
+                    };
+                    // Relative to the form's scale |w|² tr Θ⊥⁻¹ (a w along ẑ leaves only rounding).
+                    let t = b.shape_matrix_inverse(Component::Half);
+                    let scale = w.length_squared() * (t.x_axis.x + t.y_axis.y);
+                    assert!(
+                        (e - want).abs() <= 1e-14 * scale,
+                        "{lambda} {area} {r} {w}: {e} vs {want}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -55,6 +55,9 @@ use crate::frame::Frame;
 use crate::fresnel::Fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
+use crate::stokes::Stokes;
+pub use crate::two_route::two_route_mueller;
+use crate::two_route::{pass_mueller, pass_mueller_sc};
 use glam::{DMat4, DVec3, DVec4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -83,8 +86,6 @@ pub struct BulkPass {
     pub e: Jones,
     /// Retardance δ = φ_e − φ_o (rad).
     pub delta: f64,
-    /// Angle of the o polarisation from the frame's x̂, about the propagation direction (rad).
-    pub o_angle: f64,
     /// e exit point minus o exit point, projected on the incident beam's transverse plane (m, local).
     pub walk_off: DVec3,
     /// Optical path difference δ/k₀ (m).
@@ -169,7 +170,6 @@ impl BirefringentSlab {
             o: projector(u_o),
             e: projector(u_e),
             delta: 0.0,
-            o_angle: u_o[1].atan2(u_o[0]),
             walk_off: DVec3::ZERO,
             opd_m: 0.0,
             split: false,
@@ -249,7 +249,6 @@ impl BirefringentSlab {
         out.down = down;
         out.up = up;
         let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
-        out.j_o = tx.mul(&out.down.o).mul(&te);
         out.transmits = true;
         SlabDirection {
             optics: out,
@@ -307,7 +306,6 @@ const UNSPLIT: BulkPass = BulkPass {
     o: Jones::IDENTITY,
     e: ZERO_JONES,
     delta: 0.0,
-    o_angle: 0.0,
     walk_off: DVec3::ZERO,
     opd_m: 0.0,
     split: false,
@@ -349,6 +347,8 @@ impl SlabDirection {
         };
         phase(&mut out.down, self.phased[0]);
         phase(&mut out.up, self.phased[1]);
+        // The direct routes (what only [`SlabOptics::direct_mueller`] reads: not per direction).
+        out.j_o = tx.mul(&out.down.o).mul(&te);
         out.j_e = tx.mul(&out.down.e).mul(&te);
         out
     }
@@ -372,13 +372,17 @@ impl SlabDirection {
     /// The pass's Mueller matrix at `lambda_m` (> 0) with its e phase: `self.at(λ)`'s pass's
     /// [`BulkPass::mueller`], without building the optics.
     fn pass_mueller(&self, p: &BulkPass, phased: bool, lambda_m: f64, gamma: f64) -> Mueller {
-        // The phase only enters through δ (the e route's projector is kept for the B = 0 test).
-        let delta = if phased {
+        pass_mueller(&p.o, &p.e, self.delta(p, phased, lambda_m), p.split, gamma)
+    }
+
+    /// The pass's retardance at `lambda_m`. The phase only enters through δ (the e route's
+    /// projector is kept for the B = 0 test).
+    fn delta(&self, p: &BulkPass, phased: bool, lambda_m: f64) -> f64 {
+        if phased {
             TAU / lambda_m * p.opd_m
         } else {
             p.delta
-        };
-        pass_mueller(&p.o, &p.e, delta, p.split, gamma)
+        }
     }
 
     /// (B↓, B↑, S) at `lambda_m` ([`SlabOptics::orders`] of `self.at(λ)`), None when nothing is
@@ -413,102 +417,81 @@ impl SlabDirection {
     }
 }
 
-/// The Mueller matrix of the two-route rule C ↦ A C A† + B C B† + γ(A C B† + B C A†)
-/// (column j = S(map(C(e_j))), Eq. 8), evaluated as A C U† + B C V† with U = A + γB, V = B + γA.
-/// Every column is made of the same sixteen products Q[r][k][l][m] = A[r][k] U[l][m]* +
-/// B[r][k] V[l][m]*: with C(e_j) = [`crate::stokes::Coherency::from_stokes`] of the basis Stokes
-/// vectors (½ times I, diag(1, −1), the swap, [[0, −i], [i, 0]]), X_j[r][l] = Σ_km C(e_j)[k][m]
-/// Q[r][k][l][m] is ½(Q_r0l0 ± Q_r1l1), ½(Q_r0l1 + Q_r1l0) or (i/2)(Q_r1l0 − Q_r0l1). That is 32
-/// complex products per call instead of 64 (this runs for every pass of every birefringent event;
-/// equal to the four-sandwich form to rounding, tested).
-pub fn two_route_mueller(a: &Jones, b: &Jones, gamma: f64) -> Mueller {
-    let g = if gamma.is_nan() {
-        0.0
-    } else {
-        gamma.clamp(0.0, 1.0)
-    };
-    let (a, b) = (&a.0, &b.0);
-    let mix = |x: &[[C; 2]; 2], y: &[[C; 2]; 2]| -> [[C; 2]; 2] {
-        std::array::from_fn(|r| std::array::from_fn(|k| x[r][k] + y[r][k] * g))
-    };
-    let (u, v) = (mix(a, b), mix(b, a));
-    // q(r, k, l, m) = A[r][k] conj(U[l][m]) + B[r][k] conj(V[l][m]).
-    let mut q = [[[[C::new(0.0, 0.0); 2]; 2]; 2]; 2];
-    for (r, qr) in q.iter_mut().enumerate() {
-        for (k, qrk) in qr.iter_mut().enumerate() {
-            for (l, qrkl) in qrk.iter_mut().enumerate() {
-                for (m, z) in qrkl.iter_mut().enumerate() {
-                    *z = a[r][k] * u[l][m].conj() + b[r][k] * v[l][m].conj();
-                }
-            }
+impl SlabDirection {
+    /// (B↓, B↑, z = (I − X)⁻¹ T_in s) at `lambda_m` for the incident Stokes vector `s`, by one linear
+    /// solve instead of [`orders_with`]'s inverse and matrix products; None when nothing is
+    /// transmitted.
+    fn orders_applied(
+        &self,
+        lambda_m: f64,
+        g: [f64; 2],
+        s: Stokes,
+    ) -> Option<(Mueller, Mueller, Stokes)> {
+        if self.faces.is_none() || !(lambda_m > 0.0) {
+            return None;
+        }
+        let (d, u) = (&self.optics.down, &self.optics.up);
+        let (dd, du) = (
+            self.delta(d, self.phased[0], lambda_m),
+            self.delta(u, self.phased[1], lambda_m),
+        );
+        // With the optic axis in the slab's plane the reflected pass retards as the first.
+        let sc_d = dd.sin_cos();
+        let sc_u = if du == dd { sc_d } else { du.sin_cos() };
+        let bd = pass_mueller_sc(&d.o, &d.e, sc_d, d.split, g[0]);
+        let bu = pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1]);
+        let rb = &self.faces_m.rb;
+        let x = times_sp(&sp_times(rb, &bu), rb).mul(&bd);
+        let z = x.solve_one_minus(self.faces_m.t_in.apply(s))?;
+        Some((bd, bu, z))
+    }
+
+    /// `self.transmission_mueller(lambda_m, g).apply(s)` to rounding (tested), without forming the
+    /// matrix: the order sum as one linear solve, then matrix–vector products only.
+    pub fn transmission_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
+        match self.orders_applied(lambda_m, g, s) {
+            Some((bd, _, z)) => self.faces_m.t_out.apply(bd.apply(z)),
+            None => Stokes(DVec4::ZERO),
         }
     }
-    // X_j[r][l] of each basis coherency, then Eq. 8: S0 = Xxx + Xyy, S1 = Xxx − Xyy,
-    // S2 = Re(Xxy + Xyx), S3 = Im(Xyx − Xxy).
-    let x = |j: usize, r: usize, l: usize| -> C {
-        let h = match j {
-            0 => q[r][0][l][0] + q[r][1][l][1],
-            1 => q[r][0][l][0] - q[r][1][l][1],
-            2 => q[r][0][l][1] + q[r][1][l][0],
-            _ => {
-                let d = q[r][1][l][0] - q[r][0][l][1];
-                C::new(-d.im, d.re)
-            }
-        };
-        h * 0.5
-    };
-    let mut cols = [DVec4::ZERO; 4];
-    for (j, col) in cols.iter_mut().enumerate() {
-        let (x00, x01, x10, x11) = (x(j, 0, 0), x(j, 0, 1), x(j, 1, 0), x(j, 1, 1));
-        *col = DVec4::new(
-            x00.re + x11.re,
-            x00.re - x11.re,
-            x01.re + x10.re,
-            x10.im - x01.im,
-        );
-    }
-    Mueller(DMat4::from_cols(cols[0], cols[1], cols[2], cols[3]))
-}
 
-/// A pass's two-route matrix ([`two_route_mueller`] of A = û_o û_oᵀ and B = e^(iδ) û_e û_eᵀ, û_e ⊥ û_o
-/// real, with γ if the routes split, else 1) in closed form: in the (û_o, û_e) frame it is the
-/// partially coherent linear retarder [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, γ cos δ, −γ sin δ],
-/// [0, 0, γ sin δ, γ cos δ]] (C_uv → γ e^(−iδ) C_uv), re-expressed in the slab frame by the
-/// rotation of 2θ, θ the angle of û_o (cos 2θ = o₀₀ − o₁₁, sin 2θ = 2 o₀₁ from the projector A = `o`).
-/// An e route that carries nothing (B = 0) takes the general rule. The same matrix as
-/// [`two_route_mueller`] to rounding (tested), at a fraction of its 32 complex products.
-fn pass_mueller(o: &Jones, e: &Jones, delta: f64, split: bool, gamma: f64) -> Mueller {
-    if *e == ZERO_JONES {
-        return two_route_mueller(o, e, if split { gamma } else { 1.0 });
+    /// `self.reflection_mueller(lambda_m, g).apply(s)` to rounding (tested), as
+    /// [`Self::transmission_stokes`].
+    pub fn reflection_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
+        let top = self.faces_m.top.apply(s);
+        match self.orders_applied(lambda_m, g, s) {
+            Some((bd, bu, z)) => {
+                let f = &self.faces_m;
+                let through = f.t_out.apply(bu.apply(f.rb.apply(bd.apply(z))));
+                Stokes(top.0 + through.0)
+            }
+            None => top,
+        }
     }
-    let g = if !split {
-        1.0
-    } else if gamma.is_nan() {
-        0.0
-    } else {
-        gamma.clamp(0.0, 1.0)
-    };
-    let (sd, cd) = delta.sin_cos();
-    let (gc, gs) = (g * cd, g * sd);
-    let c2 = o.0[0][0].re - o.0[1][1].re;
-    let s2 = 2.0 * o.0[0][1].re;
-    // S1′ = (c2² + γc s2²) S1 + c2 s2 (1 − γc) S2 + γs s2 S3, S2′ = c2 s2 (1 − γc) S1 +
-    // (s2² + γc c2²) S2 − γs c2 S3, S3′ = −γs s2 S1 + γs c2 S2 + γc S3 (rows).
-    let cross = c2 * s2 * (1.0 - gc);
-    Mueller::from_rows([
-        [1.0, 0.0, 0.0, 0.0],
-        [0.0, c2 * c2 + gc * s2 * s2, cross, gs * s2],
-        [0.0, cross, s2 * s2 + gc * c2 * c2, -gs * c2],
-        [0.0, -gs * s2, gs * c2, gc],
-    ])
 }
 
 impl BulkPass {
+    /// Angle of the o polarisation from the frame's x̂, about the propagation direction (rad, in
+    /// (−π/2, π/2]: an axis), from the o route's projector û_o û_oᵀ.
+    pub fn o_angle(&self) -> f64 {
+        let o = &self.o.0;
+        0.5 * (2.0 * o[0][1].re).atan2(o[0][0].re - o[1][1].re)
+    }
+
     /// γ = exp(−½[(|w|/σ⊥)² + (OPD/σzz)²]) for the incident beam's transverse coherence width
     /// `sigma_perp_m` along the walk-off and longitudinal `sigma_zz_m` (`f64::INFINITY`: coherent);
     /// 1 when the routes do not split.
     pub fn gamma(&self, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
         crate::decorrelation::gamma(self.walk_off.length(), self.opd_m, sigma_perp_m, sigma_zz_m)
+    }
+
+    /// [`Self::gamma`] from the walk-off's squared number of transverse widths (|w|/σ⊥)² (e.g.
+    /// [`crate::Beam::transverse_exponents`] of the walk-off): the same to rounding.
+    pub fn gamma_of_squared(&self, shear_squared: f64, sigma_zz_m: f64) -> f64 {
+        if !self.split {
+            return 1.0;
+        }
+        crate::decorrelation::gamma_of_squared(shear_squared, self.opd_m, sigma_zz_m)
     }
 
     /// The pass's Mueller matrix (no faces) for cross coherence `gamma` (1 if the routes do not split).
@@ -606,3 +589,7 @@ fn times_sp(l: &Mueller, r: &Mueller) -> Mueller {
 #[cfg(test)]
 #[path = "birefringent_slab_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "birefringent_slab_stokes_tests.rs"]
+mod stokes_tests;

@@ -154,7 +154,7 @@ fn oblique_incidence_with_a_tilted_axis_walks_off_and_loses_coherence() {
                     assert!(p.walk_off.y.abs() < 1e-15 && shear > 1e-7);
                     // The o polarisation is ⊥ the plane holding k_o and â: s (or p at normal
                     // incidence, where the frame's x̂ is the local x̂): polarisers at 45°.
-                    assert!((2.0 * p.o_angle).sin().abs() < 1e-12, "{}", p.o_angle);
+                    assert!((2.0 * p.o_angle()).sin().abs() < 1e-12, "{}", p.o_angle());
                     for (sigma, g) in [
                         (1e-3 * shear, 0.0),
                         (shear, (-0.5f64).exp()),
@@ -187,7 +187,7 @@ fn bulk_at_normal_incidence_is_a_linear_retarder_with_the_fast_axis_ordinary() {
     for (dn, phi) in [(0.01, 0.4), (0.2, -1.1), (0.05, 2.0)] {
         let a = DVec3::new(f64::cos(phi), f64::sin(phi), 0.0);
         let t = slab(1.5, dn, 7e-6, a).optics(-DVec3::Z, 500e-9).down;
-        let want = Mueller::retarder(t.o_angle, TAU * dn * 7e-6 / 500e-9);
+        let want = Mueller::retarder(t.o_angle(), TAU * dn * 7e-6 / 500e-9);
         let got = t.mueller(1.0);
         for i in 0..4 {
             for j in 0..4 {
@@ -195,7 +195,8 @@ fn bulk_at_normal_incidence_is_a_linear_retarder_with_the_fast_axis_ordinary() {
             }
         }
         // The o polarisation is ⊥ the axis: in the slab frame (x̂, −ŷ) the axis is at −φ.
-        assert!((t.o_angle + phi - FRAC_PI_2).rem_euclid(std::f64::consts::PI) < 1e-12);
+        let off = (t.o_angle() + phi - FRAC_PI_2).rem_euclid(std::f64::consts::PI);
+        assert!(off.min(std::f64::consts::PI - off) < 1e-12, "{off}");
     }
 }
 

@@ -7,20 +7,29 @@
 /// `f64::INFINITY` is coherent). A zero offset adds nothing; a zero width (incoherent light)
 /// decorrelates any other offset fully; NaN input gives 0.
 pub fn gamma(shear: f64, path: f64, sigma_perp_m: f64, sigma_zz_m: f64) -> f64 {
-    let q = |x: f64, sigma: f64| {
-        if x == 0.0 {
-            0.0
-        } else if !(sigma > 0.0) {
-            f64::INFINITY
-        } else {
-            (x / sigma).powi(2)
-        }
-    };
-    let e = 0.5 * (q(shear, sigma_perp_m) + q(path, sigma_zz_m));
+    gamma_of_squared(squared(shear, sigma_perp_m), path, sigma_zz_m)
+}
+
+/// γ for a transverse offset given as its squared number of widths, (shear/σ⊥)² (what a quadratic
+/// form pᵀ Θ⁻¹ p gives without the width itself), and the path difference `path` against
+/// `sigma_zz_m`, as [`gamma`].
+pub fn gamma_of_squared(shear_squared: f64, path: f64, sigma_zz_m: f64) -> f64 {
+    let e = 0.5 * (shear_squared + squared(path, sigma_zz_m));
     if e.is_nan() {
         0.0
     } else {
         (-e).exp()
+    }
+}
+
+/// (x/σ)²: 0 for a zero offset, infinite for a zero width.
+fn squared(x: f64, sigma: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else if !(sigma > 0.0) {
+        f64::INFINITY
+    } else {
+        (x / sigma).powi(2)
     }
 }
 

@@ -111,11 +111,7 @@ impl Frame {
     /// convention (both projections vanish).
     pub fn double_angle_to(&self, other: &Frame) -> (f64, f64) {
         let (a, b) = self.angle_projections(other);
-        let rho2 = a * a + b * b;
-        if !(rho2 > 0.0) {
-            return (1.0, 0.0);
-        }
-        ((a * a - b * b) / rho2, 2.0 * a * b / rho2)
+        double_angle(a, b)
     }
 
     /// φ = [`Frame::rotation_angle_to`] with (cos φ, sin φ) from the same projections (one
@@ -193,9 +189,38 @@ impl Frame {
     }
 }
 
+/// (cos 2ψ, sin 2ψ) of ψ = `b.atan2(a)` from the projections (a, b) = ρ (cos ψ, sin ψ), ρ > 0, without
+/// trigonometric functions; (1, 0) where both vanish (ψ = 0, as atan2(0, 0)) or are not finite.
+#[inline]
+pub fn double_angle(a: f64, b: f64) -> (f64, f64) {
+    let rho2 = a * a + b * b;
+    if !(rho2 > 0.0 && rho2.is_finite()) {
+        return (1.0, 0.0);
+    }
+    ((a * a - b * b) / rho2, 2.0 * a * b / rho2)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_double_angle_of_projections_is_that_of_atan2() {
+        for psi in [
+            0.0, 1e-9, 0.4, 1.3, FRAC_PI_2, 2.5, PI, -0.2, -2.9, -FRAC_PI_2,
+        ] {
+            for rho in [1e-150, 1e-3, 1.0, 7.0, 1e150] {
+                let (a, b) = (rho * f64::cos(psi), rho * f64::sin(psi));
+                let (c2, s2) = double_angle(a, b);
+                let want = 2.0 * b.atan2(a);
+                assert!((c2 - want.cos()).abs() < 1e-14, "{psi} {rho}: {c2}");
+                assert!((s2 - want.sin()).abs() < 1e-14, "{psi} {rho}: {s2}");
+            }
+        }
+        assert_eq!(double_angle(0.0, 0.0), (1.0, 0.0));
+        assert_eq!(double_angle(-0.0, 0.0), (1.0, 0.0));
+        assert_eq!(double_angle(f64::NAN, 1.0), (1.0, 0.0));
+    }
     use std::f64::consts::{FRAC_PI_2, PI};
 
     #[test]

@@ -53,6 +53,7 @@ pub mod shape_matrix;
 pub mod special;
 pub mod stokes;
 pub mod thin_film;
+pub mod two_route;
 
 pub use beam::{Beam, Component};
 pub use diffraction::{GaussianSurface, LobeGeometry};

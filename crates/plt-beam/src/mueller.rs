@@ -57,6 +57,46 @@ impl Mueller {
     }
 
     /// Scales every element.
+    /// The Stokes vector x with (I − self) x = y, by Gaussian elimination with partial pivoting:
+    /// what (I − X)⁻¹ y is, without the inverse (a third of its products, and no matrix product
+    /// after it). None when the system is singular or the result is not finite.
+    pub fn solve_one_minus(&self, y: Stokes) -> Option<Stokes> {
+        // Rows of [I − self | y].
+        let c = self.0.to_cols_array_2d();
+        let mut a: [[f64; 5]; 4] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| match j {
+                4 => y.0[i],
+                _ => f64::from(u8::from(i == j)) - c[j][i],
+            })
+        });
+        for k in 0..4 {
+            let p = (k..4)
+                .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+                .unwrap_or(k);
+            a.swap(k, p);
+            let pivot = a[k][k];
+            if !(pivot != 0.0) {
+                return None;
+            }
+            for i in k + 1..4 {
+                let f = a[i][k] / pivot;
+                for j in k + 1..5 {
+                    a[i][j] -= f * a[k][j];
+                }
+            }
+        }
+        let mut x = [0.0; 4];
+        for k in (0..4).rev() {
+            let mut v = a[k][4];
+            for j in k + 1..4 {
+                v -= a[k][j] * x[j];
+            }
+            x[k] = v / a[k][k];
+        }
+        let x = DVec4::from_array(x);
+        x.is_finite().then_some(Stokes(x))
+    }
+
     pub fn scale(&self, s: f64) -> Mueller {
         Mueller(self.0 * s)
     }
@@ -225,6 +265,35 @@ mod tests {
     use super::*;
     use crate::jones::Jones;
     use num_complex::Complex64 as C;
+
+    #[test]
+    fn solve_one_minus_is_the_inverse_applied() {
+        // A strongly non-symmetric X with a zero leading entry of I − X (so the pivot must move),
+        // a small one (the slab's orders, |X| ≪ 1) and a singular one.
+        let y = Stokes::new(1.0, -0.4, 0.25, 0.7);
+        let xs = [
+            Mueller::from_rows([
+                [1.0, 0.3, -0.2, 0.1],
+                [0.5, 0.2, 0.4, -0.6],
+                [0.0, -0.7, 0.1, 0.3],
+                [0.2, 0.1, -0.5, 0.9],
+            ]),
+            Mueller::retarder(0.3, 1.1).scale(0.04),
+        ];
+        for x in xs {
+            let want = Mueller((DMat4::IDENTITY - x.0).inverse()).apply(y);
+            let got = x.solve_one_minus(y).unwrap();
+            assert!(
+                (got.0 - want.0).abs().max_element() < 1e-14,
+                "{got:?} vs {want:?}"
+            );
+            // And it solves the system.
+            let back = got.0 - x.apply(got).0;
+            assert!((back - y.0).abs().max_element() < 1e-14);
+        }
+        assert!(Mueller(DMat4::IDENTITY).solve_one_minus(y).is_none());
+        assert!(Mueller::ZERO.scale(f64::NAN).solve_one_minus(y).is_none());
+    }
     use proptest::prelude::*;
 
     fn max_diff(a: &Mueller, b: &Mueller) -> f64 {

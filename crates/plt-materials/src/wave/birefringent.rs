@@ -59,8 +59,24 @@ fn lobe(s: Vec3, r: Vec3) -> Option<Lobe> {
     }
 }
 
-fn gamma(b: &Beam, p: &BulkPass) -> f64 {
-    p.gamma(b.coherence_width_along(p.walk_off), b.sigma_zz)
+/// [γ↓, γ↑]: each pass's cross coherence for the beam, from one inverse of its shape; 1 for passes
+/// that do not split, and γ↑ = γ↓ when both passes shear and delay alike (the optic axis in the
+/// slab's plane, where the reflected pass is the mirror image of the first).
+fn gammas(b: &Beam, down: &BulkPass, up: &BulkPass) -> [f64; 2] {
+    if !down.split && !up.split {
+        return [1.0; 2];
+    }
+    let same = down.walk_off == up.walk_off && down.opd_m == up.opd_m;
+    if same {
+        let [e] = b.transverse_exponents([down.walk_off]);
+        let g = down.gamma_of_squared(e, b.sigma_zz);
+        return [g, if up.split { g } else { 1.0 }];
+    }
+    let [ed, eu] = b.transverse_exponents([down.walk_off, up.walk_off]);
+    [
+        down.gamma_of_squared(ed, b.sigma_zz),
+        up.gamma_of_squared(eu, b.sigma_zz),
+    ]
 }
 
 impl WaveThinDielectric {
@@ -203,16 +219,17 @@ impl WaveThinDielectric {
         let along = self.sheet.slab.at(ctx.uv).direction(-s);
         let (down, up) = along.passes();
         for (i, b) in beams.iter_mut().enumerate() {
-            let g = [gamma(b, down), gamma(b, up)];
-            let (m, fo) = match which {
-                Lobe::Reflect => (
-                    along.reflection_mueller(b.lambda_m, g),
-                    *along.frame_reflected(),
-                ),
-                Lobe::Transmit => (along.transmission_mueller(b.lambda_m, g), *along.frame()),
+            let g = gammas(b, down, up);
+            let fo = match which {
+                Lobe::Reflect => *along.frame_reflected(),
+                Lobe::Transmit => *along.frame(),
             };
             let ev = Event::between(&b.frame, *along.frame(), fo);
-            let out = m.apply(ev.incident_stokes(b));
+            let s_in = ev.incident_stokes(b);
+            let out = match which {
+                Lobe::Reflect => along.reflection_stokes(b.lambda_m, g, s_in),
+                Lobe::Transmit => along.transmission_stokes(b.lambda_m, g, s_in),
+            };
             // α of the smooth part (1 exactly for smooth faces, so q = 0 is the smooth slab bit for bit).
             let a = self
                 .sheet

@@ -23,6 +23,7 @@
 use super::polarised::Polarised;
 use super::{WaveBsdf, WaveContext};
 use glam::DVec3;
+use plt_beam::frame::double_angle;
 use plt_beam::{Beam, Frame as BeamFrame, Mueller, Stokes};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
@@ -245,11 +246,11 @@ impl<const N: usize> LightState<N> for Coherent<N> {
 
     fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
         for (i, b) in self.beams.iter_mut().enumerate() {
-            // The axis at angle ψ from the beam's x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0).
-            let psi = axis.dot(b.frame.y).atan2(axis.dot(b.frame.x));
+            // The axis at angle ψ from the beam's x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0), with the
+            // double angle from the projections (a, b) = ρ (cos ψ, sin ψ), no trigonometry.
+            let (cs, sn) = double_angle(axis.dot(b.frame.x), axis.dot(b.frame.y));
             let p = (degree[i] as f64).clamp(0.0, 1.0);
             let s0 = b.radiance();
-            let (sn, cs) = (2.0 * psi).sin_cos();
             b.set_stokes(Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0));
         }
     }

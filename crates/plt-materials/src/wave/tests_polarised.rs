@@ -6,7 +6,7 @@
 use super::polarised::Polarised;
 use super::tests::{toward, wave};
 use super::*;
-use glam::DVec3;
+use glam::{DVec3, DVec4};
 use plt_beam::{Frame, Stokes};
 use plt_spectrum::SampledWavelengths;
 
@@ -173,5 +173,52 @@ fn films_slabs_and_gratings_take_the_beams_way_and_agree() {
         let b = wave(xml);
         let s = toward(40.0);
         assert!(agree(&b, s, mirror_of(s), true) > 0.0, "{xml}");
+    }
+}
+
+#[test]
+fn polarised_emission_is_the_axis_angle_rule_for_beams_and_for_stokes() {
+    // The sky's polarisation: the beams' and the polarimetric state's Stokes vectors against
+    // S0 (1, p cos 2ψ, p sin 2ψ, 0) with ψ by atan2, for axes in every quadrant of the frame and along
+    // its x̂ and ŷ (where the projections vanish in one component).
+    let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+    let dir = DVec3::new(0.2, -0.5, 0.8).normalize();
+    let le = SampledSpectrum::new([1.0, 2.0, 0.5, 3.0]);
+    let degree = SampledSpectrum::new([0.0, 0.4, 1.0, 0.7]);
+    let distant = Coherence::Distant {
+        distance_m: 1.496e11,
+        source_area_m2: 1.52e18,
+    };
+    let f = Frame::from_z(dir);
+    for psi in [0.0, 0.3, 1.2, std::f64::consts::FRAC_PI_2, 2.4, -0.9, -2.8] {
+        let axis = f.x * psi.cos() + f.y * psi.sin();
+        let mut beams = Coherent::<4>::new(&wl);
+        beams.emit(&wl, &le, dir, distant);
+        beams.polarise(&degree, axis);
+        let mut light = Polarimetric::<4>::new(&wl);
+        light.emit(&wl, &le, dir, distant);
+        light.polarise(&degree, axis);
+        for i in 0..4 {
+            let b = &beams.beams[i];
+            let psi_b = axis.dot(b.frame.y).atan2(axis.dot(b.frame.x));
+            let (p, s0) = (degree[i] as f64, le[i] as f64);
+            let want = DVec4::new(
+                s0,
+                s0 * p * (2.0 * psi_b).cos(),
+                s0 * p * (2.0 * psi_b).sin(),
+                0.0,
+            );
+            let got = b.stokes().0;
+            assert!(
+                (got - want).abs().max_element() < 1e-12 * s0,
+                "{psi}: {got} vs {want}"
+            );
+            let rot = light.0.frame.double_angle_to(&b.frame);
+            let st = light.0.stokes[i].rotated_by(rot).0;
+            assert!(
+                (st - want).abs().max_element() < 1e-12 * s0,
+                "{psi}: {st} vs {want}"
+            );
+        }
     }
 }

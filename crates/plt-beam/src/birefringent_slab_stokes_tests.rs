@@ -1,0 +1,74 @@
+//! The slab applied to one Stokes vector ([`SlabDirection::transmission_stokes`],
+//! [`SlabDirection::reflection_stokes`]: the order sum as one linear solve) against its Mueller
+//! matrices applied to it, across angles up to grazing, axes, Δn = 0, both sides, the dense medium's
+//! total internal reflection, γ from 0 to 1, the extreme wavelengths and wavelengths that transmit
+//! nothing.
+
+use super::*;
+use crate::stokes::Stokes;
+
+fn down(deg: f64) -> DVec3 {
+    let t = deg.to_radians();
+    DVec3::new(t.sin(), 0.0, -t.cos())
+}
+
+#[test]
+fn stokes_forms_are_the_matrices_applied() {
+    let axes = [
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(0.3, -0.2, 0.9),
+        DVec3::Z,
+    ];
+    let inputs = [
+        Stokes::new(1.0, 0.0, 0.0, 0.0),
+        Stokes::new(1.0, 1.0, 0.0, 0.0),
+        Stokes::new(2.0, -0.3, 1.2, 0.5),
+        Stokes::new(1.0, 0.0, 0.0, -1.0),
+    ];
+    let (mut worst, mut n) = (0.0f64, 0);
+    for axis in axes {
+        for (n_ext, n_o, dn, d) in [
+            (1.0, 1.5, 2e-3, 1e-3),
+            (1.0, 1.658, -0.172, 2e-5),
+            (1.0, 1.5, 0.0, 1e-3),
+            (1.8, 1.5, 0.1, 1e-3),
+        ] {
+            let sl = BirefringentSlab {
+                n_ext,
+                n_o,
+                delta_n: dn,
+                d_m: d,
+                axis,
+            };
+            for deg in [0.0, 12.0, 45.0, 70.0, 89.0, 89.999, 90.0] {
+                for side in [1.0, -1.0] {
+                    let along = sl.direction(down(deg) * side);
+                    for lambda in [360e-9, 550e-9, 830e-9, 0.0] {
+                        for g in [[1.0, 1.0], [0.3, 0.7], [0.0, 0.0]] {
+                            let t = along.transmission_mueller(lambda, g);
+                            let r = along.reflection_mueller(lambda, g);
+                            for s in inputs {
+                                let pairs = [
+                                    (along.transmission_stokes(lambda, g, s), t.apply(s)),
+                                    (along.reflection_stokes(lambda, g, s), r.apply(s)),
+                                ];
+                                for (got, want) in pairs {
+                                    let err = (got.0 - want.0).abs().max_element() / s.0.x;
+                                    assert!(
+                                        err <= 1e-14,
+                                        "{axis} {n_ext} {dn} {deg}° {side} {lambda} {g:?} {s:?}: \
+                                         {got:?} vs {want:?}"
+                                    );
+                                    worst = worst.max(err);
+                                    n += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(n, 3 * 4 * 7 * 2 * 4 * 3 * 4 * 2);
+    eprintln!("slab Stokes forms vs matrices: {worst:.1e} of S0");
+}
