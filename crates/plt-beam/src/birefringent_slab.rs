@@ -55,6 +55,7 @@ use crate::frame::Frame;
 use crate::fresnel::Fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
+use crate::mueller_forms::{is_pass_form, sp_times, times_pass, times_sp};
 use crate::stokes::Stokes;
 pub use crate::two_route::two_route_mueller;
 use crate::two_route::{pass_mueller, pass_mueller_sc};
@@ -421,6 +422,7 @@ impl SlabDirection {
     /// (B↓, B↑, z = (I − X)⁻¹ T_in s) at `lambda_m` for the incident Stokes vector `s`, by one linear
     /// solve instead of [`orders_with`]'s inverse and matrix products; None when nothing is
     /// transmitted.
+    #[inline(always)]
     fn orders_applied(
         &self,
         lambda_m: f64,
@@ -441,7 +443,13 @@ impl SlabDirection {
         let bd = pass_mueller_sc(&d.o, &d.e, sc_d, d.split, g[0]);
         let bu = pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1]);
         let rb = &self.faces_m.rb;
-        let x = times_sp(&sp_times(rb, &bu), rb).mul(&bd);
+        let l = times_sp(&sp_times(rb, &bu), rb);
+        // B↓ has the pass form unless its e wave is evanescent (a polariser then).
+        let x = if is_pass_form(&bd) {
+            times_pass(&l, &bd)
+        } else {
+            l.mul(&bd)
+        };
         let z = x.solve_one_minus(self.faces_m.t_in.apply(s))?;
         Some((bd, bu, z))
     }
@@ -540,50 +548,6 @@ impl SlabOptics {
             None => faces.top,
         }
     }
-}
-
-/// True when `m` has the s/p form of [`crate::fresnel::sp_mueller`]: zero outside its two 2×2
-/// diagonal blocks.
-fn is_sp_form(m: &Mueller) -> bool {
-    let c = m.0.to_cols_array_2d();
-    (0..2).all(|j| c[j][2] == 0.0 && c[j][3] == 0.0 && c[j + 2][0] == 0.0 && c[j + 2][1] == 0.0)
-}
-
-/// `l · r` for an s/p-form face matrix `l` ([`is_sp_form`]): glam's column sums Σ_k l_ik r_kj, in
-/// its order (k = 0 … 3), without the products by l's exact zeros, so the same numbers except
-/// perhaps the sign of a zero (and no 0·∞ for a non-finite `r`). Half the products of `Mueller::mul`.
-fn sp_times(l: &Mueller, r: &Mueller) -> Mueller {
-    debug_assert!(is_sp_form(l));
-    let (a, b) = (l.0.x_axis, l.0.y_axis);
-    let (c, d) = (l.0.z_axis, l.0.w_axis);
-    let col = |v: DVec4| {
-        DVec4::new(
-            a.x * v.x + b.x * v.y,
-            a.y * v.x + b.y * v.y,
-            c.z * v.z + d.z * v.w,
-            c.w * v.z + d.w * v.w,
-        )
-    };
-    Mueller(DMat4::from_cols(
-        col(r.0.x_axis),
-        col(r.0.y_axis),
-        col(r.0.z_axis),
-        col(r.0.w_axis),
-    ))
-}
-
-/// `l · r` for an s/p-form face matrix `r`, as [`sp_times`]: column j of the product is
-/// l_0 r_0j + l_1 r_1j (j < 2) or l_2 r_2j + l_3 r_3j (j ≥ 2), l_k the columns of `l`.
-fn times_sp(l: &Mueller, r: &Mueller) -> Mueller {
-    debug_assert!(is_sp_form(r));
-    let (l0, l1, l2, l3) = (l.0.x_axis, l.0.y_axis, l.0.z_axis, l.0.w_axis);
-    let (c0, c1, c2, c3) = (r.0.x_axis, r.0.y_axis, r.0.z_axis, r.0.w_axis);
-    Mueller(DMat4::from_cols(
-        l0 * c0.x + l1 * c0.y,
-        l0 * c1.x + l1 * c1.y,
-        l2 * c2.z + l3 * c2.w,
-        l2 * c3.z + l3 * c3.w,
-    ))
 }
 
 #[cfg(test)]

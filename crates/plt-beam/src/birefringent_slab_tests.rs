@@ -437,31 +437,6 @@ fn two_route_mueller_matches_the_four_sandwiches() {
     assert!((x.0 - y.0).to_cols_array().iter().all(|d| d.abs() < 1e-14));
 }
 
-/// The face products without the zero blocks are glam's products bit for bit (up to the sign of a
-/// zero), for random general matrices and s/p-form face matrices, in both orders.
-#[test]
-fn sp_form_products_are_the_full_products() {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-    let mut x = || rng.random_range(-2.0..2.0);
-    for _ in 0..500 {
-        let general = Mueller(DMat4::from_cols_array(&std::array::from_fn(|_| x())));
-        let face = crate::fresnel::sp_mueller(C::new(x(), x()), C::new(x(), x())).scale(x().abs());
-        assert!(super::is_sp_form(&face) && !super::is_sp_form(&general));
-        for (got, want) in [
-            (super::sp_times(&face, &general), face.mul(&general)),
-            (super::times_sp(&general, &face), general.mul(&face)),
-        ] {
-            let (g, w) = (got.0.to_cols_array(), want.0.to_cols_array());
-            for (a, b) in g.iter().zip(w) {
-                assert!(
-                    a.to_bits() == b.to_bits() || (*a == 0.0 && b == 0.0),
-                    "{got:?} vs {want:?}"
-                );
-            }
-        }
-    }
-}
-
 /// The direction's transmission and reflection matrices at a wavelength (faces' Mueller matrices
 /// once per direction, no copy of the optics) are `direction(d).at(λ)`'s, bit for bit, across
 /// angles, axes (in the plane, tilted, along the normal), Δn = 0, both sides, γ from 0 to 1 and

@@ -46,6 +46,40 @@ pub fn dielectric_reflectance(cos_i: f64, eta: f64) -> (f64, f64) {
     (r, if cos_i >= 0.0 { -ct } else { ct })
 }
 
+/// (R_s, R_p) of light at `cos_i` (clamped to [0, 1]; NaN as 0) from a medium of index `eta_i` onto
+/// a dielectric `eta_t` (both real): [`crate::fresnel::Fresnel::new`]`(cos_i, eta_i, eta_t)`'s
+/// [`reflectance`](crate::fresnel::Fresnel::reflectance) in real arithmetic, the same formulas
+/// ((ηt² − ηi²) + ηi² cos²ϑi under the root, r_p multiplied through by ηt); (1, 1) under total
+/// internal reflection, (0, 0) where a coefficient is 0/0 (index-matched grazing).
+#[inline]
+pub fn dielectric_reflectance_sp(cos_i: f64, eta_i: f64, eta_t: f64) -> (f64, f64) {
+    let ci = if cos_i.is_nan() {
+        0.0
+    } else {
+        cos_i.clamp(0.0, 1.0)
+    };
+    let e2 = (eta_t * eta_t - eta_i * eta_i) + eta_i * eta_i * (ci * ci);
+    if e2 < 0.0 {
+        // ηt cos ϑt is imaginary: |r_s| = |r_p| = 1.
+        return (1.0, 1.0);
+    }
+    let etc = e2.sqrt();
+    let nic = eta_i * ci;
+    let ets2 = eta_t * eta_t;
+    let ratio = |num: f64, den: f64| {
+        let r = num / den;
+        if r.is_finite() {
+            r * r
+        } else {
+            0.0
+        }
+    };
+    (
+        ratio(nic - etc, nic + etc),
+        ratio(ets2 * ci - eta_i * etc, ets2 * ci + eta_i * etc),
+    )
+}
+
 /// Reflectance of a conductor of complex relative index `eta + i k` (both over the exterior index) at
 /// incidence `cos_i` (its absolute value is used). `eta = 0, k = 1` (Mitsuba's `none`) is a perfect
 /// mirror.
@@ -77,6 +111,42 @@ mod tests {
     use super::*;
     use crate::fresnel::Fresnel;
     use num_complex::Complex64;
+
+    #[test]
+    fn sp_reflectances_are_the_complex_coefficients() {
+        // Both sides of glass and of a dense flint (total internal reflection past the critical
+        // angle, and right at it), index matching, grazing and normal incidence, out-of-range and
+        // NaN cosines.
+        let mut worst = 0.0f64;
+        for (ni, nt) in [
+            (1.0f64, 1.5f64),
+            (1.5, 1.0),
+            (1.0, 1.9),
+            (1.9, 1.0),
+            (1.33, 1.33),
+            (1.0, 1.0),
+        ] {
+            let crit = if ni > nt {
+                (1.0 - (nt / ni) * (nt / ni)).sqrt()
+            } else {
+                0.0
+            };
+            for c in
+                (0..=400)
+                    .map(|i| i as f64 / 400.0)
+                    .chain([crit, crit + 1e-12, 1.5, -0.2, 1e-300])
+            {
+                let want = Fresnel::new(c, ni, Complex64::new(nt, 0.0)).reflectance();
+                let got = dielectric_reflectance_sp(c, ni, nt);
+                let err = (got.0 - want.0).abs().max((got.1 - want.1).abs());
+                assert!(err <= 1e-14, "{ni} → {nt} at {c}: {got:?} vs {want:?}");
+                worst = worst.max(err);
+            }
+        }
+        let nan = Fresnel::new(f64::NAN, 1.0, Complex64::new(1.5, 0.0)).reflectance();
+        assert_eq!(dielectric_reflectance_sp(f64::NAN, 1.0, 1.5), nan);
+        eprintln!("real s/p reflectances vs complex: {worst:.1e}");
+    }
 
     fn complex(cos_i: f64, ni: f64, nt: f64, k: f64) -> f64 {
         Fresnel::new(cos_i, ni, Complex64::new(nt, k)).reflectance_unpolarised()

@@ -46,6 +46,7 @@ pub mod fresnel;
 pub mod fresnel_real;
 pub mod jones;
 pub mod mueller;
+mod mueller_forms;
 pub mod psd;
 pub mod rough_surface;
 pub mod sampling;

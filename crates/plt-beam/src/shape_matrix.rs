@@ -107,8 +107,14 @@ pub fn mix_and_rotate(theta_x: DMat2, theta_y: DMat2, phi_z: f64) -> (DMat2, DMa
 pub fn mix_and_rotate_cs(theta_x: DMat2, theta_y: DMat2, (c, s): (f64, f64)) -> (DMat2, DMat2) {
     let (c2, s2) = (c * c, s * s);
     let mx = theta_x * c2 + theta_y * s2;
-    let my = theta_y * c2 + theta_x * s2;
     let r = rotation2_cs(c, s);
+    // Equal components (all light until a diattenuating event) mix to one tensor, the same
+    // operations in the same order: rotate it once.
+    if theta_x == theta_y {
+        let m = rotate_tensor_by(mx, r);
+        return (m, m);
+    }
+    let my = theta_y * c2 + theta_x * s2;
     (rotate_tensor_by(mx, r), rotate_tensor_by(my, r))
 }
 
@@ -421,6 +427,18 @@ mod tests {
             );
             let o = symmetrise(u * t * u.transpose());
             assert!((o.determinant() / t.determinant() - 1.0).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn equal_components_take_the_general_mix_bit_for_bit() {
+        let t = DMat2::from_cols(DVec2::new(2.0e-3, 0.3e-3), DVec2::new(0.3e-3, 0.7e-3));
+        for phi in [0.0f64, 0.4, -1.3, 2.9] {
+            let (c, s) = (phi.cos(), phi.sin());
+            let (c2, s2) = (c * c, s * s);
+            let r = rotation2_cs(c, s);
+            let want = rotate_tensor_by(t * c2 + t * s2, r);
+            assert_eq!(mix_and_rotate_cs(t, t, (c, s)), (want, want), "{phi}");
         }
     }
 

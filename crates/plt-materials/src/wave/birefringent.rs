@@ -32,9 +32,9 @@ use crate::bsdf::thindielectric::ThinDielectric;
 use crate::math::mirror;
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec3};
-use num_complex::Complex64;
 use plt_beam::birefringent_slab::BulkPass;
-use plt_beam::{Beam, Fresnel, Stokes};
+use plt_beam::fresnel_real::dielectric_reflectance_sp;
+use plt_beam::{Beam, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -83,8 +83,7 @@ impl WaveThinDielectric {
     /// (R′_s, R′_p) of the plain sheet at |cos θ|: the incoherent sums 2R/(1 + R) per component.
     pub fn reflectance_sp(&self, cos: f64) -> (f64, f64) {
         let p = &self.sheet.slab;
-        let f = Fresnel::new(cos.abs(), p.ext_ior, Complex64::new(p.int_ior, 0.0));
-        let (rs, rp) = f.reflectance();
+        let (rs, rp) = dielectric_reflectance_sp(cos.abs(), p.ext_ior, p.int_ior);
         let sum = |r: f64| if r < 1.0 { 2.0 * r / (1.0 + r) } else { 1.0 };
         (sum(rs), sum(rp))
     }
