@@ -246,7 +246,11 @@ impl BirefringentSlab {
             };
         }
         let (down, down_phased) = self.pass(d, kzo, d);
-        let (up, up_phased) = self.pass(d_r, kzo, d);
+        let (up, up_phased) = if self.axis.z == 0.0 {
+            (down.mirrored(), down_phased)
+        } else {
+            self.pass(d_r, kzo, d)
+        };
         out.down = down;
         out.up = up;
         let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
@@ -479,6 +483,23 @@ impl SlabDirection {
 }
 
 impl BulkPass {
+    /// The pass along the mirrored direction (d_x, d_y, −d_z) when the optic axis lies in the slab's
+    /// plane (â_z = 0): the mirror M = diag(1, 1, −1) keeps â and the slab frame's s, takes k_o to
+    /// M k_o and û_o to (−u_s, u_p), so the projectors change the sign of their off-diagonal
+    /// entries, while the walk-off, the path difference and the split are the same. Every operation
+    /// of [`BirefringentSlab::pass`] commutes with those sign changes, so this is the computed pass
+    /// bit for bit (tested), for half the cost.
+    fn mirrored(&self) -> BulkPass {
+        // The projectors are real (the e phase comes later, in `at`).
+        let neg = |z: C| C::new(-z.re, z.im);
+        let flip = |j: &Jones| Jones([[j.0[0][0], neg(j.0[0][1])], [neg(j.0[1][0]), j.0[1][1]]]);
+        BulkPass {
+            o: flip(&self.o),
+            e: flip(&self.e),
+            ..*self
+        }
+    }
+
     /// Angle of the o polarisation from the frame's x̂, about the propagation direction (rad, in
     /// (−π/2, π/2]: an axis), from the o route's projector û_o û_oᵀ.
     pub fn o_angle(&self) -> f64 {

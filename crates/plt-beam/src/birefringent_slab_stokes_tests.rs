@@ -72,3 +72,42 @@ fn stokes_forms_are_the_matrices_applied() {
     assert_eq!(n, 3 * 4 * 7 * 2 * 4 * 3 * 4 * 2);
     eprintln!("slab Stokes forms vs matrices: {worst:.1e} of S0");
 }
+
+/// With the optic axis in the slab's plane the reflected pass is the first one mirrored: the
+/// computed pass and [`BulkPass::mirrored`] agree bit for bit, for random in-plane axes and
+/// directions from either side (up to grazing), calcite-strong to weak birefringence.
+#[test]
+fn in_plane_axis_mirrors_the_first_pass() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let bits = |j: &crate::jones::Jones| j.0.map(|r| r.map(|c| (c.re.to_bits(), c.im.to_bits())));
+    for _ in 0..2000 {
+        let phi: f64 = rng.random_range(-4.0..4.0);
+        let axis = DVec3::new(phi.cos(), phi.sin(), 0.0) * rng.random_range(0.5..2.0);
+        let (n_o, dn) = [(1.5, 2e-3), (1.658, -0.172), (1.54, 9e-3)][rng.random_range(0..3)];
+        let sl = BirefringentSlab {
+            n_ext: 1.0,
+            n_o,
+            delta_n: dn,
+            d_m: 1e-3,
+            axis,
+        };
+        let th: f64 = rng.random_range(0.0..1.5707);
+        let az: f64 = rng.random_range(-3.2..3.2);
+        let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        let d = DVec3::new(th.sin() * az.cos(), th.sin() * az.sin(), -side * th.cos());
+        let entry =
+            crate::fresnel::Fresnel::new(d.z.abs(), 1.0, num_complex::Complex64::new(n_o, 0.0));
+        let kzo = entry.eta_t_cos_t.re;
+        let (down, _) = sl.pass(d, kzo, d);
+        let (up, phased) = sl.pass(DVec3::new(d.x, d.y, -d.z), kzo, d);
+        let m = down.mirrored();
+        assert_eq!(bits(&m.o), bits(&up.o), "{axis} {d}");
+        assert_eq!(bits(&m.e), bits(&up.e), "{axis} {d}");
+        assert_eq!(
+            (m.walk_off, m.opd_m, m.split, m.delta),
+            (up.walk_off, up.opd_m, up.split, up.delta)
+        );
+        assert_eq!(sl.pass(d, kzo, d).1, phased);
+    }
+}

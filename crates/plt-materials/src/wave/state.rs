@@ -245,10 +245,19 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     }
 
     fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
+        // The beams of a walk share their frame: one double angle for all of them.
+        let mut last: Option<(BeamFrame, (f64, f64))> = None;
         for (i, b) in self.beams.iter_mut().enumerate() {
             // The axis at angle ψ from the beam's x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0), with the
             // double angle from the projections (a, b) = ρ (cos ψ, sin ψ), no trigonometry.
-            let (cs, sn) = double_angle(axis.dot(b.frame.x), axis.dot(b.frame.y));
+            let (cs, sn) = match last {
+                Some((f, r)) if f == b.frame => r,
+                _ => {
+                    let r = double_angle(axis.dot(b.frame.x), axis.dot(b.frame.y));
+                    last = Some((b.frame, r));
+                    r
+                }
+            };
             let p = (degree[i] as f64).clamp(0.0, 1.0);
             let s0 = b.radiance();
             b.set_stokes(Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0));
@@ -304,11 +313,11 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         let mut to_frame = FrameRotations::default();
         for (i, b) in self.beams.iter().enumerate() {
             let s0 = match analyser {
+                // Only S0 of the analysed light: the first row of its matrix (glam's sum, in order).
                 Some((a, frame)) => {
-                    a.mueller
-                        .apply(to_frame.of(&b.frame, frame, b.stokes()))
-                        .0
-                        .x
+                    let v = to_frame.of(&b.frame, frame, b.stokes()).0;
+                    let m = &a.mueller.0;
+                    m.x_axis.x * v.x + m.y_axis.x * v.y + m.z_axis.x * v.z + m.w_axis.x * v.w
                 }
                 None => b.radiance(),
             };
