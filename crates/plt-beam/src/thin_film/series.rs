@@ -166,11 +166,12 @@ impl FilmSeries {
         let pp = (k * c_pp.re).clamp(0.0, 1.0);
         let mut sp = c_sp * k;
         // |Σγ a_s a_p*| ≤ √(ss·pp) (Cauchy–Schwarz for the PSD form γ); guard rounding.
-        let bound = (ss * pp).sqrt();
+        // Compared squared (no hypot unless it clamps); 0 without `with_sp`.
+        let bound2 = ss * pp;
         if !sp.is_finite() {
             sp = C::new(0.0, 0.0);
-        } else if sp.norm() > bound && sp.norm() > 0.0 {
-            sp *= bound / sp.norm();
+        } else if with_sp && sp.norm_sqr() > bound2 {
+            sp *= bound2.sqrt() / sp.norm();
         }
         (ss, pp, sp)
     }

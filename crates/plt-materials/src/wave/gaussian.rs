@@ -40,6 +40,7 @@
 //! | (classical) | | | `material`, `eta`, `k`, `extEta` / `intIOR`, `extIOR`, `specularReflectance`, `specularTransmittance` |
 
 use super::apply::{turn, Event, Events};
+use super::coat_alphas::with_node_alphas;
 use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
 use super::polarised::Polarised;
 use super::{darken, WaveContext};
@@ -780,15 +781,25 @@ impl GaussianInterface {
         let w = ReflectanceTable::std_axis(parts[0].1);
         let rows = &table.tables().coat_rows;
         let (r0, r1) = (&rows[w.i], &rows[w.i + 1]);
-        let mut sum = 0.0;
-        for (k, n) in table.coat_nodes.iter().enumerate() {
-            let a = self.alpha(o, n.mu);
-            // lookup_axes(n.cos_axis, w) with the two cos-interpolated rows read from the table.
-            let scattered = r0[k] * (1.0 - w.t) + r1[k] * w.t;
-            let t = (1.0 - a * n.fresnel - (1.0 - a) * scattered).max(0.0);
-            sum += n.weight * (2.0 * n.mu * t);
-        }
-        sum
+        let nodes = &table.coat_nodes;
+        // α at the nodes ([`Self::alpha`]) depends on the wavelength only: from the memo.
+        let k_in = o.k0 * o.n_s;
+        with_node_alphas(
+            k_in,
+            self.surface.q_m(),
+            |i| nodes[i].mu,
+            |alphas| {
+                let mut sum = 0.0;
+                for (k, n) in nodes.iter().enumerate() {
+                    let a = alphas[k];
+                    // lookup_axes(n.cos_axis, w) with the two cos-interpolated rows read from the table.
+                    let scattered = r0[k] * (1.0 - w.t) + r1[k] * w.t;
+                    let t = (1.0 - a * n.fresnel - (1.0 - a) * scattered).max(0.0);
+                    sum += n.weight * (2.0 * n.mu * t);
+                }
+                sum
+            },
+        )
     }
 
     /// [`Self::coat_mean`] through a small per-thread memo keyed by every number it reads (the

@@ -49,6 +49,7 @@ pub mod apply;
 pub mod birefringent;
 pub mod birefringent_rough;
 pub mod build;
+mod coat_alphas;
 pub mod coated;
 pub mod depolariser;
 pub mod disk_table;

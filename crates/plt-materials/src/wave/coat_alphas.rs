@@ -1,0 +1,85 @@
+//! Davies' α = exp(−(2 k q μ)²) at the nodes of a coat's ∫T 2μ dμ rule
+//! ([`super::gaussian::GaussianInterface::coat_mean`]), kept per thread. The 16 values depend on
+//! the light's wavenumber k = k₀ n_s and the rms height q only — not on the light's coherence, which
+//! sets only the lobe width the rule also reads — yet every evaluation of the rule (the envelope's,
+//! each beam's, at every vertex of a path at the same wavelengths) computed its 16 exponentials anew.
+//! A small direct-mapped memo keyed by the bits of (k, q) returns them, the same numbers bit for bit
+//! ([`alpha_direct`] at each node). Every coat's rule is the same 16-point Gauss–Legendre rule on
+//! [0, 1] (its nodes are the key's third part, by the first and last node, in case one is not).
+
+use plt_beam::diffraction::alpha_direct;
+use std::cell::RefCell;
+
+const BITS: u32 = 3;
+
+#[derive(Clone, Copy)]
+struct Entry {
+    key: [u64; 4],
+    alphas: [f64; 16],
+}
+
+thread_local! {
+    /// An empty entry's key (all ones: NaN bits) matches no finite k.
+    static MEMO: RefCell<[Entry; 1 << BITS]> = const {
+        RefCell::new([Entry { key: [u64::MAX; 4], alphas: [0.0; 16] }; 1 << BITS])
+    };
+}
+
+/// `f` of the α at the rule's nodes `mu` for wavenumber `k` and rms height `q_m`:
+/// `alpha_direct(k, q_m, mu[i])` for every node, from the memo when it holds them.
+pub(super) fn with_node_alphas<R>(
+    k: f64,
+    q_m: f64,
+    mu: impl Fn(usize) -> f64,
+    f: impl FnOnce(&[f64; 16]) -> R,
+) -> R {
+    let key = [k, q_m, mu(0), mu(15)].map(f64::to_bits);
+    let h = key
+        .iter()
+        .fold(0u64, |h, k| (h ^ k).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let slot = (h >> (64 - BITS)) as usize;
+    MEMO.with(|memo| {
+        let mut memo = memo.borrow_mut();
+        let e = &mut memo[slot];
+        if e.key != key {
+            e.alphas = std::array::from_fn(|i| alpha_direct(k, q_m, mu(i)));
+            e.key = key;
+        }
+        f(&e.alphas)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn memoised_alphas_are_computed_ones() {
+        let mu = |i: usize| (i as f64 + 0.5) / 16.0;
+        // Repeated keys, colliding and alternating ones, a smooth surface, huge k q (α underflows).
+        for round in 0..3 {
+            for (k, q) in [
+                (1.2e7, 1e-8),
+                (2.5e7, 3e-9),
+                (1.2e7, 0.0),
+                (1.7e7, 1e-6),
+                (1.2e7, 1e-8),
+            ] {
+                let got = with_node_alphas(k, q, mu, |a| *a);
+                for (i, a) in got.iter().enumerate() {
+                    assert_eq!(
+                        a.to_bits(),
+                        alpha_direct(k, q, mu(i)).to_bits(),
+                        "{round} {k} {q} {i}"
+                    );
+                }
+            }
+        }
+        // Different nodes at the same (k, q) are another key.
+        let other = |i: usize| 1.0 - (i as f64 + 0.5) / 16.0;
+        let a = with_node_alphas(2e7, 1e-8, mu, |a| *a);
+        let b = with_node_alphas(2e7, 1e-8, other, |a| *a);
+        assert_eq!(b[0].to_bits(), alpha_direct(2e7, 1e-8, other(0)).to_bits());
+        assert_ne!(a[0], b[0]);
+    }
+}
