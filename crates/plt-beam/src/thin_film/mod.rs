@@ -154,6 +154,18 @@ impl Layers {
     }
 }
 
+/// e^(i f δ) for the film's (complex) phase δ: (cos fδ, sin fδ) when δ is real (a propagating wave:
+/// what exp gives for the zero real part, bit for bit, without its e⁰), the complex exponential
+/// otherwise.
+#[inline]
+fn phase(delta: C, f: f64) -> C {
+    if delta.im == 0.0 {
+        C::from_polar(1.0, f * delta.re)
+    } else {
+        (C::new(0.0, 1.0) * f * delta).exp()
+    }
+}
+
 impl ThinFilm {
     /// N = η cos ϑ in a medium of index `eta` for the incident invariant, on the decaying branch;
     /// (η² − n0²) + n0² cos²ϑ0 is exact for index-matched media and accurate at grazing incidence.
@@ -182,7 +194,6 @@ impl ThinFilm {
         let d = self.d_m.max(0.0);
         let k0 = TAU / lambda_m;
         let delta = 2.0 * k0 * d * n_f;
-        let i = C::new(0.0, 1.0);
         // An evanescent wave in the film (N_f imaginary): no propagating beams, so no shear or delay.
         let propagating = n_f.im <= 1e-12 * n_f.norm();
         let cos_f = if propagating {
@@ -208,8 +219,8 @@ impl ThinFilm {
             top: Face::new(e0, n_0, ef, n_f),
             up: Face::new(ef, n_f, e0, n_0),
             bottom: Face::new(ef, n_f, self.eta_s, n_s),
-            round_trip: (i * delta).exp(),
-            single_pass: (i * 0.5 * delta).exp(),
+            round_trip: phase(delta, 1.0),
+            single_pass: phase(delta, 0.5),
             n_0: n_0.re,
             n_s,
             g,

@@ -489,3 +489,27 @@ fn coherent_and_incoherent_pair_is_the_two_evaluations() {
         }
     }
 }
+
+/// The film's phase factors e^(iδ), e^(iδ/2) are the complex exponentials they replace, bit for
+/// bit: real δ from thin to thick films (up to 10⁴ rad), either sign, zero, and complex δ (an
+/// evanescent wave in the film).
+#[test]
+fn phase_factors_are_the_complex_exponentials() {
+    let i = C::new(0.0, 1.0);
+    let bits = |z: C| (z.re.to_bits(), z.im.to_bits());
+    for re in [0.0, 1e-9, 0.3, 2.0, -1.7, 40.0, 1234.5, -9876.0] {
+        for im in [0.0, 0.4, -2.0] {
+            let delta = C::new(re, im);
+            assert_eq!(
+                bits(super::phase(delta, 1.0)),
+                bits((i * delta).exp()),
+                "{delta}"
+            );
+            assert_eq!(
+                bits(super::phase(delta, 0.5)),
+                bits((i * 0.5 * delta).exp()),
+                "{delta}"
+            );
+        }
+    }
+}
