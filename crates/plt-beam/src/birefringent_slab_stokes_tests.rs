@@ -92,7 +92,7 @@ fn in_plane_axis_mirrors_the_first_pass() {
             d_m: 1e-3,
             axis,
         };
-        let th: f64 = rng.random_range(0.0..1.5707);
+        let th: f64 = rng.random_range(0.0..0.9999 * std::f64::consts::FRAC_PI_2);
         let az: f64 = rng.random_range(-3.2..3.2);
         let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
         let d = DVec3::new(th.sin() * az.cos(), th.sin() * az.sin(), -side * th.cos());

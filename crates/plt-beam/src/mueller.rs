@@ -78,18 +78,19 @@ impl Mueller {
             if !(pivot != 0.0) {
                 return None;
             }
-            for i in k + 1..4 {
-                let f = a[i][k] / pivot;
-                for j in k + 1..5 {
-                    a[i][j] -= f * a[k][j];
+            let row = a[k];
+            for r in &mut a[k + 1..] {
+                let f = r[k] / pivot;
+                for (v, p) in r[k + 1..].iter_mut().zip(&row[k + 1..]) {
+                    *v -= f * p;
                 }
             }
         }
         let mut x = [0.0; 4];
         for k in (0..4).rev() {
             let mut v = a[k][4];
-            for j in k + 1..4 {
-                v -= a[k][j] * x[j];
+            for (p, xj) in a[k][k + 1..4].iter().zip(&x[k + 1..]) {
+                v -= p * xj;
             }
             x[k] = v / a[k][k];
         }
