@@ -53,6 +53,7 @@
 
 use crate::frame::Frame;
 use crate::fresnel::Fresnel;
+use crate::fresnel_real::dielectric_fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
 use crate::mueller_forms::{is_pass_form, sp_times, times_pass, times_sp};
@@ -221,9 +222,10 @@ impl BirefringentSlab {
         let d_r = DVec3::new(d.x, d.y, -d.z);
         let (n1, n_o) = (self.n_ext, self.n_o);
         let cos_i = if d.z.is_finite() { d.z.abs() } else { 0.0 };
-        let entry = Fresnel::new(cos_i, n1, C::new(n_o, 0.0));
+        // Both faces are real interfaces: Fresnel::new in real arithmetic.
+        let entry = dielectric_fresnel(cos_i, n1, n_o);
         let kzo = entry.eta_t_cos_t.re; // |k_zo| = n_o cos ϑ_o
-        let inner = Fresnel::new(kzo / n_o, n_o, C::new(n1, 0.0));
+        let inner = dielectric_fresnel(kzo / n_o, n_o, n1);
         let mut out = SlabOptics {
             frame: slab_frame(d),
             frame_reflected: slab_frame(d_r),

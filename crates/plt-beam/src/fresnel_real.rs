@@ -11,6 +11,9 @@
 //! positive on the exterior side; `eta` is the interior index over the exterior one; light arriving from
 //! the interior (`cos_i < 0`) sees the inverse ratio.
 
+use crate::fresnel::Fresnel;
+use num_complex::Complex64 as C;
+
 /// Reflectance of a dielectric interface and the signed cosine of the refracted direction.
 ///
 /// Returns `(R, cos_t)`, `cos_t` signed opposite to `cos_i`. Under total internal reflection `R = 1` and
@@ -80,6 +83,53 @@ pub fn dielectric_reflectance_sp(cos_i: f64, eta_i: f64, eta_t: f64) -> (f64, f6
     )
 }
 
+/// [`Fresnel::new`]`(cos_i, eta_i, eta_t)` for a real `eta_t` (a dielectric) in real arithmetic: the
+/// same formulas and fallbacks (r = 0, t = 1 where a coefficient is 0/0), the same to rounding
+/// (tested), at a fraction of the complex divisions' and square root's cost. Total internal
+/// reflection (an imaginary ηt cos ϑt) takes [`Fresnel::new`] itself.
+pub fn dielectric_fresnel(cos_i: f64, eta_i: f64, eta_t: f64) -> Fresnel {
+    let ci = if cos_i.is_nan() {
+        0.0
+    } else {
+        cos_i.clamp(0.0, 1.0)
+    };
+    let e2 = (eta_t * eta_t - eta_i * eta_i) + eta_i * eta_i * (ci * ci);
+    if !(e2 >= 0.0) {
+        return Fresnel::new(cos_i, eta_i, C::new(eta_t, 0.0));
+    }
+    let etc = e2.sqrt();
+    let div = |a: f64, b: f64| {
+        let q = a / b;
+        (b != 0.0 && b.is_finite() && q.is_finite()).then_some(q)
+    };
+    let nic = eta_i * ci;
+    let ets2 = eta_t * eta_t;
+    let den_s = nic + etc;
+    let den_p = ets2 * ci + eta_i * etc;
+    let (rs, ts) = match (div(nic - etc, den_s), div(2.0 * nic, den_s)) {
+        (Some(r), Some(t)) => (r, t),
+        _ => (0.0, 1.0),
+    };
+    let (rp, tp) = match (
+        div(ets2 * ci - eta_i * etc, den_p),
+        div(2.0 * nic * eta_t, den_p),
+    ) {
+        (Some(r), Some(t)) => (r, t),
+        _ => (0.0, 1.0),
+    };
+    let c = |v: f64| C::new(v, 0.0);
+    Fresnel {
+        rs: c(rs),
+        rp: c(rp),
+        ts: c(ts),
+        tp: c(tp),
+        cos_i: ci,
+        eta_t_cos_t: c(etc),
+        eta_i,
+        eta_t: c(eta_t),
+    }
+}
+
 /// Reflectance of a conductor of complex relative index `eta + i k` (both over the exterior index) at
 /// incidence `cos_i` (its absolute value is used). `eta = 0, k = 1` (Mitsuba's `none`) is a perfect
 /// mirror.
@@ -111,6 +161,48 @@ mod tests {
     use super::*;
     use crate::fresnel::Fresnel;
     use num_complex::Complex64;
+
+    #[test]
+    fn real_dielectric_fresnel_is_the_complex_one() {
+        // All four coefficients and ηt cos ϑt, both sides of glass and a dense flint (TIR past the
+        // critical angle falls back to the complex form), index matching, grazing, normal, NaN.
+        let mut worst = 0.0f64;
+        for (ni, nt) in [
+            (1.0f64, 1.5f64),
+            (1.5, 1.0),
+            (1.0, 1.9),
+            (1.9, 1.0),
+            (1.33, 1.33),
+            (1.0, 1.0),
+        ] {
+            for c in (0..=400)
+                .map(|i| i as f64 / 400.0)
+                .chain([1.5, -0.2, 1e-300, f64::NAN])
+            {
+                let want = Fresnel::new(c, ni, Complex64::new(nt, 0.0));
+                let got = dielectric_fresnel(c, ni, nt);
+                for (g, w) in [
+                    (got.rs, want.rs),
+                    (got.rp, want.rp),
+                    (got.ts, want.ts),
+                    (got.tp, want.tp),
+                    (got.eta_t_cos_t, want.eta_t_cos_t),
+                ] {
+                    let err = (g - w).norm();
+                    assert!(
+                        err <= 4e-16 * w.norm().max(1.0),
+                        "{ni} → {nt} at {c}: {g} vs {w}"
+                    );
+                    worst = worst.max(err);
+                }
+                assert_eq!(
+                    (got.cos_i, got.eta_i, got.eta_t),
+                    (want.cos_i, want.eta_i, want.eta_t)
+                );
+            }
+        }
+        eprintln!("real Fresnel vs complex: {worst:.1e}");
+    }
 
     #[test]
     fn sp_reflectances_are_the_complex_coefficients() {
