@@ -259,8 +259,18 @@ impl Beam {
     /// (tested). 0 for a zero displacement, a degenerate shape or a form that is not positive
     /// (an infinite width, as there); +∞ where the width is 0.
     pub fn transverse_exponents<const M: usize>(&self, ws: [DVec3; M]) -> [f64; M] {
+        self.transverse_exponents_with(ws, inverse_spd(self.theta_half()))
+    }
+
+    /// [`Self::transverse_exponents`] given `theta_half_inverse` = `inverse_spd(self.theta_half())`
+    /// (the beams of a walk share θ until a deforming lobe: one inverse for all of them).
+    pub fn transverse_exponents_with<const M: usize>(
+        &self,
+        ws: [DVec3; M],
+        theta_half_inverse: DMat2,
+    ) -> [f64; M] {
         let r = self.r.max(1e-12);
-        let ti = inverse_spd(self.theta_half()) * (self.k() * self.k() / (r * r));
+        let ti = theta_half_inverse * (self.k() * self.k() / (r * r));
         ws.map(|w| {
             let p = DVec2::new(w.dot(self.frame.x), w.dot(self.frame.y));
             let q = p.dot(ti * p);
@@ -459,6 +469,8 @@ mod tests {
                     DVec3::ZERO,
                 ];
                 let got = b.transverse_exponents(ws);
+                let with = b.transverse_exponents_with(ws, inverse_spd(b.theta_half()));
+                assert_eq!(got.map(f64::to_bits), with.map(f64::to_bits));
                 for (w, e) in ws.iter().zip(got) {
                     let width = b.coherence_width_along(*w);
                     let want = if width.is_finite() {

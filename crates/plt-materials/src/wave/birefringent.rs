@@ -34,6 +34,7 @@ use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec3};
 use plt_beam::birefringent_slab::BulkPass;
 use plt_beam::fresnel_real::dielectric_reflectance_sp;
+use plt_beam::shape_matrix::inverse_spd;
 use plt_beam::{Beam, Stokes};
 use plt_spectrum::SampledSpectrum;
 
@@ -62,17 +63,33 @@ fn lobe(s: Vec3, r: Vec3) -> Option<Lobe> {
 /// [γ↓, γ↑]: each pass's cross coherence for the beam, from one inverse of its shape; 1 for passes
 /// that do not split, and γ↑ = γ↓ when both passes shear and delay alike (the optic axis in the
 /// slab's plane, where the reflected pass is the mirror image of the first).
-fn gammas(b: &Beam, down: &BulkPass, up: &BulkPass) -> [f64; 2] {
+/// `inverse` keeps θ½ and its inverse_spd from the previous beam (the beams share θ until a
+/// deforming lobe), so that each is inverted once.
+fn gammas(
+    b: &Beam,
+    down: &BulkPass,
+    up: &BulkPass,
+    inverse: &mut Option<(DMat2, DMat2)>,
+) -> [f64; 2] {
     if !down.split && !up.split {
         return [1.0; 2];
     }
+    let half = b.theta_half();
+    let inv = match *inverse {
+        Some((t, i)) if t == half => i,
+        _ => {
+            let i = inverse_spd(half);
+            *inverse = Some((half, i));
+            i
+        }
+    };
     let same = down.walk_off == up.walk_off && down.opd_m == up.opd_m;
     if same {
-        let [e] = b.transverse_exponents([down.walk_off]);
+        let [e] = b.transverse_exponents_with([down.walk_off], inv);
         let g = down.gamma_of_squared(e, b.sigma_zz);
         return [g, if up.split { g } else { 1.0 }];
     }
-    let [ed, eu] = b.transverse_exponents([down.walk_off, up.walk_off]);
+    let [ed, eu] = b.transverse_exponents_with([down.walk_off, up.walk_off], inv);
     [
         down.gamma_of_squared(ed, b.sigma_zz),
         up.gamma_of_squared(eu, b.sigma_zz),
@@ -217,13 +234,23 @@ impl WaveThinDielectric {
         // Frames, faces and routes are the same for every beam: only the e phases are per wavelength.
         let along = self.sheet.slab.at(ctx.uv).direction(-s);
         let (down, up) = along.passes();
+        // The beams of a walk share their frame, and with it the event (bit for bit).
+        let mut last: Option<(plt_beam::Frame, Event)> = None;
+        let mut inverse = None;
         for (i, b) in beams.iter_mut().enumerate() {
-            let g = gammas(b, down, up);
+            let g = gammas(b, down, up, &mut inverse);
             let fo = match which {
                 Lobe::Reflect => *along.frame_reflected(),
                 Lobe::Transmit => *along.frame(),
             };
-            let ev = Event::between(&b.frame, *along.frame(), fo);
+            let ev = match &last {
+                Some((f, e)) if *f == b.frame => *e,
+                _ => {
+                    let e = Event::between(&b.frame, *along.frame(), fo);
+                    last = Some((b.frame, e));
+                    e
+                }
+            };
             let s_in = ev.incident_stokes(b);
             let out = match which {
                 Lobe::Reflect => along.reflection_stokes(b.lambda_m, g, s_in),
