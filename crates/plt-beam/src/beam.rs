@@ -239,13 +239,47 @@ impl Beam {
         let Some(w) = w.try_normalize() else {
             return f64::INFINITY;
         };
-        let p = DVec3::new(w.dot(self.frame.x), w.dot(self.frame.y), 0.0);
-        let q = p.dot(self.shape_matrix_inverse(Component::Half) * p);
+        // pᵀ Θ½⁻¹ p with p = (p⊥, 0): only the transverse block (k²/r²) θ½⁻¹ of
+        // [`Self::shape_matrix_inverse`] is read, in the same order (the longitudinal terms are
+        // exact zeros), so the same number without building the 3×3.
+        let p = DVec2::new(w.dot(self.frame.x), w.dot(self.frame.y));
+        let r = self.r.max(1e-12);
+        let ti = inverse_spd(self.theta_half()) * (self.k() * self.k() / (r * r));
+        let q = p.dot(ti * p);
         if q > 0.0 {
             1.0 / q.sqrt()
         } else {
             f64::INFINITY
         }
+    }
+
+    /// (|w|/σ⊥(ŵ))² for each displacement `w` (m, in the coordinates the beam's frame is given in),
+    /// σ⊥ = [`Self::coherence_width_along`]: the quadratic form pᵀ Θ½⁻¹ p of the transverse part p
+    /// of w itself, with one inverse of θ½ for all of them and no square root; the same to rounding
+    /// (tested). 0 for a zero displacement, a degenerate shape or a form that is not positive
+    /// (an infinite width, as there); +∞ where the width is 0.
+    pub fn transverse_exponents<const M: usize>(&self, ws: [DVec3; M]) -> [f64; M] {
+        self.transverse_exponents_with(ws, inverse_spd(self.theta_half()))
+    }
+
+    /// [`Self::transverse_exponents`] given `theta_half_inverse` = `inverse_spd(self.theta_half())`
+    /// (the beams of a walk share θ until a deforming lobe: one inverse for all of them).
+    pub fn transverse_exponents_with<const M: usize>(
+        &self,
+        ws: [DVec3; M],
+        theta_half_inverse: DMat2,
+    ) -> [f64; M] {
+        let r = self.r.max(1e-12);
+        let ti = theta_half_inverse * (self.k() * self.k() / (r * r));
+        ws.map(|w| {
+            let p = DVec2::new(w.dot(self.frame.x), w.dot(self.frame.y));
+            let q = p.dot(ti * p);
+            if q > 0.0 {
+                q
+            } else {
+                0.0
+            }
+        })
     }
 
     /// g_Θc(ξ) = exp(−½ ξᵀ Θc⁻¹ ξ) for a displacement ξ in the beam frame (Eq. 1).
@@ -554,3 +588,7 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "beam_coherence_tests.rs"]
+mod coherence_tests;

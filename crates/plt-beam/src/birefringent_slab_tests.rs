@@ -154,7 +154,7 @@ fn oblique_incidence_with_a_tilted_axis_walks_off_and_loses_coherence() {
                     assert!(p.walk_off.y.abs() < 1e-15 && shear > 1e-7);
                     // The o polarisation is ⊥ the plane holding k_o and â: s (or p at normal
                     // incidence, where the frame's x̂ is the local x̂): polarisers at 45°.
-                    assert!((2.0 * p.o_angle).sin().abs() < 1e-12, "{}", p.o_angle);
+                    assert!((2.0 * p.o_angle()).sin().abs() < 1e-12, "{}", p.o_angle());
                     for (sigma, g) in [
                         (1e-3 * shear, 0.0),
                         (shear, (-0.5f64).exp()),
@@ -187,7 +187,7 @@ fn bulk_at_normal_incidence_is_a_linear_retarder_with_the_fast_axis_ordinary() {
     for (dn, phi) in [(0.01, 0.4), (0.2, -1.1), (0.05, 2.0)] {
         let a = DVec3::new(f64::cos(phi), f64::sin(phi), 0.0);
         let t = slab(1.5, dn, 7e-6, a).optics(-DVec3::Z, 500e-9).down;
-        let want = Mueller::retarder(t.o_angle, TAU * dn * 7e-6 / 500e-9);
+        let want = Mueller::retarder(t.o_angle(), TAU * dn * 7e-6 / 500e-9);
         let got = t.mueller(1.0);
         for i in 0..4 {
             for j in 0..4 {
@@ -195,7 +195,8 @@ fn bulk_at_normal_incidence_is_a_linear_retarder_with_the_fast_axis_ordinary() {
             }
         }
         // The o polarisation is ⊥ the axis: in the slab frame (x̂, −ŷ) the axis is at −φ.
-        assert!((t.o_angle + phi - FRAC_PI_2).rem_euclid(std::f64::consts::PI) < 1e-12);
+        let off = (t.o_angle() + phi - FRAC_PI_2).rem_euclid(std::f64::consts::PI);
+        assert!(off.min(std::f64::consts::PI - off) < 1e-12, "{off}");
     }
 }
 
@@ -434,31 +435,6 @@ fn two_route_mueller_matches_the_four_sandwiches() {
     let zero = Jones([[C::new(0.0, 0.0); 2]; 2]);
     let (x, y) = (two_route_mueller(&a, &zero, 0.5), a.to_mueller());
     assert!((x.0 - y.0).to_cols_array().iter().all(|d| d.abs() < 1e-14));
-}
-
-/// The face products without the zero blocks are glam's products bit for bit (up to the sign of a
-/// zero), for random general matrices and s/p-form face matrices, in both orders.
-#[test]
-fn sp_form_products_are_the_full_products() {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-    let mut x = || rng.random_range(-2.0..2.0);
-    for _ in 0..500 {
-        let general = Mueller(DMat4::from_cols_array(&std::array::from_fn(|_| x())));
-        let face = crate::fresnel::sp_mueller(C::new(x(), x()), C::new(x(), x())).scale(x().abs());
-        assert!(super::is_sp_form(&face) && !super::is_sp_form(&general));
-        for (got, want) in [
-            (super::sp_times(&face, &general), face.mul(&general)),
-            (super::times_sp(&general, &face), general.mul(&face)),
-        ] {
-            let (g, w) = (got.0.to_cols_array(), want.0.to_cols_array());
-            for (a, b) in g.iter().zip(w) {
-                assert!(
-                    a.to_bits() == b.to_bits() || (*a == 0.0 && b == 0.0),
-                    "{got:?} vs {want:?}"
-                );
-            }
-        }
-    }
 }
 
 /// The direction's transmission and reflection matrices at a wavelength (faces' Mueller matrices

@@ -46,6 +46,7 @@ pub mod fresnel;
 pub mod fresnel_real;
 pub mod jones;
 pub mod mueller;
+mod mueller_forms;
 pub mod psd;
 pub mod rough_surface;
 pub mod sampling;
@@ -53,6 +54,7 @@ pub mod shape_matrix;
 pub mod special;
 pub mod stokes;
 pub mod thin_film;
+pub mod two_route;
 
 pub use beam::{Beam, Component};
 pub use diffraction::{GaussianSurface, LobeGeometry};

@@ -32,9 +32,10 @@ use crate::bsdf::thindielectric::ThinDielectric;
 use crate::math::mirror;
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec3};
-use num_complex::Complex64;
 use plt_beam::birefringent_slab::BulkPass;
-use plt_beam::{Beam, Fresnel, Stokes};
+use plt_beam::fresnel_real::dielectric_reflectance_sp;
+use plt_beam::shape_matrix::inverse_spd;
+use plt_beam::{Beam, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 #[derive(Clone, Debug)]
@@ -59,16 +60,47 @@ fn lobe(s: Vec3, r: Vec3) -> Option<Lobe> {
     }
 }
 
-fn gamma(b: &Beam, p: &BulkPass) -> f64 {
-    p.gamma(b.coherence_width_along(p.walk_off), b.sigma_zz)
+/// [γ↓, γ↑]: each pass's cross coherence for the beam, from one inverse of its shape; 1 for passes
+/// that do not split, and γ↑ = γ↓ when both passes shear and delay alike (the optic axis in the
+/// slab's plane, where the reflected pass is the mirror image of the first).
+/// `inverse` keeps θ½ and its inverse_spd from the previous beam (the beams share θ until a
+/// deforming lobe), so that each is inverted once.
+fn gammas(
+    b: &Beam,
+    down: &BulkPass,
+    up: &BulkPass,
+    inverse: &mut Option<(DMat2, DMat2)>,
+) -> [f64; 2] {
+    if !down.split && !up.split {
+        return [1.0; 2];
+    }
+    let half = b.theta_half();
+    let inv = match *inverse {
+        Some((t, i)) if t == half => i,
+        _ => {
+            let i = inverse_spd(half);
+            *inverse = Some((half, i));
+            i
+        }
+    };
+    let same = down.walk_off == up.walk_off && down.opd_m == up.opd_m;
+    if same {
+        let [e] = b.transverse_exponents_with([down.walk_off], inv);
+        let g = down.gamma_of_squared(e, b.sigma_zz);
+        return [g, if up.split { g } else { 1.0 }];
+    }
+    let [ed, eu] = b.transverse_exponents_with([down.walk_off, up.walk_off], inv);
+    [
+        down.gamma_of_squared(ed, b.sigma_zz),
+        up.gamma_of_squared(eu, b.sigma_zz),
+    ]
 }
 
 impl WaveThinDielectric {
     /// (R′_s, R′_p) of the plain sheet at |cos θ|: the incoherent sums 2R/(1 + R) per component.
     pub fn reflectance_sp(&self, cos: f64) -> (f64, f64) {
         let p = &self.sheet.slab;
-        let f = Fresnel::new(cos.abs(), p.ext_ior, Complex64::new(p.int_ior, 0.0));
-        let (rs, rp) = f.reflectance();
+        let (rs, rp) = dielectric_reflectance_sp(cos.abs(), p.ext_ior, p.int_ior);
         let sum = |r: f64| if r < 1.0 { 2.0 * r / (1.0 + r) } else { 1.0 };
         (sum(rs), sum(rp))
     }
@@ -202,17 +234,28 @@ impl WaveThinDielectric {
         // Frames, faces and routes are the same for every beam: only the e phases are per wavelength.
         let along = self.sheet.slab.at(ctx.uv).direction(-s);
         let (down, up) = along.passes();
+        // The beams of a walk share their frame, and with it the event (bit for bit).
+        let mut last: Option<(plt_beam::Frame, Event)> = None;
+        let mut inverse = None;
         for (i, b) in beams.iter_mut().enumerate() {
-            let g = [gamma(b, down), gamma(b, up)];
-            let (m, fo) = match which {
-                Lobe::Reflect => (
-                    along.reflection_mueller(b.lambda_m, g),
-                    *along.frame_reflected(),
-                ),
-                Lobe::Transmit => (along.transmission_mueller(b.lambda_m, g), *along.frame()),
+            let g = gammas(b, down, up, &mut inverse);
+            let fo = match which {
+                Lobe::Reflect => *along.frame_reflected(),
+                Lobe::Transmit => *along.frame(),
             };
-            let ev = Event::between(&b.frame, *along.frame(), fo);
-            let out = m.apply(ev.incident_stokes(b));
+            let ev = match &last {
+                Some((f, e)) if *f == b.frame => *e,
+                _ => {
+                    let e = Event::between(&b.frame, *along.frame(), fo);
+                    last = Some((b.frame, e));
+                    e
+                }
+            };
+            let s_in = ev.incident_stokes(b);
+            let out = match which {
+                Lobe::Reflect => along.reflection_stokes(b.lambda_m, g, s_in),
+                Lobe::Transmit => along.transmission_stokes(b.lambda_m, g, s_in),
+            };
             // α of the smooth part (1 exactly for smooth faces, so q = 0 is the smooth slab bit for bit).
             let a = self
                 .sheet
