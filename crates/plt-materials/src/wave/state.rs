@@ -247,7 +247,17 @@ impl<const N: usize> LightState<N> for Coherent<N> {
     fn polarise(&mut self, degree: &SampledSpectrum<N>, axis: DVec3) {
         // The beams of a walk share their frame: one double angle for all of them.
         let mut last: Option<(BeamFrame, (f64, f64))> = None;
+        // The previous beam's frame, degree, S0 and polarisation: a beam that shares all three
+        // (emitted light of one radiance, a degree the same at every wavelength) takes its
+        // polarisation as set_stokes gave it there, without setting it again.
+        let mut done: Option<(BeamFrame, f32, f64, [f64; 4])> = None;
         for (i, b) in self.beams.iter_mut().enumerate() {
+            if let Some((f, p, s0, [lx, ly, chi, vs])) = done {
+                if f == b.frame && p == degree[i] && s0 == b.radiance() {
+                    (b.lx, b.ly, b.chi, b.varsigma) = (lx, ly, chi, vs);
+                    continue;
+                }
+            }
             // The axis at angle ψ from the beam's x̂: S = S0 (1, p cos 2ψ, p sin 2ψ, 0), with the
             // double angle from the projections (a, b) = ρ (cos ψ, sin ψ), no trigonometry.
             let (cs, sn) = match last {
@@ -261,6 +271,7 @@ impl<const N: usize> LightState<N> for Coherent<N> {
             let p = (degree[i] as f64).clamp(0.0, 1.0);
             let s0 = b.radiance();
             b.set_stokes(Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0));
+            done = Some((b.frame, degree[i], s0, [b.lx, b.ly, b.chi, b.varsigma]));
         }
     }
 

@@ -222,3 +222,40 @@ fn polarised_emission_is_the_axis_angle_rule_for_beams_and_for_stokes() {
         }
     }
 }
+
+#[test]
+fn beams_of_one_radiance_and_degree_share_their_polarisation_bit_for_bit() {
+    // Emitted beams share their frame; where two also share S0 and the degree, the second takes
+    // the first's polarisation instead of setting it again: every beam must hold exactly what
+    // set_stokes gives it, whichever lanes share (0 = 1, 3 ≠ 2 by S0, 4th by degree).
+    use plt_beam::frame::double_angle;
+    let wl = SampledWavelengths::<4>::sample_uniform(0.7);
+    let dir = DVec3::new(-0.3, 0.1, 0.9).normalize();
+    let le = SampledSpectrum::new([1.0, 1.0, 2.0, 1.0]);
+    let degree = SampledSpectrum::new([0.6, 0.6, 0.6, 0.2]);
+    let distant = Coherence::Distant {
+        distance_m: 1.496e11,
+        source_area_m2: 1.52e18,
+    };
+    for axis in [DVec3::X, DVec3::new(0.3, 0.9, 0.1).normalize()] {
+        let mut beams = Coherent::<4>::new(&wl);
+        beams.emit(&wl, &le, dir, distant);
+        let before = beams.clone();
+        beams.polarise(&degree, axis);
+        for i in 0..4 {
+            let mut want = before.beams[i];
+            let (cs, sn) = double_angle(axis.dot(want.frame.x), axis.dot(want.frame.y));
+            let (p, s0) = (degree[i] as f64, want.radiance());
+            want.set_stokes(Stokes::new(s0, s0 * p * cs, s0 * p * sn, 0.0));
+            let got = &beams.beams[i];
+            assert_eq!(
+                [got.lx, got.ly, got.chi, got.varsigma].map(f64::to_bits),
+                [want.lx, want.ly, want.chi, want.varsigma].map(f64::to_bits),
+                "beam {i}"
+            );
+        }
+        assert_eq!(beams.beams[0].stokes(), beams.beams[1].stokes());
+        assert_ne!(beams.beams[2].stokes(), beams.beams[0].stokes());
+        assert_ne!(beams.beams[3].stokes(), beams.beams[0].stokes());
+    }
+}

@@ -15,7 +15,9 @@ use super::super::vertex::{Vertex, VertexKind};
 use super::solve::{analysed, unpolarised, Solve, StrategyPath};
 use crate::emitters::{Emitter, Source};
 use crate::scene::Scene;
-use plt_materials::wave::{Coherence, LightState, Radiometric, WaveContext, WaveVertex};
+use plt_materials::wave::{
+    Coherence, LightState, Polarimetric, Radiometric, WaveContext, WaveVertex,
+};
 use plt_materials::Bsdf;
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 
@@ -210,6 +212,9 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
             return unpolarised(scene, stokes);
         }
         let step = Step { scene, wl, solve };
+        if n == 2 {
+            return unscattered(&step, path, stokes);
+        }
         let first = if path.shares_light_prefix() {
             let k = path.s - 1;
             self.extend_prefix(&step, path.light, k);
@@ -237,49 +242,83 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
                 self.eta,
             );
         }
-        let (full, scalar) = self.detect(scene, path, stokes);
-        let mut out = [SampledSpectrum::zero(); 4];
-        for i in 0..N {
-            if scalar[i] > 0.0 {
-                for k in 0..4 {
-                    let r = full[k][i] / scalar[i];
-                    out[k][i] = if r.is_finite() { r } else { 0.0 };
-                }
-            }
-        }
-        out
+        ratios_at_sensor(&self.state, &self.rad, scene, path, stokes)
     }
+}
 
-    /// What the sensor records per wavelength: the model's through the sensor's analyser — with
-    /// `stokes` its image-frame Stokes vector after the analyser, else S0 and zeros — and the
-    /// radiometric S0 without it (the classical contribution the ratio corrects has none).
-    fn detect(
-        &self,
-        scene: &Scene,
-        path: &StrategyPath<N>,
-        stokes: bool,
-    ) -> ([SampledSpectrum<N>; 4], SampledSpectrum<N>) {
-        let n = path.len();
-        let scalar = self.rad.detect(None);
-        let travel = (path.get(n - 1).p - path.get(n - 2).p)
-            .normalize()
-            .as_dvec3();
-        if stokes {
-            let s = self.state.detect_stokes(&scene.camera.image_frame(travel));
-            return (analysed(scene, s), scalar);
-        }
-        let mut out = [SampledSpectrum::zero(); 4];
-        out[0] = match scene.camera.analyser {
-            Some(a) => {
-                let frame = scene.camera.image_frame(travel);
-                let through = self.state.detect(Some((&a.polariser, &frame)));
-                let w = a.intensity as f32;
-                self.state.detect(None) * (1.0 - w) + through * w
+/// The ratios of a path with no scattering vertex (emitter → sensor: the polarised sky seen
+/// directly). Unscattered light's intensity through the analyser depends on its polarisation only —
+/// coherence matters where light scatters — so whatever the model it is walked with the
+/// polarimetric state, which emits no beams: the same ratios to rounding (tested).
+fn unscattered<const N: usize>(
+    step: &Step<N>,
+    path: &StrategyPath<N>,
+    stokes: bool,
+) -> [SampledSpectrum<N>; 4] {
+    let (mut state, mut rad) = (Polarimetric::<N>::new(step.wl), Radiometric::new(step.wl));
+    step.start(&mut state, &mut rad, path.get(0), path.get(1));
+    ratios_at_sensor(&state, &rad, step.scene, path, stokes)
+}
+
+/// D_model/D_radiometric at the sensor, from the states arriving there (see [`Walker::ratios`]):
+/// 0 where the radiometric walk is dark; S1…S3 only with `stokes` (else zeros after S0).
+fn ratios_at_sensor<S: LightState<N>, const N: usize>(
+    state: &S,
+    rad: &Radiometric<N>,
+    scene: &Scene,
+    path: &StrategyPath<N>,
+    stokes: bool,
+) -> [SampledSpectrum<N>; 4] {
+    let (full, scalar) = detect(state, rad, scene, path, stokes);
+    let mut out = [SampledSpectrum::zero(); 4];
+    let components = if stokes { 4 } else { 1 };
+    for i in 0..N {
+        if scalar[i] > 0.0 {
+            for k in 0..components {
+                let r = full[k][i] / scalar[i];
+                out[k][i] = if r.is_finite() { r } else { 0.0 };
             }
-            None => self.state.detect(None),
-        };
-        (out, scalar)
+        }
     }
+    out
+}
+
+/// What the sensor records per wavelength: the model's through the sensor's analyser — with
+/// `stokes` its image-frame Stokes vector after the analyser, else S0 and zeros — and the
+/// radiometric S0 without it (the classical contribution the ratio corrects has none).
+fn detect<S: LightState<N>, const N: usize>(
+    state: &S,
+    rad: &Radiometric<N>,
+    scene: &Scene,
+    path: &StrategyPath<N>,
+    stokes: bool,
+) -> ([SampledSpectrum<N>; 4], SampledSpectrum<N>) {
+    let n = path.len();
+    let scalar = rad.detect(None);
+    let travel = (path.get(n - 1).p - path.get(n - 2).p)
+        .normalize()
+        .as_dvec3();
+    if stokes {
+        let s = state.detect_stokes(&scene.camera.image_frame(travel));
+        return (analysed(scene, s), scalar);
+    }
+    let mut out = [SampledSpectrum::zero(); 4];
+    out[0] = match scene.camera.analyser {
+        Some(a) => {
+            let frame = scene.camera.image_frame(travel);
+            let through = state.detect(Some((&a.polariser, &frame)));
+            let w = a.intensity as f32;
+            // (A full-strength analyser passes only the analysed light: the same sum, as the
+            // detected values are finite.)
+            if w == 1.0 {
+                through
+            } else {
+                state.detect(None) * (1.0 - w) + through * w
+            }
+        }
+        None => state.detect(None),
+    };
+    (out, scalar)
 }
 
 #[cfg(test)]
@@ -289,6 +328,7 @@ mod tests {
     use plt_geometry::Ray;
     use plt_materials::wave::model::Model;
     use plt_materials::wave::Coherent;
+    use plt_spectrum::SampledWavelengths;
     use std::path::Path;
 
     /// A glass sphere (radius 1, index `ior`, in vacuum: `extIOR` 1, not Mitsuba's default air) between
@@ -306,6 +346,82 @@ mod tests {
         );
         let tree = plt_xml::load_str(&xml, Path::new("t.xml"), &Default::default()).unwrap();
         Scene::build(&tree).unwrap()
+    }
+
+    /// A camera ray that escapes to the polarised sky (s = 0, t = 2: no scattering vertex) is walked
+    /// with the polarimetric state whatever the model; its ratios are the coherent beams' to f32
+    /// rounding, through a polariser at several angles, half-strength, and into Stokes layers.
+    #[test]
+    fn unscattered_sky_light_gives_the_coherent_walks_ratios() {
+        let sky = |analyser: &str| {
+            let xml = format!(
+                r#"<scene version="0.6.0">
+                <integrator type="bdpt_plt"><string name="model" value="coherent"/></integrator>
+                <sensor type="perspective">{analyser}
+                    <transform name="toWorld"><lookat origin="0,0,0" target="0,0.5,-1" up="0,1,0"/></transform>
+                    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor>
+                <emitter type="sky"><vector name="sunDirection" x="0.3" y="1" z="0.2"/></emitter>
+                </scene>"#
+            );
+            let tree = plt_xml::load_str(&xml, Path::new("t.xml"), &Default::default()).unwrap();
+            Scene::build(&tree).unwrap()
+        };
+        let wl = SampledWavelengths::<4>::sample_uniform(0.6);
+        let one = SampledSpectrum::splat(1.0);
+        let mut compared = 0;
+        for analyser in [
+            "",
+            r#"<float name="polarizer" value="0"/>"#,
+            r#"<float name="polarizer" value="70"/>"#,
+            r#"<float name="polarizer" value="-35"/><float name="polarizerIntensity" value="0.5"/>"#,
+        ] {
+            let scene = sky(analyser);
+            let solve = Solve::new(&scene, Model::Coherent, 1.0, 1e-3);
+            for dir in [
+                Vec3::new(0.0, 0.5, -1.0),
+                Vec3::new(0.4, 0.2, -1.0),
+                Vec3::new(-0.3, 0.9, -0.4),
+            ] {
+                let dir = dir.normalize();
+                let camera = [
+                    Vertex::camera(Vec3::ZERO, dir, one),
+                    Vertex::escaped(Vec3::ZERO, dir, one, 1.0),
+                ];
+                let path = StrategyPath {
+                    light: &[],
+                    camera: &camera,
+                    s: 0,
+                    t: 2,
+                    sampled: None,
+                };
+                assert!(!solve.depolarised(&path), "the sky is polarised");
+                for stokes in [false, true] {
+                    let got = Walker::<Coherent<4>, 4>::new(&wl)
+                        .ratios(&solve, &scene, &wl, &path, stokes);
+                    // The walk as the coherent state takes it.
+                    let step = Step {
+                        scene: &scene,
+                        wl: &wl,
+                        solve: &solve,
+                    };
+                    let (mut state, mut rad) = (Coherent::<4>::new(&wl), Radiometric::new(&wl));
+                    step.start(&mut state, &mut rad, path.get(0), path.get(1));
+                    let want = ratios_at_sensor(&state, &rad, &scene, &path, stokes);
+                    for k in 0..4 {
+                        for i in 0..4 {
+                            let (g, w) = (got[k][i], want[k][i]);
+                            assert!(
+                                (g - w).abs() <= 1e-6 * w.abs().max(1e-3),
+                                "{analyser} {dir} S{k}: {g} vs {w}"
+                            );
+                        }
+                    }
+                    assert!(want[0][0] > 0.0 && want[0][0].is_finite());
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 24);
     }
 
     #[test]
