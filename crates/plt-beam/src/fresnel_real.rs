@@ -162,19 +162,23 @@ mod tests {
     use crate::fresnel::Fresnel;
     use num_complex::Complex64;
 
+    /// (ηi, ηt): both sides of glass and of a dense flint (total internal reflection from inside),
+    /// index matching, and vacuum on both sides.
+    const SIDES: [(f64, f64); 6] = [
+        (1.0, 1.5),
+        (1.5, 1.0),
+        (1.0, 1.9),
+        (1.9, 1.0),
+        (1.33, 1.33),
+        (1.0, 1.0),
+    ];
+
     #[test]
     fn real_dielectric_fresnel_is_the_complex_one() {
         // All four coefficients and ηt cos ϑt, both sides of glass and a dense flint (TIR past the
         // critical angle falls back to the complex form), index matching, grazing, normal, NaN.
         let mut worst = 0.0f64;
-        for (ni, nt) in [
-            (1.0f64, 1.5f64),
-            (1.5, 1.0),
-            (1.0, 1.9),
-            (1.9, 1.0),
-            (1.33, 1.33),
-            (1.0, 1.0),
-        ] {
+        for (ni, nt) in SIDES {
             for c in (0..=400)
                 .map(|i| i as f64 / 400.0)
                 .chain([1.5, -0.2, 1e-300, f64::NAN])
@@ -210,14 +214,7 @@ mod tests {
         // angle, and right at it), index matching, grazing and normal incidence, out-of-range and
         // NaN cosines.
         let mut worst = 0.0f64;
-        for (ni, nt) in [
-            (1.0f64, 1.5f64),
-            (1.5, 1.0),
-            (1.0, 1.9),
-            (1.9, 1.0),
-            (1.33, 1.33),
-            (1.0, 1.0),
-        ] {
+        for (ni, nt) in SIDES {
             let crit = if ni > nt {
                 (1.0 - (nt / ni) * (nt / ni)).sqrt()
             } else {

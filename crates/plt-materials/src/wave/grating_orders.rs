@@ -17,7 +17,7 @@
 use super::prefix::Prefix;
 use crate::bsdf::grating::{Efficiencies, GratingParams, GratingType, MAX_LOBE_COUNT};
 use glam::{DVec2, DVec3, Vec2};
-use plt_beam::diffraction::{grating_efficiency, grating_efficiency_lanes, grating_upsilon};
+use plt_beam::diffraction::{grating_efficiency_lanes, grating_upsilon};
 use std::f64::consts::TAU;
 
 /// Most orders a grating can have: −N…N for the largest N.
@@ -70,41 +70,8 @@ impl Orders {
     /// The orders for light from `s` (local, s.z > 0) of vacuum wavelength `lambda_m` on the side of
     /// index `n_s`, grating axis `g`.
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) -> Self {
-        let mut o = Orders {
-            first: 0,
-            minus_s: -s.truncate(),
-            g,
-            step: lambda_m / (n_s * p.pitch_m),
-            efficiency: Prefix::new(),
-        };
-        if !(s.z > 0.0) || !(lambda_m > 0.0) || !(n_s > 0.0) {
-            return o;
-        }
-        let k = TAU * n_s / lambda_m;
-        let n_max = p.lobe_count.min(MAX_LOBE_COUNT) as i32;
-        for n in -n_max..=n_max {
-            let centre = o.centre(n);
-            let m2 = centre.length_squared();
-            if !(m2 <= 1.0) {
-                if o.efficiency.is_empty() {
-                    continue;
-                }
-                break;
-            }
-            let efficiency = match &p.efficiencies {
-                Efficiencies::Height { b_m } => {
-                    let cos_o = (1.0 - m2).max(0.0).sqrt();
-                    grating_efficiency(n, grating_upsilon(k, *b_m, s.z, cos_o))
-                }
-                Efficiencies::Fixed { q, lobes } => fixed_efficiency(*q, lobes, n),
-            };
-            if o.efficiency.is_empty() {
-                o.first = n;
-            }
-            o.efficiency.push(clean(efficiency));
-        }
-        normalise(o.efficiency.as_mut_slice());
-        o
+        // One lane of the many-wavelength build (the same operations: one code for both).
+        OrdersLanes::<1>::new(p, s, g, &[lambda_m], &[n_s]).lane(0)
     }
 
     /// Order n's direction: r̂⊥ = −ŝ⊥ + nΔ ĝ.
@@ -176,18 +143,11 @@ fn clean(e: f64) -> f64 {
     }
 }
 
-/// Scales efficiencies that sum above 1 to sum to 1 (energy is never created).
-fn normalise(e: &mut [f64]) {
-    let sum: f64 = e.iter().sum();
-    if sum > 1.0 {
-        e.iter_mut().for_each(|x| *x /= sum);
-    }
-}
-
 /// The propagating orders of `N` wavelengths at once (lane i: wavelength i), for the evaluations
 /// that need every wavelength's orders at one pair of directions (the envelope spectrum, the full
 /// evaluation): each order n is computed for all lanes together, so the efficiencies' power series
-/// runs over the lanes at once. [`Self::lane`] is [`Orders::new`] at that wavelength bit for bit.
+/// runs over the lanes at once. [`Orders::new`] is its one-lane case, and [`Self::lane`] is
+/// [`Orders::new`] at that wavelength bit for bit.
 #[derive(Clone, Copy, Debug)]
 pub struct OrdersLanes<const N: usize> {
     /// Row j holds order `lo` + j, for the orders that propagate in any lane (consecutive: each
