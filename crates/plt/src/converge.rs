@@ -13,6 +13,12 @@
 //! every setting is measured against its own converged image (`reference-K.exr`, K the setting's
 //! index), rendered for `--reference-time` with that setting: the equal-RMSE time ratio of estimators
 //! whose limits differ (`bdpt_plt` against `bdpt` where coherence or polarisation changes the image).
+//!
+//! `--spp-budgets 16,32,64` renders exactly those samples per pixel instead of filling time budgets
+//! (the reference then takes `--reference-spp`, default 4× the largest), so the RMSEs do not depend on
+//! the machine. `--clock cpu` measures each render by the CPU time of the process's threads
+//! instead of its wall time: on a shared machine a wall time grows with everyone else's load and
+//! a CPU time far less, so two settings rendered minutes apart still compare.
 
 use crate::SceneArgs;
 use anyhow::{bail, Context};
@@ -52,6 +58,105 @@ pub struct ConvergeArgs {
     /// Hero wavelengths per sample unless a --set gives them.
     #[arg(long, value_name = "N", default_value_t = plt_spectrum::DEFAULT_N)]
     pub wavelengths: usize,
+    /// Samples per pixel instead of time budgets, comma-separated: each render takes exactly
+    /// that many, and is timed by --clock.
+    #[arg(long, value_name = "N1,N2", value_parser = parse_spp_budgets, conflicts_with_all = ["budgets", "reference_time"])]
+    pub spp_budgets: Option<SppBudgets>,
+    /// Samples per pixel of the reference with --spp-budgets (default: 4× the largest budget).
+    #[arg(long, value_name = "N", requires = "spp_budgets", value_parser = clap::value_parser!(u32).range(1..))]
+    pub reference_spp: Option<u32>,
+    /// How a render's time is measured: `wall` (its passes' wall time) or `cpu` (the CPU time of
+    /// the process's threads during it, which other load on a shared machine changes far less).
+    #[arg(long, value_enum, default_value_t = Clock::Wall)]
+    pub clock: Clock,
+}
+
+/// What a render's time is measured by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Clock {
+    Wall,
+    Cpu,
+}
+
+impl Clock {
+    /// The time axis' name.
+    fn describe(self) -> &'static str {
+        match self {
+            Clock::Wall => "render time (s)",
+            Clock::Cpu => "render CPU time (s, all threads)",
+        }
+    }
+
+    /// The unit printed after a time.
+    fn unit(self) -> &'static str {
+        match self {
+            Clock::Wall => "s",
+            Clock::Cpu => "CPU s",
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Clock::Wall => "wall",
+            Clock::Cpu => "cpu",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SppBudgets(pub Vec<u32>);
+
+fn parse_spp_budgets(s: &str) -> Result<SppBudgets, String> {
+    let v: Result<Vec<u32>, _> = s.split(',').map(|x| x.trim().parse::<u32>()).collect();
+    match v {
+        Ok(v) if !v.is_empty() && v.iter().all(|n| *n > 0) => Ok(SppBudgets(v)),
+        _ => Err(format!(
+            "expected positive sample counts separated by commas, got \"{s}\""
+        )),
+    }
+}
+
+/// How long one render of the study runs: a time budget, or a sample count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Budget {
+    Seconds(f64),
+    Spp(u32),
+}
+
+impl Budget {
+    /// `opts` set to render this budget with `seed`.
+    fn options(self, opts: &RenderOptions, seed: u64) -> RenderOptions {
+        match self {
+            Budget::Seconds(s) => RenderOptions {
+                time_budget: Some(Duration::from_secs_f64(s)),
+                seed: Some(seed),
+                ..opts.clone()
+            },
+            // All samples at once (or the splatting integrators' own passes): no time to check.
+            Budget::Spp(n) => RenderOptions {
+                spp_override: Some(n),
+                time_budget: None,
+                pass_spp: None,
+                seed: Some(seed),
+                ..opts.clone()
+            },
+        }
+    }
+
+    fn label(self) -> String {
+        match self {
+            Budget::Seconds(s) => format!("{s} s"),
+            Budget::Spp(n) => format!("{n} spp"),
+        }
+    }
+
+    /// The budget's number, for the CSV.
+    fn value(self) -> f64 {
+        match self {
+            Budget::Seconds(s) => s,
+            Budget::Spp(n) => n as f64,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -237,20 +342,16 @@ fn time_to_reach(target: f64, pts: &[Point]) -> Option<(f64, Reach)> {
     }
 }
 
-/// Renders the converged image of `scene` for `secs` seconds (seed 0: the budgets use 1, 2, …) and
+/// Renders the converged image of `scene` with `budget` (seed 0: the budgets use 1, 2, …) and
 /// keeps it at `path`.
 fn render_reference(
     scene: &Scene,
     opts: &RenderOptions,
-    secs: f64,
+    budget: Budget,
     path: &Path,
 ) -> anyhow::Result<plt_image::Image> {
-    let opts = RenderOptions {
-        time_budget: Some(Duration::from_secs_f64(secs)),
-        seed: Some(0),
-        ..opts.clone()
-    };
-    eprintln!("reference: rendering for {secs} s");
+    let opts = budget.options(opts, 0);
+    eprintln!("reference: rendering {}", budget.label());
     let r = plt_render::render(scene, &opts, &|_| {})?;
     plt_image::write_exr(path, &r.image)?;
     eprintln!("reference: {} spp, {}", r.stats.spp, path.display());
@@ -275,9 +376,26 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|s| build(args, s).with_context(|| format!("setting {}", s.label())))
         .collect::<anyhow::Result<_>>()?;
-    let secs = args
-        .reference_time
-        .unwrap_or(4.0 * args.budgets.0.iter().cloned().fold(0.0, f64::max));
+    let (budgets, reference_budget): (Vec<Budget>, Budget) = match &args.spp_budgets {
+        Some(b) => (
+            b.0.iter().map(|&n| Budget::Spp(n)).collect(),
+            Budget::Spp(
+                args.reference_spp
+                    .unwrap_or(4 * b.0.iter().copied().max().unwrap_or(1)),
+            ),
+        ),
+        None => (
+            args.budgets.0.iter().map(|&s| Budget::Seconds(s)).collect(),
+            Budget::Seconds(
+                args.reference_time
+                    .unwrap_or(4.0 * args.budgets.0.iter().cloned().fold(0.0, f64::max)),
+            ),
+        ),
+    };
+    let clock = args.clock;
+    if clock == Clock::Cpu && crate::cpu_time::process_cpu_seconds().is_none() {
+        bail!("--clock cpu: this platform does not report the process's CPU time");
+    }
     let shared = match (&args.reference, args.own_reference) {
         (Some(r), _) => Some(plt_image::read_image(r)?),
         (None, true) => None,
@@ -286,7 +404,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
             Some(render_reference(
                 &scene,
                 &opts,
-                secs,
+                reference_budget,
                 &dir.join("reference.exr"),
             )?)
         }
@@ -298,19 +416,24 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
             Some(r) => r,
             None => {
                 eprintln!("{}: its own reference", setting.label());
-                own =
-                    render_reference(scene, opts, secs, &dir.join(format!("reference-{si}.exr")))?;
+                own = render_reference(
+                    scene,
+                    opts,
+                    reference_budget,
+                    &dir.join(format!("reference-{si}.exr")),
+                )?;
                 &own
             }
         };
         let mut points = Vec::new();
-        for (bi, budget) in args.budgets.0.iter().enumerate() {
-            let opts = RenderOptions {
-                time_budget: Some(Duration::from_secs_f64(*budget)),
-                seed: Some(1 + (si * args.budgets.0.len() + bi) as u64),
-                ..opts.clone()
-            };
+        for (bi, budget) in budgets.iter().enumerate() {
+            let opts = budget.options(opts, 1 + (si * budgets.len() + bi) as u64);
+            let cpu0 = crate::cpu_time::process_cpu_seconds();
             let r = plt_render::render(scene, &opts, &|_| {})?;
+            let time_s = match (clock, cpu0, crate::cpu_time::process_cpu_seconds()) {
+                (Clock::Cpu, Some(a), Some(b)) => b - a,
+                _ => r.stats.pass_time.as_secs_f64(),
+            };
             let st = plt_image::compare(&r.image, reference).with_context(|| {
                 format!(
                     "setting {}: the reference does not fit the render",
@@ -318,16 +441,18 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
                 )
             })?;
             let p = Point {
-                time_s: r.stats.pass_time.as_secs_f64(),
+                time_s,
                 spp: r.stats.spp,
                 samples: r.stats.samples,
                 rmse: st.rmse,
                 relmse: st.relmse,
             };
             eprintln!(
-                "{}: budget {budget} s: {:.2} s, {} spp, RMSE {:.5}",
+                "{}: budget {}: {:.2} {}, {} spp, RMSE {:.5}",
                 setting.label(),
+                budget.label(),
                 p.time_s,
+                clock.unit(),
                 p.spp,
                 p.rmse
             );
@@ -336,11 +461,12 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
         results.push(points);
     }
     let csv = dir.join("converge.csv");
-    write_csv(&csv, &settings, &args.budgets.0, &results)?;
+    write_csv(&csv, &settings, &budgets, clock, &results)?;
     let png = dir.join("converge.png");
     crate::plot::rmse_vs_time(
         &png,
         &format!("{}: RMSE vs render time", title_of(&args.scene.scene)),
+        clock.describe(),
         &settings
             .iter()
             .zip(&results)
@@ -358,7 +484,8 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
         });
         let reach = match (time_to_reach(target, pts), t_first) {
             (Some((t, how)), Some(t0)) => format!(
-                "reaches RMSE {target:.4} in {t:.2} s{} = {:.2}x the first setting's time",
+                "reaches RMSE {target:.4} in {t:.2} {}{} = {:.2}x the first setting's time",
+                clock.unit(),
                 how.note(),
                 t / t0
             ),
@@ -367,7 +494,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
             }
         };
         println!(
-            "{}: {:.3} us/sample, {:.4} s/spp, RMSE {:.4} at {:.1} s ({} spp), slope {}; {reach}",
+            "{}: {:.3} us/sample, {:.4} {u}/spp, RMSE {:.4} at {:.1} {u} ({} spp), slope {}; {reach}",
             setting.label(),
             time * 1e6 / samples.max(1) as f64,
             time / spp.max(1) as f64,
@@ -375,6 +502,7 @@ pub fn run(args: &ConvergeArgs) -> anyhow::Result<ExitCode> {
             last.time_s,
             last.spp,
             line.map_or("n/a".into(), |(k, _)| format!("{k:.2}")),
+            u = clock.unit(),
         );
     }
     println!("{}\n{}", csv.display(), png.display());
@@ -388,23 +516,32 @@ fn title_of(scene: &Path) -> String {
     tail.display().to_string()
 }
 
+/// One row per render: the budget (`budget_s` seconds or `budget_spp` samples per pixel), the
+/// time it took by `clock` (named in the last column), and what it reached.
 fn write_csv(
     path: &Path,
     settings: &[Setting],
-    budgets: &[f64],
+    budgets: &[Budget],
+    clock: Clock,
     results: &[Vec<Point>],
 ) -> anyhow::Result<()> {
-    let mut text = String::from("setting,budget_s,time_s,spp,samples,rmse,relmse\n");
+    let unit = match budgets.first() {
+        Some(Budget::Spp(_)) => "spp",
+        _ => "s",
+    };
+    let mut text = format!("setting,budget_{unit},time_s,spp,samples,rmse,relmse,clock\n");
     for (s, pts) in settings.iter().zip(results) {
         for (b, p) in budgets.iter().zip(pts) {
             text.push_str(&format!(
-                "\"{}\",{b},{:.4},{},{},{:.6e},{:.6e}\n",
+                "\"{}\",{},{:.4},{},{},{:.6e},{:.6e},{}\n",
                 s.label(),
+                b.value(),
                 p.time_s,
                 p.spp,
                 p.samples,
                 p.rmse,
-                p.relmse
+                p.relmse,
+                clock.name()
             ));
         }
     }

@@ -7,7 +7,7 @@
 //! plt merge A.exr B.exr... -o OUT.exr [--expect-spp N]
 //! plt info FILE.exr
 //! plt convert IN -o OUT.png|OUT.exr [--exposure EV]
-//! plt converge SCENE.xml [--reference REF.exr | --own-reference] [--set key=v1,v2]... [--budgets 5,10,20,40]
+//! plt converge SCENE.xml [--reference REF.exr | --own-reference] [--set key=v1,v2]... [--budgets 5,10,20,40 | --spp-budgets 8,16,32] [--clock wall|cpu]
 //! plt check  SCENE.xml [-D name=value]... [--integrator TYPE]
 //! plt compare A.exr REF.exr [--max-relmse X] [--diff OUT.png [--diff-scale S]]
 //! plt chi2   BSDFS.xml [-D name=value]... [--samples N] [--seed N] [--wave] [-v]
@@ -20,6 +20,7 @@ mod chi2;
 mod compare;
 mod converge;
 mod convert;
+mod cpu_time;
 mod dop;
 mod info;
 mod merge;

@@ -17,10 +17,12 @@ fn register_font() {
     });
 }
 
-/// `(label, [(time s, rmse)])` per line: RMSE against time, both axes logarithmic.
+/// `(label, [(time s, rmse)])` per line: RMSE against time, both axes logarithmic; `x_desc`
+/// names the time axis (which clock measured it).
 pub fn rmse_vs_time(
     path: &Path,
     title: &str,
+    x_desc: &str,
     lines: &[(String, Vec<(f64, f64)>)],
 ) -> anyhow::Result<()> {
     register_font();
@@ -61,7 +63,7 @@ pub fn rmse_vs_time(
                 .y_labels(10)
                 .x_label_formatter(&|v| significant(*v))
                 .y_label_formatter(&|v| significant(*v))
-                .x_desc("render time (s)")
+                .x_desc(x_desc)
                 .y_desc("RMSE against the reference")
                 .label_style(("sans-serif", 14))
                 .draw()?;
@@ -135,7 +137,7 @@ mod tests {
                 vec![(1.0, 0.05), (2.0, 0.035), (4.0, 0.025)],
             ),
         ];
-        rmse_vs_time(&p, "test", &lines).unwrap();
+        rmse_vs_time(&p, "test", "render time (s)", &lines).unwrap();
         let img = plt_image::read_image(&p).unwrap();
         assert_eq!((img.width, img.height), (900, 600));
         let dark = img
@@ -157,7 +159,7 @@ mod tests {
             let v = plt_image::linear_to_srgb(plt_image::srgb_to_linear(b as f32 / 255.0));
             assert_eq!((v * 255.0 + 0.5) as u8, b);
         }
-        assert!(rmse_vs_time(&dir.path().join("q.png"), "x", &[]).is_err());
+        assert!(rmse_vs_time(&dir.path().join("q.png"), "x", "t", &[]).is_err());
         assert_eq!(significant(0.7000000001), "0.7");
         assert_eq!(significant(0.01234567), "0.0123");
         assert_eq!(significant(40.0), "40");

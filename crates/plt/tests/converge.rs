@@ -62,3 +62,62 @@ fn own_reference_renders_one_reference_per_setting() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// `--spp-budgets` renders exactly the given sample counts (and the reference `--reference-spp`),
+/// and `--clock cpu` times each render by the process's CPU time: the CSV says so, and every time
+/// is positive. Contradictory budget options are refused.
+#[test]
+fn sample_count_budgets_timed_by_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("box.xml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let out = dir.path().join("study");
+    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
+        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
+        .args(["--set", "integrator=path,bdpt", "--spp-budgets", "2,8"])
+        .args([
+            "--reference-spp",
+            "32",
+            "--clock",
+            "cpu",
+            "--threads",
+            "2",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("reference: rendering 32 spp"), "{err}");
+    let csv = std::fs::read_to_string(out.join("converge.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("setting,budget_spp,time_s,spp,samples,rmse,relmse,clock")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    for (i, r) in rows.iter().enumerate() {
+        let budget = ["2", "8"][i % 2];
+        assert_eq!((r[1], r[3]), (budget, budget), "{csv}");
+        assert_eq!(r[4], (8 * 8 * budget.parse::<u64>().unwrap()).to_string());
+        assert!(r[2].parse::<f64>().unwrap() > 0.0, "{csv}");
+        assert_eq!(r[7], "cpu");
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("CPU s/spp"), "{stdout}");
+    for bad in [
+        &["--spp-budgets", "2,8", "--budgets", "1,2"][..],
+        &["--spp-budgets", "2,8", "--reference-time", "3"][..],
+        &["--reference-spp", "8"][..],
+        &["--spp-budgets", "0,8"][..],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_plt"))
+            .args(["converge", scene.to_str().unwrap()])
+            .args(bad)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{bad:?} accepted");
+    }
+}
