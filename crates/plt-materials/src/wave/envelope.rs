@@ -10,10 +10,11 @@
 //! is Σ Pᵢ pdfᵢ (each pdfᵢ a sub-probability density, failed samples count as zero). For one component
 //! all of this is the Gaussian surface's own envelope and sampler.
 //!
-//! Within a component, half the samples come from a [`ScaleMixture`] of widths between the
-//! component's coherent limit and its envelope (that module's doc: the full lobe of coherent light is
-//! far narrower than the envelope), so pdfᵢ = ½ envelopeᵢ + ½ mixtureᵢ wherever the mixture has a
-//! range. Only sampling changes; [`Envelope::density`], the envelope's value, does not.
+//! Within a component, three quarters of the samples come from a [`ScaleMixture`] of widths between
+//! the component's coherent limit and its envelope, two thirds of those at the limit itself (that
+//! module's doc: the full lobe of coherent light is far narrower than the envelope), so
+//! pdfᵢ = ¼ envelopeᵢ + ¾ mixtureᵢ wherever the mixture has a range. Only sampling changes;
+//! [`Envelope::density`], the envelope's value, does not.
 
 use super::disk_table::isotropic_disk_mass;
 use super::gaussian::ReflectanceTable;

@@ -9,17 +9,28 @@
 //! gold under `bdpt_plt`: 50× the variance of `bdpt`).
 //!
 //! Whatever the incident coherence, v lies between the coherent limit a = 1/(σs² k²) (σ → ∞) and the
-//! envelope's b = w/k², w = 1/σ²_min + 1/σs². [`ScaleMixture`] draws v log-uniformly from [a, min(b, 1)]
-//! (wider lobes are left to the envelope, which covers the disk), v = a (b/a)^u, then an untruncated
-//! isotropic Gaussian of variance v about the lobe's centre; samples off the disk fail and count as
-//! zero, so its pdf is a sub-density. The density has a closed form (t = 1/v):
+//! envelope's b = w/k², w = 1/σ²_min + 1/σs². [`ScaleMixture`] draws v = a with probability
+//! [`COHERENT_SHARE`], else log-uniformly from [a, min(b, 1)] (wider lobes are left to the envelope,
+//! which covers the disk), v = a (b/a)^u; then an untruncated isotropic Gaussian of variance v about
+//! the lobe's centre. Samples off the disk fail and count as zero, so its pdf is a sub-density. The
+//! log-uniform part's density has a closed form (t = 1/v):
 //!
 //! p(d) = ∫ₐᵇ e^(−|d|²/2v)/(2πv) · dv/(v ln(b/a)) = (e^(−|d|²/2b) − e^(−|d|²/2a)) / (π |d|² ln(b/a)),
 //!
 //! evaluated as e^(−x/b)·(−expm1(−x(1/a − 1/b)))/(2π x ln(b/a)), x = |d|²/2, with its limit
-//! (1/a − 1/b)/(2π ln(b/a)) at x = 0. For any lobe of variance v₀ in [a, b] the mixture holds at
-//! least the widths [v₀, 2v₀] with weight ln 2/ln(b/a), so f/p stays within a few times ln(b/a)
-//! instead of (b/v₀).
+//! (1/a − 1/b)/(2π ln(b/a)) at x = 0. For any lobe of variance v₀ in [a, b] it holds at least the
+//! widths [v₀, 2v₀] with weight ln 2/ln(b/a), so f/p stays within a few times ln(b/a) instead of
+//! (b/v₀).
+//!
+//! Why the coherent limit gets a share of its own: light that has travelled far from a source of
+//! any size is nearly coherent over a rough surface's correlation length, so most lobes are at the
+//! limit, v₀ ≈ a. Under a uniform sky (gltf/iridescent lit by its constant emitter alone) the rough
+//! gold's relMSE was 63× `bdpt`'s with half the samples from the envelope and half log-uniform (f/p
+//! up to 2 ln(b/a) ≈ 10 at the lobe's centre, and 1/a ≈ 160 where an envelope sample lands in it).
+//! Now the envelope draws ¼ of the samples, the coherent limit ½ and the log-uniform widths ¼, which
+//! bounds f/p of a lobe at the limit by 1/(MIXTURE_SHARE · COHERENT_SHARE) = 2 everywhere: that
+//! gold's relMSE fell 4.2× (64², 64 spp, two seeds; 2.3× over the whole image). Lobes wider than
+//! the disk are left to the envelope's quarter and to the log-uniform widths' top.
 //!
 //! [`super::envelope::Envelope`] samples this with probability [`MIXTURE_SHARE`] and the envelope
 //! otherwise; the envelope's value (the scalar the integrator's contribution is built from) is
@@ -30,12 +41,17 @@ use plt_beam::DirectionSample;
 use std::f64::consts::TAU;
 
 /// The share of a rough lobe's samples the scale mixture draws (the rest: the envelope).
-pub const MIXTURE_SHARE: f64 = 0.5;
+pub const MIXTURE_SHARE: f64 = 0.75;
+
+/// The share of the scale mixture's samples drawn at the coherent limit v = a (the rest: the
+/// log-uniform widths).
+pub const COHERENT_SHARE: f64 = 2.0 / 3.0;
 
 /// The smallest ratio b/a for which the mixture is used (else the envelope alone samples).
 const MIN_RANGE: f64 = 2.0;
 
-/// Log-uniform mixture of isotropic Gaussians over r̂⊥ about `centre`, per-axis variances in [a, b].
+/// Mixture of isotropic Gaussians over r̂⊥ about `centre`: per-axis variance a with probability
+/// [`COHERENT_SHARE`], else log-uniform in [a, b].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScaleMixture {
     centre: DVec2,
@@ -74,11 +90,13 @@ impl ScaleMixture {
         }
         let x = 0.5 * (r_perp - self.centre).length_squared();
         let norm = TAU * self.log_range;
-        let v = if x > 0.0 {
+        let log_uniform = if x > 0.0 {
             (-x / self.b).exp() * -(-x * self.inv_diff).exp_m1() / (norm * x)
         } else {
             self.inv_diff / norm
         };
+        let coherent = (-x / self.a).exp() / (TAU * self.a);
+        let v = COHERENT_SHARE * coherent + (1.0 - COHERENT_SHARE) * log_uniform;
         if v.is_finite() {
             v
         } else {
@@ -94,10 +112,18 @@ impl ScaleMixture {
         self.pdf_plane(dir.truncate()) * dir.z.abs()
     }
 
-    /// A direction: the variance from `u`, the Gaussian offset from `u2` (Box–Muller); `None` off
-    /// the disk. The returned pdf is this sampler's own (the caller sums its mixture).
+    /// A direction: the variance from `u` (the coherent limit below [`COHERENT_SHARE`], above it
+    /// what is left of `u` picks the log-uniform width), the Gaussian offset from `u2`
+    /// (Box–Muller); `None` off the disk. The returned pdf is this sampler's own (the caller sums
+    /// its mixture).
     pub fn sample(&self, u: f64, u2: DVec2) -> Option<DirectionSample> {
-        let v = self.a * (u.clamp(0.0, 1.0) * self.log_range).exp();
+        let u = u.clamp(0.0, 1.0);
+        let v = if u < COHERENT_SHARE {
+            self.a
+        } else {
+            let t = ((u - COHERENT_SHARE) / (1.0 - COHERENT_SHARE)).min(1.0);
+            self.a * (t * self.log_range).exp()
+        };
         let radius = (-2.0 * v * (1.0 - u2.x).max(1e-300).ln()).sqrt();
         let (s, c) = (TAU * u2.y).sin_cos();
         let r = self.centre + DVec2::new(c, s) * radius;
@@ -117,30 +143,43 @@ mod tests {
     use super::*;
     use plt_beam::disk::gauss_legendre;
 
-    /// ∫ f over the plane on a polar grid about `c` (radii to `rmax`).
+    /// ∫ f over the plane on a polar grid about `c` (radii to `rmax`), the radii in decades from
+    /// 1e−6 so that lobes of any width down to that are resolved.
     fn plane_integral(c: DVec2, rmax: f64, f: impl Fn(DVec2) -> f64) -> f64 {
-        gauss_legendre(0.0, rmax, 512, |rad| {
-            let ring: f64 = (0..256)
+        let ring = |rad: f64| {
+            let sum: f64 = (0..256)
                 .map(|k| {
                     let (s, co) = (TAU * (k as f64 + 0.5) / 256.0).sin_cos();
                     f(c + DVec2::new(co, s) * rad)
                 })
                 .sum();
-            ring * rad * TAU / 256.0
-        })
+            sum * rad * TAU / 256.0
+        };
+        let mut edges = vec![0.0];
+        let mut r = 1e-6;
+        while r < rmax {
+            edges.push(r);
+            r *= 10.0;
+        }
+        edges.push(rmax);
+        edges
+            .windows(2)
+            .map(|w| gauss_legendre(w[0], w[1], 128, ring))
+            .sum()
     }
 
     #[test]
-    fn density_is_the_log_uniform_mixture_of_gaussians() {
-        // The closed form against the mixture integrated over v numerically (log-spaced).
+    fn density_is_the_coherent_limit_and_the_log_uniform_mixture_of_gaussians() {
+        // The closed form against the mixture integrated over v numerically (log-spaced), plus
+        // the coherent limit's own Gaussian.
         let m = ScaleMixture::new(DVec2::new(0.2, -0.1), 1e-3, 0.5, false).unwrap();
         for d in [0.0, 1e-9, 1e-4, 0.01, 0.05, 0.2, 0.6] {
             let r = m.centre + DVec2::new(d, 0.0);
             let dd = (r - m.centre).length_squared();
-            let want = gauss_legendre(0.0, 1.0, 4096, |u| {
-                let v = m.a * (u * m.log_range).exp();
-                (-0.5 * dd / v).exp() / (TAU * v)
-            });
+            let gauss = |v: f64| (-0.5 * dd / v).exp() / (TAU * v);
+            let log_uniform =
+                gauss_legendre(0.0, 1.0, 4096, |u| gauss(m.a * (u * m.log_range).exp()));
+            let want = COHERENT_SHARE * gauss(m.a) + (1.0 - COHERENT_SHARE) * log_uniform;
             let got = m.pdf_plane(r);
             assert!((got - want).abs() <= 1e-9 * want, "d {d}: {got} vs {want}");
         }
