@@ -38,7 +38,8 @@ pub struct FilmCoat {
 }
 
 impl FilmCoat {
-    /// The film met by light at signed `cos` (> 0: from the exterior) at wavelength `i` of `wl`.
+    /// The film met by light at signed `cos` (> 0: from the exterior) at wavelength `i` of `wl`
+    /// (one lane of [`Self::films`]).
     pub fn film<const N: usize>(
         &self,
         cos: f32,
@@ -46,27 +47,38 @@ impl FilmCoat {
         wl: &SampledWavelengths<N>,
         i: usize,
     ) -> ThinFilm {
+        self.films(cos, uv, wl)[i]
+    }
+
+    /// The films met by light at signed `cos` at every wavelength of `wl`: the thickness texture and
+    /// the substrate's spectra are looked up once for all lanes (a per-lane lookup samples every
+    /// spectrum at all N wavelengths N times over).
+    pub fn films<const N: usize>(
+        &self,
+        cos: f32,
+        uv: Vec2,
+        wl: &SampledWavelengths<N>,
+    ) -> [ThinFilm; N] {
         let d_m = self.thickness.eval(uv).max(0.0) as f64 * self.thickness_unit_m;
-        let substrate = match &self.substrate {
-            SubstrateIndex::Conductor(index) => {
-                let (eta, k) = index.at(wl);
-                Complex64::new(eta[i] as f64, k[i] as f64)
-            }
-            SubstrateIndex::Dielectric(n) => Complex64::new(*n, 0.0),
+        let film = |n0: f64, eta_s: Complex64| ThinFilm {
+            n0,
+            n_f: self.film_ior,
+            d_m,
+            eta_s,
         };
         match (&self.substrate, cos < 0.0) {
-            (SubstrateIndex::Dielectric(n), true) => ThinFilm {
-                n0: *n,
-                n_f: self.film_ior,
-                d_m,
-                eta_s: Complex64::new(self.ext_ior, 0.0),
-            },
-            _ => ThinFilm {
-                n0: self.ext_ior,
-                n_f: self.film_ior,
-                d_m,
-                eta_s: substrate,
-            },
+            (SubstrateIndex::Dielectric(n), true) => {
+                [film(*n, Complex64::new(self.ext_ior, 0.0)); N]
+            }
+            (SubstrateIndex::Dielectric(n), false) => {
+                [film(self.ext_ior, Complex64::new(*n, 0.0)); N]
+            }
+            (SubstrateIndex::Conductor(index), _) => {
+                let (eta, k) = index.at(wl);
+                std::array::from_fn(|i| {
+                    film(self.ext_ior, Complex64::new(eta[i] as f64, k[i] as f64))
+                })
+            }
         }
     }
 
@@ -86,11 +98,11 @@ impl FilmCoat {
         wl: &SampledWavelengths<N>,
         sigma_m: f64,
     ) -> SampledSpectrum<N> {
+        let films = self.films(cos, uv, wl);
         let mut r = SampledSpectrum::zero();
-        for i in 0..N {
+        for (i, film) in films.iter().enumerate() {
             let lambda = wl.lambda(i) as f64 * 1e-9;
-            r[i] = self
-                .film(cos, uv, wl, i)
+            r[i] = film
                 .reflection(cos.abs() as f64, lambda, sigma_m, sigma_m)
                 .unpolarised() as f32;
         }

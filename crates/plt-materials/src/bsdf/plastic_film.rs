@@ -149,9 +149,10 @@ impl PlasticFilm {
     ) -> SampledSpectrum<N> {
         let mut out = SampledSpectrum::splat(1.0);
         let c = cos.abs() as f64;
-        for i in 0..N {
+        let films = self.coat.films(cos, uv, wl);
+        for (i, &film) in films.iter().enumerate() {
             let lambda = wl.lambda(i) as f64 * 1e-9;
-            let mut film = self.coat.film(cos, uv, wl, i);
+            let mut film = film;
             let s = self.coat.sigma_m;
             let t = 1.0 - film.reflection(c, lambda, s, s).unpolarised();
             film.d_m = 0.0;

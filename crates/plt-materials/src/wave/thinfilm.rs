@@ -192,6 +192,7 @@ impl WaveThinFilm {
     ) {
         let (cos, reflect) = self.incidence(s, r);
         let mut events = Events::default();
+        let films = self.coat.films(cos as f32, ctx.uv, ctx.wl);
         for (i, b) in beams.iter_mut().enumerate() {
             if !(f[i] > 0.0) || cos == 0.0 {
                 darken(b);
@@ -200,7 +201,7 @@ impl WaveThinFilm {
             let ev = events.of(b, s, r);
             // Across the beam in the plane of incidence: along the incident s/p frame's p axis.
             let sigma_perp = b.coherence_width_along(ev.fi.y);
-            let film = self.coat.film(cos as f32, ctx.uv, ctx.wl, i);
+            let film = films[i];
             let (lambda, c) = (b.lambda_m, cos.abs());
             // The beam's film and the incoherent one share their faces: one evaluation.
             let (coherent, incoherent) = if reflect {

@@ -55,12 +55,13 @@ pub(super) fn scatter<const N: usize>(
     let mut f = base;
     let mut events = Events::default();
     let c = s.z;
+    let films = tf.coat.films(c as f32, ctx.uv, ctx.wl);
     for (i, b) in beams.iter().enumerate() {
         if !(f[i] > 0.0) {
             continue;
         }
         let ev = events.of(b, s, r);
-        let film = tf.coat.film(c as f32, ctx.uv, ctx.wl, i);
+        let film = films[i];
         let sigma_perp = b.coherence_width_along(ev.fi.y);
         let (coherent, incoherent) =
             film.reflection_and_incoherent(c, b.lambda_m, sigma_perp, b.sigma_zz);
