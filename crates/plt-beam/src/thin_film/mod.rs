@@ -27,6 +27,7 @@
 //! "no film"). At normal incidence the shear is 0: the result does not depend on the transverse
 //! coherence. When the wave in the film is evanescent no beam propagates, nothing is sheared and γ ≡ 1.
 
+mod incoherent;
 mod series;
 pub use series::{FilmSeries, MAX_BEAMS};
 

@@ -102,9 +102,8 @@ impl FilmCoat {
         let mut r = SampledSpectrum::zero();
         for (i, film) in films.iter().enumerate() {
             let lambda = wl.lambda(i) as f64 * 1e-9;
-            r[i] = film
-                .reflection(cos.abs() as f64, lambda, sigma_m, sigma_m)
-                .unpolarised() as f32;
+            // σ = 0 (the wave envelope) on a real substrate: the closed form, not the series.
+            r[i] = film.unpolarised_reflectance(cos.abs() as f64, lambda, sigma_m, sigma_m) as f32;
         }
         r
     }
