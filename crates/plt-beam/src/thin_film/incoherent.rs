@@ -97,6 +97,24 @@ impl ThinFilm {
         self.reflection(cos0, lambda_m, sigma_perp_m, sigma_zz_m)
             .unpolarised()
     }
+
+    /// The reflection at the given coherence (bit for bit [`Self::reflection_and_incoherent`]'s
+    /// first series) and the incoherent film's s/p-averaged reflectance (its second series'
+    /// `unpolarised`, to rounding): the closed form where it applies, else the shared faces.
+    pub fn reflection_and_incoherent_reflectance(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+    ) -> (super::FilmSeries, f64) {
+        if let Some(r) = self.incoherent_reflectance_real(cos0) {
+            return (self.reflection(cos0, lambda_m, sigma_perp_m, sigma_zz_m), r);
+        }
+        let (coherent, incoherent) =
+            self.reflection_and_incoherent(cos0, lambda_m, sigma_perp_m, sigma_zz_m);
+        (coherent, incoherent.unpolarised())
+    }
 }
 
 #[cfg(test)]

@@ -203,13 +203,16 @@ impl WaveThinFilm {
             let sigma_perp = b.coherence_width_along(ev.fi.y);
             let film = films[i];
             let (lambda, c) = (b.lambda_m, cos.abs());
-            // The beam's film and the incoherent one share their faces: one evaluation.
-            let (coherent, incoherent) = if reflect {
-                film.reflection_and_incoherent(c, lambda, sigma_perp, b.sigma_zz)
+            // The beam's film and the incoherent one (in closed form on a real substrate, else
+            // from the faces they share).
+            let (coherent, plain) = if reflect {
+                film.reflection_and_incoherent_reflectance(c, lambda, sigma_perp, b.sigma_zz)
             } else {
-                film.transmission_and_incoherent(c, lambda, sigma_perp, b.sigma_zz)
+                let (coherent, incoherent) =
+                    film.transmission_and_incoherent(c, lambda, sigma_perp, b.sigma_zz);
+                (coherent, incoherent.unpolarised())
             };
-            let (m, plain) = (coherent.mueller(), incoherent.unpolarised());
+            let m = coherent.mueller();
             if !(plain > 0.0) {
                 darken(b);
                 continue;

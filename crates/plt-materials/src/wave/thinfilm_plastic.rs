@@ -63,8 +63,8 @@ pub(super) fn scatter<const N: usize>(
         let ev = events.of(b, s, r);
         let film = films[i];
         let sigma_perp = b.coherence_width_along(ev.fi.y);
-        let (coherent, incoherent) =
-            film.reflection_and_incoherent(c, b.lambda_m, sigma_perp, b.sigma_zz);
+        let (coherent, r_inc) =
+            film.reflection_and_incoherent_reflectance(c, b.lambda_m, sigma_perp, b.sigma_zz);
         let m = coherent.mueller();
         let inc = ev.incident_stokes(b);
         let r_beam = if inc.0.x > 0.0 {
@@ -72,7 +72,6 @@ pub(super) fn scatter<const N: usize>(
         } else {
             0.0
         };
-        let r_inc = incoherent.unpolarised();
         let k = (1.0 - r_beam) / (1.0 - r_inc);
         f[i] = if k.is_finite() && r_inc < 1.0 {
             (f[i] as f64 * k.max(0.0)) as f32

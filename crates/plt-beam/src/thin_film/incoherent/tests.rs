@@ -116,3 +116,27 @@ fn incoherent_film_obeys_the_physics() {
     let b = film(1.0, 1.5, 5e-6, 3.0).incoherent_reflectance_real(0.4);
     assert_eq!(a, b);
 }
+
+#[test]
+fn the_pair_is_the_shared_evaluation() {
+    let mut absorbing = film(1.0, 1.5, 420e-9, 1.0);
+    absorbing.eta_s = C::new(0.2, 3.0);
+    for f in [
+        film(1.0, 1.3, 420e-9, 2.9),
+        film(1.5, 1.6, 1e-6, 1.0),
+        absorbing,
+    ] {
+        for cos0 in COS {
+            for (sp, sz) in [(0.0, 0.0), (3e-7, 1e-3), (6e-5, 1e-3), (f64::INFINITY, 1.0)] {
+                let (c, r) = f.reflection_and_incoherent_reflectance(cos0, 450e-9, sp, sz);
+                let (wc, wi) = f.reflection_and_incoherent(cos0, 450e-9, sp, sz);
+                assert_eq!(c, wc);
+                let want = wi.unpolarised();
+                assert!(
+                    (r - want).abs() <= 1e-12 * want + 1e-15,
+                    "{cos0}: {r} vs {want}"
+                );
+            }
+        }
+    }
+}
