@@ -753,11 +753,28 @@ impl GaussianInterface {
 
     /// 1 − the hemispherical reflectance from above at `cos` (direct α F + scattered (1 − α) ρ_R,
     /// without `specularReflectance`) for scattered lobes of the given (weight, width in r̂⊥).
-    fn transmittance(&self, o: &Optics, cos: f64, parts: &[(f64, f64)]) -> f64 {
+    pub(super) fn transmittance(&self, o: &Optics, cos: f64, parts: &[(f64, f64)]) -> f64 {
+        self.transmittance_at(o, cos, parts, None)
+    }
+
+    /// [`Self::transmittance`] with `width`, the lobe-width axis of a single lobe
+    /// ([`Self::single_lobe_axis`]) where the caller found it once for several angles: the same
+    /// lookup ([`mixture_reflectance`] of one lobe is `lookup(cos, std)`), bit for bit, without its
+    /// logarithm.
+    pub(super) fn transmittance_at(
+        &self,
+        o: &Optics,
+        cos: f64,
+        parts: &[(f64, f64)],
+        width: Option<Axis>,
+    ) -> f64 {
         let cos = cos.abs().min(1.0);
         let a = self.alpha(o, cos);
-        let scattered = match &self.interface {
-            Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 => {
+        let scattered = match (&self.interface, width) {
+            (Interface::Dielectric { rho, .. }, Some(w)) if self.surface.q_m() > 0.0 => {
+                rho[0].lookup_axes(ReflectanceTable::cos_axis(cos), w)
+            }
+            (Interface::Dielectric { rho, .. }, _) if self.surface.q_m() > 0.0 => {
                 let m = (1.0 - cos * cos).sqrt();
                 mixture_reflectance(&rho[0], cos, m, parts.iter().copied())
             }
@@ -766,11 +783,31 @@ impl GaussianInterface {
         (1.0 - a * self.fresnel(o, cos) - (1.0 - a) * scattered).max(0.0)
     }
 
+    /// [`Self::coat_mean_at`] finding the lobe-width axis itself (the tests' reference).
+    #[cfg(test)]
+    pub(super) fn coat_mean(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
+        self.coat_mean_at(o, parts, None)
+    }
+
+    /// The lobe-width axis of the ρ_R lookup for `parts` of a single lobe (None otherwise).
+    pub(super) fn single_lobe_axis(parts: &[(f64, f64)]) -> Option<Axis> {
+        match parts {
+            [(_, std)] => Some(ReflectanceTable::std_axis(*std)),
+            _ => None,
+        }
+    }
+
     /// ∫_0^1 T(μ) 2μ dμ for `parts` by the 16-point Gauss–Legendre rule of `coat_transmittance`:
     /// [`Self::transmittance`] at every node, with what depends only on the interface (F(μ) and the
     /// μ axis of the ρ_R lookup) taken from the table and the lobe-width axis found once for a single
-    /// lobe: the same numbers as calling it node by node (tested), at a third of the cost.
-    pub(super) fn coat_mean(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
+    /// lobe (`width`, found by the caller as for [`Self::transmittance_at`], else here): the same
+    /// numbers as calling it node by node (tested), at a third of the cost.
+    pub(super) fn coat_mean_at(
+        &self,
+        o: &Optics,
+        parts: &[(f64, f64)],
+        width: Option<Axis>,
+    ) -> f64 {
         let table = match &self.interface {
             Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 => &rho[0],
             _ => return self.coat_mean_by_nodes(o, parts),
@@ -778,7 +815,7 @@ impl GaussianInterface {
         if table.eta != o.eta.re || o.eta.im != 0.0 || parts.len() != 1 {
             return self.coat_mean_by_nodes(o, parts);
         }
-        let w = ReflectanceTable::std_axis(parts[0].1);
+        let w = width.unwrap_or_else(|| ReflectanceTable::std_axis(parts[0].1));
         let rows = &table.tables().coat_rows;
         let (r0, r1) = (&rows[w.i], &rows[w.i + 1]);
         let nodes = &table.coat_nodes;
@@ -807,12 +844,17 @@ impl GaussianInterface {
     /// exactly what `coat_mean` would: a path evaluates its coats' envelope several times at the
     /// same wavelengths (sampling, connections, the full evaluation's scalar), each time the same
     /// 16-node rule with its 16 exponentials. Only the table's single-lobe rule is kept.
-    pub(super) fn coat_mean_memo(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
+    pub(super) fn coat_mean_memo(
+        &self,
+        o: &Optics,
+        parts: &[(f64, f64)],
+        width: Option<Axis>,
+    ) -> f64 {
         let table_eta = match &self.interface {
             Interface::Dielectric { rho, .. } if self.surface.q_m() > 0.0 && parts.len() == 1 => {
                 rho[0].eta
             }
-            _ => return self.coat_mean(o, parts),
+            _ => return self.coat_mean_at(o, parts, width),
         };
         let key = [
             o.k0,
@@ -834,7 +876,7 @@ impl GaussianInterface {
             if e.key == key {
                 return e.mean;
             }
-            let mean = self.coat_mean(o, parts);
+            let mean = self.coat_mean_at(o, parts, width);
             memo[slot].set(CoatMemo { key, mean });
             mean
         })
@@ -881,16 +923,18 @@ impl GaussianInterface {
                 n += 1;
             }
             let parts = &parts[..n];
+            // A single lobe's width axis (its logarithm) once for the three.
+            let width = Self::single_lobe_axis(parts);
             // ∫_0^1 T(μ) 2μ dμ by 16-point Gauss–Legendre (T is smooth in μ); the envelope's (the
             // same lobe widths for every evaluation at this wavelength) from the memo.
             let mean = if beams.is_none() {
-                self.coat_mean_memo(o, parts)
+                self.coat_mean_memo(o, parts, width)
             } else {
-                self.coat_mean(o, parts)
+                self.coat_mean_at(o, parts, width)
             };
             [
-                self.transmittance(o, cos_i, parts),
-                self.transmittance(o, cos_o, parts),
+                self.transmittance_at(o, cos_i, parts, width),
+                self.transmittance_at(o, cos_o, parts, width),
                 mean,
             ]
         })
@@ -1100,7 +1144,7 @@ impl ReflectanceTable {
     }
 
     /// The cos ϑi axis of [`Self::lookup`].
-    fn cos_axis(cos: f64) -> Axis {
+    pub(super) fn cos_axis(cos: f64) -> Axis {
         let fx = (cos.clamp(0.0, 1.0) * (RHO_COS - 1) as f64).min((RHO_COS - 1) as f64 - 1e-9);
         let i = fx as usize;
         Axis {

@@ -178,7 +178,7 @@ fn coat_mean_memo_is_coat_mean() {
                     for std in [0.02, 7.0] {
                         let parts = [(1.0, std)];
                         let (memo, direct) = (
-                            c.coat.coat_mean_memo(&o, &parts),
+                            c.coat.coat_mean_memo(&o, &parts, None),
                             c.coat.coat_mean(&o, &parts),
                         );
                         assert_eq!(memo.to_bits(), direct.to_bits(), "round {round} std {std}");
@@ -189,4 +189,48 @@ fn coat_mean_memo_is_coat_mean() {
         }
     }
     assert_eq!(n, 3 * 3 * 4 * 4 * 2);
+}
+
+/// The coat's transmittances and ∫T 2μ dμ with a single lobe's width axis found once
+/// (`coat_transmittance`'s form) are the per-call lookups' numbers, bit for bit, at every angle
+/// (grazing and normal included), lobe width (beyond the table at both ends) and wavelength.
+#[test]
+fn width_axis_found_once_is_the_per_call_lookup() {
+    for (alpha, ior) in [(0.05, 1.5), (0.3, 1.33), (0.6, 2.0)] {
+        let xml = format!(
+            "<bsdf type=\"roughplastic\"><float name=\"intIOR\" value=\"{ior}\"/>\
+             <float name=\"alpha\" value=\"{alpha}\"/></bsdf>"
+        );
+        let WaveBsdf::Coated(c) = wave(&xml) else {
+            panic!("roughplastic builds a coat");
+        };
+        for u in [0.0, 0.37, 0.999] {
+            let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(u);
+            for o in c.coat.optics(&wl, true) {
+                for std in [1e-5, 1e-3, 0.02, 0.4, 7.0, 1e4] {
+                    let parts = [(1.0, std)];
+                    let w = super::gaussian::GaussianInterface::single_lobe_axis(&parts);
+                    assert!(w.is_some());
+                    for cos in [0.0, 1e-7, 0.1, 0.5, 0.93, 1.0] {
+                        let (a, b) = (
+                            c.coat.transmittance_at(&o, cos, &parts, w),
+                            c.coat.transmittance(&o, cos, &parts),
+                        );
+                        assert_eq!(a.to_bits(), b.to_bits(), "α {alpha} std {std} cos {cos}");
+                    }
+                    let (a, b) = (
+                        c.coat.coat_mean_at(&o, &parts, w),
+                        c.coat.coat_mean(&o, &parts),
+                    );
+                    assert_eq!(a.to_bits(), b.to_bits(), "α {alpha} std {std}");
+                    let m = c.coat.coat_mean_memo(&o, &parts, w);
+                    assert_eq!(m.to_bits(), b.to_bits(), "α {alpha} std {std}");
+                }
+            }
+        }
+    }
+    // Two lobes have no single width: the mixture's own lookups.
+    assert!(
+        super::gaussian::GaussianInterface::single_lobe_axis(&[(0.5, 0.1), (0.5, 0.2)]).is_none()
+    );
 }
