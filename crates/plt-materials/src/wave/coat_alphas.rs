@@ -1,5 +1,5 @@
 //! Davies' α = exp(−(2 k q μ)²) at the nodes of a coat's ∫T 2μ dμ rule
-//! ([`super::gaussian::GaussianInterface::coat_mean`]), kept per thread. The 16 values depend on
+//! ([`super::gaussian::GaussianInterface::coat_mean_at`]), kept per thread. The 16 values depend on
 //! the light's wavenumber k = k₀ n_s and the rms height q only — not on the light's coherence, which
 //! sets only the lobe width the rule also reads — yet every evaluation of the rule (the envelope's,
 //! each beam's, at every vertex of a path at the same wavelengths) computed its 16 exponentials anew.

@@ -839,7 +839,7 @@ impl GaussianInterface {
         )
     }
 
-    /// [`Self::coat_mean`] through a small per-thread memo keyed by every number it reads (the
+    /// [`Self::coat_mean_at`] through a small per-thread memo keyed by every number it reads (the
     /// light's k0, n_s and η, q, the table's index, the one lobe's weight and width), so it returns
     /// exactly what `coat_mean` would: a path evaluates its coats' envelope several times at the
     /// same wavelengths (sampling, connections, the full evaluation's scalar), each time the same
@@ -882,7 +882,7 @@ impl GaussianInterface {
         })
     }
 
-    /// [`Self::coat_mean`] evaluated node by node.
+    /// [`Self::coat_mean_at`] evaluated node by node.
     pub(super) fn coat_mean_by_nodes(&self, o: &Optics, parts: &[(f64, f64)]) -> f64 {
         gauss_legendre(0.0, 1.0, 16, |mu| {
             2.0 * mu * self.transmittance(o, mu, parts)
