@@ -49,9 +49,45 @@ fn table() -> &'static Table {
     })
 }
 
-/// ∫_{|r|≤1} N(r; c, std² I) d²r for |c| = `m`.
+/// ∫_{|r|≤1} N(r; c, std² I) d²r for |c| = `m`, through a small per-thread memo: a vertex's
+/// envelope is renormalised by the same (m, std) — one incident direction, one wavelength — in its
+/// value, its pdf and the reverse pdf, each time with a logarithm and an exponential (or the exact
+/// quadrature). The memo returns [`isotropic_disk_mass_direct`]'s number bit for bit.
 pub fn isotropic_disk_mass(m: f64, std: f64) -> f64 {
+    let key = [m.to_bits(), std.to_bits()];
+    let h = (key[0] ^ key[1].rotate_left(29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let slot = (h >> (64 - MEMO_BITS)) as usize;
+    MEMO.with(|memo| {
+        let e = memo[slot].get();
+        if e.key == key {
+            return e.mass;
+        }
+        let mass = isotropic_disk_mass_direct(m, std);
+        memo[slot].set(MemoEntry { key, mass });
+        mass
+    })
+}
+
+/// [`isotropic_disk_mass`] without the memo (the tests' reference).
+pub fn isotropic_disk_mass_direct(m: f64, std: f64) -> f64 {
     IsotropicDiskMass::new(std).mass(m)
+}
+
+/// One entry of [`isotropic_disk_mass`]'s memo: the bits of (m, std) and the mass.
+#[derive(Clone, Copy)]
+struct MemoEntry {
+    key: [u64; 2],
+    mass: f64,
+}
+
+const MEMO_BITS: u32 = 3;
+
+thread_local! {
+    /// Direct-mapped by a hash of the key; an empty entry's key (all ones: NaN bits in both) is
+    /// never looked up by a finite pair, and a NaN input's mass is 0 either way.
+    static MEMO: [std::cell::Cell<MemoEntry>; 1 << MEMO_BITS] = const {
+        [const { std::cell::Cell::new(MemoEntry { key: [u64::MAX; 2], mass: 0.0 }) }; 1 << MEMO_BITS]
+    };
 }
 
 /// [`isotropic_disk_mass`] at one standard deviation, prepared for many centres (a grating's
@@ -152,6 +188,24 @@ mod tests {
             }
         }
         assert_eq!(IsotropicDiskMass::new(0.0).ln_mass(0.5), f64::NEG_INFINITY);
+    }
+
+    /// The memo returns the direct evaluation's bits, for repeated, interleaved and colliding keys
+    /// (more than the memo holds), across the table, the exact-quadrature and the flat ranges.
+    #[test]
+    fn memoised_mass_is_the_direct_mass() {
+        let pairs: Vec<(f64, f64)> = [0.0, 0.3, 0.999, 1.0, 2.5, 4.0, 7.0]
+            .iter()
+            .flat_map(|&m| [0.05, 0.4, 0.5, 3.0, 999.0, 1500.0, 0.0].map(|s| (m, s)))
+            .collect();
+        for round in 0..3 {
+            for &(m, s) in pairs.iter().chain(pairs.iter().rev()) {
+                let (got, want) = (isotropic_disk_mass(m, s), isotropic_disk_mass_direct(m, s));
+                assert_eq!(got.to_bits(), want.to_bits(), "round {round} m {m} std {s}");
+            }
+        }
+        assert_eq!(isotropic_disk_mass(f64::NAN, 1.0), 0.0);
+        assert_eq!(isotropic_disk_mass(0.5, f64::NAN), 0.0);
     }
 
     #[test]
