@@ -55,15 +55,16 @@ pub(super) fn scatter<const N: usize>(
     let mut f = base;
     let mut events = Events::default();
     let c = s.z;
+    let films = tf.coat.films(c as f32, ctx.uv, ctx.wl);
     for (i, b) in beams.iter().enumerate() {
         if !(f[i] > 0.0) {
             continue;
         }
         let ev = events.of(b, s, r);
-        let film = tf.coat.film(c as f32, ctx.uv, ctx.wl, i);
+        let film = films[i];
         let sigma_perp = b.coherence_width_along(ev.fi.y);
-        let (coherent, incoherent) =
-            film.reflection_and_incoherent(c, b.lambda_m, sigma_perp, b.sigma_zz);
+        let (coherent, r_inc) =
+            film.reflection_and_incoherent_reflectance(c, b.lambda_m, sigma_perp, b.sigma_zz);
         let m = coherent.mueller();
         let inc = ev.incident_stokes(b);
         let r_beam = if inc.0.x > 0.0 {
@@ -71,7 +72,6 @@ pub(super) fn scatter<const N: usize>(
         } else {
             0.0
         };
-        let r_inc = incoherent.unpolarised();
         let k = (1.0 - r_beam) / (1.0 - r_inc);
         f[i] = if k.is_finite() && r_inc < 1.0 {
             (f[i] as f64 * k.max(0.0)) as f32
