@@ -10,6 +10,7 @@
 //! `compute_barycentric` is wrong).
 
 use crate::instance::Instance;
+use crate::isa::twice;
 use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
 use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
@@ -254,18 +255,31 @@ impl Geometry {
         }
     }
 
-    /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
-    /// through which instance.
-    fn closest(&self, level: &Level, ray: &Ray) -> Option<(f32, Found, Option<u32>)> {
-        let bvh = level.bvh.as_ref()?;
-        let oray = Self::obvhs_ray(ray)?;
-        let wray = WatertightRay::new(ray.o, ray.d);
-        let mut best = None;
-        let verts = &level.leaves.verts;
-        let t = crate::traverse::closest(bvh, oray, verts, |r, id| {
-            self.closest_slot(level, &wray, ray, r.tmax, id, &mut best)
-        });
-        Self::resolve(level, t, best)
+    twice! {
+        /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
+        /// through which instance.
+        fn closest / closest_base / closest_avx2 <const WIDE>(
+            &self,
+            level: &Level,
+            ray: &Ray,
+        ) -> Option<(f32, Found, Option<u32>)> {
+            let bvh = level.bvh.as_ref()?;
+            let oray = Self::obvhs_ray(ray)?;
+            let wray = WatertightRay::new(ray.o, ray.d);
+            let mut best = None;
+            let verts = &level.leaves.verts;
+            // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
+            let t = unsafe {
+                crate::traverse::closest::<_, _, WIDE>(
+                    bvh,
+                    oray,
+                    verts,
+                    #[inline(always)]
+                    |r, id| self.closest_slot(level, &wray, ray, r.tmax, id, &mut best),
+                )
+            };
+            Self::resolve(level, t, best)
+        }
     }
 
     /// The closest-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test
@@ -377,14 +391,29 @@ impl Geometry {
         self.occluded_in(&self.top, ray)
     }
 
-    fn occluded_in(&self, level: &Level, ray: &Ray) -> bool {
-        let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
-            return false;
-        };
-        let wray = WatertightRay::new(ray.o, ray.d);
-        crate::traverse::any(bvh, oray, &level.leaves.verts, |r, id| {
-            self.occluded_slot(level, &wray, ray, r.tmax, id)
-        })
+    twice! {
+        /// [`Geometry::occluded`] among the primitives of `level`.
+        fn occluded_in / occluded_base / occluded_avx2 <const WIDE>(
+            &self,
+            level: &Level,
+            ray: &Ray,
+        ) -> bool {
+            let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+                return false;
+            };
+            let wray = WatertightRay::new(ray.o, ray.d);
+            let verts = &level.leaves.verts;
+            // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
+            unsafe {
+                crate::traverse::any::<_, _, WIDE>(
+                    bvh,
+                    oray,
+                    verts,
+                    #[inline(always)]
+                    |r, id| self.occluded_slot(level, &wray, ray, r.tmax, id),
+                )
+            }
+        }
     }
 
     /// The any-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test form):

@@ -33,6 +33,7 @@ pub mod differential;
 pub mod geometry;
 mod huge;
 pub mod instance;
+mod isa;
 mod leaves;
 pub mod mesh;
 mod node;

@@ -121,6 +121,76 @@ impl NodeRay {
     }
 }
 
+impl NodeRay {
+    /// [`NodeRay::intersect`] on all eight children at once, with AVX2: the same operations on
+    /// each child in the same order (so the same hit mask, bit for bit). The bytes become floats
+    /// by one widening per axis plane (`vpmovzxbd`), and the hit mask is built without a loop:
+    /// each child's bits are shifted to their place in its own lane (`vpsllvd`), the missed
+    /// children's lanes cleared by the comparison itself, and the lanes ORed together (they
+    /// are disjoint: distinct traversal slots in the top byte, distinct primitive offsets
+    /// below).
+    ///
+    /// SAFETY: only on a CPU with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2")]
+    #[inline]
+    pub unsafe fn intersect_avx2(&self, node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
+        use std::arch::x86_64::*;
+        let adj_dir_inv = node.compute_extent() * ray.inv_direction;
+        let adj_origin = (glam::Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
+        let word = u64::from_le_bytes;
+        let pick = |neg: bool, lo: &[u8; 8], hi: &[u8; 8]| {
+            let (lo, hi) = (word(*lo), word(*hi));
+            if neg {
+                (hi, lo)
+            } else {
+                (lo, hi)
+            }
+        };
+        let [nx, ny, nz] = self.negative;
+        let (near_x, far_x) = pick(nx, &node.child_min_x, &node.child_max_x);
+        let (near_y, far_y) = pick(ny, &node.child_min_y, &node.child_max_y);
+        let (near_z, far_z) = pick(nz, &node.child_min_z, &node.child_max_z);
+        // The 8 bytes of `w` as 8 integers and as 8 floats (exact: they are 0..=255).
+        let ints = |w: u64| _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(w as i64));
+        let floats = |w: u64| _mm256_cvtepi32_ps(ints(w));
+        let (dx, dy, dz) = (
+            _mm256_set1_ps(adj_dir_inv.x),
+            _mm256_set1_ps(adj_dir_inv.y),
+            _mm256_set1_ps(adj_dir_inv.z),
+        );
+        let (ox, oy, oz) = (
+            _mm256_set1_ps(adj_origin.x),
+            _mm256_set1_ps(adj_origin.y),
+            _mm256_set1_ps(adj_origin.z),
+        );
+        let t = |q: __m256, d: __m256, o: __m256| _mm256_add_ps(_mm256_mul_ps(q, d), o);
+        // obvhs's order of the max/min operands (they decide which of two NaNs wins).
+        let tmin = _mm256_max_ps(
+            t(floats(near_x), dx, ox),
+            _mm256_max_ps(t(floats(near_y), dy, oy), t(floats(near_z), dz, oz)),
+        );
+        let tmax = _mm256_min_ps(
+            t(floats(far_x), dx, ox),
+            _mm256_min_ps(t(floats(far_y), dy, oy), t(floats(far_z), dz, oz)),
+        );
+        let tmin = _mm256_max_ps(tmin, _mm256_set1_ps(EPSILON));
+        let tmax = _mm256_min_ps(tmax, _mm256_set1_ps(ray.tmax));
+        // `cmpleps` of the baseline: ordered, so a NaN misses.
+        let hit = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LE_OS>(tmin, tmax));
+        let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
+        let bits = _mm256_sllv_epi32(ints(child_bits8), ints(bit_index8));
+        let bits = _mm256_and_si256(bits, hit);
+        let half = _mm_or_si128(
+            _mm256_castsi256_si128(bits),
+            _mm256_extracti128_si256::<1>(bits),
+        );
+        let quarter = _mm_or_si128(half, _mm_unpackhi_epi64(half, half));
+        let eighth = _mm_or_si128(quarter, _mm_shuffle_epi32::<0b01>(quarter));
+        _mm_cvtsi128_si32(eighth) as u32
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,7 +223,7 @@ mod tests {
                 1.0 / x
             }
         };
-        let (mut compared, mut hit) = (0, 0);
+        let (mut compared, mut hit, mut wide_tested) = (0, 0, 0);
         for k in 0..4000 {
             let mut d = Vec3A::new(u(), u(), u()) * 2.0 - 1.0;
             match k % 5 {
@@ -179,6 +249,13 @@ mod tests {
             for node in &bvh.nodes {
                 let ours = nr.intersect(node, &ray, oct);
                 assert_eq!(ours, node.intersect_ray(&ray, oct), "ray {k}");
+                #[cfg(target_arch = "x86_64")]
+                if crate::isa::has_avx2() {
+                    // SAFETY: the CPU has AVX2.
+                    let wide = unsafe { nr.intersect_avx2(node, &ray, oct) };
+                    assert_eq!(wide, ours, "ray {k}, AVX2");
+                    wide_tested += 1;
+                }
                 compared += 1;
                 hit += (ours != 0) as u32;
             }
@@ -187,5 +264,6 @@ mod tests {
             compared > 100_000 && hit > 1000,
             "{compared} tests, {hit} hit"
         );
+        assert!(wide_tested == compared || !crate::isa::has_avx2());
     }
 }

@@ -191,8 +191,18 @@ impl Walker {
 /// may lower `ray.tmax`, which later node tests use); it returns true to end the traversal.
 /// [`Walker::step`] is one round of this loop (for interleaved rays); in one function the
 /// state stays in registers (as a `Walker`, a shadow ray took 15 % more instructions).
+///
+/// `WIDE`: the node test of the AVX2 form of the queries ([`NodeRay::intersect_avx2`]; the same
+/// hit masks).
+///
+/// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
-fn walk<L>(bvh: &CwBvh, ray: &mut Ray, leaf: &[L], mut prim: impl FnMut(&mut Ray, usize) -> bool) {
+unsafe fn walk<L, const WIDE: bool>(
+    bvh: &CwBvh,
+    ray: &mut Ray,
+    leaf: &[L],
+    mut prim: impl FnMut(&mut Ray, usize) -> bool,
+) {
     if bvh.nodes.is_empty() {
         return;
     }
@@ -220,6 +230,14 @@ fn walk<L>(bvh: &CwBvh, ray: &mut Ray, leaf: &[L], mut prim: impl FnMut(&mut Ray
             let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
             let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `WIDE` only with AVX2 (the caller's contract).
+            let hitmask = if WIDE {
+                unsafe { node_ray.intersect_avx2(node, ray, oct_inv4) }
+            } else {
+                node_ray.intersect(node, ray, oct_inv4)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
             let hitmask = node_ray.intersect(node, ray, oct_inv4);
             if prefetch {
                 prefetch_children(bvh, node, hitmask, oct_inv4, leaf);
@@ -351,38 +369,62 @@ pub fn any_many<C, L>(
 /// The closest hit: `f(ray, slot)` intersects leaf slot `slot` for `t < ray.tmax` and returns its
 /// `t` (∞ for a miss); returns the smallest such `t` (∞ if none), as `CwBvh::ray_traverse`.
 /// `leaf` is the per-slot data `f` reads first (prefetched).
+/// `WIDE` as for [`walk`].
+///
+/// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
-pub fn closest<L, F: FnMut(&Ray, usize) -> f32>(
+pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     bvh: &CwBvh,
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
 ) -> f32 {
     let mut best = f32::INFINITY;
-    walk(bvh, &mut ray, leaf, |r, slot| {
-        let t = f(r, slot);
-        if t < r.tmax {
-            best = t;
-            r.tmax = t;
-        }
-        false
-    });
+    // SAFETY: the caller's contract.
+    unsafe {
+        walk::<L, WIDE>(
+            bvh,
+            &mut ray,
+            leaf,
+            #[inline(always)]
+            |r, slot| {
+                let t = f(r, slot);
+                if t < r.tmax {
+                    best = t;
+                    r.tmax = t;
+                }
+                false
+            },
+        )
+    };
     best
 }
 
 /// Whether any slot is hit: `f` as for [`closest`]; stops at the first `t < ray.tmax`, as
 /// `CwBvh::ray_traverse_miss`.
+/// `WIDE` as for [`walk`].
+///
+/// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
-pub fn any<L, F: FnMut(&Ray, usize) -> f32>(
+pub unsafe fn any<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     bvh: &CwBvh,
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
 ) -> bool {
     let mut hit = false;
-    walk(bvh, &mut ray, leaf, |r, slot| {
-        hit = f(r, slot) < r.tmax;
-        hit
-    });
+    // SAFETY: the caller's contract.
+    unsafe {
+        walk::<L, WIDE>(
+            bvh,
+            &mut ray,
+            leaf,
+            #[inline(always)]
+            |r, slot| {
+                hit = f(r, slot) < r.tmax;
+                hit
+            },
+        )
+    };
     hit
 }

@@ -171,6 +171,77 @@ fn many_ray_queries_equal_one_ray_queries() {
     assert!(blocked_rays > 1000, "only {blocked_rays} blocked rays");
 }
 
+/// The baseline and the AVX2 forms of the queries ([`crate::isa`]) give the same hits bit for
+/// bit: on the random scene (rays of all kinds) and on rays exactly through the shared edges
+/// and vertices of a closed mesh.
+#[test]
+fn both_instruction_sets_give_the_same_hits() {
+    if !crate::isa::has_avx2() {
+        eprintln!("no AVX2 on this CPU: only the baseline form runs");
+        return;
+    }
+    let mut r = rng();
+    let scene = geom(random_scene(&mut r));
+    let ico = RawMesh::icosphere(3)
+        .finish("ico", &MeshOptions::default())
+        .unwrap();
+    let mut rays = Vec::new();
+    for i in 0..20_000 {
+        let o = rand_vec(&mut r, 8.0);
+        let mut d = (rand_vec(&mut r, 4.0) - o).normalize();
+        if i % 10 == 0 {
+            let axis = [Vec3::X, Vec3::Y, Vec3::Z][i % 3];
+            d = if i % 20 == 0 { axis } else { -axis };
+        }
+        let t_max = if i % 3 == 0 {
+            r.random_range(0.1..10.0)
+        } else {
+            f32::INFINITY
+        };
+        rays.push((0, Ray { o, d, t_max }));
+    }
+    for tri in &ico.indices {
+        let v = tri.map(|i| ico.positions[i as usize]);
+        for k in 0..3 {
+            for target in [v[k], (v[k] + v[(k + 1) % 3]) * 0.5] {
+                let o = rand_vec(&mut r, 0.5);
+                rays.push((1, Ray::new(o, target - o)));
+            }
+        }
+    }
+    let ico = geom(vec![ShapeGeometry::Mesh(ico)]);
+    let bits = |h: Option<Hit>| {
+        h.map(|h| {
+            let f = [h.t, h.p.x, h.p.y, h.p.z, h.ng.x, h.ng.y, h.ng.z, h.uv.x];
+            (f.map(f32::to_bits), h.shape, h.prim)
+        })
+    };
+    let (mut hits, mut blocked) = (0, 0);
+    for (i, &(scene_index, ray)) in rays.iter().enumerate() {
+        let g = [&scene, &ico][scene_index];
+        let hit = |found: Option<(f32, crate::geometry::Found, Option<u32>)>| {
+            found.map(|(t, f, inst)| g.hit_record(&ray, t, f, inst))
+        };
+        let base = bits(hit(g.closest_base(&g.top, &ray)));
+        // SAFETY: the CPU has AVX2 (checked above).
+        let wide = bits(hit(unsafe { g.closest_avx2(&g.top, &ray) }));
+        assert_eq!(base, wide, "ray {i}: {ray:?}");
+        let occluded = g.occluded_base(&g.top, &ray);
+        // SAFETY: as above.
+        assert_eq!(
+            occluded,
+            unsafe { g.occluded_avx2(&g.top, &ray) },
+            "ray {i}"
+        );
+        hits += base.is_some() as u32;
+        blocked += occluded as u32;
+    }
+    assert!(
+        hits > 8000 && blocked > 8000,
+        "{hits} hits, {blocked} blocked"
+    );
+}
+
 #[test]
 fn closed_mesh_is_watertight_at_shared_edges_and_vertices() {
     let mut r = rng();

@@ -1,0 +1,65 @@
+//! Which instruction set the ray queries run on, chosen once at run time.
+//!
+//! The queries (traversal, node and triangle tests) are compiled twice: for the x86-64 baseline
+//! (SSE2) and for AVX2 with BMI1/2, LZCNT and POPCNT. The second form is the same floating-point
+//! operations in the same order (no FMA: a fused multiply-add rounds once where the baseline
+//! rounds twice), so both give the same hits bit for bit; it needs fewer instructions: three-
+//! operand forms instead of register copies, one `popcnt`/`lzcnt` instead of bit tricks, and the
+//! node test on all eight children at once ([`crate::node`]). On the Cornell box this cut the
+//! instructions of a closest-hit ray by 15 % and of a shadow ray by 16 % before the 8-wide node
+//! test.
+
+/// Whether this CPU runs the AVX2 form of the queries.
+#[inline(always)]
+pub(crate) fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // `std` caches the CPUID answer: a load and a bit test per query.
+        std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("bmi1")
+            && std::arch::is_x86_feature_detected!("bmi2")
+            && std::arch::is_x86_feature_detected!("lzcnt")
+            && std::arch::is_x86_feature_detected!("popcnt")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Defines method `$name` as `$body` compiled twice, `$base` for the baseline and `$avx2` with
+/// the AVX2 features, and dispatching on [`has_avx2`]. In `$body`, the constant `$wide` is
+/// whether it runs in the AVX2 form (for code that is written for it, such as the 8-wide node
+/// test); closures in `$body` must be `#[inline(always)]`, or they stay baseline code.
+macro_rules! twice {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident / $base:ident / $avx2:ident <const $wide:ident>
+        (&$self:ident $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty $body:block
+    ) => {
+        $(#[$meta])*
+        $vis fn $name(&$self $(, $arg: $ty)*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if crate::isa::has_avx2() {
+                // SAFETY: the CPU has the features `$avx2` is compiled for.
+                return unsafe { $self.$avx2($($arg),*) };
+            }
+            $self.$base($($arg),*)
+        }
+
+        #[inline(always)]
+        pub(crate) fn $base(&$self $(, $arg: $ty)*) -> $ret {
+            const $wide: bool = false;
+            $body
+        }
+
+        /// SAFETY: only on a CPU with AVX2, BMI1, BMI2, LZCNT and POPCNT.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx,avx2,bmi1,bmi2,lzcnt,popcnt")]
+        pub(crate) unsafe fn $avx2(&$self $(, $arg: $ty)*) -> $ret {
+            const $wide: bool = true;
+            $body
+        }
+    };
+}
+pub(crate) use twice;
