@@ -233,10 +233,20 @@ impl Geometry {
         }
     }
 
-    /// The closest hit in (0, `ray.t_max`).
-    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let (t, found, instance) = self.closest(&self.top, ray)?;
-        Some(self.hit_record(ray, t, found, instance))
+    twice! {
+        /// The closest hit in (0, `ray.t_max`).
+        pub fn intersect / intersect_base / intersect_avx2 <const WIDE>(
+            &self,
+            ray: &Ray,
+        ) -> Option<Hit> {
+            let (t, found, instance) = if WIDE {
+                // SAFETY: in the AVX2 form, which runs only where the CPU has AVX2.
+                unsafe { self.closest_avx2(&self.top, ray) }
+            } else {
+                self.closest_base(&self.top, ray)
+            }?;
+            Some(self.hit_record(ray, t, found, instance))
+        }
     }
 
     /// The world hit record of what `closest` found at `t` along `ray`.
@@ -265,7 +275,11 @@ impl Geometry {
         ) -> Option<(f32, Found, Option<u32>)> {
             let bvh = level.bvh.as_ref()?;
             let oray = Self::obvhs_ray(ray)?;
-            let wray = WatertightRay::new(ray.o, ray.d);
+            let wray = if WIDE {
+                WatertightRay::new_inlined(ray.o, ray.d)
+            } else {
+                WatertightRay::new(ray.o, ray.d)
+            };
             let mut best = None;
             let verts = &level.leaves.verts;
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
@@ -363,6 +377,7 @@ impl Geometry {
     }
 
     /// The surface record of `found` at `t` along `ray` (both in the shape's space).
+    #[inline(always)]
     fn found_hit(&self, ray: &Ray, t: f32, found: Found) -> Hit {
         match found {
             Found::Triangle {
@@ -401,7 +416,11 @@ impl Geometry {
             let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
                 return false;
             };
-            let wray = WatertightRay::new(ray.o, ray.d);
+            let wray = if WIDE {
+                WatertightRay::new_inlined(ray.o, ray.d)
+            } else {
+                WatertightRay::new(ray.o, ray.d)
+            };
             let verts = &level.leaves.verts;
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             unsafe {
@@ -468,7 +487,9 @@ impl Geometry {
 
     /// [`Geometry::triangle_hit`] with the triangle's vertex indices `m.indices[tri]` and
     /// vertices `m.vertices(tri)` already at hand (the traversal's leaf copies: the same values,
-    /// without a second gather from the mesh).
+    /// without a second gather from the mesh). Inlined: into [`Geometry::intersect`] in both
+    /// its instruction sets.
+    #[inline(always)]
     fn triangle_hit_at(
         &self,
         shape: u32,

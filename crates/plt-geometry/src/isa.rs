@@ -9,22 +9,36 @@
 //! instructions of a closest-hit ray by 15 % and of a shadow ray by 16 % before the 8-wide node
 //! test.
 
-/// Whether this CPU runs the AVX2 form of the queries.
+/// [`has_avx2`]'s answer: 0 before the first query, then 1 (no) or 2 (yes).
+#[cfg(target_arch = "x86_64")]
+static AVX2: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+/// Whether this CPU runs the AVX2 form of the queries: one load and compare per query (asking
+/// `std` for the five features each time was 20 instructions).
 #[inline(always)]
 pub(crate) fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        // `std` caches the CPUID answer: a load and a bit test per query.
-        std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("bmi1")
-            && std::arch::is_x86_feature_detected!("bmi2")
-            && std::arch::is_x86_feature_detected!("lzcnt")
-            && std::arch::is_x86_feature_detected!("popcnt")
+        match AVX2.load(std::sync::atomic::Ordering::Relaxed) {
+            2 => true,
+            1 => false,
+            _ => detect_avx2(),
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
         false
     }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn detect_avx2() -> bool {
+    use std::arch::is_x86_feature_detected as has;
+    let yes = has!("avx2") && has!("bmi1") && has!("bmi2") && has!("lzcnt") && has!("popcnt");
+    AVX2.store(1 + yes as u8, std::sync::atomic::Ordering::Relaxed);
+    yes
 }
 
 /// Defines method `$name` as `$body` compiled twice, `$base` for the baseline and `$avx2` with
@@ -38,6 +52,7 @@ macro_rules! twice {
         (&$self:ident $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty $body:block
     ) => {
         $(#[$meta])*
+        #[inline]
         $vis fn $name(&$self $(, $arg: $ty)*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             if crate::isa::has_avx2() {
@@ -47,7 +62,9 @@ macro_rules! twice {
             $self.$base($($arg),*)
         }
 
-        #[inline(always)]
+        // Not inlined into the dispatch above, which would then save and restore the
+        // registers of the whole query before choosing either form.
+        #[inline(never)]
         pub(crate) fn $base(&$self $(, $arg: $ty)*) -> $ret {
             const $wide: bool = false;
             $body
@@ -59,6 +76,13 @@ macro_rules! twice {
         pub(crate) unsafe fn $avx2(&$self $(, $arg: $ty)*) -> $ret {
             const $wide: bool = true;
             $body
+        }
+
+        /// Elsewhere the baseline form (so that code naming it compiles everywhere).
+        #[cfg(not(target_arch = "x86_64"))]
+        #[inline(always)]
+        pub(crate) unsafe fn $avx2(&$self $(, $arg: $ty)*) -> $ret {
+            $self.$base($($arg),*)
         }
     };
 }

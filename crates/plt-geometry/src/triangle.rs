@@ -40,6 +40,12 @@ impl WatertightRay {
     /// from the triangle test (inlined, each test took 27 instructions more).
     #[inline(never)]
     pub fn new(o: Vec3, d: Vec3) -> Self {
+        Self::new_inlined(o, d)
+    }
+
+    /// [`WatertightRay::new`], inlined.
+    #[inline(always)]
+    pub(crate) fn new_inlined(o: Vec3, d: Vec3) -> Self {
         let a = d.abs();
         // kz: x if it beats y and z, else y if it beats z, else z.
         let x_over_y = a.x > a.y;

@@ -226,6 +226,10 @@ fn both_instruction_sets_give_the_same_hits() {
         // SAFETY: the CPU has AVX2 (checked above).
         let wide = bits(hit(unsafe { g.closest_avx2(&g.top, &ray) }));
         assert_eq!(base, wide, "ray {i}: {ray:?}");
+        // The whole query, hit record included.
+        assert_eq!(bits(g.intersect_base(&ray)), base, "ray {i}");
+        // SAFETY: as above.
+        assert_eq!(bits(unsafe { g.intersect_avx2(&ray) }), base, "ray {i}");
         let occluded = g.occluded_base(&g.top, &ray);
         // SAFETY: as above.
         assert_eq!(
