@@ -114,12 +114,19 @@ pub fn offset_is_below(n: Vec3, w: Vec3) -> bool {
 /// pbrt-v4's `OffsetRayOrigin`: moves `p` out of its error box along `n`, to the side of `w`.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
-    let d = n.abs().dot(p_error);
-    let mut offset = n * d;
-    if offset_is_below(n, w) {
-        offset = -offset;
+    #[cfg(target_arch = "x86_64")]
+    {
+        crate::float_step::offset_sse2(p, p_error, n, w)
     }
-    crate::float_step::step_away(p + offset, offset)
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let d = n.abs().dot(p_error);
+        let mut offset = n * d;
+        if offset_is_below(n, w) {
+            offset = -offset;
+        }
+        crate::float_step::step_away(p + offset, offset)
+    }
 }
 
 /// A point sampled on a shape's surface, uniformly by area.
