@@ -402,6 +402,7 @@ impl Geometry {
     }
 
     /// Whether anything lies in (0, `ray.t_max`) (any hit, early exit).
+    #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         self.occluded_in(&self.top, ray)
     }
