@@ -5,9 +5,10 @@
 //! operations in the same order (no FMA: a fused multiply-add rounds once where the baseline
 //! rounds twice), so both give the same hits bit for bit; it needs fewer instructions: three-
 //! operand forms instead of register copies, one `popcnt`/`lzcnt` instead of bit tricks, and the
-//! node test on all eight children at once ([`crate::node`]). On the Cornell box this cut the
-//! instructions of a closest-hit ray by 15 % and of a shadow ray by 16 % before the 8-wide node
-//! test.
+//! node test on all eight children at once ([`crate::node`]). On the Cornell box (path, 8 spp)
+//! the queries' own instructions (traversal, tests, ray set-up, hit records) fell from 73.6 M
+//! to 57.0 M (−23 %); on the 1 M-triangle traversal bench closest-hit rays got 12–18 % and
+//! shadow rays 10–30 % faster.
 
 /// [`has_avx2`]'s answer: 0 before the first query, then 1 (no) or 2 (yes).
 #[cfg(target_arch = "x86_64")]
