@@ -23,16 +23,35 @@ const EPSILON: f32 = 0.0001;
 pub(crate) struct NodeRay {
     /// `direction < 0` per axis (obvhs's rule: −0 counts as positive).
     negative: [bool; 3],
+    /// Where in a node the near planes of x, y, z and then the far planes are (byte offsets of
+    /// `child_min_*` or `child_max_*`): the AVX2 test loads them directly instead of loading
+    /// both and choosing.
+    planes: [usize; 6],
 }
 
 impl NodeRay {
     pub fn new(ray: &Ray) -> NodeRay {
+        use std::mem::offset_of;
+        let negative = [
+            ray.direction.x < 0.0,
+            ray.direction.y < 0.0,
+            ray.direction.z < 0.0,
+        ];
+        let min = [
+            offset_of!(CwBvhNode, child_min_x),
+            offset_of!(CwBvhNode, child_min_y),
+            offset_of!(CwBvhNode, child_min_z),
+        ];
+        let max = [
+            offset_of!(CwBvhNode, child_max_x),
+            offset_of!(CwBvhNode, child_max_y),
+            offset_of!(CwBvhNode, child_max_z),
+        ];
+        let near = |a: usize| if negative[a] { max[a] } else { min[a] };
+        let far = |a: usize| if negative[a] { min[a] } else { max[a] };
         NodeRay {
-            negative: [
-                ray.direction.x < 0.0,
-                ray.direction.y < 0.0,
-                ray.direction.z < 0.0,
-            ],
+            negative,
+            planes: [near(0), near(1), near(2), far(0), far(1), far(2)],
         }
     }
 
@@ -123,8 +142,10 @@ impl NodeRay {
 
 impl NodeRay {
     /// [`NodeRay::intersect`] on all eight children at once, with AVX2: the same operations on
-    /// each child in the same order (so the same hit mask, bit for bit). The bytes become floats
-    /// by one widening per axis plane (`vpmovzxbd`), and the hit mask is built without a loop:
+    /// each child in the same order (so the same hit mask, bit for bit). The near and far plane
+    /// bytes are loaded from the ray's offsets ([`NodeRay::planes`]; choosing between both
+    /// loaded words per axis was 12 instructions a node) and become floats by one widening load
+    /// per plane (`vpmovzxbd`), and the hit mask is built without a loop:
     /// each child's bits are shifted to their place in its own lane (`vpsllvd`), the missed
     /// children's lanes cleared by the comparison itself, and the lanes ORed together (they
     /// are disjoint: distinct traversal slots in the top byte, distinct primitive offsets
@@ -138,22 +159,15 @@ impl NodeRay {
         use std::arch::x86_64::*;
         let adj_dir_inv = node.compute_extent() * ray.inv_direction;
         let adj_origin = (glam::Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
-        let word = u64::from_le_bytes;
-        let pick = |neg: bool, lo: &[u8; 8], hi: &[u8; 8]| {
-            let (lo, hi) = (word(*lo), word(*hi));
-            if neg {
-                (hi, lo)
-            } else {
-                (lo, hi)
-            }
-        };
-        let [nx, ny, nz] = self.negative;
-        let (near_x, far_x) = pick(nx, &node.child_min_x, &node.child_max_x);
-        let (near_y, far_y) = pick(ny, &node.child_min_y, &node.child_max_y);
-        let (near_z, far_z) = pick(nz, &node.child_min_z, &node.child_max_z);
-        // The 8 bytes of `w` as 8 integers and as 8 floats (exact: they are 0..=255).
+        // The 8 bytes of `w` as 8 integers.
         let ints = |w: u64| _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(w as i64));
-        let floats = |w: u64| _mm256_cvtepi32_ps(ints(w));
+        // The plane bytes at offset `k` of `self.planes`, as floats (exact: they are 0..=255).
+        let base = (node as *const CwBvhNode).cast::<u8>();
+        let plane = |k: usize| {
+            // SAFETY: `planes` are offsets of 8-byte fields of a `CwBvhNode`.
+            let w = unsafe { base.add(self.planes[k]).cast::<__m128i>() };
+            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(w)))
+        };
         let (dx, dy, dz) = (
             _mm256_set1_ps(adj_dir_inv.x),
             _mm256_set1_ps(adj_dir_inv.y),
@@ -166,13 +180,14 @@ impl NodeRay {
         );
         let t = |q: __m256, d: __m256, o: __m256| _mm256_add_ps(_mm256_mul_ps(q, d), o);
         // obvhs's order of the max/min operands (they decide which of two NaNs wins).
+        // Near planes 0, 1, 2 (x, y, z), far planes 3, 4, 5.
         let tmin = _mm256_max_ps(
-            t(floats(near_x), dx, ox),
-            _mm256_max_ps(t(floats(near_y), dy, oy), t(floats(near_z), dz, oz)),
+            t(plane(0), dx, ox),
+            _mm256_max_ps(t(plane(1), dy, oy), t(plane(2), dz, oz)),
         );
         let tmax = _mm256_min_ps(
-            t(floats(far_x), dx, ox),
-            _mm256_min_ps(t(floats(far_y), dy, oy), t(floats(far_z), dz, oz)),
+            t(plane(3), dx, ox),
+            _mm256_min_ps(t(plane(4), dy, oy), t(plane(5), dz, oz)),
         );
         let tmin = _mm256_max_ps(tmin, _mm256_set1_ps(EPSILON));
         let tmax = _mm256_min_ps(tmax, _mm256_set1_ps(ray.tmax));
