@@ -10,6 +10,7 @@
 //! `compute_barycentric` is wrong).
 
 use crate::instance::Instance;
+use crate::isa::twice;
 use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
 use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
@@ -232,10 +233,20 @@ impl Geometry {
         }
     }
 
-    /// The closest hit in (0, `ray.t_max`).
-    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let (t, found, instance) = self.closest(&self.top, ray)?;
-        Some(self.hit_record(ray, t, found, instance))
+    twice! {
+        /// The closest hit in (0, `ray.t_max`).
+        pub fn intersect / intersect_base / intersect_avx2 <const WIDE>(
+            &self,
+            ray: &Ray,
+        ) -> Option<Hit> {
+            let (t, found, instance) = if WIDE {
+                // SAFETY: in the AVX2 form, which runs only where the CPU has AVX2.
+                unsafe { self.closest_avx2(&self.top, ray) }
+            } else {
+                self.closest_base(&self.top, ray)
+            }?;
+            Some(self.hit_record(ray, t, found, instance))
+        }
     }
 
     /// The world hit record of what `closest` found at `t` along `ray`.
@@ -254,18 +265,35 @@ impl Geometry {
         }
     }
 
-    /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
-    /// through which instance.
-    fn closest(&self, level: &Level, ray: &Ray) -> Option<(f32, Found, Option<u32>)> {
-        let bvh = level.bvh.as_ref()?;
-        let oray = Self::obvhs_ray(ray)?;
-        let wray = WatertightRay::new(ray.o, ray.d);
-        let mut best = None;
-        let verts = &level.leaves.verts;
-        let t = crate::traverse::closest(bvh, oray, verts, |r, id| {
-            self.closest_slot(level, &wray, ray, r.tmax, id, &mut best)
-        });
-        Self::resolve(level, t, best)
+    twice! {
+        /// The closest hit of `ray` among the primitives of `level`: its `t`, what was hit and
+        /// through which instance.
+        fn closest / closest_base / closest_avx2 <const WIDE>(
+            &self,
+            level: &Level,
+            ray: &Ray,
+        ) -> Option<(f32, Found, Option<u32>)> {
+            let bvh = level.bvh.as_ref()?;
+            let oray = Self::obvhs_ray(ray)?;
+            let wray = if WIDE {
+                WatertightRay::new_inlined(ray.o, ray.d)
+            } else {
+                WatertightRay::new(ray.o, ray.d)
+            };
+            let mut best = None;
+            let verts = &level.leaves.verts;
+            // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
+            let t = unsafe {
+                crate::traverse::closest::<_, _, WIDE>(
+                    bvh,
+                    oray,
+                    verts,
+                    #[inline(always)]
+                    |r, id| self.closest_slot(level, &wray, ray, r.tmax, id, &mut best),
+                )
+            };
+            Self::resolve(level, t, best)
+        }
     }
 
     /// The closest-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test
@@ -349,6 +377,7 @@ impl Geometry {
     }
 
     /// The surface record of `found` at `t` along `ray` (both in the shape's space).
+    #[inline(always)]
     fn found_hit(&self, ray: &Ray, t: f32, found: Found) -> Hit {
         match found {
             Found::Triangle {
@@ -373,18 +402,38 @@ impl Geometry {
     }
 
     /// Whether anything lies in (0, `ray.t_max`) (any hit, early exit).
+    #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         self.occluded_in(&self.top, ray)
     }
 
-    fn occluded_in(&self, level: &Level, ray: &Ray) -> bool {
-        let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
-            return false;
-        };
-        let wray = WatertightRay::new(ray.o, ray.d);
-        crate::traverse::any(bvh, oray, &level.leaves.verts, |r, id| {
-            self.occluded_slot(level, &wray, ray, r.tmax, id)
-        })
+    twice! {
+        /// [`Geometry::occluded`] among the primitives of `level`.
+        fn occluded_in / occluded_base / occluded_avx2 <const WIDE>(
+            &self,
+            level: &Level,
+            ray: &Ray,
+        ) -> bool {
+            let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+                return false;
+            };
+            let wray = if WIDE {
+                WatertightRay::new_inlined(ray.o, ray.d)
+            } else {
+                WatertightRay::new(ray.o, ray.d)
+            };
+            let verts = &level.leaves.verts;
+            // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
+            unsafe {
+                crate::traverse::any::<_, _, WIDE>(
+                    bvh,
+                    oray,
+                    verts,
+                    #[inline(always)]
+                    |r, id| self.occluded_slot(level, &wray, ray, r.tmax, id),
+                )
+            }
+        }
     }
 
     /// The any-hit test of leaf slot `id` of `level` for `ray` (`wray` its triangle-test form):
@@ -439,7 +488,9 @@ impl Geometry {
 
     /// [`Geometry::triangle_hit`] with the triangle's vertex indices `m.indices[tri]` and
     /// vertices `m.vertices(tri)` already at hand (the traversal's leaf copies: the same values,
-    /// without a second gather from the mesh).
+    /// without a second gather from the mesh). Inlined: into [`Geometry::intersect`] in both
+    /// its instruction sets.
+    #[inline(always)]
     fn triangle_hit_at(
         &self,
         shape: u32,

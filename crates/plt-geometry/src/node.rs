@@ -23,16 +23,35 @@ const EPSILON: f32 = 0.0001;
 pub(crate) struct NodeRay {
     /// `direction < 0` per axis (obvhs's rule: −0 counts as positive).
     negative: [bool; 3],
+    /// Where in a node the near planes of x, y, z and then the far planes are (byte offsets of
+    /// `child_min_*` or `child_max_*`): the AVX2 test loads them directly instead of loading
+    /// both and choosing.
+    planes: [usize; 6],
 }
 
 impl NodeRay {
     pub fn new(ray: &Ray) -> NodeRay {
+        use std::mem::offset_of;
+        let negative = [
+            ray.direction.x < 0.0,
+            ray.direction.y < 0.0,
+            ray.direction.z < 0.0,
+        ];
+        let min = [
+            offset_of!(CwBvhNode, child_min_x),
+            offset_of!(CwBvhNode, child_min_y),
+            offset_of!(CwBvhNode, child_min_z),
+        ];
+        let max = [
+            offset_of!(CwBvhNode, child_max_x),
+            offset_of!(CwBvhNode, child_max_y),
+            offset_of!(CwBvhNode, child_max_z),
+        ];
+        let near = |a: usize| if negative[a] { max[a] } else { min[a] };
+        let far = |a: usize| if negative[a] { min[a] } else { max[a] };
         NodeRay {
-            negative: [
-                ray.direction.x < 0.0,
-                ray.direction.y < 0.0,
-                ray.direction.z < 0.0,
-            ],
+            negative,
+            planes: [near(0), near(1), near(2), far(0), far(1), far(2)],
         }
     }
 
@@ -121,6 +140,72 @@ impl NodeRay {
     }
 }
 
+impl NodeRay {
+    /// [`NodeRay::intersect`] on all eight children at once, with AVX2: the same operations on
+    /// each child in the same order (so the same hit mask, bit for bit). The near and far plane
+    /// bytes are loaded from the ray's offsets ([`NodeRay::planes`]; choosing between both
+    /// loaded words per axis was 12 instructions a node) and become floats by one widening load
+    /// per plane (`vpmovzxbd`), and the hit mask is built without a loop:
+    /// each child's bits are shifted to their place in its own lane (`vpsllvd`), the missed
+    /// children's lanes cleared by the comparison itself, and the lanes ORed together (they
+    /// are disjoint: distinct traversal slots in the top byte, distinct primitive offsets
+    /// below).
+    ///
+    /// SAFETY: only on a CPU with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2")]
+    #[inline]
+    pub unsafe fn intersect_avx2(&self, node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
+        use std::arch::x86_64::*;
+        let adj_dir_inv = node.compute_extent() * ray.inv_direction;
+        let adj_origin = (glam::Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
+        // The 8 bytes of `w` as 8 integers.
+        let ints = |w: u64| _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(w as i64));
+        // The plane bytes at offset `k` of `self.planes`, as floats (exact: they are 0..=255).
+        let base = (node as *const CwBvhNode).cast::<u8>();
+        let plane = |k: usize| {
+            // SAFETY: `planes` are offsets of 8-byte fields of a `CwBvhNode`.
+            let w = unsafe { base.add(self.planes[k]).cast::<__m128i>() };
+            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(w)))
+        };
+        let (dx, dy, dz) = (
+            _mm256_set1_ps(adj_dir_inv.x),
+            _mm256_set1_ps(adj_dir_inv.y),
+            _mm256_set1_ps(adj_dir_inv.z),
+        );
+        let (ox, oy, oz) = (
+            _mm256_set1_ps(adj_origin.x),
+            _mm256_set1_ps(adj_origin.y),
+            _mm256_set1_ps(adj_origin.z),
+        );
+        let t = |q: __m256, d: __m256, o: __m256| _mm256_add_ps(_mm256_mul_ps(q, d), o);
+        // obvhs's order of the max/min operands (they decide which of two NaNs wins).
+        // Near planes 0, 1, 2 (x, y, z), far planes 3, 4, 5.
+        let tmin = _mm256_max_ps(
+            t(plane(0), dx, ox),
+            _mm256_max_ps(t(plane(1), dy, oy), t(plane(2), dz, oz)),
+        );
+        let tmax = _mm256_min_ps(
+            t(plane(3), dx, ox),
+            _mm256_min_ps(t(plane(4), dy, oy), t(plane(5), dz, oz)),
+        );
+        let tmin = _mm256_max_ps(tmin, _mm256_set1_ps(EPSILON));
+        let tmax = _mm256_min_ps(tmax, _mm256_set1_ps(ray.tmax));
+        // `cmpleps` of the baseline: ordered, so a NaN misses.
+        let hit = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LE_OS>(tmin, tmax));
+        let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
+        let bits = _mm256_sllv_epi32(ints(child_bits8), ints(bit_index8));
+        let bits = _mm256_and_si256(bits, hit);
+        let half = _mm_or_si128(
+            _mm256_castsi256_si128(bits),
+            _mm256_extracti128_si256::<1>(bits),
+        );
+        let quarter = _mm_or_si128(half, _mm_unpackhi_epi64(half, half));
+        let eighth = _mm_or_si128(quarter, _mm_shuffle_epi32::<0b01>(quarter));
+        _mm_cvtsi128_si32(eighth) as u32
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,7 +238,7 @@ mod tests {
                 1.0 / x
             }
         };
-        let (mut compared, mut hit) = (0, 0);
+        let (mut compared, mut hit, mut wide_tested) = (0, 0, 0);
         for k in 0..4000 {
             let mut d = Vec3A::new(u(), u(), u()) * 2.0 - 1.0;
             match k % 5 {
@@ -179,6 +264,13 @@ mod tests {
             for node in &bvh.nodes {
                 let ours = nr.intersect(node, &ray, oct);
                 assert_eq!(ours, node.intersect_ray(&ray, oct), "ray {k}");
+                #[cfg(target_arch = "x86_64")]
+                if crate::isa::has_avx2() {
+                    // SAFETY: the CPU has AVX2.
+                    let wide = unsafe { nr.intersect_avx2(node, &ray, oct) };
+                    assert_eq!(wide, ours, "ray {k}, AVX2");
+                    wide_tested += 1;
+                }
                 compared += 1;
                 hit += (ours != 0) as u32;
             }
@@ -187,5 +279,6 @@ mod tests {
             compared > 100_000 && hit > 1000,
             "{compared} tests, {hit} hit"
         );
+        assert!(wide_tested == compared || !crate::isa::has_avx2());
     }
 }
