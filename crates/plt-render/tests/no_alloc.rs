@@ -4,13 +4,15 @@
 //! path makes the 256× render allocate more, and this test names the integrator and the counts.
 //!
 //! This file is its own test binary, so the counting allocator sees only these renders; the tests run
-//! one at a time under a lock, since the counter is global.
+//! one at a time under a lock, since the counter is global. A query that runs on the calling thread
+//! is measured by that thread's own count instead.
 
 use plt_render::test_scenes::{
     build_with_integrator, cornell_spheres_xml, cornell_xml, CORNELL_INTEGRATOR,
 };
 use plt_render::{render, RenderOptions, Scene};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -18,16 +20,28 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// This thread's allocations alone: a query that runs on the calling thread is measured by it,
+    /// so the test harness starting other tests' threads meanwhile does not count. (A `const`
+    /// `Cell<usize>` needs no lazy set-up and no destructor: safe to touch inside the allocator.)
+    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -137,14 +151,23 @@ fn batched_traversals_allocate_nothing_per_call() {
         .collect();
     let mut hits: Vec<Option<Hit>> = vec![None; rays.len()];
     let mut blocked = vec![false; rays.len()];
+    // Counted on this thread only: the queries run here, and the harness may be starting the
+    // other tests' threads (which allocate) meanwhile — that made this test fail now and then.
     let calls = |k: usize, hits: &mut [Option<Hit>], blocked: &mut [bool]| {
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = THREAD_ALLOCATIONS.with(Cell::get);
         for _ in 0..k {
             geom.intersect_many(&rays, hits);
             geom.occluded_many(&rays, blocked);
         }
-        ALLOCATIONS.load(Ordering::Relaxed) - before
+        THREAD_ALLOCATIONS.with(Cell::get) - before
     };
+    // The per-thread count does see this thread's allocations.
+    let before = THREAD_ALLOCATIONS.with(Cell::get);
+    drop(std::hint::black_box(Box::new([0u8; 64])));
+    assert!(
+        THREAD_ALLOCATIONS.with(Cell::get) > before,
+        "the counter counts"
+    );
     let one = calls(1, &mut hits, &mut blocked);
     let hundred = calls(100, &mut hits, &mut blocked);
     assert!(
