@@ -55,7 +55,7 @@ use plt_beam::beam::Component;
 use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
 use plt_beam::fresnel::{half_vector_reflection_hessians, radiance_scale, Fresnel};
-use plt_beam::fresnel_real::{conductor_reflectance, dielectric_reflectance};
+use plt_beam::fresnel_real::{conductor_reflectance, dielectric_fresnel, dielectric_reflectance};
 use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp, scatter_with_hessians};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
@@ -596,8 +596,15 @@ impl GaussianInterface {
         f
     }
 
+    /// The Fresnel coefficients at `cos` for these optics: a dielectric's (real η) in real
+    /// arithmetic ([`dielectric_fresnel`], the complex form to rounding, 4.4e−16 at worst: tested
+    /// there), a conductor's in complex arithmetic.
     fn fresnel_at(&self, o: &Optics, cos: f64) -> Fresnel {
-        Fresnel::new(cos, 1.0, o.eta)
+        if o.eta.im == 0.0 {
+            dielectric_fresnel(cos, 1.0, o.eta.re)
+        } else {
+            Fresnel::new(cos, 1.0, o.eta)
+        }
     }
 
     /// The delta lobes' Fresnel matrix M_F(ϑi) in the s/p frames (transmission with its radiance
