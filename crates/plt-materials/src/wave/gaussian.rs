@@ -376,15 +376,22 @@ impl GaussianInterface {
                 return BsdfSample::delta(mirror(wi), wt, pdf, BsdfFlags::REFLECTION, 1.0);
             }
             let wo_up = DVec3::new(-w_up.x / eta, -w_up.y / eta, cos_t);
-            // α belongs to the light's side: wo's (the far side) for radiance, wi's for importance.
-            let far = self.optics(ctx.wl, !above);
             let mut wt = SampledSpectrum::zero();
-            for i in 0..N {
-                let a = match ctx.mode {
-                    TransportMode::Radiance => self.alpha(&far[i], cos_t.abs()),
-                    TransportMode::Importance => self.alpha(&opt[i], cos),
-                };
-                wt[i] = (a / p_direct) as f32;
+            if self.surface.q_m() <= 0.0 {
+                // Smooth: α is 1 on both sides (`alpha_direct`'s own shortcut), so the far side's
+                // optics, which only α would read, are not needed.
+                wt = SampledSpectrum::splat((1.0 / p_direct) as f32);
+            } else {
+                // α belongs to the light's side: wo's (the far side) for radiance, wi's for
+                // importance.
+                let far = self.optics(ctx.wl, !above);
+                for i in 0..N {
+                    let a = match ctx.mode {
+                        TransportMode::Radiance => self.alpha(&far[i], cos_t.abs()),
+                        TransportMode::Importance => self.alpha(&opt[i], cos),
+                    };
+                    wt[i] = (a / p_direct) as f32;
+                }
             }
             let eta_t = eta as f32;
             let wt = wt
