@@ -95,11 +95,11 @@ impl Clock {
         }
     }
 
-    fn name(self) -> &'static str {
-        match self {
-            Clock::Wall => "wall",
-            Clock::Cpu => "cpu",
-        }
+    /// Its value on the command line (`wall`, `cpu`), as clap names it.
+    fn name(self) -> String {
+        use clap::ValueEnum;
+        self.to_possible_value()
+            .map_or_else(String::new, |v| v.get_name().to_string())
     }
 }
 
@@ -107,13 +107,7 @@ impl Clock {
 pub struct SppBudgets(pub Vec<u32>);
 
 fn parse_spp_budgets(s: &str) -> Result<SppBudgets, String> {
-    let v: Result<Vec<u32>, _> = s.split(',').map(|x| x.trim().parse::<u32>()).collect();
-    match v {
-        Ok(v) if !v.is_empty() && v.iter().all(|n| *n > 0) => Ok(SppBudgets(v)),
-        _ => Err(format!(
-            "expected positive sample counts separated by commas, got \"{s}\""
-        )),
-    }
+    positive_list(s, "sample counts").map(SppBudgets)
 }
 
 /// How long one render of the study runs: a time budget, or a sample count.
@@ -163,11 +157,25 @@ impl Budget {
 pub struct Budgets(pub Vec<f64>);
 
 fn parse_budgets(s: &str) -> Result<Budgets, String> {
-    let v: Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
+    positive_list(s, "seconds").map(Budgets)
+}
+
+/// Comma-separated positive (finite) numbers; `what` names them in the error.
+fn positive_list<T>(s: &str, what: &str) -> Result<Vec<T>, String>
+where
+    T: std::str::FromStr + PartialOrd + Default + Copy + Into<f64>,
+{
+    let v: Result<Vec<T>, _> = s.split(',').map(|x| x.trim().parse::<T>()).collect();
     match v {
-        Ok(v) if !v.is_empty() && v.iter().all(|b| b.is_finite() && *b > 0.0) => Ok(Budgets(v)),
+        Ok(v)
+            if !v.is_empty()
+                && v.iter()
+                    .all(|b| (*b).into().is_finite() && *b > T::default()) =>
+        {
+            Ok(v)
+        }
         _ => Err(format!(
-            "expected positive seconds separated by commas, got \"{s}\""
+            "expected positive {what} separated by commas, got \"{s}\""
         )),
     }
 }

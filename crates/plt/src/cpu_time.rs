@@ -8,18 +8,24 @@
 pub fn process_cpu_seconds() -> Option<f64> {
     #[cfg(unix)]
     {
-        // SAFETY: getrusage only writes the struct it is given, which is plain data.
-        let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
-            return None;
-        }
-        let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-        Some(secs(u.ru_utime) + secs(u.ru_stime))
+        usage_seconds(libc::RUSAGE_SELF)
     }
     #[cfg(not(unix))]
     {
         None
     }
+}
+
+/// User + system CPU seconds of `getrusage(who)`.
+#[cfg(unix)]
+fn usage_seconds(who: libc::c_int) -> Option<f64> {
+    // SAFETY: getrusage only writes the struct it is given, which is plain data.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(who, &mut u) } != 0 {
+        return None;
+    }
+    let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    Some(secs(u.ru_utime) + secs(u.ru_stime))
 }
 
 #[cfg(all(test, target_os = "linux"))]
@@ -28,11 +34,7 @@ mod tests {
 
     /// The CPU seconds of the calling thread alone (Linux's `RUSAGE_THREAD`).
     fn thread_cpu_seconds() -> f64 {
-        // SAFETY: as in process_cpu_seconds.
-        let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-        assert_eq!(unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut u) }, 0);
-        let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-        secs(u.ru_utime) + secs(u.ru_stime)
+        usage_seconds(libc::RUSAGE_THREAD).unwrap()
     }
 
     /// Two threads that each spend 0.1 s of their own CPU time make the process's count grow by
