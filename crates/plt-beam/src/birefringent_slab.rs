@@ -444,8 +444,12 @@ impl SlabDirection {
             self.delta(u, self.phased[1], lambda_m),
         );
         // With the optic axis in the slab's plane the reflected pass retards as the first.
-        let sc_d = dd.sin_cos();
-        let sc_u = if du == dd { sc_d } else { du.sin_cos() };
+        let sc_d = crate::fast_trig::sin_cos(dd);
+        let sc_u = if du == dd {
+            sc_d
+        } else {
+            crate::fast_trig::sin_cos(du)
+        };
         let bd = pass_mueller_sc(&d.o, &d.e, sc_d, d.split, g[0]);
         let bu = pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1]);
         let rb = &self.faces_m.rb;

@@ -41,6 +41,7 @@ pub mod disk;
 pub mod disk_flux;
 pub mod disk_flux_line;
 pub mod fast_exp;
+pub mod fast_trig;
 pub mod frame;
 pub mod fresnel;
 pub mod fresnel_real;

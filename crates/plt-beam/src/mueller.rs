@@ -56,48 +56,34 @@ impl Mueller {
         Mueller(self.0 * other.0)
     }
 
-    /// Scales every element.
     /// The Stokes vector x with (I − self) x = y, by Gaussian elimination with partial pivoting:
     /// what (I − X)⁻¹ y is, without the inverse (a third of its products, and no matrix product
     /// after it). None when the system is singular or the result is not finite.
+    ///
+    /// When I − X is diagonally dominant by columns with a clear margin (the slab's orders, where
+    /// |X| ≪ 1), partial pivoting would not swap a row at any step: elimination keeps each column's
+    /// margin (Golub & Van Loan, Thm. 3.4.3), and the margin asked for is far above rounding. The
+    /// elimination then runs without the pivot search and row swaps, on the same arithmetic in the
+    /// same order: the same result bit for bit (tested), for about half the cost.
     pub fn solve_one_minus(&self, y: Stokes) -> Option<Stokes> {
         // Rows of [I − self | y].
         let c = self.0.to_cols_array_2d();
-        let mut a: [[f64; 5]; 4] = std::array::from_fn(|i| {
+        let a: [[f64; 5]; 4] = std::array::from_fn(|i| {
             std::array::from_fn(|j| match j {
                 4 => y.0[i],
                 _ => f64::from(u8::from(i == j)) - c[j][i],
             })
         });
-        for k in 0..4 {
-            let p = (k..4)
-                .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-                .unwrap_or(k);
-            a.swap(k, p);
-            let pivot = a[k][k];
-            if !(pivot != 0.0) {
-                return None;
-            }
-            let row = a[k];
-            for r in &mut a[k + 1..] {
-                let f = r[k] / pivot;
-                for (v, p) in r[k + 1..].iter_mut().zip(&row[k + 1..]) {
-                    *v -= f * p;
-                }
-            }
-        }
-        let mut x = [0.0; 4];
-        for k in (0..4).rev() {
-            let mut v = a[k][4];
-            for (p, xj) in a[k][k + 1..4].iter().zip(&x[k + 1..]) {
-                v -= p * xj;
-            }
-            x[k] = v / a[k][k];
-        }
+        let x = if column_dominant(&a) {
+            eliminate::<false>(a)?
+        } else {
+            eliminate::<true>(a)?
+        };
         let x = DVec4::from_array(x);
         x.is_finite().then_some(Stokes(x))
     }
 
+    /// Scales every element.
     pub fn scale(&self, s: f64) -> Mueller {
         Mueller(self.0 * s)
     }
@@ -261,6 +247,50 @@ impl Decomposition {
     }
 }
 
+/// True when each column j of the 4×4 part of `a` has |a_jj| above the sum of its other entries'
+/// magnitudes by a margin of 10⁻⁶ |a_jj| (see [`Mueller::solve_one_minus`]).
+fn column_dominant(a: &[[f64; 5]; 4]) -> bool {
+    (0..4).all(|j| {
+        let off: f64 = (0..4).filter(|&i| i != j).map(|i| a[i][j].abs()).sum();
+        let d = a[j][j].abs();
+        off < d * (1.0 - 1e-6)
+    })
+}
+
+/// Gaussian elimination of the augmented 4×5 system `a`, then back substitution; with `PIVOT`
+/// the row of the largest pivot is swapped up first at each step. None for a zero (or NaN) pivot.
+#[inline(always)]
+fn eliminate<const PIVOT: bool>(mut a: [[f64; 5]; 4]) -> Option<[f64; 4]> {
+    for k in 0..4 {
+        if PIVOT {
+            let p = (k..4)
+                .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+                .unwrap_or(k);
+            a.swap(k, p);
+        }
+        let pivot = a[k][k];
+        if !(pivot != 0.0) {
+            return None;
+        }
+        let row = a[k];
+        for r in &mut a[k + 1..] {
+            let f = r[k] / pivot;
+            for (v, p) in r[k + 1..].iter_mut().zip(&row[k + 1..]) {
+                *v -= f * p;
+            }
+        }
+    }
+    let mut x = [0.0; 4];
+    for k in (0..4).rev() {
+        let mut v = a[k][4];
+        for (p, xj) in a[k][k + 1..4].iter().zip(&x[k + 1..]) {
+            v -= p * xj;
+        }
+        x[k] = v / a[k][k];
+    }
+    Some(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -405,6 +435,22 @@ mod tests {
             let out = j.to_mueller().apply(s);
             // S0² ≥ S1²+S2²+S3² up to rounding of O(1e−12) relative to the (≤ 4·10) entries.
             prop_assert!(out.is_physical(1e-12), "{:?}", out);
+        }
+
+        #[test]
+        fn dominant_solve_is_the_pivoting_one_bit_for_bit(
+            j1 in arb_jones(), j2 in arb_jones(), k in 0.001f64..0.6, s in arb_stokes(),
+        ) {
+            // X = k J₁J₂ Mueller matrices: slab-like orders from |X| ≪ 1 up to ones where I − X is
+            // no longer dominant (then both paths are the pivoting one).
+            let x = j1.to_mueller().mul(&j2.to_mueller()).scale(k);
+            let c = x.0.to_cols_array_2d();
+            let a: [[f64; 5]; 4] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| if j == 4 { s.0[i] } else { f64::from(u8::from(i == j)) - c[j][i] })
+            });
+            prop_assume!(column_dominant(&a));
+            let (fast, pivoting) = (eliminate::<false>(a), eliminate::<true>(a));
+            prop_assert_eq!(fast.map(|v| v.map(f64::to_bits)), pivoting.map(|v| v.map(f64::to_bits)));
         }
 
         #[test]

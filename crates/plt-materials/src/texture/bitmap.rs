@@ -135,6 +135,10 @@ impl WrapMode {
     #[inline]
     pub fn wrap(self, x: i64, n: usize) -> std::result::Result<usize, f32> {
         let n = n as i64;
+        // Every mode keeps a coordinate inside the image (the common case: no division).
+        if (0..n).contains(&x) {
+            return Ok(x as usize);
+        }
         match self {
             WrapMode::Repeat => Ok(x.rem_euclid(n) as usize),
             WrapMode::Clamp => Ok(x.clamp(0, n - 1) as usize),
@@ -142,7 +146,6 @@ impl WrapMode {
                 let m = x.rem_euclid(2 * n);
                 Ok(if m >= n { 2 * n - m - 1 } else { m } as usize)
             }
-            WrapMode::Zero | WrapMode::One if (0..n).contains(&x) => Ok(x as usize),
             WrapMode::Zero => Err(0.0),
             WrapMode::One => Err(1.0),
         }
@@ -516,6 +519,19 @@ mod tests {
         assert_eq!(WrapMode::Mirror.wrap(-5, 4), Ok(3));
         assert_eq!(WrapMode::One.wrap(4, 4), Err(1.0));
         assert_eq!(WrapMode::Zero.wrap(-1, 4), Err(0.0));
+        // Inside the image every mode is the identity.
+        for mode in [
+            WrapMode::Repeat,
+            WrapMode::Clamp,
+            WrapMode::Mirror,
+            WrapMode::Zero,
+            WrapMode::One,
+        ] {
+            assert!(
+                (0..4).all(|x| mode.wrap(x, 4) == Ok(x as usize)),
+                "{mode:?}"
+            );
+        }
     }
 
     #[test]

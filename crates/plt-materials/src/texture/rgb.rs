@@ -55,6 +55,13 @@ impl RgbBitmap {
     /// Bilinear (texel centres at `(x + ½)/w`) or nearest lookup, and the derivatives of that
     /// interpolant with respect to the texture's own `u` and `v` (0 for nearest).
     fn lookup(&self, uv: Vec2) -> ([f32; 3], [[f32; 3]; 2]) {
+        self.lookup_with::<true>(uv)
+    }
+
+    /// [`Self::lookup`], with the derivatives only when `GRAD` (else 0): a plain evaluation does
+    /// not pay for them. The value is the same bit for bit either way.
+    #[inline(always)]
+    fn lookup_with<const GRAD: bool>(&self, uv: Vec2) -> ([f32; 3], [[f32; 3]; 2]) {
         let uv = self.uv.apply(uv);
         if !uv.is_finite() {
             return ([0.0; 3], [[0.0; 3]; 2]);
@@ -69,21 +76,30 @@ impl RgbBitmap {
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
         let (xi, yi) = (x0 as i64, y0 as i64);
-        let t00 = self.texel(xi, yi);
-        let t10 = self.texel(xi + 1, yi);
-        let t01 = self.texel(xi, yi + 1);
-        let t11 = self.texel(xi + 1, yi + 1);
+        // The four texels from two wrapped columns and two wrapped rows ([`Self::texel`]'s values).
+        let img = &self.image;
+        let cols = [xi, xi + 1].map(|x| self.wrap_u.wrap(x, img.width));
+        let rows = [yi, yi + 1].map(|y| self.wrap_v.wrap(y, img.height));
+        let t = |i: usize, j: usize| match (cols[i], rows[j]) {
+            (Ok(x), Ok(y)) => img.rgb(x, y),
+            (Err(v), _) | (_, Err(v)) => [v; 3],
+        };
+        let (t00, t10, t01, t11) = (t(0, 0), t(1, 0), t(0, 1), t(1, 1));
         let mut v = [0.0; 3];
         let mut g = [[0.0; 3]; 2];
         for c in 0..3 {
             v[c] = (1.0 - fy) * ((1.0 - fx) * t00[c] + fx * t10[c])
                 + fy * ((1.0 - fx) * t01[c] + fx * t11[c]);
-            g[0][c] = w * ((1.0 - fy) * (t10[c] - t00[c]) + fy * (t11[c] - t01[c]));
-            g[1][c] = h * ((1.0 - fx) * (t01[c] - t00[c]) + fx * (t11[c] - t10[c]));
+            if GRAD {
+                g[0][c] = w * ((1.0 - fy) * (t10[c] - t00[c]) + fy * (t11[c] - t01[c]));
+                g[1][c] = h * ((1.0 - fx) * (t01[c] - t00[c]) + fx * (t11[c] - t10[c]));
+            }
         }
-        // chain rule through uv ↦ uv·scale + offset
-        g[0].iter_mut().for_each(|d| *d *= self.uv.scale.x);
-        g[1].iter_mut().for_each(|d| *d *= self.uv.scale.y);
+        if GRAD {
+            // chain rule through uv ↦ uv·scale + offset
+            g[0].iter_mut().for_each(|d| *d *= self.uv.scale.x);
+            g[1].iter_mut().for_each(|d| *d *= self.uv.scale.y);
+        }
         (v, g)
     }
 }
@@ -94,7 +110,7 @@ impl RgbTexture {
     pub fn eval(&self, uv: Vec2) -> [f32; 3] {
         match self {
             RgbTexture::Constant(c) => *c,
-            RgbTexture::Bitmap(b) => b.lookup(uv).0,
+            RgbTexture::Bitmap(b) => b.lookup_with::<false>(uv).0,
         }
     }
 
