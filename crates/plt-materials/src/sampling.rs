@@ -132,8 +132,9 @@ impl Distribution1D {
 
     /// Picks a bin with probability [`pmf`](Self::pmf) and returns it with `u` remapped to
     /// `[0, 1)` inside the bin (sample reuse). Inlined: a caller that needs no remapped `u`
-    /// (the light selection at every path vertex) then pays no division for it.
-    #[inline]
+    /// (the light selection at every path vertex) then pays no division for it; always, because
+    /// LLVM's own choice flips with unrelated changes elsewhere in the crate (+0.7 % on bdpt).
+    #[inline(always)]
     pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
         let i = self.find(u);
         let pmf = self.cdf[i + 1] - self.cdf[i];

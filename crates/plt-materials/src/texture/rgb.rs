@@ -54,8 +54,18 @@ impl RgbBitmap {
 
     /// Bilinear (texel centres at `(x + ½)/w`) or nearest lookup, and the derivatives of that
     /// interpolant with respect to the texture's own `u` and `v` (0 for nearest).
+    ///
+    /// Both forms are kept out of line: inlined into every textured parameter's evaluation they
+    /// would grow the BSDFs' `eval`/`pdf` for every material, textured or not.
+    #[inline(never)]
     fn lookup(&self, uv: Vec2) -> ([f32; 3], [[f32; 3]; 2]) {
         self.lookup_with::<true>(uv)
+    }
+
+    /// [`Self::lookup`]'s value alone.
+    #[inline(never)]
+    fn lookup_value(&self, uv: Vec2) -> [f32; 3] {
+        self.lookup_with::<false>(uv).0
     }
 
     /// [`Self::lookup`], with the derivatives only when `GRAD` (else 0): a plain evaluation does
@@ -110,7 +120,7 @@ impl RgbTexture {
     pub fn eval(&self, uv: Vec2) -> [f32; 3] {
         match self {
             RgbTexture::Constant(c) => *c,
-            RgbTexture::Bitmap(b) => b.lookup_with::<false>(uv).0,
+            RgbTexture::Bitmap(b) => b.lookup_value(uv),
         }
     }
 

@@ -463,6 +463,7 @@ impl Emitters {
     }
 
     /// Sum of the infinite lights' radiance along an escaped direction.
+    #[inline]
     pub fn le_escaped<const N: usize>(
         &self,
         dir: Vec3,
