@@ -212,7 +212,7 @@ impl PixelSampler {
     }
 
     /// The next 1D sample in [0, 1).
-    #[inline]
+    #[inline(always)]
     pub fn next_1d(&mut self) -> f32 {
         let (h, _) = self.dimension_hashes();
         let i = self.permuted(h as u32);
@@ -220,7 +220,7 @@ impl PixelSampler {
     }
 
     /// The next 2D sample in [0, 1)².
-    #[inline]
+    #[inline(always)]
     pub fn next_2d(&mut self) -> Vec2 {
         let (h, h2) = self.dimension_hashes();
         let i = self.permuted(h as u32);
