@@ -99,8 +99,10 @@ fn origin_radiance<const N: usize>(light: &[Vertex<N>], li: usize) -> Option<Sam
     (l0.kind == VertexKind::Light && l0.light == Some(li as u32) && !l0.infinite).then_some(l0.beta)
 }
 
-/// Strategy (s, t) of the sampled subpaths; `None` when it contributes nothing.
+/// Strategy (s, t) of the sampled subpaths; `None` when it contributes nothing. Inlined into
+/// the strategy loop, its one caller: it runs ~20 times a sample, half of them returning at once.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(super) fn connect<const N: usize>(
     w: &Walk<N>,
     settings: &BdptSettings,
