@@ -239,6 +239,11 @@ const FLUX_VARIANCE_NEAR_RIM: f64 = 0.08 * 0.08;
 const FLUX_NEAR_RIM: f64 = 0.9;
 /// Agreement of two successive flux-rule estimates at which the finer one is taken.
 const FLUX_TOL: f64 = 1e-8;
+/// The error, relative, that the flux rule's extrapolation may leave in a broad lobe's mass
+/// ([`crate::disk_flux::FluxStop`]): about one f32 ulp (6e−8) of the image that the mass scales,
+/// and far below any Monte Carlo noise (a bias of 1e−7 of a pixel is seen above a relative noise
+/// of 1/√spp only past 1e14 samples); observed within 5e−9 (within 1e−11 over the LED demo's).
+const FLUX_EXTRAPOLATED_TOL: f64 = 1e-7;
 
 /// A covariance over r̂⊥ prepared for the disk masses of the Gaussians that share it (a grating's
 /// orders differ only in their centres): clamped as [`DiskGaussian::new`] clamps it, with its
@@ -282,7 +287,7 @@ impl DiskCov {
         match self.rule(mean) {
             Rule::Value(v) => v,
             Rule::Flux => {
-                let f = crate::disk_flux::flux_mass(mean, self.cov, FLUX_TOL);
+                let f = crate::disk_flux::flux_mass_stopping(mean, self.cov, self.flux_stop());
                 self.flux_or_psi(mean, f)
             }
             Rule::Psi => self.psi(mean),
@@ -343,12 +348,22 @@ impl DiskCov {
             mean(first),
             d,
             self.cov,
-            FLUX_TOL,
+            self.flux_stop(),
             &flux[span.clone()],
             &mut found[..span.len()],
         );
         for j in span.filter(|&j| flux[j]) {
             out[j] = self.flux_or_psi(mean(j), found[j - first]);
+        }
+    }
+
+    /// The flux rule's stopping test: extrapolated for lobes at least 0.2 wide on their narrow axis,
+    /// where it is valid; agreement for the narrower ones it takes near the rim.
+    fn flux_stop(&self) -> crate::disk_flux::FluxStop {
+        use crate::disk_flux::FluxStop;
+        FluxStop {
+            agree: FLUX_TOL,
+            extrapolate: (self.l2 >= FLUX_VARIANCE).then_some(FLUX_EXTRAPOLATED_TOL),
         }
     }
 

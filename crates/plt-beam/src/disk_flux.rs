@@ -139,12 +139,68 @@ pub struct FluxMass {
     pub cancellation: f64,
 }
 
-/// The flux rule for the Gaussian (`mean`, `cov`; `cov` SPD): trapezoid nodes doubled from
-/// [`FLUX_FIRST_NODES`] (so no node is evaluated twice) until two successive estimates agree to
-/// `tol` (relative) or [`DISK_MASS_MAX_NODES`] is reached. The rule converges faster than any
-/// geometric rate, so the finer estimate is then far more accurate than `tol` (with `tol` = 1e−8:
-/// within 1e−12 of the chord quadrature over the lobes of the demo scenes, tested to 1e−10).
+/// When the flux rule stops doubling (shared by [`flux_mass_stopping`] and
+/// [`crate::disk_flux_line`]).
+///
+/// - Agreement: two successive estimates agree to `agree` (relative). The rule converges faster
+///   than any geometric rate, so the finer one is then far more accurate than that, and one
+///   doubling more than the accuracy needs has been spent: over the LED demo's broad lobes the
+///   32-node estimate is within 1e−11 of the converged mass, yet only the 64-node one agrees with
+///   it to 1e−8.
+/// - With `extrapolate` = Some(tol), also an estimate whose error the last two changes put within
+///   tol: where each doubling shrinks the error at least by the ratio the one before did
+///   (log-concave decay), the error is at most change²/last change (the geometric, Aitken, bound),
+///   taken once the rule is clearly converging (the change at least 4 times smaller than the
+///   last). Valid for broad lobes, standard deviation ≥ 0.2 on the narrow axis: with tol = 1e−7,
+///   within 5e−9 of the chord quadrature from 0.2 to 8 wide, up to 100:1 in variance, anywhere to
+///   |μ| = 1.5 (tested to 1e−8). Not for narrower ones, whose error ratios are not monotone before
+///   the rule resolves the spike (σ = 0.08 at |μ| = 0.97: errors 2e−2, 4e−6, 5e−8, 2e−15 at 16…128
+///   nodes, where the bound would take the 64-node estimate).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FluxStop {
+    pub agree: f64,
+    pub extrapolate: Option<f64>,
+}
+
+impl FluxStop {
+    /// Stop when two successive estimates agree to `agree`.
+    pub fn agreement(agree: f64) -> Self {
+        Self {
+            agree,
+            extrapolate: None,
+        }
+    }
+
+    /// Is the estimate `new` at `n` nodes taken, `change` = |`new` − the n/2-node estimate| and
+    /// `last_change` the same for the n/2-node estimate (`None` before there are two)?
+    pub(crate) fn converged(
+        &self,
+        n: usize,
+        new: f64,
+        change: f64,
+        last_change: Option<f64>,
+    ) -> bool {
+        if n <= FLUX_FIRST_NODES {
+            return false;
+        }
+        let scale = new.abs();
+        let extrapolated =
+            |tol: f64, last: f64| 4.0 * change <= last && change * change <= tol * scale * last;
+        change <= self.agree * scale
+            || matches!((self.extrapolate, last_change), (Some(tol), Some(last)) if extrapolated(tol, last))
+    }
+}
+
+/// [`flux_mass_stopping`] with [`FluxStop::agreement`]: within 1e−12 of the chord quadrature over
+/// the lobes of the demo scenes with `tol` = 1e−8 (tested to 1e−10).
 pub fn flux_mass(mean: DVec2, cov: DMat2, tol: f64) -> FluxMass {
+    flux_mass_stopping(mean, cov, FluxStop::agreement(tol))
+}
+
+/// The flux rule for the Gaussian (`mean`, `cov`; `cov` SPD): trapezoid nodes doubled from
+/// [`FLUX_FIRST_NODES`] (so no node is evaluated twice) until `stop` takes an estimate or
+/// [`DISK_MASS_MAX_NODES`] is reached.
+pub fn flux_mass_stopping(mean: DVec2, cov: DMat2, stop: FluxStop) -> FluxMass {
     let p = crate::shape_matrix::inverse_spd(cov);
     let p = [p.x_axis.x, 0.5 * (p.x_axis.y + p.y_axis.x), p.y_axis.y];
     let d = flux_nodes();
@@ -156,14 +212,16 @@ pub fn flux_mass(mean: DVec2, cov: DMat2, tol: f64) -> FluxMass {
     let mut n = FLUX_FIRST_NODES;
     let (mut sum, mut sum_abs) = sum_of(0..n);
     let mut est = sum / n as f64;
+    let mut last_change = None;
     while n < DISK_MASS_MAX_NODES {
         let (s, a) = sum_of(n..2 * n);
         sum += s;
         sum_abs += a;
         n *= 2;
         let new = sum / n as f64;
-        let done = (new - est).abs() <= tol * new.abs();
-        est = new;
+        let change = (new - est).abs();
+        let done = stop.converged(n, new, change, last_change);
+        (est, last_change) = (new, Some(change));
         if done {
             break;
         }
@@ -243,6 +301,70 @@ pub(crate) mod tests {
             }
         }
         assert!(worst > 0.0);
+    }
+
+    /// The extrapolated stop (tol 1e−7) on the lobes it is for (narrow-axis standard deviation
+    /// ≥ 0.2: from the threshold to 8, isotropic to 100:1 in variance, rotated), centred inside, on
+    /// the rim (grazing directions) and outside it to |μ| = 1.5: within 1e−8 of the chord
+    /// quadrature and never more nodes than the agreement test; for a line of the LED demo's lobes
+    /// (σ ≈ 0.2–0.4, 3:1), where the agreement test takes 64 nodes each, 32 each within 1e−10.
+    #[test]
+    fn extrapolated_stop_is_within_its_bound_on_broad_lobes() {
+        let stop = FluxStop {
+            agree: 1e-8,
+            extrapolate: Some(1e-7),
+        };
+        let mut fewer = 0;
+        for m in [0.0, 0.4, 0.7, 0.9, 1.0, 1.05, 1.2, 1.5] {
+            for ang in [0.0, 0.9, 2.3] {
+                let mean = DVec2::new(m * f64::cos(ang), m * f64::sin(ang));
+                for s in [0.2, 0.23, 0.3, 0.5, 1.0, 3.0, 8.0] {
+                    for (ratio, rot) in [(1.0, 0.0), (0.33, 0.4), (0.05, 2.2), (0.01, 1.0)] {
+                        let cov = rotated(s * s / ratio, s * s, rot);
+                        let (got, old) = (
+                            flux_mass_stopping(mean, cov, stop),
+                            flux_mass(mean, cov, 1e-8),
+                        );
+                        let want = chord_mass(mean, cov);
+                        let err = (got.mass - want).abs() / want;
+                        assert!(
+                            err <= 1e-8,
+                            "{mean} {cov}: {} vs {want} ({} nodes)",
+                            got.mass,
+                            got.nodes
+                        );
+                        assert!(
+                            got.nodes <= old.nodes,
+                            "{mean} {cov}: {} vs {}",
+                            got.nodes,
+                            old.nodes
+                        );
+                        fewer += (got.nodes < old.nodes) as usize;
+                    }
+                }
+            }
+        }
+        assert!(fewer > 100, "{fewer}");
+        // A line of the LED demo's lobes (one beam's orders).
+        let led = DMat2::from_cols(
+            DVec2::new(0.15616, -0.0029045),
+            DVec2::new(-0.0029045, 0.050546),
+        );
+        for j in 0..6 {
+            let mean = DVec2::new(0.29636, -0.67616) + DVec2::new(-0.10632, -0.048777) * j as f64;
+            let got = flux_mass_stopping(mean, led, stop);
+            let want = chord_mass(mean, led);
+            assert!(
+                (got.mass - want).abs() <= 1e-10 * want,
+                "{mean}: {} vs {want}",
+                got.mass
+            );
+            assert_eq!(
+                (got.nodes, flux_mass(mean, led, 1e-8).nodes),
+                (32, 64),
+                "{mean}"
+            );
+        }
     }
 
     /// The whole-chunk sums are the sums over `chunks(8)` with a zero-padded last chunk (the loop

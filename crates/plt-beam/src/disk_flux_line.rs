@@ -17,7 +17,7 @@
 //! takes the one-point rule elsewhere.
 
 use crate::disk::DISK_MASS_MAX_NODES;
-use crate::disk_flux::{flux_nodes, inside, FluxMass, FLUX_FIRST_NODES};
+use crate::disk_flux::{flux_nodes, inside, FluxMass, FluxStop, FLUX_FIRST_NODES};
 use crate::fast_exp::{exp_fast, one_minus_exp_neg};
 use glam::{DMat2, DVec2};
 
@@ -181,7 +181,7 @@ pub fn flux_masses_on_line(
     mu0: DVec2,
     d: DVec2,
     cov: DMat2,
-    tol: f64,
+    stop: FluxStop,
     want: &[bool],
     out: &mut [FluxMass],
 ) {
@@ -190,7 +190,7 @@ pub fn flux_masses_on_line(
     let sqrt_det = cov.determinant().sqrt();
     for (b, (want, out)) in want.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {
         let base = mu0 + d * (b * BLOCK) as f64;
-        block_masses((p, base, d), sqrt_det, tol, want, out);
+        block_masses((p, base, d), sqrt_det, stop, want, out);
     }
 }
 
@@ -198,13 +198,14 @@ pub fn flux_masses_on_line(
 fn block_masses(
     (p, mu0, d): ([f64; 3], DVec2, DVec2),
     sqrt_det: f64,
-    tol: f64,
+    stop: FluxStop,
     want: &[bool],
     out: &mut [FluxMass],
 ) {
     let count = want.len().min(out.len()).min(BLOCK);
     let nodes = flux_nodes();
     let (mut sum, mut abs, mut est) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    let mut last_change = [None; BLOCK];
     let mut open = [false; BLOCK];
     open[..count].copy_from_slice(&want[..count]);
     let k = step_factors(p, d);
@@ -230,9 +231,11 @@ fn block_masses(
                 abs[j] = sum[j]; // inside: every term is positive
             }
             // The first estimate has nothing to agree with; the last one is taken as it is.
-            let agreed = n > FLUX_FIRST_NODES && (new - est[j]).abs() <= tol * new.abs();
-            est[j] = new;
-            if agreed || n >= DISK_MASS_MAX_NODES {
+            let change = (new - est[j]).abs();
+            let done = stop.converged(n, new, change, last_change[j]);
+            // The first estimate's change (from 0) is no change of the rule's.
+            (est[j], last_change[j]) = (new, (n > FLUX_FIRST_NODES).then_some(change));
+            if done || n >= DISK_MASS_MAX_NODES {
                 out[j] = FluxMass {
                     mass: new / sqrt_det,
                     nodes: n,
@@ -293,7 +296,7 @@ mod tests {
             let want = vec![true; count];
             let mut got = vec![flux_mass(DVec2::ZERO, cov, 1e-8); count];
             got.iter_mut().for_each(|g| g.nodes = 0);
-            flux_masses_on_line(mu0, d, cov, 1e-8, &want, &mut got);
+            flux_masses_on_line(mu0, d, cov, FluxStop::agreement(1e-8), &want, &mut got);
             for (j, g) in got.iter().enumerate() {
                 let m = mu0 + d * j as f64;
                 let f = flux_mass(m, cov, 1e-8);
@@ -319,7 +322,14 @@ mod tests {
         let cov = DMat2::IDENTITY * 0.05;
         for mu0 in [DVec2::new(0.8, 0.0), DVec2::new(0.8 - 1e-9, 0.0)] {
             let mut got = [flux_mass(DVec2::ZERO, cov, 1e-8); 3];
-            flux_masses_on_line(mu0, DVec2::new(0.1, 0.0), cov, 1e-8, &[true; 3], &mut got);
+            flux_masses_on_line(
+                mu0,
+                DVec2::new(0.1, 0.0),
+                cov,
+                FluxStop::agreement(1e-8),
+                &[true; 3],
+                &mut got,
+            );
             let f = flux_mass(mu0 + DVec2::new(0.2, 0.0), cov, 1e-8);
             assert!(got[2].mass.is_finite() && got[2].mass > 0.0, "{:?}", got[2]);
             assert!(
@@ -337,7 +347,7 @@ mod tests {
         let want = [false, true, false, false, true, true, false];
         let marker = flux_mass(DVec2::new(7.0, 7.0), cov, 1e-8);
         let mut got = [marker; 7];
-        flux_masses_on_line(mu0, d, cov, 1e-8, &want, &mut got);
+        flux_masses_on_line(mu0, d, cov, FluxStop::agreement(1e-8), &want, &mut got);
         for (j, w) in want.iter().enumerate() {
             if *w {
                 let f = flux_mass(mu0 + d * j as f64, cov, 1e-8);
