@@ -64,6 +64,6 @@ pub use fresnel::Fresnel;
 pub use jones::Jones;
 pub use mueller::{Decomposition, Mueller};
 pub use rough_surface::{PsdKind, RoughSurface};
-pub use sampling::{DirectionSample, EnvelopeSampler, NormalisedEnvelope};
+pub use sampling::{DirectionSample, EnvelopeSampler, EnvelopeWidth, NormalisedEnvelope};
 pub use shape_matrix::{scatter_from_pbsdf, ScatteredShapes};
 pub use stokes::{FramedStokes, Stokes};

@@ -53,15 +53,39 @@ pub struct EnvelopeSampler {
     transmitted: bool,
 }
 
-impl EnvelopeSampler {
-    /// For a centre `centre` = c (see [`crate::diffraction::LobeGeometry::centre`]) and per-axis
-    /// standard deviation `s` in r̂⊥ (= √w / k_out). `s` is clamped to [1e−100, 1e100].
-    pub fn new(centre: DVec2, s: f64, transmitted: bool) -> Self {
+/// What [`EnvelopeSampler::new`] finds from the width alone (the clamped `s` and the mass across
+/// the centre's axis), for the samplers of many centres with one width: a grating's orders share
+/// their envelope's. `EnvelopeWidth::new(s).sampler(c, t)` is `EnvelopeSampler::new(c, s, t)` bit
+/// for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvelopeWidth {
+    s: f64,
+    /// s √(π/2) and 1/(√2 s): a 1D mass is k (erf(b z) − erf(a z)).
+    k: f64,
+    z: f64,
+    mb: f64,
+}
+
+impl EnvelopeWidth {
+    /// `s` clamped to [1e−100, 1e100] (1 for NaN), as [`EnvelopeSampler::new`] takes it.
+    pub fn new(s: f64) -> Self {
         let s = if s.is_nan() {
             1.0
         } else {
             s.clamp(1e-100, 1e100)
         };
+        let k = s * (PI / 2.0).sqrt();
+        let z = FRAC_1_SQRT_2 / s;
+        Self {
+            s,
+            k,
+            z,
+            mb: k * erf_diff(-z, z),
+        }
+    }
+
+    /// The sampler of this width about `centre` (see [`EnvelopeSampler::new`]).
+    pub fn sampler(&self, centre: DVec2, transmitted: bool) -> EnvelopeSampler {
         let centre = if centre.is_finite() {
             centre
         } else {
@@ -69,19 +93,23 @@ impl EnvelopeSampler {
         };
         let m = centre.length();
         let e = if m > 1e-300 { centre / m } else { DVec2::X };
-        let k = s * (PI / 2.0).sqrt();
-        let z = FRAC_1_SQRT_2 / s;
-        let ma = k * erf_diff((-1.0 - m) * z, (1.0 - m) * z);
-        let mb = k * erf_diff(-z, z);
-        Self {
+        EnvelopeSampler {
             centre,
             e,
             m,
-            s,
-            ma,
-            mb,
+            s: self.s,
+            ma: self.k * erf_diff((-1.0 - m) * self.z, (1.0 - m) * self.z),
+            mb: self.mb,
             transmitted,
         }
+    }
+}
+
+impl EnvelopeSampler {
+    /// For a centre `centre` = c (see [`crate::diffraction::LobeGeometry::centre`]) and per-axis
+    /// standard deviation `s` in r̂⊥ (= √w / k_out). `s` is clamped to [1e−100, 1e100].
+    pub fn new(centre: DVec2, s: f64, transmitted: bool) -> Self {
+        EnvelopeWidth::new(s).sampler(centre, transmitted)
     }
 
     /// From the envelope variance w (Eq. 31, rad²/m²) and the lobe geometry.

@@ -50,7 +50,7 @@ use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry, UnitGaussian};
 use plt_beam::shape_matrix::symmetrise;
-use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
+use plt_beam::{Beam, Component, EnvelopeSampler, EnvelopeWidth, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
 use std::cell::OnceCell;
 use std::f64::consts::TAU;
@@ -335,13 +335,17 @@ impl WaveGrating {
     fn pdf_of(&self, hero: &Hero, wo: Vec3) -> f32 {
         let dir = wo.as_dvec3();
         let pd = hero.p_direct;
+        // Every order's direct lobe has the width `std`: its cross-axis mass is found once, when
+        // a lobe first needs it (sharp orders far from `wo` underflow before).
+        let mut width = None;
         let p: f64 = hero
             .orders
             .selection(self.params.sampling_weight)
             .map(|(ord, p)| {
                 let mut v = 0.0;
                 if pd > 0.0 && !underflows(dir.truncate(), ord.centre, hero.std) {
-                    v += pd * EnvelopeSampler::new(ord.centre, hero.std, false).pdf(dir);
+                    let width = width.get_or_insert_with(|| EnvelopeWidth::new(hero.std));
+                    v += pd * width.sampler(ord.centre, false).pdf(dir);
                 }
                 if pd < 1.0 {
                     v += (1.0 - pd) * self.base.envelope(hero.k, ord.centre).pdf(dir, false);
