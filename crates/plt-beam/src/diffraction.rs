@@ -271,22 +271,30 @@ pub fn bracket_stokes(
     lobe: impl Fn(crate::beam::Component) -> f64,
 ) -> crate::stokes::Stokes {
     use crate::beam::Component;
-    use crate::stokes::Stokes;
     let dx = lobe(Component::X);
-    let dy = if beam.theta_y == beam.theta_x {
-        dx
-    } else {
-        lobe(Component::Y)
-    };
-    let half = if beam.theta(Component::Half) == beam.theta_x {
-        dx
-    } else {
-        lobe(Component::Half)
-    };
+    let (y, half) = distinct_shapes(beam);
+    let dy = if y { lobe(Component::Y) } else { dx };
+    let dh = if half { lobe(Component::Half) } else { dx };
+    bracket_of(beam, dx, dy, dh)
+}
+
+/// Whether the Y and the ½ components' shape matrices differ from X's, i.e. which lobes beyond X's
+/// [`bracket_stokes`] evaluates (for callers that evaluate them ahead, many at once).
+pub fn distinct_shapes(beam: &crate::beam::Beam) -> (bool, bool) {
+    use crate::beam::Component;
+    (
+        beam.theta_y != beam.theta_x,
+        beam.theta(Component::Half) != beam.theta_x,
+    )
+}
+
+/// The bracket of [`bracket_stokes`] from the three components' lobe values (X, Y, ½), the ½
+/// value before the clamp.
+pub fn bracket_of(beam: &crate::beam::Beam, dx: f64, dy: f64, half: f64) -> crate::stokes::Stokes {
     let dh = clamp_half(half, dx, dy);
     let c = (beam.lx * beam.ly).max(0.0).sqrt() * dh;
     let (a, b) = (beam.lx * dx, beam.ly * dy);
-    Stokes::new(a + b, a - b, 2.0 * beam.chi * c, 2.0 * beam.varsigma * c)
+    crate::stokes::Stokes::new(a + b, a - b, 2.0 * beam.chi * c, 2.0 * beam.varsigma * c)
 }
 
 /// |S|^(−½)/(2π) exp(−½ hᵀS⁻¹h): the unit-mass Gaussian of covariance S, finite for any input.

@@ -48,10 +48,13 @@ use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
-use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry, UnitGaussian};
+use plt_beam::diffraction::{
+    bracket_of, distinct_shapes, xi_inverse_in_matter, LobeGeometry, UnitGaussian,
+};
 use plt_beam::shape_matrix::symmetrise;
 use plt_beam::{Beam, Component, EnvelopeSampler, EnvelopeWidth, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
+#[cfg(test)]
 use std::cell::OnceCell;
 use std::f64::consts::TAU;
 
@@ -474,30 +477,43 @@ impl WaveGrating {
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): the
-        // orders' values are computed together, when a lobe first needs them (bracket_stokes asks
-        // only for the distinct shapes: until a diattenuating interaction, X alone).
-        let direct: [OnceCell<[f64; MAX_ORDERS]>; 3] = Default::default();
+        // orders' values are computed together, for the distinct shapes only (until a
+        // diattenuating interaction, X alone; [`plt_beam::diffraction::bracket_stokes`]'s choice), where an order carries
+        // power. Computed ahead into arrays: the lazy cells they replace copied each array twice.
+        let direct_needed = a > 0.0 && orders.iter().any(|ord| ord.efficiency > 0.0);
+        let direct = |c: Component| {
+            if direct_needed {
+                self.direct_lobes(tangent(c), orders, k, s.truncate(), g, r_perp)
+            } else {
+                [0.0; MAX_ORDERS]
+            }
+        };
+        let (y_distinct, half_distinct) = distinct_shapes(b);
+        let dx = direct(Component::X);
+        let dy = if y_distinct {
+            direct(Component::Y)
+        } else {
+            [0.0; MAX_ORDERS]
+        };
+        let dh = if half_distinct {
+            direct(Component::Half)
+        } else {
+            [0.0; MAX_ORDERS]
+        };
         let mut acc = glam::DVec4::ZERO;
         for (i, ord) in orders.iter().enumerate() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
-            let geom = self.order_geometry(k, s.truncate(), g, ord.n);
             let mut lobe = glam::DVec4::ZERO;
             if a > 0.0 {
-                let br = bracket_stokes(b, |c| {
-                    let ci = match c {
-                        Component::X => 0,
-                        Component::Y => 1,
-                        Component::Half => 2,
-                    };
-                    direct[ci].get_or_init(|| {
-                        self.direct_lobes(tangent(c), orders, k, s.truncate(), g, r_perp)
-                    })[i]
-                });
+                let or_x =
+                    |d: &[f64; MAX_ORDERS], distinct: bool| if distinct { d[i] } else { dx[i] };
+                let br = bracket_of(b, dx[i], or_x(&dy, y_distinct), or_x(&dh, half_distinct));
                 lobe += br.0 * a;
             }
             if a < 1.0 {
+                let geom = self.order_geometry(k, s.truncate(), g, ord.n);
                 let br = self.base.surface.scattered_lobe_stokes(
                     b,
                     &Frame::IDENTITY,

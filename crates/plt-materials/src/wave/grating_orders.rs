@@ -177,22 +177,37 @@ impl<const N: usize> OrdersLanes<N> {
         };
         let valid: [bool; N] =
             std::array::from_fn(|i| s.z > 0.0 && lambda_m[i] > 0.0 && n_s[i] > 0.0);
-        if !valid.iter().any(|&v| v) {
-            return o;
+        // One exit, so that `o` is built where the caller keeps it (an early return copied its
+        // 2 kB of capacity).
+        if valid.iter().any(|&v| v) {
+            o.push_orders(p, s, &valid, lambda_m, n_s);
         }
+        o
+    }
+
+    /// The propagating orders of the `valid` lanes, pushed onto an empty set, then each lane's
+    /// efficiencies scaled to sum to at most 1 (see [`Self::new`]).
+    fn push_orders(
+        &mut self,
+        p: &GratingParams,
+        s: DVec3,
+        valid: &[bool; N],
+        lambda_m: &[f64; N],
+        n_s: &[f64; N],
+    ) {
         let k: [f64; N] = std::array::from_fn(|i| TAU * n_s[i] / lambda_m[i]);
         let n_max = p.lobe_count.min(MAX_LOBE_COUNT) as i32;
         for n in -n_max..=n_max {
             let mut propagates = [false; N];
             let mut cos_o = [0.0; N];
             for i in 0..N {
-                let centre = o.minus_s + o.g * (n as f64 * o.step[i]);
+                let centre = self.minus_s + self.g * (n as f64 * self.step[i]);
                 let m2 = centre.length_squared();
                 propagates[i] = valid[i] && m2 <= 1.0;
                 cos_o[i] = (1.0 - m2).max(0.0).sqrt();
             }
             if !propagates.iter().any(|&v| v) {
-                if o.efficiency.is_empty() {
+                if self.efficiency.is_empty() {
                     continue;
                 }
                 break;
@@ -205,39 +220,38 @@ impl<const N: usize> OrdersLanes<N> {
                 }
                 Efficiencies::Fixed { q, lobes } => [fixed_efficiency(*q, lobes, n); N],
             };
-            if o.efficiency.is_empty() {
-                o.lo = n;
+            if self.efficiency.is_empty() {
+                self.lo = n;
             }
             let mut row = [0.0; N];
             for i in 0..N {
                 if propagates[i] {
-                    if o.len[i] == 0 {
-                        o.first[i] = n;
+                    if self.len[i] == 0 {
+                        self.first[i] = n;
                     }
                     debug_assert_eq!(
-                        o.first[i] + o.len[i] as i32,
+                        self.first[i] + self.len[i] as i32,
                         n,
                         "a lane's orders are consecutive"
                     );
-                    o.len[i] += 1;
+                    self.len[i] += 1;
                     row[i] = clean(efficiency[i]);
                 }
             }
-            o.efficiency.push(row);
+            self.efficiency.push(row);
         }
         for i in 0..N {
-            let rows = o.rows_of(i);
-            let sum: f64 = o.efficiency.as_slice()[rows.clone()]
+            let rows = self.rows_of(i);
+            let sum: f64 = self.efficiency.as_slice()[rows.clone()]
                 .iter()
                 .map(|r| r[i])
                 .sum();
             if sum > 1.0 {
-                o.efficiency.as_mut_slice()[rows]
+                self.efficiency.as_mut_slice()[rows]
                     .iter_mut()
                     .for_each(|r| r[i] /= sum);
             }
         }
-        o
     }
 
     /// The rows of lane i's orders.
@@ -248,17 +262,18 @@ impl<const N: usize> OrdersLanes<N> {
 
     /// Lane i's orders, as [`Orders::new`] gives them.
     pub fn lane(&self, i: usize) -> Orders {
-        let mut efficiency = Prefix::new();
-        for r in &self.efficiency.as_slice()[self.rows_of(i)] {
-            efficiency.push(r[i]);
-        }
-        Orders {
+        // Built in place, the efficiencies pushed last (a filled list moved in was copied whole).
+        let mut o = Orders {
             first: if self.len[i] > 0 { self.first[i] } else { 0 },
             minus_s: self.minus_s,
             g: self.g,
             step: self.step[i],
-            efficiency,
+            efficiency: Prefix::new(),
+        };
+        for r in &self.efficiency.as_slice()[self.rows_of(i)] {
+            o.efficiency.push(r[i]);
         }
+        o
     }
 
     /// The orders of any lane, in increasing n: n, and per lane the centre's r̂⊥ and the
