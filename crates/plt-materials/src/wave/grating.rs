@@ -490,16 +490,8 @@ impl WaveGrating {
         };
         let (y_distinct, half_distinct) = distinct_shapes(b);
         let dx = direct(Component::X);
-        let dy = if y_distinct {
-            direct(Component::Y)
-        } else {
-            [0.0; MAX_ORDERS]
-        };
-        let dh = if half_distinct {
-            direct(Component::Half)
-        } else {
-            [0.0; MAX_ORDERS]
-        };
+        let dy = y_distinct.then(|| direct(Component::Y));
+        let dh = half_distinct.then(|| direct(Component::Half));
         let mut acc = glam::DVec4::ZERO;
         for (i, ord) in orders.iter().enumerate() {
             if !(ord.efficiency > 0.0) {
@@ -507,9 +499,8 @@ impl WaveGrating {
             }
             let mut lobe = glam::DVec4::ZERO;
             if a > 0.0 {
-                let or_x =
-                    |d: &[f64; MAX_ORDERS], distinct: bool| if distinct { d[i] } else { dx[i] };
-                let br = bracket_of(b, dx[i], or_x(&dy, y_distinct), or_x(&dh, half_distinct));
+                let or_x = |d: &Option<[f64; MAX_ORDERS]>| d.as_ref().map_or(dx[i], |d| d[i]);
+                let br = bracket_of(b, dx[i], or_x(&dy), or_x(&dh));
                 lobe += br.0 * a;
             }
             if a < 1.0 {
