@@ -71,16 +71,17 @@ fn lambda_m(o: &Optics) -> f64 {
     TAU / o.k0
 }
 
-/// What sampling needs from the hero wavelength: the orders seen from `wi`, the direct lobes' envelope
-/// width, the wavenumber, and the probability of the direct lobe.
+/// What sampling needs from the hero wavelength beside its orders seen from `wi` (which the caller
+/// keeps, built in place: see [`Orders`]): the direct lobes' envelope width, the wavenumber, and
+/// the probability of the direct lobe.
 struct Hero {
-    orders: Orders,
     std: f64,
     k: f64,
     p_direct: f64,
 }
 
 impl WaveGrating {
+    #[cfg(test)]
     fn orders(&self, s: DVec3, g: DVec2, o: &Optics) -> Orders {
         Orders::new(&self.params, s, g, lambda_m(o), o.n_s)
     }
@@ -159,20 +160,23 @@ impl WaveGrating {
         }
         let g = grating_axis(self.params.kind, uv);
         let opt = self.base.optics(wl, true);
-        let e = self.envelope_lanes(&self.orders_lanes(s, g, &opt), s, r, &opt);
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
+        let e = self.envelope_lanes(&lanes, s, r, &opt);
         SampledSpectrum(e.map(|v| v as f32)) * self.base.specular_reflectance.eval(uv, wl)
     }
 
-    /// Every wavelength's orders seen from `s`.
-    fn orders_lanes<const N: usize>(
+    /// Every wavelength's orders seen from `s`, into `lanes`.
+    fn set_orders_lanes<const N: usize>(
         &self,
+        lanes: &mut OrdersLanes<N>,
         s: DVec3,
         g: DVec2,
         opt: &[Optics; N],
-    ) -> OrdersLanes<N> {
+    ) {
         let lambda = std::array::from_fn(|i| lambda_m(&opt[i]));
         let n_s = std::array::from_fn(|i| opt[i].n_s);
-        OrdersLanes::new(&self.params, s, g, &lambda, &n_s)
+        lanes.set(&self.params, s, g, &lambda, &n_s);
     }
 
     /// The envelope of every wavelength at once (both directions above; without
@@ -247,9 +251,9 @@ impl WaveGrating {
         self.envelope_spectrum(s.as_dvec3(), r.as_dvec3(), ctx.uv, ctx.wl)
     }
 
-    /// The sampling state seen from `wi` (see [`Hero`]); P_d is the mean α over the wavelengths, as
-    /// the Gaussian surface chooses its direct lobe.
-    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Hero {
+    /// The sampling state seen from `wi` (see [`Hero`]), its orders into `orders`; P_d is the mean
+    /// α over the wavelengths, as the Gaussian surface chooses its direct lobe.
+    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>, orders: &mut Orders) -> Hero {
         let g = grating_axis(self.params.kind, ctx.uv);
         // Orders, widths and α need k0 and n_s only: no lookup of the conductor's index.
         let o = self.base.hero_wavenumber(ctx.wl, true);
@@ -265,8 +269,8 @@ impl WaveGrating {
             .sum::<f64>()
             / N as f64;
         let o = &o;
+        orders.set(&self.params, wi.as_dvec3(), g, lambda_m(o), o.n_s);
         Hero {
-            orders: self.orders(wi.as_dvec3(), g, o),
             std: self.envelope_std(o),
             k: o.k0 * o.n_s,
             p_direct: if p_direct.is_finite() {
@@ -287,11 +291,12 @@ impl WaveGrating {
         if !(wi.z > 0.0) {
             return None;
         }
-        let hero = self.hero(wi, ctx);
+        let mut orders = Orders::default();
+        let hero = self.hero(wi, ctx, &mut orders);
         let u = u as f64;
         let mut acc = 0.0;
         let mut chosen = None;
-        for (ord, p) in hero.orders.selection(self.params.sampling_weight) {
+        for (ord, p) in orders.selection(self.params.sampling_weight) {
             chosen = Some((ord.centre, acc, p));
             acc += p;
             if u < acc {
@@ -321,7 +326,7 @@ impl WaveGrating {
             return None;
         }
         // The pdf of the same hero state (`pdf` would build it again, orders and all).
-        let pdf = self.pdf_of(&hero, wo);
+        let pdf = self.pdf_of(&hero, &orders, wo);
         let f = self.eval(wi, wo, ctx);
         let flags = BsdfFlags::REFLECTION | BsdfFlags::GLOSSY;
         (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, 1.0))
@@ -331,18 +336,19 @@ impl WaveGrating {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        self.pdf_of(&self.hero(wi, ctx), wo)
+        let mut orders = Orders::default();
+        let hero = self.hero(wi, ctx, &mut orders);
+        self.pdf_of(&hero, &orders, wo)
     }
 
-    /// [`Self::pdf`] for the sampling state seen from `wi` (`wo` above).
-    fn pdf_of(&self, hero: &Hero, wo: Vec3) -> f32 {
+    /// [`Self::pdf`] for the sampling state and orders seen from `wi` (`wo` above).
+    fn pdf_of(&self, hero: &Hero, orders: &Orders, wo: Vec3) -> f32 {
         let dir = wo.as_dvec3();
         let pd = hero.p_direct;
         // Every order's direct lobe has the width `std`: its cross-axis mass is found once, when
         // a lobe first needs it (sharp orders far from `wo` underflow before).
         let mut width = None;
-        let p: f64 = hero
-            .orders
+        let p: f64 = orders
             .selection(self.params.sampling_weight)
             .map(|(ord, p)| {
                 let mut v = 0.0;
@@ -398,10 +404,9 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
-        let lanes = self.orders_lanes(s, g, &opt);
-        for (i, b) in beams.iter_mut().enumerate() {
-            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
-        }
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
+        self.scatter_lanes(beams, &lanes, (s, r), g, (&opt, &spec), &mut events);
     }
 
     /// [`super::WaveBsdf::scatter_beams_scalar`]: the full evaluation and the envelope for light from
@@ -425,12 +430,29 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
-        let lanes = self.orders_lanes(s, g, &opt);
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
         let e = self.envelope_lanes(&lanes, s, r, &opt);
-        for (i, b) in beams.iter_mut().enumerate() {
-            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
-        }
+        self.scatter_lanes(beams, &lanes, (s, r), g, (&opt, &spec), &mut events);
         SampledSpectrum(e.map(|v| v as f32)) * spec
+    }
+
+    /// Scatters each beam (local frame) through its wavelength's orders, taken from `lanes` into
+    /// one set in place.
+    fn scatter_lanes<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        lanes: &OrdersLanes<N>,
+        (s, r): (DVec3, DVec3),
+        g: DVec2,
+        (opt, spec): (&[Optics; N], &SampledSpectrum<N>),
+        events: &mut Events,
+    ) {
+        let mut orders = Orders::default();
+        for (i, b) in beams.iter_mut().enumerate() {
+            lanes.lane_into(i, &mut orders);
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], events);
+        }
     }
 
     /// Scatters one beam (local frame) through the orders seen from ŝ.
@@ -670,7 +692,9 @@ mod tests {
                 (89.5, 10.0, 1.0, 0.0),
             ] {
                 let (s, r) = (toward_az(ts, azs), toward_az(tr, azr));
-                let all = gr.envelope_lanes(&gr.orders_lanes(s, g, &opt), s, r, &opt);
+                let mut lanes = OrdersLanes::empty();
+                gr.set_orders_lanes(&mut lanes, s, g, &opt);
+                let all = gr.envelope_lanes(&lanes, s, r, &opt);
                 for i in 0..4 {
                     let one = gr.envelope(s, r, g, &opt[i]);
                     assert!(

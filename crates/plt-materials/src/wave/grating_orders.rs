@@ -55,8 +55,10 @@ pub struct Order {
 /// The propagating orders |n| ≤ N of one incident direction and wavelength: their efficiencies, from
 /// the first propagating n on (they are consecutive: the line of centres −ŝ⊥ + nΔ ĝ meets the disk in
 /// one segment, and order 0 always propagates); a centre is recomputed when read. Built several
-/// times per path vertex, so kept small and never cleared beyond what it holds ([`Prefix`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// times per path vertex, so kept small and never cleared beyond what it holds ([`Prefix`]), and
+/// built in place by the hot paths ([`Self::set`]): a set returned or moved is copied whole,
+/// capacity and all.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Orders {
     first: i32,
     /// −ŝ⊥, ĝ and Δ = λ0/(ηi Λ).
@@ -70,8 +72,17 @@ impl Orders {
     /// The orders for light from `s` (local, s.z > 0) of vacuum wavelength `lambda_m` on the side of
     /// index `n_s`, grating axis `g`.
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) -> Self {
+        let mut o = Self::default();
+        o.set(p, s, g, lambda_m, n_s);
+        o
+    }
+
+    /// [`Self::new`] into `self`, replacing what it held.
+    pub fn set(&mut self, p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) {
         // One lane of the many-wavelength build (the same operations: one code for both).
-        OrdersLanes::<1>::new(p, s, g, &[lambda_m], &[n_s]).lane(0)
+        let mut lanes = OrdersLanes::<1>::empty();
+        lanes.set(p, s, g, &[lambda_m], &[n_s]);
+        lanes.lane_into(0, self);
     }
 
     /// Order n's direction: r̂⊥ = −ŝ⊥ + nΔ ĝ.
@@ -147,7 +158,8 @@ fn clean(e: f64) -> f64 {
 /// that need every wavelength's orders at one pair of directions (the envelope spectrum, the full
 /// evaluation): each order n is computed for all lanes together, so the efficiencies' power series
 /// runs over the lanes at once. [`Orders::new`] is its one-lane case, and [`Self::lane`] is
-/// [`Orders::new`] at that wavelength bit for bit.
+/// [`Orders::new`] at that wavelength bit for bit. Built in place as [`Orders`] is ([`Self::set`]:
+/// 2 kB of capacity for four lanes).
 #[derive(Clone, Copy, Debug)]
 pub struct OrdersLanes<const N: usize> {
     /// Row j holds order `lo` + j, for the orders that propagate in any lane (consecutive: each
@@ -166,27 +178,49 @@ pub struct OrdersLanes<const N: usize> {
 impl<const N: usize> OrdersLanes<N> {
     /// [`Orders::new`] at `lambda_m[i]`, `n_s[i]` for every lane i (the same `s`, `g`).
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: &[f64; N], n_s: &[f64; N]) -> Self {
-        let mut o = OrdersLanes {
-            lo: 0,
-            minus_s: -s.truncate(),
-            g,
-            step: std::array::from_fn(|i| lambda_m[i] / (n_s[i] * p.pitch_m)),
-            first: [0; N],
-            len: [0; N],
-            efficiency: Prefix::new(),
-        };
-        let valid: [bool; N] =
-            std::array::from_fn(|i| s.z > 0.0 && lambda_m[i] > 0.0 && n_s[i] > 0.0);
-        // One exit, so that `o` is built where the caller keeps it (an early return copied its
-        // 2 kB of capacity).
-        if valid.iter().any(|&v| v) {
-            o.push_orders(p, s, &valid, lambda_m, n_s);
-        }
+        let mut o = Self::empty();
+        o.set(p, s, g, lambda_m, n_s);
         o
     }
 
+    /// No orders, to [`Self::set`].
+    pub fn empty() -> Self {
+        OrdersLanes {
+            lo: 0,
+            minus_s: DVec2::ZERO,
+            g: DVec2::ZERO,
+            step: [0.0; N],
+            first: [0; N],
+            len: [0; N],
+            efficiency: Prefix::new(),
+        }
+    }
+
+    /// [`Self::new`] into `self`, replacing what it held.
+    pub fn set(
+        &mut self,
+        p: &GratingParams,
+        s: DVec3,
+        g: DVec2,
+        lambda_m: &[f64; N],
+        n_s: &[f64; N],
+    ) {
+        self.lo = 0;
+        self.minus_s = -s.truncate();
+        self.g = g;
+        self.step = std::array::from_fn(|i| lambda_m[i] / (n_s[i] * p.pitch_m));
+        self.first = [0; N];
+        self.len = [0; N];
+        self.efficiency.clear();
+        let valid: [bool; N] =
+            std::array::from_fn(|i| s.z > 0.0 && lambda_m[i] > 0.0 && n_s[i] > 0.0);
+        if valid.iter().any(|&v| v) {
+            self.push_orders(p, s, &valid, lambda_m, n_s);
+        }
+    }
+
     /// The propagating orders of the `valid` lanes, pushed onto an empty set, then each lane's
-    /// efficiencies scaled to sum to at most 1 (see [`Self::new`]).
+    /// efficiencies scaled to sum to at most 1 (see [`Orders`]).
     fn push_orders(
         &mut self,
         p: &GratingParams,
@@ -262,18 +296,21 @@ impl<const N: usize> OrdersLanes<N> {
 
     /// Lane i's orders, as [`Orders::new`] gives them.
     pub fn lane(&self, i: usize) -> Orders {
-        // Built in place, the efficiencies pushed last (a filled list moved in was copied whole).
-        let mut o = Orders {
-            first: if self.len[i] > 0 { self.first[i] } else { 0 },
-            minus_s: self.minus_s,
-            g: self.g,
-            step: self.step[i],
-            efficiency: Prefix::new(),
-        };
-        for r in &self.efficiency.as_slice()[self.rows_of(i)] {
-            o.efficiency.push(r[i]);
-        }
+        let mut o = Orders::default();
+        self.lane_into(i, &mut o);
         o
+    }
+
+    /// [`Self::lane`] into `out`, replacing what it held.
+    pub fn lane_into(&self, i: usize, out: &mut Orders) {
+        out.first = if self.len[i] > 0 { self.first[i] } else { 0 };
+        out.minus_s = self.minus_s;
+        out.g = self.g;
+        out.step = self.step[i];
+        out.efficiency.clear();
+        for r in &self.efficiency.as_slice()[self.rows_of(i)] {
+            out.efficiency.push(r[i]);
+        }
     }
 
     /// The orders of any lane, in increasing n: n, and per lane the centre's r̂⊥ and the

@@ -27,6 +27,12 @@ impl<T: Copy, const CAP: usize> Prefix<T, CAP> {
         self.len += 1;
     }
 
+    /// Empties the list (its capacity is left as it is).
+    #[inline]
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
     #[inline]
     pub fn len(&self) -> usize {
         self.len
