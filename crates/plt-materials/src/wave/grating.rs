@@ -48,10 +48,13 @@ use super::{darken, disk_table::IsotropicDiskMass, WaveContext};
 use crate::bsdf::grating::{Efficiencies, GratingParams};
 use crate::{BsdfContext, BsdfFlags, BsdfSample, TransportMode};
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
-use plt_beam::diffraction::{bracket_stokes, xi_inverse_in_matter, LobeGeometry, UnitGaussian};
+use plt_beam::diffraction::{
+    bracket_of, distinct_shapes, xi_inverse_in_matter, LobeGeometry, UnitGaussian,
+};
 use plt_beam::shape_matrix::symmetrise;
-use plt_beam::{Beam, Component, EnvelopeSampler, Frame, Stokes};
+use plt_beam::{Beam, Component, EnvelopeSampler, EnvelopeWidth, Frame, Stokes};
 use plt_spectrum::SampledSpectrum;
+#[cfg(test)]
 use std::cell::OnceCell;
 use std::f64::consts::TAU;
 
@@ -68,16 +71,17 @@ fn lambda_m(o: &Optics) -> f64 {
     TAU / o.k0
 }
 
-/// What sampling needs from the hero wavelength: the orders seen from `wi`, the direct lobes' envelope
-/// width, the wavenumber, and the probability of the direct lobe.
+/// What sampling needs from the hero wavelength beside its orders seen from `wi` (which the caller
+/// keeps, built in place: see [`Orders`]): the direct lobes' envelope width, the wavenumber, and
+/// the probability of the direct lobe.
 struct Hero {
-    orders: Orders,
     std: f64,
     k: f64,
     p_direct: f64,
 }
 
 impl WaveGrating {
+    #[cfg(test)]
     fn orders(&self, s: DVec3, g: DVec2, o: &Optics) -> Orders {
         Orders::new(&self.params, s, g, lambda_m(o), o.n_s)
     }
@@ -156,20 +160,23 @@ impl WaveGrating {
         }
         let g = grating_axis(self.params.kind, uv);
         let opt = self.base.optics(wl, true);
-        let e = self.envelope_lanes(&self.orders_lanes(s, g, &opt), s, r, &opt);
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
+        let e = self.envelope_lanes(&lanes, s, r, &opt);
         SampledSpectrum(e.map(|v| v as f32)) * self.base.specular_reflectance.eval(uv, wl)
     }
 
-    /// Every wavelength's orders seen from `s`.
-    fn orders_lanes<const N: usize>(
+    /// Every wavelength's orders seen from `s`, into `lanes`.
+    fn set_orders_lanes<const N: usize>(
         &self,
+        lanes: &mut OrdersLanes<N>,
         s: DVec3,
         g: DVec2,
         opt: &[Optics; N],
-    ) -> OrdersLanes<N> {
+    ) {
         let lambda = std::array::from_fn(|i| lambda_m(&opt[i]));
         let n_s = std::array::from_fn(|i| opt[i].n_s);
-        OrdersLanes::new(&self.params, s, g, &lambda, &n_s)
+        lanes.set(&self.params, s, g, &lambda, &n_s);
     }
 
     /// The envelope of every wavelength at once (both directions above; without
@@ -244,9 +251,9 @@ impl WaveGrating {
         self.envelope_spectrum(s.as_dvec3(), r.as_dvec3(), ctx.uv, ctx.wl)
     }
 
-    /// The sampling state seen from `wi` (see [`Hero`]); P_d is the mean α over the wavelengths, as
-    /// the Gaussian surface chooses its direct lobe.
-    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>) -> Hero {
+    /// The sampling state seen from `wi` (see [`Hero`]), its orders into `orders`; P_d is the mean
+    /// α over the wavelengths, as the Gaussian surface chooses its direct lobe.
+    fn hero<const N: usize>(&self, wi: Vec3, ctx: &BsdfContext<N>, orders: &mut Orders) -> Hero {
         let g = grating_axis(self.params.kind, ctx.uv);
         // Orders, widths and α need k0 and n_s only: no lookup of the conductor's index.
         let o = self.base.hero_wavenumber(ctx.wl, true);
@@ -262,8 +269,8 @@ impl WaveGrating {
             .sum::<f64>()
             / N as f64;
         let o = &o;
+        orders.set(&self.params, wi.as_dvec3(), g, lambda_m(o), o.n_s);
         Hero {
-            orders: self.orders(wi.as_dvec3(), g, o),
             std: self.envelope_std(o),
             k: o.k0 * o.n_s,
             p_direct: if p_direct.is_finite() {
@@ -284,11 +291,12 @@ impl WaveGrating {
         if !(wi.z > 0.0) {
             return None;
         }
-        let hero = self.hero(wi, ctx);
+        let mut orders = Orders::default();
+        let hero = self.hero(wi, ctx, &mut orders);
         let u = u as f64;
         let mut acc = 0.0;
         let mut chosen = None;
-        for (ord, p) in hero.orders.selection(self.params.sampling_weight) {
+        for (ord, p) in orders.selection(self.params.sampling_weight) {
             chosen = Some((ord.centre, acc, p));
             acc += p;
             if u < acc {
@@ -318,7 +326,7 @@ impl WaveGrating {
             return None;
         }
         // The pdf of the same hero state (`pdf` would build it again, orders and all).
-        let pdf = self.pdf_of(&hero, wo);
+        let pdf = self.pdf_of(&hero, &orders, wo);
         let f = self.eval(wi, wo, ctx);
         let flags = BsdfFlags::REFLECTION | BsdfFlags::GLOSSY;
         (pdf > 0.0).then(|| BsdfSample::smooth(wo, f, pdf, flags, 1.0))
@@ -328,20 +336,25 @@ impl WaveGrating {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        self.pdf_of(&self.hero(wi, ctx), wo)
+        let mut orders = Orders::default();
+        let hero = self.hero(wi, ctx, &mut orders);
+        self.pdf_of(&hero, &orders, wo)
     }
 
-    /// [`Self::pdf`] for the sampling state seen from `wi` (`wo` above).
-    fn pdf_of(&self, hero: &Hero, wo: Vec3) -> f32 {
+    /// [`Self::pdf`] for the sampling state and orders seen from `wi` (`wo` above).
+    fn pdf_of(&self, hero: &Hero, orders: &Orders, wo: Vec3) -> f32 {
         let dir = wo.as_dvec3();
         let pd = hero.p_direct;
-        let p: f64 = hero
-            .orders
+        // Every order's direct lobe has the width `std`: its cross-axis mass is found once, when
+        // a lobe first needs it (sharp orders far from `wo` underflow before).
+        let mut width = None;
+        let p: f64 = orders
             .selection(self.params.sampling_weight)
             .map(|(ord, p)| {
                 let mut v = 0.0;
                 if pd > 0.0 && !underflows(dir.truncate(), ord.centre, hero.std) {
-                    v += pd * EnvelopeSampler::new(ord.centre, hero.std, false).pdf(dir);
+                    let width = width.get_or_insert_with(|| EnvelopeWidth::new(hero.std));
+                    v += pd * width.sampler(ord.centre, false).pdf(dir);
                 }
                 if pd < 1.0 {
                     v += (1.0 - pd) * self.base.envelope(hero.k, ord.centre).pdf(dir, false);
@@ -391,10 +404,9 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
-        let lanes = self.orders_lanes(s, g, &opt);
-        for (i, b) in beams.iter_mut().enumerate() {
-            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
-        }
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
+        self.scatter_lanes(beams, &lanes, (s, r), g, (&opt, &spec), &mut events);
     }
 
     /// [`super::WaveBsdf::scatter_beams_scalar`]: the full evaluation and the envelope for light from
@@ -418,12 +430,29 @@ impl WaveGrating {
         let opt = self.base.optics(ctx.wl, true);
         let spec = self.base.specular_reflectance.eval(ctx.uv, ctx.wl);
         let mut events = Events::default();
-        let lanes = self.orders_lanes(s, g, &opt);
+        let mut lanes = OrdersLanes::empty();
+        self.set_orders_lanes(&mut lanes, s, g, &opt);
         let e = self.envelope_lanes(&lanes, s, r, &opt);
-        for (i, b) in beams.iter_mut().enumerate() {
-            self.scatter_beam(b, &lanes.lane(i), (s, r), g, &opt[i], spec[i], &mut events);
-        }
+        self.scatter_lanes(beams, &lanes, (s, r), g, (&opt, &spec), &mut events);
         SampledSpectrum(e.map(|v| v as f32)) * spec
+    }
+
+    /// Scatters each beam (local frame) through its wavelength's orders, taken from `lanes` into
+    /// one set in place.
+    fn scatter_lanes<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        lanes: &OrdersLanes<N>,
+        (s, r): (DVec3, DVec3),
+        g: DVec2,
+        (opt, spec): (&[Optics; N], &SampledSpectrum<N>),
+        events: &mut Events,
+    ) {
+        let mut orders = Orders::default();
+        for (i, b) in beams.iter_mut().enumerate() {
+            lanes.lane_into(i, &mut orders);
+            self.scatter_beam(b, &orders, (s, r), g, &opt[i], spec[i], events);
+        }
     }
 
     /// Scatters one beam (local frame) through the orders seen from ŝ.
@@ -470,30 +499,34 @@ impl WaveGrating {
         let k = o.k0 * o.n_s;
         let r_perp = r.truncate();
         // Every order's lobe of a component has the same covariance over r̂⊥ (k_out = k): the
-        // orders' values are computed together, when a lobe first needs them (bracket_stokes asks
-        // only for the distinct shapes: until a diattenuating interaction, X alone).
-        let direct: [OnceCell<[f64; MAX_ORDERS]>; 3] = Default::default();
+        // orders' values are computed together, for the distinct shapes only (until a
+        // diattenuating interaction, X alone; [`plt_beam::diffraction::bracket_stokes`]'s choice), where an order carries
+        // power. Computed ahead into arrays: the lazy cells they replace copied each array twice.
+        let direct_needed = a > 0.0 && orders.iter().any(|ord| ord.efficiency > 0.0);
+        let direct = |c: Component| {
+            if direct_needed {
+                self.direct_lobes(tangent(c), orders, k, s.truncate(), g, r_perp)
+            } else {
+                [0.0; MAX_ORDERS]
+            }
+        };
+        let (y_distinct, half_distinct) = distinct_shapes(b);
+        let dx = direct(Component::X);
+        let dy = y_distinct.then(|| direct(Component::Y));
+        let dh = half_distinct.then(|| direct(Component::Half));
         let mut acc = glam::DVec4::ZERO;
         for (i, ord) in orders.iter().enumerate() {
             if !(ord.efficiency > 0.0) {
                 continue;
             }
-            let geom = self.order_geometry(k, s.truncate(), g, ord.n);
             let mut lobe = glam::DVec4::ZERO;
             if a > 0.0 {
-                let br = bracket_stokes(b, |c| {
-                    let ci = match c {
-                        Component::X => 0,
-                        Component::Y => 1,
-                        Component::Half => 2,
-                    };
-                    direct[ci].get_or_init(|| {
-                        self.direct_lobes(tangent(c), orders, k, s.truncate(), g, r_perp)
-                    })[i]
-                });
+                let or_x = |d: &Option<[f64; MAX_ORDERS]>| d.as_ref().map_or(dx[i], |d| d[i]);
+                let br = bracket_of(b, dx[i], or_x(&dy), or_x(&dh));
                 lobe += br.0 * a;
             }
             if a < 1.0 {
+                let geom = self.order_geometry(k, s.truncate(), g, ord.n);
                 let br = self.base.surface.scattered_lobe_stokes(
                     b,
                     &Frame::IDENTITY,
@@ -659,7 +692,9 @@ mod tests {
                 (89.5, 10.0, 1.0, 0.0),
             ] {
                 let (s, r) = (toward_az(ts, azs), toward_az(tr, azr));
-                let all = gr.envelope_lanes(&gr.orders_lanes(s, g, &opt), s, r, &opt);
+                let mut lanes = OrdersLanes::empty();
+                gr.set_orders_lanes(&mut lanes, s, g, &opt);
+                let all = gr.envelope_lanes(&lanes, s, r, &opt);
                 for i in 0..4 {
                     let one = gr.envelope(s, r, g, &opt[i]);
                     assert!(

@@ -55,8 +55,10 @@ pub struct Order {
 /// The propagating orders |n| ≤ N of one incident direction and wavelength: their efficiencies, from
 /// the first propagating n on (they are consecutive: the line of centres −ŝ⊥ + nΔ ĝ meets the disk in
 /// one segment, and order 0 always propagates); a centre is recomputed when read. Built several
-/// times per path vertex, so kept small and never cleared beyond what it holds ([`Prefix`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// times per path vertex, so kept small and never cleared beyond what it holds ([`Prefix`]), and
+/// built in place by the hot paths ([`Self::set`]): a set returned or moved is copied whole,
+/// capacity and all.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Orders {
     first: i32,
     /// −ŝ⊥, ĝ and Δ = λ0/(ηi Λ).
@@ -70,8 +72,17 @@ impl Orders {
     /// The orders for light from `s` (local, s.z > 0) of vacuum wavelength `lambda_m` on the side of
     /// index `n_s`, grating axis `g`.
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) -> Self {
+        let mut o = Self::default();
+        o.set(p, s, g, lambda_m, n_s);
+        o
+    }
+
+    /// [`Self::new`] into `self`, replacing what it held.
+    pub fn set(&mut self, p: &GratingParams, s: DVec3, g: DVec2, lambda_m: f64, n_s: f64) {
         // One lane of the many-wavelength build (the same operations: one code for both).
-        OrdersLanes::<1>::new(p, s, g, &[lambda_m], &[n_s]).lane(0)
+        let mut lanes = OrdersLanes::<1>::empty();
+        lanes.set(p, s, g, &[lambda_m], &[n_s]);
+        lanes.lane_into(0, self);
     }
 
     /// Order n's direction: r̂⊥ = −ŝ⊥ + nΔ ĝ.
@@ -147,7 +158,8 @@ fn clean(e: f64) -> f64 {
 /// that need every wavelength's orders at one pair of directions (the envelope spectrum, the full
 /// evaluation): each order n is computed for all lanes together, so the efficiencies' power series
 /// runs over the lanes at once. [`Orders::new`] is its one-lane case, and [`Self::lane`] is
-/// [`Orders::new`] at that wavelength bit for bit.
+/// [`Orders::new`] at that wavelength bit for bit. Built in place as [`Orders`] is ([`Self::set`]:
+/// 2 kB of capacity for four lanes).
 #[derive(Clone, Copy, Debug)]
 pub struct OrdersLanes<const N: usize> {
     /// Row j holds order `lo` + j, for the orders that propagate in any lane (consecutive: each
@@ -166,33 +178,70 @@ pub struct OrdersLanes<const N: usize> {
 impl<const N: usize> OrdersLanes<N> {
     /// [`Orders::new`] at `lambda_m[i]`, `n_s[i]` for every lane i (the same `s`, `g`).
     pub fn new(p: &GratingParams, s: DVec3, g: DVec2, lambda_m: &[f64; N], n_s: &[f64; N]) -> Self {
-        let mut o = OrdersLanes {
+        let mut o = Self::empty();
+        o.set(p, s, g, lambda_m, n_s);
+        o
+    }
+
+    /// No orders, to [`Self::set`].
+    pub fn empty() -> Self {
+        OrdersLanes {
             lo: 0,
-            minus_s: -s.truncate(),
-            g,
-            step: std::array::from_fn(|i| lambda_m[i] / (n_s[i] * p.pitch_m)),
+            minus_s: DVec2::ZERO,
+            g: DVec2::ZERO,
+            step: [0.0; N],
             first: [0; N],
             len: [0; N],
             efficiency: Prefix::new(),
-        };
+        }
+    }
+
+    /// [`Self::new`] into `self`, replacing what it held.
+    pub fn set(
+        &mut self,
+        p: &GratingParams,
+        s: DVec3,
+        g: DVec2,
+        lambda_m: &[f64; N],
+        n_s: &[f64; N],
+    ) {
+        self.lo = 0;
+        self.minus_s = -s.truncate();
+        self.g = g;
+        self.step = std::array::from_fn(|i| lambda_m[i] / (n_s[i] * p.pitch_m));
+        self.first = [0; N];
+        self.len = [0; N];
+        self.efficiency.clear();
         let valid: [bool; N] =
             std::array::from_fn(|i| s.z > 0.0 && lambda_m[i] > 0.0 && n_s[i] > 0.0);
-        if !valid.iter().any(|&v| v) {
-            return o;
+        if valid.iter().any(|&v| v) {
+            self.push_orders(p, s, &valid, lambda_m, n_s);
         }
+    }
+
+    /// The propagating orders of the `valid` lanes, pushed onto an empty set, then each lane's
+    /// efficiencies scaled to sum to at most 1 (see [`Orders`]).
+    fn push_orders(
+        &mut self,
+        p: &GratingParams,
+        s: DVec3,
+        valid: &[bool; N],
+        lambda_m: &[f64; N],
+        n_s: &[f64; N],
+    ) {
         let k: [f64; N] = std::array::from_fn(|i| TAU * n_s[i] / lambda_m[i]);
         let n_max = p.lobe_count.min(MAX_LOBE_COUNT) as i32;
         for n in -n_max..=n_max {
             let mut propagates = [false; N];
             let mut cos_o = [0.0; N];
             for i in 0..N {
-                let centre = o.minus_s + o.g * (n as f64 * o.step[i]);
+                let centre = self.minus_s + self.g * (n as f64 * self.step[i]);
                 let m2 = centre.length_squared();
                 propagates[i] = valid[i] && m2 <= 1.0;
                 cos_o[i] = (1.0 - m2).max(0.0).sqrt();
             }
             if !propagates.iter().any(|&v| v) {
-                if o.efficiency.is_empty() {
+                if self.efficiency.is_empty() {
                     continue;
                 }
                 break;
@@ -205,39 +254,38 @@ impl<const N: usize> OrdersLanes<N> {
                 }
                 Efficiencies::Fixed { q, lobes } => [fixed_efficiency(*q, lobes, n); N],
             };
-            if o.efficiency.is_empty() {
-                o.lo = n;
+            if self.efficiency.is_empty() {
+                self.lo = n;
             }
             let mut row = [0.0; N];
             for i in 0..N {
                 if propagates[i] {
-                    if o.len[i] == 0 {
-                        o.first[i] = n;
+                    if self.len[i] == 0 {
+                        self.first[i] = n;
                     }
                     debug_assert_eq!(
-                        o.first[i] + o.len[i] as i32,
+                        self.first[i] + self.len[i] as i32,
                         n,
                         "a lane's orders are consecutive"
                     );
-                    o.len[i] += 1;
+                    self.len[i] += 1;
                     row[i] = clean(efficiency[i]);
                 }
             }
-            o.efficiency.push(row);
+            self.efficiency.push(row);
         }
         for i in 0..N {
-            let rows = o.rows_of(i);
-            let sum: f64 = o.efficiency.as_slice()[rows.clone()]
+            let rows = self.rows_of(i);
+            let sum: f64 = self.efficiency.as_slice()[rows.clone()]
                 .iter()
                 .map(|r| r[i])
                 .sum();
             if sum > 1.0 {
-                o.efficiency.as_mut_slice()[rows]
+                self.efficiency.as_mut_slice()[rows]
                     .iter_mut()
                     .for_each(|r| r[i] /= sum);
             }
         }
-        o
     }
 
     /// The rows of lane i's orders.
@@ -248,16 +296,20 @@ impl<const N: usize> OrdersLanes<N> {
 
     /// Lane i's orders, as [`Orders::new`] gives them.
     pub fn lane(&self, i: usize) -> Orders {
-        let mut efficiency = Prefix::new();
+        let mut o = Orders::default();
+        self.lane_into(i, &mut o);
+        o
+    }
+
+    /// [`Self::lane`] into `out`, replacing what it held.
+    pub fn lane_into(&self, i: usize, out: &mut Orders) {
+        out.first = if self.len[i] > 0 { self.first[i] } else { 0 };
+        out.minus_s = self.minus_s;
+        out.g = self.g;
+        out.step = self.step[i];
+        out.efficiency.clear();
         for r in &self.efficiency.as_slice()[self.rows_of(i)] {
-            efficiency.push(r[i]);
-        }
-        Orders {
-            first: if self.len[i] > 0 { self.first[i] } else { 0 },
-            minus_s: self.minus_s,
-            g: self.g,
-            step: self.step[i],
-            efficiency,
+            out.efficiency.push(r[i]);
         }
     }
 
