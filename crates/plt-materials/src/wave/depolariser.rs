@@ -76,11 +76,11 @@ impl Depolariser {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
-        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+        self.scatter_beams_scalar(beams, s, r, delta, ctx, None);
     }
 
     /// [`Self::scatter_beams`], returning the scalar value (the wave BSDF's `eval_scalar`) the beams
-    /// are scaled by.
+    /// are scaled by (`known` where the caller holds it: [`super::WaveBsdf::scatter_beams_known`]).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -88,8 +88,11 @@ impl Depolariser {
         r: DVec3,
         delta: bool,
         ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
     ) -> SampledSpectrum<N> {
-        let f = self.value(s, r, delta, ctx);
+        let f = known
+            .copied()
+            .unwrap_or_else(|| self.value(s, r, delta, ctx));
         scatter_unpolarised(beams, &f, s, r);
         f
     }

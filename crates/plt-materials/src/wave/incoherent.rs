@@ -84,11 +84,12 @@ impl Incoherent {
         delta: bool,
         ctx: &WaveContext<N>,
     ) {
-        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+        self.scatter_beams_scalar(beams, s, r, delta, ctx, None);
     }
 
     /// [`Self::scatter_beams`], returning the scalar value f = [`Self::eval_forward`] (the wave
-    /// BSDF's `eval_scalar`) the beams are scaled by.
+    /// BSDF's `eval_scalar`) the beams are scaled by (`known` where the caller holds it:
+    /// [`super::WaveBsdf::scatter_beams_known`]).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -96,8 +97,11 @@ impl Incoherent {
         r: DVec3,
         delta: bool,
         ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
     ) -> SampledSpectrum<N> {
-        let f = self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx);
+        let f = known
+            .copied()
+            .unwrap_or_else(|| self.eval_forward(s.as_vec3(), r.as_vec3(), delta, ctx));
         let Some(m) = self.coat_mirror(s, r, delta) else {
             scatter_unpolarised(beams, &f, s, r);
             return f;

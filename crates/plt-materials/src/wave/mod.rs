@@ -301,21 +301,37 @@ impl WaveBsdf {
         delta: bool,
         ctx: &WaveContext<N>,
     ) -> SampledSpectrum<N> {
+        self.scatter_beams_known(beams, to_light, to_sensor, delta, ctx, None)
+    }
+
+    /// [`Self::scatter_beams_scalar`] where the caller may already hold the scalar it returns for
+    /// these directions, `known` (from an earlier call at the same vertex and directions: `bdpt_plt`
+    /// walks a camera vertex the same way for every strategy that reaches it through the camera
+    /// subpath): then it is not evaluated again and `known` is returned — the same beams and the
+    /// same value, bit for bit. A grating evaluates its envelope with its orders regardless.
+    pub fn scatter_beams_known<const N: usize>(
+        &self,
+        beams: &mut [Beam; N],
+        to_light: DVec3,
+        to_sensor: DVec3,
+        delta: bool,
+        ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
+    ) -> SampledSpectrum<N> {
+        let (s, r) = (to_light, to_sensor);
         match self {
-            WaveBsdf::Depolariser(b) => {
-                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
-            }
-            WaveBsdf::Incoherent(b) => {
-                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
-            }
+            WaveBsdf::Depolariser(b) => b.scatter_beams_scalar(beams, s, r, delta, ctx, known),
+            WaveBsdf::Incoherent(b) => b.scatter_beams_scalar(beams, s, r, delta, ctx, known),
             WaveBsdf::ThinFilm(b) if !b.plastic => {
-                b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx)
+                b.scatter_beams_scalar(beams, s, r, delta, ctx, known)
             }
-            WaveBsdf::Wrapper(w) => w.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx),
-            WaveBsdf::Grating(b) => b.scatter_beams_scalar(beams, to_light, to_sensor, delta, ctx),
+            WaveBsdf::Wrapper(w) => w.scatter_beams_scalar(beams, s, r, delta, ctx, known),
+            WaveBsdf::Grating(b) => b.scatter_beams_scalar(beams, s, r, delta, ctx),
             _ => {
-                self.scatter_beams(beams, to_light, to_sensor, delta, ctx);
-                self.eval_scalar(to_light.as_vec3(), to_sensor.as_vec3(), delta, ctx)
+                self.scatter_beams(beams, s, r, delta, ctx);
+                known
+                    .copied()
+                    .unwrap_or_else(|| self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx))
             }
         }
     }

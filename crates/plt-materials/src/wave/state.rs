@@ -117,16 +117,23 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// [`LightState::scatter`] of this state and of the radiometric state `rad` that walks beside it
     /// (`bdpt_plt`'s ratio D_model/D_radiometric), each as by itself — bit for bit, except that a
     /// grating's envelope is taken at the f64 directions — with what both evaluations need computed
-    /// once ([`WaveBsdf::scatter_beams_scalar`]).
+    /// once ([`WaveBsdf::scatter_beams_scalar`]). Returns the factor `rad` was multiplied by;
+    /// `known` is that factor where the caller holds it from an earlier call at the same vertex and
+    /// directions (then it need not be evaluated again: the same result, bit for bit).
     fn scatter_beside(
         &mut self,
         rad: &mut Radiometric<N>,
         bsdf: &WaveBsdf,
         v: &WaveVertex,
         ctx: &WaveContext<N>,
-    ) {
+        known: Option<&SampledSpectrum<N>>,
+    ) -> SampledSpectrum<N> {
         self.scatter(bsdf, v, ctx);
-        rad.scatter(bsdf, v, ctx);
+        let f = known
+            .copied()
+            .unwrap_or_else(|| Radiometric::factor(bsdf, v, ctx));
+        rad.0 *= f;
+        f
     }
 
     /// Multiplies by a model-independent factor per wavelength (cos/pdf, MIS weight, roulette).
@@ -167,9 +174,7 @@ impl<const N: usize> LightState<N> for Radiometric<N> {
 
     #[inline]
     fn scatter(&mut self, bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) {
-        let s = v.frame.to_local(v.to_light).as_vec3();
-        let r = v.frame.to_local(v.to_sensor).as_vec3();
-        self.0 *= bsdf.eval_scalar(s, r, v.delta, ctx);
+        self.0 *= Self::factor(bsdf, v, ctx);
     }
 
     #[inline]
@@ -183,6 +188,17 @@ impl<const N: usize> LightState<N> for Radiometric<N> {
             Some(_) => self.0 * 0.5,
             None => self.0,
         }
+    }
+}
+
+impl<const N: usize> Radiometric<N> {
+    /// What scattering at `v` multiplies the radiance by: the scalar value at the f32 local
+    /// directions.
+    #[inline]
+    fn factor(bsdf: &WaveBsdf, v: &WaveVertex, ctx: &WaveContext<N>) -> SampledSpectrum<N> {
+        let s = v.frame.to_local(v.to_light).as_vec3();
+        let r = v.frame.to_local(v.to_sensor).as_vec3();
+        bsdf.eval_scalar(s, r, v.delta, ctx)
     }
 }
 
@@ -287,13 +303,15 @@ impl<const N: usize> LightState<N> for Coherent<N> {
         bsdf: &WaveBsdf,
         v: &WaveVertex,
         ctx: &WaveContext<N>,
-    ) {
+        known: Option<&SampledSpectrum<N>>,
+    ) -> SampledSpectrum<N> {
         // The radiometric state's factor: eval_scalar at the f32 local directions, which is what
-        // scatter_beams_scalar returns (a grating's envelope at the f64 ones).
+        // scatter_beams_known returns (a grating's envelope at the f64 ones).
         let f = self.in_local_frame(v, |beams, s, r| {
-            bsdf.scatter_beams_scalar(beams, s, r, v.delta, ctx)
+            bsdf.scatter_beams_known(beams, s, r, v.delta, ctx, known)
         });
         rad.0 *= f;
+        f
     }
 
     #[inline]
@@ -496,10 +514,14 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
         bsdf: &WaveBsdf,
         v: &WaveVertex,
         ctx: &WaveContext<N>,
-    ) {
-        rad.0 *= self.in_local_frame(v, |light, s, r| {
+        _known: Option<&SampledSpectrum<N>>,
+    ) -> SampledSpectrum<N> {
+        // (`known` is not used: the scalar is evaluated with the Mueller matrices.)
+        let f = self.in_local_frame(v, |light, s, r| {
             bsdf.scatter_polarised(light, s, r, v.delta, ctx)
         });
+        rad.0 *= f;
+        f
     }
 
     #[inline]

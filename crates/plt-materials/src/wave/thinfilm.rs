@@ -161,11 +161,12 @@ impl WaveThinFilm {
         if self.plastic {
             return super::thinfilm_plastic::scatter(self, beams, s, r, delta, ctx);
         }
-        self.scatter_beams_scalar(beams, s, r, delta, ctx);
+        self.scatter_beams_scalar(beams, s, r, delta, ctx, None);
     }
 
     /// [`Self::scatter_beams`] of a film that is not on a plastic, returning the envelope's value
-    /// (`eval_scalar`) the film's Mueller matrices scale.
+    /// (`eval_scalar`) the film's Mueller matrices scale (`known` where the caller holds it:
+    /// [`super::WaveBsdf::scatter_beams_known`]).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -173,9 +174,12 @@ impl WaveThinFilm {
         r: DVec3,
         delta: bool,
         ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
     ) -> SampledSpectrum<N> {
         debug_assert!(!self.plastic, "a plastic's film scales its beams otherwise");
-        let f = self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx);
+        let f = known
+            .copied()
+            .unwrap_or_else(|| self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx));
         self.apply_film(beams, s, r, &f, ctx);
         f
     }

@@ -318,8 +318,9 @@ impl Wrapper {
         }
     }
 
-    /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper forwards to the side it shows (the
-    /// back in the mirrored frame, as [`Self::scatter_beams`]); everything else evaluates apart.
+    /// [`WaveBsdf::scatter_beams_known`]: a two-sided wrapper forwards to the side it shows (the
+    /// back in the mirrored frame, as [`Self::scatter_beams`]); everything else evaluates apart
+    /// (the scalar only when not `known`).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -327,20 +328,23 @@ impl Wrapper {
         r: DVec3,
         delta: bool,
         ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
     ) -> SampledSpectrum<N> {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if !on_back(s.as_vec3().z) {
-                    return front.scatter_beams_scalar(beams, s, r, delta, ctx);
+                    return front.scatter_beams_known(beams, s, r, delta, ctx, known);
                 }
                 beams.iter_mut().for_each(mirror_beam);
-                let f = back.scatter_beams_scalar(beams, flip64(s), flip64(r), delta, ctx);
+                let f = back.scatter_beams_known(beams, flip64(s), flip64(r), delta, ctx, known);
                 beams.iter_mut().for_each(mirror_beam);
                 f
             }
             _ => {
                 self.scatter_beams(beams, s, r, delta, ctx);
-                self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx)
+                known
+                    .copied()
+                    .unwrap_or_else(|| self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx))
             }
         }
     }
@@ -366,7 +370,7 @@ impl Wrapper {
                 f
             }
             _ => light.through_beams(ctx.wl, |beams| {
-                self.scatter_beams_scalar(beams, s, r, delta, ctx)
+                self.scatter_beams_scalar(beams, s, r, delta, ctx, None)
             }),
         }
     }

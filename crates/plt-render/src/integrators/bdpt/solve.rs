@@ -105,6 +105,13 @@ impl<'a, const N: usize> StrategyPath<'a, N> {
         &self.camera[t - 1 - (i - s)]
     }
 
+    /// The camera subpath's index j of path vertex `i` where it lies past the connection's camera
+    /// endpoint (s < i < s + t − 1): lit from camera vertex j + 1 toward j − 1, whatever the strategy.
+    #[inline]
+    pub fn camera_suffix_index(&self, i: usize) -> Option<usize> {
+        (i > self.s && i + 1 < self.len()).then(|| self.t - 1 - (i - self.s))
+    }
+
     /// The index of the connecting segment's light-side endpoint (its lobe and its successor's are
     /// not the sampled ones); none for s = 0.
     #[inline]

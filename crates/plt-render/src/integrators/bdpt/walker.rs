@@ -101,7 +101,9 @@ impl<const N: usize> Step<'_, N> {
 
     /// Scatters the light arriving at surface vertex `v` from `prev` (in a medium of index `eta`)
     /// toward `next` (the lobe as sampled when `delta`), and carries it there; returns the index of
-    /// the medium it now travels in.
+    /// the medium it now travels in. `scalar` is the radiometric factor of this scattering: used
+    /// where it holds one (from an earlier walk through the same three vertices), else set to the
+    /// one found.
     fn scatter<S: LightState<N>>(
         &self,
         state: &mut S,
@@ -109,6 +111,7 @@ impl<const N: usize> Step<'_, N> {
         (prev, v, next): (&Vertex<N>, &Vertex<N>, &Vertex<N>),
         delta: bool,
         eta: f64,
+        scalar: &mut Option<SampledSpectrum<N>>,
     ) -> f64 {
         let mut eta_out = eta;
         if let Bsdf::Wave(bsdf) = &self.scene.bsdfs[v.shape as usize] {
@@ -119,7 +122,7 @@ impl<const N: usize> Step<'_, N> {
                 delta,
             };
             let ctx = WaveContext::new(v.uv, self.wl);
-            state.scatter_beside(rad, bsdf, &wv, &ctx);
+            *scalar = Some(state.scatter_beside(rad, bsdf, &wv, &ctx, scalar.as_ref()));
             if let Some((int_ior, ext_ior)) = bsdf.interface_ior() {
                 let (a, b) = (v.ng.dot(prev.p - v.p), v.ng.dot(next.p - v.p));
                 if a * b < 0.0 {
@@ -146,6 +149,10 @@ pub struct Walker<S, const N: usize> {
     /// `valid` are this sample's.
     prefix: Vec<(S, Radiometric<N>, f64)>,
     valid: usize,
+    /// `camera_scalars[j]`: the radiometric factor at camera vertex j (≥ 1) for light arriving from
+    /// camera vertex j + 1 — the same for every strategy that walks through both — once a walk of
+    /// this sample has found it.
+    camera_scalars: Vec<Option<SampledSpectrum<N>>>,
 }
 
 impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
@@ -156,11 +163,14 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
             eta: 1.0,
             prefix: Vec::new(),
             valid: 0,
+            camera_scalars: Vec::new(),
         }
     }
 
+    /// Forgets this sample's cached prefix and camera factors.
     pub fn reset(&mut self) {
         self.valid = 0;
+        self.camera_scalars.clear();
     }
 
     /// Caches the states arriving at light vertices 1…`k`.
@@ -180,6 +190,7 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
                     (&light[j - 1], v, &light[j + 1]),
                     v.delta,
                     *eta,
+                    &mut None,
                 );
             }
             if self.prefix.len() <= j {
@@ -234,12 +245,25 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
                 break;
             }
             let at_connection = conn.is_some_and(|c| i == c || i == c + 1);
+            // Past the connection's camera endpoint the walk scatters at camera vertex j between
+            // j + 1 and j − 1, whatever the strategy: its radiometric factor is kept for the others.
+            let mut none = None;
+            let scalar = match path.camera_suffix_index(i) {
+                Some(j) => {
+                    if self.camera_scalars.len() <= j {
+                        self.camera_scalars.resize(j + 1, None);
+                    }
+                    &mut self.camera_scalars[j]
+                }
+                _ => &mut none,
+            };
             self.eta = step.scatter(
                 &mut self.state,
                 &mut self.rad,
                 (path.get(i - 1), v, path.get(i + 1)),
                 v.delta && !at_connection,
                 self.eta,
+                scalar,
             );
         }
         ratios_at_sensor(&self.state, &self.rad, scene, path, stokes)
