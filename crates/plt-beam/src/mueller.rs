@@ -165,18 +165,12 @@ impl Mueller {
     /// Decomposes a non-depolarising M = m00 M_d M_r (App. D / spec §5). Returns `None` if
     /// m00 ≤ 0 or non-finite entries.
     pub fn decompose(&self) -> Option<Decomposition> {
-        let m00 = self.m(0, 0);
-        if !(m00 > 0.0) || !self.0.is_finite() {
-            return None;
-        }
-        let dv = DVec3::new(self.m(1, 0), self.m(2, 0), self.m(3, 0)) / m00;
-        let d = dv.length().min(1.0);
+        let (m00, dv, polariser) = self.diattenuation()?;
         let m3 = DMat3::from_cols(
             DVec3::new(self.m(1, 1), self.m(2, 1), self.m(3, 1)),
             DVec3::new(self.m(1, 2), self.m(2, 2), self.m(3, 2)),
             DVec3::new(self.m(1, 3), self.m(2, 3), self.m(3, 3)),
         ) / m00;
-        let polariser = d > 1.0 - 1e-6;
         let r = if polariser {
             // A (near-)perfect polariser: R_M is undetermined (0/0); callers take φz from T (spec §5).
             DMat3::IDENTITY
@@ -195,6 +189,22 @@ impl Mueller {
             phi_z,
             polariser,
         })
+    }
+}
+
+impl Mueller {
+    /// What [`Self::decompose`] finds before the retarder: m00, the diattenuation vector d and
+    /// whether M is a (near-)perfect polariser (|d| > 1 − 1e−6), bit for bit its `m00`, `d` and
+    /// `polariser`; None where it returns None. For callers that need no more (Eq. 18's U is I for
+    /// a polariser, whatever R_M is).
+    pub fn diattenuation(&self) -> Option<(f64, DVec3, bool)> {
+        let m00 = self.m(0, 0);
+        if !(m00 > 0.0) || !self.0.is_finite() {
+            return None;
+        }
+        let dv = DVec3::new(self.m(1, 0), self.m(2, 0), self.m(3, 0)) / m00;
+        let d = dv.length().min(1.0);
+        Some((m00, dv, d > 1.0 - 1e-6))
     }
 }
 

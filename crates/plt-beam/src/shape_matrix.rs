@@ -295,13 +295,7 @@ fn scatter_with_hessians_of(
         (None, Some(d)) => d.phi_z,
         (None, None) => 0.0,
     };
-    let (u_x, u_y) = match hessians {
-        Some(hess) if dec.is_some_and(|d| !d.polariser) => {
-            let (hx, hy) = hess();
-            (deformation(hx), deformation(hy))
-        }
-        _ => (DMat2::IDENTITY, DMat2::IDENTITY),
-    };
+    let (u_x, u_y) = deformations_of(dec.map(|d| d.polariser), hessians);
     let (tx, ty) = scatter(theta_x, theta_y, phi_z, u_x, u_y);
     ScatteredShapes {
         theta_x: tx,
@@ -310,6 +304,42 @@ fn scatter_with_hessians_of(
         u_x,
         u_y,
     }
+}
+
+/// U_x, U_y of Eq. 18 from the Hessians, I where M does not decompose (`polariser` None) or is a
+/// (near-)perfect polariser (Some(true)); `hessians` is called only where they are used.
+fn deformations_of(
+    polariser: Option<bool>,
+    hessians: Option<impl FnOnce() -> (DMat2, DMat2)>,
+) -> (DMat2, DMat2) {
+    match hessians {
+        Some(hess) if polariser == Some(false) => {
+            let (hx, hy) = hess();
+            (deformation(hx), deformation(hy))
+        }
+        _ => (DMat2::IDENTITY, DMat2::IDENTITY),
+    }
+}
+
+/// The deformations (U_x, U_y) of [`scatter_with_hessians`], bit for bit, without the shapes: for
+/// callers that turn and mix the shape matrices themselves (by the event's (cos φ, sin φ)), so that
+/// neither φz nor M's retarder is needed — only whether M is a polariser.
+pub fn deformations(
+    m: &crate::mueller::Mueller,
+    hessians: impl FnOnce() -> (DMat2, DMat2),
+) -> (DMat2, DMat2) {
+    deformations_of(m.diattenuation().map(|d| d.2), Some(hessians))
+}
+
+/// The deformations (U_x, U_y) of [`scatter_from_pbsdf_sp`], bit for bit, without the shapes
+/// (see [`deformations`]).
+pub fn deformations_from_pbsdf_sp(
+    m: &crate::mueller::Mueller,
+    pbsdf_sp: impl FnMut(DVec2) -> (f64, f64),
+    h: f64,
+) -> (DMat2, DMat2) {
+    let hessians = (h > 0.0).then_some(move || hessian_fd_pair(pbsdf_sp, h));
+    deformations_of(m.diattenuation().map(|d| d.2), hessians)
 }
 
 #[cfg(test)]

@@ -31,7 +31,7 @@ use crate::bsdf::thindielectric_rough::{facet, partner, RoughFaces};
 use glam::{DQuat, DVec3};
 use plt_beam::birefringent_slab::BulkPass;
 use plt_beam::diffraction::LobeGeometry;
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp};
+use plt_beam::shape_matrix::{deformations_from_pbsdf_sp, offset_direction};
 use plt_beam::{Beam, Frame};
 
 fn turned(q: DQuat, f: &Frame) -> Frame {
@@ -104,15 +104,13 @@ pub fn scatter_lobes<const N: usize>(
         let ev = Event::between(&b.frame, fi, fo);
         let k = (1.0 - faces.alpha(lambda, s.z)) * spec[i] as f64;
         let out = m.scale(k).apply(ev.rotate(bracket));
-        let sh = scatter_from_pbsdf_sp(
-            b.theta_x,
-            b.theta_y,
+        // (The shapes themselves are turned and mixed by `finish`: only U is needed here.)
+        let (u_x, u_y) = deformations_from_pbsdf_sp(
             &m,
-            Some(ev.phi()),
             |rho| sp_weights(t, s, offset_direction(r, fo.x, fo.y, rho)),
             HESSIAN_STEP,
         );
-        ev.finish(b, out, sh.u_x, sh.u_y);
+        ev.finish(b, out, u_x, u_y);
         if !(b.radiance() >= 0.0 && b.radiance().is_finite()) {
             darken(b);
         }

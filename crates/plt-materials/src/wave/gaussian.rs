@@ -56,7 +56,7 @@ use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
 use plt_beam::fresnel::{half_vector_reflection_hessians, radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_fresnel, dielectric_reflectance};
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp, scatter_with_hessians};
+use plt_beam::shape_matrix::{deformations, deformations_from_pbsdf_sp, offset_direction};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
@@ -745,15 +745,11 @@ impl GaussianInterface {
         } else {
             None
         };
-        let sh = match closed {
-            Some(hess) => {
-                scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi()), || hess)
-            }
-            None => scatter_from_pbsdf_sp(
-                b.theta_x,
-                b.theta_y,
+        // (The shapes themselves are turned and mixed by `finish`: only U is needed here.)
+        let (u_x, u_y) = match closed {
+            Some(hess) => deformations(&m_h, || hess),
+            None => deformations_from_pbsdf_sp(
                 &m_h,
-                Some(ev.phi()),
                 |rho| {
                     let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
                     self.half_vector_sp(s, rr, o, rr.z.abs())
@@ -761,7 +757,7 @@ impl GaussianInterface {
                 HESSIAN_STEP,
             ),
         };
-        ev.finish(b, out, sh.u_x, sh.u_y);
+        ev.finish(b, out, u_x, u_y);
         b.radiance().is_finite()
     }
 
