@@ -10,7 +10,7 @@
 use plt_beam::diffraction::alpha_direct;
 use std::cell::RefCell;
 
-const BITS: u32 = 3;
+const BITS: u32 = 6;
 
 #[derive(Clone, Copy)]
 struct Entry {

@@ -970,7 +970,7 @@ struct CoatMemo {
     mean: f64,
 }
 
-const COAT_MEMO_BITS: u32 = 3;
+const COAT_MEMO_BITS: u32 = 6;
 
 thread_local! {
     /// Direct-mapped by a hash of the key; an empty entry's key (all ones, NaN bits) matches no
