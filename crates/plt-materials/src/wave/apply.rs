@@ -71,13 +71,55 @@ impl Event {
     #[inline]
     /// A coherence-blind beam (zero shape matrices, the polarimetric state's) stays one.
     pub fn finish(&self, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
+        self.finish_by(beam, out, |tx, ty| scatter_cs(tx, ty, self.cs, u_x, u_y));
+    }
+
+    /// [`Self::finish`] with the scattered shapes from `shapes(θx, θy)`.
+    #[inline]
+    fn finish_by(
+        &self,
+        beam: &mut Beam,
+        out: Stokes,
+        shapes: impl FnOnce(DMat2, DMat2) -> (DMat2, DMat2),
+    ) {
         if beam.theta_x != DMat2::ZERO || beam.theta_y != DMat2::ZERO {
-            let (tx, ty) = scatter_cs(beam.theta_x, beam.theta_y, self.cs, u_x, u_y);
+            let (tx, ty) = shapes(beam.theta_x, beam.theta_y);
             beam.theta_x = tx;
             beam.theta_y = ty;
         }
         beam.frame = self.fo;
         beam.set_stokes(out);
+    }
+}
+
+/// The last shape step of [`Events::finish`]: its inputs (θx, θy, U_x, U_y, cos φ, sin φ) and the
+/// scattered shapes.
+#[derive(Clone, Copy, Debug)]
+struct ShapeStep {
+    input: [f64; 18],
+    output: (DMat2, DMat2),
+}
+
+impl ShapeStep {
+    #[inline]
+    fn input(m: [DMat2; 4], (c, s): (f64, f64)) -> [f64; 18] {
+        let mut input = [0.0; 18];
+        for (slot, m) in input.chunks_exact_mut(4).zip(m) {
+            slot.copy_from_slice(&m.to_cols_array());
+        }
+        (input[16], input[17]) = (c, s);
+        input
+    }
+
+    /// The same inputs, bit for bit (branch-free).
+    #[inline]
+    fn is_for(&self, input: &[f64; 18]) -> bool {
+        let differ = self
+            .input
+            .iter()
+            .zip(input)
+            .fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits()));
+        differ == 0
     }
 }
 
@@ -87,6 +129,7 @@ impl Event {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Events {
     last: Option<(Frame, Event)>,
+    shapes: Option<ShapeStep>,
 }
 
 impl Events {
@@ -101,6 +144,26 @@ impl Events {
                 e
             }
         }
+    }
+
+    /// [`Event::finish`] for `ev`, with the shapes from the previous beam's step when it scattered
+    /// the same shapes by the same deformations and angle, bit for bit: the beams of a walk keep
+    /// equal shapes until a dispersive interaction deforms them apart (θ is emitted alike at every
+    /// wavelength), and an interface without dispersion deforms them alike.
+    #[inline]
+    pub fn finish(&mut self, ev: &Event, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
+        let last = &mut self.shapes;
+        ev.finish_by(beam, out, |tx, ty| {
+            let input = ShapeStep::input([tx, ty, u_x, u_y], ev.cs);
+            match last {
+                Some(step) if step.is_for(&input) => step.output,
+                _ => {
+                    let output = scatter_cs(tx, ty, ev.cs, u_x, u_y);
+                    *last = Some(ShapeStep { input, output });
+                    output
+                }
+            }
+        });
     }
 }
 
@@ -127,6 +190,6 @@ pub fn scatter_unpolarised<const N: usize>(
         }
         let ev = events.of(b, s, r);
         let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
-        ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        events.finish(&ev, b, out, DMat2::IDENTITY, DMat2::IDENTITY);
     }
 }

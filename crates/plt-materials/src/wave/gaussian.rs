@@ -523,17 +523,17 @@ impl GaussianInterface {
         let reflect = r.z > 0.0;
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
-        let mut events = Events::default();
+        let mut shared = LobeShared::default();
         let mut direct = None;
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
-            let ev = events.of(b, s, r);
+            let ev = shared.events.of(b, s, r);
             let ok = if delta {
                 let o = &opt[i];
                 let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
                 self.scatter_direct(b, s, r, o, &m, &ev)
             } else {
-                self.scatter_lobe(b, s, r, &opt[i], above, &ev)
+                self.scatter_lobe(b, (s, r), &opt[i], above, &ev, &mut shared)
             };
             if ok {
                 super::scale_beam(b, spec[i] as f64);
@@ -687,15 +687,47 @@ impl GaussianInterface {
         }
     }
 
+    /// M(ĥ) ([`Self::half_vector_mueller`]) and the deformations U of Eq. 18 for the lobe from `s`
+    /// into `r` seen by a beam with event `ev`: what [`Self::scatter_lobe`] needs of the interface,
+    /// which depends on the wavelength only through η.
+    fn half_vector_terms(&self, s: DVec3, r: DVec3, o: &Optics, ev: &Event) -> HalfVectorTerms {
+        let m_h = self.half_vector_mueller(s, r, o);
+        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
+        // apply: refraction, or R's derivatives not finite).
+        let closed = if r.z > 0.0 {
+            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
+        } else {
+            None
+        };
+        // (The shapes themselves are turned and mixed by `finish`: only U is needed here.)
+        let u = match closed {
+            Some(hess) => deformations(&m_h, || hess),
+            None => deformations_from_pbsdf_sp(
+                &m_h,
+                |rho| {
+                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
+                    self.half_vector_sp(s, rr, o, rr.z.abs())
+                },
+                HESSIAN_STEP,
+            ),
+        };
+        HalfVectorTerms {
+            eta: o.eta,
+            fo: ev.fo,
+            m_h,
+            u,
+        }
+    }
+
     /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
     fn scatter_lobe(
         &self,
         b: &mut Beam,
-        s: DVec3,
-        r: DVec3,
+        (s, r): (DVec3, DVec3),
         o: &Optics,
         above: bool,
         ev: &Event,
+        shared: &mut LobeShared,
     ) -> bool {
         if self.surface.q_m() <= 0.0 {
             return false;
@@ -710,9 +742,15 @@ impl GaussianInterface {
         let bracket =
             self.surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        let m_h = self.half_vector_mueller(s, r, o);
+        if !shared.half.as_ref().is_some_and(|h| h.is_for(o, ev)) {
+            shared.half = Some(self.half_vector_terms(s, r, o, ev));
+        }
+        let Some(terms) = &shared.half else {
+            unreachable!("just set")
+        };
+        let m_h = &terms.m_h;
         let m = if reflect {
-            m_h
+            *m_h
         } else {
             // Energy (1 − ρ_R), polarisation of the normalised transmission matrix.
             let xi = xi_inverse_in_matter(
@@ -738,26 +776,8 @@ impl GaussianInterface {
         };
         let a = 1.0 - self.alpha(o, s.z);
         let out = m.scale(a).apply(ev.rotate(bracket));
-        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
-        // apply: refraction, or R's derivatives not finite).
-        let closed = if reflect {
-            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
-        } else {
-            None
-        };
-        // (The shapes themselves are turned and mixed by `finish`: only U is needed here.)
-        let (u_x, u_y) = match closed {
-            Some(hess) => deformations(&m_h, || hess),
-            None => deformations_from_pbsdf_sp(
-                &m_h,
-                |rho| {
-                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
-                    self.half_vector_sp(s, rr, o, rr.z.abs())
-                },
-                HESSIAN_STEP,
-            ),
-        };
-        ev.finish(b, out, u_x, u_y);
+        let (u_x, u_y) = terms.u;
+        shared.events.finish(ev, b, out, u_x, u_y);
         b.radiance().is_finite()
     }
 
@@ -961,6 +981,33 @@ impl GaussianInterface {
             (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
         }
     }
+}
+
+/// [`GaussianInterface::half_vector_terms`] for one index η and outgoing s/p frame.
+#[derive(Clone, Copy, Debug)]
+struct HalfVectorTerms {
+    eta: Complex64,
+    fo: Frame,
+    m_h: Mueller,
+    u: (glam::DMat2, glam::DMat2),
+}
+
+impl HalfVectorTerms {
+    /// Found for these optics' η (bit for bit) and this event's outgoing frame (as [`Events`]
+    /// compares frames).
+    fn is_for(&self, o: &Optics, ev: &Event) -> bool {
+        let bits = |c: Complex64| (c.re.to_bits(), c.im.to_bits());
+        bits(self.eta) == bits(o.eta) && self.fo == ev.fo
+    }
+}
+
+/// What the scattered lobes of one vertex's beams share ([`GaussianInterface::scatter_beams`]): the
+/// events and shape steps ([`Events`]), and the last [`HalfVectorTerms`] — the same for every
+/// wavelength of an interface without dispersion (a dielectric, a coat), so found once, bit for bit.
+#[derive(Default)]
+struct LobeShared {
+    events: Events,
+    half: Option<HalfVectorTerms>,
 }
 
 /// One entry of [`GaussianInterface::coat_mean_memo`]: the bits of its inputs and the result.

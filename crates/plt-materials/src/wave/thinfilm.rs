@@ -222,7 +222,7 @@ impl WaveThinFilm {
                 continue;
             }
             let out = m.scale(f[i] as f64 / plain).apply(ev.incident_stokes(b));
-            ev.finish(b, Stokes(out.0), DMat2::IDENTITY, DMat2::IDENTITY);
+            events.finish(&ev, b, Stokes(out.0), DMat2::IDENTITY, DMat2::IDENTITY);
             if !b.radiance().is_finite() {
                 darken(b);
             }
