@@ -14,7 +14,8 @@
 //! only representable approximation of the rotated x/y components).
 
 use crate::frame::Frame;
-use crate::shape_matrix::{inverse_spd, mix_and_rotate};
+use crate::mueller::Mueller;
+use crate::shape_matrix::{inverse_spd, mix_and_rotate_cs};
 use crate::stokes::Stokes;
 use glam::{DMat2, DMat3, DVec2, DVec3};
 use num_complex::Complex64;
@@ -62,6 +63,46 @@ pub struct Beam {
     pub r: f64,
     /// The beam frame; `frame.z` is the propagation direction.
     pub frame: Frame,
+}
+
+/// The change of a beam's frame that [`Beam::to_frame`] makes: φ (Eq. 58) with the Stokes rotation
+/// T(φ) and (cos φ, sin φ) for the shapes, found once for every beam between the same two frames
+/// (the beams of a walk share their frame): `FrameChange::new(&b.frame, f).apply(&b)` is
+/// `b.to_frame(f)`, bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameChange {
+    to: Frame,
+    stokes: Mueller,
+    cs: (f64, f64),
+}
+
+impl FrameChange {
+    pub fn new(from: &Frame, to: &Frame) -> Self {
+        let phi = from.rotation_angle_to(to);
+        let (s, c) = phi.sin_cos();
+        FrameChange {
+            to: *to,
+            stokes: Mueller::rotation(phi),
+            cs: (c, s),
+        }
+    }
+
+    /// A Stokes vector of the old frame in the new one ([`Stokes::rotated`] by φ).
+    #[inline]
+    pub fn stokes(&self, s: Stokes) -> Stokes {
+        self.stokes.apply(s)
+    }
+
+    /// The beam (in the old frame) expressed in the new one.
+    pub fn apply(&self, beam: &Beam) -> Beam {
+        let mut b = *beam;
+        b.set_stokes(self.stokes(beam.stokes()));
+        let (tx, ty) = mix_and_rotate_cs(beam.theta_x, beam.theta_y, self.cs);
+        b.theta_x = tx;
+        b.theta_y = ty;
+        b.frame = self.to;
+        b
+    }
 }
 
 impl Beam {
@@ -339,14 +380,7 @@ impl Beam {
     /// The same beam expressed in `frame` (assumed to share the propagation axis; only the rotation
     /// φ about z, Eq. 58, is applied): Stokes by T(φ), shape matrices by Eq. 20 with U = I.
     pub fn to_frame(&self, frame: &Frame) -> Beam {
-        let phi = self.frame.rotation_angle_to(frame);
-        let mut b = *self;
-        b.set_stokes(self.stokes().rotated(phi));
-        let (tx, ty) = mix_and_rotate(self.theta_x, self.theta_y, phi);
-        b.theta_x = tx;
-        b.theta_y = ty;
-        b.frame = *frame;
-        b
+        FrameChange::new(&self.frame, frame).apply(self)
     }
 
     /// All fields finite, L ≥ 0, χ² + ς² ≤ 1 (+1e−12), θ SPD, σzz > 0, r ≥ 0.

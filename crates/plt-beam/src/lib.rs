@@ -56,7 +56,7 @@ pub mod stokes;
 pub mod thin_film;
 pub mod two_route;
 
-pub use beam::{Beam, Component};
+pub use beam::{Beam, Component, FrameChange};
 pub use diffraction::{GaussianSurface, LobeGeometry};
 pub use disk::DiskGaussian;
 pub use frame::Frame;

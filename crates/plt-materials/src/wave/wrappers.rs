@@ -25,7 +25,7 @@ use crate::sampling::ONE_MINUS_EPSILON;
 use crate::texture::{FloatTexture, Texture};
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Frame, Stokes};
+use plt_beam::{Beam, Frame, FrameChange, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 /// Mixture weights: constant (`mixturebsdf`) or a blend texture (`blendbsdf`, two parts).
@@ -468,8 +468,10 @@ impl<const N: usize> BeamSum<N> {
         }
     }
 
-    /// Adds `w` × the scattered beams `tmp`; `beams` holds the running result's beams.
+    /// Adds `w` × the scattered beams `tmp`; `beams` holds the running result's beams. The change
+    /// from a part's frame to the result's is found once for the beams that share both frames.
     pub(super) fn add(&mut self, beams: &mut [Beam; N], tmp: &[Beam; N], w: f64) {
+        let mut last: Option<(Frame, Frame, FrameChange)> = None;
         for i in 0..N {
             let st = tmp[i].stokes();
             let power = w * st.0.x;
@@ -482,11 +484,14 @@ impl<const N: usize> BeamSum<N> {
                 self.best[i] = power;
                 continue;
             }
-            let phi = tmp[i].frame.rotation_angle_to(&beams[i].frame);
-            self.sum[i] = Stokes(self.sum[i].0 + st.rotated(phi).0 * w);
+            let (from, to) = (tmp[i].frame, beams[i].frame);
+            let change = match last {
+                Some((f, t, c)) if f == from && t == to => c,
+                _ => last.insert((from, to, FrameChange::new(&from, &to))).2,
+            };
+            self.sum[i] = Stokes(self.sum[i].0 + change.stokes(st).0 * w);
             if power > self.best[i] {
-                let frame = beams[i].frame;
-                beams[i] = tmp[i].to_frame(&frame);
+                beams[i] = change.apply(&tmp[i]);
                 self.best[i] = power;
             }
         }
