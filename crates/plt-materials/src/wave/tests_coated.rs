@@ -124,9 +124,11 @@ fn a_white_rough_plastic_conserves_energy() {
     }
 }
 
-/// The coat's ∫T 2μ dμ from the table's precomputed nodes is bit for bit the node-by-node rule, for
-/// lobes from needle-thin to wider than the disk and across the visible range (and the kcorrelation
-/// mixture, which keeps the node-by-node rule, is unchanged by construction).
+/// The coat's ∫T 2μ dμ from the table's precomputed nodes is the node-by-node rule to 4e−15 (its α
+/// at the nodes from the fast exponential, 1e−15 relative of libm's, each moving T by at most
+/// 1e−15·α|F − ρ| ≤ 1e−15), for lobes from needle-thin to wider than the disk and across the
+/// visible range (and the kcorrelation mixture, which keeps the node-by-node rule, is unchanged by
+/// construction).
 #[test]
 fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
     for alpha in [0.05, 0.16, 0.5] {
@@ -141,9 +143,8 @@ fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
                     c.coat.coat_mean(&o, &parts),
                     c.coat.coat_mean_by_nodes(&o, &parts),
                 );
-                assert_eq!(
-                    fast.to_bits(),
-                    slow.to_bits(),
+                assert!(
+                    (fast - slow).abs() <= 4e-15,
                     "α {alpha} std {std}: {fast} vs {slow}"
                 );
             }
