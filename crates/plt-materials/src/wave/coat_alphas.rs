@@ -77,7 +77,7 @@ mod tests {
     #[test]
     fn node_alphas_are_libms_to_1e_15() {
         let nodes = |i: usize| (i as f64 + 0.5) / 16.0;
-        let ends = |i: usize| if i % 2 == 0 { 0.0 } else { 1.0 };
+        let ends = |i: usize| if i.is_multiple_of(2) { 0.0 } else { 1.0 };
         let mut worst: f64 = 0.0;
         for mu in [&nodes as &dyn Fn(usize) -> f64, &ends] {
             for k in [1.0e6, 1.2e7, 2.5e7, 4.0e7] {
