@@ -211,7 +211,14 @@ impl GaussianInterface {
 
     /// The smooth (scattered) envelope value for light from `s` to `r`, both local with s.z > 0 after
     /// the side flip, without the specular factors.
-    fn lobe_scalar(&self, s: DVec3, r: DVec3, o: &Optics, above: bool) -> f64 {
+    fn lobe_scalar(
+        &self,
+        s: DVec3,
+        r: DVec3,
+        o: &Optics,
+        above: bool,
+        fresnel: &mut FresnelAt,
+    ) -> f64 {
         if self.surface.q_m() <= 0.0 || s.z <= 0.0 || r.z == 0.0 {
             return 0.0;
         }
@@ -220,7 +227,7 @@ impl GaussianInterface {
         if r.z > 0.0 {
             let g = self.reflection_envelope(o, s_perp).density(r.truncate());
             let h = (s + r).normalize_or_zero();
-            a * g * self.fresnel(o, s.dot(h).abs())
+            a * g * fresnel.of(self, o, s.dot(h).abs())
         } else {
             let Some(table) = self.rho_table(above).filter(|_| !self.reflect_only) else {
                 return 0.0;
@@ -273,8 +280,9 @@ impl GaussianInterface {
         }
         let opt = self.optics(ctx.wl, above);
         let mut f = SampledSpectrum::zero();
+        let mut fresnel = FresnelAt::default();
         for (i, o) in opt.iter().enumerate() {
-            f[i] = self.lobe_scalar(s, r, o, above) as f32;
+            f[i] = self.lobe_scalar(s, r, o, above, &mut fresnel) as f32;
         }
         f * self.spec(r.z > 0.0, ctx.uv, ctx.wl)
     }
@@ -477,25 +485,18 @@ impl GaussianInterface {
         let reflect = r.z > 0.0;
         let mut f = SampledSpectrum::zero();
         // The Fresnel factor depends on the wavelength only through η (one for a dielectric).
-        let mut last: Option<(Complex64, f64)> = None;
+        let mut fresnel = FresnelAt::default();
         for (i, o) in opt.iter().enumerate() {
             let v = if delta {
                 let a = self.alpha(o, s.z);
-                let fr = match last {
-                    Some((eta, fr)) if eta == o.eta => fr,
-                    _ => {
-                        let fr = self.fresnel(o, s.z);
-                        last = Some((o.eta, fr));
-                        fr
-                    }
-                };
+                let fr = fresnel.of(self, o, s.z);
                 if reflect {
                     a * fr / r.z
                 } else {
                     a * (1.0 - fr) * o.eta.re * o.eta.re / r.z.abs()
                 }
             } else {
-                self.lobe_scalar(s, r, o, above)
+                self.lobe_scalar(s, r, o, above, &mut fresnel)
             };
             f[i] = if v.is_finite() {
                 v.max(0.0) as f32
@@ -784,19 +785,20 @@ impl GaussianInterface {
     /// 1 − the hemispherical reflectance from above at `cos` (direct α F + scattered (1 − α) ρ_R,
     /// without `specularReflectance`) for scattered lobes of the given (weight, width in r̂⊥).
     pub(super) fn transmittance(&self, o: &Optics, cos: f64, parts: &[(f64, f64)]) -> f64 {
-        self.transmittance_at(o, cos, parts, None)
+        self.transmittance_at(o, cos, parts, None, &mut FresnelAt::default())
     }
 
     /// [`Self::transmittance`] with `width`, the lobe-width axis of a single lobe
     /// ([`Self::single_lobe_axis`]) where the caller found it once for several angles: the same
     /// lookup ([`mixture_reflectance`] of one lobe is `lookup(cos, std)`), bit for bit, without its
-    /// logarithm.
+    /// logarithm; F from `fresnel` (kept for the caller's other wavelengths at this `cos`).
     pub(super) fn transmittance_at(
         &self,
         o: &Optics,
         cos: f64,
         parts: &[(f64, f64)],
         width: Option<Axis>,
+        fresnel: &mut FresnelAt,
     ) -> f64 {
         let cos = cos.abs().min(1.0);
         let a = self.alpha(o, cos);
@@ -810,7 +812,7 @@ impl GaussianInterface {
             }
             _ => 0.0,
         };
-        (1.0 - a * self.fresnel(o, cos) - (1.0 - a) * scattered).max(0.0)
+        (1.0 - a * fresnel.of(self, o, cos) - (1.0 - a) * scattered).max(0.0)
     }
 
     /// [`Self::coat_mean_at`] finding the lobe-width axis itself (the tests' reference).
@@ -931,6 +933,7 @@ impl GaussianInterface {
         wl: &SampledWavelengths<N>,
     ) -> [[f64; 3]; N] {
         let opt = self.optics(wl, true);
+        let (mut f_i, mut f_o) = (FresnelAt::default(), FresnelAt::default());
         std::array::from_fn(|i| {
             let o = &opt[i];
             let k_in = o.k0 * o.n_s;
@@ -963,8 +966,8 @@ impl GaussianInterface {
                 self.coat_mean_at(o, parts, width)
             };
             [
-                self.transmittance_at(o, cos_i, parts, width),
-                self.transmittance_at(o, cos_o, parts, width),
+                self.transmittance_at(o, cos_i, parts, width, &mut f_i),
+                self.transmittance_at(o, cos_o, parts, width, &mut f_o),
                 mean,
             ]
         })
@@ -979,6 +982,29 @@ impl GaussianInterface {
             (Interface::Dielectric { .. }, true, false) => "gaussian dielectric",
             (Interface::Dielectric { .. }, true, true) => "k-correlation dielectric",
             (Interface::Dielectric { .. }, false, _) => "smooth dielectric",
+        }
+    }
+}
+
+/// F at one cosine ([`GaussianInterface::fresnel`]) for the wavelengths of one evaluation, kept
+/// for the last index η (by its bits): an interface without dispersion finds it once for all of
+/// them. Every call on one `FresnelAt` must pass the same cosine.
+#[derive(Default)]
+pub(super) struct FresnelAt {
+    last: Option<((u64, u64), f64)>,
+}
+
+impl FresnelAt {
+    #[inline]
+    pub(super) fn of(&mut self, gi: &GaussianInterface, o: &Optics, cos: f64) -> f64 {
+        let key = (o.eta.re.to_bits(), o.eta.im.to_bits());
+        match self.last {
+            Some((k, f)) if k == key => f,
+            _ => {
+                let f = gi.fresnel(o, cos);
+                self.last = Some((key, f));
+                f
+            }
         }
     }
 }

@@ -214,7 +214,8 @@ fn width_axis_found_once_is_the_per_call_lookup() {
                     assert!(w.is_some());
                     for cos in [0.0, 1e-7, 0.1, 0.5, 0.93, 1.0] {
                         let (a, b) = (
-                            c.coat.transmittance_at(&o, cos, &parts, w),
+                            c.coat
+                                .transmittance_at(&o, cos, &parts, w, &mut Default::default()),
                             c.coat.transmittance(&o, cos, &parts),
                         );
                         assert_eq!(a.to_bits(), b.to_bits(), "α {alpha} std {std} cos {cos}");
