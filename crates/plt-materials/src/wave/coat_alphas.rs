@@ -105,15 +105,21 @@ mod tests {
     #[test]
     fn memoised_alphas_are_computed_ones() {
         let mu = |i: usize| (i as f64 + 0.5) / 16.0;
-        // Repeated keys, colliding and alternating ones, a smooth surface, huge k q (α underflows).
+        // Repeated keys, colliding and alternating ones, a smooth surface, huge k q (α underflows),
+        // and more keys than the memo holds.
+        let many = (0..3 << BITS).map(|j| (1.0e7 + 1.0e5 * j as f64, 1e-8));
+        let keys: Vec<(f64, f64)> = [
+            (1.2e7, 1e-8),
+            (2.5e7, 3e-9),
+            (1.2e7, 0.0),
+            (1.7e7, 1e-6),
+            (1.2e7, 1e-8),
+        ]
+        .into_iter()
+        .chain(many)
+        .collect();
         for round in 0..3 {
-            for (k, q) in [
-                (1.2e7, 1e-8),
-                (2.5e7, 3e-9),
-                (1.2e7, 0.0),
-                (1.7e7, 1e-6),
-                (1.2e7, 1e-8),
-            ] {
+            for &(k, q) in keys.iter().chain(keys.iter().rev()) {
                 let got = with_node_alphas(k, q, mu, |a| *a);
                 for (i, a) in got.iter().enumerate() {
                     assert_eq!(

@@ -80,7 +80,7 @@ struct MemoEntry {
     mass: f64,
 }
 
-const MEMO_BITS: u32 = 3;
+const MEMO_BITS: u32 = 6;
 
 thread_local! {
     /// Direct-mapped by a hash of the key; an empty entry's key (all ones: NaN bits in both) is
@@ -194,10 +194,11 @@ mod tests {
     /// (more than the memo holds), across the table, the exact-quadrature and the flat ranges.
     #[test]
     fn memoised_mass_is_the_direct_mass() {
-        let pairs: Vec<(f64, f64)> = [0.0, 0.3, 0.999, 1.0, 2.5, 4.0, 7.0]
+        let pairs: Vec<(f64, f64)> = [0.0, 0.3, 0.6, 0.999, 1.0, 1.7, 2.5, 4.0, 5.5, 7.0, 9.0]
             .iter()
             .flat_map(|&m| [0.05, 0.4, 0.5, 3.0, 999.0, 1500.0, 0.0].map(|s| (m, s)))
             .collect();
+        assert!(pairs.len() > 1 << MEMO_BITS);
         for round in 0..3 {
             for &(m, s) in pairs.iter().chain(pairs.iter().rev()) {
                 let (got, want) = (isotropic_disk_mass(m, s), isotropic_disk_mass_direct(m, s));

@@ -176,7 +176,7 @@ fn coat_mean_memo_is_coat_mean() {
             let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(u);
             for c in &coats {
                 for o in c.coat.optics(&wl, true) {
-                    for std in [0.02, 7.0] {
+                    for std in [0.02, 7.0, 0.3] {
                         let parts = [(1.0, std)];
                         let (memo, direct) = (
                             c.coat.coat_mean_memo(&o, &parts, None),
@@ -189,7 +189,8 @@ fn coat_mean_memo_is_coat_mean() {
             }
         }
     }
-    assert_eq!(n, 3 * 3 * 4 * 4 * 2);
+    // 96 keys (4 coats, 2 wavelength sets, 4 lanes, 3 widths): more than the memo's 64 entries.
+    assert_eq!(n, 3 * 3 * 4 * 4 * 3);
 }
 
 /// The coat's transmittances and ∫T 2μ dμ with a single lobe's width axis found once
