@@ -108,7 +108,28 @@ impl ThinFilm {
         sigma_perp_m: f64,
         sigma_zz_m: f64,
     ) -> (super::FilmSeries, f64) {
-        if let Some(r) = self.incoherent_reflectance_real(cos0) {
+        let real = self.incoherent_reflectance_real(cos0);
+        self.reflection_and_incoherent_reflectance_with(
+            cos0,
+            lambda_m,
+            sigma_perp_m,
+            sigma_zz_m,
+            real,
+        )
+    }
+
+    /// [`Self::reflection_and_incoherent_reflectance`] given `real` =
+    /// [`Self::incoherent_reflectance_real`]`(cos0)`, which does not depend on the wavelength: the
+    /// caller finds it once for the wavelengths of one film and angle.
+    pub fn reflection_and_incoherent_reflectance_with(
+        &self,
+        cos0: f64,
+        lambda_m: f64,
+        sigma_perp_m: f64,
+        sigma_zz_m: f64,
+        real: Option<f64>,
+    ) -> (super::FilmSeries, f64) {
+        if let Some(r) = real {
             return (self.reflection(cos0, lambda_m, sigma_perp_m, sigma_zz_m), r);
         }
         let (coherent, incoherent) =

@@ -25,6 +25,7 @@ use crate::bsdf::film_coat::FilmCoat;
 use crate::bsdf::plastic_film::PlasticFilm;
 use crate::{Bsdf, BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DMat2, DVec3, Vec2, Vec3};
+use plt_beam::thin_film::ThinFilm;
 use plt_beam::{Beam, Stokes};
 use plt_spectrum::SampledSpectrum;
 use std::sync::Arc;
@@ -197,6 +198,9 @@ impl WaveThinFilm {
         let (cos, reflect) = self.incidence(s, r);
         let mut events = Events::default();
         let films = self.coat.films(cos as f32, ctx.uv, ctx.wl);
+        // The incoherent film's closed-form reflectance depends on the film and the angle only: kept
+        // for the following wavelengths of the same film (a substrate without dispersion).
+        let mut incoherent: Option<(ThinFilm, Option<f64>)> = None;
         for (i, b) in beams.iter_mut().enumerate() {
             if !(f[i] > 0.0) || cos == 0.0 {
                 darken(b);
@@ -210,7 +214,17 @@ impl WaveThinFilm {
             // The beam's film and the incoherent one (in closed form on a real substrate, else
             // from the faces they share).
             let (coherent, plain) = if reflect {
-                film.reflection_and_incoherent_reflectance(c, lambda, sigma_perp, b.sigma_zz)
+                let real = match incoherent {
+                    Some((f, real)) if f == film => real,
+                    _ => {
+                        incoherent
+                            .insert((film, film.incoherent_reflectance_real(c)))
+                            .1
+                    }
+                };
+                film.reflection_and_incoherent_reflectance_with(
+                    c, lambda, sigma_perp, b.sigma_zz, real,
+                )
             } else {
                 let (coherent, incoherent) =
                     film.transmission_and_incoherent(c, lambda, sigma_perp, b.sigma_zz);
