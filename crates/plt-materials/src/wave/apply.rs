@@ -75,7 +75,7 @@ impl Event {
     }
 
     /// [`Self::finish`] with the scattered shapes from `shapes(θx, θy)`.
-    #[inline]
+    #[inline(always)]
     fn finish_by(
         &self,
         beam: &mut Beam,
@@ -149,7 +149,8 @@ impl Events {
     /// [`Event::finish`] for `ev`, with the shapes from the previous beam's step when it scattered
     /// the same shapes by the same deformations and angle, bit for bit: the beams of a walk keep
     /// equal shapes until a dispersive interaction deforms them apart (θ is emitted alike at every
-    /// wavelength), and an interface without dispersion deforms them alike.
+    /// wavelength), and an interface without dispersion deforms them alike. For deforming lobes:
+    /// with U = I the step (a mix and a turn) costs no more than comparing its inputs.
     #[inline]
     pub fn finish(&mut self, ev: &Event, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
         let last = &mut self.shapes;
@@ -190,6 +191,6 @@ pub fn scatter_unpolarised<const N: usize>(
         }
         let ev = events.of(b, s, r);
         let out = Stokes::unpolarised(f[i] as f64 * b.radiance());
-        events.finish(&ev, b, out, DMat2::IDENTITY, DMat2::IDENTITY);
+        ev.finish(b, out, DMat2::IDENTITY, DMat2::IDENTITY);
     }
 }

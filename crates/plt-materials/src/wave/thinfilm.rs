@@ -236,7 +236,7 @@ impl WaveThinFilm {
                 continue;
             }
             let out = m.scale(f[i] as f64 / plain).apply(ev.incident_stokes(b));
-            events.finish(&ev, b, Stokes(out.0), DMat2::IDENTITY, DMat2::IDENTITY);
+            ev.finish(b, Stokes(out.0), DMat2::IDENTITY, DMat2::IDENTITY);
             if !b.radiance().is_finite() {
                 darken(b);
             }
