@@ -56,7 +56,7 @@ use plt_beam::diffraction::{alpha_direct, xi_inverse_in_matter, LobeGeometry};
 use plt_beam::disk::{gauss_legendre, gauss_legendre_nodes};
 use plt_beam::fresnel::{half_vector_reflection_hessians, radiance_scale, Fresnel};
 use plt_beam::fresnel_real::{conductor_reflectance, dielectric_fresnel, dielectric_reflectance};
-use plt_beam::shape_matrix::{offset_direction, scatter_from_pbsdf_sp, scatter_with_hessians};
+use plt_beam::shape_matrix::{deformations, deformations_from_pbsdf_sp, offset_direction};
 use plt_beam::{Beam, Frame, Mueller, PsdKind, RoughSurface};
 use plt_spectrum::{SampledSpectrum, SampledWavelengths};
 use std::f64::consts::TAU;
@@ -211,7 +211,14 @@ impl GaussianInterface {
 
     /// The smooth (scattered) envelope value for light from `s` to `r`, both local with s.z > 0 after
     /// the side flip, without the specular factors.
-    fn lobe_scalar(&self, s: DVec3, r: DVec3, o: &Optics, above: bool) -> f64 {
+    fn lobe_scalar(
+        &self,
+        s: DVec3,
+        r: DVec3,
+        o: &Optics,
+        above: bool,
+        fresnel: &mut FresnelAt,
+    ) -> f64 {
         if self.surface.q_m() <= 0.0 || s.z <= 0.0 || r.z == 0.0 {
             return 0.0;
         }
@@ -220,7 +227,7 @@ impl GaussianInterface {
         if r.z > 0.0 {
             let g = self.reflection_envelope(o, s_perp).density(r.truncate());
             let h = (s + r).normalize_or_zero();
-            a * g * self.fresnel(o, s.dot(h).abs())
+            a * g * fresnel.of(self, o, s.dot(h).abs())
         } else {
             let Some(table) = self.rho_table(above).filter(|_| !self.reflect_only) else {
                 return 0.0;
@@ -273,8 +280,9 @@ impl GaussianInterface {
         }
         let opt = self.optics(ctx.wl, above);
         let mut f = SampledSpectrum::zero();
+        let mut fresnel = FresnelAt::default();
         for (i, o) in opt.iter().enumerate() {
-            f[i] = self.lobe_scalar(s, r, o, above) as f32;
+            f[i] = self.lobe_scalar(s, r, o, above, &mut fresnel) as f32;
         }
         f * self.spec(r.z > 0.0, ctx.uv, ctx.wl)
     }
@@ -477,25 +485,18 @@ impl GaussianInterface {
         let reflect = r.z > 0.0;
         let mut f = SampledSpectrum::zero();
         // The Fresnel factor depends on the wavelength only through η (one for a dielectric).
-        let mut last: Option<(Complex64, f64)> = None;
+        let mut fresnel = FresnelAt::default();
         for (i, o) in opt.iter().enumerate() {
             let v = if delta {
                 let a = self.alpha(o, s.z);
-                let fr = match last {
-                    Some((eta, fr)) if eta == o.eta => fr,
-                    _ => {
-                        let fr = self.fresnel(o, s.z);
-                        last = Some((o.eta, fr));
-                        fr
-                    }
-                };
+                let fr = fresnel.of(self, o, s.z);
                 if reflect {
                     a * fr / r.z
                 } else {
                     a * (1.0 - fr) * o.eta.re * o.eta.re / r.z.abs()
                 }
             } else {
-                self.lobe_scalar(s, r, o, above)
+                self.lobe_scalar(s, r, o, above, &mut fresnel)
             };
             f[i] = if v.is_finite() {
                 v.max(0.0) as f32
@@ -523,17 +524,17 @@ impl GaussianInterface {
         let reflect = r.z > 0.0;
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
-        let mut events = Events::default();
+        let mut shared = LobeShared::default();
         let mut direct = None;
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
-            let ev = events.of(b, s, r);
+            let ev = shared.events.of(b, s, r);
             let ok = if delta {
                 let o = &opt[i];
                 let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
                 self.scatter_direct(b, s, r, o, &m, &ev)
             } else {
-                self.scatter_lobe(b, s, r, &opt[i], above, &ev)
+                self.scatter_lobe(b, (s, r), &opt[i], above, &ev, &mut shared)
             };
             if ok {
                 super::scale_beam(b, spec[i] as f64);
@@ -687,15 +688,47 @@ impl GaussianInterface {
         }
     }
 
+    /// M(ĥ) ([`Self::half_vector_mueller`]) and the deformations U of Eq. 18 for the lobe from `s`
+    /// into `r` seen by a beam with event `ev`: what [`Self::scatter_lobe`] needs of the interface,
+    /// which depends on the wavelength only through η.
+    fn half_vector_terms(&self, s: DVec3, r: DVec3, o: &Optics, ev: &Event) -> HalfVectorTerms {
+        let m_h = self.half_vector_mueller(s, r, o);
+        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
+        // apply: refraction, or R's derivatives not finite).
+        let closed = if r.z > 0.0 {
+            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
+        } else {
+            None
+        };
+        // (The shapes themselves are turned and mixed by `finish`: only U is needed here.)
+        let u = match closed {
+            Some(hess) => deformations(&m_h, || hess),
+            None => deformations_from_pbsdf_sp(
+                &m_h,
+                |rho| {
+                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
+                    self.half_vector_sp(s, rr, o, rr.z.abs())
+                },
+                HESSIAN_STEP,
+            ),
+        };
+        HalfVectorTerms {
+            eta: o.eta,
+            fo: ev.fo,
+            m_h,
+            u,
+        }
+    }
+
     /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
     fn scatter_lobe(
         &self,
         b: &mut Beam,
-        s: DVec3,
-        r: DVec3,
+        (s, r): (DVec3, DVec3),
         o: &Optics,
         above: bool,
         ev: &Event,
+        shared: &mut LobeShared,
     ) -> bool {
         if self.surface.q_m() <= 0.0 {
             return false;
@@ -710,9 +743,15 @@ impl GaussianInterface {
         let bracket =
             self.surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        let m_h = self.half_vector_mueller(s, r, o);
+        if !shared.half.as_ref().is_some_and(|h| h.is_for(o, ev)) {
+            shared.half = Some(self.half_vector_terms(s, r, o, ev));
+        }
+        let Some(terms) = &shared.half else {
+            unreachable!("just set")
+        };
+        let m_h = &terms.m_h;
         let m = if reflect {
-            m_h
+            *m_h
         } else {
             // Energy (1 − ρ_R), polarisation of the normalised transmission matrix.
             let xi = xi_inverse_in_matter(
@@ -738,49 +777,28 @@ impl GaussianInterface {
         };
         let a = 1.0 - self.alpha(o, s.z);
         let out = m.scale(a).apply(ev.rotate(bracket));
-        // Reflection: the Hessians of Eq. 19 in closed form (finite differences where it does not
-        // apply: refraction, or R's derivatives not finite).
-        let closed = if reflect {
-            half_vector_reflection_hessians(s, r, ev.fo.x, ev.fo.y, o.eta)
-        } else {
-            None
-        };
-        let sh = match closed {
-            Some(hess) => {
-                scatter_with_hessians(b.theta_x, b.theta_y, &m_h, Some(ev.phi()), || hess)
-            }
-            None => scatter_from_pbsdf_sp(
-                b.theta_x,
-                b.theta_y,
-                &m_h,
-                Some(ev.phi()),
-                |rho| {
-                    let rr = offset_direction(r, ev.fo.x, ev.fo.y, rho);
-                    self.half_vector_sp(s, rr, o, rr.z.abs())
-                },
-                HESSIAN_STEP,
-            ),
-        };
-        ev.finish(b, out, sh.u_x, sh.u_y);
+        let (u_x, u_y) = terms.u;
+        shared.events.finish(ev, b, out, u_x, u_y);
         b.radiance().is_finite()
     }
 
     /// 1 − the hemispherical reflectance from above at `cos` (direct α F + scattered (1 − α) ρ_R,
     /// without `specularReflectance`) for scattered lobes of the given (weight, width in r̂⊥).
     pub(super) fn transmittance(&self, o: &Optics, cos: f64, parts: &[(f64, f64)]) -> f64 {
-        self.transmittance_at(o, cos, parts, None)
+        self.transmittance_at(o, cos, parts, None, &mut FresnelAt::default())
     }
 
     /// [`Self::transmittance`] with `width`, the lobe-width axis of a single lobe
     /// ([`Self::single_lobe_axis`]) where the caller found it once for several angles: the same
     /// lookup ([`mixture_reflectance`] of one lobe is `lookup(cos, std)`), bit for bit, without its
-    /// logarithm.
+    /// logarithm; F from `fresnel` (kept for the caller's other wavelengths at this `cos`).
     pub(super) fn transmittance_at(
         &self,
         o: &Optics,
         cos: f64,
         parts: &[(f64, f64)],
         width: Option<Axis>,
+        fresnel: &mut FresnelAt,
     ) -> f64 {
         let cos = cos.abs().min(1.0);
         let a = self.alpha(o, cos);
@@ -794,7 +812,7 @@ impl GaussianInterface {
             }
             _ => 0.0,
         };
-        (1.0 - a * self.fresnel(o, cos) - (1.0 - a) * scattered).max(0.0)
+        (1.0 - a * fresnel.of(self, o, cos) - (1.0 - a) * scattered).max(0.0)
     }
 
     /// [`Self::coat_mean_at`] finding the lobe-width axis itself (the tests' reference).
@@ -915,6 +933,7 @@ impl GaussianInterface {
         wl: &SampledWavelengths<N>,
     ) -> [[f64; 3]; N] {
         let opt = self.optics(wl, true);
+        let (mut f_i, mut f_o) = (FresnelAt::default(), FresnelAt::default());
         std::array::from_fn(|i| {
             let o = &opt[i];
             let k_in = o.k0 * o.n_s;
@@ -947,8 +966,8 @@ impl GaussianInterface {
                 self.coat_mean_at(o, parts, width)
             };
             [
-                self.transmittance_at(o, cos_i, parts, width),
-                self.transmittance_at(o, cos_o, parts, width),
+                self.transmittance_at(o, cos_i, parts, width, &mut f_i),
+                self.transmittance_at(o, cos_o, parts, width, &mut f_o),
                 mean,
             ]
         })
@@ -967,6 +986,56 @@ impl GaussianInterface {
     }
 }
 
+/// F at one cosine ([`GaussianInterface::fresnel`]) for the wavelengths of one evaluation, kept
+/// for the last index η (by its bits): an interface without dispersion finds it once for all of
+/// them. Every call on one `FresnelAt` must pass the same cosine.
+#[derive(Default)]
+pub(super) struct FresnelAt {
+    last: Option<((u64, u64), f64)>,
+}
+
+impl FresnelAt {
+    #[inline]
+    pub(super) fn of(&mut self, gi: &GaussianInterface, o: &Optics, cos: f64) -> f64 {
+        let key = (o.eta.re.to_bits(), o.eta.im.to_bits());
+        match self.last {
+            Some((k, f)) if k == key => f,
+            _ => {
+                let f = gi.fresnel(o, cos);
+                self.last = Some((key, f));
+                f
+            }
+        }
+    }
+}
+
+/// [`GaussianInterface::half_vector_terms`] for one index η and outgoing s/p frame.
+#[derive(Clone, Copy, Debug)]
+struct HalfVectorTerms {
+    eta: Complex64,
+    fo: Frame,
+    m_h: Mueller,
+    u: (glam::DMat2, glam::DMat2),
+}
+
+impl HalfVectorTerms {
+    /// Found for these optics' η (bit for bit) and this event's outgoing frame (as [`Events`]
+    /// compares frames).
+    fn is_for(&self, o: &Optics, ev: &Event) -> bool {
+        let bits = |c: Complex64| (c.re.to_bits(), c.im.to_bits());
+        bits(self.eta) == bits(o.eta) && self.fo == ev.fo
+    }
+}
+
+/// What the scattered lobes of one vertex's beams share ([`GaussianInterface::scatter_beams`]): the
+/// events and shape steps ([`Events`]), and the last [`HalfVectorTerms`] — the same for every
+/// wavelength of an interface without dispersion (a dielectric, a coat), so found once, bit for bit.
+#[derive(Default)]
+struct LobeShared {
+    events: Events,
+    half: Option<HalfVectorTerms>,
+}
+
 /// One entry of [`GaussianInterface::coat_mean_memo`]: the bits of its inputs and the result.
 #[derive(Clone, Copy)]
 struct CoatMemo {
@@ -974,7 +1043,7 @@ struct CoatMemo {
     mean: f64,
 }
 
-const COAT_MEMO_BITS: u32 = 3;
+const COAT_MEMO_BITS: u32 = 6;
 
 thread_local! {
     /// Direct-mapped by a hash of the key; an empty entry's key (all ones, NaN bits) matches no

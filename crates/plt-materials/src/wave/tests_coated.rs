@@ -124,9 +124,11 @@ fn a_white_rough_plastic_conserves_energy() {
     }
 }
 
-/// The coat's ∫T 2μ dμ from the table's precomputed nodes is bit for bit the node-by-node rule, for
-/// lobes from needle-thin to wider than the disk and across the visible range (and the kcorrelation
-/// mixture, which keeps the node-by-node rule, is unchanged by construction).
+/// The coat's ∫T 2μ dμ from the table's precomputed nodes is the node-by-node rule to 4e−15 (its α
+/// at the nodes from the fast exponential, 1e−15 relative of libm's, each moving T by at most
+/// 1e−15·α|F − ρ| ≤ 1e−15), for lobes from needle-thin to wider than the disk and across the
+/// visible range (and the kcorrelation mixture, which keeps the node-by-node rule, is unchanged by
+/// construction).
 #[test]
 fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
     for alpha in [0.05, 0.16, 0.5] {
@@ -141,9 +143,8 @@ fn coat_mean_from_the_table_nodes_is_the_node_by_node_rule() {
                     c.coat.coat_mean(&o, &parts),
                     c.coat.coat_mean_by_nodes(&o, &parts),
                 );
-                assert_eq!(
-                    fast.to_bits(),
-                    slow.to_bits(),
+                assert!(
+                    (fast - slow).abs() <= 4e-15,
                     "α {alpha} std {std}: {fast} vs {slow}"
                 );
             }
@@ -175,7 +176,7 @@ fn coat_mean_memo_is_coat_mean() {
             let wl = plt_spectrum::SampledWavelengths::<4>::sample_visible(u);
             for c in &coats {
                 for o in c.coat.optics(&wl, true) {
-                    for std in [0.02, 7.0] {
+                    for std in [0.02, 7.0, 0.3] {
                         let parts = [(1.0, std)];
                         let (memo, direct) = (
                             c.coat.coat_mean_memo(&o, &parts, None),
@@ -188,7 +189,8 @@ fn coat_mean_memo_is_coat_mean() {
             }
         }
     }
-    assert_eq!(n, 3 * 3 * 4 * 4 * 2);
+    // 96 keys (4 coats, 2 wavelength sets, 4 lanes, 3 widths): more than the memo's 64 entries.
+    assert_eq!(n, 3 * 3 * 4 * 4 * 3);
 }
 
 /// The coat's transmittances and ∫T 2μ dμ with a single lobe's width axis found once
@@ -213,7 +215,8 @@ fn width_axis_found_once_is_the_per_call_lookup() {
                     assert!(w.is_some());
                     for cos in [0.0, 1e-7, 0.1, 0.5, 0.93, 1.0] {
                         let (a, b) = (
-                            c.coat.transmittance_at(&o, cos, &parts, w),
+                            c.coat
+                                .transmittance_at(&o, cos, &parts, w, &mut Default::default()),
                             c.coat.transmittance(&o, cos, &parts),
                         );
                         assert_eq!(a.to_bits(), b.to_bits(), "α {alpha} std {std} cos {cos}");

@@ -25,7 +25,7 @@ use crate::sampling::ONE_MINUS_EPSILON;
 use crate::texture::{FloatTexture, Texture};
 use crate::{BsdfContext, BsdfFlags, BsdfSample};
 use glam::{DVec3, Vec2, Vec3};
-use plt_beam::{Beam, Frame, Stokes};
+use plt_beam::{Beam, Frame, FrameChange, Stokes};
 use plt_spectrum::SampledSpectrum;
 
 /// Mixture weights: constant (`mixturebsdf`) or a blend texture (`blendbsdf`, two parts).
@@ -318,8 +318,9 @@ impl Wrapper {
         }
     }
 
-    /// [`WaveBsdf::scatter_beams_scalar`]: a two-sided wrapper forwards to the side it shows (the
-    /// back in the mirrored frame, as [`Self::scatter_beams`]); everything else evaluates apart.
+    /// [`WaveBsdf::scatter_beams_known`]: a two-sided wrapper forwards to the side it shows (the
+    /// back in the mirrored frame, as [`Self::scatter_beams`]); everything else evaluates apart
+    /// (the scalar only when not `known`).
     pub fn scatter_beams_scalar<const N: usize>(
         &self,
         beams: &mut [Beam; N],
@@ -327,20 +328,23 @@ impl Wrapper {
         r: DVec3,
         delta: bool,
         ctx: &WaveContext<N>,
+        known: Option<&SampledSpectrum<N>>,
     ) -> SampledSpectrum<N> {
         match self {
             Wrapper::TwoSided { front, back } => {
                 if !on_back(s.as_vec3().z) {
-                    return front.scatter_beams_scalar(beams, s, r, delta, ctx);
+                    return front.scatter_beams_known(beams, s, r, delta, ctx, known);
                 }
                 beams.iter_mut().for_each(mirror_beam);
-                let f = back.scatter_beams_scalar(beams, flip64(s), flip64(r), delta, ctx);
+                let f = back.scatter_beams_known(beams, flip64(s), flip64(r), delta, ctx, known);
                 beams.iter_mut().for_each(mirror_beam);
                 f
             }
             _ => {
                 self.scatter_beams(beams, s, r, delta, ctx);
-                self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx)
+                known
+                    .copied()
+                    .unwrap_or_else(|| self.eval_scalar(s.as_vec3(), r.as_vec3(), delta, ctx))
             }
         }
     }
@@ -366,7 +370,7 @@ impl Wrapper {
                 f
             }
             _ => light.through_beams(ctx.wl, |beams| {
-                self.scatter_beams_scalar(beams, s, r, delta, ctx)
+                self.scatter_beams_scalar(beams, s, r, delta, ctx, None)
             }),
         }
     }
@@ -464,8 +468,10 @@ impl<const N: usize> BeamSum<N> {
         }
     }
 
-    /// Adds `w` × the scattered beams `tmp`; `beams` holds the running result's beams.
+    /// Adds `w` × the scattered beams `tmp`; `beams` holds the running result's beams. The change
+    /// from a part's frame to the result's is found once for the beams that share both frames.
     pub(super) fn add(&mut self, beams: &mut [Beam; N], tmp: &[Beam; N], w: f64) {
+        let mut last: Option<(Frame, Frame, FrameChange)> = None;
         for i in 0..N {
             let st = tmp[i].stokes();
             let power = w * st.0.x;
@@ -478,11 +484,14 @@ impl<const N: usize> BeamSum<N> {
                 self.best[i] = power;
                 continue;
             }
-            let phi = tmp[i].frame.rotation_angle_to(&beams[i].frame);
-            self.sum[i] = Stokes(self.sum[i].0 + st.rotated(phi).0 * w);
+            let (from, to) = (tmp[i].frame, beams[i].frame);
+            let change = match last {
+                Some((f, t, c)) if f == from && t == to => c,
+                _ => last.insert((from, to, FrameChange::new(&from, &to))).2,
+            };
+            self.sum[i] = Stokes(self.sum[i].0 + change.stokes(st).0 * w);
             if power > self.best[i] {
-                let frame = beams[i].frame;
-                beams[i] = tmp[i].to_frame(&frame);
+                beams[i] = change.apply(&tmp[i]);
                 self.best[i] = power;
             }
         }
