@@ -532,7 +532,7 @@ impl GaussianInterface {
             let ok = if delta {
                 let o = &opt[i];
                 let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
-                self.scatter_direct(b, s, r, o, &m, &ev)
+                self.scatter_direct(b, s, r, o, m, &ev)
             } else {
                 self.scatter_lobe(b, (s, r), &opt[i], above, &ev, &mut shared)
             };
@@ -587,17 +587,19 @@ impl GaussianInterface {
         let ev = Event::of_frame(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
         let mut direct = None;
         let mut f = SampledSpectrum::zero();
-        light.apply(&ev, |i| {
+        // The wavelengths share M_F while η does: it is applied as it is and the result scaled
+        // (f is M_F's m00 times the same scale, as the scaled matrix's m00 is).
+        light.apply_with(&ev, |i, st| {
             let o = &opt[i];
             let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
-            let m = m.scale(self.alpha(o, s.z) / r.z.abs() * spec[i] as f64);
-            let v = m.m(0, 0);
+            let k = self.alpha(o, s.z) / r.z.abs() * spec[i] as f64;
+            let v = m.m(0, 0) * k;
             f[i] = if v.is_finite() {
                 v.max(0.0) as f32
             } else {
                 0.0
             };
-            m
+            plt_beam::Stokes(m.apply(st).0 * k)
         });
         let fo = light.frame;
         light.frame = Frame::new(t(fo.x), t(fo.y), t(fo.z));
@@ -629,21 +631,19 @@ impl GaussianInterface {
 
     /// [`Self::direct_mueller`], kept in `last` for the following wavelengths: it depends on the
     /// wavelength only through η, so a dielectric without dispersion has one for all of them.
-    fn direct_mueller_shared(
+    fn direct_mueller_shared<'m>(
         &self,
-        last: &mut Option<(Complex64, Mueller)>,
+        last: &'m mut Option<(Complex64, Mueller)>,
         s: DVec3,
         o: &Optics,
         reflect: bool,
-    ) -> Mueller {
-        match *last {
-            Some((eta, m)) if eta == o.eta => m,
-            _ => {
-                let m = self.direct_mueller(s, o, reflect);
-                *last = Some((o.eta, m));
-                m
-            }
+    ) -> &'m Mueller {
+        if !matches!(last, Some((eta, _)) if *eta == o.eta) {
+            *last = None;
         }
+        &last
+            .get_or_insert_with(|| (o.eta, self.direct_mueller(s, o, reflect)))
+            .1
     }
 
     /// The delta lobes: α·M_F(ϑi) (`m`, [`Self::direct_mueller`]) over |cos θo|.

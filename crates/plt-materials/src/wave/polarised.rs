@@ -70,8 +70,16 @@ impl<const N: usize> Polarised<N> {
     /// outgoing one. Non-finite results are dark.
     #[inline]
     pub fn apply(&mut self, ev: &Event, mut m: impl FnMut(usize) -> Mueller) {
+        self.apply_with(ev, |i, st| m(i).apply(st));
+    }
+
+    /// [`Self::apply`] with the scattering given as a map of each wavelength's Stokes vector (in
+    /// the incident s/p frame) to the outgoing one: for materials that apply a shared matrix and a
+    /// per-wavelength scale without forming the scaled matrix.
+    #[inline]
+    pub fn apply_with(&mut self, ev: &Event, mut scatter: impl FnMut(usize, Stokes) -> Stokes) {
         for (i, st) in self.stokes.iter_mut().enumerate() {
-            let out = m(i).apply(ev.rotate(*st));
+            let out = scatter(i, ev.rotate(*st));
             *st = if out.0.is_finite() {
                 out
             } else {
