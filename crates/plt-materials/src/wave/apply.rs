@@ -68,8 +68,8 @@ impl Event {
 
     /// Replaces `beam` by the scattered beam: Stokes `out` (outgoing s/p frame), shapes by Eq. 20 with
     /// deformations `u_x`, `u_y` (identity for specular, diffuse and sheet lobes).
-    #[inline]
     /// A coherence-blind beam (zero shape matrices, the polarimetric state's) stays one.
+    #[inline]
     pub fn finish(&self, beam: &mut Beam, out: Stokes, u_x: DMat2, u_y: DMat2) {
         self.finish_by(beam, out, |tx, ty| scatter_cs(tx, ty, self.cs, u_x, u_y));
     }
