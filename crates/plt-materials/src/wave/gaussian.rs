@@ -42,6 +42,7 @@
 use super::apply::{turn, Event, Events};
 use super::coat_alphas::with_node_alphas;
 use super::envelope::{gaussian_2d, mixture_reflectance, Envelope};
+use super::last::Last;
 use super::polarised::Polarised;
 use super::{darken, WaveContext};
 use crate::bsdf::conductor::ConductorIndex;
@@ -525,7 +526,7 @@ impl GaussianInterface {
         let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let mut shared = LobeShared::default();
-        let mut direct = None;
+        let mut direct = Last::default();
         for (i, b) in beams.iter_mut().enumerate() {
             b.frame = Frame::new(t(b.frame.x), t(b.frame.y), t(b.frame.z));
             let ev = shared.events.of(b, s, r);
@@ -585,7 +586,7 @@ impl GaussianInterface {
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let frame = light.frame;
         let ev = Event::of_frame(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
-        let mut direct = None;
+        let mut direct = Last::default();
         let mut f = SampledSpectrum::zero();
         // The wavelengths share M_F while η does: it is applied as it is and the result scaled
         // (f is M_F's m00 times the same scale, as the scaled matrix's m00 is).
@@ -633,17 +634,12 @@ impl GaussianInterface {
     /// wavelength only through η, so a dielectric without dispersion has one for all of them.
     fn direct_mueller_shared<'m>(
         &self,
-        last: &'m mut Option<(Complex64, Mueller)>,
+        last: &'m mut Last<Complex64, Mueller>,
         s: DVec3,
         o: &Optics,
         reflect: bool,
     ) -> &'m Mueller {
-        if !matches!(last, Some((eta, _)) if *eta == o.eta) {
-            *last = None;
-        }
-        &last
-            .get_or_insert_with(|| (o.eta, self.direct_mueller(s, o, reflect)))
-            .1
+        last.get_or(o.eta, || self.direct_mueller(s, o, reflect))
     }
 
     /// The delta lobes: α·M_F(ϑi) (`m`, [`Self::direct_mueller`]) over |cos θo|.
@@ -712,12 +708,7 @@ impl GaussianInterface {
                 HESSIAN_STEP,
             ),
         };
-        HalfVectorTerms {
-            eta: o.eta,
-            fo: ev.fo,
-            m_h,
-            u,
-        }
+        HalfVectorTerms { m_h, u }
     }
 
     /// The scattered lobe: (1 − α)·M(ĥ)·[Eq. 16 bracket], shapes by Eq. 20.
@@ -743,12 +734,10 @@ impl GaussianInterface {
         let bracket =
             self.surface
                 .scattered_lobe_stokes(b, &Frame::IDENTITY, &geom, r.truncate(), true);
-        if !shared.half.as_ref().is_some_and(|h| h.is_for(o, ev)) {
-            shared.half = Some(self.half_vector_terms(s, r, o, ev));
-        }
-        let Some(terms) = &shared.half else {
-            unreachable!("just set")
-        };
+        let key = ((o.eta.re.to_bits(), o.eta.im.to_bits()), ev.fo);
+        let terms = shared
+            .half
+            .get_or(key, || self.half_vector_terms(s, r, o, ev));
         let m_h = &terms.m_h;
         let m = if reflect {
             *m_h
@@ -990,41 +979,21 @@ impl GaussianInterface {
 /// for the last index η (by its bits): an interface without dispersion finds it once for all of
 /// them. Every call on one `FresnelAt` must pass the same cosine.
 #[derive(Default)]
-pub(super) struct FresnelAt {
-    last: Option<((u64, u64), f64)>,
-}
+pub(super) struct FresnelAt(Last<(u64, u64), f64>);
 
 impl FresnelAt {
     #[inline]
     pub(super) fn of(&mut self, gi: &GaussianInterface, o: &Optics, cos: f64) -> f64 {
         let key = (o.eta.re.to_bits(), o.eta.im.to_bits());
-        match self.last {
-            Some((k, f)) if k == key => f,
-            _ => {
-                let f = gi.fresnel(o, cos);
-                self.last = Some((key, f));
-                f
-            }
-        }
+        *self.0.get_or(key, || gi.fresnel(o, cos))
     }
 }
 
 /// [`GaussianInterface::half_vector_terms`] for one index η and outgoing s/p frame.
 #[derive(Clone, Copy, Debug)]
 struct HalfVectorTerms {
-    eta: Complex64,
-    fo: Frame,
     m_h: Mueller,
     u: (glam::DMat2, glam::DMat2),
-}
-
-impl HalfVectorTerms {
-    /// Found for these optics' η (bit for bit) and this event's outgoing frame (as [`Events`]
-    /// compares frames).
-    fn is_for(&self, o: &Optics, ev: &Event) -> bool {
-        let bits = |c: Complex64| (c.re.to_bits(), c.im.to_bits());
-        bits(self.eta) == bits(o.eta) && self.fo == ev.fo
-    }
 }
 
 /// What the scattered lobes of one vertex's beams share ([`GaussianInterface::scatter_beams`]): the
@@ -1033,7 +1002,8 @@ impl HalfVectorTerms {
 #[derive(Default)]
 struct LobeShared {
     events: Events,
-    half: Option<HalfVectorTerms>,
+    /// Kept for the bits of η and the event's outgoing frame (compared as [`Events`] compares frames).
+    half: Last<((u64, u64), Frame), HalfVectorTerms>,
 }
 
 /// One entry of [`GaussianInterface::coat_mean_memo`]: the bits of its inputs and the result.

@@ -58,6 +58,7 @@ pub mod gaussian;
 pub mod grating;
 pub mod grating_orders;
 pub mod incoherent;
+mod last;
 pub mod model;
 pub mod polarised;
 pub mod prefix;
