@@ -1,6 +1,7 @@
 //! `plt converge --own-reference`: each setting is measured against its own converged image.
 
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 const SCENE: &str = r#"<?xml version="1.0"?>
 <scene version="0.6.0">
@@ -23,19 +24,44 @@ const SCENE: &str = r#"<?xml version="1.0"?>
 </scene>
 "#;
 
-#[test]
-fn own_reference_renders_one_reference_per_setting() {
+/// A temporary directory with [`SCENE`] written in it: (the directory, the scene, the study's output).
+fn study() -> (tempfile::TempDir, PathBuf, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("box.xml");
     std::fs::write(&scene, SCENE).unwrap();
     let out = dir.path().join("study");
-    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
-        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
-        .args(["--set", "integrator=bdpt,bdpt_plt", "--budgets", "0.1,0.2"])
-        .args(["--reference-time", "0.3", "--threads", "2", "-o"])
-        .arg(&out)
+    (dir, scene, out)
+}
+
+/// `plt converge` on `scene` with `args`.
+fn converge(scene: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_plt"))
+        .arg("converge")
+        .arg(scene)
+        .args(args)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn own_reference_renders_one_reference_per_setting() {
+    let (_dir, scene, out) = study();
+    let o = converge(
+        &scene,
+        &[
+            "--own-reference",
+            "--set",
+            "integrator=bdpt,bdpt_plt",
+            "--budgets",
+            "0.1,0.2",
+            "--reference-time",
+            "0.3",
+            "--threads",
+            "2",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     for f in [
@@ -50,11 +76,7 @@ fn own_reference_renders_one_reference_per_setting() {
     let csv = std::fs::read_to_string(out.join("converge.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
     // A given reference and --own-reference contradict each other.
-    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
-        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
-        .args(["--reference", "r.exr"])
-        .output()
-        .unwrap();
+    let o = converge(&scene, &["--own-reference", "--reference", "r.exr"]);
     assert!(!o.status.success());
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("--reference"),
@@ -68,14 +90,15 @@ fn own_reference_renders_one_reference_per_setting() {
 /// is positive. Contradictory budget options are refused.
 #[test]
 fn sample_count_budgets_timed_by_cpu() {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("box.xml");
-    std::fs::write(&scene, SCENE).unwrap();
-    let out = dir.path().join("study");
-    let o = Command::new(env!("CARGO_BIN_EXE_plt"))
-        .args(["converge", scene.to_str().unwrap(), "--own-reference"])
-        .args(["--set", "integrator=path,bdpt", "--spp-budgets", "2,8"])
-        .args([
+    let (_dir, scene, out) = study();
+    let o = converge(
+        &scene,
+        &[
+            "--own-reference",
+            "--set",
+            "integrator=path,bdpt",
+            "--spp-budgets",
+            "2,8",
             "--reference-spp",
             "32",
             "--clock",
@@ -83,10 +106,9 @@ fn sample_count_budgets_timed_by_cpu() {
             "--threads",
             "2",
             "-o",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+            out.to_str().unwrap(),
+        ],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("reference: rendering 32 spp"), "{err}");
@@ -113,11 +135,7 @@ fn sample_count_budgets_timed_by_cpu() {
         &["--reference-spp", "8"][..],
         &["--spp-budgets", "0,8"][..],
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_plt"))
-            .args(["converge", scene.to_str().unwrap()])
-            .args(bad)
-            .output()
-            .unwrap();
+        let o = converge(&scene, bad);
         assert!(!o.status.success(), "{bad:?} accepted");
     }
 }
