@@ -1,16 +1,16 @@
-//! The BVH2 → CWBVH collapse of obvhs (`bvh2_to_cwbvh`, Ylitie et al. 2017 §3.1), with its cost
-//! table filled in parallel.
+//! The BVH2 → CWBVH collapse of obvhs (`bvh2_to_cwbvh`, Ylitie et al. 2017 §3.1), in parallel.
 //!
 //! The collapse first fills, bottom-up, a table of 7 decisions per BVH2 node (the cheapest way to
 //! cover its subtree with 1 to 7 + 1 CWBVH children: a leaf, an internal node, or distributing the
-//! count over its two children), then walks the table top-down to emit the nodes. On a 1 M-triangle
-//! mesh the table took half of the collapse's time, on one thread. A node's decisions depend only
-//! on its children's, so disjoint subtrees are filled at once (`rayon::join`); this is obvhs's own
-//! arithmetic in its own order, so the table, and the CWBVH that obvhs's converter then emits from
-//! it, are bit for bit `bvh2_to_cwbvh`'s, for any number of threads.
+//! count over its two children), then walks the table top-down to emit the nodes ([`crate::emit`]).
+//! On a 1 M-triangle mesh, on one thread, the table took 40 % of the collapse's time and the
+//! emission the rest. A node's decisions depend only on its children's, so disjoint subtrees are
+//! filled at once (`rayon::join`); this is obvhs's own arithmetic in its own order, so the table,
+//! and the CWBVH emitted from it, are bit for bit `bvh2_to_cwbvh`'s, for any number of threads.
 
+use crate::emit::Tree;
 use obvhs::bvh2::Bvh2;
-use obvhs::cwbvh::bvh2_to_cwbvh::{Bvh2Converter, Decision, DecisionKind};
+use obvhs::cwbvh::bvh2_to_cwbvh::{Decision, DecisionKind};
 use obvhs::cwbvh::CwBvh;
 
 /// obvhs's cost of a primitive relative to a node (`PRIM_COST` of `bvh2_to_cwbvh`).
@@ -28,16 +28,20 @@ pub fn collapse(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     if bvh2.nodes.is_empty() {
         return CwBvh::default();
     }
-    let mut converter = Bvh2Converter::new(bvh2, true, false);
-    let table = Table(converter.decisions.as_mut_ptr());
-    assert_eq!(converter.decisions.len(), 7 * bvh2.nodes.len());
+    let n = bvh2.nodes.len();
+    let mut decisions = vec![Decision::default(); 7 * n];
+    let table = Table(decisions.as_mut_ptr());
     fill(bvh2, table, 0, max_prims_per_leaf, 0);
-    converter.convert_to_cwbvh();
+    let tree = Tree {
+        bvh2,
+        decisions: &decisions,
+    };
+    let (nodes, primitive_indices) = tree.emit_all();
     CwBvh {
-        nodes: converter.nodes,
-        primitive_indices: converter.primitive_indices,
+        nodes,
+        primitive_indices,
         total_aabb: *bvh2.nodes[0].aabb(),
-        exact_node_aabbs: converter.exact_node_aabbs,
+        exact_node_aabbs: None,
         uses_spatial_splits: bvh2.uses_spatial_splits,
     }
 }
@@ -166,14 +170,19 @@ mod tests {
             let mut bvh2 = crate::bvh::ploc(&b);
             crate::bvh::reinsert(&mut bvh2);
             for tree in [bvh2, crate::bvh::median_bvh2(&b)] {
-                let theirs = bvh2_to_cwbvh(&tree, 3, true, false);
-                for threads in [1, 2, 3] {
-                    let ours = rayon::ThreadPoolBuilder::new()
-                        .num_threads(threads)
-                        .build()
-                        .unwrap()
-                        .install(|| collapse(&tree, 3));
-                    assert!(ours == theirs, "{n} boxes, {threads} threads");
+                for max_prims in [1, 2, 3] {
+                    let theirs = bvh2_to_cwbvh(&tree, max_prims, true, false);
+                    for threads in [1, 2, 3] {
+                        let ours = rayon::ThreadPoolBuilder::new()
+                            .num_threads(threads)
+                            .build()
+                            .unwrap()
+                            .install(|| collapse(&tree, max_prims));
+                        assert!(
+                            ours == theirs,
+                            "{n} boxes, {max_prims} per leaf, {threads} threads"
+                        );
+                    }
                 }
             }
         }

@@ -30,6 +30,7 @@ mod batch;
 pub mod bvh;
 mod collapse;
 pub mod differential;
+mod emit;
 mod float_step;
 pub mod geometry;
 mod huge;
