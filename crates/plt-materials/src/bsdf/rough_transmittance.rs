@@ -86,23 +86,46 @@ pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
 impl RoughTransmittance {
     /// Tables for `kind` with relative index `eta` (the side light arrives from over the other)
     /// and roughness in `[alpha_min, alpha_max]` (one row when they are equal).
+    ///
+    /// Every T(μ) of every row — the table's nodes and the diffuse rule's — is an independent
+    /// quadrature, so they are found in parallel (a scene's roughplastic plates took seconds to
+    /// load on one thread) and then summed in the order of [`diffuse_transmittance`], so the
+    /// tables are the same for any number of threads.
     pub fn new(kind: MicrofacetType, eta: f32, alpha_min: f32, alpha_max: f32, vis: bool) -> Self {
+        use rayon::prelude::*;
         let rows = if alpha_max > alpha_min {
             ALPHA_NODES
         } else {
             1
         };
+        let dists: Vec<Microfacet> = (0..rows)
+            .map(|r| {
+                let alpha = if rows == 1 {
+                    alpha_min
+                } else {
+                    alpha_min + (alpha_max - alpha_min) * r as f32 / (rows - 1) as f32
+                };
+                Microfacet::new(kind, alpha, alpha, vis)
+            })
+            .collect();
+        let rule = diffuse_rule(eta);
+        let per_row = MU_NODES + rule.len();
+        let mu = |j: usize| {
+            if j < MU_NODES {
+                node_t(j).powi(4)
+            } else {
+                rule[j - MU_NODES].0
+            }
+        };
+        let values: Vec<f32> = (0..rows * per_row)
+            .into_par_iter()
+            .map(|k| transmittance(&dists[k / per_row], eta, mu(k % per_row), STRATA))
+            .collect();
         let mut table = Vec::with_capacity(rows * MU_NODES);
         let mut diffuse = Vec::with_capacity(rows);
-        for r in 0..rows {
-            let alpha = if rows == 1 {
-                alpha_min
-            } else {
-                alpha_min + (alpha_max - alpha_min) * r as f32 / (rows - 1) as f32
-            };
-            let d = Microfacet::new(kind, alpha, alpha, vis);
-            table.extend((0..MU_NODES).map(|i| transmittance(&d, eta, node_t(i).powi(4), STRATA)));
-            diffuse.push(diffuse_transmittance(&d, eta));
+        for row in values.chunks_exact(per_row) {
+            table.extend_from_slice(&row[..MU_NODES]);
+            diffuse.push(diffuse_sum(&rule, &row[MU_NODES..]));
         }
         RoughTransmittance {
             alpha_min,
@@ -162,20 +185,39 @@ impl RoughTransmittance {
 /// `2 ∫₀¹ T(μ) μ dμ` by 24-point Gauss–Legendre on each side of the critical cosine
 /// `√(1 − η²)` (for `eta` < 1; one interval otherwise).
 pub fn diffuse_transmittance(d: &Microfacet, eta: f32) -> f32 {
+    let rule = diffuse_rule(eta);
+    let t: Vec<f32> = rule
+        .iter()
+        .map(|&(mu, _)| transmittance(d, eta, mu, STRATA))
+        .collect();
+    diffuse_sum(&rule, &t)
+}
+
+/// The nodes μ of [`diffuse_transmittance`]'s rule and their weights, 2μ included.
+fn diffuse_rule(eta: f32) -> Vec<(f32, f64)> {
     let mu_c = if eta < 1.0 {
         (1.0 - eta * eta).max(0.0).sqrt()
     } else {
         0.0
     };
-    let mut sum = 0.0f64;
+    let mut rule = Vec::with_capacity(48);
     for (a, b) in [(0.0f64, mu_c as f64), (mu_c as f64, 1.0)] {
         if b <= a {
             continue;
         }
         for (x, w) in GAUSS_LEGENDRE_24 {
             let mu = 0.5 * (a + b) + 0.5 * (b - a) * x;
-            sum += 0.5 * (b - a) * w * 2.0 * mu * transmittance(d, eta, mu as f32, STRATA) as f64;
+            rule.push((mu as f32, 0.5 * (b - a) * w * 2.0 * mu));
         }
+    }
+    rule
+}
+
+/// [`diffuse_transmittance`] from T at its rule's nodes, summed in the rule's order.
+fn diffuse_sum(rule: &[(f32, f64)], t: &[f32]) -> f32 {
+    let mut sum = 0.0f64;
+    for (&(_, w), &t) in rule.iter().zip(t) {
+        sum += w * t as f64;
     }
     (sum as f32).clamp(0.0, 1.0)
 }
@@ -258,6 +300,43 @@ mod tests {
                     1e-3
                 };
                 assert!((a - b).abs() < tol, "{kind:?} μ {mu}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// The tables, found in parallel, are the serial quadratures' values bit for bit: every node,
+    /// and the diffuse average, of a constant roughness's row at 1 and 3 threads and of the first
+    /// and last rows of a textured roughness's.
+    #[test]
+    fn parallel_tables_are_the_serial_quadratures() {
+        let cases = [
+            (1.5f32, 0.2f32, 0.2f32, 1),
+            (1.5, 0.2, 0.2, 3),
+            (1.0 / 1.5, 0.05, 0.6, 2),
+        ];
+        for (eta, lo, hi, threads) in cases {
+            let kind = MicrofacetType::Ggx;
+            let t = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| RoughTransmittance::new(kind, eta, lo, hi, true));
+            let rows = t.diffuse.len();
+            assert_eq!(rows, if hi > lo { ALPHA_NODES } else { 1 });
+            for r in [0, rows - 1] {
+                // The row's roughness as `new` spaces them.
+                let alpha = if rows == 1 {
+                    lo
+                } else {
+                    lo + (hi - lo) * r as f32 / (rows - 1) as f32
+                };
+                let d = Microfacet::new(kind, alpha, alpha, true);
+                for i in 0..MU_NODES {
+                    let want = transmittance(&d, eta, node_t(i).powi(4), STRATA);
+                    assert_eq!(t.table[r * MU_NODES + i].to_bits(), want.to_bits());
+                }
+                let want = diffuse_transmittance(&d, eta);
+                assert_eq!(t.diffuse[r].to_bits(), want.to_bits(), "η {eta} row {r}");
             }
         }
     }
