@@ -39,6 +39,7 @@ pub mod frame;
 pub mod fresnel;
 pub mod math;
 pub mod microfacet;
+pub mod microfacet_visible;
 pub mod sampling;
 mod spectrum_value;
 pub mod texture;

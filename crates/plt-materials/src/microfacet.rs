@@ -23,7 +23,8 @@
 //! All directions are in the local shading frame (`+z` = macro-surface normal); microfacet
 //! normals `m` have `m.z > 0`.
 
-use crate::math::{erf, erf_inv};
+use crate::math::erf;
+use crate::microfacet_visible::VisibleNormals;
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -164,6 +165,11 @@ impl Microfacet {
         if v.dot(m) * v.z <= 0.0 {
             return 0.0;
         }
+        self.g1_front(v)
+    }
+
+    /// [`Self::g1`] where `v` sees the front of `m`: a function of `v` alone.
+    pub(crate) fn g1_front(&self, v: Vec3) -> f32 {
         let sin = (1.0 - v.z * v.z).max(0.0).sqrt();
         let tan = (sin / v.z).abs();
         if tan == 0.0 {
@@ -197,8 +203,9 @@ impl Microfacet {
     /// sampled (density 0).
     pub fn sample(&self, wi: Vec3, u: Vec2) -> Option<(Vec3, f32)> {
         let (m, pdf) = if self.sample_visible {
-            let m = self.sample_visible_normal(wi, u)?;
-            (m, self.pdf_visible(wi, m))
+            return VisibleNormals::new(self, wi)?
+                .sample(u)
+                .map(|(m, pdf, _)| (m, pdf));
         } else {
             self.sample_all(u)?
         };
@@ -226,8 +233,16 @@ impl Microfacet {
     /// Smith's exact G1 = 1/(1 + Λ): for Beckmann Λ(a) = (erf(a) − 1)/2 + e^{−a²}/(2a√π) with
     /// a = 1/(α tan θ); GGX's [`Microfacet::g1`] is already exact.
     pub fn g1_exact(&self, v: Vec3, m: Vec3) -> f32 {
-        if self.kind == MicrofacetType::Ggx || v.dot(m) * v.z <= 0.0 {
-            return self.g1(v, m);
+        if v.dot(m) * v.z <= 0.0 {
+            return 0.0;
+        }
+        self.g1_exact_front(v)
+    }
+
+    /// [`Self::g1_exact`] where `v` sees the front of `m`: a function of `v` alone.
+    pub(crate) fn g1_exact_front(&self, v: Vec3) -> f32 {
+        if self.kind == MicrofacetType::Ggx {
+            return self.g1_front(v);
         }
         let sin = (1.0 - v.z * v.z).max(0.0).sqrt();
         let tan = (sin / v.z).abs();
@@ -304,93 +319,6 @@ impl Microfacet {
         let pdf = self.d(m) * m.z;
         Some((m, pdf))
     }
-
-    /// A visible normal for `wi` (exact).
-    fn sample_visible_normal(&self, wi: Vec3, u: Vec2) -> Option<Vec3> {
-        if !(wi.z > 0.0) {
-            return None;
-        }
-        let (au, av) = (self.alpha_u, self.alpha_v);
-        // Stretch to the α = 1 configuration.
-        let v = Vec3::new(au * wi.x, av * wi.y, wi.z).normalize();
-        let m = match self.kind {
-            MicrofacetType::Ggx => {
-                // Heitz 2018: a point on the projected hemisphere section seen from v.
-                let len2 = v.x * v.x + v.y * v.y;
-                let t1 = if len2 > 0.0 {
-                    Vec3::new(-v.y, v.x, 0.0) / len2.sqrt()
-                } else {
-                    Vec3::X
-                };
-                let t2 = v.cross(t1);
-                let r = u.x.sqrt();
-                let (s, c) = (2.0 * PI * u.y).sin_cos();
-                let p1 = r * c;
-                let h = 0.5 * (1.0 + v.z);
-                let p2 = (1.0 - h) * (1.0 - p1 * p1).max(0.0).sqrt() + h * r * s;
-                let pn = (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
-                let n = p1 * t1 + p2 * t2 + pn * v;
-                Vec3::new(au * n.x, av * n.y, n.z.max(0.0))
-            }
-            MicrofacetType::Beckmann => {
-                let cos_t = v.z.min(1.0);
-                let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-                let slope = beckmann_visible_slope(cos_t, sin_t, u);
-                // Rotate into wi's azimuth and unstretch.
-                let (cp, sp) = if sin_t > 1e-7 {
-                    (v.x / sin_t, v.y / sin_t)
-                } else {
-                    (1.0, 0.0)
-                };
-                let sx = (cp * slope.x - sp * slope.y) * au;
-                let sy = (sp * slope.x + cp * slope.y) * av;
-                Vec3::new(-sx, -sy, 1.0)
-            }
-            MicrofacetType::Phong => return None,
-        };
-        let len = m.length();
-        (len > 0.0 && len.is_finite()).then(|| m / len)
-    }
-}
-
-/// Slopes (x along the incident azimuth) of the visible normals of the α = 1 Beckmann surface
-/// for incidence at polar angle θ (given by its cosine and sine).
-fn beckmann_visible_slope(cos_t: f32, sin_t: f32, u: Vec2) -> Vec2 {
-    let u1 = u.x.clamp(1e-6, 1.0 - 1e-6);
-    let u2 = u.y.clamp(1e-6, 1.0 - 1e-6);
-    if sin_t < 1e-4 {
-        // Normal incidence: the visible slopes are the plain Gaussian slopes.
-        let r = (-(1.0 - u1).ln()).sqrt();
-        let (s, c) = (2.0 * PI * u2).sin_cos();
-        return Vec2::new(r * c, r * s);
-    }
-    // The x marginal ∝ (cot θ − x) e^{−x²} on x < cot θ. In b = erf(x) its CDF is
-    // (1 + b + tan θ/√π e^{−x²}) / (1 + erf(cot θ) + tan θ/√π e^{−cot²θ}), with derivative
-    // (1 − x tan θ) / norm: invert it by Newton steps kept inside a bisection bracket.
-    let tan_t = sin_t / cos_t;
-    let cot_t = cos_t / sin_t;
-    let k = tan_t / PI.sqrt();
-    let (mut lo, mut hi) = (-1.0f32, erf(cot_t));
-    let norm = 1.0 / (1.0 + hi + k * (-cot_t * cot_t).exp());
-    let mut b = lo + (hi - lo) * u1;
-    for _ in 0..24 {
-        if !(b >= lo && b <= hi) {
-            b = 0.5 * (lo + hi);
-        }
-        let x = erf_inv(b);
-        let value = norm * (1.0 + b + k * (-x * x).exp()) - u1;
-        if value.abs() < 1e-6 {
-            break;
-        }
-        if value > 0.0 {
-            hi = b;
-        } else {
-            lo = b;
-        }
-        let deriv = norm * (1.0 - x * tan_t);
-        b -= value / deriv;
-    }
-    Vec2::new(erf_inv(b), erf_inv(2.0 * u2 - 1.0))
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 use crate::fresnel::fresnel_dielectric;
 use crate::math::refract;
 use crate::microfacet::{Microfacet, MicrofacetType};
+use crate::microfacet_visible::VisibleNormals;
 use glam::{Vec2, Vec3};
 
 /// Nodes in t = μ^¼.
@@ -53,9 +54,23 @@ fn node_t(i: usize) -> f32 {
 }
 
 /// T(μ) by stratified quadrature over the sample square of `d`'s normal sampler.
+///
+/// The weight is (1 − F) D G |wi·m| / (pdf μ); for visible normals what depends on `wi` alone
+/// (the sampler's set-up, G1(wi) of G) is found once for the 4096 normals
+/// ([`VisibleNormals`]), and D(m) once for the weight and the pdf: the same values, bit for bit,
+/// as drawing each normal with [`Microfacet::sample`] and evaluating D and G afresh.
 pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
     let mu = mu.clamp(1e-6, 1.0);
     let wi = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
+    let visible = if d.sample_visible {
+        match VisibleNormals::new(d, wi) {
+            Some(v) => Some(v),
+            None => return 0.0,
+        }
+    } else {
+        None
+    };
+    let g1_wi = d.g1_front(wi);
     let mut sum = 0.0f64;
     for i in 0..strata {
         for j in 0..strata {
@@ -63,7 +78,11 @@ pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
                 (i as f32 + 0.5) / strata as f32,
                 (j as f32 + 0.5) / strata as f32,
             );
-            let Some((m, pdf)) = d.sample(wi, u) else {
+            let sampled = match &visible {
+                Some(v) => v.sample(u),
+                None => d.sample(wi, u).map(|(m, pdf)| (m, pdf, d.d(m))),
+            };
+            let Some((m, pdf, dm)) = sampled else {
                 continue;
             };
             let (f, cos_t) = fresnel_dielectric(wi.dot(m), eta);
@@ -74,7 +93,10 @@ pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
             if wt.z >= 0.0 {
                 continue;
             }
-            let w = (1.0 - f) * d.d(m) * d.g(wi, wt, m) * wi.dot(m).abs() / (pdf * mu);
+            // d.g(wi, wt, m) with G1(wi, m) from its front value.
+            let g1i = if wi.dot(m) * wi.z <= 0.0 { 0.0 } else { g1_wi };
+            let g = g1i * d.g1(wt, m);
+            let w = (1.0 - f) * dm * g * wi.dot(m).abs() / (pdf * mu);
             if w.is_finite() {
                 sum += w as f64;
             }
