@@ -12,6 +12,7 @@
 use crate::instance::Instance;
 use crate::isa::twice;
 use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
+use crate::node::Node8;
 use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
@@ -48,6 +49,8 @@ pub(crate) enum Found {
 /// One BVH with its primitives in leaf order: the top level, or a shape group.
 pub(crate) struct Level {
     pub bvh: Option<CwBvh>,
+    /// The BVH's nodes as the traversal reads them (float planes, [`crate::node`]).
+    pub nodes: Vec<Node8>,
     pub leaves: Leaves,
     bounds: (Vec3, Vec3),
 }
@@ -273,7 +276,7 @@ impl Geometry {
             level: &Level,
             ray: &Ray,
         ) -> Option<(f32, Found, Option<u32>)> {
-            let bvh = level.bvh.as_ref()?;
+            level.bvh.as_ref()?;
             let oray = Self::obvhs_ray(ray)?;
             let wray = if WIDE {
                 WatertightRay::new_inlined(ray.o, ray.d)
@@ -285,7 +288,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             let t = unsafe {
                 crate::traverse::closest::<_, _, WIDE>(
-                    bvh,
+                    &level.nodes,
                     oray,
                     verts,
                     #[inline(always)]
@@ -414,7 +417,7 @@ impl Geometry {
             level: &Level,
             ray: &Ray,
         ) -> bool {
-            let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+            let (Some(_), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
                 return false;
             };
             let wray = if WIDE {
@@ -426,7 +429,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             unsafe {
                 crate::traverse::any::<_, _, WIDE>(
-                    bvh,
+                    &level.nodes,
                     oray,
                     verts,
                     #[inline(always)]
@@ -593,20 +596,18 @@ impl Level {
         if boxes.is_empty() {
             return Level {
                 bvh: None,
+                nodes: Vec::new(),
                 leaves: Leaves::default(),
                 bounds,
             };
         }
-        let mut bvh = crate::bvh::build(boxes);
-        // The nodes again, in huge pages (obvhs's vector is written before we could ask).
-        let mut nodes = crate::huge::vec(bvh.nodes.len());
-        nodes.extend_from_slice(&bvh.nodes);
-        bvh.nodes = nodes;
+        let bvh = crate::bvh::build(boxes);
         // The slots in leaf order, so that the traversal's primitive id indexes them directly.
         let (prims, verts) =
             parallel::unzip_huge(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
         let leaves = Leaves { verts, prims };
         Level {
+            nodes: crate::node::convert(&bvh.nodes),
             bvh: Some(bvh),
             leaves,
             bounds,
@@ -619,6 +620,7 @@ impl Level {
             b.nodes.len() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
                 + b.primitive_indices.len() * 4
         });
+        let bvh = bvh + self.nodes.len() * size_of::<Node8>();
         bvh as u64 + self.leaves.memory_bytes()
     }
 }

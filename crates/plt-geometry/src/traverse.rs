@@ -2,8 +2,9 @@
 //! on cache misses (node and leaf loads were the hottest instructions in `perf annotate`).
 //!
 //! This is obvhs's own traversal loop (its `traverse!` macro: the same child order and primitive
-//! order as `CwBvh::ray_traverse` and `ray_traverse_miss`, with its node test in
-//! [`crate::node`]), so hits are bit for bit the same. Two additions: as soon as a node's
+//! order as `CwBvh::ray_traverse` and `ray_traverse_miss`), over the CWBVH's nodes in their
+//! float-plane form ([`crate::node`]: the same tree, the boxes' tests differ only for grazing
+//! rays), so hits are bit for bit the same. Two additions: as soon as a node's
 //! children are tested, the nodes of the hit inner children and the leaf data of the hit leaves
 //! are prefetched, so their loads overlap the work on the siblings before them (only in BVHs too
 //! big for the caches: in a small scene they are cached anyway and the prefetch is a tenth of a
@@ -13,10 +14,8 @@
 //! [`LANES`] rays in turn ([`Walker`]), so that one ray's prefetched loads overlap the others'
 //! work ([`crate::batch`]).
 
-use crate::node::NodeRay;
+use crate::node::{Node8, NodeRay};
 use glam::Vec3A;
-use obvhs::cwbvh::node::CwBvhNode;
-use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray;
 use std::mem::MaybeUninit;
 
@@ -36,20 +35,29 @@ pub(crate) fn prefetch<T>(p: *const T, len: usize) {
     let _ = (p, len);
 }
 
+/// Prefetches the cache lines of a node.
+#[inline(always)]
+fn prefetch_node(n: &Node8) {
+    let p = (n as *const Node8).cast::<u8>();
+    for line in 0..std::mem::size_of::<Node8>() / 64 {
+        prefetch(p.wrapping_add(64 * line), 1);
+    }
+}
+
 /// Prefetches what traversal will load next below `node`, given its child `hitmask`: the hit
 /// inner children's nodes and the first and last slot of `leaf` data of the hit leaves.
 #[inline(always)]
-fn prefetch_children<L>(bvh: &CwBvh, node: &CwBvhNode, hitmask: u32, oct_inv4: u32, leaf: &[L]) {
+fn prefetch_children<L>(nodes: &[Node8], node: &Node8, hitmask: u32, oct_inv4: u32, leaf: &[L]) {
     let mut inner = hitmask >> 24;
     while inner != 0 {
         let bit = inner.trailing_zeros();
         inner &= inner - 1;
         // As the traversal computes the child index (obvhs's `traverse!`).
         let slot = bit ^ (oct_inv4 & 0xff);
-        let rel = (node.imask as u32 & !(u32::MAX << slot)).count_ones();
+        let rel = (node.imask & !(u32::MAX << slot)).count_ones();
         let i = (node.child_base_idx + rel) as usize;
-        if let Some(n) = bvh.nodes.get(i) {
-            prefetch(n, std::mem::size_of::<CwBvhNode>());
+        if let Some(n) = nodes.get(i) {
+            prefetch_node(n);
         }
     }
     let prims = hitmask & 0x00ff_ffff;
@@ -63,9 +71,9 @@ fn prefetch_children<L>(bvh: &CwBvh, node: &CwBvhNode, hitmask: u32, oct_inv4: u
     }
 }
 
-/// BVHs of at least this many nodes are traversed with prefetching (80 bytes each: 2.5 MiB, about
-/// the L2 cache of a core, with their leaf data).
-const PREFETCH_FROM_NODES: usize = 1 << 15;
+/// BVHs of at least this many nodes are traversed with prefetching (2.5 MiB of nodes, about the
+/// L2 cache of a core, with their leaf data).
+const PREFETCH_FROM_NODES: usize = (5 << 19) / std::mem::size_of::<Node8>();
 
 /// obvhs's octant code of a direction (`ray_get_octant_inv4`, private there): per axis the bit
 /// of the child order to flip, in every byte.
@@ -123,13 +131,13 @@ pub(crate) struct Walker {
 
 impl Walker {
     #[inline(always)]
-    pub fn new(bvh: &CwBvh, ray: Ray) -> Walker {
+    pub fn new(nodes: &[Node8], ray: Ray) -> Walker {
         Walker {
-            node_ray: NodeRay::new(&ray),
+            node_ray: NodeRay::new(&ray, octant_inv4(ray.direction)),
             oct_inv4: octant_inv4(ray.direction),
             ray,
             stack: Stack::new(),
-            current: (0, if bvh.nodes.is_empty() { 0 } else { 0x8000_0000 }),
+            current: (0, if nodes.is_empty() { 0 } else { 0x8000_0000 }),
             prims: (0, 0),
         }
     }
@@ -141,7 +149,7 @@ impl Walker {
     #[inline(always)]
     pub fn step<L>(
         &mut self,
-        bvh: &CwBvh,
+        nodes: &[Node8],
         leaf: &[L],
         prefetch: bool,
         mut prim: impl FnMut(&mut Ray, usize) -> bool,
@@ -164,15 +172,12 @@ impl Walker {
             }
             let slot_index = (child_index_offset - 24) ^ (self.oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
-            let node = &bvh.nodes[(current.0 + relative_index) as usize];
-            let hitmask = self.node_ray.intersect(node, ray, self.oct_inv4);
+            let node = &nodes[(current.0 + relative_index) as usize];
+            let hitmask = self.node_ray.intersect(node, ray.tmax);
             if prefetch {
-                prefetch_children(bvh, node, hitmask, self.oct_inv4, leaf);
+                prefetch_children(nodes, node, hitmask, self.oct_inv4, leaf);
             }
-            *current = (
-                node.child_base_idx,
-                (hitmask & 0xff00_0000) | node.imask as u32,
-            );
+            *current = (node.child_base_idx, (hitmask & 0xff00_0000) | node.imask);
             *prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
         } else {
             *current = (0, 0);
@@ -187,7 +192,7 @@ impl Walker {
     }
 }
 
-/// obvhs's `traverse!` loop over `bvh` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
+/// obvhs's `traverse!` loop over `nodes` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
 /// may lower `ray.tmax`, which later node tests use); it returns true to end the traversal.
 /// [`Walker::step`] is one round of this loop (for interleaved rays); in one function the
 /// state stays in registers (as a `Walker`, a shadow ray took 15 % more instructions).
@@ -198,17 +203,17 @@ impl Walker {
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 unsafe fn walk<L, const WIDE: bool>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     ray: &mut Ray,
     leaf: &[L],
     mut prim: impl FnMut(&mut Ray, usize) -> bool,
 ) {
-    if bvh.nodes.is_empty() {
+    if nodes.is_empty() {
         return;
     }
-    let node_ray = NodeRay::new(ray);
+    let node_ray = NodeRay::new(ray, octant_inv4(ray.direction));
     let oct_inv4 = octant_inv4(ray.direction);
-    let prefetch = bvh.nodes.len() >= PREFETCH_FROM_NODES;
+    let prefetch = nodes.len() >= PREFETCH_FROM_NODES;
     let mut stack = Stack::new();
     let mut current = (0u32, 0x8000_0000u32);
     let mut prims = (0u32, 0u32);
@@ -229,23 +234,20 @@ unsafe fn walk<L, const WIDE: bool>(
             }
             let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
-            let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            let node = &nodes[(current.0 + relative_index) as usize];
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `WIDE` only with AVX2 (the caller's contract).
             let hitmask = if WIDE {
-                unsafe { node_ray.intersect_avx2(node, ray, oct_inv4) }
+                unsafe { node_ray.intersect_avx2(node, ray.tmax) }
             } else {
-                node_ray.intersect(node, ray, oct_inv4)
+                node_ray.intersect(node, ray.tmax)
             };
             #[cfg(not(target_arch = "x86_64"))]
-            let hitmask = node_ray.intersect(node, ray, oct_inv4);
+            let hitmask = node_ray.intersect(node, ray.tmax);
             if prefetch {
-                prefetch_children(bvh, node, hitmask, oct_inv4, leaf);
+                prefetch_children(nodes, node, hitmask, oct_inv4, leaf);
             }
-            current = (
-                node.child_base_idx,
-                (hitmask & 0xff00_0000) | node.imask as u32,
-            );
+            current = (node.child_base_idx, (hitmask & 0xff00_0000) | node.imask);
             prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
         } else {
             current = (0, 0);
@@ -269,7 +271,7 @@ const LANES: usize = 8;
 /// ended)` receives each traversal's end state (`ended`: `prim` returned true).
 #[inline(always)]
 fn interleave<C, L>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     leaf: &[L],
     n: usize,
     mut start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -285,7 +287,7 @@ fn interleave<C, L>(
     loop {
         while live < LANES && next < n {
             if let Some((ray, c)) = start(next) {
-                lanes[live] = Some((next, Walker::new(bvh, ray), c));
+                lanes[live] = Some((next, Walker::new(nodes, ray), c));
                 live += 1;
             }
             next += 1;
@@ -299,7 +301,7 @@ fn interleave<C, L>(
                 unreachable!("lanes below `live` are occupied")
             };
             let mut ended = false;
-            let alive = w.step(bvh, leaf, true, |r, slot| {
+            let alive = w.step(nodes, leaf, true, |r, slot| {
                 ended = prim(c, r, slot);
                 ended
             });
@@ -320,7 +322,7 @@ fn interleave<C, L>(
 /// [`closest`]; `done` gets the closest `t` (∞ if none).
 #[inline(always)]
 pub fn closest_many<C, L>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     leaf: &[L],
     n: usize,
     mut start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -329,7 +331,7 @@ pub fn closest_many<C, L>(
 ) {
     let start_inf = |i| start(i).map(|(r, c)| (r, (c, f32::INFINITY)));
     interleave(
-        bvh,
+        nodes,
         leaf,
         n,
         start_inf,
@@ -349,7 +351,7 @@ pub fn closest_many<C, L>(
 /// gets whether the ray is blocked.
 #[inline(always)]
 pub fn any_many<C, L>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     leaf: &[L],
     n: usize,
     start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -357,7 +359,7 @@ pub fn any_many<C, L>(
     mut done: impl FnMut(usize, bool),
 ) {
     interleave(
-        bvh,
+        nodes,
         leaf,
         n,
         start,
@@ -374,7 +376,7 @@ pub fn any_many<C, L>(
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
@@ -383,7 +385,7 @@ pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     // SAFETY: the caller's contract.
     unsafe {
         walk::<L, WIDE>(
-            bvh,
+            nodes,
             &mut ray,
             leaf,
             #[inline(always)]
@@ -407,7 +409,7 @@ pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 pub unsafe fn any<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
-    bvh: &CwBvh,
+    nodes: &[Node8],
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
@@ -416,7 +418,7 @@ pub unsafe fn any<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     // SAFETY: the caller's contract.
     unsafe {
         walk::<L, WIDE>(
-            bvh,
+            nodes,
             &mut ray,
             leaf,
             #[inline(always)]
