@@ -38,7 +38,7 @@ impl Geometry {
             return;
         }
         crate::traverse::closest_many(
-            &level.nodes,
+            level.tree(),
             &level.leaves.verts,
             rays.len(),
             |i| {
@@ -65,7 +65,7 @@ impl Geometry {
             return;
         }
         crate::traverse::any_many(
-            &level.nodes,
+            level.tree(),
             &level.leaves.verts,
             rays.len(),
             |i| {

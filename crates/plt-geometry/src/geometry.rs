@@ -49,8 +49,8 @@ pub(crate) enum Found {
 /// One BVH with its primitives in leaf order: the top level, or a shape group.
 pub(crate) struct Level {
     pub bvh: Option<CwBvh>,
-    /// The BVH's nodes as the traversal reads them (float planes, [`crate::node`]).
-    pub nodes: Vec<Node8>,
+    /// The float-plane form of the BVH's first nodes (the top of the tree, [`crate::node`]).
+    pub planes: Vec<Node8>,
     pub leaves: Leaves,
     bounds: (Vec3, Vec3),
 }
@@ -288,7 +288,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             let t = unsafe {
                 crate::traverse::closest::<_, _, WIDE>(
-                    &level.nodes,
+                    level.tree(),
                     oray,
                     verts,
                     #[inline(always)]
@@ -429,7 +429,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             unsafe {
                 crate::traverse::any::<_, _, WIDE>(
-                    &level.nodes,
+                    level.tree(),
                     oray,
                     verts,
                     #[inline(always)]
@@ -596,21 +596,32 @@ impl Level {
         if boxes.is_empty() {
             return Level {
                 bvh: None,
-                nodes: Vec::new(),
+                planes: Vec::new(),
                 leaves: Leaves::default(),
                 bounds,
             };
         }
-        let bvh = crate::bvh::build(boxes);
+        let mut bvh = crate::bvh::build(boxes);
+        // Breadth first, so that the first nodes are the top of the tree (and in huge pages).
+        crate::breadth::renumber(&mut bvh);
         // The slots in leaf order, so that the traversal's primitive id indexes them directly.
         let (prims, verts) =
             parallel::unzip_huge(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
         let leaves = Leaves { verts, prims };
         Level {
-            nodes: crate::node::convert(&bvh.nodes),
+            planes: crate::node::convert(&bvh.nodes),
             bvh: Some(bvh),
             leaves,
             bounds,
+        }
+    }
+
+    /// The nodes as the traversal reads them (none without a BVH).
+    #[inline(always)]
+    pub fn tree(&self) -> crate::traverse::Tree<'_> {
+        crate::traverse::Tree {
+            planes: &self.planes,
+            nodes: self.bvh.as_ref().map_or(&[], |b| &b.nodes),
         }
     }
 
@@ -620,7 +631,7 @@ impl Level {
             b.nodes.len() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
                 + b.primitive_indices.len() * 4
         });
-        let bvh = bvh + self.nodes.len() * size_of::<Node8>();
+        let bvh = bvh + self.planes.len() * size_of::<Node8>();
         bvh as u64 + self.leaves.memory_bytes()
     }
 }

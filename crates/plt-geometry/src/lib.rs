@@ -27,6 +27,7 @@
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
 mod batch;
+mod breadth;
 pub mod bvh;
 mod collapse;
 pub mod differential;
@@ -39,6 +40,7 @@ mod leaves;
 pub mod mesh;
 mod node;
 mod parallel;
+mod qnode;
 pub mod ray;
 pub mod shape;
 pub mod shapes;

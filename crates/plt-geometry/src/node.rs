@@ -275,12 +275,19 @@ impl NodeRay {
     }
 }
 
-/// The float-plane nodes of `nodes`, in the same order (so CWBVH child indices index them), in
-/// huge pages where large.
+/// How many of a BVH's first nodes (the top of the tree, as they are numbered breadth first)
+/// get the float-plane form: 1 MiB of them (4096). Every ray visits the top, which the caches
+/// keep; below it, in a large tree, the CWBVH's 80-byte nodes keep more of the tree cached than
+/// these 256-byte ones would.
+pub(crate) const PLANE_NODES: usize = (1 << 20) / std::mem::size_of::<Node8>();
+
+/// The float-plane forms of the first [`PLANE_NODES`] of `nodes`, in the same order (so CWBVH
+/// child indices index them).
 pub(crate) fn convert(nodes: &[CwBvhNode]) -> Vec<Node8> {
-    let mut out = crate::huge::vec(nodes.len());
-    out.extend(nodes.iter().map(Node8::new));
-    out
+    nodes[..nodes.len().min(PLANE_NODES)]
+        .iter()
+        .map(Node8::new)
+        .collect()
 }
 
 #[cfg(test)]
