@@ -7,8 +7,13 @@
 //! scale's products with the ray, six broadcasts). That was some 120 instructions a node, the
 //! largest share of a closest-hit ray. Here the boxes are floats in world space, so the AVX2
 //! test is the slab test itself: per plane array one subtraction with the load folded in and
-//! one multiplication, then the max/min, one comparison and the mask. The node is 256 bytes
-//! (four cache lines) instead of 80: the price of not decoding.
+//! one multiplication, then the max/min, one comparison and the mask (39 instructions fewer a
+//! node visit on the 1 M-triangle bench mesh). The node is 256 bytes (four cache lines)
+//! instead of 80: the price of not decoding. So only the top of the tree has this form
+//! ([`PLANE_NODES`], `crate::traverse::Tree`): every ray visits it and the caches keep it. All
+//! float-plane nodes on that mesh (26 MiB more than its 8 MiB of CWBVH nodes) were no faster
+//! than the quantised ones in CPU time, and slower when other processes shared the last-level
+//! cache: an incoherent ray there waits on its chain of node loads, not on the test.
 //!
 //! The tree, child order and leaf order are the CWBVH's ([`Node8::new`] converts node for
 //! node), and so is the traversal order (by the ray's octant, not by distance), so the box

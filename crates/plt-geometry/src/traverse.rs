@@ -76,12 +76,19 @@ impl NodeRays {
         }
     }
 
-    /// The test of node `i` of `tree` in whichever form it has there. `WIDE` as for [`walk`].
+    /// The test of node `i` of `tree` in whichever form it has there. `WIDE` as for [`walk`];
+    /// `ALL_PLANES`: every node of `tree` has the float-plane form.
     ///
     /// SAFETY: `WIDE` only on a CPU with AVX2.
     #[inline(always)]
-    unsafe fn visit<const WIDE: bool>(&mut self, tree: Tree, i: usize, ray: &Ray) -> Visit {
-        if let Some(n) = tree.planes.get(i) {
+    unsafe fn visit<const WIDE: bool, const ALL_PLANES: bool>(
+        &mut self,
+        tree: Tree,
+        i: usize,
+        ray: &Ray,
+    ) -> Visit {
+        if ALL_PLANES || i < tree.planes.len() {
+            let n = &tree.planes[i];
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `WIDE` only with AVX2 (the caller's contract).
             let hitmask = if WIDE {
@@ -259,7 +266,7 @@ impl Walker {
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
             let i = (current.0 + relative_index) as usize;
             // SAFETY: the baseline form (`WIDE` false) runs anywhere.
-            let v = unsafe { self.node_rays.visit::<false>(tree, i, ray) };
+            let v = unsafe { self.node_rays.visit::<false, false>(tree, i, ray) };
             if prefetch {
                 prefetch_children(tree, &v, oct_inv4, leaf);
             }
@@ -289,6 +296,29 @@ impl Walker {
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 unsafe fn walk<L, const WIDE: bool>(
+    tree: Tree,
+    ray: &mut Ray,
+    leaf: &[L],
+    prim: impl FnMut(&mut Ray, usize) -> bool,
+) {
+    // A tree of float planes only (a small scene) gets a loop without the quantised test: in
+    // the loop holding both, the ray's plane constants did not stay in registers (the
+    // Cornell box took 1 % more instructions a sample).
+    // SAFETY: the caller's contract.
+    unsafe {
+        if tree.planes.len() == tree.nodes.len() {
+            walk_in::<L, WIDE, true>(tree, ray, leaf, prim)
+        } else {
+            walk_in::<L, WIDE, false>(tree, ray, leaf, prim)
+        }
+    }
+}
+
+/// [`walk`]; `ALL_PLANES`: every node of `tree` has the float-plane form.
+///
+/// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
+#[inline(always)]
+unsafe fn walk_in<L, const WIDE: bool, const ALL_PLANES: bool>(
     tree: Tree,
     ray: &mut Ray,
     leaf: &[L],
@@ -322,7 +352,7 @@ unsafe fn walk<L, const WIDE: bool>(
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
             let i = (current.0 + relative_index) as usize;
             // SAFETY: `WIDE` only with AVX2 (the caller's contract).
-            let v = unsafe { node_rays.visit::<WIDE>(tree, i, ray) };
+            let v = unsafe { node_rays.visit::<WIDE, ALL_PLANES>(tree, i, ray) };
             if prefetch {
                 prefetch_children(tree, &v, oct_inv4, leaf);
             }
