@@ -5,7 +5,7 @@
 //! once. Images are also cached by (path, gamma, upsampling), so two `bitmap`s naming one file
 //! share its texels.
 
-use crate::bsdf::rough_transmittance::RoughTransmittance;
+use crate::bsdf::rough_transmittance::{Part, RoughTransmittance};
 use crate::bsdf::Bsdf;
 use crate::microfacet::MicrofacetType;
 use crate::texture::bitmap::{apply_gamma, load_image_linear, BitmapSettings, WrapMode};
@@ -32,7 +32,7 @@ pub struct BuildCache {
     /// Images made in memory (textures embedded in, or derived from, a glTF file), by the path a
     /// `bitmap`'s `filename` resolves to.
     memory_images: HashMap<PathBuf, Arc<Image>>,
-    rough_transmittance: HashMap<(MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
+    rough_transmittance: HashMap<(Part, MicrofacetType, [u32; 3]), Arc<RoughTransmittance>>,
     warnings: Vec<String>,
     /// Scattered-reflectance tables of wave dielectrics, by the bits of (interior, exterior) index.
     pub(crate) reflectance_tables:
@@ -132,20 +132,26 @@ impl BuildCache {
     /// range), computed once per scene (see [`RoughTransmittance`]).
     pub fn rough_transmittance(
         &mut self,
+        part: Part,
         kind: MicrofacetType,
         eta: f32,
         alpha_min: f32,
         alpha_max: f32,
     ) -> Arc<RoughTransmittance> {
         let key = (
+            part,
             kind,
             [eta.to_bits(), alpha_min.to_bits(), alpha_max.to_bits()],
         );
         self.rough_transmittance
             .entry(key)
             .or_insert_with(|| {
-                Arc::new(RoughTransmittance::new(
-                    kind, eta, alpha_min, alpha_max, true,
+                Arc::new(RoughTransmittance::part(
+                    part,
+                    kind,
+                    eta,
+                    (alpha_min, alpha_max),
+                    true,
                 ))
             })
             .clone()

@@ -31,15 +31,25 @@ const STRATA: usize = 64;
 /// Roughness nodes of a textured roughness.
 const ALPHA_NODES: usize = 16;
 
-/// `T(μ)` (and its diffuse average) for one distribution type and relative index, over a
+/// Which half of a [`RoughTransmittance`] a material reads: the directional table T(μ) (light
+/// entering from outside, both ways through the coat) or the diffuse averages (light scattered
+/// inside leaving through it). Each costs about as much as the other to build, and no material
+/// reads both of one table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Part {
+    Directional,
+    Diffuse,
+}
+
+/// `T(μ)` or its diffuse average ([`Part`]) for one distribution type and relative index, over a
 /// roughness range.
 #[derive(Clone, Debug)]
 pub struct RoughTransmittance {
     alpha_min: f32,
     alpha_max: f32,
-    /// `alphas × MU_NODES` values, row per roughness node.
+    /// `alphas × MU_NODES` values, row per roughness node (empty for [`Part::Diffuse`]).
     table: Vec<f32>,
-    /// Diffuse transmittance per roughness node.
+    /// Diffuse transmittance per roughness node (empty for [`Part::Directional`]).
     diffuse: Vec<f32>,
 }
 
@@ -106,14 +116,37 @@ pub fn transmittance(d: &Microfacet, eta: f32, mu: f32, strata: usize) -> f32 {
 }
 
 impl RoughTransmittance {
-    /// Tables for `kind` with relative index `eta` (the side light arrives from over the other)
-    /// and roughness in `[alpha_min, alpha_max]` (one row when they are equal).
+    /// Both parts for `kind` with relative index `eta` (the side light arrives from over the
+    /// other) and roughness in `[alpha_min, alpha_max]` (one row when they are equal).
+    pub fn new(kind: MicrofacetType, eta: f32, alpha_min: f32, alpha_max: f32, vis: bool) -> Self {
+        Self::build(kind, eta, (alpha_min, alpha_max), vis, (true, true))
+    }
+
+    /// The one `part` a material reads, as [`Self::new`] computes it.
+    pub fn part(
+        part: Part,
+        kind: MicrofacetType,
+        eta: f32,
+        (alpha_min, alpha_max): (f32, f32),
+        vis: bool,
+    ) -> Self {
+        let parts = (part == Part::Directional, part == Part::Diffuse);
+        Self::build(kind, eta, (alpha_min, alpha_max), vis, parts)
+    }
+
+    /// The tables of the parts asked for (directional, diffuse).
     ///
     /// Every T(μ) of every row — the table's nodes and the diffuse rule's — is an independent
     /// quadrature, so they are found in parallel (a scene's roughplastic plates took seconds to
     /// load on one thread) and then summed in the order of [`diffuse_transmittance`], so the
     /// tables are the same for any number of threads.
-    pub fn new(kind: MicrofacetType, eta: f32, alpha_min: f32, alpha_max: f32, vis: bool) -> Self {
+    fn build(
+        kind: MicrofacetType,
+        eta: f32,
+        (alpha_min, alpha_max): (f32, f32),
+        vis: bool,
+        (directional, diffuse_part): (bool, bool),
+    ) -> Self {
         use rayon::prelude::*;
         let rows = if alpha_max > alpha_min {
             ALPHA_NODES
@@ -130,24 +163,31 @@ impl RoughTransmittance {
                 Microfacet::new(kind, alpha, alpha, vis)
             })
             .collect();
-        let rule = diffuse_rule(eta);
-        let per_row = MU_NODES + rule.len();
+        let rule = if diffuse_part {
+            diffuse_rule(eta)
+        } else {
+            Vec::new()
+        };
+        let nodes = if directional { MU_NODES } else { 0 };
+        let per_row = nodes + rule.len();
         let mu = |j: usize| {
-            if j < MU_NODES {
+            if j < nodes {
                 node_t(j).powi(4)
             } else {
-                rule[j - MU_NODES].0
+                rule[j - nodes].0
             }
         };
         let values: Vec<f32> = (0..rows * per_row)
             .into_par_iter()
             .map(|k| transmittance(&dists[k / per_row], eta, mu(k % per_row), STRATA))
             .collect();
-        let mut table = Vec::with_capacity(rows * MU_NODES);
+        let mut table = Vec::with_capacity(rows * nodes);
         let mut diffuse = Vec::with_capacity(rows);
         for row in values.chunks_exact(per_row) {
-            table.extend_from_slice(&row[..MU_NODES]);
-            diffuse.push(diffuse_sum(&rule, &row[MU_NODES..]));
+            table.extend_from_slice(&row[..nodes]);
+            if diffuse_part {
+                diffuse.push(diffuse_sum(&rule, &row[nodes..]));
+            }
         }
         RoughTransmittance {
             alpha_min,
@@ -160,7 +200,7 @@ impl RoughTransmittance {
     /// The roughness row coordinate of `alpha` (clamped to the table's range).
     #[inline]
     fn row(&self, alpha: f32) -> (usize, f32) {
-        let rows = self.diffuse.len();
+        let rows = self.diffuse.len().max(self.table.len() / MU_NODES);
         if rows == 1 {
             return (0, 0.0);
         }
@@ -170,9 +210,13 @@ impl RoughTransmittance {
         (r, x - r as f32)
     }
 
-    /// `T(|μ|)` at roughness `alpha`.
+    /// `T(|μ|)` at roughness `alpha` (a table with its [`Part::Directional`]).
     #[inline]
     pub fn eval(&self, mu: f32, alpha: f32) -> f32 {
+        debug_assert!(
+            !self.table.is_empty(),
+            "a diffuse-only table read directionally"
+        );
         let t = mu.abs().min(1.0).sqrt().sqrt();
         let dt = 1.0 / (MU_NODES - 1) as f32;
         let i = ((t / dt) as usize).min(MU_NODES - 2);
@@ -193,9 +237,14 @@ impl RoughTransmittance {
         at_row(r) * (1.0 - fr) + at_row(r + 1) * fr
     }
 
-    /// The diffuse transmittance `2 ∫ T(μ) μ dμ` at roughness `alpha`.
+    /// The diffuse transmittance `2 ∫ T(μ) μ dμ` at roughness `alpha` (a table with its
+    /// [`Part::Diffuse`]).
     #[inline]
     pub fn eval_diffuse(&self, alpha: f32) -> f32 {
+        debug_assert!(
+            !self.diffuse.is_empty(),
+            "a directional table read for its average"
+        );
         let (r, fr) = self.row(alpha);
         if fr == 0.0 {
             return self.diffuse[r];
@@ -328,7 +377,7 @@ mod tests {
 
     /// The tables, found in parallel, are the serial quadratures' values bit for bit: every node,
     /// and the diffuse average, of a constant roughness's row at 1 and 3 threads and of the first
-    /// and last rows of a textured roughness's.
+    /// and last rows of a textured roughness's; and either part built alone is the same.
     #[test]
     fn parallel_tables_are_the_serial_quadratures() {
         let cases = [
@@ -359,6 +408,18 @@ mod tests {
                 }
                 let want = diffuse_transmittance(&d, eta);
                 assert_eq!(t.diffuse[r].to_bits(), want.to_bits(), "η {eta} row {r}");
+            }
+            // Each part alone is that part of the whole, and holds nothing of the other.
+            let part = |p| RoughTransmittance::part(p, kind, eta, (lo, hi), true);
+            let (dir, dif) = (part(Part::Directional), part(Part::Diffuse));
+            assert_eq!(dir.table, t.table);
+            assert_eq!(dif.diffuse, t.diffuse);
+            assert!(dir.diffuse.is_empty() && dif.table.is_empty());
+            for mu in [0.05f32, 0.5, 1.0] {
+                for a in [lo, 0.5 * (lo + hi), hi] {
+                    assert_eq!(dir.eval(mu, a).to_bits(), t.eval(mu, a).to_bits());
+                    assert_eq!(dif.eval_diffuse(a).to_bits(), t.eval_diffuse(a).to_bits());
+                }
             }
         }
     }

@@ -26,7 +26,7 @@
 use super::coating::{layer_weight, nested_bsdf};
 use super::params::{relative_ior, EnergyConservation, MicrofacetParams};
 use super::plastic::steer;
-use super::rough_transmittance::RoughTransmittance;
+use super::rough_transmittance::{Part, RoughTransmittance};
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::fresnel::fresnel_dielectric;
 use crate::math::reflect;
@@ -213,7 +213,7 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     );
     Ok(Bsdf::RoughCoating(RoughCoating {
         eta,
-        transmittance: cache.rough_transmittance(distribution.kind, eta, lo, hi),
+        transmittance: cache.rough_transmittance(Part::Directional, distribution.kind, eta, lo, hi),
         distribution,
         thickness,
         specular_weight: layer_weight(&sigma_a, thickness),

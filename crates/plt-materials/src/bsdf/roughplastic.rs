@@ -29,7 +29,7 @@
 use super::params::{relative_ior, EnergyConservation, MicrofacetParams};
 use super::plastic::{internal_scattering, internal_scattering_spectral, lobe_weight, steer};
 use super::plastic_film::PlasticFilm;
-use super::rough_transmittance::RoughTransmittance;
+use super::rough_transmittance::{Part, RoughTransmittance};
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::fresnel::fresnel_dielectric;
 use crate::math::reflect;
@@ -213,8 +213,8 @@ pub fn build(obj: &Object, cache: &mut BuildCache) -> Result<Bsdf> {
     );
     Ok(Bsdf::RoughPlastic(RoughPlastic {
         eta,
-        external: cache.rough_transmittance(distribution.kind, eta, lo, hi),
-        internal: cache.rough_transmittance(distribution.kind, 1.0 / eta, lo, hi),
+        external: cache.rough_transmittance(Part::Directional, distribution.kind, eta, lo, hi),
+        internal: cache.rough_transmittance(Part::Diffuse, distribution.kind, 1.0 / eta, lo, hi),
         distribution,
         specular_weight: lobe_weight(&specular_reflectance, &diffuse_reflectance),
         diffuse_reflectance,

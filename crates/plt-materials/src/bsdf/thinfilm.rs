@@ -46,6 +46,7 @@ use super::conductor::ConductorIndex;
 use super::film_coat::{FilmCoat, SubstrateIndex};
 use super::params::ior_param;
 use super::plastic_film::PlasticFilm;
+use super::rough_transmittance::Part;
 use super::{Bsdf, BsdfContext, BsdfFlags, BsdfModel, BsdfSample};
 use crate::texture::{float_texture_param, texture_param, FloatTexture};
 use crate::{build_bsdf, BuildCache};
@@ -211,8 +212,9 @@ fn build_film(
                 lo.max(crate::microfacet::ALPHA_MIN),
                 hi.max(crate::microfacet::ALPHA_MIN),
             );
-            p.external = cache.rough_transmittance(p.distribution.kind, eta, lo, hi);
-            p.internal = cache.rough_transmittance(p.distribution.kind, 1.0 / eta, lo, hi);
+            let kind = p.distribution.kind;
+            p.external = cache.rough_transmittance(Part::Directional, kind, eta, lo, hi);
+            p.internal = cache.rough_transmittance(Part::Diffuse, kind, 1.0 / eta, lo, hi);
         }
     }
     attach(&mut substrate, &coat, coat.relative_eta());
