@@ -172,6 +172,28 @@ impl GaussianInterface {
         alpha_direct(o.k0 * o.n_s, self.surface.q_m(), cos)
     }
 
+    /// A smooth dielectric's light-side index and relative index η for light on the side `above`
+    /// (every wavelength's [`Optics::n_s`] and `eta.re`, bit for bit); None for a rough surface or
+    /// a conductor. Where it holds, the delta lobes are the same at every wavelength, so the
+    /// per-wavelength optics (a division for each wavenumber) need not be formed:
+    /// [`Self::smooth_alpha`] is α and η gives the one Fresnel matrix.
+    fn smooth_dielectric(&self, above: bool) -> Option<(f64, f64)> {
+        if self.surface.q_m() > 0.0 || !self.is_dielectric() {
+            return None;
+        }
+        let (n_s, n_o) = self.sides(above);
+        Some((n_s, n_o / n_s))
+    }
+
+    /// [`Self::alpha`] of a smooth surface, the same at every wavelength: `alpha_direct` reads the
+    /// wavenumber k₀(λ)·n_s of a smooth surface only for its finiteness, and k₀ is finite and
+    /// positive at every sampled wavelength, so `n_s` stands in for it (1 for finite indices and
+    /// cosines).
+    fn smooth_alpha(&self, n_s: f64, cos: f64) -> f64 {
+        debug_assert!(self.surface.q_m() <= 0.0);
+        alpha_direct(n_s, self.surface.q_m(), cos)
+    }
+
     /// The scattered lobe's envelope (Eq. 31) for outgoing wavenumber `k_out` about `centre` (r̂⊥):
     /// the mirror or Snell direction here, a grating order's direction in [`super::grating`].
     pub(super) fn envelope(&self, k_out: f64, centre: DVec2) -> Envelope<'_> {
@@ -289,13 +311,20 @@ impl GaussianInterface {
     }
 
     /// Lobe selection for a given `wi` (local, already on the upper side): (P(direct), P(scattered
-    /// reflection | scattered)), and the optics of `wi`'s side.
+    /// reflection | scattered)), and the optics of `wi`'s side — None for a smooth dielectric, whose
+    /// choice does not read them ([`Self::smooth_dielectric`]; the caller forms them if it needs
+    /// them).
     fn selection<const N: usize>(
         &self,
         wi: DVec3,
         above: bool,
         wl: &SampledWavelengths<N>,
-    ) -> (f64, f64, [Optics; N]) {
+    ) -> (f64, f64, Option<[Optics; N]>) {
+        if self.smooth_dielectric(above).is_some() {
+            // P(direct) is 1, and a smooth surface never takes the scattered branch: its reflection
+            // share is not needed.
+            return (1.0, 1.0, None);
+        }
         let opt = self.optics(wl, above);
         let p_direct = if self.surface.q_m() <= 0.0 {
             1.0
@@ -313,7 +342,7 @@ impl GaussianInterface {
                 .clamp(0.05, 0.95),
             None => 1.0,
         };
-        (p_direct, p_refl, opt)
+        (p_direct, p_refl, Some(opt))
     }
 
     /// The envelope of the scattered lobe on the chosen side, for the hero wavelength.
@@ -350,25 +379,28 @@ impl GaussianInterface {
             }
         };
         let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
+        let opt = || opt.unwrap_or_else(|| self.optics(ctx.wl, above));
         let u = u as f64;
         if u < p_direct {
             let ud = u / p_direct;
             let cos = w_up.z;
             if !diel {
                 let mut wt = SampledSpectrum::zero();
-                for (i, o) in opt.iter().enumerate() {
+                for (i, o) in opt().iter().enumerate() {
                     wt[i] = (self.alpha(o, cos) * self.fresnel(o, cos) / p_direct) as f32;
                 }
                 let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
                 let flags = BsdfFlags::REFLECTION;
                 return BsdfSample::delta(mirror(wi), wt, p_direct as f32, flags, 1.0);
             }
-            let eta = opt[0].eta.re;
+            // (η as the optics hold it, `optics`'s n_o/n_s.)
+            let (n_s, n_o) = self.sides(above);
+            let eta = n_o / n_s;
             let (f, cos_t) = dielectric_reflectance(cos, eta);
             if self.reflect_only {
                 // Only the mirror: its Fresnel factor is in the weight, not in the choice.
                 let mut wt = SampledSpectrum::zero();
-                for (i, o) in opt.iter().enumerate() {
+                for (i, o) in opt().iter().enumerate() {
                     wt[i] = (self.alpha(o, cos) * self.fresnel(o, cos) / p_direct) as f32;
                 }
                 let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
@@ -377,8 +409,12 @@ impl GaussianInterface {
             }
             if ud < f {
                 let mut wt = SampledSpectrum::zero();
-                for (i, o) in opt.iter().enumerate() {
-                    wt[i] = (self.alpha(o, cos) / p_direct) as f32;
+                if self.smooth_dielectric(above).is_some() {
+                    wt = SampledSpectrum::splat((self.smooth_alpha(n_s, cos) / p_direct) as f32);
+                } else {
+                    for (i, o) in opt().iter().enumerate() {
+                        wt[i] = (self.alpha(o, cos) / p_direct) as f32;
+                    }
                 }
                 let wt = wt * self.specular_reflectance.eval(ctx.uv, ctx.wl);
                 let pdf = (p_direct * f) as f32;
@@ -393,11 +429,11 @@ impl GaussianInterface {
             } else {
                 // α belongs to the light's side: wo's (the far side) for radiance, wi's for
                 // importance.
-                let far = self.optics(ctx.wl, !above);
+                let (far, near) = (self.optics(ctx.wl, !above), opt());
                 for i in 0..N {
                     let a = match ctx.mode {
                         TransportMode::Radiance => self.alpha(&far[i], cos_t.abs()),
-                        TransportMode::Importance => self.alpha(&opt[i], cos),
+                        TransportMode::Importance => self.alpha(&near[i], cos),
                     };
                     wt[i] = (a / p_direct) as f32;
                 }
@@ -409,6 +445,7 @@ impl GaussianInterface {
             let pdf = (p_direct * (1.0 - f)) as f32;
             return BsdfSample::delta(back(wo_up), wt, pdf, BsdfFlags::TRANSMISSION, eta_t);
         }
+        let opt = opt();
         let us = (u - p_direct) / (1.0 - p_direct);
         let reflect = us < p_refl;
         let u_pick = if reflect {
@@ -445,6 +482,7 @@ impl GaussianInterface {
             (flip(wi.as_dvec3()), flip(wo.as_dvec3()))
         };
         let (p_direct, p_refl, opt) = self.selection(w_up, above, ctx.wl);
+        let opt = opt.unwrap_or_else(|| self.optics(ctx.wl, above));
         let reflect = o_up.z > 0.0;
         if self.reflect_only && !reflect {
             return 0.0;
@@ -582,18 +620,31 @@ impl GaussianInterface {
         };
         let t = |v: DVec3| if above { v } else { turn(v) };
         let reflect = r.z > 0.0;
-        let opt = self.optics(ctx.wl, above);
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let frame = light.frame;
         let ev = Event::of_frame(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
+        // M_F and α/|cos θo| per wavelength: a smooth dielectric's are one for all of them, else
+        // M_F is kept while η is the same.
+        let smooth = self.smooth_dielectric(above).map(|(n_s, eta)| {
+            let m = self.direct_mueller(s, Complex64::new(eta, 0.0), reflect);
+            (m, self.smooth_alpha(n_s, s.z) / r.z.abs())
+        });
+        let opt = smooth.is_none().then(|| self.optics(ctx.wl, above));
         let mut direct = Last::default();
         let mut f = SampledSpectrum::zero();
         // The wavelengths share M_F while η does: it is applied as it is and the result scaled
         // (f is M_F's m00 times the same scale, as the scaled matrix's m00 is).
         light.apply_with(&ev, |i, st| {
-            let o = &opt[i];
-            let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
-            let k = self.alpha(o, s.z) / r.z.abs() * spec[i] as f64;
+            let (m, a) = match (&smooth, &opt) {
+                (Some((m, a)), _) => (m, *a),
+                (None, Some(opt)) => {
+                    let o = &opt[i];
+                    let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
+                    (m, self.alpha(o, s.z) / r.z.abs())
+                }
+                (None, None) => unreachable!("the optics are formed where the lobe is not smooth"),
+            };
+            let k = a * spec[i] as f64;
             let v = m.m(0, 0) * k;
             f[i] = if v.is_finite() {
                 v.max(0.0) as f32
@@ -610,23 +661,22 @@ impl GaussianInterface {
     /// The Fresnel coefficients at `cos` for these optics: a dielectric's (real η) in real
     /// arithmetic ([`dielectric_fresnel`], the complex form to rounding, 4.4e−16 at worst: tested
     /// there), a conductor's in complex arithmetic.
-    fn fresnel_at(&self, o: &Optics, cos: f64) -> Fresnel {
-        if o.eta.im == 0.0 {
-            dielectric_fresnel(cos, 1.0, o.eta.re)
+    fn fresnel_at(&self, eta: Complex64, cos: f64) -> Fresnel {
+        if eta.im == 0.0 {
+            dielectric_fresnel(cos, 1.0, eta.re)
         } else {
-            Fresnel::new(cos, 1.0, o.eta)
+            Fresnel::new(cos, 1.0, eta)
         }
     }
 
     /// The delta lobes' Fresnel matrix M_F(ϑi) in the s/p frames (transmission with its radiance
     /// scale), which depends on the wavelength only through η.
-    fn direct_mueller(&self, s: DVec3, o: &Optics, reflect: bool) -> Mueller {
-        let fr = self.fresnel_at(o, s.z);
+    fn direct_mueller(&self, s: DVec3, eta: Complex64, reflect: bool) -> Mueller {
+        let fr = self.fresnel_at(eta, s.z);
         if reflect {
             fr.reflection_mueller()
         } else {
-            fr.transmission_mueller()
-                .scale(radiance_scale(1.0, o.eta.re))
+            fr.transmission_mueller().scale(radiance_scale(1.0, eta.re))
         }
     }
 
@@ -639,7 +689,7 @@ impl GaussianInterface {
         o: &Optics,
         reflect: bool,
     ) -> &'m Mueller {
-        last.get_or(o.eta, || self.direct_mueller(s, o, reflect))
+        last.get_or(o.eta, || self.direct_mueller(s, o.eta, reflect))
     }
 
     /// The delta lobes: α·M_F(ϑi) (`m`, [`Self::direct_mueller`]) over |cos θo|.
@@ -663,11 +713,12 @@ impl GaussianInterface {
     pub(super) fn half_vector_mueller(&self, s: DVec3, r: DVec3, o: &Optics) -> Mueller {
         if r.z > 0.0 {
             let h = (s + r).normalize_or_zero();
-            self.fresnel_at(o, s.dot(h).abs()).reflection_mueller()
+            self.fresnel_at(o.eta, s.dot(h).abs()).reflection_mueller()
         } else {
             let h = -(s + r * o.eta.re);
             let h = if h.z < 0.0 { -h } else { h }.normalize_or_zero();
-            self.fresnel_at(o, s.dot(h).abs()).transmission_mueller()
+            self.fresnel_at(o.eta, s.dot(h).abs())
+                .transmission_mueller()
         }
     }
 
@@ -676,11 +727,11 @@ impl GaussianInterface {
     fn half_vector_sp(&self, s: DVec3, r: DVec3, o: &Optics, k: f64) -> (f64, f64) {
         if r.z > 0.0 {
             let h = (s + r).normalize_or_zero();
-            self.fresnel_at(o, s.dot(h).abs()).sp_sum_diff(false, k)
+            self.fresnel_at(o.eta, s.dot(h).abs()).sp_sum_diff(false, k)
         } else {
             let h = -(s + r * o.eta.re);
             let h = if h.z < 0.0 { -h } else { h }.normalize_or_zero();
-            self.fresnel_at(o, s.dot(h).abs()).sp_sum_diff(true, k)
+            self.fresnel_at(o.eta, s.dot(h).abs()).sp_sum_diff(true, k)
         }
     }
 
