@@ -56,6 +56,10 @@ impl Texture {
     /// a footprint (Mitsuba's unfiltered `eval`).
     #[inline]
     pub fn eval<const N: usize>(&self, uv: Vec2, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
+        // A constant value (the usual specular factors, 1) without the calls: the same splat.
+        if let Texture::Constant(Spectrum::Constant(v)) = self {
+            return SampledSpectrum::splat(*v);
+        }
         self.eval_at(&TexCoord::point(uv), wl)
     }
 

@@ -497,6 +497,7 @@ impl GaussianInterface {
         }
     }
 
+    #[inline]
     pub fn flags(&self) -> BsdfFlags {
         let mut f = BsdfFlags::REFLECTION | BsdfFlags::DELTA;
         if self.is_dielectric() && !self.reflect_only {

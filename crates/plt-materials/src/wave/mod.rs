@@ -212,6 +212,7 @@ impl WaveBsdf {
     }
 
     /// The union of the lobes' flags.
+    #[inline]
     pub fn flags(&self) -> BsdfFlags {
         match self {
             WaveBsdf::Depolariser(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
@@ -455,6 +456,7 @@ impl crate::bsdf::ScalarBsdf for WaveBsdf {
     fn pdf<const N: usize>(&self, wi: Vec3, wo: Vec3, ctx: &BsdfContext<N>) -> f32 {
         WaveBsdf::pdf(self, wi, wo, ctx)
     }
+    #[inline]
     fn flags(&self) -> BsdfFlags {
         WaveBsdf::flags(self)
     }

@@ -36,6 +36,9 @@ pub struct Solve {
     pub depolarising: Vec<bool>,
     /// Some infinite emitter sends polarised light (the sky).
     pub polarised_emitters: bool,
+    /// [`unpolarised`]'s factors S0…S3 (the same at every wavelength), found once: the ratios of
+    /// every depolarised path.
+    unpolarised: [f32; 4],
 }
 
 impl Solve {
@@ -51,7 +54,17 @@ impl Solve {
             model,
             depolarising,
             polarised_emitters: scene.emitters.infinite().any(|(_, e)| e.is_polarised()),
+            unpolarised: unpolarised::<1>(scene, true).map(|f| f[0]),
         }
+    }
+
+    /// [`unpolarised`]`(scene, stokes)` for this solve's scene, bit for bit: the analyser treats
+    /// every wavelength alike.
+    pub fn unpolarised<const N: usize>(&self, stokes: bool) -> [SampledSpectrum<N>; 4] {
+        let k = if stokes { 4 } else { 1 };
+        std::array::from_fn(|i| {
+            SampledSpectrum::splat(if i < k { self.unpolarised[i] } else { 0.0 })
+        })
     }
 
     /// True if every scattering vertex of `path` depolarises, and there is one or the emitted light

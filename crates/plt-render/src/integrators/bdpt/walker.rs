@@ -12,7 +12,7 @@
 //! by the side of the geometric normal the light arrives from. Sheets change nothing.
 
 use super::super::vertex::{Vertex, VertexKind};
-use super::solve::{analysed, unpolarised, Solve, StrategyPath};
+use super::solve::{analysed, Solve, StrategyPath};
 use crate::emitters::{Emitter, Source};
 use crate::scene::Scene;
 use plt_materials::wave::{
@@ -220,7 +220,7 @@ impl<S: LightState<N> + Clone, const N: usize> Walker<S, N> {
             return [SampledSpectrum::zero(); 4];
         }
         if solve.depolarised(path) {
-            return unpolarised(scene, stokes);
+            return solve.unpolarised(stokes);
         }
         let step = Step { scene, wl, solve };
         if n == 2 {
