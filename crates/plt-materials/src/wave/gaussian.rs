@@ -623,28 +623,17 @@ impl GaussianInterface {
         let reflect = r.z > 0.0;
         let spec = self.spec(reflect, ctx.uv, ctx.wl);
         let frame = light.frame;
-        let ev = Event::of_frame(&Frame::new(t(frame.x), t(frame.y), t(frame.z)), s, r);
+        let incident = Frame::new(t(frame.x), t(frame.y), t(frame.z));
         // M_F and α/|cos θo| per wavelength: a smooth dielectric's are one for all of them, else
         // M_F is kept while η is the same.
         let smooth = self.smooth_dielectric(above).map(|(n_s, eta)| {
             let m = self.direct_mueller(s, Complex64::new(eta, 0.0), reflect);
             (m, self.smooth_alpha(n_s, s.z) / r.z.abs())
         });
-        let opt = smooth.is_none().then(|| self.optics(ctx.wl, above));
-        let mut direct = Last::default();
         let mut f = SampledSpectrum::zero();
         // The wavelengths share M_F while η does: it is applied as it is and the result scaled
         // (f is M_F's m00 times the same scale, as the scaled matrix's m00 is).
-        light.apply_with(&ev, |i, st| {
-            let (m, a) = match (&smooth, &opt) {
-                (Some((m, a)), _) => (m, *a),
-                (None, Some(opt)) => {
-                    let o = &opt[i];
-                    let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
-                    (m, self.alpha(o, s.z) / r.z.abs())
-                }
-                (None, None) => unreachable!("the optics are formed where the lobe is not smooth"),
-            };
+        let mut scale = |i: usize, m: &Mueller, a: f64| {
             let k = a * spec[i] as f64;
             let v = m.m(0, 0) * k;
             f[i] = if v.is_finite() {
@@ -652,8 +641,34 @@ impl GaussianInterface {
             } else {
                 0.0
             };
-            plt_beam::Stokes(m.apply(st).0 * k)
-        });
+            k
+        };
+        match &smooth {
+            // Unpolarised light (all that reaches a smooth interface from emitters and diffuse
+            // surfaces) through the one matrix: no rotation, M's first column.
+            Some((m, a)) if light.is_unpolarised() && m.0.is_finite() => {
+                let (_, fo) = Frame::sp_frames(s, r, incident.x);
+                light.apply_unpolarised(fo, m, |i| scale(i, m, *a));
+            }
+            _ => {
+                let ev = Event::of_frame(&incident, s, r);
+                let opt = smooth.is_none().then(|| self.optics(ctx.wl, above));
+                let mut direct = Last::default();
+                light.apply_with(&ev, |i, st| {
+                    let (m, a) = match (&smooth, &opt) {
+                        (Some((m, a)), _) => (m, *a),
+                        (None, Some(opt)) => {
+                            let o = &opt[i];
+                            let m = self.direct_mueller_shared(&mut direct, s, o, reflect);
+                            (m, self.alpha(o, s.z) / r.z.abs())
+                        }
+                        (None, None) => unreachable!("a lobe that is not smooth has optics"),
+                    };
+                    let k = scale(i, m, a);
+                    plt_beam::Stokes(m.apply(st).0 * k)
+                });
+            }
+        }
         let fo = light.frame;
         light.frame = Frame::new(t(fo.x), t(fo.y), t(fo.z));
         f

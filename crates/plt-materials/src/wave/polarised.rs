@@ -89,6 +89,37 @@ impl<const N: usize> Polarised<N> {
         self.frame = ev.fo;
     }
 
+    /// Every wavelength unpolarised (S1 = S2 = S3 = 0): light that is the same in every frame about
+    /// its direction of travel (emitted light, and what depolarisers leave).
+    #[inline]
+    pub fn is_unpolarised(&self) -> bool {
+        self.stokes
+            .iter()
+            .all(|st| st.0.y == 0.0 && st.0.z == 0.0 && st.0.w == 0.0)
+    }
+
+    /// [`Self::apply_with`] of one finite Mueller matrix `m`, scaled by `k(i)` per wavelength, for
+    /// unpolarised light ([`Self::is_unpolarised`]), leaving in `fo`: unpolarised light needs no
+    /// rotation into the incident s/p frame (it is the same in every frame: the event's angle is
+    /// not needed), and M·(S0, 0, 0, 0) is S0 times M's first column. The values are those of
+    /// `apply_with(ev, |i, st| Stokes(m.apply(st).0 * k(i)))`: the rotated zeros are signed zeros,
+    /// which a finite matrix's other columns turn into signed zeros added, so at most the sign of a
+    /// zero component differs (the two compare equal; tested).
+    #[inline]
+    pub fn apply_unpolarised(&mut self, fo: Frame, m: &Mueller, mut k: impl FnMut(usize) -> f64) {
+        debug_assert!(self.is_unpolarised() && m.0.is_finite());
+        let column = m.0.x_axis;
+        for (i, st) in self.stokes.iter_mut().enumerate() {
+            let out = Stokes(column * st.0.x * k(i));
+            *st = if out.0.is_finite() {
+                out
+            } else {
+                Stokes::default()
+            };
+        }
+        self.frame = fo;
+    }
+
     /// This light seen in the world mirrored by z → −z, in the right-handed frame (Mx̂, −Mŷ, Mẑ):
     /// S2 and S3 change sign (as `wrappers::mirror_beam` does for beams). Its own inverse.
     pub fn mirror(&mut self) {

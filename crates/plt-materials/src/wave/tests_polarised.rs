@@ -28,12 +28,32 @@ fn light<const N: usize>(s: DVec3) -> Polarised<N> {
 /// them as f32) and the delta lobes' m00 (f64) see the same numbers: they then agree to rounding
 /// (1e−10, amplified up to 1/cos θo at grazing), the other materials bit for bit.
 fn agree(b: &WaveBsdf, s: DVec3, r: DVec3, delta: bool) -> f64 {
+    agree_for(b, s, r, delta, light::<4>)
+}
+
+/// Unpolarised light (a different S0 per wavelength, one dark) in the frame of [`light`].
+fn unpolarised_light(s: DVec3) -> Polarised<4> {
+    let mut l = light::<4>(s);
+    for (i, st) in l.stokes.iter_mut().enumerate() {
+        *st = Stokes::unpolarised([1.0, 0.0, 0.7, 2.5][i]);
+    }
+    l
+}
+
+/// [`agree`] for the incident light `light(ŝ)`.
+fn agree_for(
+    b: &WaveBsdf,
+    s: DVec3,
+    r: DVec3,
+    delta: bool,
+    light: fn(DVec3) -> Polarised<4>,
+) -> f64 {
     let (s, r) = (s.as_vec3().as_dvec3(), r.as_vec3().as_dvec3());
     let wl = SampledWavelengths::<4>::sample_uniform(0.3);
     let ctx = WaveContext::new(glam::Vec2::new(0.25, 0.5), &wl);
-    let mut direct = light::<4>(s);
+    let mut direct = light(s);
     let f = b.scatter_polarised(&mut direct, s, r, delta, &ctx);
-    let mut beams = light::<4>(s);
+    let mut beams = light(s);
     let g = beams.through_beams(&wl, |bs| b.scatter_beams_scalar(bs, s, r, delta, &ctx));
     for (f, g) in f.0.iter().zip(g.0) {
         assert!(
@@ -98,6 +118,71 @@ fn smooth_interfaces_reflect_and_refract_as_their_beams_do_from_both_sides() {
         agree(&gold, below, mirror_of(below), true);
     }
     assert!(lit >= 20, "most of these directions carry light: {lit}");
+}
+
+/// Unpolarised light takes the smooth interfaces' shortcut (no rotation into the s/p frame, the
+/// Fresnel matrix's first column): the same light as its beams', from both sides, at normal
+/// incidence (the s/p frames from the light's own) and past total internal reflection.
+#[test]
+fn unpolarised_light_through_smooth_interfaces_is_what_its_beams_carry() {
+    let glass = wave("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.5\"/><float name=\"extIOR\" value=\"1\"/></bsdf>");
+    let mut polarised = 0;
+    for deg in [0.0, 30.0, 56.3, 80.0] {
+        let s = (DVec3::new(0.3, 0.2, 0.0) * (deg > 0.0) as i32 as f64 + toward(deg)).normalize();
+        let below = DVec3::new(s.x, s.y, -s.z);
+        for (s, r) in [
+            (s, mirror_of(s)),
+            (s, snell(s, 1.5)),
+            (below, mirror_of(below)),
+        ] {
+            assert!(unpolarised_light(s).is_unpolarised());
+            assert!(agree_for(&glass, s, r, true, unpolarised_light) > 0.0);
+            // (Fresnel polarises light away from normal incidence: the shortcut's output is.)
+            let wl = SampledWavelengths::<4>::sample_uniform(0.3);
+            let ctx = WaveContext::new(glam::Vec2::new(0.25, 0.5), &wl);
+            let mut out = unpolarised_light(s);
+            glass.scatter_polarised(&mut out, s, r, true, &ctx);
+            polarised += !out.is_unpolarised() as i32;
+        }
+    }
+    assert!(polarised >= 7, "{polarised}");
+}
+
+/// `apply_unpolarised` against the rotation into the incident s/p frame and the full Mueller
+/// product it stands for: equal (==, which takes −0 for +0) for Fresnel matrices at several angles
+/// and light in frames turned every way about its direction, and the same outgoing frame.
+#[test]
+fn unpolarised_light_through_a_matrix_is_the_rotated_full_product() {
+    use plt_beam::fresnel_real::dielectric_fresnel;
+    let mut compared = 0;
+    for deg in [0.0, 20.0, 56.3, 85.0] {
+        let s = toward(deg);
+        for eta in [1.5, 1.0 / 1.5] {
+            let fr = dielectric_fresnel(s.z, 1.0, eta);
+            let (tr, cos_t) = (
+                fr.transmission_mueller(),
+                -(1.0 - (1.0 - s.z * s.z) / (eta * eta)).max(0.0).sqrt(),
+            );
+            let refracted = DVec3::new(-s.x / eta, -s.y / eta, cos_t);
+            for (m, r) in [(fr.reflection_mueller(), mirror_of(s)), (tr, refracted)] {
+                for turn in [0.0, 0.4, 1.9, -2.6, 3.1] {
+                    let mut light = unpolarised_light(s);
+                    light.frame = Frame::from_z(-s).rotated(turn);
+                    let k = [0.8, 1.3, 0.0, 2.0];
+                    let ev = super::apply::Event::of_frame(&light.frame, s, r);
+                    let mut full = light;
+                    full.apply_with(&ev, |i, st| Stokes(m.apply(st).0 * k[i]));
+                    let mut short = light;
+                    short.apply_unpolarised(ev.fo, &m, |i| k[i]);
+                    assert_eq!(short.frame, full.frame);
+                    assert_eq!(short.stokes, full.stokes, "{deg}° η {eta} turn {turn}");
+                    assert!(full.stokes[0].0.x > 0.0 || m.m(0, 0) == 0.0);
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 80);
 }
 
 #[test]
