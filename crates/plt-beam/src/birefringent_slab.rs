@@ -243,7 +243,6 @@ impl BirefringentSlab {
             return SlabDirection {
                 optics: out,
                 phased: [false; 2],
-                faces: None,
                 faces_m,
             };
         }
@@ -255,12 +254,10 @@ impl BirefringentSlab {
         };
         out.down = down;
         out.up = up;
-        let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
         out.transmits = true;
         SlabDirection {
             optics: out,
             phased: [down_phased, up_phased],
-            faces: Some((te, tx)),
             faces_m,
         }
     }
@@ -325,8 +322,6 @@ pub struct SlabDirection {
     optics: SlabOptics,
     /// Whether each pass (down, up) takes the phase e^(iδ), δ = 2π OPD/λ, on its e route.
     phased: [bool; 2],
-    /// The entry and exit faces' transmission Jones matrices; none when nothing is transmitted.
-    faces: Option<(Jones, Jones)>,
     /// The faces' Mueller matrices.
     faces_m: FaceMuellers,
 }
@@ -336,9 +331,15 @@ impl SlabDirection {
     /// direct evaluation's, tested); nothing is transmitted for a wavelength that is not positive.
     pub fn at(&self, lambda_m: f64) -> SlabOptics {
         let mut out = self.optics;
-        let Some((te, tx)) = self.faces else {
+        if !out.transmits {
             return out;
-        };
+        }
+        // The faces' transmission Jones matrices, which only the direct routes read (formed here,
+        // not per direction: the walk's Stokes evaluation never asks for them).
+        let (te, tx) = (
+            out.entry.transmission_jones(),
+            out.inner.transmission_jones(),
+        );
         if !(lambda_m > 0.0) {
             out.down = UNSPLIT;
             out.up = UNSPLIT;
@@ -395,7 +396,7 @@ impl SlabDirection {
     /// (B↓, B↑, S) at `lambda_m` ([`SlabOptics::orders`] of `self.at(λ)`), None when nothing is
     /// transmitted.
     fn orders_at(&self, lambda_m: f64, g: [f64; 2]) -> Option<(Mueller, Mueller, Mueller)> {
-        if self.faces.is_none() || !(lambda_m > 0.0) {
+        if !self.optics.transmits || !(lambda_m > 0.0) {
             return None;
         }
         let (d, u) = (&self.optics.down, &self.optics.up);
@@ -435,7 +436,7 @@ impl SlabDirection {
         g: [f64; 2],
         s: Stokes,
     ) -> Option<(Mueller, Mueller, Stokes)> {
-        if self.faces.is_none() || !(lambda_m > 0.0) {
+        if !self.optics.transmits || !(lambda_m > 0.0) {
             return None;
         }
         let (d, u) = (&self.optics.down, &self.optics.up);

@@ -168,6 +168,43 @@ impl Events {
     }
 }
 
+/// The shape step of the delta lobes that do not deform (U = I) for the beams at one vertex: each
+/// beam's shapes mixed and turned into the outgoing frame ([`scatter_cs`] with U = I), found once for
+/// every run of beams with the same shapes and event angle and reused bit for bit. The beams of a
+/// walk keep equal shapes until a dispersive interaction deforms them apart (θ is emitted alike at
+/// every wavelength), so at a slab or sheet the first beam turns them for all.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Turns {
+    last: Option<([u64; 10], (DMat2, DMat2))>,
+}
+
+impl Turns {
+    /// [`Event::finish`] with U = I.
+    #[inline]
+    pub fn finish(&mut self, ev: &Event, beam: &mut Beam, out: Stokes) {
+        let last = &mut self.last;
+        ev.finish_by(beam, out, |tx, ty| {
+            let mut key = [0u64; 10];
+            for (k, v) in key.iter_mut().zip(
+                tx.to_cols_array()
+                    .into_iter()
+                    .chain(ty.to_cols_array())
+                    .chain([ev.cs.0, ev.cs.1]),
+            ) {
+                *k = v.to_bits();
+            }
+            match last {
+                Some((k, shapes)) if *k == key => *shapes,
+                _ => {
+                    let shapes = scatter_cs(tx, ty, ev.cs, DMat2::IDENTITY, DMat2::IDENTITY);
+                    *last = Some((key, shapes));
+                    shapes
+                }
+            }
+        });
+    }
+}
+
 /// The proper rotation by π about x̂: turns a frame to the other side of the surface and keeps its
 /// handedness (two-sided materials and light from inside a dielectric).
 #[inline]

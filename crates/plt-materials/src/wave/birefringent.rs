@@ -26,7 +26,7 @@
 //! direction and frame, reflected light leaves in the mirrored slab frame; shapes only change frame
 //! (U = I, delta lobes).
 
-use super::apply::Event;
+use super::apply::{Event, Turns};
 use super::{darken, WaveContext};
 use crate::bsdf::thindielectric::ThinDielectric;
 use crate::math::mirror;
@@ -237,6 +237,7 @@ impl WaveThinDielectric {
         // The beams of a walk share their frame, and with it the event (bit for bit).
         let mut last: Option<(plt_beam::Frame, Event)> = None;
         let mut inverse = None;
+        let mut turns = Turns::default();
         for (i, b) in beams.iter_mut().enumerate() {
             let g = gammas(b, down, up, &mut inverse);
             let fo = match which {
@@ -262,12 +263,7 @@ impl WaveThinDielectric {
                 .rough
                 .as_ref()
                 .map_or(1.0, |f| f.alpha(b.lambda_m, s.z));
-            ev.finish(
-                b,
-                Stokes(out.0 * (spec[i] as f64 * a / c)),
-                DMat2::IDENTITY,
-                DMat2::IDENTITY,
-            );
+            turns.finish(&ev, b, Stokes(out.0 * (spec[i] as f64 * a / c)));
             if !(b.radiance() >= 0.0 && b.radiance().is_finite()) {
                 darken(b);
             }
