@@ -98,16 +98,24 @@ impl<const N: usize> Polarised<N> {
             .all(|st| st.0.y == 0.0 && st.0.z == 0.0 && st.0.w == 0.0)
     }
 
-    /// [`Self::apply_with`] of one finite Mueller matrix `m`, scaled by `k(i)` per wavelength, for
-    /// unpolarised light ([`Self::is_unpolarised`]), leaving in `fo`: unpolarised light needs no
-    /// rotation into the incident s/p frame (it is the same in every frame: the event's angle is
-    /// not needed), and M·(S0, 0, 0, 0) is S0 times M's first column. The values are those of
-    /// `apply_with(ev, |i, st| Stokes(m.apply(st).0 * k(i)))`: the rotated zeros are signed zeros,
-    /// which a finite matrix's other columns turn into signed zeros added, so at most the sign of a
-    /// zero component differs (the two compare equal; tested).
+    /// Whether [`Self::apply_unpolarised`] stands for `m`'s full product: the columns that meet the
+    /// rotated zeros (1–3) are finite, probed by their sum (finite only if every entry is; a sum
+    /// that overflows merely sends the light the full way).
+    #[inline]
+    pub fn unpolarised_through(m: &Mueller) -> bool {
+        (m.0.y_axis + m.0.z_axis + m.0.w_axis).is_finite()
+    }
+
+    /// [`Self::apply_with`] of one Mueller matrix `m` ([`Self::unpolarised_through`]), scaled by
+    /// `k(i)` per wavelength, for unpolarised light ([`Self::is_unpolarised`]), leaving in `fo`:
+    /// unpolarised light needs no rotation into the incident s/p frame (it is the same in every
+    /// frame: the event's angle is not needed), and M·(S0, 0, 0, 0) is S0 times M's first column.
+    /// The values are those of `apply_with(ev, |i, st| Stokes(m.apply(st).0 * k(i)))`: the rotated
+    /// zeros are signed zeros, which finite columns 1–3 turn into signed zeros added, so at most the
+    /// sign of a zero component differs (the two compare equal; tested).
     #[inline]
     pub fn apply_unpolarised(&mut self, fo: Frame, m: &Mueller, mut k: impl FnMut(usize) -> f64) {
-        debug_assert!(self.is_unpolarised() && m.0.is_finite());
+        debug_assert!(self.is_unpolarised() && Self::unpolarised_through(m));
         let column = m.0.x_axis;
         for (i, st) in self.stokes.iter_mut().enumerate() {
             let out = Stokes(column * st.0.x * k(i));

@@ -74,10 +74,8 @@ impl Solve {
         if n == 2 && self.polarised_emitters && path.get(0).infinite {
             return false;
         }
-        (1..n - 1).all(|i| {
-            let v = path.get(i);
-            v.kind == VertexKind::Surface && self.depolarising[v.shape as usize]
-        })
+        path.interior()
+            .all(|v| v.kind == VertexKind::Surface && self.depolarising[v.shape as usize])
     }
 }
 
@@ -116,6 +114,18 @@ impl<'a, const N: usize> StrategyPath<'a, N> {
             };
         }
         &self.camera[t - 1 - (i - s)]
+    }
+
+    /// The path's vertices between its endpoints (`get(1)` … `get(len − 2)`, in another order),
+    /// straight from the subpaths: the light subpath's own vertices 1…s − 1 (the sampled endpoints
+    /// replace only endpoints) and the camera subpath's 1…t − 1, its last (path vertex 0) excluded
+    /// for s = 0.
+    #[inline]
+    pub fn interior(&self) -> impl Iterator<Item = &'a Vertex<N>> {
+        let camera_end = if self.s == 0 { self.t - 1 } else { self.t };
+        let light = self.light.get(1..self.s).unwrap_or_default();
+        let camera = self.camera.get(1..camera_end).unwrap_or_default();
+        light.iter().chain(camera)
     }
 
     /// The camera subpath's index j of path vertex `i` where it lies past the connection's camera
