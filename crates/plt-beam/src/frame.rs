@@ -166,6 +166,25 @@ impl Frame {
     /// `fallback_x` (e.g. the incident beam's x̂) onto the plane ⊥ ŝ. The incident frame is
     /// (s, (−ŝ) × s, −ŝ), the outgoing one (s, r̂ × s, r̂); both are right-handed.
     pub fn sp_frames(s_hat: DVec3, r_hat: DVec3, fallback_x: DVec3) -> (Frame, Frame) {
+        let (zi, zo, s) = Self::sp_axes(s_hat, r_hat, fallback_x);
+        let fi = Frame {
+            x: s,
+            y: zi.cross(s),
+            z: zi,
+        };
+        (fi, Self::sp_out(zo, s))
+    }
+
+    /// The outgoing s/p frame of [`Frame::sp_frames`] alone, bit for bit: for light whose incident
+    /// frame is not needed (unpolarised light, the same in every frame).
+    pub fn sp_frame_out(s_hat: DVec3, r_hat: DVec3, fallback_x: DVec3) -> Frame {
+        let (_, zo, s) = Self::sp_axes(s_hat, r_hat, fallback_x);
+        Self::sp_out(zo, s)
+    }
+
+    /// (−ŝ, r̂, s) of [`Frame::sp_frames`], normalised.
+    #[inline]
+    fn sp_axes(s_hat: DVec3, r_hat: DVec3, fallback_x: DVec3) -> (DVec3, DVec3, DVec3) {
         let zi = -s_hat.normalize_or_zero();
         let zo = r_hat.normalize_or_zero();
         let c = zi.cross(zo);
@@ -175,17 +194,16 @@ impl Frame {
         } else {
             Frame::from_z_x(zi, fallback_x).x
         };
-        let fi = Frame {
-            x: s,
-            y: zi.cross(s),
-            z: zi,
-        };
-        let fo = Frame {
+        (zi, zo, s)
+    }
+
+    #[inline]
+    fn sp_out(zo: DVec3, s: DVec3) -> Frame {
+        Frame {
             x: s,
             y: zo.cross(s),
             z: zo,
-        };
-        (fi, fo)
+        }
     }
 }
 

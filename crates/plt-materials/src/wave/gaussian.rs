@@ -647,7 +647,7 @@ impl GaussianInterface {
             // Unpolarised light (all that reaches a smooth interface from emitters and diffuse
             // surfaces) through the one matrix: no rotation, M's first column.
             Some((m, a)) if light.is_unpolarised() && Polarised::<N>::unpolarised_through(m) => {
-                let (_, fo) = Frame::sp_frames(s, r, incident.x);
+                let fo = Frame::sp_frame_out(s, r, incident.x);
                 light.apply_unpolarised(fo, m, |i| scale(i, m, *a));
             }
             _ => {

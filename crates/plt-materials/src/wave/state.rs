@@ -86,6 +86,10 @@ pub trait LightState<const N: usize>: Send + Sync + Sized + 'static {
     /// The model's name ("radiometric", "coherent"), for logs and statistics.
     const NAME: &'static str;
 
+    /// [`LightState::propagate`] reads its distance and medium index (else it does nothing, and a
+    /// walk need not find the medium each segment lies in).
+    const PROPAGATES: bool = true;
+
     /// A dark state at the given wavelengths (allocate once per thread, then [`LightState::emit`]).
     fn new(wl: &SampledWavelengths<N>) -> Self;
 
@@ -159,6 +163,7 @@ pub struct Radiometric<const N: usize>(pub SampledSpectrum<N>);
 
 impl<const N: usize> LightState<N> for Radiometric<N> {
     const NAME: &'static str = "radiometric";
+    const PROPAGATES: bool = false;
 
     fn new(_wl: &SampledWavelengths<N>) -> Self {
         Radiometric(SampledSpectrum::zero())
@@ -451,6 +456,7 @@ impl<const N: usize> Polarimetric<N> {
 
 impl<const N: usize> LightState<N> for Polarimetric<N> {
     const NAME: &'static str = "polarimetric";
+    const PROPAGATES: bool = false;
 
     fn new(_wl: &SampledWavelengths<N>) -> Self {
         Polarimetric(Polarised::dark())

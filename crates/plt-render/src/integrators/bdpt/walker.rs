@@ -101,7 +101,7 @@ impl<const N: usize> Step<'_, N> {
 
     /// Scatters the light arriving at surface vertex `v` from `prev` (in a medium of index `eta`)
     /// toward `next` (the lobe as sampled when `delta`), and carries it there; returns the index of
-    /// the medium it now travels in. `scalar` is the radiometric factor of this scattering: used
+    /// the medium it now travels in (`eta` for a state that does not propagate). `scalar` is the radiometric factor of this scattering: used
     /// where it holds one (from an earlier walk through the same three vertices), else set to the
     /// one found.
     fn scatter<S: LightState<N>>(
@@ -123,7 +123,13 @@ impl<const N: usize> Step<'_, N> {
             };
             let ctx = WaveContext::new(v.uv, self.wl);
             *scalar = Some(state.scatter_beside(rad, bsdf, &wv, &ctx, scalar.as_ref()));
-            if let Some((int_ior, ext_ior)) = bsdf.interface_ior() {
+            // (A state that does not propagate never reads the index.)
+            let interface = if S::PROPAGATES {
+                bsdf.interface_ior()
+            } else {
+                None
+            };
+            if let Some((int_ior, ext_ior)) = interface {
                 let (a, b) = (v.ng.dot(prev.p - v.p), v.ng.dot(next.p - v.p));
                 if a * b < 0.0 {
                     eta_out = if a > 0.0 { int_ior } else { ext_ior };
