@@ -56,7 +56,7 @@ use crate::fresnel::Fresnel;
 use crate::fresnel_real::dielectric_fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
-use crate::mueller_forms::{is_pass_form, sp_times, times_pass, times_sp};
+use crate::mueller_forms::{is_pass_form, pass_apply, sp_apply, sp_times, times_pass, times_sp};
 use crate::stokes::Stokes;
 pub use crate::two_route::two_route_mueller;
 use crate::two_route::{pass_mueller, pass_mueller_sc};
@@ -428,14 +428,15 @@ impl SlabDirection {
 impl SlabDirection {
     /// (B↓, B↑, z = (I − X)⁻¹ T_in s) at `lambda_m` for the incident Stokes vector `s`, by one linear
     /// solve instead of [`orders_with`]'s inverse and matrix products; None when nothing is
-    /// transmitted.
+    /// transmitted. The products skip the faces' and the pass form's known zeros
+    /// ([`crate::mueller_forms`]: glam's up to the sign of a zero).
     #[inline(always)]
     fn orders_applied(
         &self,
         lambda_m: f64,
         g: [f64; 2],
         s: Stokes,
-    ) -> Option<(Mueller, Mueller, Stokes)> {
+    ) -> Option<(Pass, Mueller, Stokes)> {
         if !self.optics.transmits || !(lambda_m > 0.0) {
             return None;
         }
@@ -456,12 +457,13 @@ impl SlabDirection {
         let rb = &self.faces_m.rb;
         let l = times_sp(&sp_times(rb, &bu), rb);
         // B↓ has the pass form unless its e wave is evanescent (a polariser then).
-        let x = if is_pass_form(&bd) {
-            times_pass(&l, &bd)
+        let bd = Pass::of(bd);
+        let x = if bd.pass_form {
+            times_pass(&l, &bd.m)
         } else {
-            l.mul(&bd)
+            l.mul(&bd.m)
         };
-        let z = x.solve_one_minus(self.faces_m.t_in.apply(s))?;
+        let z = x.solve_one_minus(sp_apply(&self.faces_m.t_in, s))?;
         Some((bd, bu, z))
     }
 
@@ -469,7 +471,7 @@ impl SlabDirection {
     /// matrix: the order sum as one linear solve, then matrix–vector products only.
     pub fn transmission_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
         match self.orders_applied(lambda_m, g, s) {
-            Some((bd, _, z)) => self.faces_m.t_out.apply(bd.apply(z)),
+            Some((bd, _, z)) => sp_apply(&self.faces_m.t_out, bd.apply(z)),
             None => Stokes(DVec4::ZERO),
         }
     }
@@ -477,14 +479,43 @@ impl SlabDirection {
     /// `self.reflection_mueller(lambda_m, g).apply(s)` to rounding (tested), as
     /// [`Self::transmission_stokes`].
     pub fn reflection_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
-        let top = self.faces_m.top.apply(s);
+        let top = sp_apply(&self.faces_m.top, s);
         match self.orders_applied(lambda_m, g, s) {
             Some((bd, bu, z)) => {
                 let f = &self.faces_m;
-                let through = f.t_out.apply(bu.apply(f.rb.apply(bd.apply(z))));
+                let at_bottom = sp_apply(&f.rb, bd.apply(z));
+                let through = sp_apply(&f.t_out, Pass::of(bu).apply(at_bottom));
                 Stokes(top.0 + through.0)
             }
             None => top,
+        }
+    }
+}
+
+/// A pass's Mueller matrix and whether it has the pass form diag(1, M₃) (its e wave propagates),
+/// which its products then skip the known zeros of ([`crate::mueller_forms`]).
+#[derive(Clone, Copy, Debug)]
+struct Pass {
+    m: Mueller,
+    pass_form: bool,
+}
+
+impl Pass {
+    #[inline]
+    fn of(m: Mueller) -> Pass {
+        Pass {
+            m,
+            pass_form: is_pass_form(&m),
+        }
+    }
+
+    /// `m · v`: glam's product up to the sign of a zero.
+    #[inline]
+    fn apply(&self, v: Stokes) -> Stokes {
+        if self.pass_form {
+            pass_apply(&self.m, v)
+        } else {
+            self.m.apply(v)
         }
     }
 }

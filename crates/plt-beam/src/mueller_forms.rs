@@ -5,6 +5,7 @@
 //! multiplies for every beam.
 
 use crate::mueller::Mueller;
+use crate::stokes::Stokes;
 use glam::{DMat4, DVec4};
 
 /// True when `m` has the s/p form of [`crate::fresnel::sp_mueller`]: zero outside its two 2×2
@@ -51,10 +52,39 @@ pub(crate) fn times_sp(l: &Mueller, r: &Mueller) -> Mueller {
     ))
 }
 
+/// `m · v` for an s/p-form face matrix `m` ([`is_sp_form`]): glam's row sums Σ_k m_ik v_k in its
+/// order without the products by m's exact zeros, as [`sp_times`] (half the products of
+/// `Mueller::apply`).
+#[inline]
+pub(crate) fn sp_apply(m: &Mueller, v: Stokes) -> Stokes {
+    debug_assert!(is_sp_form(m));
+    let (a, b) = (m.0.x_axis, m.0.y_axis);
+    let (c, d) = (m.0.z_axis, m.0.w_axis);
+    let v = v.0;
+    Stokes(DVec4::new(
+        a.x * v.x + b.x * v.y,
+        a.y * v.x + b.y * v.y,
+        c.z * v.z + d.z * v.w,
+        c.w * v.z + d.w * v.w,
+    ))
+}
+
 /// True when `m` has the pass form diag(1, M₃): first row and column (1, 0, 0, 0).
 pub(crate) fn is_pass_form(m: &Mueller) -> bool {
-    let r = m.to_rows();
-    r[0] == [1.0, 0.0, 0.0, 0.0] && (1..4).all(|i| r[i][0] == 0.0)
+    let (c0, m) = (m.0.x_axis, &m.0);
+    c0 == DVec4::X && m.y_axis.x == 0.0 && m.z_axis.x == 0.0 && m.w_axis.x == 0.0
+}
+
+/// `b · v` for a pass-form `b` ([`is_pass_form`]): v₀ passes, component i ≥ 1 is
+/// b_i1 v₁ + b_i2 v₂ + b_i3 v₃ — glam's sums in its order without the terms of b's exact zeros and
+/// unit, as [`times_pass`].
+#[inline]
+pub(crate) fn pass_apply(b: &Mueller, v: Stokes) -> Stokes {
+    debug_assert!(is_pass_form(b));
+    let v = v.0;
+    let (c1, c2, c3) = (b.0.y_axis, b.0.z_axis, b.0.w_axis);
+    let row = |i: usize| c1[i] * v.y + c2[i] * v.z + c3[i] * v.w;
+    Stokes(DVec4::new(v.x, row(1), row(2), row(3)))
 }
 
 /// `l · b` for a pass-form `b` ([`is_pass_form`]): column 0 is l's, column j ≥ 1 is
@@ -79,10 +109,14 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     fn same(got: &Mueller, want: &Mueller) {
-        let (g, w) = (got.0.to_cols_array(), want.0.to_cols_array());
+        same_values(&got.0.to_cols_array(), &want.0.to_cols_array());
+    }
+
+    fn same_values(g: &[f64], w: &[f64]) {
+        let (got, want) = (g, w);
         for (a, b) in g.iter().zip(w) {
             assert!(
-                a.to_bits() == b.to_bits() || (*a == 0.0 && b == 0.0),
+                a.to_bits() == b.to_bits() || (*a == 0.0 && *b == 0.0),
                 "{got:?} vs {want:?}"
             );
         }
@@ -113,6 +147,11 @@ mod tests {
             same(&sp_times(&face, &general), &face.mul(&general));
             same(&times_sp(&general, &face), &general.mul(&face));
             same(&times_pass(&general, &pass), &general.mul(&pass));
+            let v = Stokes(DVec4::new(x(), x(), x(), x()));
+            let sv = sp_apply(&face, v).0.to_array();
+            same_values(&sv, &face.apply(v).0.to_array());
+            let pv = pass_apply(&pass, v).0.to_array();
+            same_values(&pv, &pass.apply(v).0.to_array());
         }
     }
 
