@@ -145,17 +145,17 @@ impl BirefringentSlab {
         self.n_o + self.delta_n
     }
 
-    /// The pass of the light that travels along `d_pass` outside (unit), |k_zo| = `kzo` inside;
-    /// `d_in` is the incident direction (the walk-off is projected on its transverse plane). The e
-    /// route's phase e^(iδ), the only part that depends on the wavelength, is left to
-    /// [`with_phase`]: the second value says whether the pass takes one.
-    fn pass(&self, d_pass: DVec3, kzo: f64, d_in: DVec3) -> (BulkPass, bool) {
+    /// The pass of the light that travels along `d_pass` outside (unit), whose slab frame is
+    /// `frame` ([`slab_frame`]`(d_pass)`, which the caller holds), |k_zo| = `kzo` inside; `d_in` is
+    /// the incident direction (the walk-off is projected on its transverse plane). The e route's
+    /// phase e^(iδ), the only part that depends on the wavelength, is left to [`with_phase`]: the
+    /// second value says whether the pass takes one.
+    fn pass(&self, d_pass: DVec3, frame: &Frame, kzo: f64, d_in: DVec3) -> (BulkPass, bool) {
         let (n_o, n_e) = (self.n_o, self.n_e());
         let fwd = if d_pass.z > 0.0 { 1.0 } else { -1.0 };
         let t = DVec3::new(d_pass.x, d_pass.y, 0.0) * self.n_ext;
         let k_o = t + DVec3::Z * (fwd * kzo);
         let ko_hat = k_o / n_o;
-        let frame = slab_frame(d_pass);
         let (s, p_t) = (frame.x, ko_hat.cross(frame.x));
         let a = self.axis.try_normalize().unwrap_or(DVec3::X);
         let po = ko_hat.cross(a);
@@ -246,11 +246,11 @@ impl BirefringentSlab {
                 faces_m,
             };
         }
-        let (down, down_phased) = self.pass(d, kzo, d);
+        let (down, down_phased) = self.pass(d, &out.frame, kzo, d);
         let (up, up_phased) = if self.axis.z == 0.0 {
             (down.mirrored(), down_phased)
         } else {
-            self.pass(d_r, kzo, d)
+            self.pass(d_r, &out.frame_reflected, kzo, d)
         };
         out.down = down;
         out.up = up;

@@ -99,8 +99,9 @@ fn in_plane_axis_mirrors_the_first_pass() {
         let entry =
             crate::fresnel::Fresnel::new(d.z.abs(), 1.0, num_complex::Complex64::new(n_o, 0.0));
         let kzo = entry.eta_t_cos_t.re;
-        let (down, _) = sl.pass(d, kzo, d);
-        let (up, phased) = sl.pass(DVec3::new(d.x, d.y, -d.z), kzo, d);
+        let d_r = DVec3::new(d.x, d.y, -d.z);
+        let (down, _) = sl.pass(d, &slab_frame(d), kzo, d);
+        let (up, phased) = sl.pass(d_r, &slab_frame(d_r), kzo, d);
         let m = down.mirrored();
         assert_eq!(bits(&m.o), bits(&up.o), "{axis} {d}");
         assert_eq!(bits(&m.e), bits(&up.e), "{axis} {d}");
@@ -108,6 +109,6 @@ fn in_plane_axis_mirrors_the_first_pass() {
             (m.walk_off, m.opd_m, m.split, m.delta),
             (up.walk_off, up.opd_m, up.split, up.delta)
         );
-        assert_eq!(sl.pass(d, kzo, d).1, phased);
+        assert_eq!(sl.pass(d, &slab_frame(d), kzo, d).1, phased);
     }
 }

@@ -57,6 +57,7 @@ impl Frame {
     /// (the normalised ∂p/∂u of [`Frame::from_normal_tangent`]), ẑ = `n`, ŷ = ẑ × x̂ (= `t`),
     /// re-orthonormalised in `f64` (Gram–Schmidt of `s` against `n`) so plt-beam's rotation angles are
     /// exact to f64 rounding.
+    #[inline]
     pub fn to_beam(&self) -> plt_beam::Frame {
         let z = self.n.as_dvec3().normalize_or(glam::DVec3::Z);
         plt_beam::Frame::from_z_x(z, self.s.as_dvec3())

@@ -573,6 +573,7 @@ impl<const N: usize> LightState<N> for Polarimetric<N> {
 }
 
 /// `f` (world axes) expressed in the coordinates of `m`.
+#[inline]
 pub fn frame_to_local(m: &BeamFrame, f: &BeamFrame) -> BeamFrame {
     BeamFrame {
         x: m.to_local(f.x),
@@ -582,6 +583,7 @@ pub fn frame_to_local(m: &BeamFrame, f: &BeamFrame) -> BeamFrame {
 }
 
 /// The inverse of [`frame_to_local`].
+#[inline]
 pub fn frame_to_world(m: &BeamFrame, f: &BeamFrame) -> BeamFrame {
     BeamFrame {
         x: m.to_world(f.x),
