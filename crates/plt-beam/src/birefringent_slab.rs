@@ -59,7 +59,7 @@ use crate::mueller::Mueller;
 use crate::mueller_forms::{is_pass_form, pass_apply, sp_apply, sp_times, times_pass, times_sp};
 use crate::stokes::Stokes;
 pub use crate::two_route::two_route_mueller;
-use crate::two_route::{pass_mueller, pass_mueller_sc};
+use crate::two_route::{mirrored_pass_mueller, pass_mueller, pass_mueller_sc};
 use glam::{DMat4, DVec3, DVec4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -243,11 +243,13 @@ impl BirefringentSlab {
             return SlabDirection {
                 optics: out,
                 phased: [false; 2],
+                mirrored_up: false,
                 faces_m,
             };
         }
         let (down, down_phased) = self.pass(d, &out.frame, kzo, d);
-        let (up, up_phased) = if self.axis.z == 0.0 {
+        let mirrored_up = self.axis.z == 0.0;
+        let (up, up_phased) = if mirrored_up {
             (down.mirrored(), down_phased)
         } else {
             self.pass(d_r, &out.frame_reflected, kzo, d)
@@ -258,6 +260,7 @@ impl BirefringentSlab {
         SlabDirection {
             optics: out,
             phased: [down_phased, up_phased],
+            mirrored_up,
             faces_m,
         }
     }
@@ -322,6 +325,9 @@ pub struct SlabDirection {
     optics: SlabOptics,
     /// Whether each pass (down, up) takes the phase e^(iδ), δ = 2π OPD/λ, on its e route.
     phased: [bool; 2],
+    /// The reflected pass is the first one mirrored ([`BulkPass::mirrored`]: the optic axis lies in
+    /// the slab's plane).
+    mirrored_up: bool,
     /// The faces' Mueller matrices.
     faces_m: FaceMuellers,
 }
@@ -453,7 +459,17 @@ impl SlabDirection {
             crate::fast_trig::sin_cos(du)
         };
         let bd = pass_mueller_sc(&d.o, &d.e, sc_d, d.split, g[0]);
-        let bu = pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1]);
+        // The mirrored pass at the same retardance and γ: the first one's matrix, four signs
+        // changed (bit for bit its own).
+        let bu = if self.mirrored_up
+            && du == dd
+            && g[1].to_bits() == g[0].to_bits()
+            && d.e != ZERO_JONES
+        {
+            mirrored_pass_mueller(&bd)
+        } else {
+            pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1])
+        };
         let rb = &self.faces_m.rb;
         let l = times_sp(&sp_times(rb, &bu), rb);
         // B↓ has the pass form unless its e wave is evanescent (a polariser then).

@@ -75,12 +75,14 @@ fn stokes_forms_are_the_matrices_applied() {
 
 /// With the optic axis in the slab's plane the reflected pass is the first one mirrored: the
 /// computed pass and [`BulkPass::mirrored`] agree bit for bit, for random in-plane axes and
-/// directions from either side (up to grazing), calcite-strong to weak birefringence.
+/// directions from either side (up to grazing), calcite-strong to weak birefringence, and so do
+/// their Mueller matrices, by [`mirrored_pass_mueller`], at random retardances and γ.
 #[test]
 fn in_plane_axis_mirrors_the_first_pass() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     let bits = |j: &crate::jones::Jones| j.0.map(|r| r.map(|c| (c.re.to_bits(), c.im.to_bits())));
+    let mut mirrored = 0;
     for _ in 0..2000 {
         let phi: f64 = rng.random_range(-4.0..4.0);
         let axis = DVec3::new(phi.cos(), phi.sin(), 0.0) * rng.random_range(0.5..2.0);
@@ -110,5 +112,20 @@ fn in_plane_axis_mirrors_the_first_pass() {
             (up.walk_off, up.opd_m, up.split, up.delta)
         );
         assert_eq!(sl.pass(d, &slab_frame(d), kzo, d).1, phased);
+        // Its matrix at any retardance and γ is the first pass's with four signs changed.
+        if down.e != ZERO_JONES {
+            let delta: f64 = rng.random_range(-60.0..60.0);
+            let g: f64 = rng.random_range(0.0..1.0);
+            let sc = crate::fast_trig::sin_cos(delta);
+            let bd = pass_mueller_sc(&down.o, &down.e, sc, down.split, g);
+            let bu = pass_mueller_sc(&up.o, &up.e, sc, up.split, g);
+            let m = mirrored_pass_mueller(&bd)
+                .0
+                .to_cols_array()
+                .map(f64::to_bits);
+            assert_eq!(m, bu.0.to_cols_array().map(f64::to_bits), "{axis} {d}");
+            mirrored += 1;
+        }
     }
+    assert!(mirrored > 1000, "{mirrored}");
 }

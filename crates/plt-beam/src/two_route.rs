@@ -82,6 +82,20 @@ pub(crate) fn pass_mueller(o: &Jones, e: &Jones, delta: f64, split: bool, gamma:
     pass_mueller_sc(o, e, delta.sin_cos(), split, gamma)
 }
 
+/// [`pass_mueller_sc`] of the mirrored pass ([`crate::birefringent_slab`]'s `BulkPass::mirrored`:
+/// the projectors' off-diagonal entries negated) from the pass's own closed-form matrix `m` (its e
+/// route carries something), at the same retardance and γ: s2 changes sign and c2 does not, so the
+/// entries linear in s2 — (1, 2), (2, 1), (1, 3), (3, 1) — change sign exactly and the others are the
+/// same numbers, bit for bit (tested).
+pub(crate) fn mirrored_pass_mueller(m: &Mueller) -> Mueller {
+    let mut c = m.0;
+    c.z_axis.y = -c.z_axis.y;
+    c.y_axis.z = -c.y_axis.z;
+    c.w_axis.y = -c.w_axis.y;
+    c.y_axis.w = -c.y_axis.w;
+    Mueller(c)
+}
+
 /// [`pass_mueller`] with (sin δ, cos δ) given (shared by passes of equal retardance).
 pub(crate) fn pass_mueller_sc(
     o: &Jones,
