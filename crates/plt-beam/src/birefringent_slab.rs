@@ -56,10 +56,10 @@ use crate::fresnel::Fresnel;
 use crate::fresnel_real::dielectric_fresnel;
 use crate::jones::Jones;
 use crate::mueller::Mueller;
-use crate::mueller_forms::{is_pass_form, sp_times, times_pass, times_sp};
+use crate::mueller_forms::{is_pass_form, pass_apply, sp_apply, sp_times, times_pass, times_sp};
 use crate::stokes::Stokes;
 pub use crate::two_route::two_route_mueller;
-use crate::two_route::{pass_mueller, pass_mueller_sc};
+use crate::two_route::{mirrored_pass_mueller, pass_mueller, pass_mueller_sc};
 use glam::{DMat4, DVec3, DVec4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -145,17 +145,17 @@ impl BirefringentSlab {
         self.n_o + self.delta_n
     }
 
-    /// The pass of the light that travels along `d_pass` outside (unit), |k_zo| = `kzo` inside;
-    /// `d_in` is the incident direction (the walk-off is projected on its transverse plane). The e
-    /// route's phase e^(iδ), the only part that depends on the wavelength, is left to
-    /// [`with_phase`]: the second value says whether the pass takes one.
-    fn pass(&self, d_pass: DVec3, kzo: f64, d_in: DVec3) -> (BulkPass, bool) {
+    /// The pass of the light that travels along `d_pass` outside (unit), whose slab frame is
+    /// `frame` ([`slab_frame`]`(d_pass)`, which the caller holds), |k_zo| = `kzo` inside; `d_in` is
+    /// the incident direction (the walk-off is projected on its transverse plane). The e route's
+    /// phase e^(iδ), the only part that depends on the wavelength, is left to [`with_phase`]: the
+    /// second value says whether the pass takes one.
+    fn pass(&self, d_pass: DVec3, frame: &Frame, kzo: f64, d_in: DVec3) -> (BulkPass, bool) {
         let (n_o, n_e) = (self.n_o, self.n_e());
         let fwd = if d_pass.z > 0.0 { 1.0 } else { -1.0 };
         let t = DVec3::new(d_pass.x, d_pass.y, 0.0) * self.n_ext;
         let k_o = t + DVec3::Z * (fwd * kzo);
         let ko_hat = k_o / n_o;
-        let frame = slab_frame(d_pass);
         let (s, p_t) = (frame.x, ko_hat.cross(frame.x));
         let a = self.axis.try_normalize().unwrap_or(DVec3::X);
         let po = ko_hat.cross(a);
@@ -243,24 +243,24 @@ impl BirefringentSlab {
             return SlabDirection {
                 optics: out,
                 phased: [false; 2],
-                faces: None,
+                mirrored_up: false,
                 faces_m,
             };
         }
-        let (down, down_phased) = self.pass(d, kzo, d);
-        let (up, up_phased) = if self.axis.z == 0.0 {
+        let (down, down_phased) = self.pass(d, &out.frame, kzo, d);
+        let mirrored_up = self.axis.z == 0.0;
+        let (up, up_phased) = if mirrored_up {
             (down.mirrored(), down_phased)
         } else {
-            self.pass(d_r, kzo, d)
+            self.pass(d_r, &out.frame_reflected, kzo, d)
         };
         out.down = down;
         out.up = up;
-        let (te, tx) = (entry.transmission_jones(), inner.transmission_jones());
         out.transmits = true;
         SlabDirection {
             optics: out,
             phased: [down_phased, up_phased],
-            faces: Some((te, tx)),
+            mirrored_up,
             faces_m,
         }
     }
@@ -325,8 +325,9 @@ pub struct SlabDirection {
     optics: SlabOptics,
     /// Whether each pass (down, up) takes the phase e^(iδ), δ = 2π OPD/λ, on its e route.
     phased: [bool; 2],
-    /// The entry and exit faces' transmission Jones matrices; none when nothing is transmitted.
-    faces: Option<(Jones, Jones)>,
+    /// The reflected pass is the first one mirrored ([`BulkPass::mirrored`]: the optic axis lies in
+    /// the slab's plane).
+    mirrored_up: bool,
     /// The faces' Mueller matrices.
     faces_m: FaceMuellers,
 }
@@ -336,9 +337,15 @@ impl SlabDirection {
     /// direct evaluation's, tested); nothing is transmitted for a wavelength that is not positive.
     pub fn at(&self, lambda_m: f64) -> SlabOptics {
         let mut out = self.optics;
-        let Some((te, tx)) = self.faces else {
+        if !out.transmits {
             return out;
-        };
+        }
+        // The faces' transmission Jones matrices, which only the direct routes read (formed here,
+        // not per direction: the walk's Stokes evaluation never asks for them).
+        let (te, tx) = (
+            out.entry.transmission_jones(),
+            out.inner.transmission_jones(),
+        );
         if !(lambda_m > 0.0) {
             out.down = UNSPLIT;
             out.up = UNSPLIT;
@@ -395,7 +402,7 @@ impl SlabDirection {
     /// (B↓, B↑, S) at `lambda_m` ([`SlabOptics::orders`] of `self.at(λ)`), None when nothing is
     /// transmitted.
     fn orders_at(&self, lambda_m: f64, g: [f64; 2]) -> Option<(Mueller, Mueller, Mueller)> {
-        if self.faces.is_none() || !(lambda_m > 0.0) {
+        if !self.optics.transmits || !(lambda_m > 0.0) {
             return None;
         }
         let (d, u) = (&self.optics.down, &self.optics.up);
@@ -427,15 +434,16 @@ impl SlabDirection {
 impl SlabDirection {
     /// (B↓, B↑, z = (I − X)⁻¹ T_in s) at `lambda_m` for the incident Stokes vector `s`, by one linear
     /// solve instead of [`orders_with`]'s inverse and matrix products; None when nothing is
-    /// transmitted.
+    /// transmitted. The products skip the faces' and the pass form's known zeros
+    /// ([`crate::mueller_forms`]: glam's up to the sign of a zero).
     #[inline(always)]
     fn orders_applied(
         &self,
         lambda_m: f64,
         g: [f64; 2],
         s: Stokes,
-    ) -> Option<(Mueller, Mueller, Stokes)> {
-        if self.faces.is_none() || !(lambda_m > 0.0) {
+    ) -> Option<(Pass, Mueller, Stokes)> {
+        if !self.optics.transmits || !(lambda_m > 0.0) {
             return None;
         }
         let (d, u) = (&self.optics.down, &self.optics.up);
@@ -451,16 +459,27 @@ impl SlabDirection {
             crate::fast_trig::sin_cos(du)
         };
         let bd = pass_mueller_sc(&d.o, &d.e, sc_d, d.split, g[0]);
-        let bu = pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1]);
+        // The mirrored pass at the same retardance and γ: the first one's matrix, four signs
+        // changed (bit for bit its own).
+        let bu = if self.mirrored_up
+            && du == dd
+            && g[1].to_bits() == g[0].to_bits()
+            && d.e != ZERO_JONES
+        {
+            mirrored_pass_mueller(&bd)
+        } else {
+            pass_mueller_sc(&u.o, &u.e, sc_u, u.split, g[1])
+        };
         let rb = &self.faces_m.rb;
         let l = times_sp(&sp_times(rb, &bu), rb);
         // B↓ has the pass form unless its e wave is evanescent (a polariser then).
-        let x = if is_pass_form(&bd) {
-            times_pass(&l, &bd)
+        let bd = Pass::of(bd);
+        let x = if bd.pass_form {
+            times_pass(&l, &bd.m)
         } else {
-            l.mul(&bd)
+            l.mul(&bd.m)
         };
-        let z = x.solve_one_minus(self.faces_m.t_in.apply(s))?;
+        let z = x.solve_one_minus(sp_apply(&self.faces_m.t_in, s))?;
         Some((bd, bu, z))
     }
 
@@ -468,7 +487,7 @@ impl SlabDirection {
     /// matrix: the order sum as one linear solve, then matrix–vector products only.
     pub fn transmission_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
         match self.orders_applied(lambda_m, g, s) {
-            Some((bd, _, z)) => self.faces_m.t_out.apply(bd.apply(z)),
+            Some((bd, _, z)) => sp_apply(&self.faces_m.t_out, bd.apply(z)),
             None => Stokes(DVec4::ZERO),
         }
     }
@@ -476,14 +495,43 @@ impl SlabDirection {
     /// `self.reflection_mueller(lambda_m, g).apply(s)` to rounding (tested), as
     /// [`Self::transmission_stokes`].
     pub fn reflection_stokes(&self, lambda_m: f64, g: [f64; 2], s: Stokes) -> Stokes {
-        let top = self.faces_m.top.apply(s);
+        let top = sp_apply(&self.faces_m.top, s);
         match self.orders_applied(lambda_m, g, s) {
             Some((bd, bu, z)) => {
                 let f = &self.faces_m;
-                let through = f.t_out.apply(bu.apply(f.rb.apply(bd.apply(z))));
+                let at_bottom = sp_apply(&f.rb, bd.apply(z));
+                let through = sp_apply(&f.t_out, Pass::of(bu).apply(at_bottom));
                 Stokes(top.0 + through.0)
             }
             None => top,
+        }
+    }
+}
+
+/// A pass's Mueller matrix and whether it has the pass form diag(1, M₃) (its e wave propagates),
+/// which its products then skip the known zeros of ([`crate::mueller_forms`]).
+#[derive(Clone, Copy, Debug)]
+struct Pass {
+    m: Mueller,
+    pass_form: bool,
+}
+
+impl Pass {
+    #[inline]
+    fn of(m: Mueller) -> Pass {
+        Pass {
+            m,
+            pass_form: is_pass_form(&m),
+        }
+    }
+
+    /// `m · v`: glam's product up to the sign of a zero.
+    #[inline]
+    fn apply(&self, v: Stokes) -> Stokes {
+        if self.pass_form {
+            pass_apply(&self.m, v)
+        } else {
+            self.m.apply(v)
         }
     }
 }

@@ -36,6 +36,9 @@ pub struct Solve {
     pub depolarising: Vec<bool>,
     /// Some infinite emitter sends polarised light (the sky).
     pub polarised_emitters: bool,
+    /// [`unpolarised`]'s factors S0…S3 (the same at every wavelength), found once: the ratios of
+    /// every depolarised path.
+    unpolarised: [f32; 4],
 }
 
 impl Solve {
@@ -51,7 +54,17 @@ impl Solve {
             model,
             depolarising,
             polarised_emitters: scene.emitters.infinite().any(|(_, e)| e.is_polarised()),
+            unpolarised: unpolarised::<1>(scene, true).map(|f| f[0]),
         }
+    }
+
+    /// [`unpolarised`]`(scene, stokes)` for this solve's scene, bit for bit: the analyser treats
+    /// every wavelength alike.
+    pub fn unpolarised<const N: usize>(&self, stokes: bool) -> [SampledSpectrum<N>; 4] {
+        let k = if stokes { 4 } else { 1 };
+        std::array::from_fn(|i| {
+            SampledSpectrum::splat(if i < k { self.unpolarised[i] } else { 0.0 })
+        })
     }
 
     /// True if every scattering vertex of `path` depolarises, and there is one or the emitted light
@@ -61,10 +74,8 @@ impl Solve {
         if n == 2 && self.polarised_emitters && path.get(0).infinite {
             return false;
         }
-        (1..n - 1).all(|i| {
-            let v = path.get(i);
-            v.kind == VertexKind::Surface && self.depolarising[v.shape as usize]
-        })
+        path.interior()
+            .all(|v| v.kind == VertexKind::Surface && self.depolarising[v.shape as usize])
     }
 }
 
@@ -103,6 +114,18 @@ impl<'a, const N: usize> StrategyPath<'a, N> {
             };
         }
         &self.camera[t - 1 - (i - s)]
+    }
+
+    /// The path's vertices between its endpoints (`get(1)` … `get(len − 2)`, in another order),
+    /// straight from the subpaths: the light subpath's own vertices 1…s − 1 (the sampled endpoints
+    /// replace only endpoints) and the camera subpath's 1…t − 1, its last (path vertex 0) excluded
+    /// for s = 0.
+    #[inline]
+    pub fn interior(&self) -> impl Iterator<Item = &'a Vertex<N>> {
+        let camera_end = if self.s == 0 { self.t - 1 } else { self.t };
+        let light = self.light.get(1..self.s).unwrap_or_default();
+        let camera = self.camera.get(1..camera_end).unwrap_or_default();
+        light.iter().chain(camera)
     }
 
     /// The camera subpath's index j of path vertex `i` where it lies past the connection's camera
