@@ -34,11 +34,11 @@ impl Geometry {
         assert_eq!(rays.len(), hits.len(), "one hit record per ray");
         hits.fill(None);
         let level = &self.top;
-        if level.bvh.is_none() {
+        let Some(bvh) = level.bvh.as_ref() else {
             return;
-        }
+        };
         crate::traverse::closest_many(
-            level.tree(),
+            bvh,
             &level.leaves.verts,
             rays.len(),
             |i| {
@@ -61,11 +61,11 @@ impl Geometry {
         assert_eq!(rays.len(), blocked.len(), "one answer per ray");
         blocked.fill(false);
         let level = &self.top;
-        if level.bvh.is_none() {
+        let Some(bvh) = level.bvh.as_ref() else {
             return;
-        }
+        };
         crate::traverse::any_many(
-            level.tree(),
+            bvh,
             &level.leaves.verts,
             rays.len(),
             |i| {

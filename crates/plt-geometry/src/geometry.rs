@@ -12,7 +12,6 @@
 use crate::instance::Instance;
 use crate::isa::twice;
 use crate::leaves::{is_not_triangle, Leaves, Prim, NOT_TRIANGLE};
-use crate::node::Node8;
 use crate::parallel;
 use crate::ray::{gamma, Hit, Ray, SurfaceSample};
 use crate::shape::ShapeGeometry;
@@ -49,8 +48,6 @@ pub(crate) enum Found {
 /// One BVH with its primitives in leaf order: the top level, or a shape group.
 pub(crate) struct Level {
     pub bvh: Option<CwBvh>,
-    /// The float-plane form of the BVH's first nodes (the top of the tree, [`crate::node`]).
-    pub planes: Vec<Node8>,
     pub leaves: Leaves,
     bounds: (Vec3, Vec3),
 }
@@ -276,7 +273,7 @@ impl Geometry {
             level: &Level,
             ray: &Ray,
         ) -> Option<(f32, Found, Option<u32>)> {
-            level.bvh.as_ref()?;
+            let bvh = level.bvh.as_ref()?;
             let oray = Self::obvhs_ray(ray)?;
             let wray = if WIDE {
                 WatertightRay::new_inlined(ray.o, ray.d)
@@ -288,7 +285,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             let t = unsafe {
                 crate::traverse::closest::<_, _, WIDE>(
-                    level.tree(),
+                    bvh,
                     oray,
                     verts,
                     #[inline(always)]
@@ -417,7 +414,7 @@ impl Geometry {
             level: &Level,
             ray: &Ray,
         ) -> bool {
-            let (Some(_), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
+            let (Some(bvh), Some(oray)) = (level.bvh.as_ref(), Self::obvhs_ray(ray)) else {
                 return false;
             };
             let wray = if WIDE {
@@ -429,7 +426,7 @@ impl Geometry {
             // SAFETY: `WIDE` only in the AVX2 form, which runs only where the CPU has AVX2.
             unsafe {
                 crate::traverse::any::<_, _, WIDE>(
-                    level.tree(),
+                    bvh,
                     oray,
                     verts,
                     #[inline(always)]
@@ -596,32 +593,23 @@ impl Level {
         if boxes.is_empty() {
             return Level {
                 bvh: None,
-                planes: Vec::new(),
                 leaves: Leaves::default(),
                 bounds,
             };
         }
         let mut bvh = crate::bvh::build(boxes);
-        // Breadth first, so that the first nodes are the top of the tree (and in huge pages).
-        crate::breadth::renumber(&mut bvh);
+        // The nodes again, in huge pages (obvhs's vector is written before we could ask).
+        let mut nodes = crate::huge::vec(bvh.nodes.len());
+        nodes.extend_from_slice(&bvh.nodes);
+        bvh.nodes = nodes;
         // The slots in leaf order, so that the traversal's primitive id indexes them directly.
         let (prims, verts) =
             parallel::unzip_huge(&bvh.primitive_indices, |&p| runs.slot(shapes, p));
         let leaves = Leaves { verts, prims };
         Level {
-            planes: crate::node::convert(&bvh.nodes),
             bvh: Some(bvh),
             leaves,
             bounds,
-        }
-    }
-
-    /// The nodes as the traversal reads them (none without a BVH).
-    #[inline(always)]
-    pub fn tree(&self) -> crate::traverse::Tree<'_> {
-        crate::traverse::Tree {
-            planes: &self.planes,
-            nodes: self.bvh.as_ref().map_or(&[], |b| &b.nodes),
         }
     }
 
@@ -631,7 +619,6 @@ impl Level {
             b.nodes.len() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
                 + b.primitive_indices.len() * 4
         });
-        let bvh = bvh + self.planes.len() * size_of::<Node8>();
         bvh as u64 + self.leaves.memory_bytes()
     }
 }

@@ -27,7 +27,6 @@
 //!   sampling by solid angle ([`Sphere::sample_cone`]).
 
 mod batch;
-mod breadth;
 pub mod bvh;
 mod collapse;
 pub mod differential;
@@ -41,7 +40,6 @@ mod leaves;
 pub mod mesh;
 mod node;
 mod parallel;
-mod qnode;
 pub mod ray;
 pub mod shape;
 pub mod shapes;

@@ -1,274 +1,200 @@
-//! The node the traversal reads: a CWBVH node (obvhs's, Ylitie et al. 2017) with its eight
-//! children's boxes stored as float planes, structure of arrays (as Embree's BVH8 nodes), and
-//! the ray test of the eight children.
+//! The ray test of a CWBVH node's eight children: obvhs's `CwBvhNode::intersect_ray_simd`, the
+//! same floating-point operations in the same order (so the same hit masks, bit for bit), with
+//! fewer instructions around them.
 //!
-//! A CWBVH node stores each child box as bytes on a per-node grid, so its ray test first
-//! turns 48 bytes into floats and moves the ray into the grid (per node: the grid origin's and
-//! scale's products with the ray, six broadcasts). That was some 120 instructions a node, the
-//! largest share of a closest-hit ray. Here the boxes are floats in world space, so the AVX2
-//! test is the slab test itself: per plane array one subtraction with the load folded in and
-//! one multiplication, then the max/min, one comparison and the mask (39 instructions fewer a
-//! node visit on the 1 M-triangle bench mesh). The node is 256 bytes (four cache lines)
-//! instead of 80: the price of not decoding. So only the top of the tree has this form
-//! ([`PLANE_NODES`], `crate::traverse::Tree`): every ray visits it and the caches keep it. All
-//! float-plane nodes on that mesh (26 MiB more than its 8 MiB of CWBVH nodes) were no faster
-//! than the quantised ones in CPU time, and slower when other processes shared the last-level
-//! cache: an incoherent ray there waits on its chain of node loads, not on the test.
-//!
-//! The tree, child order and leaf order are the CWBVH's ([`Node8::new`] converts node for
-//! node), and so is the traversal order (by the ray's octant, not by distance), so the box
-//! tests only decide which nodes are visited. The planes are the quantised boxes rounded
-//! outwards, so that they contain them; the hit masks equal the CWBVH test's except for rays
-//! that graze a box within rounding (see the test), which a triangle inside cannot change.
+//! A node stores its children's boxes as bytes on a per-node grid (Ylitie et al. 2017 §3.1). obvhs
+//! converts them to floats one byte at a time (8 scalar loads, conversions and inserts per
+//! coordinate, 48 per node), picks each axis' near and far planes by the ray's sign per group of
+//! four children, and builds the hit mask with a branch per child. Here each coordinate's 8 bytes
+//! are one 64-bit load, the near/far choice is made on those words (the ray's signs are known
+//! before the node is read), the bytes become two vectors of four floats by unpacking (exact:
+//! they are 0..=255), and the hit mask is built by visiting only the hit children. SSE2 is part
+//! of x86-64, so this needs no run-time feature detection; other targets use obvhs's test.
 
-use glam::Vec3A;
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::ray::Ray;
 
 /// obvhs's lower bound on a child's entry distance (`cwbvh::node::EPSILON`, private there).
+#[cfg(target_arch = "x86_64")]
 const EPSILON: f32 = 0.0001;
 
-/// The rows of [`Node8::planes`]: the children's minima on x, y, z, then their maxima.
-const MAX: usize = 3;
-
-/// A CWBVH node with float child boxes; one per `CwBvhNode`, at the same index.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
-pub(crate) struct Node8 {
-    /// `planes[a][j]`: child `j`'s minimum on axis `a` (`a < 3`) or maximum on axis `a − 3`,
-    /// the quantised box's bound rounded outwards to `f32`. An empty child slot has the
-    /// node's origin (its bytes are zero); its mask bits are zero anyway.
-    planes: [[f32; 8]; 6],
-    /// Per child, a byte: obvhs's child bits (the unary primitive count of a leaf, 1 for an
-    /// inner node, 0 for an empty slot).
-    child_bits8: u64,
-    /// Per child, a byte: a leaf's primitive offset, or an inner child's slot + 24 (where
-    /// its bits go in the hit mask, before the ray's octant reorders the inner children).
-    index8: u64,
-    /// 7 in the bytes of inner children: the bits of their slots that the ray's octant flips.
-    inner8: u64,
-    /// Index of the first inner child in the node array (the CWBVH's).
-    pub child_base_idx: u32,
-    /// Index of the first primitive of the leaves (the CWBVH's).
-    pub primitive_base_idx: u32,
-    /// Which child slots are inner nodes (the CWBVH's).
-    pub imask: u32,
-}
-
-impl Node8 {
-    /// The float-plane form of `node`.
-    pub fn new(node: &CwBvhNode) -> Node8 {
-        let p = node.p;
-        let extent = node.compute_extent();
-        let q = [
-            &node.child_min_x,
-            &node.child_min_y,
-            &node.child_min_z,
-            &node.child_max_x,
-            &node.child_max_y,
-            &node.child_max_z,
-        ];
-        let planes = std::array::from_fn(|row| {
-            let a = row % MAX;
-            std::array::from_fn(|j| {
-                // Exact: `q · 2^k` is exact, and the sum of two floats of a sane scene is exact
-                // in f64 (their exponents differ by far less than 29).
-                let exact = p[a] as f64 + q[row][j] as f64 * extent[a] as f64;
-                outward(exact, row >= MAX)
-            })
-        });
-        // obvhs's own decoding of the metadata, at the octant that flips no slot bit and at
-        // the one that flips all three (their difference: the bits the octant flips).
-        let (child_bits8, index8) = node.get_child_and_index_bits(0);
-        let (_, flipped8) = node.get_child_and_index_bits(0x0707_0707);
-        Node8 {
-            planes,
-            child_bits8,
-            index8,
-            inner8: index8 ^ flipped8,
-            child_base_idx: node.child_base_idx,
-            primitive_base_idx: node.primitive_base_idx,
-            imask: node.imask as u32,
-        }
-    }
-
-    /// The hit mask's part for child `j` (as obvhs's: its bits shifted to their place).
-    #[inline(always)]
-    fn child_mask(&self, j: usize, oct8: u64) -> u32 {
-        let bit_index8 = self.index8 ^ (oct8 & self.inner8);
-        let child_bits = (self.child_bits8 >> (8 * j)) as u32 & 0xff;
-        child_bits << ((bit_index8 >> (8 * j)) as u32 & 0xff)
-    }
-}
-
-/// `exact` as the nearest `f32` on its outer side: below it for a minimum, above for a maximum.
-fn outward(exact: f64, up: bool) -> f32 {
-    let f = exact as f32;
-    match (up, (f as f64).partial_cmp(&exact)) {
-        (true, Some(std::cmp::Ordering::Less)) => crate::ray::next_float_up(f),
-        (false, Some(std::cmp::Ordering::Greater)) => crate::ray::next_float_down(f),
-        _ => f,
-    }
-}
-
-/// The per-ray part of the node test.
+/// The per-ray part of the node test: which of each axis' two plane arrays is the near one.
 #[derive(Clone, Copy)]
 pub(crate) struct NodeRay {
-    /// The rows of [`Node8::planes`] of the near planes on x, y, z (the minima where the
-    /// direction is positive, obvhs's rule: −0 counts as positive), then of the far planes.
-    rows: [usize; 6],
-    origin: Vec3A,
-    /// −1/d (obvhs's inverse, which is finite: see `Geometry::obvhs_ray`): a plane's `t` is
-    /// (o − plane)·(−1/d), so that the AVX2 form folds the plane's load into the subtraction.
-    /// No NaN arises: o and the planes are finite and 1/d is finite and not zero.
-    neg_inv: Vec3A,
-    /// obvhs's octant code in every byte (`octant_inv4` twice).
-    oct8: u64,
+    /// `direction < 0` per axis (obvhs's rule: −0 counts as positive).
+    negative: [bool; 3],
+    /// Where in a node the near planes of x, y, z and then the far planes are (byte offsets of
+    /// `child_min_*` or `child_max_*`): the AVX2 test loads them directly instead of loading
+    /// both and choosing.
+    planes: [usize; 6],
 }
 
 impl NodeRay {
-    pub fn new(ray: &Ray, oct_inv4: u32) -> NodeRay {
-        let d = ray.direction;
-        let near = |a: usize, neg: bool| if neg { a + MAX } else { a };
-        let far = |a: usize, neg: bool| if neg { a } else { a + MAX };
-        let neg = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
+    pub fn new(ray: &Ray) -> NodeRay {
+        use std::mem::offset_of;
+        let negative = [
+            ray.direction.x < 0.0,
+            ray.direction.y < 0.0,
+            ray.direction.z < 0.0,
+        ];
+        let min = [
+            offset_of!(CwBvhNode, child_min_x),
+            offset_of!(CwBvhNode, child_min_y),
+            offset_of!(CwBvhNode, child_min_z),
+        ];
+        let max = [
+            offset_of!(CwBvhNode, child_max_x),
+            offset_of!(CwBvhNode, child_max_y),
+            offset_of!(CwBvhNode, child_max_z),
+        ];
+        let near = |a: usize| if negative[a] { max[a] } else { min[a] };
+        let far = |a: usize| if negative[a] { min[a] } else { max[a] };
         NodeRay {
-            rows: [
-                near(0, neg[0]),
-                near(1, neg[1]),
-                near(2, neg[2]),
-                far(0, neg[0]),
-                far(1, neg[1]),
-                far(2, neg[2]),
-            ],
-            origin: ray.origin,
-            neg_inv: -ray.inv_direction,
-            oct8: oct_inv4 as u64 | (oct_inv4 as u64) << 32,
+            negative,
+            planes: [near(0), near(1), near(2), far(0), far(1), far(2)],
         }
     }
 
-    /// The children of `node` that the ray enters in `(EPSILON, tmax]`, as obvhs's hit mask:
+    /// The children of `node` that `ray` enters in `(EPSILON, ray.tmax]`, as obvhs's hit mask:
     /// the traversal-ordered bits of the hit inner children in the top byte, the unary
     /// primitive counts of the hit leaves shifted to their primitive offsets below.
     #[inline(always)]
-    pub fn intersect(&self, node: &Node8, tmax: f32) -> u32 {
+    pub fn intersect(&self, node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
         #[cfg(target_arch = "x86_64")]
         {
-            self.intersect_sse2(node, tmax)
+            self.intersect_sse2(node, ray, oct_inv4)
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            self.intersect_scalar(node, tmax)
+            let _ = self;
+            node.intersect_ray(ray, oct_inv4)
         }
     }
 
-    /// Child `j`'s slab test, one operation at a time (the reference form; the vector forms
-    /// do the same operations per lane, so give the same masks).
-    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-    #[inline(always)]
-    fn hits_scalar(&self, node: &Node8, tmax: f32, j: usize) -> bool {
-        let t = |row: usize, a: usize| (self.origin[a] - node.planes[row][j]) * self.neg_inv[a];
-        let r = &self.rows;
-        let near = t(r[0], 0).max(t(r[1], 1)).max(t(r[2], 2).max(EPSILON));
-        let far = t(r[3], 0).min(t(r[4], 1)).min(t(r[5], 2).min(tmax));
-        near <= far
-    }
-
-    /// [`NodeRay::intersect`] child by child, for targets without the vector forms.
-    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-    #[inline(always)]
-    fn intersect_scalar(&self, node: &Node8, tmax: f32) -> u32 {
-        (0..8)
-            .filter(|&j| self.hits_scalar(node, tmax, j))
-            .fold(0, |m, j| m | node.child_mask(j, self.oct8))
-    }
-
-    /// [`NodeRay::intersect`] with SSE2 (part of x86-64), four children at a time.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn intersect_sse2(&self, node: &Node8, tmax: f32) -> u32 {
+    fn intersect_sse2(&self, node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
         use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86-64 baseline; the loads read `node.planes` rows
-        // (`rows` are below 6), 16-byte aligned (the node is 64-byte aligned, rows 32 bytes).
-        let mask = unsafe {
-            let (o, n) = (self.origin, self.neg_inv);
-            let (ox, oy, oz) = (_mm_set1_ps(o.x), _mm_set1_ps(o.y), _mm_set1_ps(o.z));
-            let (nx, ny, nz) = (_mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
-            let (eps, tmax) = (_mm_set1_ps(EPSILON), _mm_set1_ps(tmax));
-            let base = node.planes.as_ptr().cast::<f32>();
-            let half = |h: usize| {
-                let t = |k: usize, o, n| {
-                    let plane = _mm_load_ps(base.add(self.rows[k] * 8 + h * 4));
-                    _mm_mul_ps(_mm_sub_ps(o, plane), n)
-                };
-                let near = _mm_max_ps(
-                    _mm_max_ps(t(0, ox, nx), t(1, oy, ny)),
-                    _mm_max_ps(t(2, oz, nz), eps),
-                );
-                let far = _mm_min_ps(
-                    _mm_min_ps(t(3, ox, nx), t(4, oy, ny)),
-                    _mm_min_ps(t(5, oz, nz), tmax),
-                );
-                _mm_movemask_ps(_mm_cmple_ps(near, far)) as u32
-            };
-            half(0) | half(1) << 4
+        let adj_dir_inv = node.compute_extent() * ray.inv_direction;
+        let adj_origin = (glam::Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
+        let word = u64::from_le_bytes;
+        // Near and far plane bytes of the 8 children per axis.
+        let pick = |neg: bool, lo: &[u8; 8], hi: &[u8; 8]| {
+            let (lo, hi) = (word(*lo), word(*hi));
+            if neg {
+                (hi, lo)
+            } else {
+                (lo, hi)
+            }
         };
+        let [nx, ny, nz] = self.negative;
+        let (near_x, far_x) = pick(nx, &node.child_min_x, &node.child_max_x);
+        let (near_y, far_y) = pick(ny, &node.child_min_y, &node.child_max_y);
+        let (near_z, far_z) = pick(nz, &node.child_min_z, &node.child_max_z);
+        // SAFETY: SSE2 is part of the x86-64 baseline; the intrinsics only touch registers.
+        let mask = unsafe {
+            let zero = _mm_setzero_si128();
+            // The 8 bytes of `w` as floats: children 0..4 and 4..8.
+            let floats = |w: u64| {
+                let b16 = _mm_unpacklo_epi8(_mm_cvtsi64_si128(w as i64), zero);
+                (
+                    _mm_cvtepi32_ps(_mm_unpacklo_epi16(b16, zero)),
+                    _mm_cvtepi32_ps(_mm_unpackhi_epi16(b16, zero)),
+                )
+            };
+            let (dx, dy, dz) = (
+                _mm_set1_ps(adj_dir_inv.x),
+                _mm_set1_ps(adj_dir_inv.y),
+                _mm_set1_ps(adj_dir_inv.z),
+            );
+            let (ox, oy, oz) = (
+                _mm_set1_ps(adj_origin.x),
+                _mm_set1_ps(adj_origin.y),
+                _mm_set1_ps(adj_origin.z),
+            );
+            let (eps, tmax) = (_mm_set1_ps(EPSILON), _mm_set1_ps(ray.tmax));
+            let t = |q: __m128, d: __m128, o: __m128| _mm_add_ps(_mm_mul_ps(q, d), o);
+            let (nx, ny, nz) = (floats(near_x), floats(near_y), floats(near_z));
+            let (fx, fy, fz) = (floats(far_x), floats(far_y), floats(far_z));
+            // obvhs's order of the max/min operands (they decide which of two NaNs wins).
+            let hits = |nx, ny, nz, fx, fy, fz| {
+                let tmin = _mm_max_ps(t(nx, dx, ox), _mm_max_ps(t(ny, dy, oy), t(nz, dz, oz)));
+                let tmax4 = _mm_min_ps(t(fx, dx, ox), _mm_min_ps(t(fy, dy, oy), t(fz, dz, oz)));
+                let tmin = _mm_max_ps(tmin, eps);
+                let tmax4 = _mm_min_ps(tmax4, tmax);
+                _mm_movemask_ps(_mm_cmple_ps(tmin, tmax4)) as u32
+            };
+            hits(nx.0, ny.0, nz.0, fx.0, fy.0, fz.0) | hits(nx.1, ny.1, nz.1, fx.1, fy.1, fz.1) << 4
+        };
+        let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
         let mut hit_mask = 0;
         let mut m = mask;
         while m != 0 {
-            let j = m.trailing_zeros() as usize;
+            let j = m.trailing_zeros();
             m &= m - 1;
-            hit_mask |= node.child_mask(j, self.oct8);
+            let child_bits = (child_bits8 >> (8 * j)) as u32 & 0xff;
+            let bit_index = (bit_index8 >> (8 * j)) as u32 & 0xff;
+            hit_mask |= child_bits << bit_index;
         }
         hit_mask
     }
+}
 
-    /// [`NodeRay::intersect`] on all eight children at once, with AVX2: the same operations
-    /// per child. Each plane array is one subtraction from the ray origin with the load folded
-    /// in and one multiplication; the hit mask is built without a loop: each child's bits are
-    /// shifted to their place in its own lane (`vpsllvd`), the missed children's lanes cleared
-    /// by the comparison itself, and the lanes ORed together (they are disjoint: distinct
-    /// traversal slots in the top byte, distinct primitive offsets below).
+impl NodeRay {
+    /// [`NodeRay::intersect`] on all eight children at once, with AVX2: the same operations on
+    /// each child in the same order (so the same hit mask, bit for bit). The near and far plane
+    /// bytes are loaded from the ray's offsets ([`NodeRay::planes`]; choosing between both
+    /// loaded words per axis was 12 instructions a node) and become floats by one widening load
+    /// per plane (`vpmovzxbd`), and the hit mask is built without a loop:
+    /// each child's bits are shifted to their place in its own lane (`vpsllvd`), the missed
+    /// children's lanes cleared by the comparison itself, and the lanes ORed together (they
+    /// are disjoint: distinct traversal slots in the top byte, distinct primitive offsets
+    /// below).
     ///
     /// SAFETY: only on a CPU with AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx,avx2")]
     #[inline]
-    pub unsafe fn intersect_avx2(&self, node: &Node8, tmax: f32) -> u32 {
+    pub unsafe fn intersect_avx2(&self, node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
         use std::arch::x86_64::*;
-        let (o, n) = (self.origin, self.neg_inv);
-        let (ox, oy, oz) = (
-            _mm256_set1_ps(o.x),
-            _mm256_set1_ps(o.y),
-            _mm256_set1_ps(o.z),
-        );
-        let (nx, ny, nz) = (
-            _mm256_set1_ps(n.x),
-            _mm256_set1_ps(n.y),
-            _mm256_set1_ps(n.z),
-        );
-        let base = node.planes.as_ptr();
-        let t = |k: usize, o, n| {
-            // SAFETY: `rows` are rows of `planes` (below 6), 32-byte aligned (the node is
-            // 64-byte aligned, a row 32 bytes).
-            let plane = unsafe { _mm256_load_ps(base.add(self.rows[k]).cast::<f32>()) };
-            _mm256_mul_ps(_mm256_sub_ps(o, plane), n)
-        };
-        let near = _mm256_max_ps(
-            _mm256_max_ps(t(0, ox, nx), t(1, oy, ny)),
-            _mm256_max_ps(t(2, oz, nz), _mm256_set1_ps(EPSILON)),
-        );
-        let far = _mm256_min_ps(
-            _mm256_min_ps(t(3, ox, nx), t(4, oy, ny)),
-            _mm256_min_ps(t(5, oz, nz), _mm256_set1_ps(tmax)),
-        );
-        // `cmpleps` of the baseline: ordered (no NaN arises, see `neg_inv`).
-        let hit = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LE_OS>(near, far));
+        let adj_dir_inv = node.compute_extent() * ray.inv_direction;
+        let adj_origin = (glam::Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
         // The 8 bytes of `w` as 8 integers.
         let ints = |w: u64| _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(w as i64));
-        // The mask tells the compiler that the shifts are below 32 (else it clears their lanes).
-        let bit_index8 = (node.index8 ^ (self.oct8 & node.inner8)) & 0x1f1f_1f1f_1f1f_1f1f;
-        let bits = _mm256_sllv_epi32(ints(node.child_bits8), ints(bit_index8));
+        // The plane bytes at offset `k` of `self.planes`, as floats (exact: they are 0..=255).
+        let base = (node as *const CwBvhNode).cast::<u8>();
+        let plane = |k: usize| {
+            // SAFETY: `planes` are offsets of 8-byte fields of a `CwBvhNode`.
+            let w = unsafe { base.add(self.planes[k]).cast::<__m128i>() };
+            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(w)))
+        };
+        let (dx, dy, dz) = (
+            _mm256_set1_ps(adj_dir_inv.x),
+            _mm256_set1_ps(adj_dir_inv.y),
+            _mm256_set1_ps(adj_dir_inv.z),
+        );
+        let (ox, oy, oz) = (
+            _mm256_set1_ps(adj_origin.x),
+            _mm256_set1_ps(adj_origin.y),
+            _mm256_set1_ps(adj_origin.z),
+        );
+        let t = |q: __m256, d: __m256, o: __m256| _mm256_add_ps(_mm256_mul_ps(q, d), o);
+        // obvhs's order of the max/min operands (they decide which of two NaNs wins).
+        // Near planes 0, 1, 2 (x, y, z), far planes 3, 4, 5.
+        let tmin = _mm256_max_ps(
+            t(plane(0), dx, ox),
+            _mm256_max_ps(t(plane(1), dy, oy), t(plane(2), dz, oz)),
+        );
+        let tmax = _mm256_min_ps(
+            t(plane(3), dx, ox),
+            _mm256_min_ps(t(plane(4), dy, oy), t(plane(5), dz, oz)),
+        );
+        let tmin = _mm256_max_ps(tmin, _mm256_set1_ps(EPSILON));
+        let tmax = _mm256_min_ps(tmax, _mm256_set1_ps(ray.tmax));
+        // `cmpleps` of the baseline: ordered, so a NaN misses.
+        let hit = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LE_OS>(tmin, tmax));
+        let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
+        let bits = _mm256_sllv_epi32(ints(child_bits8), ints(bit_index8));
         let bits = _mm256_and_si256(bits, hit);
         let half = _mm_or_si128(
             _mm256_castsi256_si128(bits),
@@ -280,20 +206,79 @@ impl NodeRay {
     }
 }
 
-/// How many of a BVH's first nodes (the top of the tree, as they are numbered breadth first)
-/// get the float-plane form: 1 MiB of them (4096). Every ray visits the top, which the caches
-/// keep; below it, in a large tree, the CWBVH's 80-byte nodes keep more of the tree cached than
-/// these 256-byte ones would.
-pub(crate) const PLANE_NODES: usize = (1 << 20) / std::mem::size_of::<Node8>();
-
-/// The float-plane forms of the first [`PLANE_NODES`] of `nodes`, in the same order (so CWBVH
-/// child indices index them).
-pub(crate) fn convert(nodes: &[CwBvhNode]) -> Vec<Node8> {
-    nodes[..nodes.len().min(PLANE_NODES)]
-        .iter()
-        .map(Node8::new)
-        .collect()
-}
-
 #[cfg(test)]
-mod tests;
+mod tests {
+    use super::*;
+    use glam::Vec3A;
+    use obvhs::aabb::Aabb;
+
+    /// Hit masks equal obvhs's own test's on every node of a BVH, for rays of every octant,
+    /// axis-parallel ones (±0 and huge inverse components), short and unbounded ones.
+    #[test]
+    fn hit_masks_equal_obvhs_own() {
+        let mut s = 0x853c_49e6_748f_ea9bu64;
+        let mut u = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let boxes: Vec<Aabb> = (0..3000)
+            .map(|_| {
+                let c = Vec3A::new(u(), u(), u()) * 20.0 - 10.0;
+                let e = Vec3A::new(u(), u(), u()) * 0.3;
+                Aabb::new(c - e, c + e)
+            })
+            .collect();
+        let bvh = crate::bvh::build(boxes);
+        let inv = |x: f32| {
+            if x.abs() < 1e-30 {
+                1e30f32.copysign(x)
+            } else {
+                1.0 / x
+            }
+        };
+        let (mut compared, mut hit, mut wide_tested) = (0, 0, 0);
+        for k in 0..4000 {
+            let mut d = Vec3A::new(u(), u(), u()) * 2.0 - 1.0;
+            match k % 5 {
+                0 => d.x = 0.0,
+                1 => d = Vec3A::new(-0.0, 0.0, -1.0),
+                _ => {}
+            }
+            let o = Vec3A::new(u(), u(), u()) * 24.0 - 12.0;
+            let tmax = if k % 3 == 0 {
+                f32::INFINITY
+            } else {
+                10.0 * u()
+            };
+            let ray = Ray {
+                origin: o,
+                direction: d,
+                inv_direction: Vec3A::new(inv(d.x), inv(d.y), inv(d.z)),
+                tmin: 0.0,
+                tmax,
+            };
+            let nr = NodeRay::new(&ray);
+            let oct = crate::traverse::octant_inv4(d);
+            for node in &bvh.nodes {
+                let ours = nr.intersect(node, &ray, oct);
+                assert_eq!(ours, node.intersect_ray(&ray, oct), "ray {k}");
+                #[cfg(target_arch = "x86_64")]
+                if crate::isa::has_avx2() {
+                    // SAFETY: the CPU has AVX2.
+                    let wide = unsafe { nr.intersect_avx2(node, &ray, oct) };
+                    assert_eq!(wide, ours, "ray {k}, AVX2");
+                    wide_tested += 1;
+                }
+                compared += 1;
+                hit += (ours != 0) as u32;
+            }
+        }
+        assert!(
+            compared > 100_000 && hit > 1000,
+            "{compared} tests, {hit} hit"
+        );
+        assert!(wide_tested == compared || !crate::isa::has_avx2());
+    }
+}

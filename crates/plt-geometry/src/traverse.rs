@@ -2,9 +2,8 @@
 //! on cache misses (node and leaf loads were the hottest instructions in `perf annotate`).
 //!
 //! This is obvhs's own traversal loop (its `traverse!` macro: the same child order and primitive
-//! order as `CwBvh::ray_traverse` and `ray_traverse_miss`), over the CWBVH's nodes ([`Tree`]:
-//! the top of the tree as float planes, [`crate::node`], the rest quantised, [`crate::qnode`];
-//! the box tests differ only for grazing rays), so hits are bit for bit the same. Two additions: as soon as a node's
+//! order as `CwBvh::ray_traverse` and `ray_traverse_miss`, with its node test in
+//! [`crate::node`]), so hits are bit for bit the same. Two additions: as soon as a node's
 //! children are tested, the nodes of the hit inner children and the leaf data of the hit leaves
 //! are prefetched, so their loads overlap the work on the siblings before them (only in BVHs too
 //! big for the caches: in a small scene they are cached anyway and the prefetch is a tenth of a
@@ -14,10 +13,10 @@
 //! [`LANES`] rays in turn ([`Walker`]), so that one ray's prefetched loads overlap the others'
 //! work ([`crate::batch`]).
 
-use crate::node::{Node8, NodeRay};
-use crate::qnode::QuantisedRay;
+use crate::node::NodeRay;
 use glam::Vec3A;
 use obvhs::cwbvh::node::CwBvhNode;
+use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray;
 use std::mem::MaybeUninit;
 
@@ -37,119 +36,26 @@ pub(crate) fn prefetch<T>(p: *const T, len: usize) {
     let _ = (p, len);
 }
 
-/// The nodes of a BVH as the traversal reads them: node `i` is `planes[i]` (float planes) where
-/// `i < planes.len()`, the top of the tree, else `nodes[i]` (the CWBVH's, quantised), with the
-/// same tree under both (the CWBVH numbered breadth first, `crate::breadth`).
-#[derive(Clone, Copy)]
-pub(crate) struct Tree<'a> {
-    pub planes: &'a [Node8],
-    pub nodes: &'a [CwBvhNode],
-}
-
-/// What the loop needs of a visited node: its children's hit mask, first inner child index,
-/// first primitive index and inner mask.
-struct Visit {
-    hitmask: u32,
-    child_base_idx: u32,
-    primitive_base_idx: u32,
-    imask: u32,
-}
-
-/// The ray's constants for both node tests; the quantised test's are made at its first
-/// quantised node (a small tree has none: making them for every ray was a tenth of a shadow
-/// ray's instructions on the Cornell box).
-#[derive(Clone, Copy)]
-struct NodeRays {
-    planes: NodeRay,
-    quantised: Option<QuantisedRay>,
-    oct_inv4: u32,
-}
-
-impl NodeRays {
-    #[inline(always)]
-    fn new(ray: &Ray) -> NodeRays {
-        let oct_inv4 = octant_inv4(ray.direction);
-        NodeRays {
-            planes: NodeRay::new(ray, oct_inv4),
-            quantised: None,
-            oct_inv4,
-        }
-    }
-
-    /// The test of node `i` of `tree` in whichever form it has there. `WIDE` as for [`walk`];
-    /// `ALL_PLANES`: every node of `tree` has the float-plane form.
-    ///
-    /// SAFETY: `WIDE` only on a CPU with AVX2.
-    #[inline(always)]
-    unsafe fn visit<const WIDE: bool, const ALL_PLANES: bool>(
-        &mut self,
-        tree: Tree,
-        i: usize,
-        ray: &Ray,
-    ) -> Visit {
-        if ALL_PLANES || i < tree.planes.len() {
-            let n = &tree.planes[i];
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `WIDE` only with AVX2 (the caller's contract).
-            let hitmask = if WIDE {
-                unsafe { self.planes.intersect_avx2(n, ray.tmax) }
-            } else {
-                self.planes.intersect(n, ray.tmax)
-            };
-            #[cfg(not(target_arch = "x86_64"))]
-            let hitmask = self.planes.intersect(n, ray.tmax);
-            return Visit {
-                hitmask,
-                child_base_idx: n.child_base_idx,
-                primitive_base_idx: n.primitive_base_idx,
-                imask: n.imask,
-            };
-        }
-        let n = &tree.nodes[i];
-        let q = *self.quantised.get_or_insert_with(|| QuantisedRay::new(ray));
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: as above.
-        let hitmask = if WIDE {
-            unsafe { q.intersect_avx2(n, ray, self.oct_inv4) }
-        } else {
-            q.intersect(n, ray, self.oct_inv4)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let hitmask = q.intersect(n, ray, self.oct_inv4);
-        Visit {
-            hitmask,
-            child_base_idx: n.child_base_idx,
-            primitive_base_idx: n.primitive_base_idx,
-            imask: n.imask as u32,
-        }
-    }
-}
-
-/// Prefetches what traversal will load next below node `v`: the hit inner children's nodes (in
-/// their form) and the first and last slot of `leaf` data of the hit leaves.
+/// Prefetches what traversal will load next below `node`, given its child `hitmask`: the hit
+/// inner children's nodes and the first and last slot of `leaf` data of the hit leaves.
 #[inline(always)]
-fn prefetch_children<L>(tree: Tree, v: &Visit, oct_inv4: u32, leaf: &[L]) {
-    let mut inner = v.hitmask >> 24;
+fn prefetch_children<L>(bvh: &CwBvh, node: &CwBvhNode, hitmask: u32, oct_inv4: u32, leaf: &[L]) {
+    let mut inner = hitmask >> 24;
     while inner != 0 {
         let bit = inner.trailing_zeros();
         inner &= inner - 1;
         // As the traversal computes the child index (obvhs's `traverse!`).
         let slot = bit ^ (oct_inv4 & 0xff);
-        let rel = (v.imask & !(u32::MAX << slot)).count_ones();
-        let i = (v.child_base_idx + rel) as usize;
-        if let Some(n) = tree.planes.get(i) {
-            let p = (n as *const Node8).cast::<u8>();
-            for line in 0..std::mem::size_of::<Node8>() / 64 {
-                prefetch(p.wrapping_add(64 * line), 1);
-            }
-        } else if let Some(n) = tree.nodes.get(i) {
+        let rel = (node.imask as u32 & !(u32::MAX << slot)).count_ones();
+        let i = (node.child_base_idx + rel) as usize;
+        if let Some(n) = bvh.nodes.get(i) {
             prefetch(n, std::mem::size_of::<CwBvhNode>());
         }
     }
-    let prims = v.hitmask & 0x00ff_ffff;
+    let prims = hitmask & 0x00ff_ffff;
     if prims != 0 {
-        let first = v.primitive_base_idx as usize + prims.trailing_zeros() as usize;
-        let last = v.primitive_base_idx as usize + (31 - prims.leading_zeros()) as usize;
+        let first = node.primitive_base_idx as usize + prims.trailing_zeros() as usize;
+        let last = node.primitive_base_idx as usize + (31 - prims.leading_zeros()) as usize;
         if last < leaf.len() {
             let p = leaf[first..=last].as_ptr();
             prefetch(p, (last - first + 1) * std::mem::size_of::<L>());
@@ -208,7 +114,8 @@ impl Stack {
 /// [`Walker::step`] so that the traversals of several rays can be interleaved.
 pub(crate) struct Walker {
     pub ray: Ray,
-    node_rays: NodeRays,
+    node_ray: NodeRay,
+    oct_inv4: u32,
     stack: Stack,
     current: (u32, u32),
     prims: (u32, u32),
@@ -216,19 +123,13 @@ pub(crate) struct Walker {
 
 impl Walker {
     #[inline(always)]
-    pub fn new(tree: Tree, ray: Ray) -> Walker {
+    pub fn new(bvh: &CwBvh, ray: Ray) -> Walker {
         Walker {
-            node_rays: NodeRays::new(&ray),
+            node_ray: NodeRay::new(&ray),
+            oct_inv4: octant_inv4(ray.direction),
             ray,
             stack: Stack::new(),
-            current: (
-                0,
-                if tree.nodes.is_empty() {
-                    0
-                } else {
-                    0x8000_0000
-                },
-            ),
+            current: (0, if bvh.nodes.is_empty() { 0 } else { 0x8000_0000 }),
             prims: (0, 0),
         }
     }
@@ -240,7 +141,7 @@ impl Walker {
     #[inline(always)]
     pub fn step<L>(
         &mut self,
-        tree: Tree,
+        bvh: &CwBvh,
         leaf: &[L],
         prefetch: bool,
         mut prim: impl FnMut(&mut Ray, usize) -> bool,
@@ -261,17 +162,18 @@ impl Walker {
             if current.1 & 0xff00_0000 != 0 {
                 stack.push(*current);
             }
-            let oct_inv4 = self.node_rays.oct_inv4;
-            let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
+            let slot_index = (child_index_offset - 24) ^ (self.oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
-            let i = (current.0 + relative_index) as usize;
-            // SAFETY: the baseline form (`WIDE` false) runs anywhere.
-            let v = unsafe { self.node_rays.visit::<false, false>(tree, i, ray) };
+            let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            let hitmask = self.node_ray.intersect(node, ray, self.oct_inv4);
             if prefetch {
-                prefetch_children(tree, &v, oct_inv4, leaf);
+                prefetch_children(bvh, node, hitmask, self.oct_inv4, leaf);
             }
-            *current = (v.child_base_idx, (v.hitmask & 0xff00_0000) | v.imask);
-            *prims = (v.primitive_base_idx, v.hitmask & 0x00ff_ffff);
+            *current = (
+                node.child_base_idx,
+                (hitmask & 0xff00_0000) | node.imask as u32,
+            );
+            *prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
         } else {
             *current = (0, 0);
         }
@@ -285,51 +187,28 @@ impl Walker {
     }
 }
 
-/// obvhs's `traverse!` loop over `tree` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
+/// obvhs's `traverse!` loop over `bvh` for `ray`: `prim(ray, slot)` tests leaf slot `slot` (and
 /// may lower `ray.tmax`, which later node tests use); it returns true to end the traversal.
 /// [`Walker::step`] is one round of this loop (for interleaved rays); in one function the
 /// state stays in registers (as a `Walker`, a shadow ray took 15 % more instructions).
 ///
-/// `WIDE`: the node tests of the AVX2 form of the queries ([`NodeRay::intersect_avx2`],
-/// [`QuantisedRay::intersect_avx2`]; the same hit masks as the baseline forms).
+/// `WIDE`: the node test of the AVX2 form of the queries ([`NodeRay::intersect_avx2`]; the same
+/// hit masks).
 ///
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 unsafe fn walk<L, const WIDE: bool>(
-    tree: Tree,
-    ray: &mut Ray,
-    leaf: &[L],
-    prim: impl FnMut(&mut Ray, usize) -> bool,
-) {
-    // A tree of float planes only (a small scene) gets a loop without the quantised test: in
-    // the loop holding both, the ray's plane constants did not stay in registers (the
-    // Cornell box took 1 % more instructions a sample).
-    // SAFETY: the caller's contract.
-    unsafe {
-        if tree.planes.len() == tree.nodes.len() {
-            walk_in::<L, WIDE, true>(tree, ray, leaf, prim)
-        } else {
-            walk_in::<L, WIDE, false>(tree, ray, leaf, prim)
-        }
-    }
-}
-
-/// [`walk`]; `ALL_PLANES`: every node of `tree` has the float-plane form.
-///
-/// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
-#[inline(always)]
-unsafe fn walk_in<L, const WIDE: bool, const ALL_PLANES: bool>(
-    tree: Tree,
+    bvh: &CwBvh,
     ray: &mut Ray,
     leaf: &[L],
     mut prim: impl FnMut(&mut Ray, usize) -> bool,
 ) {
-    if tree.nodes.is_empty() {
+    if bvh.nodes.is_empty() {
         return;
     }
-    let mut node_rays = NodeRays::new(ray);
-    let oct_inv4 = node_rays.oct_inv4;
-    let prefetch = tree.nodes.len() >= PREFETCH_FROM_NODES;
+    let node_ray = NodeRay::new(ray);
+    let oct_inv4 = octant_inv4(ray.direction);
+    let prefetch = bvh.nodes.len() >= PREFETCH_FROM_NODES;
     let mut stack = Stack::new();
     let mut current = (0u32, 0x8000_0000u32);
     let mut prims = (0u32, 0u32);
@@ -350,14 +229,24 @@ unsafe fn walk_in<L, const WIDE: bool, const ALL_PLANES: bool>(
             }
             let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
-            let i = (current.0 + relative_index) as usize;
+            let node = &bvh.nodes[(current.0 + relative_index) as usize];
+            #[cfg(target_arch = "x86_64")]
             // SAFETY: `WIDE` only with AVX2 (the caller's contract).
-            let v = unsafe { node_rays.visit::<WIDE, ALL_PLANES>(tree, i, ray) };
+            let hitmask = if WIDE {
+                unsafe { node_ray.intersect_avx2(node, ray, oct_inv4) }
+            } else {
+                node_ray.intersect(node, ray, oct_inv4)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let hitmask = node_ray.intersect(node, ray, oct_inv4);
             if prefetch {
-                prefetch_children(tree, &v, oct_inv4, leaf);
+                prefetch_children(bvh, node, hitmask, oct_inv4, leaf);
             }
-            current = (v.child_base_idx, (v.hitmask & 0xff00_0000) | v.imask);
-            prims = (v.primitive_base_idx, v.hitmask & 0x00ff_ffff);
+            current = (
+                node.child_base_idx,
+                (hitmask & 0xff00_0000) | node.imask as u32,
+            );
+            prims = (node.primitive_base_idx, hitmask & 0x00ff_ffff);
         } else {
             current = (0, 0);
         }
@@ -380,7 +269,7 @@ const LANES: usize = 8;
 /// ended)` receives each traversal's end state (`ended`: `prim` returned true).
 #[inline(always)]
 fn interleave<C, L>(
-    tree: Tree,
+    bvh: &CwBvh,
     leaf: &[L],
     n: usize,
     mut start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -396,7 +285,7 @@ fn interleave<C, L>(
     loop {
         while live < LANES && next < n {
             if let Some((ray, c)) = start(next) {
-                lanes[live] = Some((next, Walker::new(tree, ray), c));
+                lanes[live] = Some((next, Walker::new(bvh, ray), c));
                 live += 1;
             }
             next += 1;
@@ -410,7 +299,7 @@ fn interleave<C, L>(
                 unreachable!("lanes below `live` are occupied")
             };
             let mut ended = false;
-            let alive = w.step(tree, leaf, true, |r, slot| {
+            let alive = w.step(bvh, leaf, true, |r, slot| {
                 ended = prim(c, r, slot);
                 ended
             });
@@ -431,7 +320,7 @@ fn interleave<C, L>(
 /// [`closest`]; `done` gets the closest `t` (∞ if none).
 #[inline(always)]
 pub fn closest_many<C, L>(
-    tree: Tree,
+    bvh: &CwBvh,
     leaf: &[L],
     n: usize,
     mut start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -440,7 +329,7 @@ pub fn closest_many<C, L>(
 ) {
     let start_inf = |i| start(i).map(|(r, c)| (r, (c, f32::INFINITY)));
     interleave(
-        tree,
+        bvh,
         leaf,
         n,
         start_inf,
@@ -460,7 +349,7 @@ pub fn closest_many<C, L>(
 /// gets whether the ray is blocked.
 #[inline(always)]
 pub fn any_many<C, L>(
-    tree: Tree,
+    bvh: &CwBvh,
     leaf: &[L],
     n: usize,
     start: impl FnMut(usize) -> Option<(Ray, C)>,
@@ -468,7 +357,7 @@ pub fn any_many<C, L>(
     mut done: impl FnMut(usize, bool),
 ) {
     interleave(
-        tree,
+        bvh,
         leaf,
         n,
         start,
@@ -485,7 +374,7 @@ pub fn any_many<C, L>(
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
-    tree: Tree,
+    bvh: &CwBvh,
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
@@ -494,7 +383,7 @@ pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     // SAFETY: the caller's contract.
     unsafe {
         walk::<L, WIDE>(
-            tree,
+            bvh,
             &mut ray,
             leaf,
             #[inline(always)]
@@ -518,7 +407,7 @@ pub unsafe fn closest<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
 /// SAFETY: `WIDE` only on a CPU with AVX2 ([`crate::isa`]).
 #[inline(always)]
 pub unsafe fn any<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
-    tree: Tree,
+    bvh: &CwBvh,
     mut ray: Ray,
     leaf: &[L],
     mut f: F,
@@ -527,7 +416,7 @@ pub unsafe fn any<L, F: FnMut(&Ray, usize) -> f32, const WIDE: bool>(
     // SAFETY: the caller's contract.
     unsafe {
         walk::<L, WIDE>(
-            tree,
+            bvh,
             &mut ray,
             leaf,
             #[inline(always)]

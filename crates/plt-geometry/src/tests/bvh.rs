@@ -171,66 +171,6 @@ fn many_ray_queries_equal_one_ray_queries() {
     assert!(blocked_rays > 1000, "only {blocked_rays} blocked rays");
 }
 
-/// The traversal reads the top of the tree as float-plane nodes and the rest as the CWBVH's
-/// quantised nodes ([`crate::traverse::Tree`]); the hits, bit for bit, do not depend on where
-/// the split lies: no float-plane node, the root only, part of a level, half, all but one, all.
-#[test]
-fn the_split_between_the_node_forms_changes_no_hit() {
-    let mut r = rng();
-    let mut g = geom(random_scene(&mut r));
-    let n = g.top.bvh.as_ref().unwrap().nodes.len();
-    let all = g.top.planes.clone();
-    assert!(
-        n > 30 && all.len() == n,
-        "{n} nodes, {} float-plane",
-        all.len()
-    );
-    let rays: Vec<Ray> = (0..3000)
-        .map(|i| {
-            let o = rand_vec(&mut r, 8.0);
-            let mut d = (rand_vec(&mut r, 4.0) - o).normalize();
-            if i % 10 == 0 {
-                d = [Vec3::X, -Vec3::Y, Vec3::Z][i % 3];
-            }
-            let t_max = if i % 3 == 0 {
-                r.random_range(0.1..10.0)
-            } else {
-                f32::INFINITY
-            };
-            Ray { o, d, t_max }
-        })
-        .collect();
-    let bits = |h: &Option<Hit>| {
-        h.map(|h| {
-            let f = [h.t, h.p.x, h.p.y, h.p.z, h.ng.x, h.ns.y, h.uv.x];
-            (f.map(f32::to_bits), h.shape, h.prim)
-        })
-    };
-    let answers = |g: &Geometry| -> Vec<_> {
-        let mut many = vec![None; rays.len()];
-        g.intersect_many(&rays, &mut many);
-        rays.iter()
-            .zip(&many)
-            .map(|(ray, m)| {
-                let hit = bits(&g.intersect(ray));
-                assert_eq!(bits(&g.intersect_base(ray)), hit);
-                assert_eq!(bits(m), hit);
-                (hit, g.occluded(ray))
-            })
-            .collect()
-    };
-    let reference = answers(&g);
-    let hits = reference.iter().filter(|a| a.0.is_some()).count();
-    assert!(hits > 1000, "{hits} hits");
-    for k in [0, 1, 5, n / 2, n - 1] {
-        g.top.planes = all[..k].to_vec();
-        let got = answers(&g);
-        for (i, (a, b)) in got.iter().zip(&reference).enumerate() {
-            assert_eq!(a, b, "ray {i}, {k} of {n} nodes as float planes");
-        }
-    }
-}
-
 /// The baseline and the AVX2 forms of the queries ([`crate::isa`]) give the same hits bit for
 /// bit: on the random scene (rays of all kinds) and on rays exactly through the shared edges
 /// and vertices of a closed mesh.
