@@ -125,6 +125,7 @@ fn step(r2: f32, used: bool, below: f32) -> f32 {
 /// O(1) instead of a loop over both subpaths. For camera vertex k it is
 /// `Σ_{i=1..k} [alternative i used] Π_{j=i..k} (rev_j / fwd_j)²`, for light vertex k the same
 /// over `i = 0..k`.
+#[inline]
 pub(super) fn set_prefix_sums<const N: usize>(
     light_image: bool,
     light: &mut [Vertex<N>],
