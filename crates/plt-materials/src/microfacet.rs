@@ -18,7 +18,8 @@
 //!   0.6's model (scenes must render as in 0.6); prefer `beckmann` or `ggx` for rough surfaces.
 //! * Visible normals (`sampleVisible`, default true; never for Phong) are sampled exactly: GGX
 //!   by the hemisphere-section construction of Heitz 2018, Beckmann by inverting the CDF of the
-//!   visible slope marginal (Newton steps safeguarded by bisection, in the erf domain).
+//!   visible slope marginal (Newton steps safeguarded by bisection, in the erf domain); see
+//!   [`crate::microfacet_visible`].
 //!
 //! All directions are in the local shading frame (`+z` = macro-surface normal); microfacet
 //! normals `m` have `m.z > 0`.
@@ -202,13 +203,12 @@ impl Microfacet {
     /// normal and its solid-angle density [`Microfacet::pdf`]. `None` when nothing can be
     /// sampled (density 0).
     pub fn sample(&self, wi: Vec3, u: Vec2) -> Option<(Vec3, f32)> {
-        let (m, pdf) = if self.sample_visible {
+        if self.sample_visible {
             return VisibleNormals::new(self, wi)?
                 .sample(u)
                 .map(|(m, pdf, _)| (m, pdf));
-        } else {
-            self.sample_all(u)?
-        };
+        }
+        let (m, pdf) = self.sample_all(u)?;
         (pdf > 0.0 && pdf.is_finite() && m.is_finite()).then_some((m, pdf))
     }
 

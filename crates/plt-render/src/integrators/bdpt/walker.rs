@@ -101,9 +101,9 @@ impl<const N: usize> Step<'_, N> {
 
     /// Scatters the light arriving at surface vertex `v` from `prev` (in a medium of index `eta`)
     /// toward `next` (the lobe as sampled when `delta`), and carries it there; returns the index of
-    /// the medium it now travels in (`eta` for a state that does not propagate). `scalar` is the radiometric factor of this scattering: used
-    /// where it holds one (from an earlier walk through the same three vertices), else set to the
-    /// one found.
+    /// the medium it now travels in (`eta` for a state that does not propagate). `scalar` is the
+    /// radiometric factor of this scattering: used where it holds one (from an earlier walk through
+    /// the same three vertices), else set to the one found.
     fn scatter<S: LightState<N>>(
         &self,
         state: &mut S,
