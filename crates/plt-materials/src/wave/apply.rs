@@ -3,6 +3,7 @@
 //! (Eq. 58), and the outgoing beam: Stokes in the outgoing s/p frame, shape matrices by Eq. 20
 //! (θo = U · Rot(cos²φ θ + sin²φ θ′) · Uᵀ, the frame rule θ′ = R(φ)ᵀ θ R(φ)).
 
+use super::last::Last;
 use glam::{DMat2, DVec3};
 use plt_beam::shape_matrix::scatter_cs;
 use plt_beam::{Beam, Frame, Stokes};
@@ -175,7 +176,8 @@ impl Events {
 /// every wavelength), so at a slab or sheet the first beam turns them for all.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Turns {
-    last: Option<([u64; 10], (DMat2, DMat2))>,
+    /// Keyed by the bits of the two shapes and the event's (cos, sin).
+    last: Last<[u64; 10], (DMat2, DMat2)>,
 }
 
 impl Turns {
@@ -193,14 +195,9 @@ impl Turns {
             ) {
                 *k = v.to_bits();
             }
-            match last {
-                Some((k, shapes)) if *k == key => *shapes,
-                _ => {
-                    let shapes = scatter_cs(tx, ty, ev.cs, DMat2::IDENTITY, DMat2::IDENTITY);
-                    *last = Some((key, shapes));
-                    shapes
-                }
-            }
+            *last.get_or(key, || {
+                scatter_cs(tx, ty, ev.cs, DMat2::IDENTITY, DMat2::IDENTITY)
+            })
         });
     }
 }
